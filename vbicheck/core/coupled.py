@@ -1,0 +1,224 @@
+"""The coupled vehicle-bridge system as a time-varying linear state-space model.
+
+The paper's Eqs. (11)-(12), written for any :class:`~vbicheck.core.vehicle.Vehicle`.
+State ``s = [q, y, dq/dt, dy/dt]``: bridge modal coordinates (N) and vehicle
+DOFs (n_v), downward positive, vehicle DOFs measured from the unloaded
+position (so gravity is a constant load and the static state is the start).
+
+With ``Phi`` (n_axles x N) the mode shapes under the axles, ``Phi'`` their
+slopes, ``T`` the contact matrix, ``Kt``/``Ct`` the tyre springs/dampers and
+``u = Kt r + v Ct r'`` the roughness input of each axle (``r`` the profile
+under it, downward positive):
+
+    q'' + (X + Mn Phi^T Ct Phi) q' + (W2 + Mn Phi^T Kt Phi + v Mn Phi^T Ct Phi') q
+        - Mn Phi^T Kt T y - Mn Phi^T Ct T y' = Mn Phi^T P0 - Mn Phi^T u
+    Mv y'' + (Cv + T^T Ct T) y' + (Kv + T^T Kt T) y - T^T Kt Phi q
+        - T^T Ct Phi q' - v T^T Ct Phi' q = f_g + T^T u
+
+The contact force on the bridge (compression positive) is
+``P = P0 + Kt (T y - Phi q) + Ct (T y' - Phi q' - v Phi' q) - u``.
+
+Mid-span deflection and moment use the modal sum plus the exact quasi-static
+contribution of the truncated modes ("mode acceleration"): with ``g(x)`` the
+exact influence line, ``o = c_q q + sum_j P_j [g(x_j) - sum_i c_i phi_i(x_j) Mn / w_i^2]``.
+The modal sum alone converges like 1/N^3 for the deflection and 1/N for the
+moment; the corrected form converges like the dynamic part only.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import bridge as bm
+from .bridge import Bridge
+from .vehicle import Vehicle, contact_matrix
+
+#: output rows of :func:`outputs`: deflection, moment, then axle forces, then body acceleration
+DEFLECTION, MOMENT = 0, 1
+
+
+@dataclass(frozen=True, eq=False)
+class System:
+    """Constant parts of the coupled system for one bridge, vehicle and speed."""
+
+    bridge: Bridge
+    vehicle: Vehicle
+    speed: float
+    modes: int
+    omega: np.ndarray  # bridge circular frequencies [rad/s]
+    zeta: np.ndarray  # bridge damping ratios [-]
+    mn: float  # inverse modal mass [1/kg]
+    minv_v: np.ndarray  # inverse vehicle mass matrix
+    contact: np.ndarray  # T
+    kt: np.ndarray  # tyre stiffness per axle [N/m]
+    ct: np.ndarray  # tyre damping per axle [N s/m]
+    offsets: np.ndarray  # axle offsets behind the front axle [m]
+    p0: np.ndarray  # constant axle loads (moving-force model) [N]
+    c_defl: np.ndarray  # mid-span mode shape values
+    c_moment: np.ndarray  # mid-span modal moments [N m]
+
+    @property
+    def n_bridge(self) -> int:
+        return self.modes
+
+    @property
+    def n_vehicle(self) -> int:
+        return self.vehicle.n_dof
+
+    @property
+    def n_config(self) -> int:
+        return self.modes + self.vehicle.n_dof
+
+    @property
+    def n_state(self) -> int:
+        return 2 * self.n_config
+
+    @property
+    def n_axles(self) -> int:
+        return self.vehicle.n_axles
+
+    @property
+    def n_outputs(self) -> int:
+        return 3 + self.n_axles
+
+
+def build_system(bridge: Bridge, vehicle: Vehicle, speed: float, modes: int) -> System:
+    """Collect the constant matrices of the coupled system. ``speed`` [m/s]."""
+    nv = vehicle.n_dof
+    minv = np.linalg.inv(vehicle.mass) if nv else np.zeros((0, 0))
+    p0 = np.asarray(vehicle.fixed_loads if vehicle.fixed_loads is not None else
+                    np.zeros(vehicle.n_axles), dtype=float)
+    return System(
+        bridge=bridge, vehicle=vehicle, speed=float(speed), modes=modes,
+        omega=bm.natural_frequencies(bridge, modes), zeta=bm.damping_ratios(bridge, modes),
+        mn=bm.modal_mass_inverse(bridge), minv_v=minv, contact=contact_matrix(vehicle),
+        kt=np.asarray(vehicle.tyre_stiffness, dtype=float),
+        ct=np.asarray(vehicle.tyre_damping, dtype=float),
+        offsets=np.asarray(vehicle.axle_offsets, dtype=float), p0=p0,
+        c_defl=bm.mode_shapes(bridge, np.array(bridge.span / 2), modes),
+        c_moment=bm.modal_curvature_moment(bridge, bridge.span / 2, modes),
+    )
+
+
+def axle_positions(system: System, front: np.ndarray) -> np.ndarray:
+    """Axle positions (..., n_axles) for front-axle positions ``front`` [m]."""
+    return np.asarray(front, dtype=float)[..., None] - system.offsets
+
+
+def state_matrices(system: System, front: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """System matrix A, roughness input B_u and deterministic load b_d at front positions.
+
+    Shapes: A (k, n, n), B_u (k, n, n_axles), b_d (k, n) for ``front`` of shape (k,).
+    """
+    s = system
+    front = np.atleast_1d(np.asarray(front, dtype=float))
+    k = front.size
+    N, nv, nc = s.modes, s.n_vehicle, s.n_config
+    x = axle_positions(s, front)
+    phi = bm.mode_shapes(s.bridge, x, N)  # (k, na, N)
+    dphi = bm.mode_slopes(s.bridge, x, N)
+    v = s.speed
+    T = s.contact
+    kt, ct = s.kt, s.ct
+    phiT_kt = np.swapaxes(phi, 1, 2) * kt  # (k, N, na)
+    phiT_ct = np.swapaxes(phi, 1, 2) * ct
+
+    K = np.zeros((k, nc, nc))
+    C = np.zeros((k, nc, nc))
+    K[:, :N, :N] = np.diag(s.omega**2) + s.mn * (phiT_kt @ phi + v * phiT_ct @ dphi)
+    C[:, :N, :N] = np.diag(2 * s.zeta * s.omega) + s.mn * (phiT_ct @ phi)
+    if nv:
+        kv = s.vehicle.stiffness + T.T @ np.diag(kt) @ T
+        cv = s.vehicle.damping + T.T @ np.diag(ct) @ T
+        K[:, :N, N:] = -s.mn * phiT_kt @ T
+        C[:, :N, N:] = -s.mn * phiT_ct @ T
+        K[:, N:, :N] = -(T.T * kt) @ phi - v * (T.T * ct) @ dphi
+        C[:, N:, :N] = -(T.T * ct) @ phi
+        K[:, N:, N:] = kv
+        C[:, N:, N:] = cv
+        # multiply the vehicle rows by Mv^-1
+        K[:, N:, :] = s.minv_v @ K[:, N:, :]
+        C[:, N:, :] = s.minv_v @ C[:, N:, :]
+
+    n = 2 * nc
+    A = np.zeros((k, n, n))
+    A[:, :nc, nc:] = np.eye(nc)
+    A[:, nc:, :nc] = -K
+    A[:, nc:, nc:] = -C
+
+    Bu = np.zeros((k, n, s.n_axles))
+    Bu[:, nc:nc + N, :] = -s.mn * np.swapaxes(phi, 1, 2)
+    if nv:
+        Bu[:, nc + N:, :] = s.minv_v @ T.T
+
+    bd = np.zeros((k, n))
+    bd[:, nc:nc + N] = s.mn * np.swapaxes(phi, 1, 2) @ s.p0
+    if nv:
+        bd[:, nc + N:] = s.minv_v @ s.vehicle.gravity_loads
+    return A, Bu, bd
+
+
+def output_matrices(system: System, front: np.ndarray, A: np.ndarray, Bu: np.ndarray,
+                    bd: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Outputs ``o = C s + F u + o0`` at front positions, with A, B_u, b_d at the same positions.
+
+    Rows: mid-span deflection [m], mid-span moment [N m], contact force of each
+    axle [N], body centre-of-mass acceleration [m/s^2]. Shapes C (k, n_out, n),
+    F (k, n_out, n_axles), o0 (k, n_out).
+    """
+    s = system
+    front = np.atleast_1d(np.asarray(front, dtype=float))
+    k = front.size
+    N, nv, nc, na = s.modes, s.n_vehicle, s.n_config, s.n_axles
+    n = 2 * nc
+    x = axle_positions(s, front)
+    phi = bm.mode_shapes(s.bridge, x, N)
+    dphi = bm.mode_slopes(s.bridge, x, N)
+    v = s.speed
+
+    # contact forces P = CP s + FP u + P0
+    CP = np.zeros((k, na, n))
+    CP[:, :, :N] = -(s.kt[:, None] * phi) - v * (s.ct[:, None] * dphi)
+    CP[:, :, nc:nc + N] = -(s.ct[:, None] * phi)
+    if nv:
+        CP[:, :, N:nc] = s.kt[:, None] * s.contact
+        CP[:, :, nc + N:] = s.ct[:, None] * s.contact
+    FP = -np.broadcast_to(np.eye(na), (k, na, na)) if nv else np.zeros((k, na, na))
+    P0 = np.broadcast_to(s.p0, (k, na))
+
+    # residual (quasi-static) flexibility of the truncated modes under each axle
+    q_static = s.mn * phi / s.omega**2  # (k, na, N) modal coordinate per unit force
+    res_d = bm.midspan_deflection_influence(s.bridge, x) - q_static @ s.c_defl
+    res_m = bm.midspan_moment_influence(s.bridge, x) - q_static @ s.c_moment
+
+    n_out = s.n_outputs
+    C = np.zeros((k, n_out, n))
+    F = np.zeros((k, n_out, na))
+    o0 = np.zeros((k, n_out))
+    C[:, DEFLECTION, :N] = s.c_defl
+    C[:, MOMENT, :N] = s.c_moment
+    for row, res in ((DEFLECTION, res_d), (MOMENT, res_m)):
+        C[:, row, :] += np.einsum("ka,kan->kn", res, CP)
+        F[:, row, :] = np.einsum("ka,kab->kb", res, FP)
+        o0[:, row] = np.einsum("ka,ka->k", res, P0)
+    C[:, 2:2 + na, :] = CP
+    F[:, 2:2 + na, :] = FP
+    o0[:, 2:2 + na] = P0
+    if nv:
+        acc_rows = slice(nc + N, n)
+        bp = s.vehicle.body_point
+        C[:, -1, :] = np.einsum("v,kvn->kn", bp, A[:, acc_rows, :])
+        F[:, -1, :] = np.einsum("v,kva->ka", bp, Bu[:, acc_rows, :])
+        o0[:, -1] = bd[:, acc_rows] @ bp
+    return C, F, o0
+
+
+def initial_deterministic_state(system: System) -> np.ndarray:
+    """Vehicle in static equilibrium on the rigid road, bridge at rest."""
+    from .vehicle import static_state
+
+    z = np.zeros(system.n_state)
+    z[system.modes:system.n_config] = static_state(system.vehicle)
+    return z

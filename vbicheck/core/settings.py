@@ -1,0 +1,154 @@
+"""Analysis options and the accuracy settings derived from the physics."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..errors import InputError
+from . import bridge as bm
+from . import vehicle as vm
+from .bridge import Bridge
+from .surface import Roughness
+from .vehicle import Vehicle
+
+AXLE_ROUGHNESS = ("same-track", "independent")
+STARTS = ("stationary", "rest")
+
+
+@dataclass(frozen=True)
+class AnalysisSettings:
+    """What the user chooses (the case file's ``[analysis]`` table).
+
+    Attributes
+    ----------
+    peak_factor:
+        DAF uses ``|deterministic| + peak_factor * sigma``. [-]
+    axle_roughness:
+        "same-track" (the rear axle sees the front axle's profile delayed by
+        its offset) or "independent" (statistically independent profiles, the paper).
+    start:
+        "stationary" (vehicle already in steady random motion at the entrance)
+        or "rest" (random part from rest ``approach_length`` before the bridge).
+    approach_length:
+        Run-up length for ``start = "rest"``. [m]
+    time_step:
+        Largest integration step, or None for the physics-based default. [s]
+    frequency_points:
+        Number of spatial-frequency points over the band, or None. [-]
+    error_estimate:
+        Also run a coarser analysis and report the difference as the numerical error.
+    """
+
+    peak_factor: float = 1.0
+    axle_roughness: str = "same-track"
+    start: str = "stationary"
+    approach_length: float = 40.0
+    time_step: float | None = None
+    frequency_points: int | None = None
+    error_estimate: bool = True
+
+    def __post_init__(self) -> None:
+        if self.axle_roughness not in AXLE_ROUGHNESS:
+            raise InputError(f"analysis.axle_roughness: {self.axle_roughness!r} is not one of "
+                             f"{', '.join(AXLE_ROUGHNESS)}")
+        if self.start not in STARTS:
+            raise InputError(f"analysis.start: {self.start!r} is not one of {', '.join(STARTS)}")
+        if not (np.isfinite(self.peak_factor) and 0 <= self.peak_factor <= 10):
+            raise InputError(f"analysis.peak_factor: {self.peak_factor!r} must be in [0, 10]")
+        if not (np.isfinite(self.approach_length) and 0 <= self.approach_length <= 1e4):
+            raise InputError(f"analysis.approach_length: {self.approach_length!r} must be in [0, 10000] m")
+        if self.time_step is not None and not (np.isfinite(self.time_step) and 1e-6 <= self.time_step <= 0.1):
+            raise InputError(f"analysis.time_step: {self.time_step!r} must be in [1e-6, 0.1] s")
+        if self.frequency_points is not None and not (8 <= self.frequency_points <= 20000):
+            raise InputError(f"analysis.frequency_points: {self.frequency_points!r} must be in [8, 20000]")
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """The numerical settings an analysis actually used (reported with every result).
+
+    Attributes
+    ----------
+    modes: number of bridge modes
+    time_step: largest integration step [s]
+    frequency_points: points of the spatial-frequency quadrature
+    band: spatial-frequency band [rad/m]
+    """
+
+    modes: int
+    time_step: float
+    frequency_points: int
+    band: tuple[float, float]
+
+    def coarsened(self) -> Resolution:
+        """The companion run used for the error estimate: two fewer modes (one
+        fewer symmetric mode), twice the step, half the frequency points."""
+        return replace(self, modes=max(1, self.modes - 2), time_step=2 * self.time_step,
+                       frequency_points=max(8, self.frequency_points // 2))
+
+    def to_dict(self) -> dict:
+        return {"modes": self.modes, "time_step": self.time_step,
+                "frequency_points": self.frequency_points, "band": list(self.band)}
+
+
+#: Default time step: the fastest *slow* motion in play (bridge mode 1, the
+#: vehicle body modes and the passage of the highest mode's half wave under an
+#: axle) is sampled at STEP_RESOLUTION rad per step. The exponential integrator
+#: is exact for the frozen system over a step, so faster modes need no small
+#: step; the peaks of the histories are refined by parabolic interpolation.
+STEP_RESOLUTION = 0.12
+#: Default frequency points per e-fold of the band (log spacing), and minimum.
+POINTS_PER_EFOLD = 32
+MIN_FREQUENCY_POINTS = 96
+
+
+def resolve(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, speeds: np.ndarray,
+            settings: AnalysisSettings) -> Resolution:
+    """Choose modes, time step and frequency points from the physics.
+
+    * modes: highest bridge frequency at least 2.5 x the vehicle's highest mode
+      (the paper's 5 modes for Example 2);
+    * time step: see :data:`STEP_RESOLUTION`;
+    * frequency points: :data:`POINTS_PER_EFOLD` per e-fold of the band.
+    """
+    wv = vm.natural_frequencies(vehicle)
+    w_high = float(wv.max()) if wv.size else 0.0
+    modes = bm.default_modes(bridge, w_high)
+    w1 = float(bm.natural_frequencies(bridge, 1)[0])
+    vmax = float(np.max(speeds))
+    w_slow = max(w1, float(wv[wv < 4 * w1].max()) if np.any(wv < 4 * w1) else 0.0,
+                 modes * np.pi * vmax / bridge.span)
+    dt = settings.time_step if settings.time_step is not None else STEP_RESOLUTION / w_slow
+    lo, hi = roughness.band
+    npts = settings.frequency_points
+    if npts is None:
+        npts = max(MIN_FREQUENCY_POINTS, int(np.ceil(POINTS_PER_EFOLD * np.log(hi / lo))))
+    return Resolution(modes=int(modes), time_step=float(dt), frequency_points=int(npts),
+                      band=(float(lo), float(hi)))
+
+
+def frequency_grid(band: tuple[float, float], points: int, longest_offset: float = 0.0,
+                   order: int = 4) -> tuple[np.ndarray, np.ndarray]:
+    """Quadrature nodes and weights over the band: Gauss-Legendre on log-spaced panels.
+
+    ``points`` is rounded up to a multiple of ``order``. Panels are at most
+    ``pi / longest_offset`` wide, half a period of the ``exp(-i Omega S)``
+    factor of same-track axles. Returns ``(Omega [rad/m], weights [rad/m])``.
+    """
+    lo, hi = band
+    n_panels = max(1, int(np.ceil(points / order)))
+    edges = np.geomspace(lo, hi, n_panels + 1)
+    if longest_offset > 0:
+        cap = np.pi / longest_offset
+        refined = [edges[0]]
+        for a, b in zip(edges[:-1], edges[1:]):
+            m = int(np.ceil((b - a) / cap))
+            refined.extend(np.linspace(a, b, m + 1)[1:])
+        edges = np.asarray(refined)
+    x, w = np.polynomial.legendre.leggauss(order)
+    a, b = edges[:-1, None], edges[1:, None]
+    nodes = (0.5 * (b - a) * x + 0.5 * (a + b)).ravel()
+    weights = (0.5 * (b - a) * w).ravel()
+    return nodes, weights

@@ -1,0 +1,272 @@
+"""Linear vehicle models as mass / damping / stiffness matrices plus contact points.
+
+Every model is a :class:`Vehicle`: matrices over its degrees of freedom
+(vertical displacements and rotations, downward positive, measured from the
+unloaded position), the DOF each tyre acts on, the tyre spring and damper,
+the axle offsets behind the front axle and the gravity loads. The solver
+sees nothing else, so a three-axle truck or a tractor-semitrailer is one more
+factory function. A model with no DOFs is a set of constant moving forces.
+
+``g`` is 9.81 m/s^2 throughout (the paper's value: 196.2 kN per axle).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import PhysicsError
+
+GRAVITY = 9.81  # [m/s^2]
+
+
+@dataclass(frozen=True, eq=False)
+class Vehicle:
+    """A linear vehicle.
+
+    Attributes
+    ----------
+    model:
+        Model name ("sprung-mass", "quarter-car", "half-car", "moving-force", ...).
+    mass, damping, stiffness:
+        Matrices over the vehicle DOFs, suspension only (tyres excluded).
+        [kg or kg*m^2], [N*s/m], [N/m]
+    gravity_loads:
+        Generalised gravity force on each DOF, downward positive. [N]
+    contact_dofs:
+        For each axle, front first, the DOF its tyre acts on.
+    tyre_stiffness, tyre_damping:
+        Tyre spring and damper of each axle (between ``contact_dofs[j]`` and
+        the surface under axle j). [N/m], [N*s/m]
+    axle_offsets:
+        Distance of each axle behind the front axle (first is 0). [m]
+    body_point:
+        Coefficients giving the body's centre-of-mass displacement from the
+        DOFs (for body acceleration). [-]
+    dof_names:
+        A label per DOF.
+    fixed_loads:
+        For a moving-force model (no DOFs): the constant axle loads. [N]
+    """
+
+    model: str
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+    gravity_loads: np.ndarray
+    contact_dofs: tuple[int, ...]
+    tyre_stiffness: tuple[float, ...]
+    tyre_damping: tuple[float, ...]
+    axle_offsets: tuple[float, ...]
+    body_point: np.ndarray
+    dof_names: tuple[str, ...]
+    fixed_loads: tuple[float, ...] | None = None
+    parameters: dict = field(default_factory=dict)
+
+    @property
+    def n_dof(self) -> int:
+        """Number of vehicle degrees of freedom."""
+        return int(self.mass.shape[0])
+
+    @property
+    def n_axles(self) -> int:
+        """Number of axles (contact points)."""
+        return len(self.axle_offsets)
+
+    @property
+    def length(self) -> float:
+        """Distance from the front to the last axle. [m]"""
+        return float(max(self.axle_offsets))
+
+
+def _positive(name: str, value: float) -> float:
+    value = float(value)
+    if not (np.isfinite(value) and value > 0):
+        raise PhysicsError(f"vehicle.{name}: {value!r} must be a finite number > 0")
+    return value
+
+
+def _non_negative(name: str, value: float) -> float:
+    value = float(value)
+    if not (np.isfinite(value) and value >= 0):
+        raise PhysicsError(f"vehicle.{name}: {value!r} must be a finite number >= 0")
+    return value
+
+
+def sprung_mass(mass: float, stiffness: float, damping: float) -> Vehicle:
+    """One mass on one spring-damper standing on the surface (1 DOF).
+
+    Parameters: ``mass`` [kg], ``stiffness`` [N/m], ``damping`` [N*s/m].
+    """
+    m = _positive("mass", mass)
+    k = _positive("stiffness", stiffness)
+    c = _non_negative("damping", damping)
+    return Vehicle(
+        model="sprung-mass",
+        mass=np.array([[m]]), damping=np.zeros((1, 1)), stiffness=np.zeros((1, 1)),
+        gravity_loads=np.array([m * GRAVITY]),
+        contact_dofs=(0,), tyre_stiffness=(k,), tyre_damping=(c,), axle_offsets=(0.0,),
+        body_point=np.array([1.0]), dof_names=("mass",),
+        parameters={"mass": m, "stiffness": k, "damping": c},
+    )
+
+
+def quarter_car(body_mass: float, axle_mass: float, suspension_stiffness: float,
+                suspension_damping: float, tyre_stiffness: float, tyre_damping: float) -> Vehicle:
+    """Quarter car: body on a suspension, axle on a tyre (2 DOF: body, axle).
+
+    Masses [kg], stiffnesses [N/m], dampings [N*s/m].
+    """
+    mb = _positive("body_mass", body_mass)
+    ma = _positive("axle_mass", axle_mass)
+    ks = _positive("suspension_stiffness", suspension_stiffness)
+    cs = _non_negative("suspension_damping", suspension_damping)
+    kt = _positive("tyre_stiffness", tyre_stiffness)
+    ct = _non_negative("tyre_damping", tyre_damping)
+    pair = np.array([[1.0, -1.0], [-1.0, 1.0]])
+    return Vehicle(
+        model="quarter-car",
+        mass=np.diag([mb, ma]), damping=cs * pair, stiffness=ks * pair,
+        gravity_loads=np.array([mb, ma]) * GRAVITY,
+        contact_dofs=(1,), tyre_stiffness=(kt,), tyre_damping=(ct,), axle_offsets=(0.0,),
+        body_point=np.array([1.0, 0.0]), dof_names=("body", "axle"),
+        parameters={"body_mass": mb, "axle_mass": ma, "suspension_stiffness": ks,
+                    "suspension_damping": cs, "tyre_stiffness": kt, "tyre_damping": ct},
+    )
+
+
+def _pair(name: str, values: Sequence[float], check) -> tuple[float, float]:
+    vals = tuple(values)
+    if len(vals) != 2:
+        raise PhysicsError(f"vehicle.{name}: {list(vals)!r} must have 2 values (front, rear)")
+    return tuple(check(f"{name}[{i}]", v) for i, v in enumerate(vals))  # type: ignore[return-value]
+
+
+def half_car(body_mass: float, pitch_inertia: float, axle_spacing: float, cg_position: float,
+             axle_masses: Sequence[float], suspension_stiffness: Sequence[float],
+             suspension_damping: Sequence[float], tyre_stiffness: Sequence[float],
+             tyre_damping: Sequence[float]) -> Vehicle:
+    """Two-axle half car (4 DOF), the paper's Fig. 1 with the corrected Eq. (2).
+
+    DOFs: body displacement above the front and the rear axle (y1, y2), front
+    and rear axle displacement (y3, y4). With the centre of mass a1*S behind
+    the front axle (``cg_position`` = a1, a2 = 1 - a1) the body mass matrix is
+    ``[[m a2^2 + I/S^2, m a1 a2 - I/S^2], [m a1 a2 - I/S^2, m a1^2 + I/S^2]]``
+    (method notes, Section 2).
+
+    ``body_mass`` [kg], ``pitch_inertia`` [kg*m^2], ``axle_spacing`` [m],
+    ``cg_position`` [-], axle masses [kg], stiffnesses [N/m], dampings [N*s/m];
+    the lists are front then rear.
+    """
+    m = _positive("body_mass", body_mass)
+    inertia = _positive("pitch_inertia", pitch_inertia)
+    s = _positive("axle_spacing", axle_spacing)
+    a1 = float(cg_position)
+    if not (np.isfinite(a1) and 0.0 <= a1 <= 1.0):
+        raise PhysicsError(f"vehicle.cg_position: {cg_position!r} must be in [0, 1]")
+    a2 = 1.0 - a1
+    m1, m2 = _pair("axle_masses", axle_masses, _positive)
+    ks = _pair("suspension_stiffness", suspension_stiffness, _positive)
+    cs = _pair("suspension_damping", suspension_damping, _non_negative)
+    kt = _pair("tyre_stiffness", tyre_stiffness, _positive)
+    ct = _pair("tyre_damping", tyre_damping, _non_negative)
+    j = inertia / s**2
+    mass = np.zeros((4, 4))
+    mass[:2, :2] = [[m * a2**2 + j, m * a1 * a2 - j], [m * a1 * a2 - j, m * a1**2 + j]]
+    mass[2, 2], mass[3, 3] = m1, m2
+
+    def coupling(v: tuple[float, float]) -> np.ndarray:
+        out = np.zeros((4, 4))
+        for i in range(2):
+            out[np.ix_([i, i + 2], [i, i + 2])] += v[i] * np.array([[1.0, -1.0], [-1.0, 1.0]])
+        return out
+
+    return Vehicle(
+        model="half-car",
+        mass=mass, damping=coupling(cs), stiffness=coupling(ks),
+        gravity_loads=np.array([m * a2, m * a1, m1, m2]) * GRAVITY,
+        contact_dofs=(2, 3), tyre_stiffness=kt, tyre_damping=ct, axle_offsets=(0.0, s),
+        body_point=np.array([a2, a1, 0.0, 0.0]),
+        dof_names=("body front", "body rear", "front axle", "rear axle"),
+        parameters={"body_mass": m, "pitch_inertia": inertia, "axle_spacing": s,
+                    "cg_position": a1, "axle_masses": [m1, m2],
+                    "suspension_stiffness": list(ks), "suspension_damping": list(cs),
+                    "tyre_stiffness": list(kt), "tyre_damping": list(ct)},
+    )
+
+
+def moving_forces(loads: Sequence[float], offsets: Sequence[float] | None = None) -> Vehicle:
+    """Constant forces moving with the vehicle (no vehicle dynamics, no roughness input).
+
+    ``loads`` [N], front first; ``offsets`` [m] behind the front axle.
+    """
+    loads_t = tuple(_positive(f"loads[{i}]", p) for i, p in enumerate(loads))
+    offsets_t = tuple(float(d) for d in (offsets if offsets is not None else [0.0] * len(loads_t)))
+    if len(offsets_t) != len(loads_t):
+        raise PhysicsError("vehicle.offsets: one offset per load is needed")
+    empty = np.zeros((0, 0))
+    return Vehicle(
+        model="moving-force", mass=empty, damping=empty, stiffness=empty,
+        gravity_loads=np.zeros(0), contact_dofs=tuple(-1 for _ in loads_t),
+        tyre_stiffness=tuple(0.0 for _ in loads_t), tyre_damping=tuple(0.0 for _ in loads_t),
+        axle_offsets=offsets_t, body_point=np.zeros(0), dof_names=(), fixed_loads=loads_t,
+        parameters={"loads": list(loads_t), "offsets": list(offsets_t)},
+    )
+
+
+def contact_matrix(vehicle: Vehicle) -> np.ndarray:
+    """Matrix T (n_axles x n_dof) picking each tyre's DOF. [-]"""
+    t = np.zeros((vehicle.n_axles, vehicle.n_dof))
+    for j, dof in enumerate(vehicle.contact_dofs):
+        if dof >= 0:
+            t[j, dof] = 1.0
+    return t
+
+
+def rigid_road_matrices(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
+    """Damping and stiffness of the vehicle standing on a rigid road (tyres included)."""
+    t = contact_matrix(vehicle)
+    kt = np.diag(vehicle.tyre_stiffness)
+    ct = np.diag(vehicle.tyre_damping)
+    return vehicle.damping + t.T @ ct @ t, vehicle.stiffness + t.T @ kt @ t
+
+
+def static_state(vehicle: Vehicle) -> np.ndarray:
+    """Static equilibrium displacements on a rigid, level road. [m or rad]"""
+    if vehicle.n_dof == 0:
+        return np.zeros(0)
+    _, k = rigid_road_matrices(vehicle)
+    return np.linalg.solve(k, vehicle.gravity_loads)
+
+
+def static_axle_loads(vehicle: Vehicle) -> np.ndarray:
+    """Static axle loads on a rigid level road, front first. [N]"""
+    if vehicle.fixed_loads is not None:
+        return np.asarray(vehicle.fixed_loads, dtype=float)
+    y = static_state(vehicle)
+    return np.asarray(vehicle.tyre_stiffness) * (contact_matrix(vehicle) @ y)
+
+
+def natural_frequencies(vehicle: Vehicle) -> np.ndarray:
+    """Undamped natural frequencies on a rigid road, ascending. [rad/s]"""
+    if vehicle.n_dof == 0:
+        return np.zeros(0)
+    _, k = rigid_road_matrices(vehicle)
+    from scipy.linalg import eigh
+
+    w2 = eigh(k, vehicle.mass, eigvals_only=True)
+    return np.sqrt(np.clip(w2, 0.0, None))
+
+
+def mode_shapes(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
+    """Undamped modes on a rigid road: (frequencies [rad/s], shapes as columns, max-normalised)."""
+    if vehicle.n_dof == 0:
+        return np.zeros(0), np.zeros((0, 0))
+    _, k = rigid_road_matrices(vehicle)
+    from scipy.linalg import eigh
+
+    w2, v = eigh(k, vehicle.mass)
+    v = v / np.abs(v).max(axis=0)
+    return np.sqrt(np.clip(w2, 0.0, None)), v

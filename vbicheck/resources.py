@@ -1,0 +1,29 @@
+"""Locate the packaged data folders (``codes/`` and ``templates/``).
+
+In an installed wheel they live in ``vbicheck/_data``; in a checkout (or an
+editable install) they are the top-level folders beside the package.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+_PACKAGE = Path(__file__).resolve().parent
+
+
+def data_dir(name: str) -> Path:
+    """Return the folder ``name`` ("codes" or "templates") of the installation."""
+    for candidate in (_PACKAGE / "_data" / name, _PACKAGE.parent / name):
+        if candidate.is_dir():
+            return candidate
+    raise FileNotFoundError(f"vbicheck data folder {name!r} not found next to {_PACKAGE}")
+
+
+def codes_dir() -> Path:
+    """Folder of the shipped code-provision files."""
+    return data_dir("codes")
+
+
+def templates_dir() -> Path:
+    """Folder of the shipped Jinja2 report templates."""
+    return data_dir("templates")
