@@ -1,0 +1,77 @@
+"""Shared output helpers for the CLI: tables on stdout, diagnostics on stderr, JSON files."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import typer
+
+
+def _clean(obj: Any) -> Any:
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_clean(v) for v in obj]
+    if hasattr(obj, "item") and callable(obj.item):  # numpy scalar
+        return _clean(obj.item())
+    return obj
+
+
+def dumps(data: Any) -> str:
+    """JSON text with non-finite floats as null, stable key order."""
+    return json.dumps(_clean(data), indent=2, sort_keys=False, ensure_ascii=False)
+
+
+def write_json(data: Any, target: str) -> None:
+    """Write JSON to a file, or to stdout when ``target`` is ``-``."""
+    text = dumps(data) + "\n"
+    if target == "-":
+        sys.stdout.write(text)
+    else:
+        Path(target).write_text(text, encoding="utf-8")
+
+
+def table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+    """A plain monospace table (right-aligned numbers)."""
+    cells = [[str(h) for h in headers]] + [[_fmt(c) for c in r] for r in rows]
+    widths = [max(len(r[i]) for r in cells) for i in range(len(headers))]
+    lines = []
+    for k, r in enumerate(cells):
+        lines.append("  ".join(c.rjust(w) if k and _numeric(c) else c.ljust(w)
+                               for c, w in zip(r, widths)).rstrip())
+        if k == 0:
+            lines.append("  ".join("-" * w for w in widths))
+    return "\n".join(lines)
+
+
+def _numeric(s: str) -> bool:
+    try:
+        float(s.rstrip("%"))
+        return True
+    except ValueError:
+        return False
+
+
+def _fmt(c: Any) -> str:
+    if isinstance(c, float):
+        return f"{c:.3f}" if abs(c) < 1e4 else f"{c:.4g}"
+    return str(c)
+
+
+def info(msg: str, quiet: bool = False) -> None:
+    """A diagnostic line on stderr."""
+    if not quiet:
+        typer.echo(msg, err=True)
+
+
+def show_progress(quiet: bool) -> bool:
+    """Progress bars only on an interactive terminal, never in CI or with --quiet."""
+    return not quiet and sys.stderr.isatty() and not os.environ.get("CI")

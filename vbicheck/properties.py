@@ -1,0 +1,46 @@
+"""Derived properties of a case (``vbicheck info``, the report's inputs page)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .case import Case
+from .core import bridge as bm
+from .core import vehicle as vm
+from .core.amplification import statics
+from .core.settings import resolve
+
+TWO_PI = 2.0 * np.pi
+
+
+def case_properties(case: Case) -> dict:
+    """Bridge frequencies [Hz], damping, static deflection [m] and moment [N m], vehicle
+    frequencies [Hz] and mode shapes, static axle loads [N], frequency ratio [-]."""
+    res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings)
+    ref = statics(case.bridge, case.vehicle)
+    fb = bm.natural_frequencies(case.bridge, res.modes) / TWO_PI
+    wv, shapes = vm.mode_shapes(case.vehicle)
+    fv = wv / TWO_PI
+    body = fv[fv < 3 * fb[0]]
+    bounce = float(body.max()) if body.size else (float(fv.min()) if fv.size else 0.0)
+    return {
+        "bridge": {
+            "span": case.bridge.span,
+            "modes": res.modes,
+            "frequencies_hz": fb.tolist(),
+            "damping_ratios": bm.damping_ratios(case.bridge, res.modes).tolist(),
+            "static_midspan_deflection": ref.deflection,
+            "static_midspan_moment": ref.moment,
+        },
+        "vehicle": {
+            "model": case.vehicle.model,
+            "dof_names": list(case.vehicle.dof_names),
+            "frequencies_hz": fv.tolist(),
+            "mode_shapes": shapes.T.tolist(),
+            "static_axle_loads": list(ref.axle_loads),
+            "axle_offsets": list(case.vehicle.axle_offsets),
+            "total_weight": float(sum(ref.axle_loads)),
+        },
+        "frequency_ratio": bounce / float(fb[0]),
+        "resolution": res.to_dict(),
+    }

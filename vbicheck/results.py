@@ -1,0 +1,196 @@
+"""Result objects between the analysis and its presentation.
+
+:func:`vbicheck.workflow.run_case` returns a :class:`CaseResult`; the CLI,
+the JSON/CSV writers and the report format it and never recompute.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from . import __version__
+from .core.amplification import Statics
+from .core.crossing import Crossing
+from .core.settings import Resolution
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from .case import Case
+    from .compare import Check
+
+
+@dataclass(frozen=True)
+class ResultRow:
+    """Amplification for one speed and one surface.
+
+    Attributes
+    ----------
+    speed [m/s]; surface (label); roughness_coefficient Sd(Omega0) [m^3]
+    daf, daf_moment [-]; dlc per axle, front first [-]
+    max_deterministic_deflection [m], max_rms_deflection [m]
+    max_deterministic_moment [N m], max_rms_moment [N m]
+    max_rms_axle_force per axle [N]; max_rms_body_acceleration [m/s^2]
+    position_of_max_rms_deflection: front-axle position [m]
+    min_contact_force per axle (P - peak_factor * sigma, on the span) [N]
+    lift_off: a wheel would lose contact (linear model no longer valid)
+    error: estimated numerical error (absolute) of daf, daf_moment, dlc
+    """
+
+    speed: float
+    surface: str
+    roughness_coefficient: float
+    daf: float
+    daf_moment: float
+    dlc: tuple[float, ...]
+    max_deterministic_deflection: float
+    max_rms_deflection: float
+    max_deterministic_moment: float
+    max_rms_moment: float
+    max_rms_axle_force: tuple[float, ...]
+    max_rms_body_acceleration: float
+    position_of_max_rms_deflection: float
+    min_contact_force: tuple[float, ...]
+    lift_off: bool
+    error: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["dlc"] = list(self.dlc)
+        d["max_rms_axle_force"] = list(self.max_rms_axle_force)
+        d["min_contact_force"] = list(self.min_contact_force)
+        return d
+
+
+@dataclass(frozen=True, eq=False)
+class CaseResult:
+    """Everything computed for one case.
+
+    Attributes
+    ----------
+    case: the validated input
+    bridge_frequencies: bridge natural frequencies [Hz]
+    vehicle_frequencies: vehicle natural frequencies on a rigid road [Hz]
+    statics: static axle loads [N], max static mid-span deflection [m] and moment [N m]
+    resolution: numerical settings used; coarse_resolution: those of the error estimate
+    rows: one per speed x surface (speed-major order)
+    crossings: the histories per speed (random part per unit Sd)
+    checks: one per provision x speed x surface (x effect)
+    verdict: "pass" when every applicable check is covered, else "fail"
+    warnings: lift-off and similar validity notes
+    timings: wall-clock seconds of the analysis steps
+    """
+
+    case: Case
+    bridge_frequencies: tuple[float, ...]
+    vehicle_frequencies: tuple[float, ...]
+    statics: Statics
+    resolution: Resolution
+    coarse_resolution: Resolution | None
+    rows: tuple[ResultRow, ...]
+    crossings: dict[float, Crossing]
+    checks: tuple[Check, ...]
+    verdict: str
+    warnings: tuple[str, ...] = ()
+    timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def frequency_ratio(self) -> float:
+        """Vehicle body-bounce to bridge fundamental frequency ratio (paper Section 5.2). [-]"""
+        from .workflow import bounce_frequency
+
+        return bounce_frequency(self) / self.bridge_frequencies[0]
+
+    def row(self, speed: float, surface: str) -> ResultRow:
+        """The result row of one speed [m/s] and surface label."""
+        for r in self.rows:
+            if np.isclose(r.speed, speed) and r.surface == surface:
+                return r
+        raise KeyError(f"no result for speed {speed} and surface {surface!r}")
+
+    def to_json_dict(self) -> dict[str, Any]:
+        """The JSON results of the public interface (section 3), plus the settings used."""
+        c = self.case
+        return {
+            "vbicheck_version": __version__,
+            "case_sha256": c.sha256,
+            "title": c.title,
+            "bridge": {
+                "span": c.bridge.span,
+                "frequencies_hz": list(self.bridge_frequencies),
+                "static_midspan_deflection": self.statics.deflection,
+                "static_midspan_moment": self.statics.moment,
+            },
+            "vehicle": {
+                "model": c.vehicle.model,
+                "frequencies_hz": list(self.vehicle_frequencies),
+                "static_axle_loads": list(self.statics.axle_loads),
+                "axle_offsets": list(c.vehicle.axle_offsets),
+            },
+            "settings": {
+                "peak_factor": c.settings.peak_factor,
+                "axle_roughness": c.settings.axle_roughness,
+                "start": c.settings.start,
+                "approach_length": c.settings.approach_length,
+                "class_value": c.class_value,
+                "band": list(c.roughness.band),
+                "waviness": c.roughness.waviness,
+                **self.resolution.to_dict(),
+                "error_estimate_from": (self.coarse_resolution.to_dict()
+                                        if self.coarse_resolution else None),
+            },
+            "results": [r.to_dict() for r in self.rows],
+            "checks": [ch.to_dict() for ch in self.checks],
+            "verdict": self.verdict,
+            "warnings": list(self.warnings),
+        }
+
+    def summary_frame(self) -> pd.DataFrame:
+        """One row per speed x surface: DAFs, DLCs, maxima, error estimates (SI units)."""
+        import pandas as pd
+
+        records = []
+        for r in self.rows:
+            rec: dict[str, Any] = {
+                "speed": r.speed, "surface": r.surface,
+                "roughness_coefficient": r.roughness_coefficient,
+                "daf": r.daf, "daf_moment": r.daf_moment,
+            }
+            for j, d in enumerate(r.dlc):
+                rec[f"dlc_{j + 1}"] = d
+            rec.update(max_deterministic_deflection=r.max_deterministic_deflection,
+                       max_rms_deflection=r.max_rms_deflection,
+                       max_deterministic_moment=r.max_deterministic_moment,
+                       max_rms_moment=r.max_rms_moment)
+            for j, p in enumerate(r.max_rms_axle_force):
+                rec[f"max_rms_axle_force_{j + 1}"] = p
+            rec["max_rms_body_acceleration"] = r.max_rms_body_acceleration
+            rec["lift_off"] = r.lift_off
+            rec["error_daf"] = r.error.get("daf")
+            rec["error_daf_moment"] = r.error.get("daf_moment")
+            records.append(rec)
+        return pd.DataFrame.from_records(records)
+
+    def history_frame(self, speed: float, surface: str | None = None) -> pd.DataFrame:
+        """Time histories of one crossing: deterministic values and, for a
+        surface, the RMS (sigma) of each output. Columns in SI units."""
+        import pandas as pd
+
+        key = min(self.crossings, key=lambda v: abs(v - speed))
+        cr = self.crossings[key]
+        sd = 0.0
+        if surface is not None:
+            sd = next(s.coefficient for s in self.case.surfaces if s.label == surface)
+        sig = np.sqrt(np.clip(cr.variance, 0, None) * sd)
+        data: dict[str, Any] = {"time": cr.time, "front_position": cr.front,
+                                "deflection": cr.deflection, "rms_deflection": sig[0],
+                                "moment": cr.moment, "rms_moment": sig[1]}
+        for j in range(cr.n_axles):
+            data[f"axle_force_{j + 1}"] = cr.axle_forces[j]
+            data[f"rms_axle_force_{j + 1}"] = sig[2 + j]
+        data["body_acceleration"] = cr.body_acceleration
+        data["rms_body_acceleration"] = sig[-1]
+        return pd.DataFrame(data)

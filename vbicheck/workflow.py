@@ -1,0 +1,110 @@
+"""The one orchestrator: case -> analysis -> amplification -> code checks -> result object."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from .case import Case
+from .core import bridge as bm
+from .core import vehicle as vm
+from .core.amplification import Amplification, amplification, statics
+from .core.crossing import Crossing, analyse_crossing
+from .core.settings import resolve
+from .results import CaseResult, ResultRow
+
+TWO_PI = 2.0 * np.pi
+Progress = Callable[[str, int, int], None]
+
+
+def analyse(case: Case, *, progress: Progress | None = None,
+            resolution=None) -> tuple[dict[float, Crossing], dict[float, Crossing] | None]:
+    """Crossings at every speed of the case (and the coarse companion runs, if asked)."""
+    res = resolution or resolve(case.bridge, case.vehicle, case.roughness,
+                                np.asarray(case.speeds), case.settings)
+    need_random = any(s.coefficient > 0 for s in case.surfaces)
+    base: dict[float, Crossing] = {}
+    coarse: dict[float, Crossing] | None = {} if case.settings.error_estimate else None
+    total = len(case.speeds) * (2 if coarse is not None else 1)
+    done = 0
+    for v in case.speeds:
+        base[v] = analyse_crossing(case.bridge, case.vehicle, case.roughness, v, case.settings,
+                                   res, random=need_random)
+        done += 1
+        if progress:
+            progress("analysis", done, total)
+        if coarse is not None:
+            coarse[v] = analyse_crossing(case.bridge, case.vehicle, case.roughness, v,
+                                         case.settings, res.coarsened(), random=need_random)
+            done += 1
+            if progress:
+                progress("analysis", done, total)
+    return base, coarse
+
+
+def _row(v: float, label: str, sd: float, a: Amplification, err: dict) -> ResultRow:
+    return ResultRow(
+        speed=float(v), surface=label, roughness_coefficient=float(sd), daf=a.daf,
+        daf_moment=a.daf_moment, dlc=a.dlc,
+        max_deterministic_deflection=a.max_deterministic_deflection,
+        max_rms_deflection=a.max_rms_deflection,
+        max_deterministic_moment=a.max_deterministic_moment, max_rms_moment=a.max_rms_moment,
+        max_rms_axle_force=a.max_rms_axle_force,
+        max_rms_body_acceleration=a.max_rms_body_acceleration,
+        position_of_max_rms_deflection=a.position_of_max_rms_deflection,
+        min_contact_force=a.min_contact_force, lift_off=a.lift_off, error=err,
+    )
+
+
+def bounce_frequency(result: CaseResult) -> float:
+    """The vehicle frequency closest to the bridge fundamental (body bounce). [Hz]"""
+    f = np.asarray(result.vehicle_frequencies)
+    if f.size == 0:
+        return 0.0
+    body = f[f < 3 * result.bridge_frequencies[0]]
+    return float(body.max() if body.size else f.min())
+
+
+def run_case(case: Case, *, codes_dirs: Sequence[Path] = (), progress: Progress | None = None
+             ) -> CaseResult:
+    """Analyse every speed x surface of ``case`` and check it against the case's provisions."""
+    t0 = time.perf_counter()
+    res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings)
+    base, coarse = analyse(case, progress=progress, resolution=res)
+    t1 = time.perf_counter()
+    ref = statics(case.bridge, case.vehicle)
+    rows: list[ResultRow] = []
+    warnings: list[str] = []
+    kappa = case.settings.peak_factor
+    for v in case.speeds:
+        for s in case.surfaces:
+            a = amplification(base[v], ref, s.coefficient, kappa)
+            err: dict = {}
+            if coarse is not None:
+                b = amplification(coarse[v], ref, s.coefficient, kappa)
+                err = {"daf": abs(a.daf - b.daf), "daf_moment": abs(a.daf_moment - b.daf_moment),
+                       "dlc": [abs(x - y) for x, y in zip(a.dlc, b.dlc)]}
+            rows.append(_row(v, s.label, s.coefficient, a, err))
+            if a.lift_off:
+                warnings.append(
+                    f"lift-off: at {v:g} m/s on '{s.label}' the contact force minus "
+                    f"{kappa:g} sigma drops to {min(a.min_contact_force) / 1e3:.1f} kN; a wheel "
+                    "would leave the surface and the linear model no longer holds")
+    f_bridge = tuple(float(w / TWO_PI) for w in bm.natural_frequencies(case.bridge, res.modes))
+    f_vehicle = tuple(float(w / TWO_PI) for w in vm.natural_frequencies(case.vehicle))
+    from .compare import overall_verdict, run_checks
+
+    checks = run_checks(rows, f1_hz=f_bridge[0], span=case.bridge.span,
+                        n_axles=case.vehicle.n_axles, provision_ids=case.check.codes,
+                        effect=case.check.effect, codes_dirs=codes_dirs)
+    t2 = time.perf_counter()
+    return CaseResult(
+        case=case, bridge_frequencies=f_bridge, vehicle_frequencies=f_vehicle, statics=ref,
+        resolution=res, coarse_resolution=res.coarsened() if coarse is not None else None,
+        rows=tuple(rows), crossings=base, checks=tuple(checks),
+        verdict=overall_verdict(checks), warnings=tuple(warnings),
+        timings={"analysis": t1 - t0, "checks": t2 - t1},
+    )
