@@ -1,0 +1,1 @@
+"""The design-check report (HTML and PDF) and the figures of vbicheck."""

@@ -1,0 +1,378 @@
+"""Every figure vbicheck draws: the only module of the project that uses matplotlib.
+
+Figures are built on :class:`matplotlib.figure.Figure` objects directly (no
+``pyplot``, no global figure manager) and rendered with the Agg/SVG canvases,
+so that importing this module never changes the caller's backend. Output is
+byte-reproducible: a fixed style (independent of the user's ``matplotlibrc``),
+a fixed ``svg.hashsalt`` and no date in the SVG metadata.
+
+Two kinds of users:
+
+* :func:`sweep_figure` and :func:`save_figure` draw the paper's Fig. 11-style
+  plots (one line per group against a swept parameter) from a tidy
+  :class:`pandas.DataFrame` (``vbicheck sweep`` and the report);
+* :func:`report_figures` draws the figures of the design-check report as
+  inline SVG strings from a :class:`~vbicheck.results.CaseResult`. It plots the
+  stored histories and never recomputes the analysis.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+import re
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
+
+from ..errors import InputError, RenderError
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from ..results import CaseResult
+
+#: Salt of the SVG element ids (a fixed value keeps the SVG byte-reproducible).
+HASHSALT = "vbicheck"
+
+#: The report's style, applied on top of Matplotlib's defaults (never the user's rc file).
+STYLE: dict[str, Any] = {
+    "font.family": "DejaVu Sans",
+    "font.size": 8.5,
+    "axes.titlesize": 9.0,
+    "axes.labelsize": 8.5,
+    "legend.fontsize": 7.5,
+    "xtick.labelsize": 7.5,
+    "ytick.labelsize": 7.5,
+    "axes.grid": True,
+    "grid.color": "#d0d0d0",
+    "grid.linewidth": 0.5,
+    "axes.linewidth": 0.7,
+    "lines.linewidth": 1.3,
+    "lines.markersize": 4.5,
+    "legend.frameon": False,
+    "svg.fonttype": "path",
+    "svg.hashsalt": HASHSALT,
+    "svg.image_inline": True,
+    "path.simplify": True,
+    "path.simplify_threshold": 0.25,
+    "figure.dpi": 100,
+    "savefig.dpi": 150,
+    "savefig.bbox": None,
+}
+
+#: Colour-blind-safe palette (Okabe-Ito), in the order groups appear.
+PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000",
+           "#F0E442")
+MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
+LINESTYLES = ("-", "--", "-.", ":")
+
+#: Default size of a report figure (inches): fits the 17 cm text width of an A4 page.
+REPORT_SIZE = (6.3, 2.9)
+
+
+@contextmanager
+def _style() -> Iterator[None]:
+    """Matplotlib's defaults plus :data:`STYLE`, restored on exit."""
+    with matplotlib.rc_context():
+        matplotlib.rcdefaults()
+        matplotlib.rcParams.update(STYLE)
+        yield
+
+
+def _new_figure(size: tuple[float, float] = REPORT_SIZE) -> Figure:
+    fig = Figure(figsize=size, layout="constrained")
+    return fig
+
+
+# ---------------------------------------------------------------------------
+# Generic sweep plots (paper Fig. 11 style)
+# ---------------------------------------------------------------------------
+
+
+def sweep_figure(frame: pd.DataFrame, x: str, y: str, group: str, *, xlabel: str, ylabel: str,
+                 title: str = "") -> Figure:
+    """One line per value of ``group``: ``y`` against ``x`` (the paper's Fig. 11).
+
+    Parameters
+    ----------
+    frame: tidy table with at least the columns ``x``, ``y`` and ``group``.
+    x, y: column names of the abscissa and the ordinate (numeric).
+    group: column whose distinct values give one line each, in order of first appearance.
+    xlabel, ylabel: axis labels, with the unit (for example ``"speed [m/s]"``).
+    title: optional title above the axes.
+
+    Returns a :class:`matplotlib.figure.Figure` (not attached to ``pyplot``);
+    write it with :func:`save_figure`. Non-finite ``y`` values leave gaps.
+    """
+    for col in (x, y, group):
+        if col not in frame.columns:
+            raise InputError(f"sweep_figure: no column {col!r} in the table; "
+                             f"columns are {', '.join(map(str, frame.columns))}")
+    if frame.empty:
+        raise InputError("sweep_figure: the table is empty; nothing to plot")
+    with _style():
+        fig = _new_figure()
+        ax = fig.add_subplot()
+        groups = list(dict.fromkeys(frame[group].tolist()))
+        for k, g in enumerate(groups):
+            sub = frame[frame[group] == g].sort_values(x, kind="mergesort")
+            xs = np.asarray(sub[x], dtype=float)
+            ys = np.asarray(sub[y], dtype=float)
+            ax.plot(xs, ys, color=PALETTE[k % len(PALETTE)], marker=MARKERS[k % len(MARKERS)],
+                    linestyle=LINESTYLES[(k // len(PALETTE)) % len(LINESTYLES)], label=str(g))
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        if title:
+            ax.set_title(title)
+        if len(groups) > 1 or str(groups[0]) != "":
+            ax.legend(title=str(group), loc="best", ncols=1 if len(groups) <= 6 else 2)
+    return fig
+
+
+def save_figure(fig: Figure, path: str | Path) -> Path:
+    """Write ``fig`` to ``path``; the format comes from the suffix (``.svg`` or ``.png``).
+
+    SVG output is byte-reproducible (fixed hash salt, no date); PNG output
+    carries no software or date metadata. Returns the path written.
+    """
+    p = Path(path)
+    suffix = p.suffix.lower()
+    if suffix not in (".svg", ".png"):
+        raise InputError(f"{p}: figure format {suffix or '(none)'!r} is not supported; "
+                         "use a .svg or .png file name")
+    try:
+        if suffix == ".svg":
+            p.write_text(figure_svg(fig, inline=False), encoding="utf-8")
+        else:
+            with _style():
+                fig.savefig(p, format="png", metadata={"Software": None})
+    except OSError as exc:
+        raise InputError(f"{p}: cannot write the figure ({exc.strerror})") from None
+    return p
+
+
+_XML_PROLOGUE = re.compile(r"^\s*<\?xml[^>]*\?>\s*(<!DOCTYPE[^>]*>\s*)?", re.S)
+_METADATA = re.compile(r"\s*<metadata>.*?</metadata>", re.S)
+_ID = re.compile(r'\bid="([^"]+)"')
+
+
+def figure_svg(fig: Figure, *, inline: bool = True, prefix: str = "") -> str:
+    """The figure as SVG text, byte-reproducible.
+
+    With ``inline`` the XML prologue and DOCTYPE are dropped so that the text
+    can be placed in an HTML document; ``prefix`` is put in front of every
+    element id (and every reference to it) so that several figures in one
+    document never share an id.
+    """
+    buf = io.StringIO()
+    with _style():
+        fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": "vbicheck"})
+    text = buf.getvalue()
+    if inline:
+        text = _XML_PROLOGUE.sub("", text, count=1)
+        text = _METADATA.sub("", text, count=1)
+    if prefix:
+        ids = sorted(set(_ID.findall(text)), key=len, reverse=True)
+        if ids:
+            alternation = "|".join(re.escape(i) for i in ids)
+            text = re.sub(r'\bid="(' + alternation + r')"', lambda m: f'id="{prefix}{m[1]}"', text)
+            text = re.sub(r"#(" + alternation + r')(?=["\)])', lambda m: f"#{prefix}{m[1]}", text)
+    return text
+
+
+# ---------------------------------------------------------------------------
+# Report figures
+# ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RenderedFigure:
+    """One report figure: its key (the caption lookup of the report context) and SVG text."""
+
+    key: str
+    svg: str
+
+
+def _sigma(variance_row: np.ndarray, coefficient: float) -> np.ndarray:
+    """Standard deviation from a variance per unit roughness coefficient."""
+    return np.sqrt(np.clip(variance_row, 0.0, None) * coefficient)
+
+
+def _random_surfaces(result: CaseResult) -> list[tuple[int, str, float]]:
+    return [(k, s.label, s.coefficient) for k, s in enumerate(result.case.surfaces)
+            if s.coefficient > 0]
+
+
+def _governing_surface(result: CaseResult) -> tuple[str, float] | None:
+    """The roughest surface of the case (largest coefficient), or None if all are smooth."""
+    rough = _random_surfaces(result)
+    if not rough:
+        return None
+    _, label, sd = max(rough, key=lambda t: (t[2], -t[0]))
+    return label, sd
+
+
+def _speed_order(result: CaseResult) -> list[float]:
+    return sorted(result.crossings)
+
+
+def fig_deterministic_deflection(result: CaseResult) -> Figure:
+    """Deterministic mid-span deflection / delta_st against front-axle position / L, per speed."""
+    span = result.case.bridge.span
+    dst = result.statics.deflection
+    with _style():
+        fig = _new_figure()
+        ax = fig.add_subplot()
+        for k, v in enumerate(_speed_order(result)):
+            cr = result.crossings[v]
+            ax.plot(cr.front / span, cr.deflection / dst, color=PALETTE[k % len(PALETTE)],
+                    linestyle=LINESTYLES[k % len(LINESTYLES)], label=f"{v:g} m/s")
+        ax.axhline(1.0, color="#777777", linewidth=0.7, linestyle=":")
+        ax.set_xlabel("front-axle position x / L [-]")
+        ax.set_ylabel("deflection / δst [-]")
+        ax.legend(title="speed", loc="best")
+    return fig
+
+
+def fig_rms_deflection(result: CaseResult) -> Figure | None:
+    """RMS mid-span deflection / delta_st along the crossing: one panel per speed, one line per
+    rough surface."""
+    rough = _random_surfaces(result)
+    if not rough:
+        return None
+    span = result.case.bridge.span
+    dst = result.statics.deflection
+    speeds = _speed_order(result)
+    with _style():
+        n = len(speeds)
+        cols = min(n, 3)
+        rows = math.ceil(n / cols)
+        fig = _new_figure((REPORT_SIZE[0], 2.2 * rows + 0.5))
+        axes = fig.subplots(rows, cols, squeeze=False, sharey=True)
+        for i, v in enumerate(speeds):
+            ax = axes[i // cols][i % cols]
+            cr = result.crossings[v]
+            for k, label, sd in rough:
+                ax.plot(cr.front / span, _sigma(cr.variance[0], sd) / dst,
+                        color=PALETTE[k % len(PALETTE)], label=label)
+            ax.set_title(f"{v:g} m/s")
+            ax.set_xlabel("x / L [-]")
+            if i % cols == 0:
+                ax.set_ylabel("σ deflection / δst [-]")
+        for j in range(n, rows * cols):
+            axes[j // cols][j % cols].set_visible(False)
+        handles, labels = axes[0][0].get_legend_handles_labels()
+        fig.legend(handles, labels, title="surface", loc="outside right center")
+    return fig
+
+
+def fig_axle_forces(result: CaseResult) -> Figure:
+    """Axle forces / static load, deterministic ± peak_factor·σ, at the highest speed on the
+    roughest surface; one panel per axle."""
+    span = result.case.bridge.span
+    v = _speed_order(result)[-1]
+    cr = result.crossings[v]
+    kappa = result.case.settings.peak_factor
+    gov = _governing_surface(result)
+    offsets = result.case.vehicle.axle_offsets
+    with _style():
+        na = cr.n_axles
+        cols = min(na, 2)
+        rows = math.ceil(na / cols)
+        fig = _new_figure((REPORT_SIZE[0], 2.3 * rows + 0.3))
+        axes = fig.subplots(rows, cols, squeeze=False, sharey=True)
+        for j in range(na):
+            ax = axes[j // cols][j % cols]
+            p0 = result.statics.axle_loads[j]
+            on = cr.on_span[j]
+            xa = (cr.front - offsets[j]) / span
+            det = np.where(on, cr.axle_forces[j] / p0, np.nan)
+            ax.plot(xa, det, color=PALETTE[0], label="deterministic")
+            if gov is not None:
+                sig = np.where(on, _sigma(cr.variance[2 + j], gov[1]) / p0, np.nan)
+                ax.fill_between(xa, det - kappa * sig, det + kappa * sig, color=PALETTE[0],
+                                alpha=0.18, linewidth=0,
+                                label=f"± {kappa:g}σ ({gov[0]})")
+                ax.plot(xa, det + kappa * sig, color=PALETTE[1], linewidth=0.9,
+                        label=f"+ {kappa:g}σ")
+            ax.axhline(1.0, color="#777777", linewidth=0.7, linestyle=":")
+            ax.set_title(f"axle {j + 1}" + (" (front)" if j == 0 and na > 1 else ""))
+            ax.set_xlabel("axle position on the span / L [-]")
+            ax.set_xlim(0.0, 1.0)
+            if j % cols == 0:
+                ax.set_ylabel("axle force / static [-]")
+        for j in range(na, rows * cols):
+            axes[j // cols][j % cols].set_visible(False)
+        axes[0][0].legend(loc="best")
+    return fig
+
+
+def fig_daf_speed(result: CaseResult) -> Figure:
+    """DAF (deflection) against speed, one line per surface class, via :func:`sweep_figure`."""
+    import pandas as pd
+
+    frame = pd.DataFrame({"speed": [r.speed for r in result.rows],
+                          "surface": [r.surface for r in result.rows],
+                          "daf": [r.daf for r in result.rows]})
+    return sweep_figure(frame, "speed", "daf", "surface", xlabel="speed [m/s]",
+                        ylabel="DAF, mid-span deflection [-]")
+
+
+AllowanceCurve = Callable[[Any, np.ndarray], np.ndarray]
+
+
+def fig_code_allowances(result: CaseResult, curves: Sequence[tuple[str, np.ndarray, np.ndarray]],
+                        ) -> Figure:
+    """Code allowances against bridge fundamental frequency, with this bridge's DAFs (paper Fig. 17).
+
+    ``curves``: (label, frequencies [Hz], allowance [-]) per provision; NaN
+    outside a provision's valid range leaves a gap. This bridge's largest DAF
+    per surface class (over the speeds) is placed at its fundamental frequency.
+    """
+    f1 = result.bridge_frequencies[0]
+    with _style():
+        fig = _new_figure((REPORT_SIZE[0], 3.1))
+        ax = fig.add_subplot()
+        for k, (label, f, a) in enumerate(curves):
+            ax.plot(f, a, color=PALETTE[k % len(PALETTE)],
+                    linestyle=LINESTYLES[k % len(LINESTYLES)], linewidth=1.6, label=label)
+        surfaces = list(dict.fromkeys(r.surface for r in result.rows))
+        for k, s in enumerate(surfaces):
+            daf = max(r.daf for r in result.rows if r.surface == s)
+            ax.plot([f1], [daf], linestyle="none", marker=MARKERS[k % len(MARKERS)],
+                    color="#222222", markerfacecolor="white" if k % 2 else "#222222",
+                    markersize=5.5, label=f"this bridge, {s}")
+        ax.axvline(f1, color="#999999", linewidth=0.7, linestyle=":")
+        ax.set_xlabel("bridge fundamental frequency f1 [Hz]")
+        ax.set_ylabel("DAF [-]")
+        ax.legend(loc="outside right upper")
+    return fig
+
+
+def report_figures(result: CaseResult, curves: Sequence[tuple[str, np.ndarray, np.ndarray]] = (),
+                   ) -> list[RenderedFigure]:
+    """The report's figures as inline SVG, in report order, each with its caption key."""
+    out: list[RenderedFigure] = []
+    builders: list[tuple[str, Callable[[], Figure | None]]] = [
+        ("deterministic_deflection", lambda: fig_deterministic_deflection(result)),
+        ("rms_deflection", lambda: fig_rms_deflection(result)),
+        ("axle_forces", lambda: fig_axle_forces(result)),
+        ("daf_speed", lambda: fig_daf_speed(result)),
+        ("code_allowances", lambda: fig_code_allowances(result, curves) if curves else None),
+    ]
+    for n, (key, build) in enumerate(builders, start=1):
+        try:
+            fig = build()
+        except (ValueError, KeyError, IndexError) as exc:  # pragma: no cover - defensive
+            raise RenderError(f"figure {key!r} cannot be drawn: {exc}") from None
+        if fig is None:
+            continue
+        out.append(RenderedFigure(key=key, svg=figure_svg(fig, prefix=f"f{n}-")))
+    return out
