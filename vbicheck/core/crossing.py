@@ -210,17 +210,46 @@ def analyse_crossing(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, spe
     for n in range(h.size):
         s = E[n] @ s + gd[n]
         states[n + 1] = s
-    det = np.einsum("kon,kn->ok", Cn, states) + o0.T
 
-    variance = np.zeros_like(det)
+    variance = np.zeros((system.n_outputs, t.size))
     if random and vehicle.n_dof > 0:
         variance = _random_part(system, roughness, settings, resolution, t, front, h,
                                 A, Bu, lam, V, Vinv, bad, E, Cn, Fn)
+
+    # Deterministic outputs are sampled finer than the step (dense output of
+    # the same frozen-matrix solution) so that the peaks of the higher
+    # symmetric modes in the moment are not missed; the variance, which
+    # varies slowly, is interpolated onto the same grid.
+    sub = _substeps(system, h)
+    if sub > 1 and not np.any(bad):
+        tau = h[:, None] * (np.arange(1, sub) / sub)[None, :]  # (steps, sub-1)
+        y = np.einsum("kij,kj->ki", Vinv, states[:-1])
+        g = np.einsum("kij,kj->ki", Vinv, bd)
+        lt = lam[:, None, :] * tau[:, :, None]  # (steps, sub-1, n)
+        inner = np.exp(lt) * y[:, None, :] + tau[:, :, None] * _phi1_scaled(lt) * g[:, None, :]
+        dense = np.real(np.einsum("kij,ksj->ksi", V, inner))  # (steps, sub-1, n)
+        t_fine = np.concatenate([(t[:-1, None] + tau), t[1:, None]], axis=1).ravel()
+        t_fine = np.concatenate([t[:1], t_fine])
+        st_fine = np.concatenate([dense, states[1:, None, :]], axis=1).reshape(-1, system.n_state)
+        st_fine = np.concatenate([states[:1], st_fine])
+        f_fine = speed * t_fine
+        Cf, _, of = coupled.output_matrices(system, f_fine, *coupled.state_matrices(system, f_fine))
+        det = np.einsum("kon,kn->ok", Cf, st_fine) + of.T
+        variance = np.stack([np.interp(t_fine, t, row) for row in variance])
+        t, front = t_fine, f_fine
+    else:
+        det = np.einsum("kon,kn->ok", Cn, states) + o0.T
     x = front[None, :] - system.offsets[:, None]
     return Crossing(speed=float(speed), time=t, front=front, deterministic=det,
                     variance=variance, on_span=(x >= 0) & (x <= bridge.span),
                     resolution=resolution, n_axles=system.n_axles,
                     axle_roughness=settings.axle_roughness, start=settings.start)
+
+
+def _substeps(system: coupled.System, h: np.ndarray) -> int:
+    """Output samples per step: the highest symmetric bridge mode at <= 0.5 rad per sample."""
+    sym = system.omega[::2]
+    return int(min(16, max(1, np.ceil(float(sym[-1]) * float(h.max()) / 0.5))))
 
 
 def _direct_gain(A: np.ndarray, h: float, iw: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -274,21 +303,30 @@ def _random_part(system, roughness, settings, resolution, t, front, h, A, Bu, la
     n_steps = h.size
     for b0 in range(0, t.size, _BLOCK):
         b1 = min(b0 + _BLOCK, t.size)
-        # states at nodes b0..b1-1; forcing of steps b0..b1-2 (and b1-1 if it exists)
+        phase = np.exp(1j * np.outer(front[b0:b1], omega))  # (b, cases) roughness phase at nodes
+        # forcing of steps b0 .. min(b1, n_steps) - 1
         steps = np.arange(b0, min(b1, n_steps))
         if steps.size:
-            phase = np.exp(1j * np.outer(front[steps], omega))  # (b, cases)
             WD = (Vinv[steps] @ Bu[steps]) @ D  # (b, n, cases)
             psi = _harmonic_gain(lam[steps][:, :, None], iw[None, None, :], h[steps][:, None, None])
-            forcing = (V[steps] @ (psi * WD)) * phase[:, None, :]
+            psi *= WD
+            forcing = V[steps] @ psi
+            forcing *= phase[:steps.size, None, :]
             for i, n in enumerate(steps):
                 if bad[n]:
                     forcing[i] = _direct_gain(A[n], h[n], iw, Bu[n] @ D) * phase[i][None, :]
         block = np.empty((b1 - b0, n_state, n_cases), dtype=complex)
+        block_r = block.view(np.float64)
         for i, n in enumerate(range(b0, b1)):
             block[i] = s
             if n < n_steps:
-                s = (E[n] @ s.view(np.float64)).view(np.complex128) + forcing[i]
-        out = Cn[b0:b1] @ block + FD[b0:b1] * np.exp(1j * np.outer(front[b0:b1], omega))[:, None, :]
-        variance[:, b0:b1] = (np.abs(out) ** 2 @ qw).T
+                nxt = E[n] @ block_r[i]
+                s = nxt.view(np.complex128)
+                s += forcing[i]
+        out = (Cn[b0:b1] @ block_r).view(np.complex128)  # real C times complex states
+        out += FD[b0:b1] * phase[:, None, :]
+        outr = out.view(np.float64)
+        outr *= outr
+        variance[:, b0:b1] = ((outr[..., 0::2] + outr[..., 1::2]) @ qw).T
+    return variance
     return variance

@@ -82,10 +82,13 @@ class Resolution:
     frequency_points: int
     band: tuple[float, float]
 
+    max_time_step: float = float("inf")
+
     def coarsened(self) -> Resolution:
-        """The companion run used for the error estimate: two fewer modes (one
-        fewer symmetric mode), twice the step, half the frequency points."""
-        return replace(self, modes=max(1, self.modes - 2), time_step=2 * self.time_step,
+        """The companion run used for the error estimate: half the frequency
+        points and 1.5 times the step (kept below the highest mode's limit,
+        :data:`FAST_MODE_PHASE`); the difference bounds the error of this run."""
+        return replace(self, time_step=min(1.5 * self.time_step, self.max_time_step),
                        frequency_points=max(8, self.frequency_points // 2))
 
     def to_dict(self) -> dict:
@@ -99,6 +102,11 @@ class Resolution:
 #: is exact for the frozen system over a step, so faster modes need no small
 #: step; the peaks of the histories are refined by parabolic interpolation.
 STEP_RESOLUTION = 0.12
+#: The frozen-matrix step approximates the slowly varying coupling as constant
+#: over the step; for a mode whose phase advances close to 2 pi per step these
+#: small errors add up in phase, so the highest bridge mode may advance at most
+#: FAST_MODE_PHASE rad per step (tests/test_convergence.py shows the effect).
+FAST_MODE_PHASE = 2.5
 #: Default frequency points per e-fold of the band (log spacing), and minimum.
 POINTS_PER_EFOLD = 32
 MIN_FREQUENCY_POINTS = 96
@@ -120,13 +128,16 @@ def resolve(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, speeds: np.n
     vmax = float(np.max(speeds))
     w_slow = max(w1, float(wv[wv < 4 * w1].max()) if np.any(wv < 4 * w1) else 0.0,
                  modes * np.pi * vmax / bridge.span)
-    dt = settings.time_step if settings.time_step is not None else STEP_RESOLUTION / w_slow
+    w_fast = float(bm.natural_frequencies(bridge, modes)[-1])
+    dt_max = 0.95 * np.pi / w_fast
+    dt = (settings.time_step if settings.time_step is not None
+          else min(STEP_RESOLUTION / w_slow, FAST_MODE_PHASE / w_fast))
     lo, hi = roughness.band
     npts = settings.frequency_points
     if npts is None:
         npts = max(MIN_FREQUENCY_POINTS, int(np.ceil(POINTS_PER_EFOLD * np.log(hi / lo))))
     return Resolution(modes=int(modes), time_step=float(dt), frequency_points=int(npts),
-                      band=(float(lo), float(hi)))
+                      band=(float(lo), float(hi)), max_time_step=float(max(dt, dt_max)))
 
 
 def frequency_grid(band: tuple[float, float], points: int, longest_offset: float = 0.0,
