@@ -146,7 +146,7 @@ class Reciprocal(Rule):
         return self.a / (self.b + x)
 
     def describe(self, y: str, x: str) -> str:
-        return f"{y} = {self.a:g}/({self.b:g} + {x}){self._bounds_text()}"
+        return f"{y} = {self.a:g}/({x} + {self.b:g}){self._bounds_text()}"
 
 
 @dataclass(frozen=True)
@@ -289,13 +289,17 @@ class ValidRange:
         return lo and hi
 
     def describe(self, x: str, unit: str) -> str:
-        parts = []
+        """E.g. ``f0 >= 2 Hz``, ``L > 0 ft``, ``1 <= n <= 4 axles``."""
+        lo_op = ">=" if self.min_inclusive else ">"
+        hi_op = "<=" if self.max_inclusive else "<"
+        u = f" {unit}" if unit not in ("", "-") else ""
+        if math.isfinite(self.min) and math.isfinite(self.max):
+            return f"{self.min:g} {'<=' if self.min_inclusive else '<'} {x} {hi_op} {self.max:g}{u}"
         if math.isfinite(self.min):
-            parts.append(f"{self.min:g} {'<=' if self.min_inclusive else '<'} ")
-        parts.append(x)
+            return f"{x} {lo_op} {self.min:g}{u}"
         if math.isfinite(self.max):
-            parts.append(f" {'<=' if self.max_inclusive else '<'} {self.max:g}")
-        return "".join(parts) + (f" {unit}" if unit not in ("", "-") else "")
+            return f"{x} {hi_op} {self.max:g}{u}"
+        return f"any {x}"
 
 
 @dataclass(frozen=True)
@@ -443,7 +447,10 @@ class Provision:
         if self.rule is None:
             return "none (included in the load model)"
         x = self.variable.symbol if self.variable.name != "none" else "x"
-        return self.rule.describe(self.quantity.symbol, x)
+        text = self.rule.describe(self.quantity.symbol, x)
+        if self.quantity.unit == "%":
+            text += " %" if isinstance(self.rule, Constant) else " (in %)"
+        return text
 
     def to_dict(self) -> dict[str, Any]:
         """Everything in the file, plus the citation (for ``codes show --json``)."""
@@ -495,10 +502,12 @@ def allowance_curve(provision: Provision, frequencies_hz: Sequence[float] | np.n
 
 
 def _display(path: Path) -> str:
+    """The path relative to the working folder when it lies below it, else absolute."""
     try:
-        return os.path.relpath(path)
+        rel = os.path.relpath(path)
     except ValueError:  # another drive on Windows
         return str(path)
+    return str(path) if rel.startswith("..") else rel
 
 
 class _Reader:

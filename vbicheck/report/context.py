@@ -501,6 +501,7 @@ def _code_summaries(result: Any, provisions: Sequence[ProvisionInfo]) -> list[di
             "margin": fixed(_margin(gov), 3, sign=True) if gov else NA,
             "governing_speed": general(gov.speed, 4) if gov else NA,
             "governing_surface": gov.surface if gov else NA,
+            "governing": f"{general(gov.speed, 4)} m/s, {gov.surface}" if gov else NA,
             "n_checks": len(checks),
             "n_judged": len(judged),
             "n_exceeded": n_exceeded,

@@ -1,0 +1,175 @@
+"""Seeded Monte Carlo cross-check of the random part in the time domain.
+
+Independent of the spectral route: each sample is a real road profile drawn
+from the same one-sided PSD (a sum of cosines with random phases,
+:func:`vbicheck.core.surface.sample_profiles`), fed through the same coupled
+equations (:mod:`.coupled`) but integrated with the classical fourth-order
+Runge-Kutta method at a step resolving the highest frequency in play. The
+ensemble standard deviation converges to the spectral sigma(t); the relative
+standard error of a standard deviation from N samples is about ``1/sqrt(2N)``.
+
+A stationary start is reproduced by a run-in from rest long enough for the
+vehicle's slowest mode to decay by ``exp(-RUN_IN_DECAY)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import coupled
+from .bridge import Bridge
+from .settings import AnalysisSettings, Resolution, frequency_grid
+from .surface import Roughness, psd
+from .vehicle import Vehicle
+
+RUN_IN_DECAY = 6.0  # e-folds of the slowest vehicle mode for a stationary start (variance bias < 0.5 %)
+RK4_PHASE = 0.8  # rad per RK4 step at the highest frequency in play (Simpson error ~ 1e-4)
+
+
+@dataclass(frozen=True, eq=False)
+class EnsembleResult:
+    """Ensemble standard deviations of the random outputs at chosen front-axle positions.
+
+    Attributes: positions [m]; sigma (n_outputs, n_positions) per unit roughness
+    coefficient (output rows as in :class:`~vbicheck.core.crossing.Crossing`);
+    n_samples; seed; time_step [s] of the RK4 integration.
+    """
+
+    positions: np.ndarray
+    sigma: np.ndarray
+    n_samples: int
+    seed: int
+    time_step: float
+
+    @property
+    def relative_standard_error(self) -> float:
+        """Relative standard error of each sigma, ``1/sqrt(2N)``. [-]"""
+        return 1.0 / np.sqrt(2.0 * self.n_samples)
+
+
+def ensemble(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, speed: float,
+             settings: AnalysisSettings, resolution: Resolution, positions: np.ndarray,
+             n_samples: int, seed: int, chunk: int = 250, progress=None) -> EnsembleResult:
+    """Monte Carlo sigma of every output when the front axle is at ``positions`` [m].
+
+    ``speed`` [m/s]; ``seed`` fixes the random phases (reported with the result).
+    """
+    system = coupled.build_system(bridge, vehicle, speed, resolution.modes)
+    v = system.speed
+    omega, weights = frequency_grid(
+        resolution.band, resolution.frequency_points,
+        vehicle.length if settings.axle_roughness == "same-track" else 0.0)
+    amp = np.sqrt(2.0 * psd(omega, 1.0, roughness.waviness) * weights)
+
+    A0 = coupled.state_matrices(system, np.array([-1.0 - vehicle.length]))[0][0]
+    A_mid = coupled.state_matrices(system, np.array([bridge.span / 2]))[0][0]
+    lam0 = np.linalg.eigvals(A0)
+    w_max = max(float(np.abs(lam0).max()), float(np.abs(np.linalg.eigvals(A_mid)).max()),
+                v * float(omega.max()))
+    h_target = min(RK4_PHASE / w_max, resolution.time_step)
+    if settings.start == "rest":
+        run_in = settings.approach_length
+    else:
+        run_in = RUN_IN_DECAY / slowest_vehicle_decay(vehicle) * v
+    positions = np.asarray(positions, dtype=float)
+    t_end = float(positions.max()) / v
+    t_start = -run_in / v
+    n_steps = int(np.ceil((t_end - t_start) / h_target))
+    h = (t_end - t_start) / n_steps
+    # the sample times must fall on the grid: shift the start slightly
+    t_nodes = t_start + h * np.arange(n_steps + 1)
+    idx = np.clip(np.round((positions / v - t_start) / h).astype(int), 0, n_steps)
+    t_nodes_at = t_start + h * idx
+
+    rng = np.random.default_rng(seed)
+    n_profiles = 1 if settings.axle_roughness == "same-track" else system.n_axles
+    sums = np.zeros((system.n_outputs, positions.size))
+    done = 0
+    while done < n_samples:
+        m = min(chunk, n_samples - done)
+        theta = rng.uniform(0.0, 2.0 * np.pi, size=(n_profiles, omega.size, m))
+        sums += _chunk(system, omega, amp, theta, t_nodes, h, idx, t_nodes_at)
+        done += m
+        if progress:
+            progress(done, n_samples)
+    sigma = np.sqrt(sums / n_samples)
+    return EnsembleResult(positions=v * t_nodes_at, sigma=sigma, n_samples=int(n_samples),
+                          seed=int(seed), time_step=float(h))
+
+
+def slowest_vehicle_decay(vehicle: Vehicle) -> float:
+    """Smallest decay rate ``-Re(lambda)`` of the vehicle on a rigid road. [1/s]"""
+    from .vehicle import rigid_road_matrices
+
+    c, k = rigid_road_matrices(vehicle)
+    n = vehicle.n_dof
+    minv = np.linalg.inv(vehicle.mass)
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
+    rates = -np.linalg.eigvals(a).real
+    rates = rates[rates > 0]
+    return float(rates.min()) if rates.size else 1.0
+
+
+def _profile(x: np.ndarray, omega: np.ndarray, ac: np.ndarray, as_: np.ndarray):
+    """Profile r and slope r' at positions x for cosine amplitudes ``ac``, ``as_`` (K, m)."""
+    ph = np.outer(x, omega)
+    c, s = np.cos(ph), np.sin(ph)
+    r = c @ ac - s @ as_
+    dr = -(s * omega) @ ac - (c * omega) @ as_
+    return r, dr
+
+
+def _inputs(system, x_front: np.ndarray, omega, ac, as_):
+    """Roughness input u = Kt r + v Ct r' of every axle at front positions, (len(x), na, m)."""
+    na = system.n_axles
+    out = np.empty((x_front.size, na, ac.shape[-1]))
+    for j in range(na):
+        p = min(j, ac.shape[0] - 1)
+        r, dr = _profile(x_front - system.offsets[j], omega, ac[p], as_[p])
+        out[:, j, :] = system.kt[j] * r + system.speed * system.ct[j] * dr
+    return out
+
+
+def _chunk(system, omega, amp, theta, t_nodes, h, idx, t_at) -> np.ndarray:
+    """Sum over the chunk's samples of the squared random outputs at the sample nodes."""
+    v = system.speed
+    ac = amp[None, :, None] * np.cos(theta)
+    as_ = amp[None, :, None] * np.sin(theta)
+    m = theta.shape[-1]
+    s = np.zeros((system.n_state, m))
+    want = {int(k): i for i, k in enumerate(idx)}
+    result = np.zeros((system.n_outputs, idx.size))
+    n_steps = t_nodes.size - 1
+    block = 400
+    for b0 in range(0, n_steps, block):
+        b1 = min(b0 + block, n_steps)
+        # stage times: t_n, t_n + h/2, t_n + h for n in [b0, b1)
+        tt = t_nodes[b0] + 0.5 * h * np.arange(2 * (b1 - b0) + 1)
+        xs = v * tt
+        A, Bu, _ = coupled.state_matrices(system, xs)
+        U = _inputs(system, xs, omega, ac, as_)
+        if b0 == 0 and 0 in want:
+            result[:, want[b0]] = _outputs_sq(system, xs[0], s, U[0])
+        for i in range(b1 - b0):
+            k0, k1, k2 = 2 * i, 2 * i + 1, 2 * i + 2
+            f0 = A[k0] @ s + Bu[k0] @ U[k0]
+            s1 = s + 0.5 * h * f0
+            f1 = A[k1] @ s1 + Bu[k1] @ U[k1]
+            s2 = s + 0.5 * h * f1
+            f2 = A[k1] @ s2 + Bu[k1] @ U[k1]
+            s3 = s + h * f2
+            f3 = A[k2] @ s3 + Bu[k2] @ U[k2]
+            s = s + (h / 6.0) * (f0 + 2.0 * f1 + 2.0 * f2 + f3)
+            n = b0 + i + 1
+            if n in want:
+                result[:, want[n]] = _outputs_sq(system, xs[k2], s, U[k2])
+    return result
+
+
+def _outputs_sq(system, x_front: float, s: np.ndarray, u: np.ndarray) -> np.ndarray:
+    x = np.array([x_front])
+    C, F, _ = coupled.output_matrices(system, x, *coupled.state_matrices(system, x))
+    o = C[0] @ s + F[0] @ u
+    return (o**2).sum(axis=1)

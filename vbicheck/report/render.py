@@ -1,0 +1,250 @@
+"""Templates to HTML and PDF: a strict Jinja environment and a sandboxed WeasyPrint.
+
+* Jinja: ``StrictUndefined`` (a missing context key is an error, never an
+  empty cell) and autoescape everywhere (every string from a case file is
+  text, never markup). Templates come only from the packaged ``templates/``.
+* WeasyPrint: a :class:`RestrictedFetcher` answers every URL the renderer
+  asks for. It serves only what vbicheck registered itself and refuses
+  everything else (``file://``, ``http(s)://``, ``data:``...), so a hostile
+  case file cannot pull a local file or a network resource into a report.
+  The stylesheet and the figures are inlined, so a normal report fetches
+  nothing at all.
+* Dates: the date printed (and stored in the PDF metadata) is ``--date``, else
+  ``SOURCE_DATE_EPOCH``, else today; with a fixed date the PDF is
+  byte-reproducible.
+* :func:`render_html` never imports WeasyPrint, so HTML output works on a
+  machine without Pango; :func:`render_pdf` says what is missing when
+  WeasyPrint cannot load.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import logging
+import os
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import jinja2
+from markupsafe import Markup
+
+from ..errors import InputError, RenderError
+from ..resources import templates_dir
+
+REPORT_TEMPLATE = "report.html.j2"
+VALIDATION_TEMPLATE = "validation.html.j2"
+STYLESHEET = "report.css"
+#: URL scheme of the resources vbicheck itself serves to WeasyPrint.
+SCHEME = "vbicheck-resource"
+
+_DATE = re.compile(r"^\d{4}-\d{2}-\d{2}$")
+
+
+# ---------------------------------------------------------------------------
+# Dates
+# ---------------------------------------------------------------------------
+
+
+def resolve_date(date: str | None = None, environ: Mapping[str, str] | None = None,
+                 today: _dt.date | None = None) -> str:
+    """The date to print, ``YYYY-MM-DD``: ``date`` if given, else ``SOURCE_DATE_EPOCH``
+    (seconds since 1970, UTC) if set, else today."""
+    env = os.environ if environ is None else environ
+    if date is not None:
+        text = str(date).strip()
+        try:
+            if not _DATE.match(text):
+                raise ValueError
+            return _dt.date.fromisoformat(text).isoformat()
+        except ValueError:
+            raise InputError(f"--date: {date!r} is not a date; use YYYY-MM-DD, "
+                             "for example 2024-05-31") from None
+    epoch = env.get("SOURCE_DATE_EPOCH")
+    if epoch is not None and epoch.strip():
+        try:
+            seconds = int(epoch.strip())
+            return _dt.datetime.fromtimestamp(seconds, tz=_dt.UTC).date().isoformat()
+        except (ValueError, OverflowError, OSError):
+            raise InputError(f"SOURCE_DATE_EPOCH: {epoch!r} is not a whole number of seconds "
+                             "since 1970-01-01 UTC; unset it or use --date YYYY-MM-DD") from None
+    return (today or _dt.date.today()).isoformat()
+
+
+# ---------------------------------------------------------------------------
+# Jinja
+# ---------------------------------------------------------------------------
+
+_ENV: jinja2.Environment | None = None
+
+
+def environment() -> jinja2.Environment:
+    """The strict Jinja environment over the packaged templates (cached)."""
+    global _ENV
+    if _ENV is None:
+        _ENV = jinja2.Environment(
+            loader=jinja2.FileSystemLoader(str(templates_dir())),
+            autoescape=True,
+            undefined=jinja2.StrictUndefined,
+            trim_blocks=True,
+            lstrip_blocks=True,
+            keep_trailing_newline=True,
+            auto_reload=False,
+        )
+    return _ENV
+
+
+def stylesheet() -> Markup:
+    """The report stylesheet, inlined into every document (vbicheck's own file)."""
+    return Markup((templates_dir() / STYLESHEET).read_text(encoding="utf-8"))
+
+
+def render_template(name: str, context: Mapping[str, Any]) -> str:
+    """Render one packaged template with ``context`` (plus the stylesheet as ``css``)."""
+    try:
+        template = environment().get_template(name)
+        return template.render(**context, css=stylesheet())
+    except jinja2.UndefinedError as exc:  # a bug in vbicheck: keep it loud but one line
+        raise RenderError(f"template {name}: {exc.message}") from None
+    except jinja2.TemplateNotFound:
+        raise RenderError(f"template {name} is missing from {templates_dir()}; "
+                          "the installation is incomplete") from None
+
+
+def render_html(context: Mapping[str, Any]) -> str:
+    """The design-check report as one self-contained HTML document."""
+    return render_template(REPORT_TEMPLATE, context)
+
+
+# ---------------------------------------------------------------------------
+# WeasyPrint
+# ---------------------------------------------------------------------------
+
+
+class _Refused(ValueError):
+    pass
+
+
+@dataclass
+class RestrictedFetcher:
+    """URL fetcher that serves only registered resources and refuses everything else.
+
+    ``resources`` maps ``vbicheck-resource:NAME`` URLs to ``(bytes, mime type)``.
+    ``requested`` lists every URL WeasyPrint asked for, ``refused`` those it
+    did not get (in order), so tests can prove that nothing was fetched.
+    """
+
+    resources: dict[str, tuple[bytes, str]] = field(default_factory=dict)
+    requested: list[str] = field(default_factory=list)
+    refused: list[str] = field(default_factory=list)
+    _fail_on_errors: bool = False  # read by WeasyPrint >= 66
+
+    def register(self, name: str, data: bytes, mime: str) -> str:
+        """Serve ``data`` under a ``vbicheck-resource:`` URL; returns that URL."""
+        url = f"{SCHEME}:{name}"
+        self.resources[url] = (data, mime)
+        return url
+
+    def __call__(self, url: str, *args: Any, **kwargs: Any) -> Any:
+        self.requested.append(url)
+        if url in self.resources:
+            data, mime = self.resources[url]
+            return _response(url, data, mime)
+        self.refused.append(url)
+        raise _Refused(f"vbicheck reports load no external resource (refused {url[:80]!r})")
+
+    # WeasyPrint's URLFetcher interface
+    def fetch(self, url: str, headers: Any = None) -> Any:
+        return self(url)
+
+
+def _response(url: str, data: bytes, mime: str) -> Any:
+    try:
+        from weasyprint.urls import URLFetcherResponse
+    except ImportError:  # WeasyPrint < 66: a dict
+        return {"string": data, "mime_type": mime, "redirected_url": url}
+    return URLFetcherResponse(url, data, {"Content-Type": mime})
+
+
+def _load_weasyprint() -> Any:
+    try:
+        import weasyprint
+    except ImportError as exc:
+        raise RenderError(_missing("WeasyPrint is not installed", exc)) from None
+    except OSError as exc:  # cannot load libpango / libgobject
+        raise RenderError(_missing("WeasyPrint cannot load its system libraries "
+                                   "(Pango, HarfBuzz, fontconfig)", exc)) from None
+    return weasyprint
+
+
+def _missing(what: str, exc: BaseException) -> str:
+    detail = " ".join(str(exc).split())
+    if len(detail) > 160:
+        detail = detail[:157] + "..."
+    return (f"PDF output needs WeasyPrint with Pango: {what} ({detail}); install them "
+            "(pip install weasyprint; apt-get install libpango-1.0-0 libpangoft2-1.0-0) "
+            "or write HTML with --html")
+
+
+class _Collect(logging.Handler):
+    def __init__(self) -> None:
+        super().__init__(logging.WARNING)
+        self.messages: list[str] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.messages.append(record.getMessage())
+
+
+@dataclass(frozen=True)
+class PdfResult:
+    """What a PDF rendering did: the bytes, the page count, the URLs refused, warnings."""
+
+    data: bytes
+    pages: int
+    refused: tuple[str, ...]
+    warnings: tuple[str, ...]
+
+
+def render_pdf(html: str, *, fetcher: RestrictedFetcher | None = None) -> PdfResult:
+    """Render self-contained report HTML to PDF bytes with the restricted fetcher.
+
+    WeasyPrint's own warnings (a refused resource, an unsupported CSS
+    property) are collected instead of printed.
+    """
+    weasyprint = _load_weasyprint()
+    fetcher = fetcher if fetcher is not None else RestrictedFetcher()
+    logger = logging.getLogger("weasyprint")
+    handler = _Collect()
+    old_propagate = logger.propagate
+    logger.addHandler(handler)
+    logger.propagate = False
+    try:
+        document = weasyprint.HTML(string=html, base_url=f"{SCHEME}:report.html",
+                                   url_fetcher=fetcher).render()
+        data = document.write_pdf()
+    except RenderError:
+        raise
+    except Exception as exc:  # WeasyPrint failed on our own document: report it in one line
+        raise RenderError(f"PDF rendering failed: {type(exc).__name__}: "
+                          f"{' '.join(str(exc).split())[:200]}") from None
+    finally:
+        logger.removeHandler(handler)
+        logger.propagate = old_propagate
+    return PdfResult(data=data, pages=len(document.pages), refused=tuple(fetcher.refused),
+                     warnings=tuple(handler.messages))
+
+
+def write_bytes(path: str | Path, data: bytes) -> Path:
+    """Write a report file; one-line error when the folder is missing or not writable."""
+    p = Path(path)
+    try:
+        p.write_bytes(data)
+    except FileNotFoundError:
+        raise RenderError(f"{p}: the folder {p.parent} does not exist") from None
+    except IsADirectoryError:
+        raise RenderError(f"{p}: is a folder; give a file name") from None
+    except OSError as exc:
+        raise RenderError(f"{p}: cannot be written ({exc.strerror})") from None
+    return p
