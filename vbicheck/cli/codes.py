@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, Any, Optional
+from typing import Annotated, Any
 
 import typer
 
@@ -14,7 +14,7 @@ codes_app = typer.Typer(no_args_is_help=True, add_completion=False,
                         help="Query the design-code provisions (codes/ and --codes-dir).")
 
 CodesDirOption = Annotated[
-    Optional[list[Path]],
+    list[Path] | None,
     typer.Option("--codes-dir", help="Extra folder of provision files (may be repeated)."),
 ]
 JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of text.")]
@@ -139,7 +139,7 @@ def _text_table(headers: list[str], rows: list[list[str]]) -> str:
     """A left-aligned table of text (editions like "2004" are text, not numbers)."""
     cells = [headers, *rows]
     widths = [max(len(r[i]) for r in cells) for i in range(len(headers))]
-    lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in cells]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in cells]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)
 
@@ -162,11 +162,11 @@ def show(provision_id: Annotated[str, typer.Argument(metavar="ID", help="Provisi
 @codes_app.command("daf")
 def daf(
     provision_id: Annotated[str, typer.Argument(metavar="ID", help="Provision id.")],
-    frequency: Annotated[Optional[float], typer.Option(
+    frequency: Annotated[float | None, typer.Option(
         "--frequency", help="Bridge fundamental frequency [Hz].")] = None,
-    span: Annotated[Optional[float], typer.Option("--span", help="Span [m].")] = None,
-    axles: Annotated[Optional[int], typer.Option("--axles", help="Number of axles.")] = None,
-    distance: Annotated[Optional[float], typer.Option(
+    span: Annotated[float | None, typer.Option("--span", help="Span [m].")] = None,
+    axles: Annotated[int | None, typer.Option("--axles", help="Number of axles.")] = None,
+    distance: Annotated[float | None, typer.Option(
         "--distance", help="Distance of the section from an expansion joint [m].")] = None,
     codes_dir: CodesDirOption = None,
     json_out: JsonFlag = False,

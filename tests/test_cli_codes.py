@@ -1,0 +1,144 @@
+"""``vbicheck codes list | show | daf`` through Typer's CliRunner: output, exit codes, errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from vbicheck.cli import app
+
+runner = CliRunner()
+
+
+def run(*args: str):
+    return runner.invoke(app, ["codes", *args])
+
+
+def test_daf_sia160_at_3_2_hz_prints_one_number() -> None:
+    # issue 3: "vbicheck codes daf sia160 --frequency 3.2 prints 1.8" (ref §5: 2-4 Hz plateau)
+    r = run("daf", "sia160", "--frequency", "3.2")
+    assert r.exit_code == 0, r.output
+    assert r.stdout == "1.8\n"
+
+
+@pytest.mark.parametrize("args, expected", [
+    (("daf", "sia160", "--frequency", "6"), "1.4"),           # ref §5
+    (("daf", "sia160", "--frequency", "4.5"), "1.6"),         # ref §5, presumed linear
+    (("daf", "aashto-lrfd"), "1.33"),                          # ref §2
+    (("daf", "aashto-standard", "--span", "40"), "1.19513"),  # ref §3, 40 m = 131.2 ft
+    (("daf", "csa-s6", "--axles", "3"), "1.25"),               # ref §6
+    (("daf", "jtg-d60", "--frequency", "3.2"), "1.18983"),     # ref §8
+    (("daf", "en1991-2-fatigue-joint", "--distance", "2"), "1.2"),  # ref §7
+    (("daf", "jra-steel", "--span", "40"), "1.22222"),         # ref §9, 1 + 20/90
+])
+def test_daf_values(args: tuple[str, ...], expected: str) -> None:
+    r = run(*args)
+    assert r.exit_code == 0, r.output
+    assert r.stdout.strip() == expected
+
+
+def test_daf_json() -> None:
+    r = run("daf", "sia160", "--frequency", "3.2", "--json")
+    assert r.exit_code == 0, r.output
+    d = json.loads(r.stdout)
+    assert d["id"] == "sia160" and d["daf"] == pytest.approx(1.8)
+    assert d["status"] == "secondary source" and d["quantity"] == "factor"
+    assert d["citation"].startswith("SIA 160")
+    assert d["variable"] == {"name": "frequency", "symbol": "f0", "unit": "Hz", "value": 3.2}
+
+
+def test_daf_included() -> None:
+    r = run("daf", "en1991-2-lm1")
+    assert r.exit_code == 0 and r.stdout == "included\n"
+    d = json.loads(run("daf", "en1991-2-lm2", "--json").stdout)
+    assert d["daf"] is None and d["verdict"] == "included"
+
+
+def one_line_error(r) -> str:
+    assert r.exit_code == 2, r.output
+    assert "Traceback" not in r.output
+    assert r.exception is None or isinstance(r.exception, SystemExit)  # no crash
+    err = r.stderr.strip()
+    assert err.startswith("error: ") and "\n" not in err
+    return err
+
+
+def test_unknown_id_exit_2_lists_valid_ids() -> None:
+    for cmd in ("daf", "show"):
+        err = one_line_error(run(cmd, "sia-160"))
+        assert "unknown code provision 'sia-160'" in err
+        assert "valid ids:" in err and "sia160" in err and "aashto-lrfd" in err
+
+
+def test_outside_valid_range_exit_2() -> None:
+    err = one_line_error(run("daf", "sia160", "--frequency", "1.5"))
+    assert "outside the valid range" in err and "not extrapolated" in err
+
+
+def test_missing_variable_exit_2() -> None:
+    err = one_line_error(run("daf", "sia160"))
+    assert "--frequency" in err
+
+
+def test_list_columns_and_rows() -> None:
+    r = run("list")
+    assert r.exit_code == 0, r.output
+    lines = r.stdout.splitlines()
+    assert lines[0].split() == ["id", "code", "edition", "variable", "status"]
+    sia = next(line for line in lines if line.startswith("sia160 "))
+    assert "SIA 160" in sia and "1989" in sia and "f0 [Hz]" in sia and "secondary source" in sia
+    aashto = next(line for line in lines if line.startswith("aashto-standard "))
+    assert "L [ft]" in aashto and "confirmed" in aashto
+    d = json.loads(run("list", "--json").stdout)
+    assert {"aashto-lrfd", "as5100.2", "sia160"} <= {p["id"] for p in d}
+
+
+def test_show_prints_everything_and_a_table_of_values() -> None:
+    r = run("show", "sia160")
+    assert r.exit_code == 0, r.output
+    out = r.stdout
+    for text in ("citation:", "SIA 160 Actions on Structures", "1989", "applies to:",
+                 "load model:", "load effect:", "limit state:", "quantity:", "factor Phi",
+                 "variable:", "f0 [Hz]", "rule:", "valid range:", "f0 >= 2 Hz", "status:",
+                 "secondary source", "unconfirmed", "source:", "Hindawi", "reference:",
+                 "notes:", "sia160.toml"):
+        assert text in out, text
+    rows = {line.split()[0]: line for line in out.splitlines()
+            if line.strip() and line.split()[0].replace(".", "").isdigit()}
+    assert "not applicable" in rows["1.5"]
+    assert "1.8000" in rows["3"] and "1.6000" in rows["4.5"] and "1.4000" in rows["6"]
+
+
+def test_show_ft_unit_and_json() -> None:
+    out = run("show", "aashto-standard").stdout
+    assert "L [ft]" in out and "Eq. (3-1)" in out
+    d = json.loads(run("show", "aashto-standard", "--json").stdout)
+    assert d["variable"]["unit"] == "ft" and d["status"] == "confirmed"
+    assert d["citation"].startswith("AASHTO Standard Specifications for Highway Bridges")
+    row40 = next(v for v in d["values"] if v["x"] == 40.0)
+    assert row40["daf"] == pytest.approx(1 + 50 / (40 / 0.3048 + 125))
+
+
+def test_codes_dir_option(tmp_path: Path) -> None:
+    src = Path(__file__).parents[1] / "codes" / "sia160" / "1989" / "sia160.toml"
+    folder = tmp_path / "mine" / "x" / "1"
+    folder.mkdir(parents=True)
+    (folder / "my-sia.toml").write_text(src.read_text().replace('id = "sia160"',
+                                                                'id = "my-sia"'))
+    d = str(tmp_path / "mine")
+    assert "my-sia" in run("list", "--codes-dir", d).stdout
+    assert run("daf", "my-sia", "--frequency", "3.2", "--codes-dir", d).stdout == "1.8\n"
+    assert "my-sia" not in run("list").stdout
+
+
+def test_malformed_user_file_exit_2_names_file_and_field(tmp_path: Path) -> None:
+    src = Path(__file__).parents[1] / "codes" / "sia160" / "1989" / "sia160.toml"
+    folder = tmp_path / "x" / "1"
+    folder.mkdir(parents=True)
+    (folder / "bad.toml").write_text(src.read_text().replace('id = "sia160"', 'id = "bad"')
+                                     .replace('kind = "factor"', 'kind = "ratio"'))
+    err = one_line_error(run("list", "--codes-dir", str(tmp_path)))
+    assert "bad.toml: quantity.kind: 'ratio' is not allowed" in err

@@ -1,0 +1,160 @@
+"""The compliance check: allowance for this bridge, computed DAF, margin, verdict, citation.
+
+Rows here are stand-ins for :class:`vbicheck.results.ResultRow` (speed, surface, daf,
+daf_moment); the paper's own numbers are checked through the real workflow in
+``test_section6.py``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from vbicheck.compare import Check, overall_verdict, run_checks
+from vbicheck.errors import InputError, ProvisionError
+
+DEFAULTS = ("aashto-lrfd", "as5100.2", "sia160")  # interface.md section 1
+# Paper Example 2 bridge: 40 m span, f1 = pi/(2 L^2) sqrt(EI/m) = 3.2 Hz; half car, 2 axles
+BRIDGE = {"f1_hz": 3.2, "span": 40.0, "n_axles": 2}
+
+
+@dataclass(frozen=True)
+class Row:
+    speed: float
+    surface: str
+    daf: float
+    daf_moment: float
+
+
+ROWS = [Row(35.0, "good", 1.44, 1.37), Row(35.0, "average", 1.85, 1.75),
+        Row(15.0, "very-good", 1.10, 1.08)]
+
+
+def by(checks: list[Check], code: str, surface: str, effect: str = "deflection") -> Check:
+    (c,) = [c for c in checks if c.code == code and c.surface == surface and c.effect == effect]
+    return c
+
+
+def test_verdicts_allowances_margins_and_citations() -> None:
+    checks = run_checks(ROWS, provision_ids=DEFAULTS, **BRIDGE)
+    assert len(checks) == len(DEFAULTS) * len(ROWS)
+    assert [c.code for c in checks[:3]] == ["aashto-lrfd"] * 3  # provision-major order
+    # paper Section 6: DAF 1.44 (good surface, 35 m/s) exceeds AASHTO's 1.33, SIA's 1.8 covers
+    c = by(checks, "aashto-lrfd", "good")
+    assert (c.allowance, c.verdict) == (pytest.approx(1.33), "exceeded")
+    assert c.margin == pytest.approx(1.33 - 1.44)
+    assert c.citation.startswith("AASHTO LRFD Bridge Design Specifications, 9th ed. (2020)")
+    assert c.status == "confirmed" and c.effect == "deflection" and c.speed == 35.0
+    c = by(checks, "sia160", "good")
+    assert (c.allowance, c.verdict) == (pytest.approx(1.8), "covered")
+    assert c.margin == pytest.approx(0.36)
+    assert c.status == "secondary source" and c.basis == "f0 = 3.2 Hz"
+    # paper Section 6: average surface (max DAF 1.85) exceeds AS 5100.2's 1.4
+    c = by(checks, "as5100.2", "average")
+    assert (c.allowance, c.verdict) == (pytest.approx(1.4), "exceeded")
+    assert by(checks, "as5100.2", "very-good").verdict == "covered"
+    assert overall_verdict(checks) == "fail"
+
+
+def test_daf_equal_to_the_allowance_is_covered() -> None:
+    # 1 + 33/100 is not exactly 1.33 in binary: the check must not fail on round-off
+    checks = run_checks([Row(20.0, "good", 1.33, 1.33)], provision_ids=["aashto-lrfd"],
+                        **BRIDGE)
+    assert checks[0].verdict == "covered"
+    assert overall_verdict(checks) == "pass"
+
+
+def test_effect_moment_and_both() -> None:
+    rows = [Row(35.0, "good", 1.40, 1.30)]
+    (m,) = run_checks(rows, provision_ids=["aashto-lrfd"], effect="moment", **BRIDGE)
+    assert (m.effect, m.daf, m.verdict) == ("moment", 1.30, "covered")
+    both = run_checks(rows, provision_ids=["aashto-lrfd"], effect="both", **BRIDGE)
+    assert [(c.effect, c.daf, c.verdict) for c in both] == [
+        ("deflection", 1.40, "exceeded"), ("moment", 1.30, "covered")]
+    with pytest.raises(InputError, match="check.effect: 'stress'"):
+        run_checks(rows, provision_ids=["aashto-lrfd"], effect="stress", **BRIDGE)
+
+
+def test_unknown_id_lists_valid_ids() -> None:
+    with pytest.raises(ProvisionError) as exc:
+        run_checks(ROWS, provision_ids=["aashto-lrfd", "sia-160"], **BRIDGE)
+    msg = str(exc.value)
+    assert "'sia-160'" in msg and "valid ids:" in msg and "sia160" in msg and "\n" not in msg
+
+
+def test_outside_the_valid_range_is_not_applicable_with_the_reason() -> None:
+    # SIA 160 below 2 Hz: not confirmed, never extrapolated
+    checks = run_checks(ROWS, provision_ids=["sia160"], f1_hz=1.5, span=80.0, n_axles=2)
+    for c in checks:
+        assert c.verdict == "not applicable"
+        assert c.allowance is None and c.margin is None
+        assert "outside the valid range" in c.reason and "2 Hz" in c.reason
+    assert overall_verdict(checks) == "pass"  # not applicable does not fail
+
+
+def test_included_and_missing_variable() -> None:
+    checks = run_checks(ROWS[:1], provision_ids=["en1991-2-lm1", "en1991-2-fatigue-joint"],
+                        **BRIDGE)
+    lm1, fat = checks
+    assert lm1.verdict == "included" and lm1.allowance is None and "included" in lm1.reason
+    assert fat.verdict == "not applicable" and "expansion joint" in fat.reason
+    assert overall_verdict(checks) == "pass"
+
+
+def test_unconfirmed_part_of_a_range_carries_its_status() -> None:
+    (c,) = run_checks(ROWS[:1], provision_ids=["sia160"], f1_hz=4.5, span=40.0, n_axles=2)
+    assert c.allowance == pytest.approx(1.6)
+    assert c.status == "unconfirmed" and "4 and 5 Hz" in c.reason
+
+
+def test_bridge_variables_reach_each_provision() -> None:
+    ids = ["aashto-standard", "csa-s6", "jtg-d60", "irc6-rc"]
+    checks = {c.code: c for c in run_checks(ROWS[:1], provision_ids=ids, **BRIDGE)}
+    ft = 40.0 / 0.3048
+    assert checks["aashto-standard"].allowance == pytest.approx(1 + 50 / (ft + 125))
+    assert "ft" in checks["aashto-standard"].basis and "40 m" in checks["aashto-standard"].basis
+    assert checks["csa-s6"].allowance == pytest.approx(1.30)  # two axles, ref §6
+    assert checks["csa-s6"].basis == "n = 2"
+    assert checks["jtg-d60"].allowance == pytest.approx(1.18983, abs=1e-5)
+    assert checks["irc6-rc"].allowance == pytest.approx(1 + 4.5 / 46)
+
+
+def test_to_dict_has_the_interface_keys_and_is_json() -> None:
+    checks = run_checks(ROWS[:1], provision_ids=["aashto-lrfd", "en1991-2-lm2"], **BRIDGE)
+    for c in checks:
+        d = c.to_dict()
+        # interface.md section 3
+        for key in ("code", "citation", "allowance", "speed", "surface", "daf", "verdict"):
+            assert key in d
+        for key in ("status", "effect", "margin", "reason"):
+            assert key in d
+        json.dumps(d)
+    assert checks[1].to_dict()["allowance"] is None
+
+
+def test_overall_verdict() -> None:
+    assert overall_verdict([]) == "pass"
+    checks = run_checks([Row(25.0, "good", 1.2, 1.2)], provision_ids=list(DEFAULTS), **BRIDGE)
+    assert overall_verdict(checks) == "pass"
+
+
+def test_no_codes_no_checks() -> None:
+    assert run_checks(ROWS, provision_ids=[], **BRIDGE) == []
+
+
+def test_user_codes_dir(tmp_path: Path) -> None:
+    src = Path(__file__).parents[1] / "codes" / "aashto-lrfd" / "9th-2020" / "aashto-lrfd.toml"
+    text = src.read_text().replace('id = "aashto-lrfd"', 'id = "my-im"').replace(
+        "value = 33.0", "value = 50.0")
+    (tmp_path / "mine" / "1").mkdir(parents=True)
+    (tmp_path / "mine" / "1" / "my-im.toml").write_text(text)
+    (c,) = run_checks(ROWS[:1], provision_ids=["my-im"], codes_dirs=[tmp_path], **BRIDGE)
+    assert (c.allowance, c.verdict) == (pytest.approx(1.5), "covered")
+
+
+def test_bad_bridge_values() -> None:
+    with pytest.raises(InputError, match="frequency"):
+        run_checks(ROWS, provision_ids=DEFAULTS, f1_hz=float("nan"), span=40.0, n_axles=2)
