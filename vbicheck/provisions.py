@@ -364,6 +364,11 @@ class Provision:
         return self.source.status
 
     @property
+    def notes(self) -> str:
+        """Notes of the source (what a reader must know besides the value)."""
+        return self.source.notes
+
+    @property
     def citation(self) -> str:
         """Title, edition, clause and table, e.g. for the report beside the value."""
         return ", ".join(p for p in (self.title, self.edition, self.clause, self.table) if p)
