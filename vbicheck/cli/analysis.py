@@ -53,8 +53,9 @@ def register(app: typer.Typer) -> None:
         from ..case import load_case
         from ..workflow import run_case
 
-        c = load_case(case)
-        result = run_case(c, codes_dirs=tuple(codes_dir or ()))
+        dirs = tuple(codes_dir or ())
+        c = load_case(case, codes_dirs=dirs)
+        result = run_case(c, codes_dirs=dirs)
         if json_out is not None:
             output.write_json(result.to_json_dict(), json_out)
         if csv is not None:

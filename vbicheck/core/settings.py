@@ -86,10 +86,12 @@ class Resolution:
 
     def coarsened(self) -> Resolution:
         """The companion run used for the error estimate: half the frequency
-        points and 1.5 times the step (kept below the highest mode's limit,
-        :data:`FAST_MODE_PHASE`); the difference bounds the error of this run."""
+        points, 1.5 times the step (kept below the highest mode's limit,
+        :data:`FAST_MODE_PHASE`) and two modes fewer (one symmetric mode fewer).
+        Its difference from this run is a conservative estimate of this run's error."""
         return replace(self, time_step=min(1.5 * self.time_step, self.max_time_step),
-                       frequency_points=max(8, self.frequency_points // 2))
+                       frequency_points=max(8, self.frequency_points // 2),
+                       modes=max(1, self.modes - 2))
 
     def to_dict(self) -> dict:
         return {"modes": self.modes, "time_step": self.time_step,
