@@ -1,0 +1,93 @@
+"""vbicheck run / info / verify through the CLI: exit codes, JSON contract, stderr."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from vbicheck.cli import app
+
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def run_json(examples_dir):
+    res = runner.invoke(app, ["run", str(examples_dir / "paper-example-2.toml"), "--json", "-"])
+    return res
+
+
+def test_run_json_follows_the_interface(run_json):
+    assert run_json.exit_code == 1  # Section 6: AASHTO's 1.33 is exceeded
+    data = json.loads(run_json.stdout)
+    for key in ("vbicheck_version", "case_sha256", "bridge", "vehicle", "results", "checks", "verdict"):
+        assert key in data
+    assert data["bridge"]["frequencies_hz"][0] == pytest.approx(3.2, abs=0.01)
+    assert data["bridge"]["static_midspan_deflection"] == pytest.approx(4.088e-3, rel=1e-3)
+    assert data["vehicle"]["static_axle_loads"] == pytest.approx([196200.0, 196200.0])
+    r = data["results"][0]
+    for key in ("speed", "surface", "roughness_coefficient", "daf", "daf_moment", "dlc",
+                "max_deterministic_deflection", "max_rms_deflection", "max_rms_axle_force"):
+        assert key in r
+    assert len(data["results"]) == 15
+    c = data["checks"][0]
+    for key in ("code", "citation", "allowance", "speed", "surface", "daf", "verdict"):
+        assert key in c
+    assert data["verdict"] == "fail"
+    # the settings used and an error estimate come with every result
+    assert data["settings"]["modes"] == 5 and data["settings"]["time_step"] > 0
+    assert all("daf" in row["error"] for row in data["results"])
+
+
+def test_same_case_same_json(examples_dir, run_json):
+    again = runner.invoke(app, ["run", str(examples_dir / "paper-example-2.toml"), "--json", "-"])
+    assert again.stdout == run_json.stdout
+
+
+def test_run_prints_a_summary_table(examples_dir, tmp_path):
+    csv = tmp_path / "summary.csv"
+    res = runner.invoke(app, ["run", str(examples_dir / "example-1-defaults.toml"), "--csv", str(csv)])
+    assert res.exit_code in (0, 1)
+    assert "DAF" in res.stdout and "verdict:" in res.stdout
+    import pandas as pd
+
+    frame = pd.read_csv(csv)
+    assert list(frame.columns[:5]) == ["speed", "surface", "roughness_coefficient", "daf", "daf_moment"]
+    assert len(frame) == 15
+
+
+def test_missing_file_is_one_line_exit_2(tmp_path):
+    res = runner.invoke(app, ["run", str(tmp_path / "nope.toml")])
+    assert res.exit_code == 2
+    assert res.stderr.strip().count("\n") == 0 and res.stderr.startswith("error:")
+    assert "Traceback" not in res.stderr
+
+
+def test_info(examples_dir):
+    res = runner.invoke(app, ["info", str(examples_dir / "paper-example-2.toml"), "--json", "-"])
+    assert res.exit_code == 0
+    data = json.loads(res.stdout)
+    assert data["bridge"]["frequencies_hz"][0] == pytest.approx(3.2, abs=0.01)
+    assert data["vehicle"]["static_axle_loads"] == pytest.approx([196200.0, 196200.0])
+    # pitch, bounce, wheel hop: 10, 20, 150 rad/s
+    assert [round(f * 6.2832) for f in data["vehicle"]["frequencies_hz"]] == [10, 20, 150, 150]
+    text = runner.invoke(app, ["info", str(examples_dir / "paper-example-2.toml")])
+    assert "static mid-span deflection 4.088 mm" in text.stdout
+
+
+def test_verify_exit_0_and_reports_the_seed(examples_dir):
+    res = runner.invoke(app, ["verify", str(examples_dir / "example-1-defaults.toml"),
+                              "--monte-carlo", "100", "--seed", "5", "--json", "-"])
+    assert res.exit_code == 0, res.stdout
+    data = json.loads(res.stdout)
+    assert data["seed"] == 5 and data["n_samples"] == 100 and data["agree"]
+
+
+def test_python_api_dataframes(example2_result):
+    frame = example2_result.summary_frame()
+    assert len(frame) == 15 and {"daf", "daf_moment", "dlc_1", "dlc_2"} <= set(frame.columns)
+    hist = example2_result.history_frame(35.0, "good")
+    assert {"time", "front_position", "deflection", "rms_deflection", "axle_force_1"} <= set(hist.columns)
+    assert hist["rms_deflection"].max() == pytest.approx(
+        example2_result.row(35.0, "good").max_rms_deflection, rel=1e-3)
