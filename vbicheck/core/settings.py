@@ -73,7 +73,9 @@ class Resolution:
     ----------
     modes: number of bridge modes
     time_step: largest integration step [s]
-    frequency_points: points of the spatial-frequency quadrature
+    frequency_points: log-spaced points of the spatial-frequency quadrature (for
+        same-track axles panels wider than half a period of ``exp(-i Omega S)``
+        are split, which adds points at the top of the band)
     band: spatial-frequency band [rad/m]
     """
 
