@@ -1,0 +1,63 @@
+"""The exponential integrator's building blocks and its fallback path."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.integrate import quad_vec
+from scipy.linalg import expm
+
+from vbicheck.case import load_case
+from vbicheck.core import crossing as cx
+from vbicheck.core.amplification import amplification, statics
+from vbicheck.core.settings import resolve
+
+
+def test_harmonic_gain_matches_quadrature():
+    # psi = int_0^h exp(lam (h - t)) exp(i w t) dt, including an undamped mode at resonance
+    lam = np.array([[-0.4 + 20j], [0.0 + 150j], [-30.0 - 5j]])
+    iw = np.array([[20j, 150j, 0.0, 630j]])
+    h = 0.005
+    got = cx._harmonic_gain(lam, iw, h)
+    for i in range(lam.shape[0]):
+        for k in range(iw.shape[1]):
+            ref = quad_vec(lambda t: np.exp(lam[i, 0] * (h - t)) * np.exp(iw[0, k] * t), 0, h)[0]
+            assert got[i, k] == pytest.approx(ref, rel=1e-10, abs=1e-16)
+
+
+def test_direct_gain_matches_the_eigen_form():
+    rng = np.random.default_rng(0)
+    a = rng.normal(size=(6, 6)) - 3 * np.eye(6)
+    b = rng.normal(size=(6, 1)).astype(complex)
+    iw = np.array([0.7j, 3.0j])
+    h = 0.01
+    lam, v = np.linalg.eig(a)
+    eig = v @ (cx._harmonic_gain(lam[:, None], iw[None, :], h) * (np.linalg.inv(v) @ b))
+    np.testing.assert_allclose(cx._direct_gain(a, h, iw, b), eig, rtol=1e-9)
+    e = expm(a * h)
+    const = cx._direct_gain(a, h, np.zeros(1), b.real)[:, 0].real
+    np.testing.assert_allclose(const, np.linalg.solve(a, (e - np.eye(6)) @ b.real[:, 0]), rtol=1e-9)
+
+
+def test_fallback_for_ill_conditioned_eigenbases_gives_the_same_answer(examples_dir, monkeypatch):
+    case = load_case(examples_dir / "example-2-defaults.toml")
+    res = resolve(case.bridge, case.vehicle, case.roughness, np.array([35.0]), case.settings)
+    ref = statics(case.bridge, case.vehicle)
+    normal = cx.analyse_crossing(case.bridge, case.vehicle, case.roughness, 35.0, case.settings, res)
+    monkeypatch.setattr(cx, "MAX_EIGENBASIS_CONDITION", 0.0)  # every step takes the fallback
+    direct = cx.analyse_crossing(case.bridge, case.vehicle, case.roughness, 35.0, case.settings, res)
+    a, b = amplification(normal, ref, 2e-6, 1.0), amplification(direct, ref, 2e-6, 1.0)
+    assert b.daf == pytest.approx(a.daf, rel=1e-3)  # fallback skips the dense output only
+    # same states; the peaks differ only through the denser sampling of the normal path
+    assert b.max_rms_deflection == pytest.approx(a.max_rms_deflection, rel=1e-4)
+    assert b.max_rms_axle_force[0] == pytest.approx(a.max_rms_axle_force[0], rel=1e-4)
+
+
+def test_time_grid_has_nodes_at_axle_events():
+    from vbicheck.core.bridge import Bridge
+    from vbicheck.core.vehicle import moving_forces
+
+    t = cx.time_grid(Bridge(40.0, 1e4, 1e11), moving_forces([1.0, 1.0], [0.0, 3.0]), 10.0, 0.01)
+    for event in (0.0, 0.3, 4.0, 4.3):
+        assert np.min(np.abs(t - event)) < 1e-12
+    assert np.diff(t).max() <= 0.01 + 1e-12 and t[-1] == pytest.approx(4.3)
