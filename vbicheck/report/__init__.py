@@ -1,1 +1,156 @@
-"""The design-check report (HTML and PDF) and the figures of vbicheck."""
+"""The design-check report (HTML and PDF) of one case result.
+
+``write_report(result, pdf=..., html=..., date=...)`` is what ``vbicheck run
+--report/--html`` calls. The pipeline, each step in its own module:
+
+1. :mod:`.figures` draws the figures from the stored histories (inline SVG);
+2. :mod:`.context` turns the result into a plain, rounded, labelled dict (pure);
+3. :mod:`.render` fills the strict, autoescaped templates and, for the PDF,
+   runs WeasyPrint with a fetcher that refuses every external resource.
+
+Nothing here recomputes the analysis.
+"""
+
+from __future__ import annotations
+
+import platform
+from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..results import CaseResult
+    from .context import ProvisionInfo
+
+__all__ = ["ReportFiles", "build_report_context", "library_versions", "write_report"]
+
+#: Libraries whose versions the audit trail lists (in this order).
+LIBRARIES = ("numpy", "scipy", "pandas", "pydantic", "typer", "jinja2", "matplotlib",
+             "weasyprint", "pydyf")
+
+#: Frequency axis of the code-allowance figure. [Hz]
+ALLOWANCE_MIN_HZ = 0.5
+ALLOWANCE_MAX_HZ = 20.0
+ALLOWANCE_POINTS = 391
+
+
+@dataclass(frozen=True)
+class ReportFiles:
+    """What :func:`write_report` wrote: paths, PDF page count, refused URLs, renderer warnings."""
+
+    pdf: Path | None
+    html: Path | None
+    pages: int | None
+    refused: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = ()
+
+
+def library_versions() -> dict[str, str]:
+    """Versions of Python and the libraries in play (read from package metadata, no imports)."""
+    out = {"python": platform.python_version()}
+    for name in LIBRARIES:
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            out[name] = "not installed"
+    return out
+
+
+def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo],
+                                             list[tuple[str, np.ndarray, np.ndarray]]]:
+    """Metadata and allowance curves of the case's provisions (from :mod:`vbicheck.provisions`).
+
+    A provision that cannot be loaded here (for example one from an extra
+    ``--codes-dir``) is listed with the id alone and drawn without a curve.
+    """
+    from ..errors import VbiCheckError
+    from .context import ProvisionInfo
+
+    ids = list(result.case.check.codes)
+    try:
+        from .. import provisions as pv
+    except ImportError:
+        return [ProvisionInfo(id=i) for i in ids], []
+    f1 = result.bridge_frequencies[0]
+    top = max(ALLOWANCE_MAX_HZ, float(np.ceil(1.25 * f1)))
+    freqs = np.linspace(ALLOWANCE_MIN_HZ, top, ALLOWANCE_POINTS)
+    infos: list[ProvisionInfo] = []
+    curves: list[tuple[str, np.ndarray, np.ndarray]] = []
+    for pid in ids:
+        try:
+            prov = pv.get_provision(pid)
+        except (VbiCheckError, LookupError):
+            infos.append(ProvisionInfo(id=pid))
+            continue
+        infos.append(_provision_info(pid, prov))
+        try:
+            values = np.asarray(pv.allowance_curve(prov, freqs, span=result.case.bridge.span,
+                                                   n_axles=result.case.vehicle.n_axles),
+                                dtype=float)
+        except (VbiCheckError, ValueError, TypeError):
+            continue
+        if values.shape == freqs.shape and np.isfinite(values).any():
+            edition = infos[-1].edition
+            curves.append((f"{pid} ({edition})" if edition else pid, freqs, values))
+    return infos, curves
+
+
+def _provision_info(pid: str, prov: Any) -> ProvisionInfo:
+    """Audit-trail metadata of a :class:`vbicheck.provisions.Provision`."""
+    from .context import ProvisionInfo
+
+    source = getattr(prov, "source", None)
+    transcribed = getattr(source, "transcribed_from", "") if source is not None else ""
+    return ProvisionInfo(id=pid, code=getattr(prov, "code", ""),
+                         edition=getattr(prov, "edition", ""), clause=getattr(prov, "clause", ""),
+                         status=getattr(prov, "status", ""), source=transcribed,
+                         citation=getattr(prov, "citation", ""))
+
+
+def build_report_context(result: CaseResult, *, date: str | None = None) -> dict[str, Any]:
+    """Figures and the full template context of ``result`` (what :func:`write_report` renders)."""
+    from ..properties import case_properties
+    from .context import FigureInput, ReportEnvironment, build_context
+    from .figures import report_figures
+    from .render import resolve_date
+
+    day = resolve_date(date)
+    infos, curves = _provisions(result)
+    figures = [FigureInput(f.key, f.svg) for f in report_figures(result, curves)]
+    env = ReportEnvironment(date=day, versions=library_versions())
+    return build_context(result, case_properties(result.case), environment=env,
+                         provisions=infos, figures=figures)
+
+
+def write_report(result: CaseResult, *, pdf: str | Path | None = None,
+                 html: str | Path | None = None, date: str | None = None) -> ReportFiles:
+    """Write the design-check report of ``result`` as PDF and/or HTML.
+
+    ``date`` (``YYYY-MM-DD``) is printed and stored in the PDF metadata;
+    default ``SOURCE_DATE_EPOCH``, else today. With a fixed date the same
+    result gives a byte-identical PDF. HTML output does not need WeasyPrint;
+    the PDF raises :class:`~vbicheck.errors.RenderError` (one line) when
+    WeasyPrint or Pango is missing.
+    """
+    from .render import pdf_html, render_html, render_pdf, write_bytes
+
+    if pdf is None and html is None:
+        return ReportFiles(pdf=None, html=None, pages=None)
+    if pdf is not None:  # fail early, before the figures, when the PDF cannot be made
+        from .render import _load_weasyprint
+
+        _load_weasyprint()
+    context = build_report_context(result, date=date)
+    html_path = None
+    if html is not None:
+        html_path = write_bytes(html, render_html(context).encode("utf-8"))
+    if pdf is None:
+        return ReportFiles(pdf=None, html=html_path, pages=None)
+    text, fetcher = pdf_html(context)
+    out = render_pdf(text, fetcher=fetcher)
+    pdf_path = write_bytes(pdf, out.data)
+    return ReportFiles(pdf=pdf_path, html=html_path, pages=out.pages, refused=out.refused,
+                       warnings=out.warnings)

@@ -178,7 +178,8 @@ class ProvisionInfo:
     """What the report says about one provision (from :mod:`vbicheck.provisions`).
 
     Attributes: id, code (name), edition, clause, status (how well the value is
-    confirmed), source (where it was transcribed from), citation (one line).
+    confirmed), source (where it was transcribed from), citation (one line:
+    title, edition, clause, table).
     """
 
     id: str
@@ -188,6 +189,12 @@ class ProvisionInfo:
     status: str = ""
     source: str = ""
     citation: str = ""
+
+    @property
+    def short_citation(self) -> str:
+        """Code, edition and clause, e.g. ``AASHTO LRFD, 9th ed. (2020), Art. 3.6.2.1``."""
+        parts = [p for p in (self.code, self.edition, self.clause) if p]
+        return ", ".join(parts) if parts else (self.citation or self.id)
 
 
 @dataclass(frozen=True)
@@ -447,9 +454,13 @@ def _checks(result: Any, provisions: Sequence[ProvisionInfo]) -> list[dict[str, 
         info = lookup.get(ch.code)
         status = getattr(ch, "status", "") or (info.status if info else "")
         verdict = str(ch.verdict)
+        full = ch.citation or (info.citation if info else ch.code)
         out.append({
             "code": ch.code,
-            "citation": ch.citation or (info.citation if info else ch.code),
+            "citation": full,
+            "short_citation": info.short_citation if info and (info.code or info.clause)
+            else full,
+            "basis": getattr(ch, "basis", "") or "",
             "status": status,
             "status_note": _status_note(status),
             "effect": ch.effect,
@@ -463,6 +474,21 @@ def _checks(result: Any, provisions: Sequence[ProvisionInfo]) -> list[dict[str, 
             "reason": getattr(ch, "reason", "") or "",
         })
     return out
+
+
+def _check_groups(checks: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The checks table split by provision: a heading per provision, then its rows."""
+    groups: dict[str, dict[str, Any]] = {}
+    for c in checks:
+        g = groups.get(c["code"])
+        if g is None:
+            g = groups[c["code"]] = {"code": c["code"], "citation": c["citation"],
+                                     "status_note": c["status_note"], "basis": c["basis"],
+                                     "allowance": c["allowance"], "reasons": [], "rows": []}
+        g["rows"].append(c)
+        if c["reason"] and c["reason"] not in g["reasons"]:
+            g["reasons"].append(c["reason"])
+    return list(groups.values())
 
 
 def _code_summaries(result: Any, provisions: Sequence[ProvisionInfo]) -> list[dict[str, Any]]:
@@ -524,10 +550,11 @@ FIGURE_TEXT: dict[str, tuple[str, str]] = {
         "one line per rough surface class (one-sided PSD per rad/m, band {band} rad/m)."),
     "axle_forces": (
         "Axle forces along the crossing",
-        "Contact force of each axle divided by its static load, at {speed} m/s: the "
-        "deterministic force (line) and the band deterministic ± {kappa}·σ for the roughest "
-        "surface of the case ({surface}), against the axle's own position on the span / L. "
-        "The DLC is the maximum of the upper curve."),
+        "Contact force of each axle divided by its static load, at the highest speed "
+        "({speed} m/s), against the axle's own position on the span / L: the deterministic "
+        "force (black) and, for every rough surface class, deterministic + {kappa}·σ (solid) "
+        "and − {kappa}·σ (dashed). The DLC is the maximum of the upper curve; a lower curve "
+        "below zero means lift-off."),
     "daf_speed": (
         "DAF against speed per surface class",
         "Mid-span deflection DAF = max(|deterministic| + {kappa}·σ) / δst against vehicle speed, "
@@ -536,9 +563,9 @@ FIGURE_TEXT: dict[str, tuple[str, str]] = {
         "Code allowances against bridge fundamental frequency",
         "Dynamic allowance of each checked provision (as an amplification factor, 1 + "
         "increment) against the bridge fundamental frequency, drawn only over each provision's "
-        "valid range; the markers are this bridge's largest computed deflection DAF per surface "
-        "class (over the speeds), placed at its fundamental frequency f1 = {f1} Hz "
-        "(compare the paper's Fig. 17)."),
+        "valid range; the markers (“this bridge”) are this bridge's largest computed deflection "
+        "DAF per surface class (over the speeds), labelled with the class and placed at its "
+        "fundamental frequency f1 = {f1} Hz (compare the paper's Fig. 17)."),
 }
 
 
@@ -560,7 +587,7 @@ def _figures(result: Any, figures: Sequence[FigureInput]) -> list[dict[str, Any]
         title, caption = FIGURE_TEXT.get(fig.key, (fig.key.replace("_", " "), ""))
         out.append({"key": fig.key, "number": n, "id": f"fig-{fig.key.replace('_', '-')}",
                     "title": title, "caption": caption.format(**values),
-                    "svg": Markup(fig.svg)})
+                    "svg": Markup(fig.svg), "src": None})
     return out
 
 
@@ -583,7 +610,6 @@ def _audit(result: Any, provisions: Sequence[ProvisionInfo],
     return {
         "vbicheck_version": __version__,
         "case_file": PurePath(c.source).name if c.source else NA,
-        "case_source": c.source or NA,
         "sha256": c.sha256,
         "seed": str(seed) if seed is not None else
         "none (the spectral method uses no random numbers)",
@@ -618,6 +644,7 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
     loads = list(result.statics.axle_loads)
     n_axles = len(loads)
     summaries = _code_summaries(result, provisions)
+    checks = _checks(result, provisions)
     exceeded = [s for s in summaries if s["verdict"] == "exceeded"]
     bridge_line = (f"simply supported, span {general(c.bridge.span, 4)} m, "
                    f"f1 = {fixed(result.bridge_frequencies[0], 2)} Hz, "
@@ -657,7 +684,8 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
         "derived": _derived(result, properties),
         "results": _results(result),
         "figures": _figures(result, figures),
-        "checks": _checks(result, provisions),
+        "checks": checks,
+        "check_groups": _check_groups(checks),
         "method": {
             "peak_factor": general(c.settings.peak_factor, 3),
             "band": f"{general(c.roughness.band[0], 4)}–{general(c.roughness.band[1], 4)}",

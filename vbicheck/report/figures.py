@@ -57,7 +57,7 @@ STYLE: dict[str, Any] = {
     "lines.linewidth": 1.3,
     "lines.markersize": 4.5,
     "legend.frameon": False,
-    "svg.fonttype": "path",
+    "svg.fonttype": "none",
     "svg.hashsalt": HASHSALT,
     "svg.image_inline": True,
     "path.simplify": True,
@@ -75,6 +75,8 @@ LINESTYLES = ("-", "--", "-.", ":")
 
 #: Default size of a report figure (inches): fits the 17 cm text width of an A4 page.
 REPORT_SIZE = (6.3, 2.9)
+#: Most points drawn per history line (the extremes are always kept).
+MAX_POINTS = 500
 
 
 @contextmanager
@@ -87,8 +89,45 @@ def _style() -> Iterator[None]:
 
 
 def _new_figure(size: tuple[float, float] = REPORT_SIZE) -> Figure:
-    fig = Figure(figsize=size, layout="constrained")
-    return fig
+    """A figure with a fixed layout (margins set by :func:`_frame`; faster than a layout
+    engine and the same on every machine)."""
+    return Figure(figsize=size, layout=None)
+
+
+#: Width of one legend character and the legend's fixed part (inches, 7.5 pt DejaVu Sans).
+_LEGEND_CHAR = 0.058
+_LEGEND_PAD = 0.55
+
+
+def _legend_width(labels: Sequence[str], title: str = "") -> float:
+    longest = max([len(str(t)) for t in labels] + [len(title) - 3, 6])
+    return min(2.6, _LEGEND_PAD + _LEGEND_CHAR * longest)
+
+
+def _frame(fig: Figure, *, legend: Sequence[str] | None = None, legend_title: str = "",
+           titles: bool = False, xlabel_rows: int = 1) -> float:
+    """Set the figure margins in inches (room for tick labels, axis labels, panel titles and
+    a legend column on the right); returns the right edge of the axes (figure fraction)."""
+    w, h = fig.get_size_inches()
+    right_in = 0.12 + (_legend_width(legend, legend_title) if legend is not None else 0.0)
+    rows = max(1, len({ax.get_subplotspec().rowspan.start for ax in fig.axes
+                       if ax.get_subplotspec() is not None}))
+    top_in = 0.30 if titles else 0.12
+    bottom_in = 0.20 + 0.22 * xlabel_rows
+    gap_in = (0.30 if titles else 0.08) + 0.22 * xlabel_rows
+    fig.subplots_adjust(left=0.70 / w, right=1.0 - right_in / w, bottom=bottom_in / h,
+                        top=1.0 - top_in / h, wspace=0.10,
+                        hspace=(gap_in / ((h - top_in - bottom_in) / rows)) if rows > 1 else 0.2)
+    return 1.0 - right_in / w
+
+
+def _side_legend(fig: Figure, handles: Sequence[Any], labels: Sequence[str], right: float,
+                 title: str = "", *, center: bool = False) -> None:
+    """The legend in the column right of the axes (never over the data)."""
+    y = 0.5 if center else fig.subplotpars.top
+    fig.legend(handles, labels, title=title or None, loc="center left" if center else "upper left",
+               bbox_to_anchor=(right + 0.04 / fig.get_size_inches()[0], y),
+               bbox_transform=fig.transFigure, borderaxespad=0.0)
 
 
 # ---------------------------------------------------------------------------
@@ -131,8 +170,13 @@ def sweep_figure(frame: pd.DataFrame, x: str, y: str, group: str, *, xlabel: str
         ax.set_ylabel(ylabel)
         if title:
             ax.set_title(title)
-        if len(groups) > 1 or str(groups[0]) != "":
-            ax.legend(title=str(group), loc="best", ncols=1 if len(groups) <= 6 else 2)
+        labels = [str(g) for g in groups]
+        show = len(groups) > 1 or labels[0] != ""
+        right = _frame(fig, legend=labels if show else None, legend_title=str(group),
+                       titles=bool(title))
+        if show:
+            handles, texts = ax.get_legend_handles_labels()
+            _side_legend(fig, handles, texts, right, str(group))
     return fig
 
 
@@ -205,6 +249,19 @@ def _sigma(variance_row: np.ndarray, coefficient: float) -> np.ndarray:
     return np.sqrt(np.clip(variance_row, 0.0, None) * coefficient)
 
 
+def _thin(n: int, *series: np.ndarray) -> np.ndarray:
+    """Indices of at most about :data:`MAX_POINTS` samples out of ``n``, evenly spread, plus
+    the largest and smallest sample of each series, so that no plotted extreme is lost."""
+    if n <= MAX_POINTS:
+        return np.arange(n)
+    keep = [np.unique(np.linspace(0, n - 1, MAX_POINTS).round().astype(int))]
+    for y in series:
+        y = np.asarray(y, dtype=float)
+        if y.size == n and np.isfinite(y).any():
+            keep.append(np.array([np.nanargmax(y), np.nanargmin(y)]))
+    return np.unique(np.concatenate(keep))
+
+
 def _random_surfaces(result: CaseResult) -> list[tuple[int, str, float]]:
     return [(k, s.label, s.coefficient) for k, s in enumerate(result.case.surfaces)
             if s.coefficient > 0]
@@ -232,12 +289,15 @@ def fig_deterministic_deflection(result: CaseResult) -> Figure:
         ax = fig.add_subplot()
         for k, v in enumerate(_speed_order(result)):
             cr = result.crossings[v]
-            ax.plot(cr.front / span, cr.deflection / dst, color=PALETTE[k % len(PALETTE)],
+            i = _thin(cr.time.size, cr.deflection)
+            ax.plot(cr.front[i] / span, cr.deflection[i] / dst, color=PALETTE[k % len(PALETTE)],
                     linestyle=LINESTYLES[k % len(LINESTYLES)], label=f"{v:g} m/s")
         ax.axhline(1.0, color="#777777", linewidth=0.7, linestyle=":")
         ax.set_xlabel("front-axle position x / L [-]")
         ax.set_ylabel("deflection / δst [-]")
-        ax.legend(title="speed", loc="best")
+        handles, labels = ax.get_legend_handles_labels()
+        right = _frame(fig, legend=labels, legend_title="speed")
+        _side_legend(fig, handles, labels, right, "speed")
     return fig
 
 
@@ -259,8 +319,9 @@ def fig_rms_deflection(result: CaseResult) -> Figure | None:
         for i, v in enumerate(speeds):
             ax = axes[i // cols][i % cols]
             cr = result.crossings[v]
+            idx = _thin(cr.time.size, cr.variance[0])
             for k, label, sd in rough:
-                ax.plot(cr.front / span, _sigma(cr.variance[0], sd) / dst,
+                ax.plot(cr.front[idx] / span, _sigma(cr.variance[0][idx], sd) / dst,
                         color=PALETTE[k % len(PALETTE)], label=label)
             ax.set_title(f"{v:g} m/s")
             ax.set_xlabel("x / L [-]")
@@ -269,39 +330,45 @@ def fig_rms_deflection(result: CaseResult) -> Figure | None:
         for j in range(n, rows * cols):
             axes[j // cols][j % cols].set_visible(False)
         handles, labels = axes[0][0].get_legend_handles_labels()
-        fig.legend(handles, labels, title="surface", loc="outside right center")
+        right = _frame(fig, legend=labels, legend_title="surface", titles=True)
+        _side_legend(fig, handles, labels, right, "surface", center=True)
     return fig
 
 
 def fig_axle_forces(result: CaseResult) -> Figure:
-    """Axle forces / static load, deterministic ± peak_factor·σ, at the highest speed on the
-    roughest surface; one panel per axle."""
+    """Axle forces / static load along the crossing at the highest speed: the deterministic
+    force and the bounds deterministic ± peak_factor·σ for every rough surface; one panel
+    per axle."""
     span = result.case.bridge.span
     v = _speed_order(result)[-1]
     cr = result.crossings[v]
     kappa = result.case.settings.peak_factor
-    gov = _governing_surface(result)
+    rough = _random_surfaces(result)
     offsets = result.case.vehicle.axle_offsets
     with _style():
         na = cr.n_axles
         cols = min(na, 2)
         rows = math.ceil(na / cols)
-        fig = _new_figure((REPORT_SIZE[0], 2.3 * rows + 0.3))
+        fig = _new_figure((REPORT_SIZE[0], 2.4 * rows + 0.3))
         axes = fig.subplots(rows, cols, squeeze=False, sharey=True)
         for j in range(na):
             ax = axes[j // cols][j % cols]
             p0 = result.statics.axle_loads[j]
             on = cr.on_span[j]
-            xa = (cr.front - offsets[j]) / span
-            det = np.where(on, cr.axle_forces[j] / p0, np.nan)
-            ax.plot(xa, det, color=PALETTE[0], label="deterministic")
-            if gov is not None:
-                sig = np.where(on, _sigma(cr.variance[2 + j], gov[1]) / p0, np.nan)
-                ax.fill_between(xa, det - kappa * sig, det + kappa * sig, color=PALETTE[0],
-                                alpha=0.18, linewidth=0,
-                                label=f"± {kappa:g}σ ({gov[0]})")
-                ax.plot(xa, det + kappa * sig, color=PALETTE[1], linewidth=0.9,
-                        label=f"+ {kappa:g}σ")
+            det_full = np.where(on, cr.axle_forces[j], np.nan)
+            sig_max = (_sigma(cr.variance[2 + j], max(sd for _, _, sd in rough))
+                       if rough else np.zeros_like(det_full))
+            idx = _thin(cr.time.size, det_full + kappa * sig_max, det_full - kappa * sig_max,
+                        det_full)
+            xa = (cr.front[idx] - offsets[j]) / span
+            det = det_full[idx] / p0
+            for k, label, sd in rough:
+                sig = _sigma(cr.variance[2 + j][idx], sd) / p0
+                color = PALETTE[k % len(PALETTE)]
+                ax.plot(xa, det + kappa * sig, color=color, linewidth=1.0,
+                        label=f"± {kappa:g}σ, {label}")
+                ax.plot(xa, det - kappa * sig, color=color, linewidth=0.8, linestyle="--")
+            ax.plot(xa, det, color="#000000", linewidth=1.5, label="deterministic")
             ax.axhline(1.0, color="#777777", linewidth=0.7, linestyle=":")
             ax.set_title(f"axle {j + 1}" + (" (front)" if j == 0 and na > 1 else ""))
             ax.set_xlabel("axle position on the span / L [-]")
@@ -310,7 +377,12 @@ def fig_axle_forces(result: CaseResult) -> Figure:
                 ax.set_ylabel("axle force / static [-]")
         for j in range(na, rows * cols):
             axes[j // cols][j % cols].set_visible(False)
-        axes[0][0].legend(loc="best")
+        handles, labels = axes[0][0].get_legend_handles_labels()
+        order = [labels.index("deterministic")] + [i for i, lab in enumerate(labels)
+                                                   if lab != "deterministic"]
+        labels = [labels[i] for i in order]
+        right = _frame(fig, legend=labels, titles=True)
+        _side_legend(fig, [handles[i] for i in order], labels, right, center=True)
     return fig
 
 
@@ -338,21 +410,41 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[tuple[str, np.ndarr
     """
     f1 = result.bridge_frequencies[0]
     with _style():
-        fig = _new_figure((REPORT_SIZE[0], 3.1))
+        fig = _new_figure((REPORT_SIZE[0], 3.3))
         ax = fig.add_subplot()
         for k, (label, f, a) in enumerate(curves):
             ax.plot(f, a, color=PALETTE[k % len(PALETTE)],
                     linestyle=LINESTYLES[k % len(LINESTYLES)], linewidth=1.6, label=label)
         surfaces = list(dict.fromkeys(r.surface for r in result.rows))
-        for k, s in enumerate(surfaces):
-            daf = max(r.daf for r in result.rows if r.surface == s)
+        points = [(max(r.daf for r in result.rows if r.surface == name), name)
+                  for name in surfaces]
+        for k, (daf, name) in enumerate(points):
             ax.plot([f1], [daf], linestyle="none", marker=MARKERS[k % len(MARKERS)],
                     color="#222222", markerfacecolor="white" if k % 2 else "#222222",
-                    markersize=5.5, label=f"this bridge, {s}")
+                    markersize=5.0, label="this bridge" if k == 0 else None, zorder=5)
         ax.axvline(f1, color="#999999", linewidth=0.7, linestyle=":")
         ax.set_xlabel("bridge fundamental frequency f1 [Hz]")
         ax.set_ylabel("DAF [-]")
-        ax.legend(loc="outside right upper")
+        # class names beside the markers, nudged apart so that close DAFs stay legible
+        lo, hi = ax.get_ylim()
+        gap = 0.055 * (hi - lo)
+        placed: list[float] = []
+        for daf, name in sorted(points):
+            y = max([daf] + [p + gap for p in placed[-1:]])
+            placed.append(y)
+            ax.annotate(f"{name} {daf:.2f}", xy=(f1, y), xytext=(6, 0),
+                        textcoords="offset points", fontsize=6.8, color="#222222",
+                        ha="left", va="center", annotation_clip=False)
+        top = max(placed[-1] + gap, hi) if placed else hi
+        ax.set_ylim(lo, top)
+        handles, labels = ax.get_legend_handles_labels()
+        ncols = min(len(labels), 4)
+        legend_rows = math.ceil(len(labels) / ncols) if labels else 0
+        _frame(fig, xlabel_rows=1 + legend_rows)
+        if labels:
+            fig.legend(handles, labels, loc="lower center", ncols=ncols,
+                       bbox_to_anchor=(0.5, 0.01), bbox_transform=fig.transFigure,
+                       borderaxespad=0.0)
     return fig
 
 

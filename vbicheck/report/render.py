@@ -236,6 +236,23 @@ def render_pdf(html: str, *, fetcher: RestrictedFetcher | None = None) -> PdfRes
                      warnings=tuple(handler.messages))
 
 
+def pdf_html(context: Mapping[str, Any]) -> tuple[str, RestrictedFetcher]:
+    """The report HTML for WeasyPrint and the fetcher that serves its figures.
+
+    In the PDF the figures are ``<img>`` elements whose SVG the fetcher serves
+    from memory (``vbicheck-resource:figure-N.svg``): WeasyPrint draws an SVG
+    image several times faster than the same SVG inlined into the HTML tree.
+    Nothing else is served.
+    """
+    fetcher = RestrictedFetcher()
+    figures = []
+    for fig in context.get("figures", []):
+        url = fetcher.register(f"figure-{fig['number']}.svg", str(fig["svg"]).encode("utf-8"),
+                               "image/svg+xml")
+        figures.append({**fig, "src": url})
+    return render_template(REPORT_TEMPLATE, {**context, "figures": figures}), fetcher
+
+
 def write_bytes(path: str | Path, data: bytes) -> Path:
     """Write a report file; one-line error when the folder is missing or not writable."""
     p = Path(path)
