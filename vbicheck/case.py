@@ -756,7 +756,7 @@ def _step_count(bridge: Bridge, vehicle: Vehicle, speed: float, dt: float) -> in
     events = np.unique(np.concatenate([[0.0], offsets, offsets + bridge.span]) / speed)
     gaps = np.diff(events)
     approx = float(np.sum(np.maximum(1.0, np.ceil(gaps / dt - 1e-9))))
-    if approx < 2e6:  # cheap: count the real grid
+    if approx < 2e5:  # cheap: count the real grid
         return int(time_grid(bridge, vehicle, speed, dt).size - 1)
     return int(approx)
 

@@ -1,9 +1,233 @@
-"""(placeholder, being written)"""
+"""``vbicheck review`` (batch review of submissions) and ``vbicheck sweep`` (parametric study).
+
+Thin: the work is :func:`vbicheck.batch.review` and :func:`vbicheck.batch.sweep`;
+this module parses options, shows progress on a terminal and formats the
+result objects. Results go to stdout, diagnostics to stderr.
+"""
 
 from __future__ import annotations
 
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Annotated, Any
+
 import typer
+
+from . import output
+
+_WORKERS_HELP = "Local worker processes (1 = in this process)."
+_SCHEDULER_HELP = ("Run on a Dask distributed scheduler at this address (tcp://host:8786); "
+                   "needs the extra vbicheck[dask].")
+
+
+@contextmanager
+def progress_bar(quiet: bool, label: str) -> Iterator[Any]:
+    """A ``progress(stage, done, total)`` callback drawing a bar on stderr, or None when
+    not on a terminal, under CI or with --quiet."""
+    if not output.show_progress(quiet):
+        yield None
+        return
+    state: dict[str, Any] = {}
+
+    def update(stage: str, done: int, total: int) -> None:
+        bar = state.get("bar")
+        if bar is None:
+            bar = typer.progressbar(length=max(total, 1), label=label, file=sys.stderr,
+                                    show_eta=True, show_pos=True)
+            bar.__enter__()
+            state["bar"] = bar
+        step = done - bar.pos
+        if step > 0:
+            bar.update(step)
+
+    try:
+        yield update
+    finally:
+        if "bar" in state:
+            state["bar"].__exit__(None, None, None)
+
+
+def _write(path: Path, text: str, option: str) -> None:
+    from ..errors import InputError
+
+    try:
+        path.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"{option} {path}: cannot write the file ({exc.strerror})") from None
+
+
+def _review_table(result) -> str:
+    rows = []
+    for o in result.outcomes:
+        g = o.governing
+        daf = g.daf if g else o.max_daf
+        rows.append([o.name, o.verdict.upper() if o.verdict != "pass" else "pass",
+                     "-" if daf is None else f"{daf:.3f}",
+                     f"{g.code} @ {g.speed:g} m/s, {g.surface}" if g else "-",
+                     "-" if g is None else f"{g.margin:+.3f}"])
+    return output.table(["submission", "verdict", "governing DAF", "governing check",
+                         "margin"], rows)
+
+
+def _sweep_table(result) -> str:
+    f = result.frame
+    surfaces = list(dict.fromkeys(f["surface"]))
+    multi_axle = result.case.vehicle.n_axles > 1
+    headers = ["span m"] + (["S m"] if multi_axle else []) + ["f1 Hz", "speed m/s"] + \
+        [f"DAF {s}" for s in surfaces]
+    rows = []
+    for (span, spacing, speed), g in f.groupby(["span", "axle_spacing", "speed"], sort=False):
+        by = dict(zip(g["surface"], g["daf"], strict=True))
+        rows.append([f"{span:g}"] + ([f"{spacing:g}"] if multi_axle else [])
+                    + [f"{g['f1'].iloc[0]:.2f}", f"{speed:g}"]
+                    + [f"{by[s]:.3f}" for s in surfaces])
+    return output.table(headers, rows)
+
+
+# Options (type aliases keep the command signatures readable)
+Paths = Annotated[list[Path], typer.Argument(
+    help="Case files, or folders of *.toml case files (searched recursively).")]
+Junit = Annotated[Path | None, typer.Option(
+    "--junit", help="Write a JUnit XML report (one test case per submission).")]
+Summary = Annotated[Path | None, typer.Option(
+    "--summary", help="Write a CSV with one row per submission.")]
+Reports = Annotated[Path | None, typer.Option(
+    "--reports", help="Write an HTML (and, with WeasyPrint, a PDF) report per submission "
+                      "into this folder, named from the submission.")]
+JsonOut = Annotated[str | None, typer.Option(
+    "--json", help="Write the results as JSON to FILE, or - for stdout (then no table).")]
+Workers = Annotated[int, typer.Option("--workers", "-j", min=1, max=256, help=_WORKERS_HELP)]
+Scheduler = Annotated[str | None, typer.Option("--scheduler", help=_SCHEDULER_HELP)]
+CodesDir = Annotated[list[Path] | None, typer.Option(
+    "--codes-dir", help="Extra folder of provision files.")]
+Date = Annotated[str | None, typer.Option(help="Date printed in the reports (YYYY-MM-DD).")]
+Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="No progress or diagnostics.")]
+CaseArg = Annotated[Path, typer.Argument(help="Case file (TOML).")]
+Speeds = Annotated[str | None, typer.Option(
+    "--speeds", help="Speeds A:B:STEP (B included) or v1,v2,... [m/s]; default: the case's.")]
+Spans = Annotated[str | None, typer.Option(
+    "--spans", help="Spans L1,L2,... or A:B:STEP [m]; mass and EI are kept, so the bridge "
+                    "frequency changes (paper 5.2).")]
+Spacings = Annotated[str | None, typer.Option(
+    "--axle-spacings", help="Axle spacings S1,S2,... [m], half car only; the pitch inertia "
+                            "scales with S^2 so the vehicle frequencies stay (paper 5.3).")]
+Csv = Annotated[Path | None, typer.Option(
+    "--csv", help="Write the tidy table (one row per grid point x surface) as CSV.")]
+Figures = Annotated[Path | None, typer.Option(
+    "--figures", help="Write the paper's Section 5 figures into this folder.")]
+Format = Annotated[str, typer.Option("--format", help="Figure format: svg or png.")]
+FigureSurface = Annotated[str | None, typer.Option(
+    "--figure-surface", help="Surface of the span and axle-spacing figures (default: good).")]
 
 
 def register(app: typer.Typer) -> None:
-    """Add this module's commands to the main app."""
+    @app.command()
+    def review(
+        paths: Paths,
+        junit: Junit = None,
+        summary: Summary = None,
+        reports: Reports = None,
+        json_out: JsonOut = None,
+        workers: Workers = 1,
+        scheduler: Scheduler = None,
+        codes_dir: CodesDir = None,
+        date: Date = None,
+        quiet: Quiet = False,
+    ) -> None:
+        """Review submissions: one verdict per case file; one bad submission never stops
+        the others.
+
+        Exit status 0 when every submission passes, 1 when any fails or is invalid,
+        2 on bad usage (no case files, a broken --codes-dir, no scheduler).
+        """
+        from ..batch import review as run_review
+        from ..junit import write_junit
+
+        with progress_bar(quiet, "reviewing") as bar:
+            result = run_review(paths, codes_dirs=tuple(codes_dir or ()), reports_dir=reports,
+                                date=date, workers=workers, scheduler=scheduler, progress=bar)
+        if junit is not None:
+            write_junit(result, junit)
+        if summary is not None:
+            _write(summary, result.summary_frame().to_csv(index=False), "--summary")
+        if json_out is not None:
+            output.write_json(result.to_json_dict(), json_out)
+        if json_out != "-":
+            typer.echo(_review_table(result))
+            details = [o for o in result.outcomes if o.verdict != "pass"]
+            if details:
+                typer.echo("")
+                for o in details:
+                    text = o.message if o.message.startswith(o.name) else f"{o.name}: {o.message}"
+                    typer.echo(f"{o.verdict}: {text}")
+            typer.echo(f"\n{len(result.outcomes)} submission(s): {result.count('pass')} passed, "
+                       f"{result.count('fail')} failed, {result.count('invalid')} invalid")
+        for o in result.outcomes:
+            if o.traceback:  # a bug in vbicheck: keep the evidence, on stderr
+                typer.echo(f"internal error reviewing {o.name}:\n{o.traceback}", err=True)
+            for w in o.warnings:
+                output.info(f"warning: {o.name}: {w}", quiet)
+        where = f"on {scheduler}" if scheduler else f"with {workers} worker(s)"
+        output.info(f"reviewed {len(result.outcomes)} submission(s) in {result.seconds:.1f} s "
+                    f"{where} ({result.throughput:.0f} per minute)", quiet)
+        for p in (junit, summary):
+            if p is not None:
+                output.info(f"wrote {p}", quiet)
+        if reports is not None:
+            output.info(f"wrote the reports into {reports}", quiet)
+        raise typer.Exit(result.exit_code)
+
+    @app.command()
+    def sweep(
+        case: CaseArg,
+        speeds: Speeds = None,
+        spans: Spans = None,
+        axle_spacings: Spacings = None,
+        csv: Csv = None,
+        figures: Figures = None,
+        fmt: Format = "svg",
+        figure_surface: FigureSurface = None,
+        json_out: JsonOut = None,
+        workers: Workers = 1,
+        scheduler: Scheduler = None,
+        quiet: Quiet = False,
+    ) -> None:
+        """Parametric study over speed, span and axle spacing (the paper's Section 5):
+        DAF, DLC and maxima for every grid point and surface class.
+
+        Exit status 0, or 2 on bad input.
+        """
+        from ..batch import MAX_GRID_POINTS, parse_values, write_sweep_figures
+        from ..batch import sweep as run_sweep
+        from ..case import MAX_AXLE_SPACING, MAX_SPAN, load_case
+        from ..errors import InputError
+
+        if fmt not in ("svg", "png"):
+            raise InputError(f"--format: {fmt!r}: use svg or png")
+        c = load_case(case, codes_dirs=None)  # the sweep checks no provisions
+        v = parse_values(speeds, "--speeds", unit="m/s", upper=150.0) if speeds else c.speeds
+        L = parse_values(spans, "--spans", unit="m", upper=MAX_SPAN,
+                         limit=MAX_GRID_POINTS) if spans else None
+        S = parse_values(axle_spacings, "--axle-spacings", unit="m", upper=MAX_AXLE_SPACING,
+                         limit=MAX_GRID_POINTS) if axle_spacings else None
+        with progress_bar(quiet, "sweeping") as bar:
+            result = run_sweep(c, v, L, S, workers=workers, scheduler=scheduler, progress=bar)
+        if csv is not None:
+            _write(csv, result.frame.to_csv(index=False), "--csv")
+        written = []
+        if figures is not None:
+            written = write_sweep_figures(result, figures, fmt, figure_surface)
+        if json_out is not None:
+            output.write_json(result.to_json_dict(), json_out)
+        if json_out != "-":
+            typer.echo(c.title or str(case))
+            typer.echo(_sweep_table(result))
+        output.info(f"{len(result.frame)} rows ({len(result.spans)} span(s) x "
+                    f"{len(result.axle_spacings)} axle spacing(s) x {len(result.speeds)} "
+                    f"speed(s) x {result.frame['surface'].nunique()} surface(s)) in "
+                    f"{result.seconds:.1f} s", quiet)
+        for p in [csv, *written]:
+            if p is not None:
+                output.info(f"wrote {p}", quiet)

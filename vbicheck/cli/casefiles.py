@@ -1,9 +1,147 @@
-"""(placeholder, being written)"""
+"""``vbicheck init`` (a commented template case) and ``vbicheck schema`` (the JSON Schema)."""
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+from typing import Annotated
+
 import typer
+
+_HEAD = '''\
+# vbicheck case file ({model}). Units are SI unless a key's name says otherwise.
+# Check it before you submit:  vbicheck info case.toml   (frequencies, static loads)
+# Run it:                      vbicheck run case.toml
+# The JSON Schema of this format: vbicheck schema
+title = "{title}"
+
+[bridge]                       # simply supported beam
+span = 40.0                    # m
+mass_per_length = 12000.0      # kg/m
+flexural_rigidity = 1.275e11   # EI in N m^2 (127500 MN m^2): f1 = 3.2 Hz with the above
+damping_ratio = 0.02           # of critical, every mode (or one value per mode)
+# modes = 5                    # bending modes; default: chosen from the frequencies in play
+
+'''
+
+_VEHICLES = {
+    "half-car": '''\
+[vehicle]                      # two-axle half car, 4 DOF (the paper's Fig. 1, Table 2)
+model = "half-car"
+body_mass = 36000.0            # kg
+pitch_inertia = 144000.0       # kg m^2
+axle_spacing = 2.0             # m
+cg_position = 0.5              # centre of mass behind the front axle / axle_spacing
+axle_masses = [2000.0, 2000.0]           # kg, front then rear
+suspension_stiffness = [9.0e6, 9.0e6]    # N/m
+suspension_damping = [7.2e4, 7.2e4]      # N s/m
+tyre_stiffness = [3.6e7, 3.6e7]          # N/m
+tyre_damping = [7.2e4, 7.2e4]            # N s/m
+''',
+    "quarter-car": '''\
+[vehicle]                      # quarter car, 2 DOF: body on a suspension, axle on a tyre
+model = "quarter-car"
+body_mass = 36000.0            # kg
+axle_mass = 4000.0             # kg
+suspension_stiffness = 1.8e7   # N/m
+suspension_damping = 1.44e5    # N s/m
+tyre_stiffness = 7.2e7         # N/m
+tyre_damping = 1.44e5          # N s/m
+''',
+    "sprung-mass": '''\
+[vehicle]                      # one mass on one spring-damper standing on the surface
+model = "sprung-mass"
+mass = 40000.0                 # kg (392 kN)
+stiffness = 1.42e7             # N/m (about 3 Hz)
+damping = 4.8e4                # N s/m (about 10 % of critical)
+''',
+}
+
+_TAIL = '''
+[surface]                      # road roughness, one-sided PSD G = Sd (Omega / 1 rad/m)^-waviness
+classes = ["smooth", "very-good", "good", "average", "poor"]
+# the paper's Table 1 classes as above, or ISO 8608 "iso-A" ... "iso-H"; or explicit values:
+# roughness_coefficients = [2.0e-6]     # Sd in m^3 (= m^2 / (rad/m))
+class_value = "upper"          # which value of a class band: "upper" (paper), "mean", "lower"
+band = [0.06, 18.0]            # rad/m, low < high
+waviness = 2.0
+
+[analysis]
+speeds = [15.0, 25.0, 35.0]    # m/s (or speeds_kmh = [54.0, 90.0, 126.0])
+peak_factor = 1.0              # DAF = max(|deterministic| + peak_factor * sigma) / static
+axle_roughness = "same-track"  # "same-track" (rear axle follows the front) | "independent" (paper)
+start = "stationary"           # "stationary" | "rest" (paper: from rest approach_length before)
+approach_length = 40.0         # m, used with start = "rest"
+
+[check]
+codes = ["aashto-lrfd", "as5100.2", "sia160"]   # provision ids: vbicheck codes list
+effect = "deflection"          # DAF compared: "deflection" (paper) | "moment" | "both"
+'''
+
+_TITLES = {"half-car": "Half car on a 40 m simply supported bridge",
+           "quarter-car": "Quarter car on a 40 m simply supported bridge",
+           "sprung-mass": "Sprung mass on a 40 m simply supported bridge"}
+
+
+def template(vehicle: str = "half-car") -> str:
+    """The commented template case for a vehicle model."""
+    from ..case import VEHICLE_MODELS
+    from ..errors import InputError
+
+    if vehicle not in _VEHICLES:
+        raise InputError(f"--vehicle: {vehicle!r}: not a vehicle model; use one of "
+                         f"{', '.join(VEHICLE_MODELS)}")
+    return (_HEAD.format(model=vehicle, title=_TITLES[vehicle]) + _VEHICLES[vehicle] + _TAIL)
+
+
+Vehicle = Annotated[str, typer.Option(
+    "--vehicle", help="Vehicle model: half-car, quarter-car or sprung-mass.")]
+TemplateOut = Annotated[Path | None, typer.Option(
+    "--output", "-o", help="Write the template here (default: stdout).")]
+Force = Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")]
+SchemaOut = Annotated[Path | None, typer.Option(
+    "--output", "-o", help="Write the schema here (default: stdout).")]
 
 
 def register(app: typer.Typer) -> None:
-    """Add this module's commands to the main app."""
+    @app.command()
+    def init(
+        vehicle: Vehicle = "half-car",
+        output_file: TemplateOut = None,
+        force: Force = False,
+    ) -> None:
+        """Write a commented template case file that loads and runs as it is."""
+        from ..errors import InputError
+
+        text = template(vehicle)
+        if output_file is None:
+            typer.echo(text, nl=False)
+            return
+        if output_file.exists() and not force:
+            raise InputError(f"--output {output_file}: the file exists; choose another name "
+                             "or add --force")
+        try:
+            output_file.write_text(text, encoding="utf-8")
+        except OSError as exc:
+            raise InputError(f"--output {output_file}: cannot write the file "
+                             f"({exc.strerror})") from None
+        typer.echo(f"wrote {output_file} ({vehicle}); check it with `vbicheck info "
+                   f"{output_file}`", err=True)
+
+    @app.command()
+    def schema(
+        output_file: SchemaOut = None,
+    ) -> None:
+        """Print the JSON Schema of case files (validate a submission before submitting)."""
+        from ..case import json_schema
+        from ..errors import InputError
+
+        text = json.dumps(json_schema(), indent=2, ensure_ascii=False) + "\n"
+        if output_file is None:
+            typer.echo(text, nl=False)
+            return
+        try:
+            output_file.write_text(text, encoding="utf-8")
+        except OSError as exc:
+            raise InputError(f"--output {output_file}: cannot write the file "
+                             f"({exc.strerror})") from None
