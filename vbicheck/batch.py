@@ -116,6 +116,23 @@ def run_many(fn: Callable[[T], R], items: Sequence[T], *, workers: int = 1,
     return results
 
 
+def _probe(address: str, timeout: float = 5.0) -> None:
+    """Fail fast (rather than after Dask's connect timeout) when nothing listens at a
+    tcp:// address."""
+    import socket
+
+    m = re.match(r"^(?:tcp://)?\[?([^\[\]/]+?)\]?:(\d+)/?$", address.strip())
+    if not m or address.strip().startswith(("inproc://", "tls://", "ucx://", "ws://", "wss://")):
+        return
+    try:
+        with socket.create_connection((m.group(1), int(m.group(2))), timeout=timeout):
+            pass
+    except OSError as exc:
+        raise InputError(f"--scheduler {address}: cannot connect to a Dask scheduler "
+                         f"({exc.strerror or exc}); check the address or start one with "
+                         "`dask scheduler`") from None
+
+
 def _run_dask(fn: Callable[[T], R], items: list[T], address: str, progress: Progress | None,
               stage: str) -> list[R]:
     try:
@@ -127,6 +144,7 @@ def _run_dask(fn: Callable[[T], R], items: list[T], address: str, progress: Prog
     if not isinstance(address, str) or not address.strip():
         raise InputError(f"--scheduler: {address!r}: give the scheduler address, e.g. "
                          "tcp://10.0.0.5:8786")
+    _probe(address)
     try:
         client = Client(address, timeout=20, set_as_default=False)
     except (OSError, TimeoutError, ValueError) as exc:

@@ -1,0 +1,86 @@
+"""``vbicheck init`` writes a commented template that loads and runs; ``vbicheck schema``
+prints the JSON Schema of case files."""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from vbicheck.case import VEHICLE_MODELS, json_schema, load_case
+from vbicheck.cli import app
+
+ROOT = Path(__file__).resolve().parents[1]
+runner = CliRunner()
+
+
+@pytest.mark.parametrize("model", VEHICLE_MODELS)
+def test_init_writes_a_commented_template_that_loads(model, tmp_path):
+    target = tmp_path / "case.toml"
+    res = runner.invoke(app, ["init", "--vehicle", model, "--output", str(target)])
+    assert res.exit_code == 0, res.output
+    text = target.read_text(encoding="utf-8")
+    assert text.count("#") > 20  # commented
+    assert f'model = "{model}"' in text
+    case = load_case(target)
+    assert case.vehicle.model == model
+    assert [s.label for s in case.surfaces] == ["smooth", "very-good", "good", "average", "poor"]
+    info = runner.invoke(app, ["info", str(target)])
+    assert info.exit_code == 0, info.output
+
+
+def test_init_template_runs(tmp_path):
+    target = tmp_path / "case.toml"
+    assert runner.invoke(app, ["init", "-o", str(target)]).exit_code == 0
+    res = runner.invoke(app, ["run", str(target), "-q"])
+    assert res.exit_code in (0, 1), res.output  # a verdict, not bad input
+    assert "verdict:" in res.stdout
+
+
+def test_init_to_stdout_and_no_overwrite(tmp_path):
+    res = runner.invoke(app, ["init", "--vehicle", "quarter-car"])
+    assert res.exit_code == 0
+    assert tomllib.loads(res.stdout)["vehicle"]["model"] == "quarter-car"
+    target = tmp_path / "case.toml"
+    target.write_text("mine", encoding="utf-8")
+    res = runner.invoke(app, ["init", "-o", str(target)])
+    assert res.exit_code == 2 and "the file exists" in res.stderr
+    assert target.read_text(encoding="utf-8") == "mine"
+    assert runner.invoke(app, ["init", "-o", str(target), "--force"]).exit_code == 0
+    assert load_case(target).vehicle.model == "half-car"
+
+
+def test_init_unknown_vehicle_is_a_clean_error():
+    res = runner.invoke(app, ["init", "--vehicle", "full-car"])
+    assert res.exit_code == 2
+    assert res.stderr == ("error: --vehicle: 'full-car': not a vehicle model; use one of "
+                          "sprung-mass, quarter-car, half-car\n")
+
+
+def test_schema_prints_the_json_schema(tmp_path):
+    res = runner.invoke(app, ["schema"])
+    assert res.exit_code == 0
+    schema = json.loads(res.stdout)
+    assert schema == json.loads(json.dumps(json_schema()))
+    assert schema["title"] == "vbicheck case file"
+    assert set(schema["properties"]) == {"title", "bridge", "vehicle", "surface", "analysis",
+                                         "check"}
+    bridge = schema["$defs"]["BridgeModel"]
+    assert bridge["additionalProperties"] is False
+    assert {"span", "mass_per_length", "flexural_rigidity"} <= set(bridge["required"])
+    assert runner.invoke(app, ["schema", "-o", str(tmp_path / "s.json")]).exit_code == 0
+    assert json.loads((tmp_path / "s.json").read_text(encoding="utf-8")) == schema
+
+
+def test_schema_accepts_the_examples_and_rejects_a_typo():
+    jsonschema = pytest.importorskip("jsonschema")
+    schema = json_schema()
+    for f in sorted((ROOT / "examples").glob("*.toml")):
+        jsonschema.validate(tomllib.loads(f.read_text(encoding="utf-8")), schema)
+    doc = tomllib.loads((ROOT / "examples" / "paper-example-2.toml").read_text(encoding="utf-8"))
+    doc["bridge"]["spam"] = 1
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(doc, schema)

@@ -1,0 +1,253 @@
+"""``vbicheck review``: one verdict per submission, JUnit/CSV/JSON, parallel and Dask runs.
+
+The submissions folder holds passing, failing and malformed case files (each of the
+good and failing ones analyses in well under a second).
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+from vbicheck import batch
+from vbicheck.batch import collect_submissions, review, safe_stem
+from vbicheck.cli import app
+from vbicheck.errors import InputError
+from vbicheck.junit import junit_xml
+
+CASES = Path(__file__).resolve().parent / "cases"
+MALFORMED = ("reversed-band.toml", "unknown-code.toml", "utf16.toml")
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def submissions(tmp_path_factory) -> Path:
+    """A folder as a reviewing authority receives it: good, failing and malformed files."""
+    root = tmp_path_factory.mktemp("submissions")
+    for kind in ("good", "failing"):
+        for f in (CASES / kind).glob("*.toml"):
+            shutil.copy(f, root / f"{kind}-{f.name}")
+    (root / "late").mkdir()
+    for name in MALFORMED:
+        shutil.copy(CASES / "malformed" / name, root / "late" / name)
+    return root
+
+
+def _statuses(xml_text: str) -> dict[str, str]:
+    root = ET.fromstring(xml_text)
+    out = {}
+    for tc in root.iter("testcase"):
+        kind = "passed"
+        if tc.find("failure") is not None:
+            kind = "failure"
+        elif tc.find("error") is not None:
+            kind = "error"
+        out[Path(tc.get("name")).name] = kind
+    return out
+
+
+@pytest.fixture(scope="module")
+def serial_run(submissions, tmp_path_factory):
+    out = tmp_path_factory.mktemp("serial")
+    res = runner.invoke(app, ["review", str(submissions), "--junit", str(out / "r.xml"),
+                              "--summary", str(out / "s.csv"), "--json", str(out / "r.json")])
+    return res, out
+
+
+def test_review_folder_gives_junit_summary_and_exit_1(serial_run, submissions):
+    res, out = serial_run
+    assert res.exit_code == 1, res.output
+    n_good = len(list((CASES / "good").glob("*.toml")))
+    n_fail = len(list((CASES / "failing").glob("*.toml")))
+    n = n_good + n_fail + len(MALFORMED)
+
+    # JUnit: one testcase per submission, the right status, counts on the suite
+    root = ET.parse(out / "r.xml").getroot()
+    suite = root.find("testsuite")
+    assert suite.get("tests") == str(n)
+    assert suite.get("failures") == str(n_fail) and suite.get("errors") == str(len(MALFORMED))
+    cases = list(suite.iter("testcase"))
+    assert len(cases) == n
+    statuses = _statuses((out / "r.xml").read_text(encoding="utf-8"))
+    assert sorted(k for k, v in statuses.items() if v == "passed") == sorted(
+        f"good-{f.name}" for f in (CASES / "good").glob("*.toml"))
+    assert sorted(k for k, v in statuses.items() if v == "error") == sorted(MALFORMED)
+    for tc in cases:
+        failure = tc.find("failure")
+        if failure is not None:  # which code, speed and surface, by how much
+            msg = failure.get("message")
+            assert " exceeded at " in msg and " m/s " in msg and " on '" in msg
+            assert "> allowance" in msg and " by " in msg and "%" in msg
+        error = tc.find("error")
+        if error is not None:  # the one-line reason naming the file and the field
+            msg = error.get("message")
+            assert "\n" not in msg and tc.get("name") in msg
+    band = next(tc for tc in cases if tc.get("name").endswith("reversed-band.toml"))
+    assert "surface.band" in band.find("error").get("message")
+
+    # summary CSV: one row per submission
+    frame = pd.read_csv(out / "s.csv")
+    assert len(frame) == n
+    assert list(frame.columns[:5]) == ["submission", "title", "verdict", "governing_daf",
+                                       "governing_check"]
+    by = dict(zip(frame["submission"].map(lambda s: Path(s).name), frame["verdict"],
+                  strict=True))
+    assert by == {k: {"passed": "pass", "failure": "fail", "error": "invalid"}[v]
+                  for k, v in statuses.items()}
+    reviewed = frame[frame["verdict"] != "invalid"]
+    assert reviewed["governing_daf"].between(1.0, 3.0).all()
+    assert reviewed["governing_check"].notna().all()
+    failing = frame[frame["verdict"] == "fail"]
+    assert (failing["governing_margin"] < 0).all()
+    assert (frame[frame["verdict"] == "pass"]["governing_margin"] >= 0).all()
+
+    # stdout: the table and the reasons; stderr: diagnostics only
+    assert "submission" in res.stdout and "invalid: " in res.stdout
+    assert "Traceback" not in res.output
+
+
+def _outputs(folder: Path) -> tuple[str, str, str]:
+    """JUnit without the timing attributes, CSV and JSON text."""
+    root = ET.parse(folder / "r.xml").getroot()
+    for el in root.iter():
+        el.attrib.pop("time", None)
+    return (ET.tostring(root, encoding="unicode"), (folder / "s.csv").read_text(),
+            (folder / "r.json").read_text())
+
+
+def test_two_workers_give_identical_results(serial_run, submissions, tmp_path):
+    res, out = serial_run
+    par = runner.invoke(app, ["review", str(submissions), "--workers", "2", "--junit",
+                              str(tmp_path / "r.xml"), "--summary", str(tmp_path / "s.csv"),
+                              "--json", str(tmp_path / "r.json")])
+    assert par.exit_code == 1, par.output
+    assert _outputs(tmp_path) == _outputs(out)
+
+
+def test_dask_local_cluster_gives_identical_results(serial_run, submissions, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    res, out = serial_run
+    with distributed.LocalCluster(processes=False, n_workers=1, threads_per_worker=2,
+                                  dashboard_address=None) as cluster:
+        dask = runner.invoke(app, ["review", str(submissions), "--scheduler",
+                                   cluster.scheduler_address, "--junit", str(tmp_path / "r.xml"),
+                                   "--summary", str(tmp_path / "s.csv"), "--json",
+                                   str(tmp_path / "r.json")])
+    assert dask.exit_code == 1, dask.output
+    assert _outputs(tmp_path) == _outputs(out)
+
+
+def test_json_on_stdout(submissions):
+    res = runner.invoke(app, ["review", str(submissions / "late"), "--json", "-"])
+    assert res.exit_code == 1
+    data = json.loads(res.stdout)
+    assert data["total"] == len(MALFORMED) and data["invalid"] == len(MALFORMED)
+    assert data["verdict"] == "fail"
+    assert all(s["verdict"] == "invalid" and s["message"] for s in data["submissions"])
+
+
+def test_all_pass_exits_0():
+    res = runner.invoke(app, ["review", str(CASES / "good"), "-q"])
+    assert res.exit_code == 0, res.output
+    assert res.stderr == ""
+
+
+def test_a_bug_in_one_submission_does_not_stop_the_others(monkeypatch, tmp_path):
+    import vbicheck.workflow as wf
+
+    real = wf.run_case
+
+    def flaky(case, **kw):
+        if "quarter" in case.source:
+            raise RuntimeError("boom")
+        return real(case, **kw)
+
+    monkeypatch.setattr(wf, "run_case", flaky)
+    result = review([CASES / "good"])
+    by = {Path(o.name).name: o for o in result.outcomes}
+    bug = by["bridge-b-quarter-car.toml"]
+    assert bug.verdict == "invalid" and "internal error (RuntimeError: boom)" in bug.message
+    assert "Traceback" in bug.traceback
+    assert by["bridge-a-very-good-surface.toml"].verdict == "pass"
+    assert result.exit_code == 1
+    assert 'type="RuntimeError"' in junit_xml(result)
+
+
+def test_reports_named_safely_from_the_submission(tmp_path):
+    src = CASES / "failing" / "bridge c (poor deck).toml"
+    res = runner.invoke(app, ["review", str(src), "--reports", str(tmp_path / "rep"),
+                              "--date", "2026-01-01", "-q"])
+    assert res.exit_code == 1, res.output
+    html = tmp_path / "rep" / "bridge-c-poor-deck.html"
+    assert html.exists() and "<html" in html.read_text(encoding="utf-8").lower()
+    names = {p.name for p in (tmp_path / "rep").iterdir()}
+    assert names <= {"bridge-c-poor-deck.html", "bridge-c-poor-deck.pdf"}
+
+
+def test_safe_stems_and_collection(tmp_path):
+    assert safe_stem("north/Bridge A (rev 2).toml") == "north-Bridge-A-rev-2"
+    assert safe_stem("../../etc/passwd") == "etc-passwd"
+    assert safe_stem("CON.toml") == "_CON"
+    assert safe_stem("???.toml") == "submission"
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    for d in ("a", "b"):
+        shutil.copy(CASES / "good" / "bridge-b-quarter-car.toml", tmp_path / d / "x.toml")
+    (tmp_path / ".hidden").mkdir()
+    (tmp_path / ".hidden" / "y.toml").write_text("")
+    subs = collect_submissions([tmp_path / "a" / "x.toml", tmp_path / "b" / "x.toml",
+                                tmp_path / "a", tmp_path / "missing.toml"])
+    assert [s.report_stem for s in subs] == ["x", "x-2", "missing"]  # duplicates once
+    assert [s.report_stem for s in collect_submissions([tmp_path])] == ["a-x", "b-x"]
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(InputError, match="no \\*.toml case files"):
+        collect_submissions([tmp_path / "empty"])
+
+
+def test_missing_file_is_an_invalid_submission_not_a_crash(tmp_path):
+    res = runner.invoke(app, ["review", str(CASES / "good"), str(tmp_path / "gone.toml")])
+    assert res.exit_code == 1
+    assert "gone.toml: no such file" in res.stdout
+
+
+def test_usage_errors_exit_2(tmp_path):
+    (tmp_path / "empty").mkdir()
+    res = runner.invoke(app, ["review", str(tmp_path / "empty")])
+    assert res.exit_code == 2 and res.stderr.startswith("error: ")
+    res = runner.invoke(app, ["review", str(CASES / "good"), "--codes-dir", str(tmp_path / "no")])
+    assert res.exit_code == 2 and "--codes-dir" in res.stderr
+
+
+def test_scheduler_errors_are_clean(monkeypatch):
+    res = runner.invoke(app, ["review", str(CASES / "good"), "--scheduler", "tcp://127.0.0.1:9"])
+    assert res.exit_code == 2, res.output
+    assert res.stderr.startswith("error: --scheduler tcp://127.0.0.1:9: cannot connect")
+    assert len(res.stderr.splitlines()) == 1
+    monkeypatch.setitem(sys.modules, "distributed", None)  # as if the extra is not installed
+    with pytest.raises(InputError, match=r"pip install 'vbicheck\[dask\]'"):
+        batch.run_many(len, ["x"], scheduler="tcp://127.0.0.1:8786")
+
+
+def test_progress_only_on_a_terminal(monkeypatch):
+    from vbicheck.cli.batch import progress_bar
+
+    with progress_bar(False, "x") as bar:  # CliRunner / pytest: not a TTY
+        assert bar is None
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    monkeypatch.setenv("CI", "true")
+    with progress_bar(False, "x") as bar:
+        assert bar is None
+    monkeypatch.delenv("CI")
+    with progress_bar(True, "x") as bar:
+        assert bar is None
+    with progress_bar(False, "x") as bar:
+        assert callable(bar)
+        bar("review", 1, 2)
+        bar("review", 2, 2)
