@@ -61,3 +61,194 @@ def test_inline_svg_has_no_prologue_and_prefixed_ids():
     assert ids and all(i.startswith("f9-") for i in ids)
     refs = re.findall(r'(?:href="|url\()#([^")]+)', svg)
     assert refs and all(r.startswith("f9-") for r in refs)
+
+
+# --- the report's HTML structure -------------------------------------------------------
+
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+from html.parser import HTMLParser  # noqa: E402
+
+VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source",
+        "track", "wbr"}
+
+
+class Node:
+    def __init__(self, tag: str, attrs: dict[str, str], parent: Node | None) -> None:
+        self.tag, self.attrs, self.parent = tag, attrs, parent
+        self.children: list[Node] = []
+        self.content: list[str | Node] = []  # text and child nodes, in document order
+
+    @property
+    def classes(self) -> set[str]:
+        return set(self.attrs.get("class", "").split())
+
+    def text(self) -> str:
+        return " ".join("".join(c if isinstance(c, str) else f" {c.text()} "
+                                for c in self.content).split())
+
+    def iter(self, tag: str | None = None, cls: str | None = None):
+        for c in self.children:
+            if (tag is None or c.tag == tag) and (cls is None or cls in c.classes):
+                yield c
+            yield from c.iter(tag, cls)
+
+
+class _Tree(HTMLParser):
+    """A small DOM built with the standard library (no WeasyPrint needed)."""
+
+    def __init__(self) -> None:
+        super().__init__(convert_charrefs=True)
+        self.root = self.cur = Node("#root", {}, None)
+
+    def handle_starttag(self, tag, attrs):
+        node = Node(tag, {k: v or "" for k, v in attrs}, self.cur)
+        self.cur.children.append(node)
+        self.cur.content.append(node)
+        if tag not in VOID:
+            self.cur = node
+
+    def handle_startendtag(self, tag, attrs):
+        node = Node(tag, {k: v or "" for k, v in attrs}, self.cur)
+        self.cur.children.append(node)
+        self.cur.content.append(node)
+
+    def handle_endtag(self, tag):
+        node = self.cur
+        while node is not None and node.tag != tag:
+            node = node.parent
+        if node is not None and node.parent is not None:
+            self.cur = node.parent
+
+    def handle_data(self, data):
+        self.cur.content.append(data)
+
+
+def parse(html: str) -> Node:
+    tree = _Tree()
+    tree.feed(html)
+    tree.close()
+    return tree.root
+
+
+@pytest.fixture(scope="module")
+def report_html(example2_result) -> str:
+    from vbicheck.report import build_report_context
+    from vbicheck.report.render import render_html
+
+    return render_html(build_report_context(example2_result, date="2024-05-31"))
+
+
+@pytest.fixture(scope="module")
+def dom(report_html) -> Node:
+    return parse(report_html)
+
+
+def test_sections_in_order(dom):
+    ids = [s.attrs.get("id") for s in dom.iter("section")]
+    assert ids == ["summary", "inputs", "results", "figures", "checks", "method", "audit"]
+    assert [h.text().split(".")[0] for h in dom.iter("h2")] == ["1", "2", "3", "4", "5", "6",
+                                                                "7"]
+
+
+def test_every_check_row_has_value_daf_verdict_and_citation(dom, example2_result):
+    rows = list(dom.iter("tr", "check-row"))
+    assert len(rows) == len(example2_result.checks)
+    for row, ch in zip(rows, example2_result.checks):
+        cells = {c: next(row.iter("td", c), None) for c in ("allowance", "daf", "citation",
+                                                             "verdict-cell")}
+        assert all(cell is not None for cell in cells.values()), row.attrs
+        assert cells["allowance"].text() == f"{ch.allowance:.3f}"
+        assert cells["daf"].text() == f"{ch.daf:.3f}"
+        assert cells["verdict-cell"].text() == ch.verdict
+        assert cells["citation"].text()
+        assert row.attrs["data-code"] == ch.code
+    # the full citation heads each provision's table
+    captions = [t.text() for t in dom.iter("table", "checks")]
+    for ch in example2_result.checks:
+        assert any(ch.citation in c for c in captions)
+
+
+def test_every_figure_has_a_caption_and_inline_svg(dom):
+    figures = list(dom.iter("figure"))
+    assert [f.attrs["id"] for f in figures] == [
+        "fig-deterministic-deflection", "fig-rms-deflection", "fig-axle-forces",
+        "fig-daf-speed", "fig-code-allowances"]
+    for n, f in enumerate(figures, start=1):
+        caption = next(f.iter("figcaption"))
+        assert caption.text().startswith(f"Figure {n}.") and len(caption.text()) > 60
+        assert next(f.iter("svg"), None) is not None
+
+
+def test_results_table_has_one_row_per_speed_and_surface(dom, example2_result):
+    rows = list(dom.iter("tr", "result-row"))
+    assert len(rows) == len(example2_result.rows)
+    for row, r in zip(rows, example2_result.rows):
+        cells = [td.text() for td in row.iter("td")]
+        assert cells[0] == f"{r.speed:g}" and cells[1] == r.surface
+        assert f"{r.daf:.3f}" in cells and f"{r.daf_moment:.3f}" in cells
+        assert all(f"{d:.3f}" in cells for d in r.dlc)
+        assert ("LIFT-OFF" in cells) is r.lift_off
+    lift = [r for r in example2_result.rows if r.lift_off]
+    assert len(list(dom.iter("tr", "lift-off"))) == len(lift)
+
+
+def test_summary_gives_the_verdict_per_code(dom, example2_result):
+    rows = list(dom.iter("tr", "code-row"))
+    assert [r.attrs["data-code"] for r in rows] == list(example2_result.case.check.codes)
+    for r in rows:
+        assert "exceeded" in r.text() or "covered" in r.text()
+    overall = next(dom.iter("div", "overall"))
+    assert overall.text().startswith(f"verdict {example2_result.verdict.upper()}:")
+
+
+def test_audit_trail_and_pdf_metadata(report_html, example2_result):
+    assert example2_result.case.sha256 in report_html
+    assert '<meta name="dcterms.created" content="2024-05-31">' in report_html
+    from vbicheck import __version__
+
+    assert f"vbicheck {__version__}" in report_html
+
+
+def test_html_is_self_contained(report_html):
+    assert "<link" not in report_html and "<script" not in report_html
+    css = report_html.split("<style>")[1].split("</style>")[0]
+    assert "url(" not in css.replace("no url()", "") and "@import" not in css.replace(
+        "no @import", "")
+    assert "http://" not in report_html.replace('xmlns="http://www.w3.org/2000/svg"', "") \
+        .replace('xmlns:xlink="http://www.w3.org/1999/xlink"', "")
+
+
+def test_missing_context_key_is_a_render_error_not_an_empty_cell():
+    from vbicheck.errors import RenderError
+    from vbicheck.report.render import render_html
+
+    with pytest.raises(RenderError, match="undefined"):
+        render_html({"title": "x"})
+
+
+def test_html_report_without_weasyprint(tmp_path, examples_dir):
+    """--html needs no WeasyPrint (nor Pango); --report says what is missing, one line."""
+    script = f"""
+import sys
+sys.modules["weasyprint"] = None  # import weasyprint -> ImportError
+from typer.testing import CliRunner
+from vbicheck.cli import app
+r = CliRunner().invoke(app, ["run", {str(examples_dir / "example-1-defaults.toml")!r},
+                              "--html", {str(tmp_path / "a.html")!r}, "--date", "2024-01-01", "-q"])
+print("HTML", r.exit_code)
+r = CliRunner().invoke(app, ["run", {str(examples_dir / "example-1-defaults.toml")!r},
+                              "--report", {str(tmp_path / "a.pdf")!r}, "-q"])
+print("PDF", r.exit_code)
+print("ERR", r.output.strip().splitlines()[-1])
+"""
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0, out.stderr
+    lines = dict(line.split(" ", 1) for line in out.stdout.strip().splitlines())
+    assert lines["HTML"] in ("0", "1")
+    assert (tmp_path / "a.html").read_text(encoding="utf-8").startswith("<!DOCTYPE html>")
+    assert lines["PDF"] == "2"
+    assert lines["ERR"].startswith("error: PDF output needs WeasyPrint with Pango")
+    assert "--html" in lines["ERR"]
+    assert not (tmp_path / "a.pdf").exists()

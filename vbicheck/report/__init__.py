@@ -150,7 +150,7 @@ def write_report(result: CaseResult, *, pdf: str | Path | None = None,
     if pdf is None:
         return ReportFiles(pdf=None, html=html_path, pages=None)
     text, fetcher = pdf_html(context)
-    out = render_pdf(text, fetcher=fetcher)
+    out = render_pdf(text, fetcher=fetcher, date=context["date"])
     pdf_path = write_bytes(pdf, out.data)
     return ReportFiles(pdf=pdf_path, html=html_path, pages=out.pages, refused=out.refused,
                        warnings=out.warnings)

@@ -23,7 +23,8 @@ import datetime as _dt
 import logging
 import os
 import re
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -207,11 +208,37 @@ class PdfResult:
     warnings: tuple[str, ...]
 
 
-def render_pdf(html: str, *, fetcher: RestrictedFetcher | None = None) -> PdfResult:
+@contextmanager
+def _source_date(date: str | None) -> Iterator[None]:
+    """``SOURCE_DATE_EPOCH`` = midnight UTC of ``date`` while the PDF is written.
+
+    fontTools stamps the fonts it subsets with the current time unless
+    ``SOURCE_DATE_EPOCH`` is set; pinning it to the report date is what makes
+    the PDF byte-identical for a fixed date (however the date was given).
+    """
+    if date is None:
+        yield
+        return
+    day = _dt.date.fromisoformat(date)
+    epoch = int(_dt.datetime(day.year, day.month, day.day, tzinfo=_dt.UTC).timestamp())
+    old = os.environ.get("SOURCE_DATE_EPOCH")
+    os.environ["SOURCE_DATE_EPOCH"] = str(epoch)
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop("SOURCE_DATE_EPOCH", None)
+        else:
+            os.environ["SOURCE_DATE_EPOCH"] = old
+
+
+def render_pdf(html: str, *, fetcher: RestrictedFetcher | None = None,
+               date: str | None = None) -> PdfResult:
     """Render self-contained report HTML to PDF bytes with the restricted fetcher.
 
-    WeasyPrint's own warnings (a refused resource, an unsupported CSS
-    property) are collected instead of printed.
+    ``date`` (``YYYY-MM-DD``) pins every timestamp inside the PDF (see
+    :func:`_source_date`). WeasyPrint's own warnings (a refused resource, an
+    unsupported CSS property) are collected instead of printed.
     """
     weasyprint = _load_weasyprint()
     fetcher = fetcher if fetcher is not None else RestrictedFetcher()
@@ -221,9 +248,10 @@ def render_pdf(html: str, *, fetcher: RestrictedFetcher | None = None) -> PdfRes
     logger.addHandler(handler)
     logger.propagate = False
     try:
-        document = weasyprint.HTML(string=html, base_url=f"{SCHEME}:report.html",
-                                   url_fetcher=fetcher).render()
-        data = document.write_pdf()
+        with _source_date(date):
+            document = weasyprint.HTML(string=html, base_url=f"{SCHEME}:report.html",
+                                       url_fetcher=fetcher).render()
+            data = document.write_pdf()
     except RenderError:
         raise
     except Exception as exc:  # WeasyPrint failed on our own document: report it in one line

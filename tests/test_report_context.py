@@ -1,0 +1,278 @@
+"""The report's template context: a pure function of the result (rounding, units, citations)."""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+
+import pytest
+
+from vbicheck.errors import InputError
+from vbicheck.properties import case_properties
+from vbicheck.report.context import (
+    NA,
+    FigureInput,
+    ProvisionInfo,
+    ReportEnvironment,
+    build_context,
+    error_text,
+    fixed,
+    general,
+    sci,
+)
+from vbicheck.report.render import resolve_date
+
+ENV = ReportEnvironment(date="2024-05-31", versions={"python": "3.11.0", "numpy": "2.0.0"})
+PROVISIONS = (
+    ProvisionInfo(id="aashto-lrfd", code="AASHTO LRFD", edition="9th ed. (2020)",
+                  clause="Art. 3.6.2.1", status="confirmed", source="engineerboards"),
+    ProvisionInfo(id="as5100.2", code="AS 5100.2", edition="2004", clause="Cl. 6.7.2",
+                  status="secondary source", source="Hindawi"),
+)
+
+
+@pytest.fixture(scope="module")
+def props(example2_result):
+    return case_properties(example2_result.case)
+
+
+@pytest.fixture(scope="module")
+def ctx(example2_result, props):
+    return build_context(example2_result, props, environment=ENV, provisions=PROVISIONS,
+                         figures=[FigureInput("daf_speed", "<svg></svg>")])
+
+
+# --- number formatting ------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("value, decimals, expected", [
+    (1.40049, 3, "1.400"), (0.0625, 3, "0.062"),  # an exact tie rounds half to even
+    (1.40051, 3, "1.401"), (-0.0001, 3, "0.000"), (2.0, 0, "2"), (float("nan"), 3, NA),
+    (None, 3, NA), (float("inf"), 2, NA),
+])
+def test_fixed_rounds_and_marks_missing(value, decimals, expected):
+    assert fixed(value, decimals) == expected
+
+
+def test_fixed_scale_and_sign():
+    assert fixed(0.004088, 3, scale=1e3) == "4.088"  # m -> mm
+    assert fixed(196200.0, 2, scale=1e-3) == "196.20"  # N -> kN
+    assert fixed(0.0941, 3, sign=True) == "+0.094"
+    assert fixed(-1.2494, 3, sign=True) == "-1.249"
+    assert fixed(-0.0002, 3, sign=True) == "+0.000"
+
+
+def test_sci_uses_unicode_powers_of_ten():
+    assert sci(2e-6) == "2.0 × 10⁻⁶"
+    assert sci(3.2e-5, 3) == "3.20 × 10⁻⁵"
+    assert sci(0.0) == "0"
+    assert sci(5.0) == "5.0"
+    assert sci(float("nan")) == NA
+
+
+def test_general_and_error_text():
+    assert general(40.0) == "40"
+    assert general(1.275e11) == "1.275 × 10¹¹"
+    assert general(0.02) == "0.02"
+    assert general(12345.0) == "12345"
+    assert error_text(2.14e-4) == "±2.1 × 10⁻⁴"
+    assert error_text(None) == NA
+
+
+# --- the context ------------------------------------------------------------------------
+
+
+def test_context_is_pure_and_repeatable(example2_result, props):
+    before = copy.deepcopy(props)
+    a = build_context(example2_result, props, environment=ENV, provisions=PROVISIONS)
+    b = build_context(example2_result, props, environment=ENV, provisions=PROVISIONS)
+    assert a == b
+    assert props == before
+
+
+def test_results_rows_round_daf_dlc_and_errors(ctx, example2_result):
+    rows = ctx["results"]["rows"]
+    assert len(rows) == len(example2_result.rows) == 15
+    for row, r in zip(rows, example2_result.rows):
+        assert row["daf"] == f"{r.daf:.3f}"
+        assert row["daf_moment"] == f"{r.daf_moment:.3f}"
+        assert row["dlc"] == [f"{d:.3f}" for d in r.dlc]
+        assert row["max_rms_deflection"] == f"{r.max_rms_deflection * 1e3:.3f}"  # mm
+        assert row["max_rms_axle_force"] == [f"{p / 1e3:.2f}" for p in r.max_rms_axle_force]
+        assert row["daf_error"].startswith("±")
+        assert row["lift_off"] is r.lift_off
+    assert ctx["results"]["axle_numbers"] == ["1", "2"]
+    assert ctx["results"]["error_estimated"] is True
+
+
+def test_inputs_carry_units_and_sources(ctx):
+    rows = {r["key"]: r for section in ctx["inputs"] for r in section["rows"]}
+    assert rows["bridge.span"]["value"] == "40" and rows["bridge.span"]["unit"] == "m"
+    assert rows["bridge.flexural_rigidity"]["unit"] == "N·m²"
+    assert rows["vehicle.pitch_inertia"]["unit"] == "kg·m²"
+    assert rows["vehicle.tyre_stiffness"]["unit"] == "N/m"
+    assert rows["surface.band"]["unit"] == "rad/m"
+    assert rows["analysis.speeds"]["value"] == "15, 25, 35"
+    assert rows["analysis.speeds"]["unit"] == "m/s"
+    # values the case file leaves to vbicheck are marked as defaults
+    assert rows["analysis.time_step"]["source"] == "default"
+    assert rows["bridge.span"]["source"] == "case file"
+    surfaces = [r for section in ctx["inputs"] for r in section["rows"] if r["key"] == "surface"]
+    assert [r["value"] for r in surfaces][:3] == ["0", "5.00 × 10⁻⁷", "2.00 × 10⁻⁶"]
+    assert all(r["unit"] == "m³" for r in surfaces)
+
+
+def test_settings_explain_the_paper_options(ctx):
+    by_name = {s["name"]: s for s in ctx["settings"]}
+    assert "independent" in by_name["axle roughness"]["meaning"]
+    assert "40 m before the bridge" in by_name["start of the random part"]["meaning"]
+    assert "+ 1·σ" in by_name["peak factor κ"]["meaning"]
+    assert by_name["band"]["value"] == "0.06 – 18 rad/m"
+    assert by_name["modes"]["value"] == "5"
+    assert "estimated" == by_name["numerical error"]["value"]
+
+
+def test_derived_properties_with_units(ctx, example2_result):
+    d = ctx["derived"]
+    assert d["static_deflection"] == f"{example2_result.statics.deflection * 1e3:.3f}"
+    assert d["f1"] == f"{example2_result.bridge_frequencies[0]:.3f}"
+    assert [a["load"] for a in d["axles"]] == ["196.20", "196.20"]
+    assert d["total_weight"] == "392.40"
+    assert len(d["bridge_modes"]) == 5 and d["bridge_modes"][0]["zeta"] == "0.020"
+    assert len(d["vehicle_modes"]) == 4
+
+
+def test_every_check_carries_its_citation(ctx, example2_result):
+    checks = ctx["checks"]
+    assert len(checks) == len(example2_result.checks) == 45
+    for c, ch in zip(checks, example2_result.checks):
+        assert c["citation"] == ch.citation and c["citation"]
+        assert c["daf"] == f"{ch.daf:.3f}"
+        assert c["allowance"] == f"{ch.allowance:.3f}"
+        assert c["margin"] == fixed(ch.margin, 3, sign=True)
+        assert c["verdict"] == ch.verdict
+    aashto = next(c for c in checks if c["code"] == "aashto-lrfd")
+    assert aashto["short_citation"] == "AASHTO LRFD, 9th ed. (2020), Art. 3.6.2.1"
+    sia = next(c for c in checks if c["code"] == "sia160")  # no ProvisionInfo given
+    assert sia["short_citation"] == sia["citation"]
+    groups = ctx["check_groups"]
+    assert [g["code"] for g in groups] == ["aashto-lrfd", "as5100.2", "sia160"]
+    assert sum(len(g["rows"]) for g in groups) == 45
+
+
+def test_summary_per_code_gives_governing_speed_class_and_status(ctx, example2_result):
+    summaries = {s["code"]: s for s in ctx["summary"]["codes"]}
+    assert set(summaries) == {"aashto-lrfd", "as5100.2", "sia160"}
+    for code, s in summaries.items():
+        mine = [c for c in example2_result.checks if c.code == code]
+        gov = min(mine, key=lambda c: c.margin)
+        assert s["margin"] == fixed(gov.margin, 3, sign=True)
+        assert s["governing"] == f"{gov.speed:g} m/s, {gov.surface}"
+        assert s["verdict"] == ("exceeded" if any(c.verdict == "exceeded" for c in mine)
+                                else "covered")
+        assert s["n_exceeded"] == sum(c.verdict == "exceeded" for c in mine)
+    # the confirmation status is shown only where the value is not confirmed
+    assert summaries["aashto-lrfd"]["status_note"] == ""
+    assert summaries["as5100.2"]["status_note"] == "secondary source"
+    assert ctx["verdict"] == example2_result.verdict == "fail"
+    assert ctx["verdict_line"].startswith("FAIL")
+
+
+def test_figures_get_numbers_captions_and_safe_svg(ctx, example2_result):
+    [fig] = ctx["figures"]
+    assert fig["number"] == 1 and fig["title"] == "DAF against speed per surface class"
+    assert "1·σ" in fig["caption"]
+    assert str(fig["svg"]) == "<svg></svg>" and hasattr(fig["svg"], "__html__")
+    assert fig["src"] is None
+
+
+def test_audit_trail(ctx, example2_result):
+    a = ctx["audit"]
+    assert a["sha256"] == example2_result.case.sha256 and len(a["sha256"]) == 64
+    assert a["case_file"] == "paper-example-2.toml"
+    assert a["date"] == "2024-05-31"
+    assert [p["id"] for p in a["provisions"]] == ["aashto-lrfd", "as5100.2", "sia160"]
+    assert a["provisions"][0]["edition"] == "9th ed. (2020)"
+    assert {"name": "numpy", "version": "2.0.0"} in a["versions"]
+    assert "no random numbers" in a["seed"]
+
+
+def test_strings_from_the_case_stay_plain_text(example2_result, props):
+    case = dataclasses.replace(example2_result.case, title="<script>alert(1)</script>")
+    result = dataclasses.replace(example2_result, case=case)
+    ctx = build_context(result, props, environment=ENV)
+    assert ctx["title"] == "<script>alert(1)</script>"
+    assert not hasattr(ctx["title"], "__html__")  # escaped by the template, not marked safe
+
+
+def test_long_title_is_shortened_only_in_the_running_header(example2_result, props):
+    case = dataclasses.replace(example2_result.case, title="x" * 500)
+    result = dataclasses.replace(example2_result, case=case)
+    ctx = build_context(result, props, environment=ENV)
+    assert ctx["title"] == "x" * 500
+    assert len(ctx["header_title"]) == 70 and ctx["header_title"].endswith("…")
+
+
+def test_untitled_case_uses_the_file_name(example2_result, props):
+    case = dataclasses.replace(example2_result.case, title="  ")
+    ctx = build_context(dataclasses.replace(example2_result, case=case), props, environment=ENV)
+    assert ctx["title"] == "paper-example-2.toml"
+
+
+def test_not_applicable_and_included_checks(example2_result, props):
+    base = example2_result.checks[0]
+    checks = (
+        dataclasses.replace(base, code="en1991-2-lm1", allowance=None, margin=None,
+                            verdict="included", reason="included in LM1"),
+        dataclasses.replace(base, code="ohbdc-1983", allowance=None, margin=None,
+                            verdict="not applicable", reason="f0 outside 1-6 Hz"),
+    )
+    result = dataclasses.replace(example2_result, checks=checks, verdict="pass")
+    ctx = build_context(result, props, environment=ENV)
+    s = {x["code"]: x for x in ctx["summary"]["codes"]}
+    assert s["en1991-2-lm1"]["verdict"] == "not applicable"
+    assert s["ohbdc-1983"]["reasons"] == ["f0 outside 1-6 Hz"]
+    assert s["ohbdc-1983"]["margin"] == NA and s["ohbdc-1983"]["governing"] == NA
+    assert [c["allowance"] for c in ctx["checks"]] == [NA, NA]
+    assert ctx["verdict_line"].startswith("PASS")
+
+
+def test_no_error_estimate(example2_result, props):
+    rows = tuple(dataclasses.replace(r, error={}) for r in example2_result.rows)
+    result = dataclasses.replace(example2_result, rows=rows, coarse_resolution=None)
+    ctx = build_context(result, props, environment=ENV)
+    assert all(r["daf_error"] == NA and r["dlc_error"] == NA for r in ctx["results"]["rows"])
+    assert ctx["results"]["error_estimated"] is False
+    assert {s["name"]: s for s in ctx["settings"]}["numerical error"]["value"] == "not estimated"
+
+
+# --- the date ---------------------------------------------------------------------------
+
+
+def test_date_from_option_then_source_date_epoch_then_today():
+    import datetime as dt
+
+    assert resolve_date("2024-02-29", environ={}) == "2024-02-29"
+    assert resolve_date(None, environ={"SOURCE_DATE_EPOCH": "1700000000"}) == "2023-11-14"
+    assert resolve_date("2024-01-02", environ={"SOURCE_DATE_EPOCH": "0"}) == "2024-01-02"
+    assert resolve_date(None, environ={}, today=dt.date(2025, 1, 1)) == "2025-01-01"
+
+
+@pytest.mark.parametrize("bad", ["31/05/2024", "2024-02-30", "yesterday", "2024-5-1"])
+def test_bad_date_is_one_line_input_error(bad):
+    with pytest.raises(InputError, match="use YYYY-MM-DD") as exc:
+        resolve_date(bad, environ={})
+    assert "\n" not in str(exc.value)
+
+
+def test_bad_source_date_epoch():
+    with pytest.raises(InputError, match="SOURCE_DATE_EPOCH"):
+        resolve_date(None, environ={"SOURCE_DATE_EPOCH": "soon"})
+
+
+def test_nan_row_values_print_as_dash(example2_result, props):
+    r0 = dataclasses.replace(example2_result.rows[0], daf=math.nan)
+    result = dataclasses.replace(example2_result, rows=(r0,) + example2_result.rows[1:])
+    ctx = build_context(result, props, environment=ENV)
+    assert ctx["results"]["rows"][0]["daf"] == NA

@@ -1,0 +1,127 @@
+"""PDF smoke tests: page count, the numbers in the text, byte-identical output for a fixed date.
+
+Skipped cleanly where WeasyPrint (or Pango) cannot load.
+"""
+
+from __future__ import annotations
+
+import io
+import re
+
+import pytest
+
+try:
+    import weasyprint  # noqa: F401
+except (ImportError, OSError) as exc:  # pragma: no cover - depends on the machine
+    pytest.skip(f"WeasyPrint cannot load: {exc}", allow_module_level=True)
+
+pypdf = pytest.importorskip("pypdf")
+
+pytestmark = pytest.mark.pdf
+
+
+def _text(data: bytes) -> tuple[int, str]:
+    reader = pypdf.PdfReader(io.BytesIO(data))
+    text = "\n".join(page.extract_text() for page in reader.pages)
+    return len(reader.pages), " ".join(text.split())
+
+
+@pytest.fixture(scope="module")
+def pdf(example2_result, tmp_path_factory):
+    from vbicheck.report import write_report
+
+    folder = tmp_path_factory.mktemp("pdf")
+    out = write_report(example2_result, pdf=folder / "check.pdf", html=folder / "check.html",
+                       date="2024-05-31")
+    return out, (folder / "check.pdf").read_bytes()
+
+
+def test_pdf_pages_and_running_header(pdf):
+    out, data = pdf
+    assert data.startswith(b"%PDF-")
+    pages, text = _text(data)
+    assert pages == out.pages
+    assert 8 <= pages <= 14
+    assert f"page 1 of {pages}" in text and f"page {pages} of {pages}" in text
+    assert text.count("vbicheck design check") >= pages  # running header on every page
+
+
+def test_pdf_text_holds_verdicts_and_dafs_of_the_json_results(pdf, example2_result):
+    _, data = pdf
+    _, text = _text(data)
+    results = example2_result.to_json_dict()
+    for row in results["results"]:
+        assert f"{row['daf']:.3f}" in text
+        assert f"{row['daf_moment']:.3f}" in text
+        for d in row["dlc"]:
+            assert f"{d:.3f}" in text
+    for check in results["checks"]:
+        assert check["verdict"] in text
+    assert results["verdict"].upper() in text
+    assert results["case_sha256"] in text
+    for code in example2_result.case.check.codes:
+        assert code in text
+    for heading in ("1. Summary", "2. Inputs and assumptions", "3. Results", "4. Figures",
+                    "5. Checks against the code provisions", "6. Method", "7. Audit trail"):
+        assert heading in text
+
+
+def test_pdf_fetches_nothing_and_reports_no_warning_but_fonts(pdf):
+    out, _ = pdf
+    assert out.refused == ()
+    assert all("font" in w.lower() or "ignored" in w.lower() for w in out.warnings), out.warnings
+
+
+def test_pdf_metadata_carries_the_report_date(pdf):
+    _, data = pdf
+    info = pypdf.PdfReader(io.BytesIO(data)).metadata
+    assert info.get("/CreationDate", "").startswith("D:20240531")
+    assert "Design check" in info.get("/Title", "")
+
+
+def test_pdf_is_byte_identical_for_a_fixed_date(example2_result, tmp_path, monkeypatch):
+    from vbicheck.report import write_report
+
+    write_report(example2_result, pdf=tmp_path / "a.pdf", date="2024-05-31")
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1717113600")  # 2024-05-31T00:00:00Z
+    write_report(example2_result, pdf=tmp_path / "b.pdf")
+    a, b = (tmp_path / "a.pdf").read_bytes(), (tmp_path / "b.pdf").read_bytes()
+    assert a == b
+    write_report(example2_result, pdf=tmp_path / "c.pdf", date="2024-06-01")
+    c = (tmp_path / "c.pdf").read_bytes()
+    assert c != a
+    assert "2024-06-01" in _text(c)[1]
+
+
+def test_cli_run_writes_the_pdf(examples_dir, tmp_path):
+    from typer.testing import CliRunner
+
+    from vbicheck.cli import app
+
+    target = tmp_path / "check.pdf"
+    r = CliRunner().invoke(app, ["run", str(examples_dir / "paper-example-2.toml"), "--report",
+                                 str(target), "--date", "2024-05-31", "-q"])
+    assert r.exit_code == 1, r.output  # Example 2 exceeds AASHTO's allowance (paper, Section 6)
+    assert target.read_bytes().startswith(b"%PDF-")
+
+
+def test_cli_bad_date_is_exit_2_one_line(examples_dir, tmp_path):
+    from typer.testing import CliRunner
+
+    from vbicheck.cli import app
+
+    r = CliRunner().invoke(app, ["run", str(examples_dir / "example-1-defaults.toml"),
+                                 "--report", str(tmp_path / "x.pdf"), "--date", "31.05.2024"])
+    assert r.exit_code == 2
+    last = r.output.strip().splitlines()[-1]
+    assert re.match(r"error: --date: '31\.05\.2024' is not a date; use YYYY-MM-DD", last)
+    assert "Traceback" not in r.output
+
+
+def test_unwritable_target_is_one_line_error(example2_result, tmp_path):
+    from vbicheck.errors import RenderError
+    from vbicheck.report import write_report
+
+    with pytest.raises(RenderError, match="does not exist") as exc:
+        write_report(example2_result, pdf=tmp_path / "missing" / "x.pdf", date="2024-05-31")
+    assert "\n" not in str(exc.value)
