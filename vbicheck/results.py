@@ -6,13 +6,13 @@ the JSON/CSV writers and the report format it and never recompute.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from . import __version__
-from .core.amplification import Statics
+from .core.amplification import Amplification, Statics
 from .core.crossing import Crossing
 from .core.settings import Resolution
 
@@ -23,45 +23,35 @@ if TYPE_CHECKING:  # pragma: no cover
     from .compare import Check
 
 
-@dataclass(frozen=True)
-class ResultRow:
+@dataclass(frozen=True, kw_only=True)
+class ResultRow(Amplification):
     """Amplification for one speed and one surface.
 
-    Attributes
-    ----------
-    speed [m/s]; surface (label); roughness_coefficient Sd(Omega0) [m^3]
-    daf, daf_moment [-]; dlc per axle, front first [-]
-    max_deterministic_deflection [m], max_rms_deflection [m]
-    max_deterministic_moment [N m], max_rms_moment [N m]
-    max_rms_axle_force per axle [N]; max_rms_body_acceleration [m/s^2]
-    position_of_max_rms_deflection: front-axle position [m]
-    min_contact_force per axle (P - peak_factor * sigma, on the span) [N]
-    lift_off: a wheel would lose contact (linear model no longer valid)
-    error: estimated numerical error (absolute) of daf, daf_moment, dlc
+    The fields of :class:`~vbicheck.core.amplification.Amplification` (DAFs,
+    DLCs, maxima, lift-off), plus: speed [m/s]; surface (label);
+    roughness_coefficient Sd(Omega0) [m^3]; error: estimated numerical error
+    (absolute) of daf, daf_moment and dlc.
     """
 
     speed: float
     surface: str
     roughness_coefficient: float
-    daf: float
-    daf_moment: float
-    dlc: tuple[float, ...]
-    max_deterministic_deflection: float
-    max_rms_deflection: float
-    max_deterministic_moment: float
-    max_rms_moment: float
-    max_rms_axle_force: tuple[float, ...]
-    max_rms_body_acceleration: float
-    position_of_max_rms_deflection: float
-    min_contact_force: tuple[float, ...]
-    lift_off: bool
     error: dict[str, Any] = field(default_factory=dict)
 
+    @classmethod
+    def from_amplification(cls, a: Amplification, *, speed: float, surface: str,
+                           roughness_coefficient: float, error: dict[str, Any]) -> ResultRow:
+        values = {f.name: getattr(a, f.name) for f in fields(Amplification)}
+        return cls(**values, speed=float(speed), surface=surface,
+                   roughness_coefficient=float(roughness_coefficient), error=error)
+
     def to_dict(self) -> dict[str, Any]:
-        d = asdict(self)
-        d["dlc"] = list(self.dlc)
-        d["max_rms_axle_force"] = list(self.max_rms_axle_force)
-        d["min_contact_force"] = list(self.min_contact_force)
+        d: dict[str, Any] = {"speed": self.speed, "surface": self.surface,
+                             "roughness_coefficient": self.roughness_coefficient}
+        for f in fields(Amplification):
+            v = getattr(self, f.name)
+            d[f.name] = list(v) if isinstance(v, tuple) else v
+        d["error"] = self.error
         return d
 
 

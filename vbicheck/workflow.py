@@ -11,7 +11,7 @@ import numpy as np
 from .case import Case
 from .core import bridge as bm
 from .core import vehicle as vm
-from .core.amplification import Amplification, amplification, statics
+from .core.amplification import amplification, statics
 from .core.crossing import Crossing, analyse_crossing
 from .core.settings import resolve
 from .results import CaseResult, ResultRow
@@ -45,20 +45,6 @@ def analyse(case: Case, *, progress: Progress | None = None,
     return base, coarse
 
 
-def _row(v: float, label: str, sd: float, a: Amplification, err: dict) -> ResultRow:
-    return ResultRow(
-        speed=float(v), surface=label, roughness_coefficient=float(sd), daf=a.daf,
-        daf_moment=a.daf_moment, dlc=a.dlc,
-        max_deterministic_deflection=a.max_deterministic_deflection,
-        max_rms_deflection=a.max_rms_deflection,
-        max_deterministic_moment=a.max_deterministic_moment, max_rms_moment=a.max_rms_moment,
-        max_rms_axle_force=a.max_rms_axle_force,
-        max_rms_body_acceleration=a.max_rms_body_acceleration,
-        position_of_max_rms_deflection=a.position_of_max_rms_deflection,
-        min_contact_force=a.min_contact_force, lift_off=a.lift_off, error=err,
-    )
-
-
 def bounce_frequency(result: CaseResult) -> float:
     """The vehicle frequency closest to the bridge fundamental (body bounce). [Hz]"""
     f = np.asarray(result.vehicle_frequencies)
@@ -87,7 +73,8 @@ def run_case(case: Case, *, codes_dirs: Sequence[Path] = (), progress: Progress 
                 b = amplification(coarse[v], ref, s.coefficient, kappa)
                 err = {"daf": abs(a.daf - b.daf), "daf_moment": abs(a.daf_moment - b.daf_moment),
                        "dlc": [abs(x - y) for x, y in zip(a.dlc, b.dlc)]}
-            rows.append(_row(v, s.label, s.coefficient, a, err))
+            rows.append(ResultRow.from_amplification(a, speed=v, surface=s.label,
+                                                     roughness_coefficient=s.coefficient, error=err))
             if a.lift_off:
                 warnings.append(
                     f"lift-off: at {v:g} m/s on '{s.label}' the contact force minus "
