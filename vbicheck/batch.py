@@ -20,12 +20,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import re
 import time
 import traceback
 import uuid
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
@@ -107,13 +109,36 @@ def run_many(fn: Callable[[T], R], items: Sequence[T], *, workers: int = 1,
 
     results: list[Any] = [None] * total
     ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(workers, total), mp_context=ctx) as pool:
+    with _single_threaded_children(), ProcessPoolExecutor(
+            max_workers=min(workers, total), mp_context=ctx) as pool:
         futures = {pool.submit(fn, item): k for k, item in enumerate(items)}
         for done, fut in enumerate(as_completed(futures), start=1):
             results[futures[fut]] = fut.result()
             if progress:
                 progress(stage, done, total)
     return results
+
+
+#: Thread-count variables of the BLAS libraries numpy and scipy may use.
+_BLAS_THREADS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+                 "BLIS_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
+
+
+@contextmanager
+def _single_threaded_children() -> Iterator[None]:
+    """One BLAS thread per worker process (unless the user set a count): N processes with
+    a multi-threaded BLAS each oversubscribe the cores and run several times slower than
+    one process. Spawned children read the environment when they start."""
+    saved = {k: os.environ.get(k) for k in _BLAS_THREADS}
+    for k, v in saved.items():
+        if v is None:
+            os.environ[k] = "1"
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
 
 
 def _probe(address: str, timeout: float = 5.0) -> None:

@@ -1,0 +1,113 @@
+"""Review throughput: submissions per minute with 1 and 2 (or more) local workers.
+
+    python benchmarks/bench_review.py                 # 24 submissions, workers 1 and 2
+    python benchmarks/bench_review.py --n 48 --workers 1,2,4
+
+The submissions are generated (seeded): the paper's Example 2 half car, or its
+quarter car, on spans of 20-50 m with a realistic deck (mass and EI scaled with
+the span), two or three speeds and two or three surface classes, with the
+default analysis settings (same-track axles, stationary start, error estimate),
+as a reviewing authority receives them. One in eight is malformed on purpose.
+Wall time includes starting the worker processes; the results of every worker
+count are checked to be identical.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+HALF_CAR = """[vehicle]
+model = "half-car"
+body_mass = 36000.0
+pitch_inertia = 144000.0
+axle_spacing = {spacing}
+axle_masses = [2000.0, 2000.0]
+suspension_stiffness = [9.0e6, 9.0e6]
+suspension_damping = [7.2e4, 7.2e4]
+tyre_stiffness = [3.6e7, 3.6e7]
+tyre_damping = [7.2e4, 7.2e4]
+"""
+QUARTER_CAR = """[vehicle]
+model = "quarter-car"
+body_mass = 36000.0
+axle_mass = 4000.0
+suspension_stiffness = 1.8e7
+suspension_damping = 1.44e5
+tyre_stiffness = 7.2e7
+tyre_damping = 1.44e5
+"""
+CLASSES = ["very-good", "good", "average", "poor"]
+
+
+def make_submissions(folder: Path, n: int, seed: int = 20240501) -> list[Path]:
+    """Write ``n`` generated case files into ``folder``."""
+    rng = np.random.default_rng(seed)
+    paths = []
+    for k in range(n):
+        span = float(rng.choice([20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0]))
+        mass = 12000.0 * (span / 40.0) ** 0.5
+        ei = 1.275e11 * (span / 40.0) ** 2.5
+        speeds = sorted(rng.choice([15.0, 20.0, 25.0, 30.0, 35.0], size=int(rng.integers(2, 4)),
+                                   replace=False).tolist())
+        classes = sorted(rng.choice(CLASSES, size=int(rng.integers(2, 4)), replace=False),
+                         key=CLASSES.index)
+        vehicle = (HALF_CAR.format(spacing=float(rng.choice([2.0, 3.0, 4.0])))
+                   if rng.random() < 0.7 else QUARTER_CAR)
+        band = "[18.0, 0.06]" if k % 8 == 7 else "[0.06, 18.0]"  # malformed on purpose
+        text = (f'title = "Generated submission {k + 1}: {span:g} m span"\n\n'
+                f"[bridge]\nspan = {span}\nmass_per_length = {mass:.1f}\n"
+                f"flexural_rigidity = {ei:.4e}\n\n{vehicle}\n"
+                f"[surface]\nclasses = {list(map(str, classes))!r}\nband = {band}\n\n"
+                f"[analysis]\nspeeds = {speeds!r}\n\n"
+                '[check]\ncodes = ["aashto-lrfd", "as5100.2", "sia160"]\n').replace("'", '"')
+        p = folder / f"submission-{k + 1:03d}.toml"
+        p.write_text(text, encoding="utf-8")
+        paths.append(p)
+    return paths
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=24, help="number of submissions (default 24)")
+    ap.add_argument("--workers", default="1,2", help="worker counts to time (default 1,2)")
+    ap.add_argument("--seed", type=int, default=20240501)
+    args = ap.parse_args(argv)
+    counts = [int(w) for w in args.workers.split(",")]
+
+    from vbicheck import __version__
+    from vbicheck.batch import review
+    from vbicheck.junit import junit_xml
+
+    print(f"vbicheck {__version__}, Python {platform.python_version()}, "
+          f"{os.cpu_count()} CPU(s), {platform.machine()}")
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        make_submissions(folder, args.n, args.seed)
+        reference = None
+        print(f"{args.n} generated submissions (seed {args.seed})")
+        print(f"{'workers':>7}  {'wall s':>7}  {'per minute':>10}  {'pass/fail/invalid':>17}")
+        for w in counts:
+            t0 = time.perf_counter()
+            result = review([folder], workers=w)
+            wall = time.perf_counter() - t0
+            outcome = junit_xml(result, with_time=False)
+            if reference is None:
+                reference = outcome
+            same = "" if outcome == reference else "  RESULTS DIFFER"
+            tally = f"{result.count('pass')}/{result.count('fail')}/{result.count('invalid')}"
+            print(f"{w:>7}  {wall:>7.1f}  {60 * args.n / wall:>10.0f}  {tally:>17}{same}")
+            if same:
+                return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
