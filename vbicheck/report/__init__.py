@@ -25,7 +25,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..results import CaseResult
     from .context import ProvisionInfo
 
-__all__ = ["ReportFiles", "build_report_context", "library_versions", "write_report"]
+__all__ = ["ReportFiles", "build_report_context", "library_versions", "write_report",
+           "write_validation_report"]
 
 #: Libraries whose versions the audit trail lists (in this order).
 LIBRARIES = ("numpy", "scipy", "pandas", "pydantic", "typer", "jinja2", "matplotlib",
@@ -154,3 +155,35 @@ def write_report(result: CaseResult, *, pdf: str | Path | None = None,
     pdf_path = write_bytes(pdf, out.data)
     return ReportFiles(pdf=pdf_path, html=html_path, pages=out.pages, refused=out.refused,
                        warnings=out.warnings)
+
+
+def write_validation_report(items: Any, *, pdf: str | Path | None = None,
+                            html: str | Path | None = None, date: str | None = None,
+                            quick: bool = False) -> ReportFiles:
+    """Write the validation report (``vbicheck validate --report/--html``) of
+    :func:`vbicheck.validation.run_validation` items; same rules as :func:`write_report`."""
+    from .context import ReportEnvironment, build_validation_context
+    from .render import (
+        VALIDATION_TEMPLATE,
+        RestrictedFetcher,
+        render_pdf,
+        render_template,
+        resolve_date,
+        write_bytes,
+    )
+
+    if pdf is None and html is None:
+        return ReportFiles(pdf=None, html=None, pages=None)
+    if pdf is not None:
+        from .render import _load_weasyprint
+
+        _load_weasyprint()
+    env = ReportEnvironment(date=resolve_date(date), versions=library_versions())
+    context = build_validation_context(list(items), environment=env, quick=quick)
+    text = render_template(VALIDATION_TEMPLATE, context)
+    html_path = write_bytes(html, text.encode("utf-8")) if html is not None else None
+    if pdf is None:
+        return ReportFiles(pdf=None, html=html_path, pages=None)
+    out = render_pdf(text, fetcher=RestrictedFetcher(), date=context["date"])
+    return ReportFiles(pdf=write_bytes(pdf, out.data), html=html_path, pages=out.pages,
+                       refused=out.refused, warnings=out.warnings)
