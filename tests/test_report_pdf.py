@@ -125,3 +125,39 @@ def test_unwritable_target_is_one_line_error(example2_result, tmp_path):
     with pytest.raises(RenderError, match="does not exist") as exc:
         write_report(example2_result, pdf=tmp_path / "missing" / "x.pdf", date="2024-05-31")
     assert "\n" not in str(exc.value)
+
+
+def test_forked_figures_give_the_same_bytes(example2_result, tmp_path, monkeypatch):
+    """Figures drawn in a child process (the default where safe) or in-process: same PDF."""
+    from vbicheck.report import write_report
+    from vbicheck.report.parallel import ENV_SWITCH, FigureJob, fork_allowed
+
+    monkeypatch.setenv(ENV_SWITCH, "1")
+    if fork_allowed():
+        job = FigureJob(example2_result, ())
+        assert job._pid is not None  # a child is drawing
+        assert [k for k, _ in job.figures()][0] == "deterministic_deflection"
+        assert job._pid is None  # reaped
+    write_report(example2_result, pdf=tmp_path / "fork.pdf", html=tmp_path / "fork.html",
+                 date="2024-05-31")
+    monkeypatch.setenv(ENV_SWITCH, "0")
+    assert not fork_allowed()
+    write_report(example2_result, pdf=tmp_path / "local.pdf", html=tmp_path / "local.html",
+                 date="2024-05-31")
+    assert (tmp_path / "fork.pdf").read_bytes() == (tmp_path / "local.pdf").read_bytes()
+    assert (tmp_path / "fork.html").read_bytes() == (tmp_path / "local.html").read_bytes()
+
+
+def test_failing_child_falls_back_to_drawing_here(example2_result, monkeypatch):
+    import vbicheck.report.parallel as parallel
+
+    job = parallel.FigureJob(example2_result, (), fork=True)
+
+    def broken(data):
+        raise ValueError("garbled")
+
+    monkeypatch.setattr(parallel.pickle, "loads", broken)  # what the child sent is unusable
+    keys = [k for k, _ in job.figures()]
+    assert keys == ["deterministic_deflection", "rms_deflection", "axle_forces", "daf_speed"]
+    assert all(svg.startswith("<svg") for _, svg in job.figures())
+    assert job._pid is None

@@ -17,6 +17,7 @@ import platform
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -111,19 +112,31 @@ def _provision_info(pid: str, prov: Any) -> ProvisionInfo:
                          citation=getattr(prov, "citation", ""))
 
 
-def build_report_context(result: CaseResult, *, date: str | None = None) -> dict[str, Any]:
-    """Figures and the full template context of ``result`` (what :func:`write_report` renders)."""
-    from ..properties import case_properties
-    from .context import FigureInput, ReportEnvironment, build_context
-    from .figures import report_figures
+def build_report_context(result: CaseResult, *, date: str | None = None,
+                         figures: Sequence[tuple[str, str]] | None = None) -> dict[str, Any]:
+    """The full template context of ``result`` (what :func:`write_report` renders).
+
+    ``figures``: (key, SVG) pairs already drawn; default: draw them here.
+    """
     from .render import resolve_date
 
     day = resolve_date(date)
     infos, curves = _provisions(result)
-    figures = [FigureInput(f.key, f.svg) for f in report_figures(result, curves)]
+    if figures is None:
+        from .figures import report_figures
+
+        figures = [(f.key, f.svg) for f in report_figures(result, curves)]
+    return _context(result, day, infos, figures)
+
+
+def _context(result: CaseResult, day: str, infos: list[ProvisionInfo],
+             figures: Sequence[tuple[str, str]]) -> dict[str, Any]:
+    from ..properties import case_properties
+    from .context import FigureInput, ReportEnvironment, build_context
+
     env = ReportEnvironment(date=day, versions=library_versions())
     return build_context(result, case_properties(result.case), environment=env,
-                         provisions=infos, figures=figures)
+                         provisions=infos, figures=[FigureInput(k, svg) for k, svg in figures])
 
 
 def write_report(result: CaseResult, *, pdf: str | Path | None = None,
@@ -135,24 +148,42 @@ def write_report(result: CaseResult, *, pdf: str | Path | None = None,
     result gives a byte-identical PDF. HTML output does not need WeasyPrint;
     the PDF raises :class:`~vbicheck.errors.RenderError` (one line) when
     WeasyPrint or Pango is missing.
+
+    The figures are drawn in a forked child process while the PDF is laid
+    out (:mod:`.parallel`), where that is safe; the bytes are the same.
     """
-    from .render import pdf_html, render_html, render_pdf, write_bytes
+    from .context import figure_keys
+    from .parallel import FigureJob
+    from .render import pdf_html, render_html, render_pdf, resolve_date, write_bytes
 
     if pdf is None and html is None:
         return ReportFiles(pdf=None, html=None, pages=None)
-    if pdf is not None:  # fail early, before the figures, when the PDF cannot be made
+    day = resolve_date(date)
+    if pdf is not None:  # fail early, before any figure, when the PDF cannot be made
         from .render import _load_weasyprint
 
-        _load_weasyprint()
-    context = build_report_context(result, date=date)
+        infos, curves = _provisions(result)
+        job = FigureJob(result, curves)
+        try:
+            _load_weasyprint()
+            keys = figure_keys(result, has_curves=bool(curves))
+            outline = _context(result, day, infos, [(k, "") for k in keys])
+            text, fetcher = pdf_html(outline, svg=job.svg)
+            out = render_pdf(text, fetcher=fetcher, date=day)
+        finally:
+            job.close()
+        pdf_path = write_bytes(pdf, out.data)
+        figures = job.figures()
+    else:
+        infos, curves = _provisions(result)
+        figures = FigureJob(result, curves, fork=False).figures()
+        pdf_path, out = None, None
     html_path = None
     if html is not None:
+        context = _context(result, day, infos, figures)
         html_path = write_bytes(html, render_html(context).encode("utf-8"))
-    if pdf is None:
+    if out is None:
         return ReportFiles(pdf=None, html=html_path, pages=None)
-    text, fetcher = pdf_html(context)
-    out = render_pdf(text, fetcher=fetcher, date=context["date"])
-    pdf_path = write_bytes(pdf, out.data)
     return ReportFiles(pdf=pdf_path, html=html_path, pages=out.pages, refused=out.refused,
                        warnings=out.warnings)
 

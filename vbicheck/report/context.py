@@ -536,6 +536,20 @@ def _code_summaries(result: Any, provisions: Sequence[ProvisionInfo]) -> list[di
     return out
 
 
+#: Every report figure, in report order.
+FIGURE_KEYS = ("deterministic_deflection", "rms_deflection", "axle_forces", "daf_speed",
+               "code_allowances")
+
+
+def figure_keys(result: Any, *, has_curves: bool) -> list[str]:
+    """The figures a result gets, in order: the RMS figure needs a rough surface, the
+    code-allowance figure at least one provision curve."""
+    rough = any(s.coefficient > 0 for s in result.case.surfaces)
+    return [k for k in FIGURE_KEYS
+            if not (k == "rms_deflection" and not rough)
+            and not (k == "code_allowances" and not has_curves)]
+
+
 FIGURE_TEXT: dict[str, tuple[str, str]] = {
     "deterministic_deflection": (
         "Deterministic mid-span deflection along the crossing",

@@ -450,21 +450,25 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[tuple[str, np.ndarr
 
 def report_figures(result: CaseResult, curves: Sequence[tuple[str, np.ndarray, np.ndarray]] = (),
                    ) -> list[RenderedFigure]:
-    """The report's figures as inline SVG, in report order, each with its caption key."""
+    """The report's figures as inline SVG, in report order, each with its caption key
+    (the keys and their order are :func:`vbicheck.report.context.figure_keys`)."""
+    from .context import FIGURE_KEYS, figure_keys
+
+    builders: dict[str, Callable[[], Figure | None]] = {
+        "deterministic_deflection": lambda: fig_deterministic_deflection(result),
+        "rms_deflection": lambda: fig_rms_deflection(result),
+        "axle_forces": lambda: fig_axle_forces(result),
+        "daf_speed": lambda: fig_daf_speed(result),
+        "code_allowances": lambda: fig_code_allowances(result, curves),
+    }
     out: list[RenderedFigure] = []
-    builders: list[tuple[str, Callable[[], Figure | None]]] = [
-        ("deterministic_deflection", lambda: fig_deterministic_deflection(result)),
-        ("rms_deflection", lambda: fig_rms_deflection(result)),
-        ("axle_forces", lambda: fig_axle_forces(result)),
-        ("daf_speed", lambda: fig_daf_speed(result)),
-        ("code_allowances", lambda: fig_code_allowances(result, curves) if curves else None),
-    ]
-    for n, (key, build) in enumerate(builders, start=1):
+    for key in figure_keys(result, has_curves=bool(curves)):
         try:
-            fig = build()
+            fig = builders[key]()
         except (ValueError, KeyError, IndexError) as exc:  # pragma: no cover - defensive
             raise RenderError(f"figure {key!r} cannot be drawn: {exc}") from None
-        if fig is None:
+        if fig is None:  # pragma: no cover - figure_keys leaves these out
             continue
+        n = FIGURE_KEYS.index(key) + 1
         out.append(RenderedFigure(key=key, svg=figure_svg(fig, prefix=f"f{n}-")))
     return out

@@ -23,7 +23,7 @@ import datetime as _dt
 import logging
 import os
 import re
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -137,13 +137,14 @@ class RestrictedFetcher:
     did not get (in order), so tests can prove that nothing was fetched.
     """
 
-    resources: dict[str, tuple[bytes, str]] = field(default_factory=dict)
+    resources: dict[str, tuple[bytes | Callable[[], bytes], str]] = field(default_factory=dict)
     requested: list[str] = field(default_factory=list)
     refused: list[str] = field(default_factory=list)
     _fail_on_errors: bool = False  # read by WeasyPrint >= 66
 
-    def register(self, name: str, data: bytes, mime: str) -> str:
-        """Serve ``data`` under a ``vbicheck-resource:`` URL; returns that URL."""
+    def register(self, name: str, data: bytes | Callable[[], bytes], mime: str) -> str:
+        """Serve ``data`` (bytes, or a function returning them when first asked for) under a
+        ``vbicheck-resource:`` URL; returns that URL."""
         url = f"{SCHEME}:{name}"
         self.resources[url] = (data, mime)
         return url
@@ -152,6 +153,9 @@ class RestrictedFetcher:
         self.requested.append(url)
         if url in self.resources:
             data, mime = self.resources[url]
+            if callable(data):
+                data = data()
+                self.resources[url] = (data, mime)
             return _response(url, data, mime)
         self.refused.append(url)
         raise _Refused(f"vbicheck reports load no external resource (refused {url[:80]!r})")
@@ -264,19 +268,25 @@ def render_pdf(html: str, *, fetcher: RestrictedFetcher | None = None,
                      warnings=tuple(handler.messages))
 
 
-def pdf_html(context: Mapping[str, Any]) -> tuple[str, RestrictedFetcher]:
+def pdf_html(context: Mapping[str, Any], svg: Callable[[str], str] | None = None
+             ) -> tuple[str, RestrictedFetcher]:
     """The report HTML for WeasyPrint and the fetcher that serves its figures.
 
     In the PDF the figures are ``<img>`` elements whose SVG the fetcher serves
     from memory (``vbicheck-resource:figure-N.svg``): WeasyPrint draws an SVG
     image several times faster than the same SVG inlined into the HTML tree.
-    Nothing else is served.
+    ``svg(key)``, when given, supplies a figure's SVG only when WeasyPrint asks
+    for it (so the figures can still be drawing meanwhile); else the context's
+    own SVG is served. Nothing else is served.
     """
     fetcher = RestrictedFetcher()
     figures = []
     for fig in context.get("figures", []):
-        url = fetcher.register(f"figure-{fig['number']}.svg", str(fig["svg"]).encode("utf-8"),
-                               "image/svg+xml")
+        if svg is None:
+            data: bytes | Callable[[], bytes] = str(fig["svg"]).encode("utf-8")
+        else:
+            data = (lambda key=fig["key"]: svg(key).encode("utf-8"))
+        url = fetcher.register(f"figure-{fig['number']}.svg", data, "image/svg+xml")
         figures.append({**fig, "src": url})
     return render_template(REPORT_TEMPLATE, {**context, "figures": figures}), fetcher
 
