@@ -86,8 +86,10 @@ def main(argv: list[str] | None = None) -> int:
     from vbicheck.batch import review
     from vbicheck.junit import junit_xml
 
+    blas = os.environ.get("OPENBLAS_NUM_THREADS") or os.environ.get("OMP_NUM_THREADS") or "default"
     print(f"vbicheck {__version__}, Python {platform.python_version()}, "
-          f"{os.cpu_count()} CPU(s), {platform.machine()}")
+          f"{os.cpu_count()} CPU(s), {platform.machine()}, BLAS threads in this process: "
+          f"{blas} (1 in each worker process)")
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         make_submissions(folder, args.n, args.seed)

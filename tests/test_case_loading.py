@@ -160,7 +160,8 @@ def test_messages_name_field_value_and_allowed_with_unit():
 
 
 def test_union_field_reports_the_branch_typed():
-    msg = _error(BASE.replace("damping_ratio = 0.02", "damping_ratio = [0.02, 0.02, 0.02, 0.02, 1.5]"))
+    msg = _error(BASE.replace("damping_ratio = 0.02",
+                              "damping_ratio = [0.02, 0.02, 0.02, 0.02, 1.5]"))
     assert "bridge.damping_ratio[4]: 1.5: must be < 1" in msg
     assert "list[" not in msg and "constrained" not in msg
 

@@ -159,3 +159,13 @@ def test_grid_size_and_absurd_spans_refused():
     res = runner.invoke(app, ["sweep", str(EXAMPLE2), "--speeds", "1:150:0.001"])
     assert res.exit_code == 2 and res.stderr.startswith("error: --speeds: ")
     assert "Traceback" not in res.output
+
+
+def test_dask_sweep_matches_in_process():
+    distributed = pytest.importorskip("distributed")
+    case = load_case(ROOT / "examples" / "example-2-defaults.toml")
+    local = sweep(case, [30.0], spans=[30.0, 40.0])
+    with distributed.LocalCluster(processes=False, n_workers=1, threads_per_worker=2,
+                                  dashboard_address=None) as cluster:
+        remote = sweep(case, [30.0], spans=[30.0, 40.0], scheduler=cluster.scheduler_address)
+    pd.testing.assert_frame_equal(local.frame, remote.frame, check_exact=True)

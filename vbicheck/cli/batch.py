@@ -98,7 +98,7 @@ Reports = Annotated[Path | None, typer.Option(
                       "into this folder, named from the submission.")]
 JsonOut = Annotated[str | None, typer.Option(
     "--json", help="Write the results as JSON to FILE, or - for stdout (then no table).")]
-Workers = Annotated[int, typer.Option("--workers", "-j", min=1, max=256, help=_WORKERS_HELP)]
+Workers = Annotated[int, typer.Option("--workers", "-j", help=_WORKERS_HELP)]
 Scheduler = Annotated[str | None, typer.Option("--scheduler", help=_SCHEDULER_HELP)]
 CodesDir = Annotated[list[Path] | None, typer.Option(
     "--codes-dir", help="Extra folder of provision files.")]
@@ -142,8 +142,11 @@ def register(app: typer.Typer) -> None:
         Exit status 0 when every submission passes, 1 when any fails or is invalid,
         2 on bad usage (no case files, a broken --codes-dir, no scheduler).
         """
+        from ..batch import check_workers
         from ..batch import review as run_review
         from ..junit import write_junit
+
+        check_workers(workers)
 
         with progress_bar(quiet, "reviewing") as bar:
             result = run_review(paths, codes_dirs=tuple(codes_dir or ()), reports_dir=reports,
@@ -199,11 +202,12 @@ def register(app: typer.Typer) -> None:
 
         Exit status 0, or 2 on bad input.
         """
-        from ..batch import MAX_GRID_POINTS, parse_values, write_sweep_figures
+        from ..batch import MAX_GRID_POINTS, check_workers, parse_values, write_sweep_figures
         from ..batch import sweep as run_sweep
         from ..case import MAX_AXLE_SPACING, MAX_SPAN, load_case
         from ..errors import InputError
 
+        check_workers(workers)
         if fmt not in ("svg", "png"):
             raise InputError(f"--format: {fmt!r}: use svg or png")
         c = load_case(case, codes_dirs=None)  # the sweep checks no provisions
