@@ -223,6 +223,10 @@ def test_usage_errors_exit_2(tmp_path):
     assert res.exit_code == 2 and res.stderr.startswith("error: ")
     res = runner.invoke(app, ["review", str(CASES / "good"), "--codes-dir", str(tmp_path / "no")])
     assert res.exit_code == 2 and "--codes-dir" in res.stderr
+    res = runner.invoke(app, ["review", str(CASES / "good"), "--junit",
+                              str(tmp_path / "x" / "r.xml")])
+    assert res.exit_code == 2 and res.stderr.startswith("error: --junit ")
+    assert res.stdout == ""  # refused before reviewing anything
 
 
 def test_scheduler_errors_are_clean(monkeypatch):
