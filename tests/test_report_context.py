@@ -76,7 +76,9 @@ def test_general_and_error_text():
     assert general(1.275e11) == "1.275 × 10¹¹"
     assert general(0.02) == "0.02"
     assert general(12345.0) == "12345"
-    assert error_text(2.14e-4) == "±2.1 × 10⁻⁴"
+    assert error_text(2.14e-4) == "±0.0002"
+    assert error_text(-3.46e-3) == "±0.0035"
+    assert error_text(1e-5) == "<0.0001"
     assert error_text(None) == NA
 
 
@@ -100,7 +102,8 @@ def test_results_rows_round_daf_dlc_and_errors(ctx, example2_result):
         assert row["dlc"] == [f"{d:.3f}" for d in r.dlc]
         assert row["max_rms_deflection"] == f"{r.max_rms_deflection * 1e3:.3f}"  # mm
         assert row["max_rms_axle_force"] == [f"{p / 1e3:.2f}" for p in r.max_rms_axle_force]
-        assert row["daf_error"].startswith("±")
+        assert row["daf_error"] == ("<0.0001" if r.error["daf"] < 5e-5
+                                    else f"±{r.error['daf']:.4f}")
         assert row["lift_off"] is r.lift_off
     assert ctx["results"]["axle_numbers"] == ["1", "2"]
     assert ctx["results"]["error_estimated"] is True

@@ -164,7 +164,7 @@ def test_every_check_row_has_value_daf_verdict_and_citation(dom, example2_result
         assert cells["citation"].text()
         assert row.attrs["data-code"] == ch.code
     # the full citation heads each provision's table
-    captions = [t.text() for t in dom.iter("table", "checks")]
+    captions = [h.text() for h in dom.iter("h3", "check-head")]
     for ch in example2_result.checks:
         assert any(ch.citation in c for c in captions)
 

@@ -85,10 +85,14 @@ def general(x: Any, digits: int = 4) -> str:
 
 
 def error_text(e: Any) -> str:
-    """A numerical-error estimate as ``±2.1e-04``-style text, or the dash."""
+    """A numerical-error estimate of a factor, to the 4th decimal: ``±0.0021``, ``<0.0001``
+    when smaller, or the dash."""
     if not _finite(e):
         return NA
-    return "±" + sci(abs(float(e)), 2)
+    v = abs(float(e))
+    if v < 0.00005:
+        return "<0.0001"
+    return "±" + fixed(v, 4)
 
 
 def speed_text(v: float) -> str:
