@@ -14,6 +14,7 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -107,6 +108,10 @@ FUZZ = settings(max_examples=150, deadline=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 
+# numpy warnings would be a second line on stderr: every one is an error here
+pytestmark = pytest.mark.filterwarnings("error")
+
+
 @FUZZ
 @given(documents)
 def test_random_documents(doc):
@@ -134,8 +139,8 @@ def mutations(draw):
             target[draw(keys)] = draw(values)
         elif action == "scale" and isinstance(target.get(key), int | float) \
                 and not isinstance(target.get(key), bool):
-            target[key] = target[key] * draw(st.sampled_from([-1, 0, 1e-6, 1e-3, 1e3, 1e6,
-                                                             1e12, math.inf]))
+            target[key] = target[key] * draw(st.sampled_from([-1, 0, 1e-300, 1e-6, 1e-3, 1e3,
+                                                             1e6, 1e12, 1e300, math.inf]))
         elif action == "element" and isinstance(target.get(key), list) and target[key]:
             i = draw(st.integers(min_value=0, max_value=len(target[key]) - 1))
             target[key][i] = draw(scalars)

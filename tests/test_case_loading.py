@@ -47,7 +47,8 @@ EXPECTED = {
     "capitalised-surface-class.toml": "surface.classes[0]: 'Good'",
     "cg-in-percent.toml": "vehicle.cg_position: 50:",
     "code-as-string.toml": "check.codes: 'aashto-lrfd'",
-    "crawling-speed.toml": "analysis.speeds: 0.001 m/s",
+    "crawl-out-of-memory.toml": "analysis.speeds: 0.01 m/s",
+    "crawling-speed.toml": "analysis.speeds[0]: 0.001: too slow",
     "damping-in-percent.toml": "bridge.damping_ratio: 2:",
     "damping-list-wrong-length.toml": "bridge.damping_ratio: 3 values",
     "ei-in-mn-m2.toml": "bridge.flexural_rigidity: 127500:",
@@ -78,6 +79,7 @@ EXPECTED = {
     "span-in-mm.toml": "bridge.span: 40000:",
     "speeds-in-kmh.toml": "analysis.speeds[2]: 180:",
     "sprung-mass-missing-stiffness.toml": "vehicle.stiffness: required key is missing",
+    "stiffness-in-kn-per-m.toml": "vehicle.suspension_stiffness: [9000, 9000]: gives a vehicle",
     "surface-class-twice.toml": "surface.classes[2]: 'good': appears twice",
     "surface-without-classes.toml": "surface.classes: required key is missing",
     "thousands-of-modes.toml": "bridge.modes: 5000:",
@@ -124,7 +126,7 @@ def test_malformed_case_gives_one_error_line(name):
 
 def test_malformed_through_the_console_script():
     """The installed entry point, in a real process: no traceback, exit 2."""
-    for name in ("reversed-band.toml", "utf16.toml", "crawling-speed.toml"):
+    for name in ("reversed-band.toml", "utf16.toml", "crawl-out-of-memory.toml"):
         proc = subprocess.run([sys.executable, "-c", "from vbicheck.cli import main; main()",
                                "run", str(MALFORMED / name)],
                               capture_output=True, text=True, timeout=120)
@@ -156,7 +158,9 @@ def _error(text: str | bytes) -> str:
 
 def test_messages_name_field_value_and_allowed_with_unit():
     msg = _error(BASE.replace("tyre_stiffness = [3.6e7, 3.6e7]", "tyre_stiffness = [3.6e7, -1.0]"))
-    assert msg == "sub.toml: vehicle.tyre_stiffness[1]: -1: must be > 0 [N/m]"
+    assert msg == "sub.toml: vehicle.tyre_stiffness[1]: -1: must be >= 1 [N/m]"
+    msg = _error(BASE.replace("span = 40.0", "span = 0.0"))
+    assert msg == "sub.toml: bridge.span: 0: must be >= 1 [m]"
 
 
 def test_union_field_reports_the_branch_typed():

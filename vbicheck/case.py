@@ -59,6 +59,17 @@ MAX_ESTIMATED_BYTES = 8e9
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+# Physical values within bounds no road vehicle or bridge leaves (they keep the numerics
+# finite; a unit slip inside them is caught by the frequency checks of check_plausible)
+Mass = Annotated[float, Field(ge=1.0, le=1e6, allow_inf_nan=False)]  # kg
+AxleMass = Annotated[float, Field(ge=1.0, le=1e5, allow_inf_nan=False)]  # kg
+Inertia = Annotated[float, Field(ge=1.0, le=1e8, allow_inf_nan=False)]  # kg m^2
+Stiffness = Annotated[float, Field(ge=1.0, le=1e10, allow_inf_nan=False)]  # N/m
+Damping = Annotated[float, Field(ge=0.0, le=1e9, allow_inf_nan=False)]  # N s/m
+#: Plausible natural frequencies of a road vehicle on a rigid road [Hz].
+VEHICLE_FREQUENCY_RANGE = (0.1, 500.0)
+#: Slowest speed accepted [m/s] (slower needs millions of steps; see the cost guard).
+MIN_SPEED = 0.01
 Ratio = Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)]
 
 #: Units shown with "what is allowed" in messages, by key.
@@ -89,9 +100,10 @@ class _Strict(BaseModel):
 
 
 class BridgeModel(_Strict):
-    span: Annotated[float, Field(gt=0, le=MAX_SPAN, allow_inf_nan=False)] = Field(
+    span: Annotated[float, Field(ge=1.0, le=MAX_SPAN, allow_inf_nan=False)] = Field(
         description="Span length [m]")
-    mass_per_length: PositiveFloat = Field(description="Mass per unit length [kg/m]")
+    mass_per_length: Annotated[float, Field(ge=1.0, le=1e6, allow_inf_nan=False)] = Field(
+        description="Mass per unit length [kg/m]")
     flexural_rigidity: PositiveFloat = Field(description="EI [N m^2]")
     damping_ratio: Ratio | Annotated[list[Ratio], Field(min_length=1, max_length=MAX_MODES)] = (
         Field(0.02, description="Modal damping ratio, one value or one per mode [-]"))
@@ -107,40 +119,41 @@ class BridgeModel(_Strict):
         return self
 
 
-Pair = Annotated[list[PositiveFloat], Field(min_length=2, max_length=2)]
-PairNonNeg = Annotated[list[NonNegativeFloat], Field(min_length=2, max_length=2)]
+AxleMassPair = Annotated[list[AxleMass], Field(min_length=2, max_length=2)]
+StiffnessPair = Annotated[list[Stiffness], Field(min_length=2, max_length=2)]
+DampingPair = Annotated[list[Damping], Field(min_length=2, max_length=2)]
 
 
 class SprungMassModel(_Strict):
     model: Literal["sprung-mass"]
-    mass: PositiveFloat = Field(description="[kg]")
-    stiffness: PositiveFloat = Field(description="[N/m]")
-    damping: NonNegativeFloat = Field(description="[N s/m]")
+    mass: Mass = Field(description="[kg]")
+    stiffness: Stiffness = Field(description="[N/m]")
+    damping: Damping = Field(description="[N s/m]")
 
 
 class QuarterCarModel(_Strict):
     model: Literal["quarter-car"]
-    body_mass: PositiveFloat = Field(description="[kg]")
-    axle_mass: PositiveFloat = Field(description="[kg]")
-    suspension_stiffness: PositiveFloat = Field(description="[N/m]")
-    suspension_damping: NonNegativeFloat = Field(description="[N s/m]")
-    tyre_stiffness: PositiveFloat = Field(description="[N/m]")
-    tyre_damping: NonNegativeFloat = Field(description="[N s/m]")
+    body_mass: Mass = Field(description="[kg]")
+    axle_mass: AxleMass = Field(description="[kg]")
+    suspension_stiffness: Stiffness = Field(description="[N/m]")
+    suspension_damping: Damping = Field(description="[N s/m]")
+    tyre_stiffness: Stiffness = Field(description="[N/m]")
+    tyre_damping: Damping = Field(description="[N s/m]")
 
 
 class HalfCarModel(_Strict):
     model: Literal["half-car"]
-    body_mass: PositiveFloat = Field(description="[kg]")
-    pitch_inertia: PositiveFloat = Field(description="[kg m^2]")
-    axle_spacing: Annotated[float, Field(gt=0, le=MAX_AXLE_SPACING, allow_inf_nan=False)] = (
+    body_mass: Mass = Field(description="[kg]")
+    pitch_inertia: Inertia = Field(description="[kg m^2]")
+    axle_spacing: Annotated[float, Field(ge=0.1, le=MAX_AXLE_SPACING, allow_inf_nan=False)] = (
         Field(description="[m]"))
     cg_position: Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)] = Field(
         0.5, description="a1 = distance of the centre of mass behind the front axle / axle_spacing")
-    axle_masses: Pair = Field(description="[kg], front then rear")
-    suspension_stiffness: Pair = Field(description="[N/m]")
-    suspension_damping: PairNonNeg = Field(description="[N s/m]")
-    tyre_stiffness: Pair = Field(description="[N/m]")
-    tyre_damping: PairNonNeg = Field(description="[N s/m]")
+    axle_masses: AxleMassPair = Field(description="[kg], front then rear")
+    suspension_stiffness: StiffnessPair = Field(description="[N/m]")
+    suspension_damping: DampingPair = Field(description="[N s/m]")
+    tyre_stiffness: StiffnessPair = Field(description="[N/m]")
+    tyre_damping: DampingPair = Field(description="[N s/m]")
 
 
 VehicleModel = Annotated[SprungMassModel | QuarterCarModel | HalfCarModel,
@@ -251,9 +264,12 @@ class AnalysisModel(_Strict):
                              "speeds_kmh, not both")
         for key, values, scale in (("speeds", self.speeds, 1.0),
                                    ("speeds_kmh", self.speeds_kmh, 1 / 3.6)):
+            unit = "m/s" if key == "speeds" else "km/h"
             for i, v in enumerate(values or []):
+                if v * scale < MIN_SPEED:
+                    raise ValueError(f"{key}[{i}]: {_show(v)}: too slow to analyse; at least "
+                                     f"{MIN_SPEED / scale:g} {unit}")
                 if v * scale > 150:
-                    unit = "m/s" if key == "speeds" else "km/h"
                     hint = " (is it in km/h? then use speeds_kmh)" if key == "speeds" else ""
                     raise ValueError(f"{key}[{i}]: {_show(v)}: beyond road traffic; at most "
                                      f"{150 / scale:g} {unit}{hint}")
@@ -699,11 +715,13 @@ def json_schema() -> dict:
 
 
 def check_plausible(case: Case) -> None:
-    """Refuse a bridge whose fundamental frequency no bridge has (a unit slip).
+    """Refuse a bridge or vehicle whose natural frequencies no real one has (a unit slip:
+    EI in MN m^2, a mass in tonnes, a stiffness in kN/m).
 
     Raises :class:`CaseFileError` naming the field most likely at fault.
     """
-    f1 = float(bm.natural_frequencies(case.bridge, 1)[0]) / (2 * np.pi)
+    with np.errstate(all="ignore"):
+        f1 = float(bm.natural_frequencies(case.bridge, 1)[0]) / (2 * np.pi)
     lo, hi = BRIDGE_FREQUENCY_RANGE
     if not lo <= f1 <= hi:
         b = case.bridge
@@ -712,6 +730,31 @@ def check_plausible(case: Case) -> None:
             f"{_show(b.span)} m and mass_per_length {_show(b.mass_per_length)} kg/m the "
             f"fundamental frequency is {f1:.3g} Hz, outside {lo:g}..{hi:g} Hz of real "
             "bridges; give EI in N m^2 and the mass in kg/m (e.g. 1.275e11 and 12000)"))
+    v = case.vehicle
+    if v.n_dof == 0:
+        return
+    try:
+        with np.errstate(all="ignore"):
+            fv = vm.natural_frequencies(v) / (2 * np.pi)
+    except (np.linalg.LinAlgError, ValueError):
+        fv = np.array([np.nan])
+    lo, hi = VEHICLE_FREQUENCY_RANGE
+    if np.all(np.isfinite(fv)) and fv.min() >= lo and fv.max() <= hi:
+        return
+    sprung = v.model == "sprung-mass"
+    if not np.all(np.isfinite(fv)):
+        where, what = "vehicle", "has no finite natural frequencies"
+    elif fv.min() < lo:
+        where = "vehicle.stiffness" if sprung else "vehicle.suspension_stiffness"
+        what = f"gives a vehicle frequency of {fv.min():.3g} Hz"
+    else:
+        where = "vehicle.stiffness" if sprung else "vehicle.tyre_stiffness"
+        what = f"gives a vehicle frequency of {fv.max():.3g} Hz"
+    value = v.parameters.get(where.split(".")[-1]) if "." in where else None
+    shown = f"{_show(value)}: " if value is not None else ""
+    raise CaseFileError(case.source, _one_line(
+        f"{where}: {shown}{what}, outside {lo:g}..{hi:g} Hz of road vehicles; give masses "
+        "in kg, stiffnesses in N/m and the pitch inertia in kg m^2"))
 
 
 @dataclass(frozen=True)
@@ -753,9 +796,12 @@ _BYTES_PER_STEP_STATE2 = 64.0
 def _step_count(bridge: Bridge, vehicle: Vehicle, speed: float, dt: float) -> int:
     """Number of steps of :func:`~vbicheck.core.crossing.time_grid` without building it."""
     offsets = np.asarray(vehicle.axle_offsets, dtype=float)
-    events = np.unique(np.concatenate([[0.0], offsets, offsets + bridge.span]) / speed)
-    gaps = np.diff(events)
-    approx = float(np.sum(np.maximum(1.0, np.ceil(gaps / dt - 1e-9))))
+    with np.errstate(all="ignore"):
+        events = np.unique(np.concatenate([[0.0], offsets, offsets + bridge.span]) / speed)
+        gaps = np.diff(events)
+        approx = float(np.sum(np.maximum(1.0, np.ceil(gaps / dt - 1e-9))))
+    if not math.isfinite(approx) or approx > 1e15:
+        return 10**15
     if approx < 2e5:  # cheap: count the real grid
         return int(time_grid(bridge, vehicle, speed, dt).size - 1)
     return int(approx)
@@ -782,7 +828,8 @@ def estimate_cost(bridge: Bridge, vehicle: Vehicle, roughness: Roughness,
     will use) and counts the steps of
     :func:`~vbicheck.core.crossing.time_grid` at every speed.
     """
-    res = resolve(bridge, vehicle, roughness, np.asarray(speeds, dtype=float), settings)
+    with np.errstate(all="ignore"):
+        res = resolve(bridge, vehicle, roughness, np.asarray(speeds, dtype=float), settings)
     states = 2 * (res.modes + vehicle.n_dof)
     same_track = settings.axle_roughness == "same-track"
     inputs = 1 if same_track else max(1, vehicle.n_axles)
@@ -802,6 +849,8 @@ def estimate_cost(bridge: Bridge, vehicle: Vehicle, roughness: Roughness,
 
 
 def _duration(seconds: float) -> str:
+    if not seconds < 1e9:
+        return "longer than anyone can wait"
     if seconds < 120:
         return f"{seconds:.0f} s"
     if seconds < 7200:
@@ -820,7 +869,7 @@ def check_cost(case: Case, *, max_seconds: float = MAX_ESTIMATED_SECONDS,
     need_random = any(s.coefficient > 0 for s in case.surfaces)
     est = estimate_cost(case.bridge, case.vehicle, case.roughness, case.speeds, case.settings,
                         random=need_random)
-    if est.seconds <= max_seconds and est.memory <= max_memory:
+    if est.seconds <= max_seconds and est.memory <= max_memory:  # False for nan
         return est
     default = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds),
                       AnalysisSettings(axle_roughness=case.settings.axle_roughness))
