@@ -96,7 +96,7 @@ def test_context_is_pure_and_repeatable(example2_result, props):
 def test_results_rows_round_daf_dlc_and_errors(ctx, example2_result):
     rows = ctx["results"]["rows"]
     assert len(rows) == len(example2_result.rows) == 15
-    for row, r in zip(rows, example2_result.rows):
+    for row, r in zip(rows, example2_result.rows, strict=True):
         assert row["daf"] == f"{r.daf:.3f}"
         assert row["daf_moment"] == f"{r.daf_moment:.3f}"
         assert row["dlc"] == [f"{d:.3f}" for d in r.dlc]
@@ -149,7 +149,7 @@ def test_derived_properties_with_units(ctx, example2_result):
 def test_every_check_carries_its_citation(ctx, example2_result):
     checks = ctx["checks"]
     assert len(checks) == len(example2_result.checks) == 45
-    for c, ch in zip(checks, example2_result.checks):
+    for c, ch in zip(checks, example2_result.checks, strict=True):
         assert c["citation"] == ch.citation and c["citation"]
         assert c["daf"] == f"{ch.daf:.3f}"
         assert c["allowance"] == f"{ch.allowance:.3f}"

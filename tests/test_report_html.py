@@ -154,7 +154,7 @@ def test_sections_in_order(dom):
 def test_every_check_row_has_value_daf_verdict_and_citation(dom, example2_result):
     rows = list(dom.iter("tr", "check-row"))
     assert len(rows) == len(example2_result.checks)
-    for row, ch in zip(rows, example2_result.checks):
+    for row, ch in zip(rows, example2_result.checks, strict=True):
         cells = {c: next(row.iter("td", c), None) for c in ("allowance", "daf", "citation",
                                                              "verdict-cell")}
         assert all(cell is not None for cell in cells.values()), row.attrs
@@ -183,7 +183,7 @@ def test_every_figure_has_a_caption_and_inline_svg(dom):
 def test_results_table_has_one_row_per_speed_and_surface(dom, example2_result):
     rows = list(dom.iter("tr", "result-row"))
     assert len(rows) == len(example2_result.rows)
-    for row, r in zip(rows, example2_result.rows):
+    for row, r in zip(rows, example2_result.rows, strict=True):
         cells = [td.text() for td in row.iter("td")]
         assert cells[0] == f"{r.speed:g}" and cells[1] == r.surface
         assert f"{r.daf:.3f}" in cells and f"{r.daf_moment:.3f}" in cells

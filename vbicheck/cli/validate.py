@@ -8,7 +8,7 @@ runs them and shows reference value, vbicheck value, deviation and tolerance.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any, Optional
+from typing import Annotated, Any
 
 import typer
 
@@ -26,7 +26,7 @@ def _json(items: list[Any], rows: list[dict[str, str]], quick: bool, verdict: st
     from .. import __version__
 
     records = []
-    for item, row in zip(items, rows):
+    for item, row in zip(items, rows, strict=True):
         d = item.to_dict() if hasattr(item, "to_dict") else dict(vars(item))
         d["status"] = row["status"]
         records.append(d)
@@ -42,12 +42,19 @@ def register(app: typer.Typer) -> None:
 
     @app.command()
     def validate(
-        report: Annotated[Optional[Path], typer.Option(help="Write the validation report as PDF.")] = None,
-        html: Annotated[Optional[Path], typer.Option(help="Write the validation report as HTML.")] = None,
-        json_out: Annotated[Optional[str], typer.Option("--json", help="Write the items as JSON to FILE, or - for stdout.")] = None,
-        quick: Annotated[bool, typer.Option("--quick", help="Smaller Monte Carlo ensemble (faster, wider tolerance).")] = False,
-        date: Annotated[Optional[str], typer.Option(help="Date printed in the report (YYYY-MM-DD); default SOURCE_DATE_EPOCH or today.")] = None,
-        quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress or diagnostics.")] = False,
+        report: Annotated[Path | None, typer.Option(
+            help="Write the validation report as PDF.")] = None,
+        html: Annotated[Path | None, typer.Option(
+            help="Write the validation report as HTML.")] = None,
+        json_out: Annotated[str | None, typer.Option(
+            "--json", help="Write the items as JSON to FILE, or - for stdout.")] = None,
+        quick: Annotated[bool, typer.Option(
+            "--quick", help="Smaller Monte Carlo ensemble (faster, wider tolerance).")] = False,
+        date: Annotated[str | None, typer.Option(
+            help="Date printed in the report (YYYY-MM-DD); default SOURCE_DATE_EPOCH or "
+                 "today.")] = None,
+        quiet: Annotated[bool, typer.Option(
+            "--quiet", "-q", help="No progress or diagnostics.")] = False,
     ) -> None:
         """Run the validation cases and print reference, vbicheck value, deviation, tolerance.
 

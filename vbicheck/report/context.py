@@ -367,7 +367,8 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     freqs = pb.get("frequencies_hz") or list(result.bridge_frequencies)
     damping = pb.get("damping_ratios") or [None] * len(freqs)
     bridge_modes = [{"mode": str(i + 1), "f": fixed(f, 3), "omega": fixed(2 * math.pi * f, 2),
-                     "zeta": fixed(z, 3)} for i, (f, z) in enumerate(zip(freqs, damping))]
+                     "zeta": fixed(z, 3)}
+                    for i, (f, z) in enumerate(zip(freqs, damping, strict=False))]
     vf = pv.get("frequencies_hz") or list(result.vehicle_frequencies)
     shapes = pv.get("mode_shapes") or []
     names = pv.get("dof_names") or []
@@ -382,7 +383,7 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     offsets = list(pv.get("axle_offsets") or result.case.vehicle.axle_offsets)
     loads = list(result.statics.axle_loads)
     axles = [{"axle": str(j + 1), "offset": fixed(d, 2), "load": fixed(p, 2, scale=1e-3)}
-             for j, (d, p) in enumerate(zip(offsets, loads))]
+             for j, (d, p) in enumerate(zip(offsets, loads, strict=False))]
     ratio = props.get("frequency_ratio", None)
     return {
         "bridge_modes": bridge_modes,

@@ -402,7 +402,7 @@ AllowanceCurve = Callable[[Any, np.ndarray], np.ndarray]
 
 def fig_code_allowances(result: CaseResult, curves: Sequence[tuple[str, np.ndarray, np.ndarray]],
                         ) -> Figure:
-    """Code allowances against bridge fundamental frequency, with this bridge's DAFs (paper Fig. 17).
+    """Code allowances against bridge fundamental frequency with this bridge's DAFs (Fig. 17).
 
     ``curves``: (label, frequencies [Hz], allowance [-]) per provision; NaN
     outside a provision's valid range leaves a gap. This bridge's largest DAF
@@ -418,7 +418,7 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[tuple[str, np.ndarr
         surfaces = list(dict.fromkeys(r.surface for r in result.rows))
         points = [(max(r.daf for r in result.rows if r.surface == name), name)
                   for name in surfaces]
-        for k, (daf, name) in enumerate(points):
+        for k, (daf, _name) in enumerate(points):
             ax.plot([f1], [daf], linestyle="none", marker=MARKERS[k % len(MARKERS)],
                     color="#222222", markerfacecolor="white" if k % 2 else "#222222",
                     markersize=5.0, label="this bridge" if k == 0 else None, zorder=5)

@@ -26,6 +26,7 @@ import re
 from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -268,6 +269,10 @@ def render_pdf(html: str, *, fetcher: RestrictedFetcher | None = None,
                      warnings=tuple(handler.messages))
 
 
+def _encoded(svg: Callable[[str], str], key: str) -> bytes:
+    return svg(key).encode("utf-8")
+
+
 def pdf_html(context: Mapping[str, Any], svg: Callable[[str], str] | None = None
              ) -> tuple[str, RestrictedFetcher]:
     """The report HTML for WeasyPrint and the fetcher that serves its figures.
@@ -282,10 +287,11 @@ def pdf_html(context: Mapping[str, Any], svg: Callable[[str], str] | None = None
     fetcher = RestrictedFetcher()
     figures = []
     for fig in context.get("figures", []):
+        data: bytes | Callable[[], bytes]
         if svg is None:
-            data: bytes | Callable[[], bytes] = str(fig["svg"]).encode("utf-8")
+            data = str(fig["svg"]).encode("utf-8")
         else:
-            data = (lambda key=fig["key"]: svg(key).encode("utf-8"))
+            data = partial(_encoded, svg, fig["key"])
         url = fetcher.register(f"figure-{fig['number']}.svg", data, "image/svg+xml")
         figures.append({**fig, "src": url})
     return render_template(REPORT_TEMPLATE, {**context, "figures": figures}), fetcher
