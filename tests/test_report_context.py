@@ -175,6 +175,7 @@ def test_summary_per_code_gives_governing_speed_class_and_status(ctx, example2_r
         assert s["verdict"] == ("exceeded" if any(c.verdict == "exceeded" for c in mine)
                                 else "covered")
         assert s["n_exceeded"] == sum(c.verdict == "exceeded" for c in mine)
+        assert s["exceeded_text"] == f"{s['n_exceeded']} of {len(mine)}"
     # the confirmation status is shown only where the value is not confirmed
     assert summaries["aashto-lrfd"]["status_note"] == ""
     assert summaries["as5100.2"]["status_note"] == "secondary source"
@@ -234,7 +235,8 @@ def test_not_applicable_and_included_checks(example2_result, props):
     result = dataclasses.replace(example2_result, checks=checks, verdict="pass")
     ctx = build_context(result, props, environment=ENV)
     s = {x["code"]: x for x in ctx["summary"]["codes"]}
-    assert s["en1991-2-lm1"]["verdict"] == "not applicable"
+    assert s["en1991-2-lm1"]["verdict"] == "included"
+    assert s["en1991-2-lm1"]["exceeded_text"] == NA
     assert s["ohbdc-1983"]["reasons"] == ["f0 outside 1-6 Hz"]
     assert s["ohbdc-1983"]["margin"] == NA and s["ohbdc-1983"]["governing"] == NA
     assert [c["allowance"] for c in ctx["checks"]] == [NA, NA]

@@ -512,6 +512,8 @@ def _code_summaries(result: Any, provisions: Sequence[ProvisionInfo]) -> list[di
             verdict = "exceeded"
         elif judged:
             verdict = "covered"
+        elif all(c.verdict == "included" for c in checks):
+            verdict = "included"
         else:
             verdict = "not applicable"
         n_exceeded = sum(c.verdict == "exceeded" for c in judged)
@@ -536,6 +538,7 @@ def _code_summaries(result: Any, provisions: Sequence[ProvisionInfo]) -> list[di
             "n_checks": len(checks),
             "n_judged": len(judged),
             "n_exceeded": n_exceeded,
+            "exceeded_text": f"{n_exceeded} of {len(judged)}" if judged else NA,
             "reasons": reasons,
         })
     return out

@@ -114,10 +114,11 @@ def _frame(fig: Figure, *, legend: Sequence[str] | None = None, legend_title: st
                        if ax.get_subplotspec() is not None}))
     top_in = 0.30 if titles else 0.12
     bottom_in = 0.20 + 0.22 * xlabel_rows
-    gap_in = (0.30 if titles else 0.08) + 0.22 * xlabel_rows
+    gap_in = (0.28 if titles else 0.08) + 0.22  # panel title and the tick labels below
+    axes_in = (h - top_in - bottom_in - (rows - 1) * gap_in) / rows
     fig.subplots_adjust(left=0.70 / w, right=1.0 - right_in / w, bottom=bottom_in / h,
                         top=1.0 - top_in / h, wspace=0.10,
-                        hspace=(gap_in / ((h - top_in - bottom_in) / rows)) if rows > 1 else 0.2)
+                        hspace=gap_in / axes_in if rows > 1 else 0.2)
     return 1.0 - right_in / w
 
 
@@ -291,7 +292,7 @@ def fig_deterministic_deflection(result: CaseResult) -> Figure:
             cr = result.crossings[v]
             i = _thin(cr.time.size, cr.deflection)
             ax.plot(cr.front[i] / span, cr.deflection[i] / dst, color=PALETTE[k % len(PALETTE)],
-                    linestyle=LINESTYLES[k % len(LINESTYLES)], label=f"{v:g} m/s")
+                    linestyle=LINESTYLES[k % len(LINESTYLES)], label=f"{v:.4g} m/s")
         ax.axhline(1.0, color="#777777", linewidth=0.7, linestyle=":")
         ax.set_xlabel("front-axle position x / L [-]")
         ax.set_ylabel("deflection / δst [-]")
@@ -314,8 +315,8 @@ def fig_rms_deflection(result: CaseResult) -> Figure | None:
         n = len(speeds)
         cols = min(n, 3)
         rows = math.ceil(n / cols)
-        fig = _new_figure((REPORT_SIZE[0], 2.2 * rows + 0.5))
-        axes = fig.subplots(rows, cols, squeeze=False, sharey=True)
+        fig = _new_figure((REPORT_SIZE[0], 2.0 * rows + 0.6))
+        axes = fig.subplots(rows, cols, squeeze=False, sharey=True, sharex=True)
         for i, v in enumerate(speeds):
             ax = axes[i // cols][i % cols]
             cr = result.crossings[v]
@@ -323,8 +324,10 @@ def fig_rms_deflection(result: CaseResult) -> Figure | None:
             for k, label, sd in rough:
                 ax.plot(cr.front[idx] / span, _sigma(cr.variance[0][idx], sd) / dst,
                         color=PALETTE[k % len(PALETTE)], label=label)
-            ax.set_title(f"{v:g} m/s")
-            ax.set_xlabel("x / L [-]")
+            ax.set_title(f"{v:.4g} m/s")
+            if i + cols >= n:  # no panel below: label the axis
+                ax.set_xlabel("x / L [-]")
+                ax.xaxis.set_tick_params(labelbottom=True)
             if i % cols == 0:
                 ax.set_ylabel("σ deflection / δst [-]")
         for j in range(n, rows * cols):
