@@ -128,3 +128,19 @@ def test_the_fetcher_is_what_stops_an_injected_reference(tmp_path):
     assert "http://127.0.0.1:9/x.css" in out.refused
     assert "file:///etc/passwd" in out.refused
     assert b"TOP-SECRET" not in out.data and b"root:" not in out.data
+
+
+def test_a_figure_that_cannot_be_served_is_an_error_not_a_gap():
+    pytest.importorskip("weasyprint", exc_type=ImportError)
+    from vbicheck.errors import RenderError
+    from vbicheck.report.render import render_pdf
+
+    f = RestrictedFetcher()
+
+    def broken() -> bytes:
+        raise KeyError("figure")
+
+    url = f.register("figure-1.svg", broken, "image/svg+xml")
+    with pytest.raises(RenderError, match="figure-1.svg was not drawn"):
+        render_pdf(f'<html><body><img src="{url}"></body></html>', fetcher=f,
+                   date="2024-05-31")

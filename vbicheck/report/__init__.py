@@ -159,7 +159,7 @@ def write_report(result: CaseResult, *, pdf: str | Path | None = None,
     if pdf is None and html is None:
         return ReportFiles(pdf=None, html=None, pages=None)
     day = resolve_date(date)
-    if pdf is not None:  # fail early, before any figure, when the PDF cannot be made
+    if pdf is not None:  # figures drawn in a child while WeasyPrint loads and lays out
         from .render import _load_weasyprint
 
         infos, curves = _provisions(result)

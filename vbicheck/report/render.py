@@ -141,6 +141,7 @@ class RestrictedFetcher:
     resources: dict[str, tuple[bytes | Callable[[], bytes], str]] = field(default_factory=dict)
     requested: list[str] = field(default_factory=list)
     refused: list[str] = field(default_factory=list)
+    served: list[str] = field(default_factory=list)
     _fail_on_errors: bool = False  # read by WeasyPrint >= 66
 
     def register(self, name: str, data: bytes | Callable[[], bytes], mime: str) -> str:
@@ -157,6 +158,7 @@ class RestrictedFetcher:
             if callable(data):
                 data = data()
                 self.resources[url] = (data, mime)
+            self.served.append(url)
             return _response(url, data, mime)
         self.refused.append(url)
         raise _Refused(f"vbicheck reports load no external resource (refused {url[:80]!r})")
@@ -265,6 +267,11 @@ def render_pdf(html: str, *, fetcher: RestrictedFetcher | None = None,
     finally:
         logger.removeHandler(handler)
         logger.propagate = old_propagate
+    missing = [u for u in fetcher.resources if u not in fetcher.served]
+    if missing:  # a figure of our own could not be drawn: never a PDF without it
+        detail = next((m for m in handler.messages if missing[0] in m), "")
+        raise RenderError(f"PDF rendering failed: {missing[0].removeprefix(SCHEME + ':')} "
+                          f"was not drawn{': ' + detail[:160] if detail else ''}")
     return PdfResult(data=data, pages=len(document.pages), refused=tuple(fetcher.refused),
                      warnings=tuple(handler.messages))
 
