@@ -91,3 +91,35 @@ def test_python_api_dataframes(example2_result):
     assert {"time", "front_position", "deflection", "rms_deflection", "axle_force_1"} <= set(hist.columns)
     assert hist["rms_deflection"].max() == pytest.approx(
         example2_result.row(35.0, "good").max_rms_deflection, rel=1e-3)
+
+
+@pytest.mark.parametrize("args", [["run"], ["bogus"], ["review", "--workers", "x", "."],
+                                  ["codes", "daf", "sia160", "--frequency", "abc"]])
+def test_usage_errors_are_one_line_exit_2(args):
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", "from vbicheck.cli import main; main()", *args],
+                         capture_output=True, text=True)
+    assert out.returncode == 2
+    assert out.stderr.startswith("error:") and out.stderr.count("\n") == 1, out.stderr
+    assert "Traceback" not in out.stderr
+
+
+def test_run_checks_output_folders_before_computing(examples_dir, tmp_path):
+    res = runner.invoke(app, ["run", str(examples_dir / "paper-example-2.toml"),
+                              "--report", str(tmp_path / "missing" / "r.pdf")])
+    assert res.exit_code == 2 and "does not exist" in res.stderr
+
+
+def test_frequency_ratio_uses_the_body_bounce_mode(examples_dir):
+    # paper Section 5.2: bounce 3.18 Hz; ratio 1.0 at L = 40 m and 0.25 at L = 20 m
+    import dataclasses
+
+    from vbicheck.case import load_case
+    from vbicheck.properties import case_properties
+
+    case = load_case(examples_dir / "paper-example-2.toml")
+    assert case_properties(case)["bounce_frequency_hz"] == pytest.approx(3.18, abs=0.01)
+    short = dataclasses.replace(case, bridge=dataclasses.replace(case.bridge, span=20.0))
+    assert case_properties(short)["frequency_ratio"] == pytest.approx(0.25, abs=0.01)

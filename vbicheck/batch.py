@@ -698,25 +698,9 @@ def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | Non
 
 
 def body_bounce_frequency(vehicle: vm.Vehicle) -> float:
-    """The vehicle's body-bounce frequency on a rigid road [Hz]: the highest mode whose
-    kinetic energy lies mostly in the body (not in the axles). It does not depend on the
-    bridge, so it is the numerator of the frequency ratio of the paper's Section 5.2
-    (3.18 Hz for Example 2's half car)."""
-    w, shapes = vm.mode_shapes(vehicle)
-    if w.size == 0:
-        return 0.0
-    body = [i for i in range(vehicle.n_dof) if i not in vehicle.contact_dofs]
-    if not body:  # a sprung mass: its one DOF is the body
-        return float(w.max() / (2 * np.pi))
-    m = np.asarray(vehicle.mass)
-    best = 0.0
-    for k in range(w.size):
-        phi = shapes[:, k]
-        total = float(phi @ m @ phi)
-        share = float(phi[body] @ m[np.ix_(body, body)] @ phi[body]) / total if total else 0.0
-        if share > 0.5:
-            best = max(best, float(w[k]))
-    return best / (2 * np.pi)
+    """The vehicle's body-bounce frequency on a rigid road [Hz] (see
+    :func:`vbicheck.core.vehicle.bounce_frequency`)."""
+    return vm.bounce_frequency(vehicle) / (2 * np.pi)
 
 
 def _sweep_task(point: SweepPoint) -> dict[str, Any]:

@@ -21,8 +21,7 @@ def case_properties(case: Case) -> dict:
     fb = bm.natural_frequencies(case.bridge, res.modes) / TWO_PI
     wv, shapes = vm.mode_shapes(case.vehicle)
     fv = wv / TWO_PI
-    body = fv[fv < 3 * fb[0]]
-    bounce = float(body.max()) if body.size else (float(fv.min()) if fv.size else 0.0)
+    bounce = vm.bounce_frequency(case.vehicle) / TWO_PI
     return {
         "bridge": {
             "span": case.bridge.span,
@@ -41,6 +40,7 @@ def case_properties(case: Case) -> dict:
             "axle_offsets": list(case.vehicle.axle_offsets),
             "total_weight": float(sum(ref.axle_loads)),
         },
+        "bounce_frequency_hz": bounce,
         "frequency_ratio": bounce / float(fb[0]),
         "resolution": res.to_dict(),
     }

@@ -90,9 +90,9 @@ class CaseResult:
     @property
     def frequency_ratio(self) -> float:
         """Vehicle body-bounce to bridge fundamental frequency ratio (paper Section 5.2). [-]"""
-        from .workflow import bounce_frequency
+        from .core.vehicle import bounce_frequency
 
-        return bounce_frequency(self) / self.bridge_frequencies[0]
+        return bounce_frequency(self.case.vehicle) / (2 * np.pi) / self.bridge_frequencies[0]
 
     def row(self, speed: float, surface: str) -> ResultRow:
         """The result row of one speed [m/s] and surface label."""

@@ -45,15 +45,6 @@ def analyse(case: Case, *, progress: Progress | None = None,
     return base, coarse
 
 
-def bounce_frequency(result: CaseResult) -> float:
-    """The vehicle frequency closest to the bridge fundamental (body bounce). [Hz]"""
-    f = np.asarray(result.vehicle_frequencies)
-    if f.size == 0:
-        return 0.0
-    body = f[f < 3 * result.bridge_frequencies[0]]
-    return float(body.max() if body.size else f.min())
-
-
 def run_case(case: Case, *, codes_dirs: Sequence[Path] = (), progress: Progress | None = None
              ) -> CaseResult:
     """Analyse every speed x surface of ``case`` and check it against the case's provisions."""

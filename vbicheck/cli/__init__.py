@@ -7,24 +7,51 @@ else is a bug and keeps its traceback.
 
 from __future__ import annotations
 
+import os
 import sys
 
-import click
-import typer
-from typer.core import TyperGroup
+# The analysis multiplies many small matrices: a multi-threaded BLAS only adds
+# overhead, and with several worker processes it oversubscribes the cores
+# (review throughput fell 4x). One thread unless the user says otherwise; set
+# before numpy is imported.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-from ..errors import VbiCheckError
+import typer  # noqa: E402
+from typer.core import TyperGroup  # noqa: E402
+
+from ..errors import VbiCheckError  # noqa: E402
+
+# Typer >= 0.26 vendors its own click; its UsageError is the parent of typer.BadParameter
+_UsageError = typer.BadParameter.__mro__[1]
 
 
 class _Group(TyperGroup):
     """Maps vbicheck errors to ``error: ...`` and their exit status for every command."""
 
-    def invoke(self, ctx: click.Context):  # type: ignore[override]
+    def invoke(self, ctx):  # type: ignore[override]
         try:
             return super().invoke(ctx)
         except VbiCheckError as exc:
             typer.echo(f"error: {exc}", err=True)
             raise typer.Exit(exc.exit_code) from None
+
+    def main(self, *args, standalone_mode: bool = True, **kwargs):  # type: ignore[override]
+        """Usage errors (unknown option, missing argument, bad value) as one line, exit 2."""
+        if not standalone_mode:
+            return super().main(*args, standalone_mode=False, **kwargs)
+        try:
+            rv = super().main(*args, standalone_mode=False, **kwargs)
+        except _UsageError as exc:
+            ctx = getattr(exc, "ctx", None)
+            hint = f" (see `{ctx.command_path} --help`)" if ctx is not None else ""
+            message = " ".join(exc.format_message().split())
+            typer.echo(f"error: {message}{hint}", err=True)
+            sys.exit(2)
+        except typer.Abort:
+            typer.echo("error: aborted", err=True)
+            sys.exit(1)
+        sys.exit(rv if isinstance(rv, int) else 0)
 
 
 app = typer.Typer(

@@ -54,6 +54,7 @@ def register(app: typer.Typer) -> None:
         from ..workflow import run_case
 
         dirs = tuple(codes_dir or ())
+        output.check_outputs(report=report, html=html, json=json_out, csv=csv)
         c = load_case(case, codes_dirs=dirs)
         result = run_case(c, codes_dirs=dirs)
         if json_out is not None:

@@ -58,21 +58,6 @@ def _write(path: Path, text: str, option: str) -> None:
         raise InputError(f"{option} {path}: cannot write the file ({exc.strerror})") from None
 
 
-def _check_outputs(**paths: Path | str | None) -> None:
-    """Every output file can be written (its folder exists), checked before computing."""
-    from ..errors import InputError
-
-    for option, p in paths.items():
-        if p is None or str(p) == "-":
-            continue
-        folder = Path(p).parent
-        if not folder.is_dir():
-            raise InputError(f"--{option.replace('_', '-')} {p}: the folder {folder} does "
-                             "not exist")
-        if Path(p).is_dir():
-            raise InputError(f"--{option.replace('_', '-')} {p}: is a folder; give a file name")
-
-
 def _review_table(result) -> str:
     rows = []
     for o in result.outcomes:
@@ -162,7 +147,7 @@ def register(app: typer.Typer) -> None:
         from ..junit import write_junit
 
         check_workers(workers)
-        _check_outputs(junit=junit, summary=summary, json=json_out)
+        output.check_outputs(junit=junit, summary=summary, json=json_out)
         with progress_bar(quiet, "reviewing") as bar:
             result = run_review(paths, codes_dirs=tuple(codes_dir or ()), reports_dir=reports,
                                 date=date, workers=workers, scheduler=scheduler, progress=bar)
@@ -231,7 +216,7 @@ def register(app: typer.Typer) -> None:
                          limit=MAX_GRID_POINTS) if spans else None
         S = parse_values(axle_spacings, "--axle-spacings", unit="m", upper=MAX_AXLE_SPACING,
                          limit=MAX_GRID_POINTS) if axle_spacings else None
-        _check_outputs(csv=csv, json=json_out)
+        output.check_outputs(csv=csv, json=json_out)
         labels = [x.label for x in c.surfaces]
         if figure_surface is not None and figure_surface not in labels:
             raise InputError(f"--figure-surface: {figure_surface!r} is not a surface of the "

@@ -75,3 +75,18 @@ def info(msg: str, quiet: bool = False) -> None:
 def show_progress(quiet: bool) -> bool:
     """Progress bars only on an interactive terminal, never in CI or with --quiet."""
     return not quiet and sys.stderr.isatty() and not os.environ.get("CI")
+
+
+def check_outputs(**paths: Path | str | None) -> None:
+    """Every output file can be written (its folder exists), checked before computing."""
+    from ..errors import InputError
+
+    for option, p in paths.items():
+        if p is None or str(p) == "-":
+            continue
+        folder = Path(p).parent
+        if not folder.is_dir():
+            raise InputError(f"--{option.replace('_', '-')} {p}: the folder {folder} does "
+                             "not exist")
+        if Path(p).is_dir():
+            raise InputError(f"--{option.replace('_', '-')} {p}: is a folder; give a file name")

@@ -270,3 +270,25 @@ def mode_shapes(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     w2, v = eigh(k, vehicle.mass)
     v = v / np.abs(v).max(axis=0)
     return np.sqrt(np.clip(w2, 0.0, None)), v
+
+
+def bounce_frequency(vehicle: Vehicle) -> float:
+    """Body-bounce frequency on a rigid road: the highest mode whose kinetic
+    energy lies mostly (> 50 %) in the body DOFs rather than the axles. It is
+    the numerator of the paper's vehicle-to-bridge frequency ratio (Section
+    5.2: 20 rad/s = 3.18 Hz for Example 2's half car). [rad/s]"""
+    w, shapes = mode_shapes(vehicle)
+    if w.size == 0:
+        return 0.0
+    body = [i for i in range(vehicle.n_dof) if i not in vehicle.contact_dofs]
+    if not body:  # a sprung mass: its one DOF is the body
+        return float(w.max())
+    m = np.asarray(vehicle.mass)
+    best = 0.0
+    for k in range(w.size):
+        phi = shapes[:, k]
+        total = float(phi @ m @ phi)
+        share = float(phi[body] @ m[np.ix_(body, body)] @ phi[body]) / total if total else 0.0
+        if share > 0.5:
+            best = max(best, float(w[k]))
+    return best
