@@ -43,7 +43,10 @@ HASHSALT = "vbicheck"
 
 #: The report's style, applied on top of Matplotlib's defaults (never the user's rc file).
 STYLE: dict[str, Any] = {
-    "font.family": "DejaVu Sans",
+    # DejaVu Sans ships with Matplotlib (same metrics everywhere); browsers without it fall
+    # back to another sans-serif font for the SVG text
+    "font.family": "sans-serif",
+    "font.sans-serif": ["DejaVu Sans", "Arial", "Helvetica"],
     "font.size": 8.5,
     "axes.titlesize": 9.0,
     "axes.labelsize": 8.5,
