@@ -13,6 +13,7 @@ the project's 2-core machine; ``--check`` exits 1 when it is exceeded.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import tempfile
@@ -52,7 +53,10 @@ def main() -> int:
             warm.append(time.perf_counter() - t)
         size_pdf, size_html = pdf.stat().st_size, html.stat().st_size
 
-    steps = _steps(result)
+    from vbicheck.report import _no_cyclic_gc
+
+    with _no_cyclic_gc():  # as write_report runs them
+        steps = _steps(result)
     print(f"case: {EXAMPLE.relative_to(ROOT)} ({len(result.rows)} speed x surface rows, "
           f"{len(result.checks)} checks); analysis {analysis:.2f} s (not timed below)")
     if preloaded:
@@ -62,12 +66,22 @@ def main() -> int:
     if warm:
         print(f"report HTML + PDF, warm (median of {len(warm)}): {statistics.median(warm):.2f} s "
               f"(min {min(warm):.2f}, max {max(warm):.2f})")
-    print("steps of one warm report:")
+    print("steps of one warm report, one after the other (write_report overlaps the figures "
+          "with the PDF layout in a child process):")
     for name, seconds in steps:
         print(f"  {name:<28} {seconds:6.3f} s")
+    print(f"machine: {os.cpu_count()} cores, load average {_load()} "
+          "(other work on the machine slows this down)")
     ok = cold <= BUDGET
     print(f"budget {BUDGET:.1f} s (cold): {'OK' if ok else 'EXCEEDED'}")
     return 0 if ok or not args.check else 1
+
+
+def _load() -> str:
+    try:
+        return Path("/proc/loadavg").read_text(encoding="ascii").split()[0]
+    except OSError:
+        return "n/a"
 
 
 def _steps(result) -> list[tuple[str, float]]:

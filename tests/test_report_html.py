@@ -252,3 +252,20 @@ print("ERR", r.output.strip().splitlines()[-1])
     assert lines["ERR"].startswith("error: PDF output needs WeasyPrint with Pango")
     assert "--html" in lines["ERR"]
     assert not (tmp_path / "a.pdf").exists()
+
+
+def test_write_report_restores_the_garbage_collector(example2_result, tmp_path):
+    import gc
+
+    from vbicheck.report import write_report
+
+    assert gc.isenabled()
+    write_report(example2_result, html=tmp_path / "a.html", date="2024-05-31")
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        write_report(example2_result, html=tmp_path / "b.html", date="2024-05-31")
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
+    assert (tmp_path / "a.html").read_bytes() == (tmp_path / "b.html").read_bytes()

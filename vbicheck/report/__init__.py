@@ -13,8 +13,10 @@ Nothing here recomputes the analysis.
 
 from __future__ import annotations
 
+import gc
 import platform
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
@@ -139,6 +141,24 @@ def _context(result: CaseResult, day: str, infos: list[ProvisionInfo],
                          provisions=infos, figures=[FigureInput(k, svg) for k, svg in figures])
 
 
+@contextmanager
+def _no_cyclic_gc() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector while a report renders.
+
+    Laying out a PDF allocates hundreds of thousands of short-lived objects,
+    which trigger repeated full collections over the whole heap (numpy,
+    WeasyPrint, the result); reference counting frees them anyway. Pausing the
+    collector makes the report about a sixth faster; it is restored after.
+    """
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
 def write_report(result: CaseResult, *, pdf: str | Path | None = None,
                  html: str | Path | None = None, date: str | None = None) -> ReportFiles:
     """Write the design-check report of ``result`` as PDF and/or HTML.
@@ -150,8 +170,16 @@ def write_report(result: CaseResult, *, pdf: str | Path | None = None,
     WeasyPrint or Pango is missing.
 
     The figures are drawn in a forked child process while the PDF is laid
-    out (:mod:`.parallel`), where that is safe; the bytes are the same.
+    out (:mod:`.parallel`), where that is safe; the bytes are the same. The
+    cyclic garbage collector is paused meanwhile (:func:`_no_cyclic_gc`).
     """
+    with _no_cyclic_gc():
+        return _write_report(result, pdf=pdf, html=html, date=date)
+
+
+def _write_report(result: CaseResult, *, pdf: str | Path | None = None,
+                  html: str | Path | None = None, date: str | None = None) -> ReportFiles:
+    """:func:`write_report` with the collector paused."""
     from .context import figure_keys
     from .parallel import FigureJob
     from .render import pdf_html, render_html, render_pdf, resolve_date, write_bytes
@@ -193,6 +221,12 @@ def write_validation_report(items: Any, *, pdf: str | Path | None = None,
                             quick: bool = False) -> ReportFiles:
     """Write the validation report (``vbicheck validate --report/--html``) of
     :func:`vbicheck.validation.run_validation` items; same rules as :func:`write_report`."""
+    with _no_cyclic_gc():
+        return _write_validation_report(items, pdf=pdf, html=html, date=date, quick=quick)
+
+
+def _write_validation_report(items: Any, *, pdf: str | Path | None, html: str | Path | None,
+                             date: str | None, quick: bool) -> ReportFiles:
     from .context import ReportEnvironment, build_validation_context
     from .render import (
         VALIDATION_TEMPLATE,
