@@ -56,6 +56,7 @@ class _Group(TyperGroup):
 
 app = typer.Typer(
     cls=_Group, no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False,
+    rich_markup_mode=None,  # help texts carry units in [brackets]: no markup, no emoji codes
     help="Check whether design-code dynamic allowances cover the dynamic amplification of "
          "traffic on a bridge (evolutionary spectral vehicle-bridge interaction).",
 )

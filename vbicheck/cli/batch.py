@@ -106,9 +106,9 @@ Date = Annotated[str | None, typer.Option(help="Date printed in the reports (YYY
 Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="No progress or diagnostics.")]
 CaseArg = Annotated[Path, typer.Argument(help="Case file (TOML).")]
 Speeds = Annotated[str | None, typer.Option(
-    "--speeds", help="Speeds A:B:STEP (B included) or v1,v2,... [m/s]; default: the case's.")]
+    "--speeds", help="Speeds FROM:TO:STEP (TO included) or v1,v2,... [m/s]; default: the case's.")]
 Spans = Annotated[str | None, typer.Option(
-    "--spans", help="Spans L1,L2,... or A:B:STEP [m]; mass and EI are kept, so the bridge "
+    "--spans", help="Spans L1,L2,... or FROM:TO:STEP [m]; mass and EI are kept, so the bridge "
                     "frequency changes (paper 5.2).")]
 Spacings = Annotated[str | None, typer.Option(
     "--axle-spacings", help="Axle spacings S1,S2,... [m], half car only; the pitch inertia "

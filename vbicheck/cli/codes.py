@@ -10,7 +10,7 @@ import typer
 
 from . import output
 
-codes_app = typer.Typer(no_args_is_help=True, add_completion=False,
+codes_app = typer.Typer(no_args_is_help=True, add_completion=False, rich_markup_mode=None,
                         help="Query the design-code provisions (codes/ and --codes-dir).")
 
 CodesDirOption = Annotated[
