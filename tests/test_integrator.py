@@ -33,7 +33,7 @@ def test_direct_gain_matches_the_eigen_form():
     h = 0.01
     lam, v = np.linalg.eig(a)
     eig = v @ (cx._harmonic_gain(lam[:, None], iw[None, :], h) * (np.linalg.inv(v) @ b))
-    np.testing.assert_allclose(cx._direct_gain(a, h, iw, b), eig, rtol=1e-9)
+    np.testing.assert_allclose(cx._direct_gain(a, h, iw, np.repeat(b, 2, axis=1)), eig, rtol=1e-9)
     e = expm(a * h)
     const = cx._direct_gain(a, h, np.zeros(1), b.real)[:, 0].real
     np.testing.assert_allclose(const, np.linalg.solve(a, (e - np.eye(6)) @ b.real[:, 0]), rtol=1e-9)

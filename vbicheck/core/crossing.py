@@ -151,7 +151,8 @@ def _harmonic_gain(lam: np.ndarray, iw: np.ndarray, h) -> np.ndarray:
     return psi
 
 
-def _eigensystem(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _eigensystem(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Eigenvalues, eigenvectors, inverse eigenvectors and condition estimate of each A."""
     lam, V = np.linalg.eig(A)
     Vinv = np.linalg.inv(V)
     cond = np.linalg.norm(V, axis=(1, 2)) * np.linalg.norm(Vinv, axis=(1, 2))
@@ -200,7 +201,8 @@ def analyse_crossing(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, spe
             E[n] = expm(A[n] * h[n])
 
     # deterministic part: constant (gravity) load over each step
-    gd = np.real(V @ (h[:, None] * _phi1_scaled(lam * h[:, None]) * (Vinv @ bd[..., None])[..., 0])[..., None])[..., 0]
+    modal_load = np.einsum("kij,kj->ki", Vinv, bd)
+    gd = np.real(np.einsum("kij,kj->ki", V, h[:, None] * _phi1_scaled(lam * h[:, None]) * modal_load))
     for n in np.flatnonzero(bad):
         gd[n] = _direct_gain(A[n], h[n], np.zeros(1), bd[n][:, None])[:, 0].real
     Cn, Fn, o0 = coupled.output_matrices(system, front, *coupled.state_matrices(system, front))
@@ -253,7 +255,8 @@ def _substeps(system: coupled.System, h: np.ndarray) -> int:
 
 
 def _direct_gain(A: np.ndarray, h: float, iw: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``int_0^h expm(A (h-t)) b_k exp(i w_k t) dt`` by solves (fallback for ill-conditioned steps)."""
+    """``int_0^h expm(A (h-t)) b_k exp(i w_k t) dt`` for each column b_k and frequency w_k,
+    by solves (the fallback for steps whose eigenbasis is ill-conditioned)."""
     from scipy.linalg import expm
 
     E = expm(A * h)
@@ -265,10 +268,10 @@ def _direct_gain(A: np.ndarray, h: float, iw: np.ndarray, b: np.ndarray) -> np.n
             # (expm(Ah) - I) A^-1 b via the augmented exponential
             aug = np.zeros((n + 1, n + 1))
             aug[:n, :n] = A * h
-            aug[:n, n] = b[:, min(k, b.shape[1] - 1)].real * h
+            aug[:n, n] = b[:, k].real * h
             out[:, k] = expm(aug)[:n, n]
         else:
-            out[:, k] = np.linalg.solve(M, (np.exp(w * h) * np.eye(n) - E) @ b[:, min(k, b.shape[1] - 1)])
+            out[:, k] = np.linalg.solve(M, (np.exp(w * h) * np.eye(n) - E) @ b[:, k])
     return out
 
 
