@@ -7,6 +7,7 @@ the JSON/CSV writers and the report format it and never recompute.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -72,6 +73,7 @@ class CaseResult:
     verdict: "pass" when every applicable check is covered, else "fail"
     warnings: lift-off and similar validity notes
     timings: wall-clock seconds of the analysis steps
+    codes_dirs: extra provision folders the checks used (``--codes-dir``)
     """
 
     case: Case
@@ -86,6 +88,7 @@ class CaseResult:
     verdict: str
     warnings: tuple[str, ...] = ()
     timings: dict[str, float] = field(default_factory=dict)
+    codes_dirs: tuple[Path, ...] = ()
 
     @property
     def frequency_ratio(self) -> float:

@@ -85,4 +85,5 @@ def run_case(case: Case, *, codes_dirs: Sequence[Path] = (), progress: Progress 
         rows=tuple(rows), crossings=base, checks=tuple(checks),
         verdict=overall_verdict(checks), warnings=tuple(warnings),
         timings={"analysis": t1 - t0, "checks": t2 - t1},
+        codes_dirs=tuple(Path(d) for d in codes_dirs),
     )

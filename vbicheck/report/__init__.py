@@ -67,8 +67,9 @@ def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo],
                                              list[tuple[str, np.ndarray, np.ndarray]]]:
     """Metadata and allowance curves of the case's provisions (from :mod:`vbicheck.provisions`).
 
-    A provision that cannot be loaded here (for example one from an extra
-    ``--codes-dir``) is listed with the id alone and drawn without a curve.
+    Provisions come from the shipped ``codes/`` and the result's ``--codes-dir``
+    folders; one that cannot be loaded is listed with the id alone and drawn
+    without a curve.
     """
     from ..errors import VbiCheckError
     from .context import ProvisionInfo
@@ -85,7 +86,7 @@ def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo],
     curves: list[tuple[str, np.ndarray, np.ndarray]] = []
     for pid in ids:
         try:
-            prov = pv.get_provision(pid)
+            prov = pv.get_provision(pid, result.codes_dirs)
         except (VbiCheckError, LookupError):
             infos.append(ProvisionInfo(id=pid))
             continue
