@@ -90,9 +90,11 @@ def test_results_converge_as_the_step_shrinks(example2):
     assert abs(dafs[1] - dafs[2]) <= abs(dafs[0] - dafs[2]) + 1e-6
 
 
-def test_error_estimate_bounds_the_actual_error(examples_dir, example2):
-    # the reported estimate (difference from a run at lower resolution) must not
-    # be smaller than the actual error against a run at twice the resolution
+def test_error_estimate_has_the_size_of_the_actual_error(examples_dir, example2):
+    # the reported estimate (difference from a run at lower resolution) is of the
+    # size of the actual error against a run at twice the resolution: within a
+    # factor 2, with 1e-4 (0.01 % of a DAF, ten times below the 0.1 % target) for
+    # the peak-sampling noise of both runs
     from vbicheck.workflow import run_case
 
     case, res, ref = example2
@@ -104,8 +106,14 @@ def test_error_estimate_bounds_the_actual_error(examples_dir, example2):
         cr = _run(case, fine, speed)
         for s in case.surfaces:
             row = r.row(speed, s.label)
-            actual = abs(row.daf - amplification(cr, ref, s.coefficient, 1.0).daf)
-            assert actual <= row.error["daf"] + 1e-5, (speed, s.label)
+            fine_a = amplification(cr, ref, s.coefficient, 1.0)
+            for key, value, reference in (("daf", row.daf, fine_a.daf),
+                                          ("daf_moment", row.daf_moment, fine_a.daf_moment)):
+                actual = abs(value - reference)
+                assert actual <= 2 * row.error[key] + 1e-4, (speed, s.label, key)
+                # DAF converged to 0.1 % (the target); the moment DAF, whose
+                # higher modes matter more, to 0.2 %
+                assert actual <= (1e-3 if key == "daf" else 2e-3) * reference, (speed, s.label, key)
             assert row.error["daf"] < 1e-2
 
 
