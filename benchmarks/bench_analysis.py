@@ -40,21 +40,29 @@ def best_of(fn, repeat: int) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--mc", type=int, default=400, help="ensemble size actually run (time scales with N)")
+    ap.add_argument(
+        "--mc", type=int, default=400, help="ensemble size actually run (time scales with N)"
+    )
     args = ap.parse_args()
 
     case = load_case(CASE)
     one = dataclasses.replace(case, speeds=(35.0,))
     run_case(one)  # warm-up (imports, caches)
     r = run_case(case)
-    print(f"case: {CASE.relative_to(ROOT)} ({case.vehicle.model}, {len(case.surfaces)} classes,"
-          f" {case.settings.axle_roughness}, {case.settings.start} start)")
-    print(f"resolution: {r.resolution.modes} modes, time step {r.resolution.time_step * 1e3:.2f} ms,"
-          f" {r.resolution.frequency_points} frequency points; DAF error estimate <="
-          f" {max(row.error['daf'] for row in r.rows):.1e}")
+    print(
+        f"case: {CASE.relative_to(ROOT)} ({case.vehicle.model}, {len(case.surfaces)} classes,"
+        f" {case.settings.axle_roughness}, {case.settings.start} start)"
+    )
+    print(
+        f"resolution: {r.resolution.modes} modes, time step {r.resolution.time_step * 1e3:.2f} ms,"
+        f" {r.resolution.frequency_points} frequency points; DAF error estimate <="
+        f" {max(row.error['daf'] for row in r.rows):.1e}"
+    )
     t1 = best_of(lambda: run_case(one), args.repeat)
     t3 = best_of(lambda: run_case(case), args.repeat)
-    no_err = dataclasses.replace(case, settings=dataclasses.replace(case.settings, error_estimate=False))
+    no_err = dataclasses.replace(
+        case, settings=dataclasses.replace(case.settings, error_estimate=False)
+    )
     t3n = best_of(lambda: run_case(no_err), args.repeat)
     print(f"one speed (35 m/s), 5 classes, with error estimate : {t1:.3f} s   (target <= 0.2 s)")
     print(f"three speeds (15, 25, 35 m/s), with error estimate : {t3:.3f} s   (target <= 0.6 s)")
@@ -65,20 +73,33 @@ def main() -> None:
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"peak memory of the analysis (tracemalloc): {peak / 2**20:.1f} MB;"
-          f" process peak RSS incl. imports: {rss:.0f} MB   (target < 500 MB)")
+    print(
+        f"peak memory of the analysis (tracemalloc): {peak / 2**20:.1f} MB;"
+        f" process peak RSS incl. imports: {rss:.0f} MB   (target < 500 MB)"
+    )
 
     # Monte Carlo: the ensemble that gives sigma within 1 % (one standard error)
     res = resolve(case.bridge, case.vehicle, case.roughness, np.array([35.0]), case.settings)
     t0 = time.perf_counter()
-    ensemble(case.bridge, case.vehicle, case.roughness, 35.0, case.settings, res,
-             np.array([20.0, 40.0]), args.mc, seed=1)
+    ensemble(
+        case.bridge,
+        case.vehicle,
+        case.roughness,
+        35.0,
+        case.settings,
+        res,
+        np.array([20.0, 40.0]),
+        args.mc,
+        seed=1,
+    )
     t_mc = time.perf_counter() - t0
     n_needed = int(np.ceil(1 / (2 * 0.01**2)))
     t_needed = t_mc * n_needed / args.mc
-    print(f"Monte Carlo: N = {args.mc} took {t_mc:.2f} s; sigma within 1 % needs N = {n_needed},"
-          f" about {t_needed:.0f} s (linear in N) = {t_needed / t1:.0f} x the spectral analysis"
-          f" of one speed")
+    print(
+        f"Monte Carlo: N = {args.mc} took {t_mc:.2f} s; sigma within 1 % needs N = {n_needed},"
+        f" about {t_needed:.0f} s (linear in N) = {t_needed / t1:.0f} x the spectral analysis"
+        f" of one speed"
+    )
 
 
 if __name__ == "__main__":

@@ -21,14 +21,31 @@ def run_json(examples_dir):
 def test_run_json_follows_the_interface(run_json):
     assert run_json.exit_code == 1  # Section 6: AASHTO's 1.33 is exceeded
     data = json.loads(run_json.stdout)
-    for key in ("vbicheck_version", "case_sha256", "bridge", "vehicle", "results", "checks", "verdict"):
+    for key in (
+        "vbicheck_version",
+        "case_sha256",
+        "bridge",
+        "vehicle",
+        "results",
+        "checks",
+        "verdict",
+    ):
         assert key in data
     assert data["bridge"]["frequencies_hz"][0] == pytest.approx(3.2, abs=0.01)
     assert data["bridge"]["static_midspan_deflection"] == pytest.approx(4.088e-3, rel=1e-3)
     assert data["vehicle"]["static_axle_loads"] == pytest.approx([196200.0, 196200.0])
     r = data["results"][0]
-    for key in ("speed", "surface", "roughness_coefficient", "daf", "daf_moment", "dlc",
-                "max_deterministic_deflection", "max_rms_deflection", "max_rms_axle_force"):
+    for key in (
+        "speed",
+        "surface",
+        "roughness_coefficient",
+        "daf",
+        "daf_moment",
+        "dlc",
+        "max_deterministic_deflection",
+        "max_rms_deflection",
+        "max_rms_axle_force",
+    ):
         assert key in r
     assert len(data["results"]) == 15
     c = data["checks"][0]
@@ -47,13 +64,21 @@ def test_same_case_same_json(examples_dir, run_json):
 
 def test_run_prints_a_summary_table(examples_dir, tmp_path):
     csv = tmp_path / "summary.csv"
-    res = runner.invoke(app, ["run", str(examples_dir / "example-1-defaults.toml"), "--csv", str(csv)])
+    res = runner.invoke(
+        app, ["run", str(examples_dir / "example-1-defaults.toml"), "--csv", str(csv)]
+    )
     assert res.exit_code in (0, 1)
     assert "DAF" in res.stdout and "verdict:" in res.stdout
     import pandas as pd
 
     frame = pd.read_csv(csv)
-    assert list(frame.columns[:5]) == ["speed", "surface", "roughness_coefficient", "daf", "daf_moment"]
+    assert list(frame.columns[:5]) == [
+        "speed",
+        "surface",
+        "roughness_coefficient",
+        "daf",
+        "daf_moment",
+    ]
     assert len(frame) == 15
 
 
@@ -77,8 +102,19 @@ def test_info(examples_dir):
 
 
 def test_verify_exit_0_and_reports_the_seed(examples_dir):
-    res = runner.invoke(app, ["verify", str(examples_dir / "example-1-defaults.toml"),
-                              "--monte-carlo", "100", "--seed", "5", "--json", "-"])
+    res = runner.invoke(
+        app,
+        [
+            "verify",
+            str(examples_dir / "example-1-defaults.toml"),
+            "--monte-carlo",
+            "100",
+            "--seed",
+            "5",
+            "--json",
+            "-",
+        ],
+    )
     assert res.exit_code == 0, res.stdout
     data = json.loads(res.stdout)
     assert data["seed"] == 5 and data["n_samples"] == 100 and data["agree"]
@@ -88,27 +124,47 @@ def test_python_api_dataframes(example2_result):
     frame = example2_result.summary_frame()
     assert len(frame) == 15 and {"daf", "daf_moment", "dlc_1", "dlc_2"} <= set(frame.columns)
     hist = example2_result.history_frame(35.0, "good")
-    assert {"time", "front_position", "deflection", "rms_deflection", "axle_force_1"} <= set(hist.columns)
+    assert {"time", "front_position", "deflection", "rms_deflection", "axle_force_1"} <= set(
+        hist.columns
+    )
     assert hist["rms_deflection"].max() == pytest.approx(
-        example2_result.row(35.0, "good").max_rms_deflection, rel=1e-3)
+        example2_result.row(35.0, "good").max_rms_deflection, rel=1e-3
+    )
 
 
-@pytest.mark.parametrize("args", [["run"], ["bogus"], ["review", "--workers", "x", "."],
-                                  ["codes", "daf", "sia160", "--frequency", "abc"]])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["run"],
+        ["bogus"],
+        ["review", "--workers", "x", "."],
+        ["codes", "daf", "sia160", "--frequency", "abc"],
+    ],
+)
 def test_usage_errors_are_one_line_exit_2(args):
     import subprocess
     import sys
 
-    out = subprocess.run([sys.executable, "-c", "from vbicheck.cli import main; main()", *args],
-                         capture_output=True, text=True)
+    out = subprocess.run(
+        [sys.executable, "-c", "from vbicheck.cli import main; main()", *args],
+        capture_output=True,
+        text=True,
+    )
     assert out.returncode == 2
     assert out.stderr.startswith("error:") and out.stderr.count("\n") == 1, out.stderr
     assert "Traceback" not in out.stderr
 
 
 def test_run_checks_output_folders_before_computing(examples_dir, tmp_path):
-    res = runner.invoke(app, ["run", str(examples_dir / "paper-example-2.toml"),
-                              "--report", str(tmp_path / "missing" / "r.pdf")])
+    res = runner.invoke(
+        app,
+        [
+            "run",
+            str(examples_dir / "paper-example-2.toml"),
+            "--report",
+            str(tmp_path / "missing" / "r.pdf"),
+        ],
+    )
     assert res.exit_code == 2 and "does not exist" in res.stderr
 
 

@@ -12,10 +12,17 @@ from vbicheck.core import surface as sf
 from vbicheck.core import vehicle as vm
 from vbicheck.errors import InputError, PhysicsError
 
-PAPER_HALF_CAR = dict(body_mass=36000.0, pitch_inertia=144000.0, axle_spacing=2.0, cg_position=0.5,
-                      axle_masses=[2000.0, 2000.0], suspension_stiffness=[9e6, 9e6],
-                      suspension_damping=[7.2e4, 7.2e4], tyre_stiffness=[3.6e7, 3.6e7],
-                      tyre_damping=[7.2e4, 7.2e4])
+PAPER_HALF_CAR = dict(
+    body_mass=36000.0,
+    pitch_inertia=144000.0,
+    axle_spacing=2.0,
+    cg_position=0.5,
+    axle_masses=[2000.0, 2000.0],
+    suspension_stiffness=[9e6, 9e6],
+    suspension_damping=[7.2e4, 7.2e4],
+    tyre_stiffness=[3.6e7, 3.6e7],
+    tyre_damping=[7.2e4, 7.2e4],
+)
 
 
 def test_half_car_modes_match_the_paper():
@@ -28,16 +35,19 @@ def test_half_car_mass_matrix_is_the_corrected_eq_2():
     # method notes Section 2: M_alpha = [[m a2^2 + I/S^2, m a1 a2 - I/S^2], [..., m a1^2 + I/S^2]]
     v = vm.half_car(**{**PAPER_HALF_CAR, "cg_position": 0.3})
     m, i_s2, a1, a2 = 36000.0, 144000.0 / 4.0, 0.3, 0.7
-    np.testing.assert_allclose(v.mass[:2, :2], [[m * a2**2 + i_s2, m * a1 * a2 - i_s2],
-                                                [m * a1 * a2 - i_s2, m * a1**2 + i_s2]])
+    np.testing.assert_allclose(
+        v.mass[:2, :2],
+        [[m * a2**2 + i_s2, m * a1 * a2 - i_s2], [m * a1 * a2 - i_s2, m * a1**2 + i_s2]],
+    )
 
 
 def test_static_axle_loads():
     # f_g of Eq. (3): front (m_v a2 + m1) g, rear (m_v a1 + m2) g; 196.2 kN each for the paper
     np.testing.assert_allclose(vm.static_axle_loads(vm.half_car(**PAPER_HALF_CAR)), [196.2e3] * 2)
     v = vm.half_car(**{**PAPER_HALF_CAR, "cg_position": 0.25})
-    np.testing.assert_allclose(vm.static_axle_loads(v), [(36000 * 0.75 + 2000) * 9.81,
-                                                         (36000 * 0.25 + 2000) * 9.81])
+    np.testing.assert_allclose(
+        vm.static_axle_loads(v), [(36000 * 0.75 + 2000) * 9.81, (36000 * 0.25 + 2000) * 9.81]
+    )
     q = vm.quarter_car(36000, 4000, 1.8e7, 1.44e5, 7.2e7, 1.44e5)
     np.testing.assert_allclose(vm.static_axle_loads(q), [392.4e3])
 
@@ -69,8 +79,12 @@ def test_iso_conversion_between_cycles_and_radians():
 
 def test_paper_class_values():
     # Table 1 upper limits (method notes Section 1): 0.5, 2, 8, 32 e-6 m^3
-    assert [sf.class_coefficient(c) for c in ("very-good", "good", "average", "poor")] == \
-        [0.5e-6, 2e-6, 8e-6, 32e-6]
+    assert [sf.class_coefficient(c) for c in ("very-good", "good", "average", "poor")] == [
+        0.5e-6,
+        2e-6,
+        8e-6,
+        32e-6,
+    ]
     assert sf.class_coefficient("good", "lower") == 0.5e-6
     assert sf.class_coefficient("good", "mean") == pytest.approx(1e-6)
     assert sf.class_coefficient("smooth") == 0.0
@@ -87,12 +101,16 @@ def test_profile_variance_of_sampled_profiles():
     assert (sf.psd(om, 1.0) * w).sum() == pytest.approx(sf.profile_variance(1.0, rough), rel=1e-6)
     rng = np.random.default_rng(3)
     r, _ = sf.sample_profiles(np.array([0.0, 13.0]), om, w, 2.0, 20000, rng)
-    assert r.var() == pytest.approx(sf.profile_variance(1.0, rough), rel=0.03)  # 3 SE of 20000 samples
+    assert r.var() == pytest.approx(
+        sf.profile_variance(1.0, rough), rel=0.03
+    )  # 3 SE of 20000 samples
 
 
 def test_core_imports_no_presentation_library():
-    code = ("import sys, vbicheck.core.crossing, vbicheck.core.montecarlo, vbicheck.core.amplification;"
-            "bad = [m for m in ('typer', 'click', 'jinja2', 'weasyprint', 'matplotlib', 'pandas')"
-            " if m in sys.modules]; print(','.join(bad))")
+    code = (
+        "import sys, vbicheck.core.crossing, vbicheck.core.montecarlo, vbicheck.core.amplification;"
+        "bad = [m for m in ('typer', 'click', 'jinja2', 'weasyprint', 'matplotlib', 'pandas')"
+        " if m in sys.modules]; print(','.join(bad))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""

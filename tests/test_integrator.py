@@ -21,7 +21,8 @@ def test_harmonic_gain_matches_quadrature():
     got = cx._harmonic_gain(lam, iw, h)
     for i in range(lam.shape[0]):
         for k in range(iw.shape[1]):
-            ref = quad_vec(lambda t: np.exp(lam[i, 0] * (h - t)) * np.exp(iw[0, k] * t), 0, h)[0]
+            li, wk = lam[i, 0], iw[0, k]
+            ref = quad_vec(lambda t, li=li, wk=wk: np.exp(li * (h - t)) * np.exp(wk * t), 0, h)[0]
             assert got[i, k] == pytest.approx(ref, rel=1e-10, abs=1e-16)
 
 
@@ -43,9 +44,13 @@ def test_fallback_for_ill_conditioned_eigenbases_gives_the_same_answer(examples_
     case = load_case(examples_dir / "example-2-defaults.toml")
     res = resolve(case.bridge, case.vehicle, case.roughness, np.array([35.0]), case.settings)
     ref = statics(case.bridge, case.vehicle)
-    normal = cx.analyse_crossing(case.bridge, case.vehicle, case.roughness, 35.0, case.settings, res)
+    normal = cx.analyse_crossing(
+        case.bridge, case.vehicle, case.roughness, 35.0, case.settings, res
+    )
     monkeypatch.setattr(cx, "MAX_EIGENBASIS_CONDITION", 0.0)  # every step takes the fallback
-    direct = cx.analyse_crossing(case.bridge, case.vehicle, case.roughness, 35.0, case.settings, res)
+    direct = cx.analyse_crossing(
+        case.bridge, case.vehicle, case.roughness, 35.0, case.settings, res
+    )
     a, b = amplification(normal, ref, 2e-6, 1.0), amplification(direct, ref, 2e-6, 1.0)
     assert b.daf == pytest.approx(a.daf, rel=1e-3)  # fallback skips the dense output only
     # same states; the peaks differ only through the denser sampling of the normal path

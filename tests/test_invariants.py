@@ -59,8 +59,9 @@ def test_peak_factor_is_post_processing(example2):
 def test_crawl_speed_gives_daf_one(example2):
     case, _, ref = example2
     res = resolve(case.bridge, case.vehicle, case.roughness, np.array([1.0]), case.settings)
-    cr = analyse_crossing(case.bridge, case.vehicle, case.roughness, 1.0, case.settings, res,
-                          random=False)
+    cr = analyse_crossing(
+        case.bridge, case.vehicle, case.roughness, 1.0, case.settings, res, random=False
+    )
     a = amplification(cr, ref, 0.0, 1.0)
     assert a.daf == pytest.approx(1.0, abs=2e-3)
     assert a.daf_moment == pytest.approx(1.0, abs=2e-3)
@@ -71,22 +72,28 @@ def test_crawl_speed_gives_daf_one(example2):
 @pytest.mark.parametrize("refine", ["time_step", "frequency_points", "modes"])
 def test_defaults_are_converged(example2, speed, refine):
     case, res, ref = example2
-    fine = {"time_step": dataclasses.replace(res, time_step=res.time_step / 2),
-            "frequency_points": dataclasses.replace(res, frequency_points=2 * res.frequency_points),
-            "modes": dataclasses.replace(res, modes=res.modes + 2)}[refine]
+    fine = {
+        "time_step": dataclasses.replace(res, time_step=res.time_step / 2),
+        "frequency_points": dataclasses.replace(res, frequency_points=2 * res.frequency_points),
+        "modes": dataclasses.replace(res, modes=res.modes + 2),
+    }[refine]
     base, finer = _run(case, res, speed), _run(case, fine, speed)
     for sd in (0.0, 2e-6, 32e-6):
         a, b = amplification(base, ref, sd, 1.0), amplification(finer, ref, sd, 1.0)
         assert a.daf == pytest.approx(b.daf, rel=1e-3), (refine, sd)
         assert a.daf_moment == pytest.approx(b.daf_moment, rel=3e-3), (refine, sd)
-        for x, y in zip(a.dlc, b.dlc):
+        for x, y in zip(a.dlc, b.dlc, strict=True):
             assert x == pytest.approx(y, rel=2e-3), (refine, sd)
 
 
 def test_results_converge_as_the_step_shrinks(example2):
     case, res, ref = example2
-    dafs = [amplification(_run(case, dataclasses.replace(res, time_step=res.time_step * k), 35.0),
-                          ref, 2e-6, 1.0).daf for k in (1.0, 0.5, 0.25)]
+    dafs = [
+        amplification(
+            _run(case, dataclasses.replace(res, time_step=res.time_step * k), 35.0), ref, 2e-6, 1.0
+        ).daf
+        for k in (1.0, 0.5, 0.25)
+    ]
     assert abs(dafs[1] - dafs[2]) <= abs(dafs[0] - dafs[2]) + 1e-6
 
 
@@ -100,15 +107,21 @@ def test_error_estimate_has_the_size_of_the_actual_error(examples_dir, example2)
     case, res, ref = example2
     r = run_case(case)
     assert r.coarse_resolution is not None
-    fine = dataclasses.replace(res, time_step=res.time_step / 2,
-                               frequency_points=2 * res.frequency_points, modes=res.modes + 6)
+    fine = dataclasses.replace(
+        res,
+        time_step=res.time_step / 2,
+        frequency_points=2 * res.frequency_points,
+        modes=res.modes + 6,
+    )
     for speed in (15.0, 35.0):
         cr = _run(case, fine, speed)
         for s in case.surfaces:
             row = r.row(speed, s.label)
             fine_a = amplification(cr, ref, s.coefficient, 1.0)
-            for key, value, reference in (("daf", row.daf, fine_a.daf),
-                                          ("daf_moment", row.daf_moment, fine_a.daf_moment)):
+            for key, value, reference in (
+                ("daf", row.daf, fine_a.daf),
+                ("daf_moment", row.daf_moment, fine_a.daf_moment),
+            ):
                 actual = abs(value - reference)
                 assert actual <= 2 * row.error[key] + 1e-4, (speed, s.label, key)
                 # DAF converged to 0.1 % (the target); the moment DAF, whose
@@ -129,4 +142,6 @@ def test_independent_and_same_track_differ_as_the_notes_say(examples_dir):
         cr = analyse_crossing(paper.bridge, paper.vehicle, paper.roughness, 35.0, s, res)
         out[mode] = amplification(cr, ref, 2e-6, 1.0)
     assert out["same-track"].daf / out["independent"].daf - 1 == pytest.approx(0.05, abs=0.02)
-    assert out["same-track"].dlc[0] / out["independent"].dlc[0] - 1 == pytest.approx(-0.05, abs=0.02)
+    assert out["same-track"].dlc[0] / out["independent"].dlc[0] - 1 == pytest.approx(
+        -0.05, abs=0.02
+    )

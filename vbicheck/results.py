@@ -40,15 +40,30 @@ class ResultRow(Amplification):
     error: dict[str, Any] = field(default_factory=dict)
 
     @classmethod
-    def from_amplification(cls, a: Amplification, *, speed: float, surface: str,
-                           roughness_coefficient: float, error: dict[str, Any]) -> ResultRow:
+    def from_amplification(
+        cls,
+        a: Amplification,
+        *,
+        speed: float,
+        surface: str,
+        roughness_coefficient: float,
+        error: dict[str, Any],
+    ) -> ResultRow:
         values = {f.name: getattr(a, f.name) for f in fields(Amplification)}
-        return cls(**values, speed=float(speed), surface=surface,
-                   roughness_coefficient=float(roughness_coefficient), error=error)
+        return cls(
+            **values,
+            speed=float(speed),
+            surface=surface,
+            roughness_coefficient=float(roughness_coefficient),
+            error=error,
+        )
 
     def to_dict(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"speed": self.speed, "surface": self.surface,
-                             "roughness_coefficient": self.roughness_coefficient}
+        d: dict[str, Any] = {
+            "speed": self.speed,
+            "surface": self.surface,
+            "roughness_coefficient": self.roughness_coefficient,
+        }
         for f in fields(Amplification):
             v = getattr(self, f.name)
             d[f.name] = list(v) if isinstance(v, tuple) else v
@@ -132,8 +147,9 @@ class CaseResult:
                 "band": list(c.roughness.band),
                 "waviness": c.roughness.waviness,
                 **self.resolution.to_dict(),
-                "error_estimate_from": (self.coarse_resolution.to_dict()
-                                        if self.coarse_resolution else None),
+                "error_estimate_from": (
+                    self.coarse_resolution.to_dict() if self.coarse_resolution else None
+                ),
             },
             "results": [r.to_dict() for r in self.rows],
             "checks": [ch.to_dict() for ch in self.checks],
@@ -148,16 +164,20 @@ class CaseResult:
         records = []
         for r in self.rows:
             rec: dict[str, Any] = {
-                "speed": r.speed, "surface": r.surface,
+                "speed": r.speed,
+                "surface": r.surface,
                 "roughness_coefficient": r.roughness_coefficient,
-                "daf": r.daf, "daf_moment": r.daf_moment,
+                "daf": r.daf,
+                "daf_moment": r.daf_moment,
             }
             for j, d in enumerate(r.dlc):
                 rec[f"dlc_{j + 1}"] = d
-            rec.update(max_deterministic_deflection=r.max_deterministic_deflection,
-                       max_rms_deflection=r.max_rms_deflection,
-                       max_deterministic_moment=r.max_deterministic_moment,
-                       max_rms_moment=r.max_rms_moment)
+            rec.update(
+                max_deterministic_deflection=r.max_deterministic_deflection,
+                max_rms_deflection=r.max_rms_deflection,
+                max_deterministic_moment=r.max_deterministic_moment,
+                max_rms_moment=r.max_rms_moment,
+            )
             for j, p in enumerate(r.max_rms_axle_force):
                 rec[f"max_rms_axle_force_{j + 1}"] = p
             rec["max_rms_body_acceleration"] = r.max_rms_body_acceleration
@@ -178,9 +198,14 @@ class CaseResult:
         if surface is not None:
             sd = next(s.coefficient for s in self.case.surfaces if s.label == surface)
         sig = np.sqrt(np.clip(cr.variance, 0, None) * sd)
-        data: dict[str, Any] = {"time": cr.time, "front_position": cr.front,
-                                "deflection": cr.deflection, "rms_deflection": sig[0],
-                                "moment": cr.moment, "rms_moment": sig[1]}
+        data: dict[str, Any] = {
+            "time": cr.time,
+            "front_position": cr.front,
+            "deflection": cr.deflection,
+            "rms_deflection": sig[0],
+            "moment": cr.moment,
+            "rms_moment": sig[1],
+        }
         for j in range(cr.n_axles):
             data[f"axle_force_{j + 1}"] = cr.axle_forces[j]
             data[f"rms_axle_force_{j + 1}"] = sig[2 + j]

@@ -28,8 +28,13 @@ from .resources import data_dir
 G = 9.81
 #: the paper's Table 1 "good" upper limit, used in Sections 4.1.2 and 4.2.2 [m^3]
 GOOD = 2.0e-6
-PAPER_CLASSES = {"smooth": 0.0, "very-good": 0.5e-6, "good": 2.0e-6, "average": 8.0e-6,
-                 "poor": 32.0e-6}
+PAPER_CLASSES = {
+    "smooth": 0.0,
+    "very-good": 0.5e-6,
+    "good": 2.0e-6,
+    "average": 8.0e-6,
+    "poor": 32.0e-6,
+}
 #: method-notes Section 3: the paper prints two or three digits and read
 #: several values off its own figures: +-3 % or +-0.02, whichever is larger.
 PAPER_RELATIVE, PAPER_ABSOLUTE = 0.03, 0.02
@@ -60,27 +65,58 @@ class ValidationItem:
         return dataclasses.asdict(self)
 
 
-def _item(group, name, source, reference, value, tolerance, kind="relative", unit="", note="",
-          documented: str | None = None) -> ValidationItem:
+def _item(
+    group,
+    name,
+    source,
+    reference,
+    value,
+    tolerance,
+    kind="relative",
+    unit="",
+    note="",
+    documented: str | None = None,
+) -> ValidationItem:
     if kind == "relative":
         dev = (value - reference) / reference if reference else value
     else:
         dev = value - reference
     ok = bool(abs(dev) <= tolerance)
     status = "pass" if ok else ("documented deviation" if documented else "fail")
-    return ValidationItem(group=group, name=name, source=source, reference=float(reference),
-                          value=float(value), deviation=float(dev), tolerance=float(tolerance),
-                          tolerance_kind=kind, passed=ok, unit=unit,
-                          note=documented or note, status=status)
+    return ValidationItem(
+        group=group,
+        name=name,
+        source=source,
+        reference=float(reference),
+        value=float(value),
+        deviation=float(dev),
+        tolerance=float(tolerance),
+        tolerance_kind=kind,
+        passed=ok,
+        unit=unit,
+        note=documented or note,
+        status=status,
+    )
 
 
 def _paper_item(name, source, reference, value, unit="", documented=None) -> ValidationItem:
     tol = max(PAPER_RELATIVE * abs(reference), PAPER_ABSOLUTE)
-    return _item("paper", name, source, reference, value, tol, "absolute", unit,
-                 note=f"+-{tol:.3g} (3 % or 0.02, whichever is larger)", documented=documented)
+    return _item(
+        "paper",
+        name,
+        source,
+        reference,
+        value,
+        tol,
+        "absolute",
+        unit,
+        note=f"+-{tol:.3g} (3 % or 0.02, whichever is larger)",
+        documented=documented,
+    )
 
 
 # --------------------------------------------------------------------------- closed forms
+
 
 def moving_force_daf_series(alpha: float, terms: int = 399, samples: int = 4001) -> float:
     """Exact mid-span DAF of a constant force crossing an undamped simply supported beam.
@@ -96,11 +132,12 @@ def moving_force_daf_series(alpha: float, terms: int = 399, samples: int = 4001)
     for j in range(1, terms + 1, 2):
         sign = 1.0 if (j // 2) % 2 == 0 else -1.0
         if abs(j * j - alpha * alpha) < 1e-9:
-            # limit alpha -> j (only j = 1 in practice): [sin(x) - x cos(x)] / 2 / j^2 with x = w1 t j^2
+            # limit alpha -> j (only j = 1 in practice): [sin(x) - x cos(x)] / (2 j^4), x = j w t
             term = (np.sin(j * tau) - (j * tau) * np.cos(j * tau)) / (2.0 * j**4)
         else:
             term = (np.sin(j * tau) - (alpha / j) * np.sin(j * j * tau / alpha)) / (
-                j * j * (j * j - alpha * alpha))
+                j * j * (j * j - alpha * alpha)
+            )
         total += sign * term
     return float((96.0 / np.pi**4) * total.max())
 
@@ -136,44 +173,92 @@ def closed_form_items() -> list[ValidationItem]:
     items = []
     fd = fd_beam_frequencies(paper_bridge)
     for i, w in enumerate(fd):
-        items.append(_item("closed form", f"beam frequency, mode {i + 1}",
-                           "finite-difference eigenvalues of EI w'''' = m w'' (600 nodes, error ~1e-5)",
-                           w, bm.natural_frequencies(paper_bridge, i + 1)[-1], 1e-4, unit="rad/s"))
+        items.append(
+            _item(
+                "closed form",
+                f"beam frequency, mode {i + 1}",
+                "finite-difference eigenvalues of EI w'''' = m w'' (600 nodes, error ~1e-5)",
+                w,
+                bm.natural_frequencies(paper_bridge, i + 1)[-1],
+                1e-4,
+                unit="rad/s",
+            )
+        )
     p = 392.4e3
     ref = p * 40.0**3 / (48 * 1.275e11)
-    items.append(_item("closed form", "static mid-span deflection, one 392.4 kN axle",
-                       "P L^3 / (48 EI) (method notes: 4.10 mm)", ref,
-                       bm.static_midspan_deflection(paper_bridge, [p], [0.0]), 1e-9, unit="m"))
+    items.append(
+        _item(
+            "closed form",
+            "static mid-span deflection, one 392.4 kN axle",
+            "P L^3 / (48 EI) (method notes: 4.10 mm)",
+            ref,
+            bm.static_midspan_deflection(paper_bridge, [p], [0.0]),
+            1e-9,
+            unit="m",
+        )
+    )
     # two equal axles S apart, symmetric about mid-span vs the larger of the two cases
     s = 2.0
     b = (40.0 - s) / 2
     two = 2 * 196.2e3 * b * (3 * 40.0**2 - 4 * b**2) / (48 * 1.275e11)
-    items.append(_item("closed form", "static mid-span deflection, two 196.2 kN axles 2 m apart",
-                       "Eq. (24) superposed, axles symmetric about mid-span (paper 4.10 mm)", two,
-                       bm.static_midspan_deflection(paper_bridge, [196.2e3] * 2, [0.0, s]), 1e-9,
-                       unit="m"))
-    items.append(_item("closed form", "static mid-span moment, one axle", "P L / 4",
-                       p * 40.0 / 4, bm.static_midspan_moment(paper_bridge, [p], [0.0]), 1e-9,
-                       unit="N m"))
-    items.append(_item("closed form", "moving constant force, mid-span DAF at alpha = 1",
-                       "Frýba Ch. 1: (96/pi^4)(pi/2) = 1.5481, reached as the force leaves",
-                       96 / np.pi**4 * np.pi / 2, moving_force_daf(paper_bridge, 1.0), 5e-4,
-                       note="tolerance: peak sampling and the frozen-step error (observed 1e-5)"))
+    items.append(
+        _item(
+            "closed form",
+            "static mid-span deflection, two 196.2 kN axles 2 m apart",
+            "Eq. (24) superposed, axles symmetric about mid-span (paper 4.10 mm)",
+            two,
+            bm.static_midspan_deflection(paper_bridge, [196.2e3] * 2, [0.0, s]),
+            1e-9,
+            unit="m",
+        )
+    )
+    items.append(
+        _item(
+            "closed form",
+            "static mid-span moment, one axle",
+            "P L / 4",
+            p * 40.0 / 4,
+            bm.static_midspan_moment(paper_bridge, [p], [0.0]),
+            1e-9,
+            unit="N m",
+        )
+    )
+    items.append(
+        _item(
+            "closed form",
+            "moving constant force, mid-span DAF at alpha = 1",
+            "Frýba Ch. 1: (96/pi^4)(pi/2) = 1.5481, reached as the force leaves",
+            96 / np.pi**4 * np.pi / 2,
+            moving_force_daf(paper_bridge, 1.0),
+            5e-4,
+            note="tolerance: peak sampling and the frozen-step error (observed 1e-5)",
+        )
+    )
     for alpha in (0.1, 0.25, 0.5, 0.62):
-        items.append(_item("closed form", f"moving constant force, mid-span DAF at alpha = {alpha}",
-                           "Frýba Ch. 1 modal series (399 terms, maximised over the crossing)",
-                           moving_force_daf_series(alpha), moving_force_daf(paper_bridge, alpha),
-                           5e-4))
+        items.append(
+            _item(
+                "closed form",
+                f"moving constant force, mid-span DAF at alpha = {alpha}",
+                "Frýba Ch. 1 modal series (399 terms, maximised over the crossing)",
+                moving_force_daf_series(alpha),
+                moving_force_daf(paper_bridge, alpha),
+                5e-4,
+            )
+        )
     return items
 
 
 # --------------------------------------------------------------------------- the paper
 
+
 def example_path(name: str) -> str:
     """Path of a bundled example case (examples/ in a checkout)."""
     from pathlib import Path
 
-    for base in (data_dir("codes").parent / "examples", Path(__file__).resolve().parent.parent / "examples"):
+    for base in (
+        data_dir("codes").parent / "examples",
+        Path(__file__).resolve().parent.parent / "examples",
+    ):
         if (base / name).is_file():
             return str(base / name)
     raise FileNotFoundError(name)
@@ -185,12 +270,16 @@ def _paper_run(name: str, span: float | None = None) -> tuple[Case, dict[float, 
     if span is not None:
         case = dataclasses.replace(case, bridge=dataclasses.replace(case.bridge, span=span))
     res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings)
-    crossings = {v: analyse_crossing(case.bridge, case.vehicle, case.roughness, v, case.settings, res)
-                 for v in case.speeds}
+    crossings = {
+        v: analyse_crossing(case.bridge, case.vehicle, case.roughness, v, case.settings, res)
+        for v in case.speeds
+    }
     return case, crossings, statics(case.bridge, case.vehicle)
 
 
-def _amp(name: str, speed: float, sd: float, span: float | None = None) -> tuple[Amplification, Statics]:
+def _amp(
+    name: str, speed: float, sd: float, span: float | None = None
+) -> tuple[Amplification, Statics]:
     _, crossings, ref = _paper_run(name, span)
     return amplification(crossings[speed], ref, sd, 1.0), ref
 
@@ -199,11 +288,15 @@ QC, HC = "paper-example-1.toml", "paper-example-2.toml"
 #: The paper's axle-force figure normalises by the total weight 392 kN (method notes Section 2).
 TOTAL_WEIGHT = 392.4e3
 
-_QC_AXLE_15 = ("0.195 against 0.16: the paper's value at 15 m/s is below what its own body "
-               "acceleration (0.18 g x 36 t = 0.165 x 392 kN) and the tyre-force spectrum give; "
-               "the 35 m/s value (0.31) is reproduced")
-_HC_DLC_POOR = ("2.57 against 2.49 (3.3 %): the DLC increments here are 4-5 % above the paper's "
-                "for every class; the RMS axle forces of Section 4.2.2 agree within 3 %")
+_QC_AXLE_15 = (
+    "0.195 against 0.16: the paper's value at 15 m/s is below what its own body "
+    "acceleration (0.18 g x 36 t = 0.165 x 392 kN) and the tyre-force spectrum give; "
+    "the 35 m/s value (0.31) is reproduced"
+)
+_HC_DLC_POOR = (
+    "2.57 against 2.49 (3.3 %): the DLC increments here are 4-5 % above the paper's "
+    "for every class; the RMS axle forces of Section 4.2.2 agree within 3 %"
+)
 
 
 @dataclass(frozen=True)
@@ -222,55 +315,153 @@ def paper_rows() -> list[PaperRow]:
     """Every row of method-notes Section 3 that is consistent (inconsistent rows are
     documented in tests/validation/README.md, not tested)."""
     rows: list[PaperRow] = []
-    for v, ref in zip((15.0, 25.0, 35.0), (1.01, 1.00, 1.03)):
-        rows.append(PaperRow("4.1.1", f"quarter car, smooth, {v:g} m/s: max deflection / delta_st", ref,
-                             lambda v=v: (lambda a: a[0].max_deterministic_deflection / a[1].deflection)(_amp(QC, v, 0.0))))
-    for v, ref in zip((15.0, 25.0, 35.0), (0.34, 0.47, 0.57)):
-        rows.append(PaperRow("4.1.2", f"quarter car, good, {v:g} m/s: max RMS deflection / delta_st", ref,
-                             lambda v=v: (lambda a: a[0].max_rms_deflection / a[1].deflection)(_amp(QC, v, GOOD))))
-    rows.append(PaperRow("4.1.2", "quarter car, good, 15 m/s: position of the max RMS deflection / L", 0.36,
-                         lambda: _amp(QC, 15.0, GOOD)[0].position_of_max_rms_deflection / 40.0))
-    for v, ref in zip((15.0, 35.0), (0.18, 0.28)):
-        rows.append(PaperRow("4.1.2", f"quarter car, good, {v:g} m/s: RMS body acceleration / g", ref,
-                             lambda v=v: _amp(QC, v, GOOD)[0].max_rms_body_acceleration / G))
-    for v, ref in zip((15.0, 35.0), (0.16, 0.31)):
-        rows.append(PaperRow("4.1.2", f"quarter car, good, {v:g} m/s: RMS axle force / 392 kN", ref,
-                             lambda v=v: _amp(QC, v, GOOD)[0].max_rms_axle_force[0] / TOTAL_WEIGHT,
-                             documented=_QC_AXLE_15 if v == 15.0 else None))
-    rows.append(PaperRow("4.2.1", "half car, smooth, 35 m/s: max axle force / static", 1.035,
-                         lambda: max(_amp(HC, 35.0, 0.0)[0].dlc)))
-    for v, ref in zip((15.0, 25.0, 35.0), (0.25, 0.33, 0.39)):
-        rows.append(PaperRow("4.2.2", f"half car, good, {v:g} m/s: max RMS deflection / delta_st", ref,
-                             lambda v=v: (lambda a: a[0].max_rms_deflection / a[1].deflection)(_amp(HC, v, GOOD))))
-    rows.append(PaperRow("4.2.2", "half car, good, 15 m/s: position of the max RMS deflection / L", 0.38,
-                         lambda: _amp(HC, 15.0, GOOD)[0].position_of_max_rms_deflection / 40.0))
-    for v, ref in zip((15.0, 25.0, 35.0), (0.12, 0.16, 0.19)):
-        rows.append(PaperRow("4.2.2", f"half car, good, {v:g} m/s: max RMS axle force / 392 kN", ref,
-                             lambda v=v: max(_amp(HC, v, GOOD)[0].max_rms_axle_force) / TOTAL_WEIGHT))
-    for cls, ref in zip(PAPER_CLASSES, (1.02, 1.21, 1.40, 1.78, 2.56)):
-        rows.append(PaperRow("5.1", f"half car, 35 m/s, {cls}: DAF", ref,
-                             lambda cls=cls: _amp(HC, 35.0, PAPER_CLASSES[cls])[0].daf))
-    for cls, ref in zip(PAPER_CLASSES, (1.03, 1.21, 1.39, 1.75, 2.49)):
-        rows.append(PaperRow("5.1", f"half car, 35 m/s, {cls}: DLC (front axle)", ref,
-                             lambda cls=cls: _amp(HC, 35.0, PAPER_CLASSES[cls])[0].dlc[0],
-                             documented=_HC_DLC_POOR if cls == "poor" else None))
+    for v, ref in zip((15.0, 25.0, 35.0), (1.01, 1.00, 1.03), strict=True):
+        rows.append(
+            PaperRow(
+                "4.1.1",
+                f"quarter car, smooth, {v:g} m/s: max deflection / delta_st",
+                ref,
+                lambda v=v: (lambda a: a[0].max_deterministic_deflection / a[1].deflection)(
+                    _amp(QC, v, 0.0)
+                ),
+            )
+        )
+    for v, ref in zip((15.0, 25.0, 35.0), (0.34, 0.47, 0.57), strict=True):
+        rows.append(
+            PaperRow(
+                "4.1.2",
+                f"quarter car, good, {v:g} m/s: max RMS deflection / delta_st",
+                ref,
+                lambda v=v: (lambda a: a[0].max_rms_deflection / a[1].deflection)(
+                    _amp(QC, v, GOOD)
+                ),
+            )
+        )
+    rows.append(
+        PaperRow(
+            "4.1.2",
+            "quarter car, good, 15 m/s: position of the max RMS deflection / L",
+            0.36,
+            lambda: _amp(QC, 15.0, GOOD)[0].position_of_max_rms_deflection / 40.0,
+        )
+    )
+    for v, ref in zip((15.0, 35.0), (0.18, 0.28), strict=True):
+        rows.append(
+            PaperRow(
+                "4.1.2",
+                f"quarter car, good, {v:g} m/s: RMS body acceleration / g",
+                ref,
+                lambda v=v: _amp(QC, v, GOOD)[0].max_rms_body_acceleration / G,
+            )
+        )
+    for v, ref in zip((15.0, 35.0), (0.16, 0.31), strict=True):
+        rows.append(
+            PaperRow(
+                "4.1.2",
+                f"quarter car, good, {v:g} m/s: RMS axle force / 392 kN",
+                ref,
+                lambda v=v: _amp(QC, v, GOOD)[0].max_rms_axle_force[0] / TOTAL_WEIGHT,
+                documented=_QC_AXLE_15 if v == 15.0 else None,
+            )
+        )
+    rows.append(
+        PaperRow(
+            "4.2.1",
+            "half car, smooth, 35 m/s: max axle force / static",
+            1.035,
+            lambda: max(_amp(HC, 35.0, 0.0)[0].dlc),
+        )
+    )
+    for v, ref in zip((15.0, 25.0, 35.0), (0.25, 0.33, 0.39), strict=True):
+        rows.append(
+            PaperRow(
+                "4.2.2",
+                f"half car, good, {v:g} m/s: max RMS deflection / delta_st",
+                ref,
+                lambda v=v: (lambda a: a[0].max_rms_deflection / a[1].deflection)(
+                    _amp(HC, v, GOOD)
+                ),
+            )
+        )
+    rows.append(
+        PaperRow(
+            "4.2.2",
+            "half car, good, 15 m/s: position of the max RMS deflection / L",
+            0.38,
+            lambda: _amp(HC, 15.0, GOOD)[0].position_of_max_rms_deflection / 40.0,
+        )
+    )
+    for v, ref in zip((15.0, 25.0, 35.0), (0.12, 0.16, 0.19), strict=True):
+        rows.append(
+            PaperRow(
+                "4.2.2",
+                f"half car, good, {v:g} m/s: max RMS axle force / 392 kN",
+                ref,
+                lambda v=v: max(_amp(HC, v, GOOD)[0].max_rms_axle_force) / TOTAL_WEIGHT,
+            )
+        )
+    for cls, ref in zip(PAPER_CLASSES, (1.02, 1.21, 1.40, 1.78, 2.56), strict=True):
+        rows.append(
+            PaperRow(
+                "5.1",
+                f"half car, 35 m/s, {cls}: DAF",
+                ref,
+                lambda cls=cls: _amp(HC, 35.0, PAPER_CLASSES[cls])[0].daf,
+            )
+        )
+    for cls, ref in zip(PAPER_CLASSES, (1.03, 1.21, 1.39, 1.75, 2.49), strict=True):
+        rows.append(
+            PaperRow(
+                "5.1",
+                f"half car, 35 m/s, {cls}: DLC (front axle)",
+                ref,
+                lambda cls=cls: _amp(HC, 35.0, PAPER_CLASSES[cls])[0].dlc[0],
+                documented=_HC_DLC_POOR if cls == "poor" else None,
+            )
+        )
     for span, ref in ((40.0, 1.40), (20.0, 1.22)):
-        rows.append(PaperRow("5.2", f"half car, good, 35 m/s, L = {span:g} m: DAF", ref,
-                             lambda span=span: _amp(HC, 35.0, GOOD, span)[0].daf))
+        rows.append(
+            PaperRow(
+                "5.2",
+                f"half car, good, 35 m/s, L = {span:g} m: DAF",
+                ref,
+                lambda span=span: _amp(HC, 35.0, GOOD, span)[0].daf,
+            )
+        )
     for span, ref in ((40.0, 3.18), (30.0, 5.66), (20.0, 12.72)):
-        rows.append(PaperRow("5.2", f"bridge f1 for L = {span:g} m", ref,
-                             lambda span=span: bm.natural_frequencies(
-                                 dataclasses.replace(Bridge(40.0, 12000.0, 1.275e11), span=span), 1)[0] / (2 * np.pi),
-                             unit="Hz"))
+        rows.append(
+            PaperRow(
+                "5.2",
+                f"bridge f1 for L = {span:g} m",
+                ref,
+                lambda span=span: (
+                    bm.natural_frequencies(
+                        dataclasses.replace(Bridge(40.0, 12000.0, 1.275e11), span=span), 1
+                    )[0]
+                    / (2 * np.pi)
+                ),
+                unit="Hz",
+            )
+        )
     return rows
 
 
 def paper_items() -> list[ValidationItem]:
-    return [_paper_item(f"{r.section}: {r.quantity}", f"paper Section {r.section}", r.reference,
-                        r.compute(), r.unit, r.documented) for r in paper_rows()]
+    return [
+        _paper_item(
+            f"{r.section}: {r.quantity}",
+            f"paper Section {r.section}",
+            r.reference,
+            r.compute(),
+            r.unit,
+            r.documented,
+        )
+        for r in paper_rows()
+    ]
 
 
-# --------------------------------------------------------------------------- Monte Carlo, invariants
+# ----------------------------------------------------------------- Monte Carlo, invariants
+
 
 def monte_carlo_items(n_samples: int = 400, seed: int = 20261214) -> list[ValidationItem]:
     from .verification import compare_with_ensemble
@@ -280,11 +471,17 @@ def monte_carlo_items(n_samples: int = 400, seed: int = 20261214) -> list[Valida
         case = load_case(example_path(name))
         rep = compare_with_ensemble(case, n_samples=n_samples, seed=seed)
         for p in rep["points"]:
-            items.append(_item(
-                "Monte Carlo", f"{name}: sigma of {p['quantity']} at x = {p['position']:.1f} m",
-                f"ensemble of {n_samples} profiles (seed {seed}), RK4 time integration",
-                p["spectral"], p["ensemble"], p["band"],
-                note="3 standard errors of a standard deviation, 3/sqrt(2N)"))
+            items.append(
+                _item(
+                    "Monte Carlo",
+                    f"{name}: sigma of {p['quantity']} at x = {p['position']:.1f} m",
+                    f"ensemble of {n_samples} profiles (seed {seed}), RK4 time integration",
+                    p["spectral"],
+                    p["ensemble"],
+                    p["band"],
+                    note="3 standard errors of a standard deviation, 3/sqrt(2N)",
+                )
+            )
     return items
 
 
@@ -298,22 +495,59 @@ def invariant_items() -> list[ValidationItem]:
     a4 = amplification(cr, ref, 8e-6, 1.0)
     a0 = amplification(cr, ref, 0.0, 1.0)
     crawl_case = load_case(example_path("example-2-defaults.toml"))
-    res = resolve(crawl_case.bridge, crawl_case.vehicle, crawl_case.roughness, np.array([CRAWL]),
-                  crawl_case.settings)
-    crawl = analyse_crossing(crawl_case.bridge, crawl_case.vehicle, crawl_case.roughness, CRAWL,
-                             crawl_case.settings, res, random=False)
+    res = resolve(
+        crawl_case.bridge,
+        crawl_case.vehicle,
+        crawl_case.roughness,
+        np.array([CRAWL]),
+        crawl_case.settings,
+    )
+    crawl = analyse_crossing(
+        crawl_case.bridge,
+        crawl_case.vehicle,
+        crawl_case.roughness,
+        CRAWL,
+        crawl_case.settings,
+        res,
+        random=False,
+    )
     a_crawl = amplification(crawl, ref, 0.0, 1.0)
     return [
-        _item("invariant", "sigma scales with sqrt(Sd): RMS deflection, Sd x 4", "sigma ~ sqrt(Sd)",
-              2.0, a4.max_rms_deflection / a1.max_rms_deflection, 1e-12),
-        _item("invariant", "smooth surface: RMS deflection", "Sd = 0 gives sigma = 0", 0.0,
-              a0.max_rms_deflection, 1e-15, "absolute", "m"),
-        _item("invariant", f"crawl speed ({CRAWL:g} m/s): DAF", "quasi-static crossing gives DAF -> 1",
-              1.0, a_crawl.daf, 2e-3, note="residual: vehicle bounce on the moving bridge"),
+        _item(
+            "invariant",
+            "sigma scales with sqrt(Sd): RMS deflection, Sd x 4",
+            "sigma ~ sqrt(Sd)",
+            2.0,
+            a4.max_rms_deflection / a1.max_rms_deflection,
+            1e-12,
+        ),
+        _item(
+            "invariant",
+            "smooth surface: RMS deflection",
+            "Sd = 0 gives sigma = 0",
+            0.0,
+            a0.max_rms_deflection,
+            1e-15,
+            "absolute",
+            "m",
+        ),
+        _item(
+            "invariant",
+            f"crawl speed ({CRAWL:g} m/s): DAF",
+            "quasi-static crossing gives DAF -> 1",
+            1.0,
+            a_crawl.daf,
+            2e-3,
+            note="residual: vehicle bounce on the moving bridge",
+        ),
     ]
 
 
 def run_validation(quick: bool = False) -> list[ValidationItem]:
     """All validation items; ``quick`` uses a smaller Monte Carlo ensemble."""
-    return (closed_form_items() + paper_items() + invariant_items()
-            + monte_carlo_items(n_samples=150 if quick else 400))
+    return (
+        closed_form_items()
+        + paper_items()
+        + invariant_items()
+        + monte_carlo_items(n_samples=150 if quick else 400)
+    )

@@ -17,12 +17,22 @@ STANDARD_ERRORS = 3.0
 
 def output_names(n_axles: int) -> list[str]:
     """Names of the output rows of a crossing."""
-    return (["mid-span deflection", "mid-span moment"]
-            + [f"axle {j + 1} force" for j in range(n_axles)] + ["body acceleration"])
+    return (
+        ["mid-span deflection", "mid-span moment"]
+        + [f"axle {j + 1} force" for j in range(n_axles)]
+        + ["body acceleration"]
+    )
 
 
-def compare_with_ensemble(case: Case, *, n_samples: int, seed: int, speed: float | None = None,
-                          fractions=(0.25, 0.5, 0.75, 1.0), progress=None) -> dict:
+def compare_with_ensemble(
+    case: Case,
+    *,
+    n_samples: int,
+    seed: int,
+    speed: float | None = None,
+    fractions=(0.25, 0.5, 0.75, 1.0),
+    progress=None,
+) -> dict:
     """Spectral and ensemble sigma of every output at front-axle positions ``fractions * span``.
 
     Returns a JSON-ready dict with one point per output and position; sigma is
@@ -41,9 +51,18 @@ def compare_with_ensemble(case: Case, *, n_samples: int, seed: int, speed: float
         bar = typer.progressbar(length=n_samples, label="Monte Carlo", file=None)
         bar.__enter__()
     try:
-        mc = ensemble(case.bridge, case.vehicle, case.roughness, v, case.settings, res, positions,
-                      n_samples, seed,
-                      progress=(lambda done, total: bar.update(done - bar.pos)) if bar else None)
+        mc = ensemble(
+            case.bridge,
+            case.vehicle,
+            case.roughness,
+            v,
+            case.settings,
+            res,
+            positions,
+            n_samples,
+            seed,
+            progress=(lambda done, total: bar.update(done - bar.pos)) if bar else None,
+        )
     finally:
         if bar is not None:
             bar.__exit__(None, None, None)
@@ -59,22 +78,39 @@ def compare_with_ensemble(case: Case, *, n_samples: int, seed: int, speed: float
             if spectral == 0.0:
                 continue
             ratio = ens / spectral
-            points.append({"quantity": name, "position": float(x), "spectral": spectral,
-                           "ensemble": ens, "ratio": ratio, "band": band,
-                           "agree": bool(abs(ratio - 1.0) <= band)})
+            points.append(
+                {
+                    "quantity": name,
+                    "position": float(x),
+                    "spectral": spectral,
+                    "ensemble": ens,
+                    "ratio": ratio,
+                    "band": band,
+                    "agree": bool(abs(ratio - 1.0) <= band),
+                }
+            )
     return {
-        "speed": v, "n_samples": mc.n_samples, "seed": mc.seed,
-        "roughness_coefficient": sd, "standard_errors": STANDARD_ERRORS,
+        "speed": v,
+        "n_samples": mc.n_samples,
+        "seed": mc.seed,
+        "roughness_coefficient": sd,
+        "standard_errors": STANDARD_ERRORS,
         "relative_standard_error": mc.relative_standard_error,
-        "rk4_time_step": mc.time_step, "resolution": res.to_dict(),
-        "axle_roughness": case.settings.axle_roughness, "start": case.settings.start,
-        "points": points, "agree": all(p["agree"] for p in points),
-        "spectral_seconds": t1 - t0, "ensemble_seconds": t2 - t1,
+        "rk4_time_step": mc.time_step,
+        "resolution": res.to_dict(),
+        "axle_roughness": case.settings.axle_roughness,
+        "start": case.settings.start,
+        "points": points,
+        "agree": all(p["agree"] for p in points),
+        "spectral_seconds": t1 - t0,
+        "ensemble_seconds": t2 - t1,
     }
 
 
-def verify_case(case: Case, *, n_samples: int, seed: int, speed: float | None = None,
-                progress: bool = False) -> dict:
+def verify_case(
+    case: Case, *, n_samples: int, seed: int, speed: float | None = None, progress: bool = False
+) -> dict:
     """The report of ``vbicheck verify`` (see :func:`compare_with_ensemble`)."""
-    return compare_with_ensemble(case, n_samples=n_samples, seed=seed, speed=speed,
-                                 progress=progress)
+    return compare_with_ensemble(
+        case, n_samples=n_samples, seed=seed, speed=speed, progress=progress
+    )

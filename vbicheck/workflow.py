@@ -20,33 +20,44 @@ TWO_PI = 2.0 * np.pi
 Progress = Callable[[str, int, int], None]
 
 
-def analyse(case: Case, *, progress: Progress | None = None,
-            resolution=None) -> tuple[dict[float, Crossing], dict[float, Crossing] | None]:
+def analyse(
+    case: Case, *, progress: Progress | None = None, resolution=None
+) -> tuple[dict[float, Crossing], dict[float, Crossing] | None]:
     """Crossings at every speed of the case (and the coarse companion runs, if asked)."""
-    res = resolution or resolve(case.bridge, case.vehicle, case.roughness,
-                                np.asarray(case.speeds), case.settings)
+    res = resolution or resolve(
+        case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings
+    )
     need_random = any(s.coefficient > 0 for s in case.surfaces)
     base: dict[float, Crossing] = {}
     coarse: dict[float, Crossing] | None = {} if case.settings.error_estimate else None
     total = len(case.speeds) * (2 if coarse is not None else 1)
     done = 0
     for v in case.speeds:
-        base[v] = analyse_crossing(case.bridge, case.vehicle, case.roughness, v, case.settings,
-                                   res, random=need_random)
+        base[v] = analyse_crossing(
+            case.bridge, case.vehicle, case.roughness, v, case.settings, res, random=need_random
+        )
         done += 1
         if progress:
             progress("analysis", done, total)
         if coarse is not None:
-            coarse[v] = analyse_crossing(case.bridge, case.vehicle, case.roughness, v,
-                                         case.settings, res.coarsened(), random=need_random)
+            coarse[v] = analyse_crossing(
+                case.bridge,
+                case.vehicle,
+                case.roughness,
+                v,
+                case.settings,
+                res.coarsened(),
+                random=need_random,
+            )
             done += 1
             if progress:
                 progress("analysis", done, total)
     return base, coarse
 
 
-def run_case(case: Case, *, codes_dirs: Sequence[Path] = (), progress: Progress | None = None
-             ) -> CaseResult:
+def run_case(
+    case: Case, *, codes_dirs: Sequence[Path] = (), progress: Progress | None = None
+) -> CaseResult:
     """Analyse every speed x surface of ``case`` and check it against the case's provisions."""
     t0 = time.perf_counter()
     res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings)
@@ -62,28 +73,48 @@ def run_case(case: Case, *, codes_dirs: Sequence[Path] = (), progress: Progress 
             err: dict = {}
             if coarse is not None:
                 b = amplification(coarse[v], ref, s.coefficient, kappa)
-                err = {"daf": abs(a.daf - b.daf), "daf_moment": abs(a.daf_moment - b.daf_moment),
-                       "dlc": [abs(x - y) for x, y in zip(a.dlc, b.dlc)]}
-            rows.append(ResultRow.from_amplification(a, speed=v, surface=s.label,
-                                                     roughness_coefficient=s.coefficient, error=err))
+                err = {
+                    "daf": abs(a.daf - b.daf),
+                    "daf_moment": abs(a.daf_moment - b.daf_moment),
+                    "dlc": [abs(x - y) for x, y in zip(a.dlc, b.dlc, strict=True)],
+                }
+            rows.append(
+                ResultRow.from_amplification(
+                    a, speed=v, surface=s.label, roughness_coefficient=s.coefficient, error=err
+                )
+            )
             if a.lift_off:
                 warnings.append(
                     f"lift-off: at {v:g} m/s on '{s.label}' the contact force minus "
                     f"{kappa:g} sigma drops to {min(a.min_contact_force) / 1e3:.1f} kN; a wheel "
-                    "would leave the surface and the linear model no longer holds")
+                    "would leave the surface and the linear model no longer holds"
+                )
     f_bridge = tuple(float(w / TWO_PI) for w in bm.natural_frequencies(case.bridge, res.modes))
     f_vehicle = tuple(float(w / TWO_PI) for w in vm.natural_frequencies(case.vehicle))
     from .compare import overall_verdict, run_checks
 
-    checks = run_checks(rows, f1_hz=f_bridge[0], span=case.bridge.span,
-                        n_axles=case.vehicle.n_axles, provision_ids=case.check.codes,
-                        effect=case.check.effect, codes_dirs=codes_dirs)
+    checks = run_checks(
+        rows,
+        f1_hz=f_bridge[0],
+        span=case.bridge.span,
+        n_axles=case.vehicle.n_axles,
+        provision_ids=case.check.codes,
+        effect=case.check.effect,
+        codes_dirs=codes_dirs,
+    )
     t2 = time.perf_counter()
     return CaseResult(
-        case=case, bridge_frequencies=f_bridge, vehicle_frequencies=f_vehicle, statics=ref,
-        resolution=res, coarse_resolution=res.coarsened() if coarse is not None else None,
-        rows=tuple(rows), crossings=base, checks=tuple(checks),
-        verdict=overall_verdict(checks), warnings=tuple(warnings),
+        case=case,
+        bridge_frequencies=f_bridge,
+        vehicle_frequencies=f_vehicle,
+        statics=ref,
+        resolution=res,
+        coarse_resolution=res.coarsened() if coarse is not None else None,
+        rows=tuple(rows),
+        crossings=base,
+        checks=tuple(checks),
+        verdict=overall_verdict(checks),
+        warnings=tuple(warnings),
         timings={"analysis": t1 - t0, "checks": t2 - t1},
         codes_dirs=tuple(Path(d) for d in codes_dirs),
     )

@@ -56,9 +56,13 @@ def test_modal_series_converges_to_the_exact_influence_line():
     modes = 400
     phi_mid = bm.mode_shapes(PAPER, np.array(20.0), modes)
     w = bm.natural_frequencies(PAPER, modes)
-    series = (bm.mode_shapes(PAPER, x, modes) * phi_mid * bm.modal_mass_inverse(PAPER) / w**2).sum(-1)
+    series = (bm.mode_shapes(PAPER, x, modes) * phi_mid * bm.modal_mass_inverse(PAPER) / w**2).sum(
+        -1
+    )
     # truncation error of sum 1/i^4 beyond 400 modes is ~1e-8 relative
-    np.testing.assert_allclose(series, bm.midspan_deflection_influence(PAPER, x), rtol=1e-6, atol=1e-18)
+    np.testing.assert_allclose(
+        series, bm.midspan_deflection_influence(PAPER, x), rtol=1e-6, atol=1e-18
+    )
 
 
 def test_moving_force_daf_at_alpha_one():

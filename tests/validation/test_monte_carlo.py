@@ -15,10 +15,13 @@ from vbicheck.case import load_case
 from vbicheck.verification import compare_with_ensemble
 
 
-@pytest.mark.parametrize("example, speed, note", [
-    ("example-1-defaults.toml", 35.0, "quarter car, stationary start"),
-    ("paper-example-2.toml", 25.0, "half car, independent axles, rest start 40 m before"),
-])
+@pytest.mark.parametrize(
+    "example, speed, note",
+    [
+        ("example-1-defaults.toml", 35.0, "quarter car, stationary start"),
+        ("paper-example-2.toml", 25.0, "half car, independent axles, rest start 40 m before"),
+    ],
+)
 def test_spectral_sigma_within_three_standard_errors(examples_dir, example, speed, note):
     case = load_case(examples_dir / example)
     rep = compare_with_ensemble(case, n_samples=400, seed=20261214, speed=speed)

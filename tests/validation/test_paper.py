@@ -15,11 +15,17 @@ from vbicheck.validation import PAPER_ABSOLUTE, PAPER_RELATIVE, paper_rows
 ROWS = paper_rows()
 
 
-@pytest.mark.parametrize("row", [
-    pytest.param(r, id=f"{r.section}: {r.quantity}",
-                 marks=[pytest.mark.xfail(strict=True, reason=r.documented)] if r.documented else [])
-    for r in ROWS
-])
+@pytest.mark.parametrize(
+    "row",
+    [
+        pytest.param(
+            r,
+            id=f"{r.section}: {r.quantity}",
+            marks=[pytest.mark.xfail(strict=True, reason=r.documented)] if r.documented else [],
+        )
+        for r in ROWS
+    ],
+)
 def test_paper_row(row):
     value = row.compute()
     tol = max(PAPER_RELATIVE * abs(row.reference), PAPER_ABSOLUTE)

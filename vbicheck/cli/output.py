@@ -46,7 +46,7 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
     lines = []
     for k, r in enumerate(cells):
         lines.append("  ".join(c.rjust(w) if k and _numeric(c) else c.ljust(w)
-                               for c, w in zip(r, widths)).rstrip())
+                               for c, w in zip(r, widths, strict=True)).rstrip())
         if k == 0:
             lines.append("  ".join("-" * w for w in widths))
     return "\n".join(lines)

@@ -42,9 +42,11 @@ def statics(bridge: Bridge, vehicle: Vehicle) -> Statics:
     """Static axle loads and the maximum static mid-span deflection and moment."""
     loads = vm.static_axle_loads(vehicle)
     offsets = vehicle.axle_offsets
-    return Statics(axle_loads=tuple(float(p) for p in loads),
-                   deflection=bm.static_midspan_deflection(bridge, loads, offsets),
-                   moment=bm.static_midspan_moment(bridge, loads, offsets))
+    return Statics(
+        axle_loads=tuple(float(p) for p in loads),
+        deflection=bm.static_midspan_deflection(bridge, loads, offsets),
+        moment=bm.static_midspan_moment(bridge, loads, offsets),
+    )
 
 
 def peak(values: np.ndarray, mask: np.ndarray | None = None) -> tuple[float, int]:
@@ -92,8 +94,9 @@ class Amplification:
     lift_off: bool
 
 
-def amplification(crossing: Crossing, ref: Statics, coefficient: float,
-                  peak_factor: float) -> Amplification:
+def amplification(
+    crossing: Crossing, ref: Statics, coefficient: float, peak_factor: float
+) -> Amplification:
     """Amplification of ``crossing`` for roughness coefficient ``Sd(Omega0)`` [m^3]."""
     sig = np.sqrt(np.clip(crossing.variance, 0.0, None) * coefficient)
     det = crossing.deterministic
@@ -109,12 +112,16 @@ def amplification(crossing: Crossing, ref: Statics, coefficient: float,
         min_p.append(-peak(-(det[2 + j] - kappa * sig[2 + j]), on)[0])
     rms_d, k_d = peak(sig[0])
     return Amplification(
-        daf=float(daf), daf_moment=float(daf_m), dlc=tuple(float(d) for d in dlc),
+        daf=float(daf),
+        daf_moment=float(daf_m),
+        dlc=tuple(float(d) for d in dlc),
         max_deterministic_deflection=peak(np.abs(det[0]))[0],
         max_deterministic_moment=peak(np.abs(det[1]))[0],
-        max_rms_deflection=rms_d, max_rms_moment=peak(sig[1])[0],
+        max_rms_deflection=rms_d,
+        max_rms_moment=peak(sig[1])[0],
         max_rms_axle_force=tuple(rms_p),
         max_rms_body_acceleration=peak(sig[-1])[0],
         position_of_max_rms_deflection=float(crossing.front[k_d]),
-        min_contact_force=tuple(min_p), lift_off=bool(min(min_p) < 0.0),
+        min_contact_force=tuple(min_p),
+        lift_off=bool(min(min_p) < 0.0),
     )

@@ -48,9 +48,7 @@ class Bridge:
                 raise PhysicsError(f"bridge.{name}: {value!r} must be a finite number > 0")
         ratios = np.atleast_1d(np.asarray(self.damping_ratio, dtype=float))
         if not np.all(np.isfinite(ratios)) or np.any(ratios < 0) or np.any(ratios >= 1):
-            raise PhysicsError(
-                f"bridge.damping_ratio: {self.damping_ratio!r} must be in [0, 1)"
-            )
+            raise PhysicsError(f"bridge.damping_ratio: {self.damping_ratio!r} must be in [0, 1)")
         if self.modes is not None and self.modes < 1:
             raise PhysicsError(f"bridge.modes: {self.modes!r} must be >= 1")
         if isinstance(self.damping_ratio, Sequence) and not isinstance(self.damping_ratio, str):
@@ -70,7 +68,9 @@ def modal_mass_inverse(bridge: Bridge) -> float:
 def natural_frequencies(bridge: Bridge, modes: int) -> np.ndarray:
     """Circular natural frequencies ``omega_i = (i pi / L)^2 sqrt(EI/m)``. [rad/s]"""
     i = np.arange(1, modes + 1, dtype=float)
-    return (i * np.pi / bridge.span) ** 2 * np.sqrt(bridge.flexural_rigidity / bridge.mass_per_length)
+    return (i * np.pi / bridge.span) ** 2 * np.sqrt(
+        bridge.flexural_rigidity / bridge.mass_per_length
+    )
 
 
 def damping_ratios(bridge: Bridge, modes: int) -> np.ndarray:
@@ -79,14 +79,18 @@ def damping_ratios(bridge: Bridge, modes: int) -> np.ndarray:
     if ratios.size == 1:
         return np.full(modes, float(ratios[0]))
     if ratios.size < modes:
-        raise PhysicsError(
-            f"bridge.damping_ratio: {ratios.size} values given for {modes} modes"
-        )
+        raise PhysicsError(f"bridge.damping_ratio: {ratios.size} values given for {modes} modes")
     return ratios[:modes]
 
 
-def default_modes(bridge: Bridge, highest_frequency: float, *, factor: float = 2.5,
-                  minimum: int = 3, maximum: int = 60) -> int:
+def default_modes(
+    bridge: Bridge,
+    highest_frequency: float,
+    *,
+    factor: float = 2.5,
+    minimum: int = 3,
+    maximum: int = 60,
+) -> int:
     """Number of modes whose highest frequency exceeds ``factor * highest_frequency``.
 
     ``highest_frequency`` is the highest circular frequency the loads bring
@@ -146,7 +150,9 @@ def midspan_moment_influence(bridge: Bridge, x: np.ndarray) -> np.ndarray:
     return np.where(on, b / 2.0, 0.0)
 
 
-def _max_static(bridge: Bridge, influence, loads: Sequence[float], offsets: Sequence[float]) -> float:
+def _max_static(
+    bridge: Bridge, influence, loads: Sequence[float], offsets: Sequence[float]
+) -> float:
     loads_a = np.asarray(loads, dtype=float)
     offsets_a = np.asarray(offsets, dtype=float)
     L = bridge.span
@@ -161,7 +167,9 @@ def _max_static(bridge: Bridge, influence, loads: Sequence[float], offsets: Sequ
     lo, hi = front[max(k - 1, 0)], front[min(k + 1, front.size - 1)]
     res = minimize_scalar(
         lambda s: -(influence(bridge, s - offsets_a) * loads_a).sum(),
-        bounds=(lo, hi), method="bounded", options={"xatol": 1e-10 * L},
+        bounds=(lo, hi),
+        method="bounded",
+        options={"xatol": 1e-10 * L},
     )
     candidates = [values[k], -res.fun]
     # kinks: each axle exactly at mid-span
@@ -170,12 +178,16 @@ def _max_static(bridge: Bridge, influence, loads: Sequence[float], offsets: Sequ
     return float(max(candidates))
 
 
-def static_midspan_deflection(bridge: Bridge, loads: Sequence[float], offsets: Sequence[float]) -> float:
+def static_midspan_deflection(
+    bridge: Bridge, loads: Sequence[float], offsets: Sequence[float]
+) -> float:
     """Maximum static mid-span deflection under axle ``loads`` [N] at ``offsets`` [m]
     behind the front axle, over all vehicle positions (Eq. 24 superposed). [m]"""
     return _max_static(bridge, midspan_deflection_influence, loads, offsets)
 
 
-def static_midspan_moment(bridge: Bridge, loads: Sequence[float], offsets: Sequence[float]) -> float:
+def static_midspan_moment(
+    bridge: Bridge, loads: Sequence[float], offsets: Sequence[float]
+) -> float:
     """Maximum static mid-span sagging moment under the axle loads over all positions. [N*m]"""
     return _max_static(bridge, midspan_moment_influence, loads, offsets)

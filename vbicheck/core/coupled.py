@@ -88,15 +88,24 @@ def build_system(bridge: Bridge, vehicle: Vehicle, speed: float, modes: int) -> 
     """Collect the constant matrices of the coupled system. ``speed`` [m/s]."""
     nv = vehicle.n_dof
     minv = np.linalg.inv(vehicle.mass) if nv else np.zeros((0, 0))
-    p0 = np.asarray(vehicle.fixed_loads if vehicle.fixed_loads is not None else
-                    np.zeros(vehicle.n_axles), dtype=float)
+    p0 = np.asarray(
+        vehicle.fixed_loads if vehicle.fixed_loads is not None else np.zeros(vehicle.n_axles),
+        dtype=float,
+    )
     return System(
-        bridge=bridge, vehicle=vehicle, speed=float(speed), modes=modes,
-        omega=bm.natural_frequencies(bridge, modes), zeta=bm.damping_ratios(bridge, modes),
-        mn=bm.modal_mass_inverse(bridge), minv_v=minv, contact=contact_matrix(vehicle),
+        bridge=bridge,
+        vehicle=vehicle,
+        speed=float(speed),
+        modes=modes,
+        omega=bm.natural_frequencies(bridge, modes),
+        zeta=bm.damping_ratios(bridge, modes),
+        mn=bm.modal_mass_inverse(bridge),
+        minv_v=minv,
+        contact=contact_matrix(vehicle),
         kt=np.asarray(vehicle.tyre_stiffness, dtype=float),
         ct=np.asarray(vehicle.tyre_damping, dtype=float),
-        offsets=np.asarray(vehicle.axle_offsets, dtype=float), p0=p0,
+        offsets=np.asarray(vehicle.axle_offsets, dtype=float),
+        p0=p0,
         c_defl=bm.mode_shapes(bridge, np.array(bridge.span / 2), modes),
         c_moment=bm.modal_curvature_moment(bridge, bridge.span / 2, modes),
     )
@@ -149,19 +158,20 @@ def state_matrices(system: System, front: np.ndarray) -> tuple[np.ndarray, np.nd
     A[:, nc:, nc:] = -C
 
     Bu = np.zeros((k, n, s.n_axles))
-    Bu[:, nc:nc + N, :] = -s.mn * np.swapaxes(phi, 1, 2)
+    Bu[:, nc : nc + N, :] = -s.mn * np.swapaxes(phi, 1, 2)
     if nv:
-        Bu[:, nc + N:, :] = s.minv_v @ T.T
+        Bu[:, nc + N :, :] = s.minv_v @ T.T
 
     bd = np.zeros((k, n))
-    bd[:, nc:nc + N] = s.mn * np.swapaxes(phi, 1, 2) @ s.p0
+    bd[:, nc : nc + N] = s.mn * np.swapaxes(phi, 1, 2) @ s.p0
     if nv:
-        bd[:, nc + N:] = s.minv_v @ s.vehicle.gravity_loads
+        bd[:, nc + N :] = s.minv_v @ s.vehicle.gravity_loads
     return A, Bu, bd
 
 
-def output_matrices(system: System, front: np.ndarray, A: np.ndarray, Bu: np.ndarray,
-                    bd: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def output_matrices(
+    system: System, front: np.ndarray, A: np.ndarray, Bu: np.ndarray, bd: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Outputs ``o = C s + F u + o0`` at front positions, with A, B_u, b_d at the same positions.
 
     Rows: mid-span deflection [m], mid-span moment [N m], contact force of each
@@ -181,10 +191,10 @@ def output_matrices(system: System, front: np.ndarray, A: np.ndarray, Bu: np.nda
     # contact forces P = CP s + FP u + P0
     CP = np.zeros((k, na, n))
     CP[:, :, :N] = -(s.kt[:, None] * phi) - v * (s.ct[:, None] * dphi)
-    CP[:, :, nc:nc + N] = -(s.ct[:, None] * phi)
+    CP[:, :, nc : nc + N] = -(s.ct[:, None] * phi)
     if nv:
         CP[:, :, N:nc] = s.kt[:, None] * s.contact
-        CP[:, :, nc + N:] = s.ct[:, None] * s.contact
+        CP[:, :, nc + N :] = s.ct[:, None] * s.contact
     FP = -np.broadcast_to(np.eye(na), (k, na, na)) if nv else np.zeros((k, na, na))
     P0 = np.broadcast_to(s.p0, (k, na))
 
@@ -203,9 +213,9 @@ def output_matrices(system: System, front: np.ndarray, A: np.ndarray, Bu: np.nda
         C[:, row, :] += np.einsum("ka,kan->kn", res, CP)
         F[:, row, :] = np.einsum("ka,kab->kb", res, FP)
         o0[:, row] = np.einsum("ka,ka->k", res, P0)
-    C[:, 2:2 + na, :] = CP
-    F[:, 2:2 + na, :] = FP
-    o0[:, 2:2 + na] = P0
+    C[:, 2 : 2 + na, :] = CP
+    F[:, 2 : 2 + na, :] = FP
+    o0[:, 2 : 2 + na] = P0
     if nv:
         acc_rows = slice(nc + N, n)
         bp = s.vehicle.body_point
@@ -220,5 +230,5 @@ def initial_deterministic_state(system: System) -> np.ndarray:
     from .vehicle import static_state
 
     z = np.zeros(system.n_state)
-    z[system.modes:system.n_config] = static_state(system.vehicle)
+    z[system.modes : system.n_config] = static_state(system.vehicle)
     return z

@@ -82,7 +82,7 @@ class Crossing:
     @property
     def axle_forces(self) -> np.ndarray:
         """Deterministic contact force of each axle, (n_axles, n_t). [N]"""
-        return self.deterministic[2:2 + self.n_axles]
+        return self.deterministic[2 : 2 + self.n_axles]
 
     @property
     def body_acceleration(self) -> np.ndarray:
@@ -102,7 +102,7 @@ def time_grid(bridge: Bridge, vehicle: Vehicle, speed: float, max_step: float) -
     if events[0] > 0:
         events = np.concatenate([[0.0], events])
     pieces = [events[:1]]
-    for a, b in zip(events[:-1], events[1:]):
+    for a, b in zip(events[:-1], events[1:], strict=True):
         m = max(1, int(np.ceil((b - a) / max_step - 1e-9)))
         pieces.append(np.linspace(a, b, m + 1)[1:])
     return np.concatenate(pieces)
@@ -159,8 +159,13 @@ def _eigensystem(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.
     return lam, V, Vinv, cond
 
 
-def _input_cases(system: coupled.System, omega: np.ndarray, weights: np.ndarray,
-                 waviness: float, axle_roughness: str):
+def _input_cases(
+    system: coupled.System,
+    omega: np.ndarray,
+    weights: np.ndarray,
+    waviness: float,
+    axle_roughness: str,
+):
     """Roughness input vectors D (n_axles, n_cases), spatial frequency and weight per case."""
     v = system.speed
     gain = system.kt[:, None] + 1j * omega[None, :] * v * system.ct[:, None]  # (na, nO)
@@ -171,15 +176,21 @@ def _input_cases(system: coupled.System, omega: np.ndarray, weights: np.ndarray,
     na = system.n_axles
     D = np.zeros((na, na * omega.size), dtype=complex)
     for j in range(na):
-        D[j, j * omega.size:(j + 1) * omega.size] = gain[j]
+        D[j, j * omega.size : (j + 1) * omega.size] = gain[j]
     # each axle's own profile is referred to its own position: the phase
     # exp(-i Omega d_j) is a constant per case and drops out of |o|^2
     return D, np.tile(omega, na), np.tile(qw, na)
 
 
-def analyse_crossing(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, speed: float,
-                     settings: AnalysisSettings, resolution: Resolution,
-                     random: bool = True) -> Crossing:
+def analyse_crossing(
+    bridge: Bridge,
+    vehicle: Vehicle,
+    roughness: Roughness,
+    speed: float,
+    settings: AnalysisSettings,
+    resolution: Resolution,
+    random: bool = True,
+) -> Crossing:
     """Deterministic and random response of one crossing at ``speed`` [m/s].
 
     ``random=False`` skips the random part (variance zero).
@@ -202,7 +213,9 @@ def analyse_crossing(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, spe
 
     # deterministic part: constant (gravity) load over each step
     modal_load = np.einsum("kij,kj->ki", Vinv, bd)
-    gd = np.real(np.einsum("kij,kj->ki", V, h[:, None] * _phi1_scaled(lam * h[:, None]) * modal_load))
+    gd = np.real(
+        np.einsum("kij,kj->ki", V, h[:, None] * _phi1_scaled(lam * h[:, None]) * modal_load)
+    )
     for n in np.flatnonzero(bad):
         gd[n] = _direct_gain(A[n], h[n], np.zeros(1), bd[n][:, None])[:, 0].real
     Cn, Fn, o0 = coupled.output_matrices(system, front, *coupled.state_matrices(system, front))
@@ -215,8 +228,24 @@ def analyse_crossing(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, spe
 
     variance = np.zeros((system.n_outputs, t.size))
     if random and vehicle.n_dof > 0:
-        variance = _random_part(system, roughness, settings, resolution, t, front, h,
-                                A, Bu, lam, V, Vinv, bad, E, Cn, Fn)
+        variance = _random_part(
+            system,
+            roughness,
+            settings,
+            resolution,
+            t,
+            front,
+            h,
+            A,
+            Bu,
+            lam,
+            V,
+            Vinv,
+            bad,
+            E,
+            Cn,
+            Fn,
+        )
 
     # Deterministic outputs are sampled finer than the step (dense output of
     # the same frozen-matrix solution) so that the peaks of the higher
@@ -242,10 +271,18 @@ def analyse_crossing(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, spe
     else:
         det = np.einsum("kon,kn->ok", Cn, states) + o0.T
     x = front[None, :] - system.offsets[:, None]
-    return Crossing(speed=float(speed), time=t, front=front, deterministic=det,
-                    variance=variance, on_span=(x >= 0) & (x <= bridge.span),
-                    resolution=resolution, n_axles=system.n_axles,
-                    axle_roughness=settings.axle_roughness, start=settings.start)
+    return Crossing(
+        speed=float(speed),
+        time=t,
+        front=front,
+        deterministic=det,
+        variance=variance,
+        on_span=(x >= 0) & (x <= bridge.span),
+        resolution=resolution,
+        n_axles=system.n_axles,
+        axle_roughness=settings.axle_roughness,
+        start=settings.start,
+    )
 
 
 def _substeps(system: coupled.System, h: np.ndarray) -> int:
@@ -275,13 +312,17 @@ def _direct_gain(A: np.ndarray, h: float, iw: np.ndarray, b: np.ndarray) -> np.n
     return out
 
 
-def _random_part(system, roughness, settings, resolution, t, front, h, A, Bu, lam, V, Vinv,
-                 bad, E, Cn, Fn) -> np.ndarray:
+def _random_part(
+    system, roughness, settings, resolution, t, front, h, A, Bu, lam, V, Vinv, bad, E, Cn, Fn
+) -> np.ndarray:
     omega_grid, weights = frequency_grid(
-        resolution.band, resolution.frequency_points,
-        system.vehicle.length if settings.axle_roughness == "same-track" else 0.0)
-    D, omega, qw = _input_cases(system, omega_grid, weights, roughness.waviness,
-                                settings.axle_roughness)
+        resolution.band,
+        resolution.frequency_points,
+        system.vehicle.length if settings.axle_roughness == "same-track" else 0.0,
+    )
+    D, omega, qw = _input_cases(
+        system, omega_grid, weights, roughness.waviness, settings.axle_roughness
+    )
     iw = 1j * omega * system.speed  # temporal circular frequency of each case
     n_state, n_cases = system.n_state, omega.size
 
@@ -314,7 +355,7 @@ def _random_part(system, roughness, settings, resolution, t, front, h, A, Bu, la
             psi = _harmonic_gain(lam[steps][:, :, None], iw[None, None, :], h[steps][:, None, None])
             psi *= WD
             forcing = V[steps] @ psi
-            forcing *= phase[:steps.size, None, :]
+            forcing *= phase[: steps.size, None, :]
             for i, n in enumerate(steps):
                 if bad[n]:
                     forcing[i] = _direct_gain(A[n], h[n], iw, Bu[n] @ D) * phase[i][None, :]

@@ -24,7 +24,9 @@ from .settings import AnalysisSettings, Resolution, frequency_grid
 from .surface import Roughness, psd
 from .vehicle import Vehicle
 
-RUN_IN_DECAY = 6.0  # e-folds of the slowest vehicle mode for a stationary start (variance bias < 0.5 %)
+RUN_IN_DECAY = (
+    6.0  # e-folds of the slowest vehicle mode for a stationary start (variance bias < 0.5 %)
+)
 RK4_PHASE = 0.8  # rad per RK4 step at the highest frequency in play (Simpson error ~ 1e-4)
 
 
@@ -49,9 +51,19 @@ class EnsembleResult:
         return 1.0 / np.sqrt(2.0 * self.n_samples)
 
 
-def ensemble(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, speed: float,
-             settings: AnalysisSettings, resolution: Resolution, positions: np.ndarray,
-             n_samples: int, seed: int, chunk: int = 250, progress=None) -> EnsembleResult:
+def ensemble(
+    bridge: Bridge,
+    vehicle: Vehicle,
+    roughness: Roughness,
+    speed: float,
+    settings: AnalysisSettings,
+    resolution: Resolution,
+    positions: np.ndarray,
+    n_samples: int,
+    seed: int,
+    chunk: int = 250,
+    progress=None,
+) -> EnsembleResult:
     """Monte Carlo sigma of every output when the front axle is at ``positions`` [m].
 
     ``speed`` [m/s]; ``seed`` fixes the random phases (reported with the result).
@@ -59,15 +71,20 @@ def ensemble(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, speed: floa
     system = coupled.build_system(bridge, vehicle, speed, resolution.modes)
     v = system.speed
     omega, weights = frequency_grid(
-        resolution.band, resolution.frequency_points,
-        vehicle.length if settings.axle_roughness == "same-track" else 0.0)
+        resolution.band,
+        resolution.frequency_points,
+        vehicle.length if settings.axle_roughness == "same-track" else 0.0,
+    )
     amp = np.sqrt(2.0 * psd(omega, 1.0, roughness.waviness) * weights)
 
     A0 = coupled.state_matrices(system, np.array([-1.0 - vehicle.length]))[0][0]
     A_mid = coupled.state_matrices(system, np.array([bridge.span / 2]))[0][0]
     lam0 = np.linalg.eigvals(A0)
-    w_max = max(float(np.abs(lam0).max()), float(np.abs(np.linalg.eigvals(A_mid)).max()),
-                v * float(omega.max()))
+    w_max = max(
+        float(np.abs(lam0).max()),
+        float(np.abs(np.linalg.eigvals(A_mid)).max()),
+        v * float(omega.max()),
+    )
     h_target = min(RK4_PHASE / w_max, resolution.time_step)
     if settings.start == "rest":
         run_in = settings.approach_length
@@ -95,8 +112,13 @@ def ensemble(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, speed: floa
         if progress:
             progress(done, n_samples)
     sigma = np.sqrt(sums / n_samples)
-    return EnsembleResult(positions=v * t_nodes_at, sigma=sigma, n_samples=int(n_samples),
-                          seed=int(seed), time_step=float(h))
+    return EnsembleResult(
+        positions=v * t_nodes_at,
+        sigma=sigma,
+        n_samples=int(n_samples),
+        seed=int(seed),
+        time_step=float(h),
+    )
 
 
 def slowest_vehicle_decay(vehicle: Vehicle) -> float:

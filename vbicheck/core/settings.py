@@ -51,18 +51,26 @@ class AnalysisSettings:
 
     def __post_init__(self) -> None:
         if self.axle_roughness not in AXLE_ROUGHNESS:
-            raise InputError(f"analysis.axle_roughness: {self.axle_roughness!r} is not one of "
-                             f"{', '.join(AXLE_ROUGHNESS)}")
+            raise InputError(
+                f"analysis.axle_roughness: {self.axle_roughness!r} is not one of "
+                f"{', '.join(AXLE_ROUGHNESS)}"
+            )
         if self.start not in STARTS:
             raise InputError(f"analysis.start: {self.start!r} is not one of {', '.join(STARTS)}")
         if not (np.isfinite(self.peak_factor) and 0 <= self.peak_factor <= 10):
             raise InputError(f"analysis.peak_factor: {self.peak_factor!r} must be in [0, 10]")
         if not (np.isfinite(self.approach_length) and 0 <= self.approach_length <= 1e4):
-            raise InputError(f"analysis.approach_length: {self.approach_length!r} must be in [0, 10000] m")
-        if self.time_step is not None and not (np.isfinite(self.time_step) and 1e-6 <= self.time_step <= 0.1):
+            raise InputError(
+                f"analysis.approach_length: {self.approach_length!r} must be in [0, 10000] m"
+            )
+        if self.time_step is not None and not (
+            np.isfinite(self.time_step) and 1e-6 <= self.time_step <= 0.1
+        ):
             raise InputError(f"analysis.time_step: {self.time_step!r} must be in [1e-6, 0.1] s")
         if self.frequency_points is not None and not (8 <= self.frequency_points <= 20000):
-            raise InputError(f"analysis.frequency_points: {self.frequency_points!r} must be in [8, 20000]")
+            raise InputError(
+                f"analysis.frequency_points: {self.frequency_points!r} must be in [8, 20000]"
+            )
 
 
 @dataclass(frozen=True)
@@ -91,13 +99,20 @@ class Resolution:
         points, 1.5 times the step (kept below the highest mode's limit,
         :data:`FAST_MODE_PHASE`) and two modes fewer (one symmetric mode fewer).
         Its difference from this run is a conservative estimate of this run's error."""
-        return replace(self, time_step=min(1.5 * self.time_step, self.max_time_step),
-                       frequency_points=max(8, self.frequency_points // 2),
-                       modes=max(1, self.modes - 2))
+        return replace(
+            self,
+            time_step=min(1.5 * self.time_step, self.max_time_step),
+            frequency_points=max(8, self.frequency_points // 2),
+            modes=max(1, self.modes - 2),
+        )
 
     def to_dict(self) -> dict:
-        return {"modes": self.modes, "time_step": self.time_step,
-                "frequency_points": self.frequency_points, "band": list(self.band)}
+        return {
+            "modes": self.modes,
+            "time_step": self.time_step,
+            "frequency_points": self.frequency_points,
+            "band": list(self.band),
+        }
 
 
 #: Default time step: the fastest *slow* motion in play (bridge mode 1, the
@@ -116,8 +131,13 @@ POINTS_PER_EFOLD = 32
 MIN_FREQUENCY_POINTS = 96
 
 
-def resolve(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, speeds: np.ndarray,
-            settings: AnalysisSettings) -> Resolution:
+def resolve(
+    bridge: Bridge,
+    vehicle: Vehicle,
+    roughness: Roughness,
+    speeds: np.ndarray,
+    settings: AnalysisSettings,
+) -> Resolution:
     """Choose modes, time step and frequency points from the physics.
 
     * modes: highest bridge frequency at least 2.5 x the vehicle's highest mode
@@ -130,22 +150,34 @@ def resolve(bridge: Bridge, vehicle: Vehicle, roughness: Roughness, speeds: np.n
     modes = bm.default_modes(bridge, w_high)
     w1 = float(bm.natural_frequencies(bridge, 1)[0])
     vmax = float(np.max(speeds))
-    w_slow = max(w1, float(wv[wv < 4 * w1].max()) if np.any(wv < 4 * w1) else 0.0,
-                 modes * np.pi * vmax / bridge.span)
+    w_slow = max(
+        w1,
+        float(wv[wv < 4 * w1].max()) if np.any(wv < 4 * w1) else 0.0,
+        modes * np.pi * vmax / bridge.span,
+    )
     w_fast = float(bm.natural_frequencies(bridge, modes)[-1])
     dt_max = 0.95 * np.pi / w_fast
-    dt = (settings.time_step if settings.time_step is not None
-          else min(STEP_RESOLUTION / w_slow, FAST_MODE_PHASE / w_fast))
+    dt = (
+        settings.time_step
+        if settings.time_step is not None
+        else min(STEP_RESOLUTION / w_slow, FAST_MODE_PHASE / w_fast)
+    )
     lo, hi = roughness.band
     npts = settings.frequency_points
     if npts is None:
         npts = max(MIN_FREQUENCY_POINTS, int(np.ceil(POINTS_PER_EFOLD * np.log(hi / lo))))
-    return Resolution(modes=int(modes), time_step=float(dt), frequency_points=int(npts),
-                      band=(float(lo), float(hi)), max_time_step=float(max(dt, dt_max)))
+    return Resolution(
+        modes=int(modes),
+        time_step=float(dt),
+        frequency_points=int(npts),
+        band=(float(lo), float(hi)),
+        max_time_step=float(max(dt, dt_max)),
+    )
 
 
-def frequency_grid(band: tuple[float, float], points: int, longest_offset: float = 0.0,
-                   order: int = 4) -> tuple[np.ndarray, np.ndarray]:
+def frequency_grid(
+    band: tuple[float, float], points: int, longest_offset: float = 0.0, order: int = 4
+) -> tuple[np.ndarray, np.ndarray]:
     """Quadrature nodes and weights over the band: Gauss-Legendre on log-spaced panels.
 
     ``points`` is rounded up to a multiple of ``order``. Panels are at most
@@ -158,7 +190,7 @@ def frequency_grid(band: tuple[float, float], points: int, longest_offset: float
     if longest_offset > 0:
         cap = np.pi / longest_offset
         refined = [edges[0]]
-        for a, b in zip(edges[:-1], edges[1:]):
+        for a, b in zip(edges[:-1], edges[1:], strict=True):
             m = int(np.ceil((b - a) / cap))
             refined.extend(np.linspace(a, b, m + 1)[1:])
         edges = np.asarray(refined)

@@ -42,7 +42,7 @@ CLASS_VALUES = ("upper", "mean", "lower")
 
 
 def iso_to_angular(gd_n0: float, waviness: float = 2.0) -> float:
-    """Convert ISO 8608 ``Gd(n0)`` [m^3, per cycles/m, n0 = 0.1] to ``Sd(Omega0 = 1 rad/m)`` [m^3]."""
+    """ISO 8608 ``Gd(n0)`` [m^3, per cycles/m, n0 = 0.1] as ``Sd(Omega0 = 1 rad/m)`` [m^3]."""
     return float(gd_n0) * (2.0 * np.pi * ISO_REFERENCE_N0) ** waviness / (2.0 * np.pi)
 
 
@@ -67,7 +67,8 @@ def class_coefficient(name: str, value: str = "upper", waviness: float = 2.0) ->
         lo, hi = (iso_to_angular(v, waviness) for v in ISO_CLASSES_GD[name])
     else:
         raise InputError(
-            f"surface.classes: {name!r} is not a known class; use one of {', '.join(known_classes())}"
+            f"surface.classes: {name!r} is not a known class; "
+            f"use one of {', '.join(known_classes())}"
         )
     return {"upper": hi, "lower": lo, "mean": float(np.sqrt(lo * hi))}[value]
 
@@ -90,7 +91,9 @@ class Roughness:
     def __post_init__(self) -> None:
         lo, hi = self.band
         if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
-            raise InputError(f"surface.band: {list(self.band)!r} must be [low, high] with 0 < low < high")
+            raise InputError(
+                f"surface.band: {list(self.band)!r} must be [low, high] with 0 < low < high"
+            )
         if not (np.isfinite(self.waviness) and 0 < self.waviness < 10):
             raise InputError(f"surface.waviness: {self.waviness!r} must be in (0, 10)")
 
@@ -110,8 +113,14 @@ def profile_variance(coefficient: float, roughness: Roughness) -> float:
     return coefficient * (hi ** (1 - w) - lo ** (1 - w)) / (1 - w)
 
 
-def sample_profiles(x: np.ndarray, omega: np.ndarray, weights: np.ndarray, waviness: float,
-                    n_samples: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+def sample_profiles(
+    x: np.ndarray,
+    omega: np.ndarray,
+    weights: np.ndarray,
+    waviness: float,
+    n_samples: int,
+    rng: np.random.Generator,
+) -> tuple[np.ndarray, np.ndarray]:
     """Random profiles with unit coefficient as sums of cosines with random phases.
 
     ``r(x) = sum_k sqrt(2 G(Omega_k) dOmega_k) cos(Omega_k x + theta_k)``, theta

@@ -105,16 +105,28 @@ def sprung_mass(mass: float, stiffness: float, damping: float) -> Vehicle:
     c = _non_negative("damping", damping)
     return Vehicle(
         model="sprung-mass",
-        mass=np.array([[m]]), damping=np.zeros((1, 1)), stiffness=np.zeros((1, 1)),
+        mass=np.array([[m]]),
+        damping=np.zeros((1, 1)),
+        stiffness=np.zeros((1, 1)),
         gravity_loads=np.array([m * GRAVITY]),
-        contact_dofs=(0,), tyre_stiffness=(k,), tyre_damping=(c,), axle_offsets=(0.0,),
-        body_point=np.array([1.0]), dof_names=("mass",),
+        contact_dofs=(0,),
+        tyre_stiffness=(k,),
+        tyre_damping=(c,),
+        axle_offsets=(0.0,),
+        body_point=np.array([1.0]),
+        dof_names=("mass",),
         parameters={"mass": m, "stiffness": k, "damping": c},
     )
 
 
-def quarter_car(body_mass: float, axle_mass: float, suspension_stiffness: float,
-                suspension_damping: float, tyre_stiffness: float, tyre_damping: float) -> Vehicle:
+def quarter_car(
+    body_mass: float,
+    axle_mass: float,
+    suspension_stiffness: float,
+    suspension_damping: float,
+    tyre_stiffness: float,
+    tyre_damping: float,
+) -> Vehicle:
     """Quarter car: body on a suspension, axle on a tyre (2 DOF: body, axle).
 
     Masses [kg], stiffnesses [N/m], dampings [N*s/m].
@@ -128,12 +140,24 @@ def quarter_car(body_mass: float, axle_mass: float, suspension_stiffness: float,
     pair = np.array([[1.0, -1.0], [-1.0, 1.0]])
     return Vehicle(
         model="quarter-car",
-        mass=np.diag([mb, ma]), damping=cs * pair, stiffness=ks * pair,
+        mass=np.diag([mb, ma]),
+        damping=cs * pair,
+        stiffness=ks * pair,
         gravity_loads=np.array([mb, ma]) * GRAVITY,
-        contact_dofs=(1,), tyre_stiffness=(kt,), tyre_damping=(ct,), axle_offsets=(0.0,),
-        body_point=np.array([1.0, 0.0]), dof_names=("body", "axle"),
-        parameters={"body_mass": mb, "axle_mass": ma, "suspension_stiffness": ks,
-                    "suspension_damping": cs, "tyre_stiffness": kt, "tyre_damping": ct},
+        contact_dofs=(1,),
+        tyre_stiffness=(kt,),
+        tyre_damping=(ct,),
+        axle_offsets=(0.0,),
+        body_point=np.array([1.0, 0.0]),
+        dof_names=("body", "axle"),
+        parameters={
+            "body_mass": mb,
+            "axle_mass": ma,
+            "suspension_stiffness": ks,
+            "suspension_damping": cs,
+            "tyre_stiffness": kt,
+            "tyre_damping": ct,
+        },
     )
 
 
@@ -144,10 +168,17 @@ def _pair(name: str, values: Sequence[float], check) -> tuple[float, float]:
     return tuple(check(f"{name}[{i}]", v) for i, v in enumerate(vals))  # type: ignore[return-value]
 
 
-def half_car(body_mass: float, pitch_inertia: float, axle_spacing: float, cg_position: float,
-             axle_masses: Sequence[float], suspension_stiffness: Sequence[float],
-             suspension_damping: Sequence[float], tyre_stiffness: Sequence[float],
-             tyre_damping: Sequence[float]) -> Vehicle:
+def half_car(
+    body_mass: float,
+    pitch_inertia: float,
+    axle_spacing: float,
+    cg_position: float,
+    axle_masses: Sequence[float],
+    suspension_stiffness: Sequence[float],
+    suspension_damping: Sequence[float],
+    tyre_stiffness: Sequence[float],
+    tyre_damping: Sequence[float],
+) -> Vehicle:
     """Two-axle half car (4 DOF), the paper's Fig. 1 with the corrected Eq. (2).
 
     DOFs: body displacement above the front and the rear axle (y1, y2), front
@@ -185,15 +216,27 @@ def half_car(body_mass: float, pitch_inertia: float, axle_spacing: float, cg_pos
 
     return Vehicle(
         model="half-car",
-        mass=mass, damping=coupling(cs), stiffness=coupling(ks),
+        mass=mass,
+        damping=coupling(cs),
+        stiffness=coupling(ks),
         gravity_loads=np.array([m * a2, m * a1, m1, m2]) * GRAVITY,
-        contact_dofs=(2, 3), tyre_stiffness=kt, tyre_damping=ct, axle_offsets=(0.0, s),
+        contact_dofs=(2, 3),
+        tyre_stiffness=kt,
+        tyre_damping=ct,
+        axle_offsets=(0.0, s),
         body_point=np.array([a2, a1, 0.0, 0.0]),
         dof_names=("body front", "body rear", "front axle", "rear axle"),
-        parameters={"body_mass": m, "pitch_inertia": inertia, "axle_spacing": s,
-                    "cg_position": a1, "axle_masses": [m1, m2],
-                    "suspension_stiffness": list(ks), "suspension_damping": list(cs),
-                    "tyre_stiffness": list(kt), "tyre_damping": list(ct)},
+        parameters={
+            "body_mass": m,
+            "pitch_inertia": inertia,
+            "axle_spacing": s,
+            "cg_position": a1,
+            "axle_masses": [m1, m2],
+            "suspension_stiffness": list(ks),
+            "suspension_damping": list(cs),
+            "tyre_stiffness": list(kt),
+            "tyre_damping": list(ct),
+        },
     )
 
 
@@ -208,10 +251,18 @@ def moving_forces(loads: Sequence[float], offsets: Sequence[float] | None = None
         raise PhysicsError("vehicle.offsets: one offset per load is needed")
     empty = np.zeros((0, 0))
     return Vehicle(
-        model="moving-force", mass=empty, damping=empty, stiffness=empty,
-        gravity_loads=np.zeros(0), contact_dofs=tuple(-1 for _ in loads_t),
-        tyre_stiffness=tuple(0.0 for _ in loads_t), tyre_damping=tuple(0.0 for _ in loads_t),
-        axle_offsets=offsets_t, body_point=np.zeros(0), dof_names=(), fixed_loads=loads_t,
+        model="moving-force",
+        mass=empty,
+        damping=empty,
+        stiffness=empty,
+        gravity_loads=np.zeros(0),
+        contact_dofs=tuple(-1 for _ in loads_t),
+        tyre_stiffness=tuple(0.0 for _ in loads_t),
+        tyre_damping=tuple(0.0 for _ in loads_t),
+        axle_offsets=offsets_t,
+        body_point=np.zeros(0),
+        dof_names=(),
+        fixed_loads=loads_t,
         parameters={"loads": list(loads_t), "offsets": list(offsets_t)},
     )
 
