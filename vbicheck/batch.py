@@ -795,37 +795,30 @@ def sweep_figures(result: SweepResult, surface: str | None = None) -> dict[str, 
     base = f[(f["span"] == span0) & (f["axle_spacing"] == s0)]
     where = f"L = {span0:g} m" + (f", S = {s0:g} m" if result.case.vehicle.n_axles > 1 else "")
     dlc_label = "DLC, front axle [-]" if result.case.vehicle.n_axles > 1 else "DLC [-]"
-    out["daf-by-surface"] = sweep_figure(
-        base, "speed", "daf", "surface", xlabel="speed [m/s]",
-        ylabel="DAF (mid-span deflection) [-]",
-        title=f"DAF for different surface conditions ({where})")
-    out["dlc-by-surface"] = sweep_figure(
-        base, "speed", "dlc_1", "surface", xlabel="speed [m/s]", ylabel=dlc_label,
-        title=f"DLC for different surface conditions ({where})")
+
+    def pair(stem: str, frame, group: str, about: str) -> None:
+        """The DAF and the DLC figure of one grouping (the paper draws them in pairs)."""
+        for metric, column, ylabel in (("DAF", "daf", "DAF (mid-span deflection) [-]"),
+                                       ("DLC", "dlc_1", dlc_label)):
+            out[f"{metric.lower()}-by-{stem}"] = sweep_figure(
+                frame, "speed", column, group, xlabel="speed [m/s]", ylabel=ylabel,
+                title=f"{metric} for different {about}")
+
+    pair("surface", base, "surface", f"surface conditions ({where})")
     if len(result.spans) > 1:
         sub = f[(f["axle_spacing"] == s0) & (f["surface"] == surf)].copy()
         sub["frequency ratio"] = [f"{r:.2f} (L = {L:g} m, f1 = {f1:.2f} Hz)" for r, L, f1 in
                                   zip(sub["frequency_ratio"], sub["span"], sub["f1"], strict=True)]
         sub = sub.sort_values(["frequency_ratio", "speed"], ascending=[False, True],
                               kind="mergesort")
-        out["daf-by-frequency-ratio"] = sweep_figure(
-            sub, "speed", "daf", "frequency ratio", xlabel="speed [m/s]",
-            ylabel="DAF (mid-span deflection) [-]",
-            title=f"DAF for different vehicle/bridge frequency ratios ({surf!r} surface)")
-        out["dlc-by-frequency-ratio"] = sweep_figure(
-            sub, "speed", "dlc_1", "frequency ratio", xlabel="speed [m/s]", ylabel=dlc_label,
-            title=f"DLC for different vehicle/bridge frequency ratios ({surf!r} surface)")
+        pair("frequency-ratio", sub, "frequency ratio",
+             f"vehicle/bridge frequency ratios ({surf!r} surface)")
     if len(result.axle_spacings) > 1:
         sub = f[(f["span"] == span0) & (f["surface"] == surf)].copy()
         sub["axle spacing"] = [f"S = {s:g} m (S/L = {r:.2f})" for s, r in
                                zip(sub["axle_spacing"], sub["length_ratio"], strict=True)]
-        out["daf-by-axle-spacing"] = sweep_figure(
-            sub, "speed", "daf", "axle spacing", xlabel="speed [m/s]",
-            ylabel="DAF (mid-span deflection) [-]",
-            title=f"DAF for different axle spacings, L = {span0:g} m ({surf!r} surface)")
-        out["dlc-by-axle-spacing"] = sweep_figure(
-            sub, "speed", "dlc_1", "axle spacing", xlabel="speed [m/s]", ylabel=dlc_label,
-            title=f"DLC for different axle spacings, L = {span0:g} m ({surf!r} surface)")
+        pair("axle-spacing", sub, "axle spacing",
+             f"axle spacings, L = {span0:g} m ({surf!r} surface)")
     return out
 
 
