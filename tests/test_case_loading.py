@@ -19,7 +19,6 @@ from typer.testing import CliRunner
 
 from vbicheck.case import (
     MAX_ESTIMATED_SECONDS,
-    _node_count,
     _step_count,
     check_cost,
     estimate_cost,
@@ -29,7 +28,7 @@ from vbicheck.case import (
 )
 from vbicheck.cli import app
 from vbicheck.core.crossing import time_grid
-from vbicheck.core.settings import frequency_grid, resolve
+from vbicheck.core.settings import frequency_grid, quadrature_size, resolve
 from vbicheck.errors import CaseFileError, InputError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -127,17 +126,30 @@ def test_malformed_case_gives_one_error_line(name):
 def test_malformed_through_the_console_script():
     """The installed entry point, in a real process: no traceback, exit 2."""
     for name in ("reversed-band.toml", "utf16.toml", "crawl-out-of-memory.toml"):
-        proc = subprocess.run([sys.executable, "-c", "from vbicheck.cli import main; main()",
-                               "run", str(MALFORMED / name)],
-                              capture_output=True, text=True, timeout=120)
+        proc = subprocess.run(
+            [
+                sys.executable,
+                "-c",
+                "from vbicheck.cli import main; main()",
+                "run",
+                str(MALFORMED / name),
+            ],
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
         assert proc.returncode == 2, proc.stderr
         assert proc.stderr.count("\n") == 1 and proc.stderr.startswith("error: ")
         assert "Traceback" not in proc.stderr
 
 
-@pytest.mark.parametrize("path", sorted((ROOT / "examples").glob("*.toml"))
-                         + sorted((CASES / "good").glob("*.toml"))
-                         + sorted((CASES / "failing").glob("*.toml")), ids=lambda p: p.name)
+@pytest.mark.parametrize(
+    "path",
+    sorted((ROOT / "examples").glob("*.toml"))
+    + sorted((CASES / "good").glob("*.toml"))
+    + sorted((CASES / "failing").glob("*.toml")),
+    ids=lambda p: p.name,
+)
 def test_valid_cases_load(path):
     case = load_case(path)
     assert case.surfaces and case.speeds
@@ -164,8 +176,9 @@ def test_messages_name_field_value_and_allowed_with_unit():
 
 
 def test_union_field_reports_the_branch_typed():
-    msg = _error(BASE.replace("damping_ratio = 0.02",
-                              "damping_ratio = [0.02, 0.02, 0.02, 0.02, 1.5]"))
+    msg = _error(
+        BASE.replace("damping_ratio = 0.02", "damping_ratio = [0.02, 0.02, 0.02, 0.02, 1.5]")
+    )
     assert "bridge.damping_ratio[4]: 1.5: must be < 1" in msg
     assert "list[" not in msg and "constrained" not in msg
 
@@ -203,10 +216,15 @@ def test_step_and_node_counts_match_the_core():
     case = load_case(ROOT / "examples" / "paper-example-2.toml")
     for v in (1.0, 15.0, 35.0):
         for dt in (0.005, 0.0013):
-            assert _step_count(case.bridge, case.vehicle, v, dt) == time_grid(
-                case.bridge, case.vehicle, v, dt).size - 1
+            assert (
+                _step_count(case.bridge, case.vehicle, v, dt)
+                == time_grid(case.bridge, case.vehicle, v, dt).size - 1
+            )
     for pts, off in ((183, 0.0), (183, 2.0), (1000, 6.0), (96, 0.0)):
-        assert _node_count((0.06, 18.0), pts, off) == frequency_grid((0.06, 18.0), pts, off)[0].size
+        assert (
+            quadrature_size((0.06, 18.0), pts, off)
+            == frequency_grid((0.06, 18.0), pts, off)[0].size
+        )
 
 
 def test_cost_estimate_is_the_right_order_of_magnitude():
@@ -217,8 +235,7 @@ def test_cost_estimate_is_the_right_order_of_magnitude():
     case = load_case(ROOT / "examples" / "example-2-defaults.toml")
     case = dataclasses.replace(case, speeds=(25.0,))
     est = estimate_cost(case.bridge, case.vehicle, case.roughness, case.speeds, case.settings)
-    res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds),
-                  case.settings)
+    res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings)
     assert est.modes == res.modes and est.states == 2 * (res.modes + 4)
     t0 = time.perf_counter()
     analyse(case)

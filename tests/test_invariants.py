@@ -16,6 +16,7 @@ from vbicheck.case import load_case
 from vbicheck.core.amplification import amplification, statics
 from vbicheck.core.crossing import analyse_crossing
 from vbicheck.core.settings import resolve
+from vbicheck.validation import crawl_amplification
 
 
 @pytest.fixture(scope="module")
@@ -34,11 +35,11 @@ def test_sigma_scales_with_sqrt_of_the_roughness_coefficient(example2):
     cr = _run(case, res, 35.0)
     a1, a4 = (amplification(cr, ref, sd, 1.0) for sd in (2e-6, 8e-6))
     assert a4.max_rms_deflection == pytest.approx(2 * a1.max_rms_deflection, rel=1e-12)
-    assert a4.daf - a0(cr, ref) == pytest.approx(2 * (a1.daf - a0(cr, ref)), rel=0.05)
-
-
-def a0(cr, ref):
-    return amplification(cr, ref, 0.0, 1.0).daf
+    # the DAF is a maximum over time of |det| + sigma, so doubling sigma gives exact
+    # bounds: at least twice the increment (max is convex), at most max|det| + 2 max sigma
+    smooth = amplification(cr, ref, 0.0, 1.0).daf
+    assert a4.daf - smooth >= 2 * (a1.daf - smooth) - 1e-12
+    assert a4.daf <= smooth + 2 * a1.max_rms_deflection / ref.deflection + 1e-12
 
 
 def test_smooth_surface_has_no_random_part(example2):
@@ -56,16 +57,13 @@ def test_peak_factor_is_post_processing(example2):
     assert two.daf > one.daf and two.max_rms_deflection == one.max_rms_deflection
 
 
-def test_crawl_speed_gives_daf_one(example2):
-    case, _, ref = example2
-    res = resolve(case.bridge, case.vehicle, case.roughness, np.array([1.0]), case.settings)
-    cr = analyse_crossing(
-        case.bridge, case.vehicle, case.roughness, 1.0, case.settings, res, random=False
-    )
-    a = amplification(cr, ref, 0.0, 1.0)
-    assert a.daf == pytest.approx(1.0, abs=2e-3)
-    assert a.daf_moment == pytest.approx(1.0, abs=2e-3)
-    assert max(a.dlc) == pytest.approx(1.0, abs=2e-3)
+def test_crawl_speed_gives_daf_one():
+    # alpha = v / (2 f1 L) = 0.004 at 1 m/s; the moving-force series gives an increment
+    # of order alpha, so DAF, moment DAF and DLC must be within alpha of 1
+    a, alpha = crawl_amplification(1.0)
+    assert alpha == pytest.approx(1.0 / (2 * 3.2 * 40.0), rel=1e-3)
+    for value in (a.daf, a.daf_moment, *a.dlc):
+        assert value == pytest.approx(1.0, abs=alpha)
 
 
 @pytest.mark.parametrize("speed", [15.0, 35.0])

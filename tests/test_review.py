@@ -240,7 +240,7 @@ def test_scheduler_errors_are_clean(monkeypatch):
 
 
 def test_progress_only_on_a_terminal(monkeypatch):
-    from vbicheck.cli.batch import progress_bar
+    from vbicheck.cli.output import progress_bar
 
     with progress_bar(False, "x") as bar:  # CliRunner / pytest: not a TTY
         assert bar is None

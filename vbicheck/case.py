@@ -33,7 +33,7 @@ from .core import bridge as bm
 from .core import vehicle as vm
 from .core.bridge import Bridge
 from .core.crossing import time_grid
-from .core.settings import AnalysisSettings, resolve
+from .core.settings import AnalysisSettings, quadrature_size, resolve
 from .core.surface import Roughness, class_coefficient, known_classes
 from .core.vehicle import Vehicle
 from .errors import CaseFileError, ProvisionError, VbiCheckError
@@ -807,18 +807,6 @@ def _step_count(bridge: Bridge, vehicle: Vehicle, speed: float, dt: float) -> in
     return int(approx)
 
 
-def _node_count(band: tuple[float, float], points: int, longest_offset: float,
-                order: int = 4) -> int:
-    """Number of nodes of :func:`~vbicheck.core.settings.frequency_grid` without building it."""
-    lo, hi = band
-    n_panels = max(1, int(np.ceil(points / order)))
-    if longest_offset <= 0:
-        return n_panels * order
-    edges = np.geomspace(lo, hi, n_panels + 1)
-    cap = np.pi / longest_offset
-    return int(np.sum(np.ceil(np.diff(edges) / cap))) * order
-
-
 def estimate_cost(bridge: Bridge, vehicle: Vehicle, roughness: Roughness,
                   speeds: Sequence[float], settings: AnalysisSettings,
                   random: bool = True) -> CostEstimate:
@@ -833,7 +821,7 @@ def estimate_cost(bridge: Bridge, vehicle: Vehicle, roughness: Roughness,
     states = 2 * (res.modes + vehicle.n_dof)
     same_track = settings.axle_roughness == "same-track"
     inputs = 1 if same_track else max(1, vehicle.n_axles)
-    nodes = _node_count(res.band, res.frequency_points,
+    nodes = quadrature_size(res.band, res.frequency_points,
                         vehicle.length if same_track else 0.0)
     if not random or vehicle.n_dof == 0:
         nodes = 0

@@ -299,6 +299,12 @@ _HC_DLC_POOR = (
 )
 
 
+def _over_static(name: str, speed: float, sd: float, attribute: str) -> float:
+    """An amplification attribute (a deflection [m]) divided by delta_st."""
+    a, ref = _amp(name, speed, sd)
+    return getattr(a, attribute) / ref.deflection
+
+
 @dataclass(frozen=True)
 class PaperRow:
     """A published number: where, what, the reference value and how to compute ours."""
@@ -321,9 +327,7 @@ def paper_rows() -> list[PaperRow]:
                 "4.1.1",
                 f"quarter car, smooth, {v:g} m/s: max deflection / delta_st",
                 ref,
-                lambda v=v: (lambda a: a[0].max_deterministic_deflection / a[1].deflection)(
-                    _amp(QC, v, 0.0)
-                ),
+                lambda v=v: _over_static(QC, v, 0.0, "max_deterministic_deflection"),
             )
         )
     for v, ref in zip((15.0, 25.0, 35.0), (0.34, 0.47, 0.57), strict=True):
@@ -332,9 +336,7 @@ def paper_rows() -> list[PaperRow]:
                 "4.1.2",
                 f"quarter car, good, {v:g} m/s: max RMS deflection / delta_st",
                 ref,
-                lambda v=v: (lambda a: a[0].max_rms_deflection / a[1].deflection)(
-                    _amp(QC, v, GOOD)
-                ),
+                lambda v=v: _over_static(QC, v, GOOD, "max_rms_deflection"),
             )
         )
     rows.append(
@@ -378,9 +380,7 @@ def paper_rows() -> list[PaperRow]:
                 "4.2.2",
                 f"half car, good, {v:g} m/s: max RMS deflection / delta_st",
                 ref,
-                lambda v=v: (lambda a: a[0].max_rms_deflection / a[1].deflection)(
-                    _amp(HC, v, GOOD)
-                ),
+                lambda v=v: _over_static(HC, v, GOOD, "max_rms_deflection"),
             )
         )
     rows.append(
@@ -488,30 +488,29 @@ def monte_carlo_items(n_samples: int = 400, seed: int = 20261214) -> list[Valida
 CRAWL = 1.0  # m/s
 
 
+def crawl_amplification(speed: float = CRAWL) -> tuple[Amplification, float]:
+    """Example 2 on a smooth surface at crawl ``speed`` [m/s], and the speed
+    parameter ``alpha = v / (2 f1 L)``: the moving-force series (Frýba) gives a
+    dynamic increment of order alpha, the tolerance of the DAF -> 1 invariant."""
+    case = load_case(example_path("example-2-defaults.toml"))
+    res = resolve(case.bridge, case.vehicle, case.roughness, np.array([speed]), case.settings)
+    cr = analyse_crossing(
+        case.bridge, case.vehicle, case.roughness, speed, case.settings, res, random=False
+    )
+    f1 = bm.natural_frequencies(case.bridge, 1)[0] / (2 * np.pi)
+    return amplification(cr, statics(case.bridge, case.vehicle), 0.0, 1.0), speed / (
+        2 * f1 * case.bridge.span
+    )
+
+
 def invariant_items() -> list[ValidationItem]:
     _, crossings, ref = _paper_run("example-2-defaults.toml")
     cr = crossings[35.0]
     a1 = amplification(cr, ref, 2e-6, 1.0)
     a4 = amplification(cr, ref, 8e-6, 1.0)
     a0 = amplification(cr, ref, 0.0, 1.0)
-    crawl_case = load_case(example_path("example-2-defaults.toml"))
-    res = resolve(
-        crawl_case.bridge,
-        crawl_case.vehicle,
-        crawl_case.roughness,
-        np.array([CRAWL]),
-        crawl_case.settings,
-    )
-    crawl = analyse_crossing(
-        crawl_case.bridge,
-        crawl_case.vehicle,
-        crawl_case.roughness,
-        CRAWL,
-        crawl_case.settings,
-        res,
-        random=False,
-    )
-    a_crawl = amplification(crawl, ref, 0.0, 1.0)
+    a_crawl, alpha = crawl_amplification()
+
     return [
         _item(
             "invariant",
@@ -537,8 +536,9 @@ def invariant_items() -> list[ValidationItem]:
             "quasi-static crossing gives DAF -> 1",
             1.0,
             a_crawl.daf,
-            2e-3,
-            note="residual: vehicle bounce on the moving bridge",
+            alpha,
+            "absolute",
+            note="tolerance alpha = v/(2 f1 L): the moving-force increment at this speed",
         ),
     ]
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -31,7 +32,7 @@ def compare_with_ensemble(
     seed: int,
     speed: float | None = None,
     fractions=(0.25, 0.5, 0.75, 1.0),
-    progress=None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> dict:
     """Spectral and ensemble sigma of every output at front-axle positions ``fractions * span``.
 
@@ -44,28 +45,18 @@ def compare_with_ensemble(
     cr = analyse_crossing(case.bridge, case.vehicle, case.roughness, v, case.settings, res)
     t1 = time.perf_counter()
     positions = np.asarray(fractions, dtype=float) * case.bridge.span
-    bar = None
-    if progress:
-        import typer
-
-        bar = typer.progressbar(length=n_samples, label="Monte Carlo", file=None)
-        bar.__enter__()
-    try:
-        mc = ensemble(
-            case.bridge,
-            case.vehicle,
-            case.roughness,
-            v,
-            case.settings,
-            res,
-            positions,
-            n_samples,
-            seed,
-            progress=(lambda done, total: bar.update(done - bar.pos)) if bar else None,
-        )
-    finally:
-        if bar is not None:
-            bar.__exit__(None, None, None)
+    mc = ensemble(
+        case.bridge,
+        case.vehicle,
+        case.roughness,
+        v,
+        case.settings,
+        res,
+        positions,
+        n_samples,
+        seed,
+        progress=progress,
+    )
     t2 = time.perf_counter()
     sd = max((s.coefficient for s in case.surfaces), default=0.0) or 2e-6
     band = STANDARD_ERRORS * mc.relative_standard_error
@@ -108,7 +99,12 @@ def compare_with_ensemble(
 
 
 def verify_case(
-    case: Case, *, n_samples: int, seed: int, speed: float | None = None, progress: bool = False
+    case: Case,
+    *,
+    n_samples: int,
+    seed: int,
+    speed: float | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> dict:
     """The report of ``vbicheck verify`` (see :func:`compare_with_ensemble`)."""
     return compare_with_ensemble(

@@ -208,9 +208,14 @@ def register(app: typer.Typer) -> None:
         from ..verification import verify_case
 
         c = load_case(case)
-        report = verify_case(
-            c, n_samples=monte_carlo, seed=seed, speed=speed, progress=output.show_progress(quiet)
-        )
+        with output.progress_bar(quiet, "Monte Carlo") as update:
+            report = verify_case(
+                c,
+                n_samples=monte_carlo,
+                seed=seed,
+                speed=speed,
+                progress=(lambda done, total: update("ensemble", done, total)) if update else None,
+            )
         if json_out is not None:
             output.write_json(report, json_out)
         if json_out != "-":

@@ -7,11 +7,8 @@ result objects. Results go to stdout, diagnostics to stderr.
 
 from __future__ import annotations
 
-import sys
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated
 
 import typer
 
@@ -20,33 +17,6 @@ from . import output
 _WORKERS_HELP = "Local worker processes (1 = in this process)."
 _SCHEDULER_HELP = ("Run on a Dask distributed scheduler at this address (tcp://host:8786); "
                    "needs the extra vbicheck[dask].")
-
-
-@contextmanager
-def progress_bar(quiet: bool, label: str) -> Iterator[Any]:
-    """A ``progress(stage, done, total)`` callback drawing a bar on stderr, or None when
-    not on a terminal, under CI or with --quiet."""
-    if not output.show_progress(quiet):
-        yield None
-        return
-    state: dict[str, Any] = {}
-
-    def update(stage: str, done: int, total: int) -> None:
-        bar = state.get("bar")
-        if bar is None:
-            bar = typer.progressbar(length=max(total, 1), label=label, file=sys.stderr,
-                                    show_eta=True, show_pos=True)
-            bar.__enter__()
-            state["bar"] = bar
-        step = done - bar.pos
-        if step > 0:
-            bar.update(step)
-
-    try:
-        yield update
-    finally:
-        if "bar" in state:
-            state["bar"].__exit__(None, None, None)
 
 
 def _write(path: Path, text: str, option: str) -> None:
@@ -148,7 +118,7 @@ def register(app: typer.Typer) -> None:
 
         check_workers(workers)
         output.check_outputs(junit=junit, summary=summary, json=json_out)
-        with progress_bar(quiet, "reviewing") as bar:
+        with output.progress_bar(quiet, "reviewing") as bar:
             result = run_review(paths, codes_dirs=tuple(codes_dir or ()), reports_dir=reports,
                                 date=date, workers=workers, scheduler=scheduler, progress=bar)
         if junit is not None:
@@ -221,7 +191,7 @@ def register(app: typer.Typer) -> None:
         if figure_surface is not None and figure_surface not in labels:
             raise InputError(f"--figure-surface: {figure_surface!r} is not a surface of the "
                              f"case; use one of {', '.join(labels)}")
-        with progress_bar(quiet, "sweeping") as bar:
+        with output.progress_bar(quiet, "sweeping") as bar:
             result = run_sweep(c, v, L, S, workers=workers, scheduler=scheduler, progress=bar)
         if csv is not None:
             _write(csv, result.frame.to_csv(index=False), "--csv")

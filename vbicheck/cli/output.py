@@ -6,7 +6,8 @@ import json
 import math
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -90,3 +91,30 @@ def check_outputs(**paths: Path | str | None) -> None:
                              "not exist")
         if Path(p).is_dir():
             raise InputError(f"--{option.replace('_', '-')} {p}: is a folder; give a file name")
+
+
+@contextmanager
+def progress_bar(quiet: bool, label: str) -> Iterator[Any]:
+    """A ``progress(stage, done, total)`` callback drawing a bar on stderr, or None when
+    not on a terminal, under CI or with --quiet."""
+    if not show_progress(quiet):
+        yield None
+        return
+    state: dict[str, Any] = {}
+
+    def update(stage: str, done: int, total: int) -> None:
+        bar = state.get("bar")
+        if bar is None:
+            bar = typer.progressbar(length=max(total, 1), label=label, file=sys.stderr,
+                                    show_eta=True, show_pos=True)
+            bar.__enter__()
+            state["bar"] = bar
+        step = done - bar.pos
+        if step > 0:
+            bar.update(step)
+
+    try:
+        yield update
+    finally:
+        if "bar" in state:
+            state["bar"].__exit__(None, None, None)

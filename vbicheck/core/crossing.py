@@ -34,7 +34,7 @@ import numpy as np
 from ..errors import PhysicsError
 from . import coupled
 from .bridge import Bridge
-from .settings import AnalysisSettings, Resolution, frequency_grid
+from .settings import AnalysisSettings, Resolution, analysis_grid
 from .surface import Roughness, psd
 from .vehicle import Vehicle
 
@@ -315,11 +315,7 @@ def _direct_gain(A: np.ndarray, h: float, iw: np.ndarray, b: np.ndarray) -> np.n
 def _random_part(
     system, roughness, settings, resolution, t, front, h, A, Bu, lam, V, Vinv, bad, E, Cn, Fn
 ) -> np.ndarray:
-    omega_grid, weights = frequency_grid(
-        resolution.band,
-        resolution.frequency_points,
-        system.vehicle.length if settings.axle_roughness == "same-track" else 0.0,
-    )
+    omega_grid, weights = analysis_grid(resolution, system.vehicle, settings.axle_roughness)
     D, omega, qw = _input_cases(
         system, omega_grid, weights, roughness.waviness, settings.axle_roughness
     )

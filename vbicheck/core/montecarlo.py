@@ -20,7 +20,7 @@ import numpy as np
 
 from . import coupled
 from .bridge import Bridge
-from .settings import AnalysisSettings, Resolution, frequency_grid
+from .settings import AnalysisSettings, Resolution, analysis_grid
 from .surface import Roughness, psd
 from .vehicle import Vehicle
 
@@ -70,11 +70,7 @@ def ensemble(
     """
     system = coupled.build_system(bridge, vehicle, speed, resolution.modes)
     v = system.speed
-    omega, weights = frequency_grid(
-        resolution.band,
-        resolution.frequency_points,
-        vehicle.length if settings.axle_roughness == "same-track" else 0.0,
-    )
+    omega, weights = analysis_grid(resolution, vehicle, settings.axle_roughness)
     amp = np.sqrt(2.0 * psd(omega, 1.0, roughness.waviness) * weights)
 
     A0 = coupled.state_matrices(system, np.array([-1.0 - vehicle.length]))[0][0]
@@ -95,7 +91,7 @@ def ensemble(
     t_start = -run_in / v
     n_steps = int(np.ceil((t_end - t_start) / h_target))
     h = (t_end - t_start) / n_steps
-    # the sample times must fall on the grid: shift the start slightly
+    # each requested position is sampled at the nearest node of this grid
     t_nodes = t_start + h * np.arange(n_steps + 1)
     idx = np.clip(np.round((positions / v - t_start) / h).astype(int), 0, n_steps)
     t_nodes_at = t_start + h * idx

@@ -175,27 +175,54 @@ def resolve(
     )
 
 
-def frequency_grid(
+def panel_edges(
     band: tuple[float, float], points: int, longest_offset: float = 0.0, order: int = 4
-) -> tuple[np.ndarray, np.ndarray]:
-    """Quadrature nodes and weights over the band: Gauss-Legendre on log-spaced panels.
-
-    ``points`` is rounded up to a multiple of ``order``. Panels are at most
-    ``pi / longest_offset`` wide, half a period of the ``exp(-i Omega S)``
-    factor of same-track axles. Returns ``(Omega [rad/m], weights [rad/m])``.
-    """
+) -> np.ndarray:
+    """Edges of the quadrature panels over the band [rad/m]: ``ceil(points / order)``
+    log-spaced panels, each split so that none is wider than ``pi / longest_offset``,
+    half a period of the ``exp(-i Omega S)`` factor of same-track axles."""
     lo, hi = band
     n_panels = max(1, int(np.ceil(points / order)))
     edges = np.geomspace(lo, hi, n_panels + 1)
-    if longest_offset > 0:
-        cap = np.pi / longest_offset
-        refined = [edges[0]]
-        for a, b in zip(edges[:-1], edges[1:], strict=True):
-            m = int(np.ceil((b - a) / cap))
-            refined.extend(np.linspace(a, b, m + 1)[1:])
-        edges = np.asarray(refined)
+    if longest_offset <= 0:
+        return edges
+    cap = np.pi / longest_offset
+    refined = [edges[:1]]
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        refined.append(np.linspace(a, b, int(np.ceil((b - a) / cap)) + 1)[1:])
+    return np.concatenate(refined)
+
+
+def quadrature_size(
+    band: tuple[float, float], points: int, longest_offset: float = 0.0, order: int = 4
+) -> int:
+    """Number of nodes :func:`frequency_grid` would give, counted without building the
+    split panels (the case loader's cost guard calls it for absurd inputs too)."""
+    lo, hi = band
+    n_panels = max(1, int(np.ceil(points / order)))
+    if longest_offset <= 0:
+        return n_panels * order
+    widths = np.diff(np.geomspace(lo, hi, n_panels + 1))
+    return int(np.sum(np.ceil(widths / (np.pi / longest_offset)))) * order
+
+
+def frequency_grid(
+    band: tuple[float, float], points: int, longest_offset: float = 0.0, order: int = 4
+) -> tuple[np.ndarray, np.ndarray]:
+    """Quadrature nodes and weights over the band: Gauss-Legendre on the panels of
+    :func:`panel_edges`. Returns ``(Omega [rad/m], weights [rad/m])``."""
+    edges = panel_edges(band, points, longest_offset, order)
     x, w = np.polynomial.legendre.leggauss(order)
     a, b = edges[:-1, None], edges[1:, None]
     nodes = (0.5 * (b - a) * x + 0.5 * (a + b)).ravel()
     weights = (0.5 * (b - a) * w).ravel()
     return nodes, weights
+
+
+def analysis_grid(
+    resolution: Resolution, vehicle: Vehicle, axle_roughness: str
+) -> tuple[np.ndarray, np.ndarray]:
+    """The spatial-frequency quadrature of an analysis (spectral and Monte Carlo alike):
+    panels narrowed for the phase of same-track axles only."""
+    offset = vehicle.length if axle_roughness == "same-track" else 0.0
+    return frequency_grid(resolution.band, resolution.frequency_points, offset)
