@@ -61,7 +61,8 @@ def _diff(base, new, where: str, rtol: float, numbers_only: bool, out: list[str]
         if not isinstance(new, (int, float)) or isinstance(new, bool):
             out.append(f"{where}: {base!r} -> {new!r}")
         elif not (base == new or math.isclose(base, new, rel_tol=rtol, abs_tol=0.0)):
-            out.append(f"{where}: {base!r} -> {new!r} (rel {abs(new - base) / max(abs(base), 1e-300):.2e})")
+            rel = abs(new - base) / max(abs(base), 1e-300)
+            out.append(f"{where}: {base!r} -> {new!r} (rel {rel:.2e})")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -73,11 +74,16 @@ def main(argv: list[str] | None = None) -> int:
     BASELINE.mkdir(parents=True, exist_ok=True)
     failures = 0
     for path in CASES:
-        target = BASELINE / (path.stem.replace(" ", "_").replace("(", "").replace(")", "") + ".json")
+        stem = path.stem.replace(" ", "_").replace("(", "").replace(")", "")
+        target = BASELINE / f"{stem}.json"
         new = _result_json(path)
         if args.update:
             target.write_text(json.dumps(new, indent=1, sort_keys=True) + "\n", encoding="utf-8")
             print(f"wrote {target.relative_to(ROOT)}")
+            continue
+        if not target.exists():
+            print(f"MISSING {target.relative_to(ROOT)} (run with --update to create it)")
+            failures += 1
             continue
         base = json.loads(target.read_text(encoding="utf-8"))
         out: list[str] = []

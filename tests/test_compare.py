@@ -33,7 +33,7 @@ ROWS = [Row(35.0, "good", 1.44, 1.37), Row(35.0, "average", 1.85, 1.75),
         Row(15.0, "very-good", 1.10, 1.08)]
 
 
-def by(checks: list[Check], code: str, surface: str, effect: str = "deflection") -> Check:
+def by(checks: list[Check], code: str, surface: str, effect: str = "deflection:span-1") -> Check:
     (c,) = [c for c in checks if c.code == code and c.surface == surface and c.effect == effect]
     return c
 
@@ -47,7 +47,7 @@ def test_verdicts_allowances_margins_and_citations() -> None:
     assert (c.allowance, c.verdict) == (pytest.approx(1.33), "exceeded")
     assert c.margin == pytest.approx(1.33 - 1.44)
     assert c.citation.startswith("AASHTO LRFD Bridge Design Specifications, 9th ed. (2020)")
-    assert c.status == "confirmed" and c.effect == "deflection" and c.speed == 35.0
+    assert c.status == "confirmed" and c.effect == "deflection:span-1" and c.speed == 35.0
     c = by(checks, "sia160", "good")
     assert (c.allowance, c.verdict) == (pytest.approx(1.8), "covered")
     assert c.margin == pytest.approx(0.36)
@@ -70,10 +70,10 @@ def test_daf_equal_to_the_allowance_is_covered() -> None:
 def test_effect_moment_and_both() -> None:
     rows = [Row(35.0, "good", 1.40, 1.30)]
     (m,) = run_checks(rows, provision_ids=["aashto-lrfd"], effect="moment", **BRIDGE)
-    assert (m.effect, m.daf, m.verdict) == ("moment", 1.30, "covered")
+    assert (m.effect, m.daf, m.verdict) == ("moment:span-1", 1.30, "covered")
     both = run_checks(rows, provision_ids=["aashto-lrfd"], effect="both", **BRIDGE)
     assert [(c.effect, c.daf, c.verdict) for c in both] == [
-        ("deflection", 1.40, "exceeded"), ("moment", 1.30, "covered")]
+        ("deflection:span-1", 1.40, "exceeded"), ("moment:span-1", 1.30, "covered")]
     with pytest.raises(InputError, match="check.effect: 'stress'"):
         run_checks(rows, provision_ids=["aashto-lrfd"], effect="stress", **BRIDGE)
 
@@ -92,7 +92,8 @@ def test_outside_the_valid_range_is_not_applicable_with_the_reason() -> None:
         assert c.verdict == "not applicable"
         assert c.allowance is None and c.margin is None
         assert "outside the valid range" in c.reason and "2 Hz" in c.reason
-    assert overall_verdict(checks) == "pass"  # not applicable does not fail
+    # nothing was compared: never "pass" (issue 8)
+    assert overall_verdict(checks, ["sia160"]) == "incomplete"
 
 
 def test_included_and_missing_variable() -> None:
@@ -101,7 +102,7 @@ def test_included_and_missing_variable() -> None:
     lm1, fat = checks
     assert lm1.verdict == "included" and lm1.allowance is None and "included" in lm1.reason
     assert fat.verdict == "not applicable" and "expansion joint" in fat.reason
-    assert overall_verdict(checks) == "pass"
+    assert overall_verdict(checks) == "incomplete"
 
 
 def test_unconfirmed_part_of_a_range_carries_its_status() -> None:
@@ -136,7 +137,7 @@ def test_to_dict_has_the_interface_keys_and_is_json() -> None:
 
 
 def test_overall_verdict() -> None:
-    assert overall_verdict([]) == "pass"
+    assert overall_verdict([]) == "incomplete"  # nothing requested, nothing compared
     checks = run_checks([Row(25.0, "good", 1.2, 1.2)], provision_ids=list(DEFAULTS), **BRIDGE)
     assert overall_verdict(checks) == "pass"
 
@@ -158,3 +159,79 @@ def test_user_codes_dir(tmp_path: Path) -> None:
 def test_bad_bridge_values() -> None:
     with pytest.raises(InputError, match="frequency"):
         run_checks(ROWS, provision_ids=DEFAULTS, f1_hz=float("nan"), span=40.0, n_axles=2)
+
+
+# --- verdict states (issue 8): no PASS without a valid comparison ---------------------------
+
+@dataclass(frozen=True)
+class FullRow:
+    speed: float
+    surface: str
+    daf: float
+    daf_moment: float
+    lift_off: bool = False
+    error: dict | None = None
+
+
+def test_lift_off_rows_are_invalid_and_never_govern() -> None:
+    from vbicheck.compare import governing
+
+    rows = [FullRow(25.0, "good", 1.20, 1.20), FullRow(35.0, "poor", 2.50, 2.40, lift_off=True)]
+    checks = run_checks(rows, provision_ids=["aashto-lrfd"], effect="deflection", **BRIDGE)
+    ok, bad = checks
+    assert ok.verdict == "covered"
+    # DAF 2.5 > 1.33 but the row is outside the model's validity: not "exceeded", "invalid"
+    assert bad.verdict == "invalid" and "lifts off" in bad.reason and bad.margin is not None
+    g = governing(checks)["aashto-lrfd"]
+    assert g.check is ok and g.excluded == (bad,)
+    # nothing failed, but a check is invalid: incomplete, never pass
+    assert overall_verdict(checks, ["aashto-lrfd"]) == "incomplete"
+
+
+def test_only_invalid_rows_give_incomplete_even_when_they_would_pass() -> None:
+    rows = [FullRow(35.0, "poor", 1.10, 1.10, lift_off=True)]
+    checks = run_checks(rows, provision_ids=["aashto-lrfd"], effect="deflection", **BRIDGE)
+    assert [c.verdict for c in checks] == ["invalid"]
+    assert overall_verdict(checks, ["aashto-lrfd"]) == "incomplete"
+
+
+def test_a_valid_exceedance_fails_whatever_else_is_incomplete() -> None:
+    rows = [FullRow(25.0, "good", 1.40, 1.40), FullRow(35.0, "poor", 2.5, 2.5, lift_off=True)]
+    checks = run_checks(rows, provision_ids=["aashto-lrfd", "sia160"], f1_hz=1.0, span=60.0,
+                        n_axles=2, effect="deflection")
+    assert overall_verdict(checks, ["aashto-lrfd", "sia160"]) == "fail"
+
+
+def test_margin_within_the_error_estimate_is_not_decided() -> None:
+    # DAF 1.325 with an error estimate of 0.01: the allowance 1.33 lies inside the band
+    rows = [FullRow(25.0, "good", 1.325, 1.2, error={"daf": 0.01, "daf_moment": 1e-4})]
+    (c,) = run_checks(rows, provision_ids=["aashto-lrfd"], effect="deflection", **BRIDGE)
+    assert c.verdict == "incomplete" and "error estimate" in c.reason and c.error == 0.01
+    assert overall_verdict([c], ["aashto-lrfd"]) == "incomplete"
+    # the same margin with a small error is decided
+    rows = [FullRow(25.0, "good", 1.325, 1.2, error={"daf": 1e-3, "daf_moment": 1e-4})]
+    (c,) = run_checks(rows, provision_ids=["aashto-lrfd"], effect="deflection", **BRIDGE)
+    assert c.verdict == "covered"
+    assert overall_verdict([c], ["aashto-lrfd"]) == "pass"
+
+
+def test_auto_compares_each_provision_with_the_effects_it_covers() -> None:
+    rows = [FullRow(35.0, "good", 1.40, 1.30)]
+    checks = run_checks(rows, provision_ids=["aashto-lrfd", "sia160"], effect="auto", **BRIDGE)
+    # both provisions are for internal forces: compared with the moment DAF only
+    assert {(c.code, c.effect) for c in checks} == {("aashto-lrfd", "moment:span-1"),
+                                                   ("sia160", "moment:span-1")}
+    assert all(c.note == "" for c in checks)
+
+
+def test_deflection_comparison_notes_a_provision_that_does_not_cover_it() -> None:
+    (c,) = run_checks([FullRow(35.0, "good", 1.40, 1.30)], provision_ids=["sia160"],
+                      effect="deflection", **BRIDGE)
+    assert c.effect == "deflection:span-1" and "not deflection" in c.note
+
+
+def test_no_codes_requested_is_incomplete() -> None:
+    from vbicheck.compare import incomplete_reasons
+
+    assert overall_verdict([], []) == "incomplete"
+    assert "nothing was compared" in incomplete_reasons([], [])[0]

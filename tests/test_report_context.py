@@ -168,7 +168,8 @@ def test_summary_per_code_gives_governing_speed_class_and_status(ctx, example2_r
     summaries = {s["code"]: s for s in ctx["summary"]["codes"]}
     assert set(summaries) == {"aashto-lrfd", "as5100.2", "sia160"}
     for code, s in summaries.items():
-        mine = [c for c in example2_result.checks if c.code == code]
+        # invalid (lift-off) and undecided rows never govern (issue 8)
+        mine = [c for c in example2_result.checks if c.code == code and c.compared]
         gov = min(mine, key=lambda c: c.margin)
         assert s["margin"] == fixed(gov.margin, 3, sign=True)
         assert s["governing"] == f"{gov.speed:g} m/s, {gov.surface}"

@@ -32,8 +32,8 @@ def run_result():
 
 def check(data: dict, code: str, speed: float, surface: str) -> dict:
     (c,) = [c for c in data["checks"] if c["code"] == code and c["surface"] == surface
-            and c["speed"] == pytest.approx(speed) and c.get("effect", "deflection") ==
-            "deflection"]
+            and c["speed"] == pytest.approx(speed) and c["effect"] ==
+            "deflection:span-1"]
     return c
 
 

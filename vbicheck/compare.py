@@ -1,16 +1,29 @@
-"""The check: does each code's dynamic allowance cover the computed DAF?
+"""The check: does each code's dynamic allowance cover the computed DAF of the effect it covers?
 
-For every speed x surface result and every provision of the case, the
-allowance is evaluated for this bridge (fundamental frequency, span, number
-of vehicle axles) and compared with the computed DAF (the mid-span deflection
-DAF by default, as the paper does; the mid-span moment DAF with
-``effect="moment"``; both with ``effect="both"``).
+For every speed x surface result, every provision of the case and every load effect the
+provision is compared with, the allowance is evaluated for this bridge (fundamental
+frequency, span, number of vehicle axles) and compared with that effect's computed DAF.
 
-Verdicts: ``covered`` (DAF <= allowance), ``exceeded``, ``not applicable``
-(the bridge lies outside the provision's valid range, or a variable the
-provision needs is not part of the case; the reason is given, nothing is
-extrapolated) and ``included`` (the code includes the amplification in its
-load model and gives no separate factor).
+Which effects a provision is compared with (``effect`` of the case's ``[check]`` table):
+
+``"auto"`` (default)
+    the effects the provision covers (its ``effects`` data: bending moment for most codes),
+    among the effects the analysis computed;
+``"deflection"``, ``"moment"``, ``"both"``
+    every computed effect of that kind, whatever the provision covers (``"deflection"``
+    reproduces the paper's comparison); a check whose effect the provision does not cover
+    carries a note.
+
+Check verdicts (:class:`~vbicheck.verdicts.CheckVerdict`): ``covered`` (DAF <= allowance),
+``exceeded``, ``not applicable`` (the bridge lies outside the provision's valid range, or a
+variable it needs is not part of the case; nothing is extrapolated), ``included`` (the code
+includes the amplification in its load model), ``invalid`` (the result row is outside the
+model's validity, e.g. a wheel lifts off: never compared) and ``incomplete`` (the margin is
+smaller than the numerical error estimate of the DAF: the comparison does not decide).
+
+Overall verdict (:func:`overall_verdict`): ``fail`` when a valid row exceeds an allowance;
+otherwise ``incomplete`` when nothing was requested, when a requested provision has no valid
+comparison at all, or when any check is invalid or incomplete; otherwise ``pass``.
 """
 
 from __future__ import annotations
@@ -19,25 +32,27 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 from .errors import InputError, NotApplicableError, ProvisionError
 from .provisions import Provision, load_provisions, unknown_id_message
+from .verdicts import CheckVerdict, Verdict
 
-EFFECTS = ("deflection", "moment", "both")
-VERDICTS = ("covered", "exceeded", "not applicable", "included")
+EFFECTS = ("auto", "deflection", "moment", "both")
+VERDICTS = tuple(v.value for v in CheckVerdict)
+#: verdicts of a valid, decided comparison
+COMPARED = (CheckVerdict.COVERED, CheckVerdict.EXCEEDED)
 
 # Allowances and DAFs are compared to this absolute tolerance, so that a DAF equal to the
-# allowance in its printed digits is not "exceeded" by floating-point round-off
-# (1 + 33/100 is 1.3300000000000001 in binary). It is far below any modelling accuracy.
+# allowance in its printed digits is not "exceeded" by floating-point round-off: allowances
+# such as irc6-rc at 6.5 m (1.3599999999999999) and sia160 at 4.9 Hz (1.4399999999999997)
+# fall below their printed value by about 2e-16. 1e-9 is far below any modelling accuracy
+# and far above round-off.
 TOLERANCE = 1e-9
 
-
-class _Row(Protocol):
-    speed: float
-    surface: str
-    daf: float
-    daf_moment: float
+#: effect kinds a provision is assumed to cover when its file does not say (most codes
+#: apply their allowance to internal forces)
+DEFAULT_COVERED = ("moment",)
 
 
 @dataclass(frozen=True)
@@ -50,16 +65,18 @@ class Check:
     citation: title, edition, clause and table of the provision
     status: confirmation status of the provision at this bridge
         ("confirmed" | "secondary source" | "unconfirmed")
-    effect: which computed DAF is compared ("deflection" | "moment")
+    effect: the load effect compared, ``<kind>:<place>`` (e.g. "deflection:span-1")
     allowance: the code's DAF (1 + increment, or the factor) for this bridge [-];
         None when not applicable or included
     speed [m/s]; surface (label)
     daf: the computed DAF compared [-]
     margin: allowance - daf [-]; None without an allowance
-    verdict: "covered" | "exceeded" | "not applicable" | "included"
-    reason: why not applicable / included, or a note
+    verdict: a :class:`~vbicheck.verdicts.CheckVerdict` value
+    reason: why not applicable, included, invalid or incomplete, or a status note
     edition: edition of the code
     basis: the bridge quantity the allowance was evaluated at (e.g. "f0 = 3.2 Hz")
+    error: estimated numerical error of ``daf`` (absolute) [-]; None when not estimated
+    note: how the comparison is to be read (e.g. the provision does not cover this effect)
     """
 
     code: str
@@ -75,12 +92,20 @@ class Check:
     reason: str = ""
     edition: str = ""
     basis: str = ""
+    error: float | None = None
+    note: str = ""
+
+    @property
+    def compared(self) -> bool:
+        """True for a valid, decided comparison (covered or exceeded)."""
+        return self.verdict in COMPARED
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: code, citation, allowance, speed, surface, daf, verdict and the rest."""
         d = asdict(self)
+        d["verdict"] = str(self.verdict)
         order = ("code", "citation", "allowance", "speed", "surface", "daf", "verdict",
-                 "margin", "effect", "status", "edition", "basis", "reason")
+                 "margin", "effect", "status", "edition", "basis", "reason", "error", "note")
         return {k: d[k] for k in order}
 
 
@@ -145,17 +170,81 @@ def resolve_provisions(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
     return out
 
 
-def run_checks(rows: Sequence[_Row], *, f1_hz: float, span: float, n_axles: int,
+def effect_kind(name: str) -> str:
+    """The kind of a load-effect name: ``"moment:support-2"`` -> ``"moment"``."""
+    return name.split(":", 1)[0]
+
+
+def row_effects(row: Any) -> dict[str, tuple[float, float | None]]:
+    """Computed effects of a result row: name -> (DAF [-], error estimate [-] or None).
+
+    Reads ``row.effects`` (a mapping name -> object with ``daf`` and optionally ``error``)
+    when the row has it; otherwise the simply supported mid-span pair ``daf``/``daf_moment``
+    (and ``row.error`` with the keys "daf"/"daf_moment").
+    """
+    effects = getattr(row, "effects", None)
+    if effects:
+        return {name: (float(e.daf), _opt(getattr(e, "error", None)))
+                for name, e in effects.items()}
+    err = getattr(row, "error", None) or {}
+    return {"deflection:span-1": (float(row.daf), _opt(err.get("daf"))),
+            "moment:span-1": (float(row.daf_moment), _opt(err.get("daf_moment")))}
+
+
+def _opt(x: Any) -> float | None:
+    return None if x is None else float(x)
+
+
+def covered_kinds(p: Provision) -> tuple[str, ...]:
+    """Load-effect kinds the provision's allowance applies to (its ``effects`` data)."""
+    kinds = tuple(getattr(p, "effects", ()) or ())
+    return kinds or DEFAULT_COVERED
+
+
+def _selected(p: Provision, effect: str, computed: Sequence[str]) -> list[str]:
+    if effect == "auto":
+        kinds = covered_kinds(p)
+    elif effect == "both":
+        kinds = ("deflection", "moment")
+    else:
+        kinds = (effect,)
+    return [name for name in computed if effect_kind(name) in kinds]
+
+
+def _note(p: Provision, effect_name: str) -> str:
+    kind = effect_kind(effect_name)
+    notes = []
+    if kind not in covered_kinds(p):
+        covers = ", ".join(covered_kinds(p))
+        notes.append(f"{p.id} is stated for {covers}, not {kind}: compared as asked "
+                     f"([check] effect), not as the code applies it")
+    if getattr(p, "scope", "global") == "local":
+        notes.append(f"{p.id} is a local-effect provision (wheel or axle loads on deck "
+                     f"elements) applied here to the global effect {effect_name}")
+    return "; ".join(notes)
+
+
+def _invalid_reason(row: Any) -> str:
+    if getattr(row, "lift_off", False):
+        return ("a wheel lifts off (contact force minus the peak factor times sigma drops "
+                "below zero): outside the linear model's validity")
+    return ""
+
+
+def run_checks(rows: Sequence[Any], *, f1_hz: float, span: float, n_axles: int,
                provision_ids: Iterable[str], effect: str = "deflection",
                codes_dirs: Iterable[str | Path] = ()) -> list[Check]:
-    """One check per provision x result row (x effect), provision-major.
+    """One check per provision x result row x compared effect, provision-major.
 
     Parameters
     ----------
-    rows: results with ``.speed`` [m/s], ``.surface``, ``.daf`` and ``.daf_moment`` [-]
+    rows: results with ``.speed`` [m/s], ``.surface`` and either ``.effects`` (name ->
+        ``.daf`` [-], ``.error`` [-]) or ``.daf``/``.daf_moment`` [-]; ``.lift_off`` (bool)
+        marks a row outside the model's validity
     f1_hz: bridge fundamental frequency [Hz]; span [m]; n_axles: axles of the vehicle
     provision_ids: provision ids (``vbicheck codes list``); unknown ids raise ProvisionError
-    effect: "deflection" (paper), "moment", or "both" (one check per effect)
+    effect: "auto" (the effects each provision covers), "deflection" (paper), "moment",
+        or "both"
     codes_dirs: extra folders of provision files
     """
     if effect not in EFFECTS:
@@ -165,31 +254,133 @@ def run_checks(rows: Sequence[_Row], *, f1_hz: float, span: float, n_axles: int,
         raise InputError(f"bridge fundamental frequency {f1_hz!r} Hz must be a positive number")
     if not (math.isfinite(span) and span > 0):
         raise InputError(f"bridge.span {span!r} m must be a positive number")
-    effects = ("deflection", "moment") if effect == "both" else (effect,)
     checks: list[Check] = []
     for p in resolve_provisions(provision_ids, codes_dirs):
         a = _evaluate(p, f1_hz, span, n_axles)
         for row in rows:
-            for eff in effects:
-                daf = float(row.daf if eff == "deflection" else row.daf_moment)
-                if a.value is None:
-                    verdict, margin = a.verdict or "not applicable", None
-                else:
-                    margin = a.value - daf
-                    verdict = "covered" if daf <= a.value + TOLERANCE else "exceeded"
-                checks.append(Check(
-                    code=p.id, citation=p.citation, status=a.status, effect=eff,
-                    allowance=a.value, speed=float(row.speed), surface=row.surface, daf=daf,
-                    margin=margin, verdict=verdict, reason=a.reason, edition=p.edition,
-                    basis=a.basis))
+            computed = row_effects(row)
+            invalid = _invalid_reason(row)
+            for name in _selected(p, effect, list(computed)):
+                daf, error = computed[name]
+                checks.append(_check(p, a, row, name, daf, error, invalid))
     return checks
 
 
-def overall_verdict(checks: Iterable[Check]) -> str:
-    """ "pass" when every applicable check is covered ("not applicable" and "included"
-    do not fail), else "fail"."""
-    return "fail" if any(c.verdict == "exceeded" for c in checks) else "pass"
+def _check(p: Provision, a: _Allowance, row: Any, name: str, daf: float,
+           error: float | None, invalid: str) -> Check:
+    reason = a.reason
+    margin = None if a.value is None else a.value - daf
+    if a.value is None:
+        verdict = CheckVerdict(a.verdict or CheckVerdict.NOT_APPLICABLE)
+    elif invalid:
+        verdict, reason = CheckVerdict.INVALID, invalid
+    elif error is not None and margin is not None and abs(margin) <= error and error > TOLERANCE:
+        verdict = CheckVerdict.INCOMPLETE
+        reason = (f"the margin {margin:+.4f} is within the DAF's numerical error estimate "
+                  f"{error:.1e}: refine the analysis (frequency_points, time_step, modes)")
+    else:
+        verdict = CheckVerdict.COVERED if daf <= a.value + TOLERANCE else CheckVerdict.EXCEEDED
+    return Check(
+        code=p.id, citation=p.citation, status=a.status, effect=name, allowance=a.value,
+        speed=float(row.speed), surface=row.surface, daf=daf, margin=margin, verdict=verdict,
+        reason=reason, edition=p.edition, basis=a.basis, error=error, note=_note(p, name))
 
 
-__all__ = ["EFFECTS", "TOLERANCE", "VERDICTS", "Check", "overall_verdict",
-           "resolve_provisions", "run_checks"]
+@dataclass(frozen=True)
+class Governing:
+    """The governing check of one provision, and why other checks were left out.
+
+    Attributes
+    ----------
+    code: provision id
+    check: the valid, decided check with the smallest margin; None when there is none
+    excluded: checks not eligible to govern (invalid or incomplete rows), in order
+    reason: why nothing governs (not applicable, included, only invalid rows ...)
+    """
+
+    code: str
+    check: Check | None
+    excluded: tuple[Check, ...]
+    reason: str = ""
+
+    @property
+    def verdict(self) -> str:
+        """The provision's verdict: "exceeded" when a valid check exceeds it; otherwise
+        "incomplete" when some of its checks were excluded (invalid or undecided rows);
+        otherwise the governing check's verdict, or the reason's state when nothing governs."""
+        if self.check is not None and self.check.verdict == CheckVerdict.EXCEEDED:
+            return str(CheckVerdict.EXCEEDED)
+        if any(c.verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE)
+               for c in self.excluded):
+            return str(CheckVerdict.INCOMPLETE)
+        if self.check is not None:
+            return str(self.check.verdict)
+        return str(self.excluded[0].verdict) if self.excluded else ""
+
+
+def governing(checks: Iterable[Check]) -> dict[str, Governing]:
+    """The governing check per provision (in the order provisions appear).
+
+    Only valid, decided checks (covered or exceeded) may govern: rows outside the model's
+    validity (lift-off) and undecided comparisons are listed in ``excluded``, never chosen.
+    Among the eligible checks the one with the smallest margin governs (an exceeded check
+    before any covered one).
+    """
+    by_code: dict[str, list[Check]] = {}
+    for c in checks:
+        by_code.setdefault(c.code, []).append(c)
+    out: dict[str, Governing] = {}
+    for code, group in by_code.items():
+        eligible = [c for c in group if c.compared]
+        excluded = tuple(c for c in group if c.verdict in (CheckVerdict.INVALID,
+                                                            CheckVerdict.INCOMPLETE))
+        if eligible:
+            best = min(eligible, key=lambda c: (c.margin, -c.speed))
+            out[code] = Governing(code, best, excluded)
+        else:
+            first = group[0]
+            reason = first.reason if not excluded else (
+                f"no valid comparison, {len(excluded)} of {len(group)} checks "
+                f"{excluded[0].verdict}: {excluded[0].reason}")
+            out[code] = Governing(code, None, excluded or (first,), reason)
+    return out
+
+
+def incomplete_reasons(checks: Sequence[Check], requested: Sequence[str]) -> list[str]:
+    """Why the overall verdict cannot be "pass" although nothing failed (empty when it can)."""
+    reasons: list[str] = []
+    if not requested:
+        reasons.append("no code provision was requested ([check] codes is empty): "
+                       "nothing was compared")
+    decided: set[str] = set()
+    for code, g in governing(checks).items():
+        if g.check is None:
+            reasons.append(f"{code}: {g.reason}")
+        else:
+            decided.add(code)
+    for verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE):
+        # rows of provisions that were otherwise compared (the others are named above)
+        bad = [c for c in checks if c.verdict == verdict and c.code in decided]
+        if bad:
+            reasons.append(f"{len(bad)} check(s) {verdict}: {bad[0].code} at "
+                           f"{bad[0].speed:g} m/s on '{bad[0].surface}' ({bad[0].reason})")
+    return reasons
+
+
+def overall_verdict(checks: Iterable[Check], requested: Sequence[str] | None = None) -> str:
+    """Overall verdict of a case: "fail", "incomplete" or "pass" (module docstring).
+
+    ``requested`` are the provision ids the case asked for; when omitted they are the
+    codes of ``checks`` (so an empty list of checks is "incomplete": nothing compared).
+    """
+    checks = list(checks)
+    if requested is None:
+        requested = list(dict.fromkeys(c.code for c in checks))
+    if any(c.verdict == CheckVerdict.EXCEEDED for c in checks):
+        return Verdict.FAIL
+    return Verdict.INCOMPLETE if incomplete_reasons(checks, requested) else Verdict.PASS
+
+
+__all__ = ["COMPARED", "EFFECTS", "TOLERANCE", "VERDICTS", "Check", "Governing",
+           "covered_kinds", "effect_kind", "governing", "incomplete_reasons",
+           "overall_verdict", "resolve_provisions", "row_effects", "run_checks"]

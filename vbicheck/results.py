@@ -85,7 +85,7 @@ class CaseResult:
     rows: one per speed x surface (speed-major order)
     crossings: the histories per speed (random part per unit Sd)
     checks: one per provision x speed x surface (x effect)
-    verdict: "pass" when every applicable check is covered, else "fail"
+    verdict: "pass" | "fail" | "incomplete" (:func:`vbicheck.compare.overall_verdict`)
     warnings: lift-off and similar validity notes
     timings: wall-clock seconds of the analysis steps
     codes_dirs: extra provision folders the checks used (``--codes-dir``)
@@ -118,6 +118,30 @@ class CaseResult:
             if np.isclose(r.speed, speed) and r.surface == surface:
                 return r
         raise KeyError(f"no result for speed {speed} and surface {surface!r}")
+
+    @property
+    def verdict_reasons(self) -> list[str]:
+        """Why the verdict is not "pass" although nothing failed (empty otherwise)."""
+        from .compare import incomplete_reasons
+
+        return incomplete_reasons(self.checks, self.case.check.codes)
+
+    def governing_dicts(self) -> list[dict[str, Any]]:
+        """The governing check of each provision (valid rows only) and the rows excluded."""
+        from .compare import governing
+
+        out = []
+        for code, g in governing(self.checks).items():
+            out.append({
+                "code": code,
+                "verdict": g.verdict,
+                "check": g.check.to_dict() if g.check is not None else None,
+                "reason": g.reason,
+                "excluded": [{"speed": c.speed, "surface": c.surface, "effect": c.effect,
+                              "verdict": str(c.verdict), "reason": c.reason}
+                             for c in g.excluded if c.verdict in ("invalid", "incomplete")],
+            })
+        return out
 
     def to_json_dict(self) -> dict[str, Any]:
         """The JSON results of the public interface (section 3), plus the settings used."""
@@ -154,6 +178,8 @@ class CaseResult:
             "results": [r.to_dict() for r in self.rows],
             "checks": [ch.to_dict() for ch in self.checks],
             "verdict": self.verdict,
+            "verdict_reasons": self.verdict_reasons,
+            "governing": self.governing_dicts(),
             "warnings": list(self.warnings),
         }
 

@@ -17,6 +17,7 @@ class CheckVerdict(StrEnum):
     NOT_APPLICABLE = "not applicable"
     INCLUDED = "included"
     INVALID = "invalid"  # the result row is outside the model's validity (e.g. lift-off)
+    INCOMPLETE = "incomplete"  # the margin is within the numerical error estimate
 
 
 class Verdict(StrEnum):

@@ -113,7 +113,7 @@ def run_case(
         rows=tuple(rows),
         crossings=base,
         checks=tuple(checks),
-        verdict=overall_verdict(checks),
+        verdict=overall_verdict(checks, case.check.codes),
         warnings=tuple(warnings),
         timings={"analysis": t1 - t0, "checks": t2 - t1},
         codes_dirs=tuple(Path(d) for d in codes_dirs),

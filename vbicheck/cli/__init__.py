@@ -61,6 +61,26 @@ app = typer.Typer(
          "traffic on a bridge (evolutionary spectral vehicle-bridge interaction).",
 )
 
+
+
+def _version(value: bool) -> None:
+    if value:
+        from .. import __version__
+
+        typer.echo(f"vbicheck {__version__}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _main(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
+) -> None:
+    """Check whether design-code dynamic allowances cover the dynamic amplification of
+    traffic on a bridge (evolutionary spectral vehicle-bridge interaction)."""
+
+
 from . import analysis as _analysis  # noqa: E402
 from . import batch as _batch  # noqa: E402
 from . import casefiles as _casefiles  # noqa: E402

@@ -10,56 +10,66 @@ import typer
 from . import output
 
 
+def _speed_text(result, v: float) -> str:
+    """A speed in m/s, with km/h beside it when the case gave ``speeds_kmh``."""
+    if getattr(result.case, "speeds_in_kmh", False):
+        return f"{v:g} ({v * 3.6:.4g} km/h)"
+    return f"{v:g}"
+
+
 def _summary_table(result) -> str:
     rows = []
     for r in result.rows:
         rows.append(
             [
-                f"{r.speed:g}",
+                _speed_text(result, r.speed),
                 r.surface,
                 f"{r.daf:.3f}",
                 f"{r.daf_moment:.3f}",
                 " ".join(f"{d:.3f}" for d in r.dlc),
                 f"{r.max_rms_deflection * 1e3:.2f}",
                 f"{r.error.get('daf', float('nan')):.1e}" if r.error else "-",
-                "LIFT-OFF" if r.lift_off else "",
+                "lift-off (invalid)" if r.lift_off else "valid",
             ]
         )
+    speed_head = "speed m/s (km/h)" if getattr(result.case, "speeds_in_kmh", False) else "speed m/s"
     return output.table(
         [
-            "speed m/s",
+            speed_head,
             "surface",
-            "DAF",
+            "DAF defl.",
             "DAF moment",
-            "DLC (axles)",
+            "DLC per axle",
             "max RMS defl. mm",
             "DAF error",
-            "",
+            "validity",
         ],
         rows,
     )
 
 
-def _checks_table(result) -> str:
+def _governing_table(result) -> str:
+    """One line per provision: the governing check among valid rows, or why there is none."""
+    from ..compare import governing
+
     rows = []
-    for c in result.checks:
-        allowance = "-" if c.allowance is None else f"{c.allowance:.3f}"
-        margin = "-" if c.margin is None else f"{c.margin:+.3f}"
-        rows.append(
-            [
-                c.code,
-                c.effect,
-                f"{c.speed:g}",
-                c.surface,
-                allowance,
-                f"{c.daf:.3f}",
-                margin,
-                c.verdict,
-            ]
-        )
+    for code, g in governing(result.checks).items():
+        c = g.check
+        if c is None:
+            first = g.excluded[0]
+            rows.append([code, first.effect, "-", "-", "-", "-", "-", g.verdict,
+                         output.one_line(g.reason, 90)])
+            continue
+        note = c.note or c.reason
+        if g.excluded:
+            excluded = f"{len(g.excluded)} invalid/undecided row(s) excluded"
+            note = f"{note}; {excluded}" if note else excluded
+        rows.append([code, c.effect, _speed_text(result, c.speed), c.surface,
+                     f"{c.allowance:.3f}", f"{c.daf:.3f}", f"{c.margin:+.3f}", g.verdict,
+                     output.one_line(note, 90)])
     return output.table(
-        ["code", "effect", "speed", "surface", "allowance", "DAF", "margin", "verdict"], rows
-    )
+        ["provision", "effect", "speed m/s", "surface", "allowance", "DAF", "margin",
+         "verdict", "note"], rows)
 
 
 def register(app: typer.Typer) -> None:
@@ -87,11 +97,20 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Analyse every speed x surface, compare with the codes, print a summary.
 
-        Exit status 0 when every code allowance covers the computed DAF, 1 when
-        at least one is exceeded, 2 on bad input.
+        Exit status 0 pass (every requested provision compared and covering the DAF of
+        the effects it covers), 1 fail (an allowance is exceeded by a valid result),
+        2 bad input, 3 incomplete (a provision could not be compared: not applicable,
+        included, only invalid results, or a margin within the numerical error).
         """
         from ..case import load_case
+        from ..compare import incomplete_reasons
+        from ..verdicts import EXIT_STATUS
         from ..workflow import run_case
+
+        if report is not None and report.suffix.lower() in (".html", ".htm"):
+            raise typer.BadParameter(
+                f"{report} is an HTML name; --report writes PDF (use --html for HTML)",
+                param_hint="--report")
 
         dirs = tuple(codes_dir or ())
         output.check_outputs(report=report, html=html, json=json_out, csv=csv)
@@ -110,8 +129,12 @@ def register(app: typer.Typer) -> None:
             typer.echo(_summary_table(result))
             if result.checks:
                 typer.echo("")
-                typer.echo(_checks_table(result))
+                typer.echo("governing check per provision (valid rows only):")
+                typer.echo(_governing_table(result))
             typer.echo(f"\nverdict: {result.verdict}")
+            label = "why" if result.verdict == "incomplete" else "also not decided"
+            for reason in incomplete_reasons(result.checks, result.case.check.codes):
+                typer.echo(f"  {label}: {output.one_line(reason, 200)}")
         for w in result.warnings:
             output.info(f"warning: {w}", quiet)
         output.info(
@@ -124,7 +147,7 @@ def register(app: typer.Typer) -> None:
         for p in (report, html, csv):
             if p is not None:
                 output.info(f"wrote {p}", quiet)
-        raise typer.Exit(0 if result.verdict == "pass" else 1)
+        raise typer.Exit(EXIT_STATUS[result.verdict])
 
     @app.command()
     def info(

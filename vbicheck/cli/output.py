@@ -40,6 +40,12 @@ def write_json(data: Any, target: str) -> None:
         Path(target).write_text(text, encoding="utf-8")
 
 
+def one_line(text: str, limit: int = 200) -> str:
+    """``text`` folded to one line and cut to ``limit`` characters (with an ellipsis)."""
+    flat = " ".join(str(text).split())
+    return flat if len(flat) <= limit else flat[: limit - 1] + "…"
+
+
 def table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
     """A plain monospace table (right-aligned numbers)."""
     cells = [[str(h) for h in headers]] + [[_fmt(c) for c in r] for r in rows]

@@ -1,0 +1,92 @@
+"""The verdict is a promise (issue 8): exact exit status for pass, fail and incomplete.
+
+Each case is the paper's Example 2 vehicle with a bridge and provision chosen so that the
+verdict is known without the analysis' numbers mattering: a provision outside its valid
+range, a provision that includes the amplification in its load model, lift-off rows only.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+from vbicheck.cli import app
+
+runner = CliRunner()
+EXAMPLE = (Path(__file__).parents[1] / "examples" / "example-2-defaults.toml").read_text()
+
+
+def _case(tmp_path: Path, *, span: float = 40.0, codes: str, classes: str = '["good"]',
+          speeds: str = "[25.0]") -> Path:
+    text = (EXAMPLE.replace("span = 40.0", f"span = {span}")
+            .replace('classes = ["smooth", "very-good", "good", "average", "poor"]',
+                     f"classes = {classes}")
+            .replace("speeds = [15.0, 25.0, 35.0]", f"speeds = {speeds}")
+            .replace('codes = ["aashto-lrfd", "as5100.2", "sia160"]', f"codes = {codes}"))
+    path = tmp_path / "case.toml"
+    path.write_text(text)
+    return path
+
+
+def _run(path: Path) -> tuple[int, dict]:
+    res = runner.invoke(app, ["run", str(path), "--json", "-", "--quiet"])
+    return res.exit_code, json.loads(res.stdout)
+
+
+def test_only_provision_out_of_range_is_incomplete_exit_3(tmp_path: Path) -> None:
+    # 60 m span: f1 = 0.9 Hz, below SIA 160's valid range (the defect seen in issue 8)
+    code, data = _run(_case(tmp_path, span=60.0, codes='["sia160"]'))
+    assert code == 3
+    assert data["verdict"] == "incomplete"
+    assert {c["verdict"] for c in data["checks"]} == {"not applicable"}
+    assert any("sia160" in r for r in data["verdict_reasons"])
+
+
+def test_only_an_included_provision_is_incomplete_exit_3(tmp_path: Path) -> None:
+    code, data = _run(_case(tmp_path, codes='["en1991-2-lm1"]'))
+    assert (code, data["verdict"]) == (3, "incomplete")
+    assert {c["verdict"] for c in data["checks"]} == {"included"}
+
+
+def test_no_codes_requested_is_incomplete_exit_3(tmp_path: Path) -> None:
+    code, data = _run(_case(tmp_path, codes="[]"))
+    assert (code, data["verdict"]) == (3, "incomplete")
+    assert "nothing was compared" in data["verdict_reasons"][0]
+
+
+def test_lift_off_rows_never_pass_and_never_govern(tmp_path: Path) -> None:
+    # the poor class lifts a wheel off at 35 m/s (Example 2): the only row is invalid
+    code, data = _run(_case(tmp_path, codes='["sia160"]', classes='["poor"]',
+                            speeds="[35.0]"))
+    assert data["results"][0]["lift_off"] is True
+    assert {c["verdict"] for c in data["checks"]} == {"invalid"}
+    assert (code, data["verdict"]) == (3, "incomplete")
+    (g,) = data["governing"]
+    assert g["check"] is None and g["excluded"]
+
+
+def test_a_valid_exceedance_fails_exit_1_and_a_covered_case_passes_exit_0(tmp_path: Path) -> None:
+    # good class at 35 m/s: DAF 1.414 > AASHTO 1.33 (paper Section 6)
+    code, data = _run(_case(tmp_path, codes='["aashto-lrfd"]', speeds="[35.0]"))
+    assert (code, data["verdict"]) == (1, "fail")
+    # very good class at 15 m/s: DAF about 1.12, far below 1.33 (margin >> error estimate)
+    code, data = _run(_case(tmp_path, codes='["aashto-lrfd"]', classes='["very-good"]',
+                            speeds="[15.0]"))
+    assert (code, data["verdict"]) == (0, "pass")
+    assert all(c["verdict"] == "covered" for c in data["checks"])
+
+
+def test_report_name_with_html_suffix_is_refused(tmp_path: Path) -> None:
+    res = runner.invoke(app, ["run", str(_case(tmp_path, codes='["aashto-lrfd"]')),
+                              "--report", str(tmp_path / "x.html")])
+    assert res.exit_code == 2 and "--html" in res.output
+    assert not (tmp_path / "x.html").exists()
+
+
+def test_version() -> None:
+    from vbicheck import __version__
+
+    res = runner.invoke(app, ["--version"])
+    assert res.exit_code == 0 and res.stdout.strip() == f"vbicheck {__version__}"
