@@ -98,8 +98,10 @@ def test_interface_default_ids_exist() -> None:
 
 
 def test_loader_never_evaluates_text() -> None:
-    src = Path(__file__).parents[1].joinpath("vbicheck", "provisions.py").read_text()
-    assert not re.search(r"(?<![.\w])(eval|exec)\(", src)
+    files = sorted(Path(__file__).parents[1].joinpath("vbicheck", "provisions").glob("*.py"))
+    assert len(files) >= 5  # the package: __init__, rules, model, loading, evaluate, ...
+    for f in files:
+        assert not re.search(r"(?<![.\w])(eval|exec)\(", f.read_text()), f.name
 
 
 # --------------------------------------------------------------------------------------
@@ -345,7 +347,7 @@ def test_valid_user_file_loads(tmp_path: Path) -> None:
     ('name = "frequency"', 'name = "speed"', "variable.name", "'joint_distance'"),
     ('unit = "Hz"', 'unit = "rad/s"', "variable.unit", "'Hz'"),
     ('id = "my-code"', 'id = "other"', "id", "file name"),
-    ("format = 1", "format = 2", "format", "format = 1"),
+    ("format = 1", "format = 3", "format", "format = 2"),
     ("[valid]\nmin = 1.0\nmax = 10.0\n", "", "valid", "required table is missing"),
     # a percentage typed as a fraction: DAF 41 is no dynamic allowance
     ("[[1.0, 0.2], [5.0, 0.4], [10.0, 0.2]]", "[[1.0, 20], [5.0, 40], [10.0, 20]]",

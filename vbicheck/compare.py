@@ -21,8 +21,9 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Protocol
 
-from .errors import InputError, NotApplicableError, ProvisionError
-from .provisions import Provision, load_provisions, unknown_id_message
+from .errors import InputError, ProvisionError
+from .provisions import Provision, evaluate, load_provisions, unknown_id_message
+from .quantities import BridgeQuantities
 
 EFFECTS = ("deflection", "moment", "both")
 VERDICTS = ("covered", "exceeded", "not applicable", "included")
@@ -84,52 +85,6 @@ class Check:
         return {k: d[k] for k in order}
 
 
-@dataclass(frozen=True)
-class _Allowance:
-    value: float | None
-    verdict: str | None  # "not applicable" / "included" when value is None
-    reason: str
-    status: str
-    basis: str
-
-
-def _evaluate(p: Provision, f1_hz: float, span: float, n_axles: int) -> _Allowance:
-    name = p.variable.name
-    x: float | None = None
-    basis = ""
-    if name != "none":
-        try:
-            x = p.variable_value(frequency=f1_hz, span=span, n_axles=n_axles)
-        except NotApplicableError:
-            x = None
-        if x is not None:
-            unit = "" if p.variable.unit == "axles" else f" {p.variable.unit}"
-            basis = f"{p.variable.symbol} = {x:.4g}{unit}"
-            if name == "span" and p.variable.unit != "m":
-                basis += f" ({span:g} m)"
-    status = p.status_at(x)
-    if p.included:
-        return _Allowance(None, "included", "dynamic amplification is included in the "
-                          f"characteristic values of {p.applies_to.load_model}; no separate "
-                          "factor to compare", status, basis)
-    if name == "joint_distance":
-        return _Allowance(None, "not applicable",
-                          f"needs the distance {p.variable.symbol} of the section from an "
-                          "expansion joint, which the case does not give (the check is at "
-                          "mid-span)", status, basis)
-    try:
-        value = p.daf(frequency=f1_hz, span=span, n_axles=n_axles)
-    except NotApplicableError as exc:
-        reason = str(exc)
-        if reason.startswith(f"{p.id}: "):
-            reason = reason[len(p.id) + 2:]
-        return _Allowance(None, "not applicable", reason, status, basis)
-    reason = ""
-    if status != p.status:
-        reason = next((r.note for r in p.status_ranges if r.contains(x)), "") if x else ""
-    return _Allowance(value, None, reason, status, basis)
-
-
 def resolve_provisions(provision_ids: Iterable[str], codes_dirs: Iterable[str | Path] = ()
                        ) -> list[Provision]:
     """The provisions named by ``provision_ids``, in order (an unknown id lists the valid)."""
@@ -167,10 +122,12 @@ def run_checks(rows: Sequence[_Row], *, f1_hz: float, span: float, n_axles: int,
         raise InputError(f"bridge.span {span!r} m must be a positive number")
     effects = ("deflection", "moment") if effect == "both" else (effect,)
     checks: list[Check] = []
+    quantities = BridgeQuantities.simple_span(f1_hz, span, n_axles)
     for p in resolve_provisions(provision_ids, codes_dirs):
-        a = _evaluate(p, f1_hz, span, n_axles)
+        allowances = {eff: evaluate(p, quantities, f"{eff}:span-1") for eff in effects}
         for row in rows:
             for eff in effects:
+                a = allowances[eff]
                 daf = float(row.daf if eff == "deflection" else row.daf_moment)
                 if a.value is None:
                     verdict, margin = a.verdict or "not applicable", None

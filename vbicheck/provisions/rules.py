@@ -1,0 +1,289 @@
+"""Rule forms of a provision: x -> value, as a pydantic discriminated union on ``form``.
+
+Each form knows its value at x, its text, its breakpoints and, analytically, the
+range of values it takes over an interval of x (:meth:`value_range`), which the loader
+uses for the DAF sanity band: no sampling, so a segment of any width is checked.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, Strict, create_model, field_validator
+
+FORMS = ("constant", "table", "reciprocal", "logarithmic", "linear-decay", "piecewise")
+
+# scalars are strict (no "1.5" for a number, no 1 for true); lists are read from TOML arrays
+Num = Annotated[float, Strict()]
+"""A number that may be inf (nan is refused by the loader's checks)."""
+Finite = Annotated[float, Strict(), Field(allow_inf_nan=False)]
+"""A finite number (TOML nan and inf are refused)."""
+Flag = Annotated[bool, Strict()]
+Text = Annotated[str, Strict()]
+
+
+class Interval(BaseModel):
+    """An interval of x with open or closed ends (the ends may be infinite)."""
+
+    model_config = ConfigDict(frozen=True)
+    lo: float
+    hi: float
+    lo_closed: bool = True
+    hi_closed: bool = True
+
+    def contains(self, x: float) -> bool:
+        """True when ``x`` lies in the interval."""
+        return ((x > self.lo or (self.lo_closed and x == self.lo))
+                and (x < self.hi or (self.hi_closed and x == self.hi)))
+
+
+class _Rule(BaseModel):
+    """Common part: an optional ``cap`` (upper bound) and ``floor`` (lower bound)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    cap: Finite | None = None
+    floor: Finite | None = None
+
+    def _raw(self, x: float) -> float:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _raw_range(self, iv: Interval) -> tuple[float, float]:  # pragma: no cover
+        raise NotImplementedError
+
+    def _clip(self, v: float) -> float:
+        if self.cap is not None:
+            v = min(v, self.cap)
+        if self.floor is not None:
+            v = max(v, self.floor)
+        return v
+
+    def evaluate(self, x: float) -> float:
+        """Value of the rule at ``x`` (the variable in the provision's unit)."""
+        return float(self._clip(self._raw(x)))
+
+    def value_range(self, iv: Interval) -> tuple[float, float]:
+        """Infimum and supremum of the value over ``iv`` (may be +-inf), analytically."""
+        lo, hi = self._raw_range(iv)
+        return self._clip(lo), self._clip(hi)
+
+    def _bounds_text(self) -> str:
+        s = f" <= {self.cap:g}" if self.cap is not None else ""
+        return s + (f" >= {self.floor:g}" if self.floor is not None else "")
+
+    def describe(self, y: str, x: str) -> str:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def breakpoints(self) -> tuple[float, ...]:
+        """x values where the rule changes shape (for tables of values)."""
+        return ()
+
+
+def _monotone(f, iv: Interval) -> tuple[float, float]:
+    """Range of a function monotone over ``iv`` (ends evaluated as limits)."""
+    a, b = f(iv.lo), f(iv.hi)
+    return (min(a, b), max(a, b))
+
+
+class Constant(_Rule):
+    form: Literal["constant"]
+    value: Finite
+
+    def _raw(self, x: float) -> float:
+        return self.value
+
+    def _raw_range(self, iv: Interval) -> tuple[float, float]:
+        return self.value, self.value
+
+    def describe(self, y: str, x: str) -> str:
+        return f"{y} = {self.value:g}{self._bounds_text()}"
+
+
+class Table(_Rule):
+    """Piecewise linear through ``points``; a last point at x = inf continues the last value."""
+
+    form: Literal["table"]
+    points: list[Annotated[list[Num], Field(min_length=2, max_length=2)]] = Field(
+        min_length=2)
+
+    def _raw(self, x: float) -> float:
+        xs = [p[0] for p in self.points]
+        ys = [p[1] for p in self.points]
+        if math.isinf(xs[-1]) and x >= xs[-2]:
+            return ys[-1]
+        return float(np.interp(x, xs, ys))
+
+    def _raw_range(self, iv: Interval) -> tuple[float, float]:
+        # linear between points: the extremes are at the ends or at points inside
+        xs = [x for x in (iv.lo, iv.hi) if math.isfinite(x)]
+        xs += [p[0] for p in self.points if iv.lo < p[0] < iv.hi and math.isfinite(p[0])]
+        ys = [self._raw(x) for x in xs]
+        if math.isinf(iv.hi) or math.isinf(iv.lo):
+            ys.append(self.points[-1][1] if math.isinf(iv.hi) else self.points[0][1])
+        return min(ys), max(ys)
+
+    def describe(self, y: str, x: str) -> str:
+        pts = ", ".join(f"({a:g}, {b:g})" for a, b in self.points)
+        return f"{y} piecewise linear in {x} through ({x}, {y}) = {pts}{self._bounds_text()}"
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return tuple(p[0] for p in self.points if math.isfinite(p[0]))
+
+
+class Reciprocal(_Rule):
+    """``a / (b + x)``."""
+
+    form: Literal["reciprocal"]
+    a: Finite
+    b: Finite
+
+    def _raw(self, x: float) -> float:
+        return self.a / (self.b + x)
+
+    def _raw_range(self, iv: Interval) -> tuple[float, float]:
+        # monotone where b + x > 0 (the loader checks that over the valid range)
+        def f(x: float) -> float:
+            d = self.b + x
+            if math.isinf(d):
+                return 0.0
+            return math.copysign(math.inf, self.a) if d == 0 else self.a / d
+        return _monotone(f, iv)
+
+    def describe(self, y: str, x: str) -> str:
+        return f"{y} = {self.a:g}/({x} + {self.b:g}){self._bounds_text()}"
+
+
+class Logarithmic(_Rule):
+    """``c0 + c1 * ln(x)``."""
+
+    form: Literal["logarithmic"]
+    c0: Finite
+    c1: Finite
+
+    def _raw(self, x: float) -> float:
+        return self.c0 + self.c1 * math.log(x)
+
+    def _raw_range(self, iv: Interval) -> tuple[float, float]:
+        def f(x: float) -> float:
+            if self.c1 == 0:
+                return self.c0
+            if x <= 0:
+                return -math.copysign(math.inf, self.c1)
+            return self.c0 + self.c1 * math.log(x)
+        return _monotone(f, iv)
+
+    def describe(self, y: str, x: str) -> str:
+        sign = "-" if self.c0 < 0 else "+"
+        return f"{y} = {self.c1:g} ln({x}) {sign} {abs(self.c0):g}{self._bounds_text()}"
+
+
+class LinearDecay(_Rule):
+    """``a * (1 - x / b)``."""
+
+    form: Literal["linear-decay"]
+    a: Finite
+    b: Finite
+
+    @field_validator("b")
+    @classmethod
+    def _nonzero(cls, v: float) -> float:
+        if v == 0:
+            raise ValueError("must not be 0 (value = a*(1 - x/b))")
+        return v
+
+    def _raw(self, x: float) -> float:
+        return self.a * (1.0 - x / self.b)
+
+    def _raw_range(self, iv: Interval) -> tuple[float, float]:
+        def f(x: float) -> float:
+            if math.isinf(x):
+                return 0.0 * x if self.a == 0 else -math.copysign(math.inf, x * self.a / self.b)
+            return self._raw(x)
+        return _monotone(f, iv)
+
+    def describe(self, y: str, x: str) -> str:
+        return f"{y} = {self.a:g}(1 - {x}/{self.b:g}){self._bounds_text()}"
+
+
+def _segment(cls: type[_Rule]) -> type[_Rule]:
+    """The form ``cls`` as one segment of a piecewise rule: plus ``to`` and ``include_to``."""
+    return create_model(f"{cls.__name__}Segment", __base__=cls,
+                        to=(Num, ...), include_to=(Flag, True))
+
+
+ConstantSegment = _segment(Constant)
+TableSegment = _segment(Table)
+ReciprocalSegment = _segment(Reciprocal)
+LogarithmicSegment = _segment(Logarithmic)
+LinearDecaySegment = _segment(LinearDecay)
+
+Segment = Annotated[ConstantSegment | TableSegment | ReciprocalSegment | LogarithmicSegment
+                    | LinearDecaySegment, Field(discriminator="form")]
+
+
+class Piecewise(_Rule):
+    """Segments in increasing ``to``; the first whose upper end covers x applies."""
+
+    form: Literal["piecewise"]
+    segments: list[Segment] = Field(min_length=1)
+    cap: None = None
+    floor: None = None
+
+    def segment_intervals(self, iv: Interval) -> list[tuple[int, Interval]]:
+        """Each segment's part of ``iv`` (index, interval); empty parts left out."""
+        out: list[tuple[int, Interval]] = []
+        lo, lo_closed = iv.lo, iv.lo_closed
+        for i, s in enumerate(self.segments):
+            last = i == len(self.segments) - 1
+            hi, hi_closed = (iv.hi, iv.hi_closed) if last or s.to >= iv.hi else (
+                s.to, s.include_to)
+            if hi > lo or (hi == lo and lo_closed and hi_closed):
+                out.append((i, Interval(lo=lo, hi=hi, lo_closed=lo_closed,
+                                        hi_closed=hi_closed)))
+            if s.to >= iv.hi:
+                break
+            if s.to > lo or (s.to == lo and lo_closed and s.include_to):
+                lo, lo_closed = s.to, not s.include_to
+        return out
+
+    def _segment(self, x: float):
+        for s in self.segments:
+            if x < s.to or (s.include_to and x == s.to):
+                return s
+        return self.segments[-1]
+
+    def _raw(self, x: float) -> float:
+        return self._segment(x).evaluate(x)
+
+    def _raw_range(self, iv: Interval) -> tuple[float, float]:
+        ranges = [self.segments[i].value_range(part) for i, part in self.segment_intervals(iv)]
+        return min(r[0] for r in ranges), max(r[1] for r in ranges)
+
+    def describe(self, y: str, x: str) -> str:
+        parts = []
+        for s in self.segments:
+            text = s.describe(y, x)
+            if math.isinf(s.to):
+                parts.append(f"{text} above")
+            else:
+                parts.append(f"{text} for {x} {'<=' if s.include_to else '<'} {s.to:g}")
+        return "; ".join(parts)
+
+    def breakpoints(self) -> tuple[float, ...]:
+        out: list[float] = []
+        for s in self.segments:
+            out.extend(s.breakpoints())
+            if math.isfinite(s.to):
+                out.append(s.to)
+        return tuple(out)
+
+
+Rule = Annotated[Constant | Table | Reciprocal | Logarithmic | LinearDecay | Piecewise,
+                 Field(discriminator="form")]
+"""A rule of any form (the discriminated union on ``form``)."""
+
+RuleBase = _Rule
+
+__all__ = ["FORMS", "Constant", "Finite", "Flag", "Interval", "LinearDecay", "Logarithmic",
+           "Num", "Piecewise", "Reciprocal", "Rule", "RuleBase", "Table", "Text"]
