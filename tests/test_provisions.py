@@ -1,8 +1,10 @@
 """Code-provision files: every file loads with complete metadata, spot values against the
 reference notes, clear errors for malformed files, and user folders (--codes-dir).
 
-"ref §N" below is ``shared/reference/code-provisions.md`` section N (the values and their
-confirmation marks [C2] / [C1] / [R] that the provision files transcribe).
+"ref §N" below is section N of the project's reference notes on code provisions (kept by
+the maintainers, not shipped): the values and their confirmation marks [C2] / [C1] / [R]
+that the provision files transcribe; each file names the public source it was read from
+(``source.transcribed_from``).
 """
 
 from __future__ import annotations
@@ -51,6 +53,11 @@ EXPECTED_STATUS = {
     "jra-pc-l-load": "unconfirmed",         # ref §9: RC/PC [R]
     "irc6-rc": "confirmed",                 # ref §9: [C2, two implementations]
     "irc6-steel": "confirmed",              # ref §9: [C2, two implementations]
+    # current editions (issue 8 item 4): values believed unchanged / "included" recalled [R]
+    "as5100.2-2017": "unconfirmed",         # ref §4: 2017 same values as 2004 [R]
+    "as5100.2-2017-m1600": "unconfirmed",   # ref §4 [R]
+    "as5100.2-2017-tri-axle": "unconfirmed",  # ref §4 [R]
+    "sia261": "unconfirmed",                # ref §5: "included" [R]
 }
 
 
@@ -70,9 +77,16 @@ def test_every_file_loads_with_complete_metadata(path: Path) -> None:
     assert len(path.relative_to(codes_dir()).parts) == 3
     for text in (p.code, p.title, p.edition, p.clause, p.table,
                  p.applies_to.load_model, p.applies_to.load_effect, p.applies_to.limit_state,
-                 p.source.transcribed_from, p.source.reference, p.citation):
+                 p.source.transcribed_from, p.source.confidence, p.citation,
+                 p.applies_to.effects_source):
         assert text.strip()
     assert p.status in STATUSES
+    # the confidence mark goes with the status: nothing is confirmed that is not
+    assert p.source.mark == {"confirmed": "C2", "secondary source": "C1",
+                             "unconfirmed": "R"}[p.status]
+    assert path.read_text().startswith("#") and "format = 2\n" in path.read_text()
+    assert p.effects and set(p.effects) <= {"deflection", "moment", "shear", "reaction"}
+    assert p.scope in ("global", "local") and p.load_model == p.applies_to.load_model
     assert p.quantity.kind in ("increment", "factor", "included")
     if p.included:
         assert p.rule is None and p.valid is None

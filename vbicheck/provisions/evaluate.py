@@ -125,7 +125,8 @@ def _note(p: Provision, eff: EffectName) -> str:
         covered = ", ".join(p.effects) if p.effects else "no effect stated in its file"
         notes.append(f"{p.id} covers {covered}, not {eff.kind}: compared as asked")
     elif p.applies_to.effects_status != "confirmed":
-        notes.append(f"that {p.id} covers {eff.kind} is {p.applies_to.effects_status}")
+        notes.append(f"coverage of {eff.kind} by {p.id}: {p.applies_to.effects_status} "
+                     "in the sources")
     if p.scope == "local":
         notes.append(f"{p.id} is for local effects ({p.load_model}); {eff} is a global "
                      "effect of the span")

@@ -198,6 +198,7 @@ class Source(_Part):
     status: Status
     reference: Text = ""
     mark: Literal["C2", "C1", "R", "code text"] | None = None
+    confidence: Text = ""
     notes: Text = ""
 
 
