@@ -87,7 +87,8 @@ def test_list_columns_and_rows() -> None:
     r = run("list")
     assert r.exit_code == 0, r.output
     lines = r.stdout.splitlines()
-    assert lines[0].split() == ["id", "code", "edition", "variable", "status"]
+    assert lines[0].split() == ["id", "code", "edition", "variable", "effects", "scope",
+                                "status", "superseded_by"]
     sia = next(line for line in lines if line.startswith("sia160 "))
     assert "SIA 160" in sia and "1989" in sia and "f0 [Hz]" in sia and "secondary source" in sia
     aashto = next(line for line in lines if line.startswith("aashto-standard "))
@@ -103,7 +104,7 @@ def test_show_prints_everything_and_a_table_of_values() -> None:
     for text in ("citation:", "SIA 160 Actions on Structures", "1989", "applies to:",
                  "load model:", "load effect:", "limit state:", "quantity:", "factor Phi",
                  "variable:", "f0 [Hz]", "rule:", "valid range:", "f0 >= 2 Hz", "status:",
-                 "secondary source", "unconfirmed", "source:", "Hindawi", "reference:",
+                 "secondary source", "unconfirmed", "source:", "Hindawi", "confidence:",
                  "notes:", "sia160.toml"):
         assert text in out, text
     rows = {line.split()[0]: line for line in out.splitlines()

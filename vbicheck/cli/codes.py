@@ -19,16 +19,6 @@ CodesDirOption = Annotated[
 ]
 JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of text.")]
 
-# sample values of each variable for the small table of `codes show` (SI units)
-_SAMPLES: dict[str, tuple[float, ...]] = {
-    "none": (0.0,),
-    "frequency": (1.0, 1.5, 2.0, 3.0, 4.0, 4.5, 5.0, 6.0, 8.0, 10.0, 15.0),
-    "span": (3.0, 5.0, 10.0, 20.0, 30.0, 40.0, 60.0, 100.0),
-    "axles": (1, 2, 3, 4),
-    "joint_distance": (0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0),
-}
-_OPTION = {"frequency": "--frequency", "span": "--span", "axles": "--axles",
-           "joint_distance": "--distance"}
 
 
 def _dirs(codes_dir: list[Path] | None) -> tuple[Path, ...]:
@@ -41,9 +31,19 @@ def number(x: float) -> str:
 
 
 def _kwargs(name: str, x: float) -> dict[str, Any]:
-    key = {"frequency": "frequency", "span": "span", "axles": "n_axles",
-           "joint_distance": "joint_distance"}.get(name)
+    from ..quantities import VARIABLES
+
+    key = VARIABLES[name].keyword
     return {key: int(x) if name == "axles" else x} if key else {}
+
+
+def superseded_warning(p) -> str:
+    """One line saying that ``p`` is of a superseded edition ("" when it is current)."""
+    if not p.superseded_by:
+        return ""
+    where = f" ({p.superseded_note})" if p.superseded_note else ""
+    return (f"warning: {p.id} ({p.code}, {p.edition}) is superseded by {p.superseded_by}"
+            f"{where}")
 
 
 def value_table(p) -> list[dict[str, Any]]:
@@ -51,7 +51,7 @@ def value_table(p) -> list[dict[str, Any]]:
     from ..errors import NotApplicableError
 
     rows = []
-    for x in _SAMPLES[p.variable.name]:
+    for x in p.variable.spec.samples:
         rec: dict[str, Any] = {"x": x}
         try:
             xv = p.variable_value(**_kwargs(p.variable.name, x))
@@ -66,13 +66,20 @@ def value_table(p) -> list[dict[str, Any]]:
 
 
 def _show_text(p) -> str:
+    a = p.applies_to
     lines = [f"{p.id}: {p.code} ({p.edition})",
-             f"citation:     {p.citation}",
-             f"file:         {p.path}",
-             f"applies to:   load model: {p.applies_to.load_model}",
-             f"              load effect: {p.applies_to.load_effect}",
-             f"              limit state: {p.applies_to.limit_state}",
-             f"quantity:     {p.quantity.describe()}"]
+             f"citation:     {p.citation}"]
+    if p.superseded_by:
+        lines.append(f"superseded:   by {p.superseded_by}"
+                     + (f" ({p.superseded_note})" if p.superseded_note else ""))
+    lines += [f"file:         {p.path}",
+              f"applies to:   load model: {a.load_model}",
+              f"              load effect: {a.load_effect}",
+              f"              limit state: {a.limit_state}",
+              f"effects:      {', '.join(a.effects) or 'not stated (format 1 file)'}; "
+              f"{a.scope} effects; {a.effects_status}"
+              + (f" ({a.effects_source})" if a.effects_source else ""),
+              f"quantity:     {p.quantity.describe()}"]
     if p.variable.name == "none":
         lines.append("variable:     none")
     else:
@@ -83,12 +90,22 @@ def _show_text(p) -> str:
         v = p.valid.describe(p.variable.symbol, p.variable.unit)
         lines.append(f"valid range:  {v}; outside it not applicable, never extrapolated"
                      + (f" ({p.valid.reason})" if p.valid.reason else ""))
-    lines.append(f"status:       {p.status}")
+    for i, r in enumerate(p.per_effect):
+        take = f"not evaluated: {r.reason}" if r.take == "none" else f"take {r.take}"
+        lines.append(f"{'per effect:' if i == 0 else '':14}{', '.join(r.effects)}: {take}; "
+                     f"{r.status} ({r.source})")
+    lines.append(f"status:       {p.status}"
+                 + (f" [{p.source.mark}]" if p.source.mark else ""))
     for r in p.status_ranges:
         lines.append(f"              {r.min:g} < {p.variable.symbol} < {r.max:g} "
                      f"{p.variable.unit}: {r.status} ({r.note})")
+    if p.status != "confirmed":
+        lines.append("              verify against the code text before signing")
     lines.append(f"source:       {p.source.transcribed_from}")
-    lines.append(f"reference:    {p.source.reference}")
+    if p.source.confidence:
+        lines.append(f"confidence:   {p.source.confidence}")
+    if p.source.reference:
+        lines.append(f"reference:    {p.source.reference}")
     if p.source.notes:
         lines.append(f"notes:        {p.source.notes}")
     if not p.included:
@@ -98,8 +115,7 @@ def _show_text(p) -> str:
             headers = [f"{p.quantity.symbol} [{p.quantity.unit}]", "DAF"]
             table_rows = [[number(r["value"]), number(r["daf"])] for r in rows]
         else:
-            si = {"frequency": "Hz", "span": "m", "axles": "axles", "joint_distance": "m"}[
-                p.variable.name]
+            si = p.variable.spec.si_unit
             headers = [f"{p.variable.symbol} [{si}]"]
             own = p.variable.unit != si
             if own:
@@ -124,15 +140,23 @@ def list_(codes_dir: CodesDirOption = None, json_out: JsonFlag = False) -> None:
     from ..provisions import load_provisions
 
     provs = load_provisions(_dirs(codes_dir))
+    old = [p for p in provs.values() if p.superseded_by]
     if json_out:
         output.write_json([{"id": p.id, "code": p.code, "edition": p.edition,
                             "variable": p.variable.label(), "quantity": p.quantity.kind,
-                            "status": p.status, "citation": p.citation, "path": p.path}
+                            "effects": list(p.effects), "scope": p.scope,
+                            "status": p.status, "superseded_by": p.superseded_by or None,
+                            "citation": p.citation, "path": p.path}
                            for p in provs.values()], "-")
-        return
-    typer.echo(_text_table(["id", "code", "edition", "variable", "status"],
-                           [[p.id, p.code, p.edition, p.variable.label(), p.status]
-                            for p in provs.values()]))
+    else:
+        typer.echo(_text_table(
+            ["id", "code", "edition", "variable", "effects", "scope", "status",
+             "superseded_by"],
+            [[p.id, p.code, p.edition, p.variable.label(), ",".join(p.effects) or "-",
+              p.scope, p.status, p.superseded_by or "-"] for p in provs.values()]))
+    if old:
+        output.info(f"warning: {len(old)} provisions are of superseded editions: "
+                    + ", ".join(f"{p.id} (by {p.superseded_by})" for p in old))
 
 
 def _text_table(headers: list[str], rows: list[list[str]]) -> str:
@@ -155,19 +179,28 @@ def show(provision_id: Annotated[str, typer.Argument(metavar="ID", help="Provisi
         d = p.to_dict()
         d["values"] = [] if p.included else value_table(p)
         output.write_json(d, "-")
-        return
-    typer.echo(_show_text(p))
+    else:
+        typer.echo(_show_text(p))
+    if p.superseded_by:
+        output.info(superseded_warning(p))
 
 
 @codes_app.command("daf")
 def daf(
     provision_id: Annotated[str, typer.Argument(metavar="ID", help="Provision id.")],
-    frequency: Annotated[float | None, typer.Option(
-        "--frequency", help="Bridge fundamental frequency [Hz].")] = None,
-    span: Annotated[float | None, typer.Option("--span", help="Span [m].")] = None,
+    frequency: Annotated[list[float] | None, typer.Option(
+        "--frequency", help="Bridge natural frequency [Hz]; repeat for the further "
+        "frequencies, fundamental first.")] = None,
+    span: Annotated[list[float] | None, typer.Option(
+        "--span", help="Span [m]; repeat for each span of a continuous bridge, from the "
+        "left.")] = None,
     axles: Annotated[int | None, typer.Option("--axles", help="Number of axles.")] = None,
     distance: Annotated[float | None, typer.Option(
         "--distance", help="Distance of the section from an expansion joint [m].")] = None,
+    effect: Annotated[str | None, typer.Option(
+        "--effect", help="Load effect <kind>:<place> (e.g. moment:support-2): the variable "
+        "is taken as the code takes it for that effect. Without it: the fundamental "
+        "frequency and the span.")] = None,
     codes_dir: CodesDirOption = None,
     json_out: JsonFlag = False,
 ) -> None:
@@ -176,19 +209,27 @@ def daf(
     A provision outside its valid range is an error (exit 2), never extrapolated; one
     that includes the amplification in its load model prints "included".
     """
-    from ..errors import InputError
-    from ..provisions import get_provision
+    from ..errors import InputError, NotApplicableError
+    from ..provisions import evaluate, get_provision
+    from ..quantities import VARIABLES, BridgeQuantities
 
     p = get_provision(provision_id, _dirs(codes_dir))
-    given = {"frequency": frequency, "span": span, "axles": axles, "joint_distance": distance}
+    given: dict[str, Any] = {"frequency": list(frequency or []), "span": list(span or []),
+                             "axles": axles, "joint_distance": distance}
     for name, val in given.items():
-        if val is not None and isinstance(val, float) and not math.isfinite(val):
-            raise InputError(f"{_OPTION[name]} {val}: must be a finite number")
+        spec = VARIABLES[name]
+        for v in val if isinstance(val, list) else [val]:
+            if v is None or isinstance(v, int):
+                continue
+            if not math.isfinite(v) or (name in ("frequency", "span") and v <= 0):
+                raise InputError(f"{spec.option} {v}: must be a finite number"
+                                 + (" > 0" if name in ("frequency", "span") else "")
+                                 + f" [{spec.si_unit}]")
     need = p.variable.name
-    if need not in ("none",) and not p.included and given[need] is None:
+    if need != "none" and not p.included and given[need] in (None, []):
+        spec = VARIABLES[need]
         raise InputError(f"{p.id} depends on the {p.variable.description} "
-                         f"{p.variable.symbol}: give {_OPTION[need]} "
-                         f"({'m' if need in ('span', 'joint_distance') else p.variable.unit})")
+                         f"{p.variable.symbol}: give {spec.option} ({spec.si_unit})")
     if p.included:
         reason = (f"dynamic amplification is included in {p.applies_to.load_model}; "
                   "there is no separate factor")
@@ -198,19 +239,46 @@ def daf(
         else:
             typer.echo("included")
             output.info(f"{p.id}: {reason}")
+        _warn_superseded(p)
         return
-    value = p.daf(frequency=frequency, span=span, n_axles=axles, joint_distance=distance)
+    if effect is not None:
+        q = BridgeQuantities(frequencies=tuple(given["frequency"]), spans=tuple(given["span"]),
+                             n_axles=axles, joint_distance=distance)
+        a = evaluate(p, q, effect)
+        if a.value is None:
+            raise NotApplicableError(f"{p.id}: {effect}: {a.verdict}: {a.reason}")
+        if a.note:
+            output.info(f"note: {a.note}")
+        if json_out:
+            output.write_json({"id": p.id, "citation": p.citation, "effect": effect,
+                               "status": a.status, "daf": a.value, "basis": a.basis,
+                               "reason": a.reason, "covers": a.covers, "note": a.note}, "-")
+        else:
+            typer.echo(number(a.value))
+        _warn_superseded(p)
+        return
+    if len(given["span"]) > 1 and need == "span":
+        raise InputError(f"--span given {len(given['span'])} times: say with --effect which "
+                         "load effect the allowance is for (e.g. moment:support-2)")
+    kw = {"frequency": (given["frequency"] or [None])[0], "span": (given["span"] or [None])[0],
+          "n_axles": axles, "joint_distance": distance}
+    value = p.daf(**kw)
     if json_out:
-        x = p.variable_value(frequency=frequency, span=span, n_axles=axles,
-                             joint_distance=distance)
+        x = p.variable_value(**kw)
         var = None if x is None else {"name": need, "symbol": p.variable.symbol,
                                       "unit": p.variable.unit, "value": x}
         output.write_json({"id": p.id, "citation": p.citation, "status": p.status_at(x),
                            "quantity": p.quantity.kind, "symbol": p.quantity.symbol,
                            "unit": p.quantity.unit, "value": p.value(x), "daf": value,
                            "variable": var}, "-")
-        return
-    typer.echo(number(value))
+    else:
+        typer.echo(number(value))
+    _warn_superseded(p)
+
+
+def _warn_superseded(p) -> None:
+    if p.superseded_by:
+        output.info(superseded_warning(p))
 
 
 def register(app: typer.Typer) -> None:

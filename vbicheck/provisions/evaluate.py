@@ -124,9 +124,6 @@ def _note(p: Provision, eff: EffectName) -> str:
     if eff.kind not in p.effects:
         covered = ", ".join(p.effects) if p.effects else "no effect stated in its file"
         notes.append(f"{p.id} covers {covered}, not {eff.kind}: compared as asked")
-    elif p.applies_to.effects_status != "confirmed":
-        notes.append(f"coverage of {eff.kind} by {p.id}: {p.applies_to.effects_status} "
-                     "in the sources")
     if p.scope == "local":
         notes.append(f"{p.id} is for local effects ({p.load_model}); {eff} is a global "
                      "effect of the span")
