@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -143,3 +144,82 @@ def test_malformed_user_file_exit_2_names_file_and_field(tmp_path: Path) -> None
                                      .replace('kind = "factor"', 'kind = "ratio"'))
     err = one_line_error(run("list", "--codes-dir", str(tmp_path)))
     assert "bad.toml: quantity.kind: 'ratio' is not allowed" in err
+
+
+# --------------------------------------------------------------------------------------
+# editions, effects (issues 8 and 10) and the sanity band through the CLI (issue 14)
+
+
+def test_superseded_editions_warn_on_stderr() -> None:
+    r = run("list")
+    assert "superseded editions" in r.stderr and "sia160 (by sia261)" in r.stderr
+    sia = next(line for line in r.stdout.splitlines() if line.startswith("sia160 "))
+    assert sia.split()[-1] == "sia261"
+    r = run("show", "sia160")
+    assert r.exit_code == 0 and "superseded:   by sia261" in r.stdout
+    assert r.stderr.startswith("warning: sia160 (SIA 160, 1989) is superseded by sia261")
+    r = run("daf", "sia160", "--frequency", "3.2")
+    assert r.stdout == "1.8\n" and "superseded by sia261" in r.stderr
+    r = run("show", "aashto-lrfd")  # a current edition: no warning
+    assert r.exit_code == 0 and r.stderr == ""
+    d = json.loads(run("list", "--json").stdout)
+    by_id = {p["id"]: p for p in d}
+    assert by_id["as5100.2"]["superseded_by"] == "as5100.2-2017"
+    assert by_id["as5100.2-m1600"]["scope"] == "global"
+    assert by_id["sia160"]["effects"] == ["moment", "shear", "reaction"]
+
+
+def test_show_effects_and_per_effect_rules() -> None:
+    out = run("show", "jtg-d60").stdout
+    assert "effects:      moment, shear, reaction; global effects" in out
+    assert "moment:support: take mode-2" in out and "per effect:" in out
+    out = run("show", "as5100.2-2017").stdout
+    assert "status:       unconfirmed [R]" in out
+    assert "verify against the code text before signing" in out
+
+
+def test_daf_per_effect_on_a_continuous_bridge() -> None:
+    spans = ["--span", "25", "--span", "35", "--span", "25"]
+    r = run("daf", "aashto-standard", *spans, "--effect", "moment:support-2")
+    assert r.exit_code == 0, r.output
+    assert r.stdout == f"{1 + 50 / (30 / 0.3048 + 125):.6g}\n"  # L = mean of 25 and 35 m
+    r = run("daf", "jtg-d60", "--frequency", "2", "--frequency", "3.1", *spans,
+            "--effect", "moment:support-2", "--json")
+    d = json.loads(r.stdout)
+    assert d["daf"] == pytest.approx(1 + 0.1767 * math.log(3.1) - 0.0157, rel=1e-14)
+    assert "2nd natural frequency" in d["basis"] and d["covers"] is True
+    err = one_line_error(run("daf", "aashto-standard", *spans, "--effect",
+                             "reaction:support-2"))
+    assert "not applicable" in err and "not settled" in err
+    err = one_line_error(run("daf", "aashto-standard", *spans))
+    assert "--effect" in err
+    err = one_line_error(run("daf", "aashto-lrfd", "--effect", "moment:middle"))
+    assert "unknown place" in err
+    r = run("daf", "sia160", "--frequency", "3.2", "--effect", "deflection:span-1")
+    assert r.stdout == "1.8\n" and "not deflection" in r.stderr
+
+
+def test_daf_refuses_bad_numbers() -> None:
+    for args in (("--frequency", "0"), ("--frequency", "nan"), ("--frequency", "-3")):
+        err = one_line_error(run("daf", "sia160", *args))
+        assert "--frequency" in err and "[Hz]" in err
+
+
+def test_narrow_segment_refused_through_the_cli(tmp_path: Path) -> None:
+    # issue 14 item 6: `codes daf` printed 1000 for a 0.15 mHz wide segment
+    src = Path(__file__).parents[1] / "codes" / "sia160" / "1989" / "sia160.toml"
+    text = src.read_text().replace('id = "sia160"', 'id = "spike"').replace(
+        'superseded_by = "sia261"\n', "")
+    text = text.replace('form = "table"\npoints = [[2.0, 1.8], [4.0, 1.8], [5.0, 1.4], '
+                        '[inf, 1.4]]',
+                        'form = "piecewise"\n[[rule.segments]]\nto = 3.20005\n'
+                        'form = "constant"\nvalue = 1.8\n[[rule.segments]]\nto = 3.2002\n'
+                        'form = "constant"\nvalue = 1000.0\n[[rule.segments]]\nto = inf\n'
+                        'form = "constant"\nvalue = 1.4')
+    assert "value = 1000.0" in text
+    folder = tmp_path / "x" / "1"
+    folder.mkdir(parents=True)
+    (folder / "spike.toml").write_text(text)
+    err = one_line_error(run("daf", "spike", "--frequency", "3.2001", "--codes-dir",
+                             str(tmp_path)))
+    assert "spike.toml: rule.segments[1]: gives DAF 1000" in err

@@ -325,8 +325,11 @@ def _load_file(path: str, mtime_ns: int, size: int) -> Provision:
 
 
 def load_file(path: str | Path) -> Provision:
-    """Read and validate one provision file (a regular file of at most 256 kB)."""
-    p = Path(path).resolve()
+    """Read and validate one provision file (a regular file of at most 256 kB).
+
+    Errors name the path as given (a symlink by its own name, not its target's).
+    """
+    p = Path(path).absolute()
     try:
         st = p.stat()
     except OSError:
