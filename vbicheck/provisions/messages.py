@@ -79,20 +79,6 @@ def _model_at(root: type[BaseModel], loc: Sequence[Any]) -> type[BaseModel] | No
     return model
 
 
-def _type_name(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true or false"
-    if isinstance(v, int | float):
-        return "a number"
-    if isinstance(v, str):
-        return "a string"
-    if isinstance(v, list):
-        return "a list"
-    if isinstance(v, dict):
-        return "a table"
-    return type(v).__name__
-
-
 def format_error(errors: list[dict], root: type[BaseModel]) -> str:
     """The most telling of pydantic's errors as ``FIELD: message`` (one line)."""
     extra = [e for e in errors if e.get("type") == "extra_forbidden"]
