@@ -189,18 +189,19 @@ def show(provision_id: Annotated[str, typer.Argument(metavar="ID", help="Provisi
 def daf(
     provision_id: Annotated[str, typer.Argument(metavar="ID", help="Provision id.")],
     frequency: Annotated[list[float] | None, typer.Option(
-        "--frequency", help="Bridge natural frequency [Hz]; repeat for the further "
+        "--frequency", metavar="HZ", help="Bridge natural frequency [Hz]; repeat for the further "
         "frequencies, fundamental first.")] = None,
     span: Annotated[list[float] | None, typer.Option(
-        "--span", help="Span [m]; repeat for each span of a continuous bridge, from the "
-        "left.")] = None,
+        "--span", metavar="M",
+        help="Span [m]; repeat for each span of a continuous bridge, from the left.")] = None,
     axles: Annotated[int | None, typer.Option("--axles", help="Number of axles.")] = None,
     distance: Annotated[float | None, typer.Option(
         "--distance", help="Distance of the section from an expansion joint [m].")] = None,
     effect: Annotated[str | None, typer.Option(
-        "--effect", help="Load effect <kind>:<place> (e.g. moment:support-2): the variable "
-        "is taken as the code takes it for that effect. Without it: the fundamental "
-        "frequency and the span.")] = None,
+        "--effect", metavar="KIND:PLACE",
+        help="Load effect <kind>:<place> (e.g. moment:support-2): the variable is taken"
+        " as the code takes it for that effect. Without it: the fundamental frequency and "
+        "the span.")] = None,
     codes_dir: CodesDirOption = None,
     json_out: JsonFlag = False,
 ) -> None:
