@@ -136,7 +136,10 @@ def _show_text(p) -> str:
 
 @codes_app.command("list")
 def list_(codes_dir: CodesDirOption = None, json_out: JsonFlag = False) -> None:
-    """Every provision: id, code, edition, variable, status."""
+    """Every provision: id, code, edition, variable, effects, scope, status, superseded_by.
+
+    Provisions of superseded editions are listed with a warning on stderr.
+    """
     from ..provisions import load_provisions
 
     provs = load_provisions(_dirs(codes_dir))

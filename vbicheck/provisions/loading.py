@@ -194,8 +194,10 @@ def _check(fail: _Fail, f: ProvisionFile, path: Path) -> None:
             raise fail(f"applies_to.{key}", "must not be empty")
     if not f.source.transcribed_from.strip():
         raise fail("source.transcribed_from", "must not be empty")
-    if f.code.superseded_by and not _ID_RE.match(f.code.superseded_by):
-        raise fail("code.superseded_by", f"{f.code.superseded_by!r} is not a provision id")
+    if f.code.superseded_by and (not _ID_RE.match(f.code.superseded_by)
+                                 or f.code.superseded_by == f.id):
+        raise fail("code.superseded_by", f"{f.code.superseded_by!r}: the id of the provision "
+                                         "of the edition that replaced this one")
     if f.format >= 2:
         if not f.applies_to.effects and f.quantity.kind != "included":
             raise fail("applies_to.effects", "required: the load-effect kinds the value "
