@@ -120,6 +120,21 @@ def resolve_provisions(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
     return out
 
 
+def provision_warnings(provision_ids: Iterable[str], codes_dirs: Iterable[str | Path] = ()
+                       ) -> list[str]:
+    """Warnings a reader must see about the requested provisions themselves: superseded
+    editions, and values not confirmed in the code text ("verify before signing")."""
+    out = []
+    for p in resolve_provisions(provision_ids, codes_dirs):
+        if p.superseded_by:
+            out.append(f"{p.id} ({p.edition}) is superseded by {p.superseded_by}: check that "
+                       "the superseded edition is the one the design is to be checked against")
+        if p.status != "confirmed":
+            out.append(f"{p.id}: the value is {p.status}, not confirmed in the code text: "
+                       "verify against the code text before signing")
+    return out
+
+
 def effect_kind(name: str) -> str:
     """The kind of a load-effect name: ``"moment:support-2"`` -> ``"moment"``."""
     return name.split(":", 1)[0]
@@ -327,4 +342,5 @@ def overall_verdict(checks: Iterable[Check], requested: Sequence[str] | None = N
 
 __all__ = ["COMPARED", "EFFECTS", "TOLERANCE", "VERDICTS", "Check", "Governing",
            "covered_kinds", "effect_kind", "governing", "incomplete_reasons",
-           "overall_verdict", "resolve_provisions", "row_effects", "run_checks"]
+           "overall_verdict", "provision_warnings", "resolve_provisions", "row_effects",
+           "run_checks"]

@@ -91,7 +91,9 @@ def run_case(
                 )
     f_bridge = tuple(float(w / TWO_PI) for w in bm.natural_frequencies(case.bridge, res.modes))
     f_vehicle = tuple(float(w / TWO_PI) for w in vm.natural_frequencies(case.vehicle))
-    from .compare import overall_verdict, run_checks
+    from .compare import overall_verdict, provision_warnings, run_checks
+
+    warnings.extend(provision_warnings(case.check.codes, codes_dirs))
 
     checks = run_checks(
         rows,
