@@ -35,18 +35,19 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import numpy as np
 
 from . import __version__
-from .case import (
-    MAX_AXLE_SPACING,
-    MAX_SPAN,
-    MAX_SPEEDS,
-    Case,
-    CheckSpec,
-    check_cost,
-    check_plausible,
-    load_case,
-)
+from .case import Case, CheckSpec, check_cost, check_plausible, load_case
 from .core import vehicle as vm
 from .errors import CaseFileError, InputError, RenderError, VbiCheckError
+from .limits import (
+    MAX_AXLE_SPACING,
+    MAX_GRID_POINTS,
+    MAX_SPAN,
+    MAX_SPEED,
+    MAX_SPEEDS,
+    MAX_SWEEP_SECONDS,
+    MAX_WORKERS,
+)
+from .properties import bounce_frequency_hz, frequency_ratio
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -60,12 +61,6 @@ R = TypeVar("R")
 #: progress(stage, done, total)
 Progress = Callable[[str, int, int], None]
 
-#: Most local worker processes accepted.
-MAX_WORKERS = 256
-#: Most grid points (span x axle spacing x speed) of one sweep.
-MAX_GRID_POINTS = 2000
-#: Largest estimated run time of a whole sweep (one core) [s].
-MAX_SWEEP_SECONDS = 6 * 3600.0
 
 
 # ---------------------------------------------------------------------------
@@ -659,7 +654,7 @@ def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | Non
             vehicle_with_axle_spacing(case, spacings[0])  # raises the clear error
     else:
         spacings = (case.vehicle.length,)
-    for opt, values, upper in (("--speeds", speeds, 150.0), ("--spans", spans, MAX_SPAN),
+    for opt, values, upper in (("--speeds", speeds, MAX_SPEED), ("--spans", spans, MAX_SPAN),
                                ("--axle-spacings", spacings if axle_spacings else (1.0,),
                                 MAX_AXLE_SPACING)):
         if not values:
@@ -700,7 +695,7 @@ def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | Non
 def body_bounce_frequency(vehicle: vm.Vehicle) -> float:
     """The vehicle's body-bounce frequency on a rigid road [Hz] (see
     :func:`vbicheck.core.vehicle.bounce_frequency`)."""
-    return vm.bounce_frequency(vehicle) / (2 * np.pi)
+    return bounce_frequency_hz(vehicle)
 
 
 def _sweep_task(point: SweepPoint) -> dict[str, Any]:
@@ -713,7 +708,8 @@ def _sweep_task(point: SweepPoint) -> dict[str, Any]:
     records = []
     for rec in frame.to_dict(orient="records"):
         out = {"speed": point.speed, "span": point.span, "axle_spacing": point.axle_spacing,
-               "f1": f1, "frequency_ratio": body_bounce_frequency(point.case.vehicle) / f1,
+               "f1": f1,
+               "frequency_ratio": frequency_ratio(point.case.bridge, point.case.vehicle),
                "length_ratio": point.axle_spacing / point.span}
         out.update({k: v for k, v in rec.items() if k != "speed"})
         out["static_deflection"] = result.statics.deflection

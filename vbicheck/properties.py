@@ -13,6 +13,26 @@ from .core.settings import resolve
 TWO_PI = 2.0 * np.pi
 
 
+def bounce_frequency_hz(vehicle: vm.Vehicle) -> float:
+    """The vehicle's body-bounce frequency on a rigid road (see
+    :func:`vbicheck.core.vehicle.bounce_frequency`). [Hz]"""
+    return vm.bounce_frequency(vehicle) / TWO_PI
+
+
+def frequency_ratio(bridge: bm.Bridge, vehicle: vm.Vehicle) -> float:
+    """Vehicle-to-bridge frequency ratio: body-bounce frequency over the bridge's
+    fundamental frequency (the paper's Section 5.2 parameter). [-]
+
+    Parameters
+    ----------
+    bridge : Bridge
+        The bridge; its first bending frequency is the denominator.
+    vehicle : Vehicle
+        The vehicle; its body-bounce frequency is the numerator.
+    """
+    return bounce_frequency_hz(vehicle) / (float(bm.natural_frequencies(bridge, 1)[0]) / TWO_PI)
+
+
 def case_properties(case: Case) -> dict:
     """Bridge frequencies [Hz], damping, static deflection [m] and moment [N m], vehicle
     frequencies [Hz] and mode shapes, static axle loads [N], frequency ratio [-]."""
@@ -21,7 +41,7 @@ def case_properties(case: Case) -> dict:
     fb = bm.natural_frequencies(case.bridge, res.modes) / TWO_PI
     wv, shapes = vm.mode_shapes(case.vehicle)
     fv = wv / TWO_PI
-    bounce = vm.bounce_frequency(case.vehicle) / TWO_PI
+    bounce = bounce_frequency_hz(case.vehicle)
     return {
         "bridge": {
             "span": case.bridge.span,
@@ -41,6 +61,6 @@ def case_properties(case: Case) -> dict:
             "total_weight": float(sum(ref.axle_loads)),
         },
         "bounce_frequency_hz": bounce,
-        "frequency_ratio": bounce / float(fb[0]),
+        "frequency_ratio": frequency_ratio(case.bridge, case.vehicle),
         "resolution": res.to_dict(),
     }

@@ -108,9 +108,9 @@ class CaseResult:
     @property
     def frequency_ratio(self) -> float:
         """Vehicle body-bounce to bridge fundamental frequency ratio (paper Section 5.2). [-]"""
-        from .core.vehicle import bounce_frequency
+        from .properties import frequency_ratio
 
-        return bounce_frequency(self.case.vehicle) / (2 * np.pi) / self.bridge_frequencies[0]
+        return frequency_ratio(self.case.bridge, self.case.vehicle)
 
     def row(self, speed: float, surface: str) -> ResultRow:
         """The result row of one speed [m/s] and surface label."""

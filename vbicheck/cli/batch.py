@@ -172,16 +172,17 @@ def register(app: typer.Typer) -> None:
 
         Exit status 0, or 2 on bad input.
         """
-        from ..batch import MAX_GRID_POINTS, check_workers, parse_values, write_sweep_figures
+        from ..batch import check_workers, parse_values, write_sweep_figures
         from ..batch import sweep as run_sweep
-        from ..case import MAX_AXLE_SPACING, MAX_SPAN, load_case
+        from ..case import load_case
         from ..errors import InputError
+        from ..limits import MAX_AXLE_SPACING, MAX_GRID_POINTS, MAX_SPAN, MAX_SPEED
 
         check_workers(workers)
         if fmt not in ("svg", "png"):
             raise InputError(f"--format: {fmt!r}: use svg or png")
         c = load_case(case, codes_dirs=None)  # the sweep checks no provisions
-        v = parse_values(speeds, "--speeds", unit="m/s", upper=150.0) if speeds else c.speeds
+        v = parse_values(speeds, "--speeds", unit="m/s", upper=MAX_SPEED) if speeds else c.speeds
         L = parse_values(spans, "--spans", unit="m", upper=MAX_SPAN,
                          limit=MAX_GRID_POINTS) if spans else None
         S = parse_values(axle_spacings, "--axle-spacings", unit="m", upper=MAX_AXLE_SPACING,

@@ -1,0 +1,159 @@
+"""Reading and parsing case files into validated :class:`~vbicheck.case.objects.Case` objects.
+
+As pvlib splits its readers, :func:`read_case` reads a path and
+:func:`parse_case` parses text or bytes already in memory;
+:func:`load_case` is the name the rest of vbicheck (and its users) know.
+A case is validated completely before anything is computed: the schema, the
+plausibility of bridge and vehicle, the cost guard and the provision ids.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import tomllib
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from ..core.bridge import Bridge
+from ..core.settings import AnalysisSettings
+from ..core.surface import Roughness, class_coefficient
+from ..errors import CaseFileError, ProvisionError, VbiCheckError
+from ..limits import MAX_FILE_BYTES
+from .guards import check_codes, check_cost, check_plausible
+from .messages import one_line, one_line_error, toml_error
+from .objects import DEFAULT_SPEEDS, Case, CheckSpec, SurfaceCase
+from .schema import CASE_VOCABULARY, CaseModel
+from .vehicle_schema import build_vehicle
+
+
+def validate_document(doc: Any, source: str = "<string>") -> CaseModel:
+    """Validate a parsed TOML document against the case schema."""
+    if not isinstance(doc, dict):
+        raise CaseFileError(source, "a case file is a TOML table")
+    try:
+        return CaseModel.model_validate(doc)
+    except ValidationError as exc:
+        raise CaseFileError(source, one_line_error(exc.errors(), "", CASE_VOCABULARY)) from None
+
+
+def _text_of(data: bytes | str, source: str) -> tuple[str, bytes]:
+    """The TOML text of a case and the bytes it was read from (for its SHA-256)."""
+    if isinstance(data, str):
+        try:
+            raw = data.encode("utf-8")
+        except UnicodeEncodeError as exc:
+            raise CaseFileError(source, f"text with an unpaired surrogate (character "
+                                        f"{exc.start}); save the case as UTF-8") from None
+    else:
+        raw = bytes(data)
+    if len(raw) > MAX_FILE_BYTES:
+        raise CaseFileError(source, f"{len(raw)} bytes: far larger than a case file (at "
+                                    f"most {MAX_FILE_BYTES} bytes); is this the right file?")
+    if not raw.strip():
+        raise CaseFileError(source, "the file is empty; `vbicheck init` writes a template case")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise CaseFileError(source, f"not UTF-8 text (byte {exc.start}: "
+                                    f"0x{raw[exc.start]:02x}); save the case as UTF-8") from None
+    if text.startswith("\ufeff"):
+        text = text[1:]  # a byte-order mark some editors write
+    if "\x00" in text:
+        raise CaseFileError(source, "contains NUL bytes: not a text file; save the case as "
+                                    "UTF-8 text")
+    return text, raw
+
+
+def parse_case(data: bytes | str, source: str = "<string>", *,
+               codes_dirs: Iterable[str | Path] | None = ()) -> Case:
+    """Parse and validate a case from TOML text or bytes.
+
+    ``codes_dirs``: extra provision folders whose ids ``[check].codes`` may
+    name besides the shipped ones; ``None`` skips the id check.
+    """
+    text, raw = _text_of(data, source)
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseFileError(source, toml_error(exc, text)) from None
+    model = validate_document(doc, source)
+    try:
+        case = to_case(model, doc, source, hashlib.sha256(raw).hexdigest())
+        check_plausible(case)
+        check_cost(case)
+        if codes_dirs is not None:
+            check_codes(case, codes_dirs)
+    except (CaseFileError, ProvisionError):
+        raise
+    except VbiCheckError as exc:
+        raise CaseFileError(source, one_line(str(exc))) from None
+    return case
+
+
+def read_case(path: str | Path, *, codes_dirs: Iterable[str | Path] | None = ()) -> Case:
+    """Read and validate a case file (TOML).
+
+    ``codes_dirs``: extra provision folders whose ids ``[check].codes`` may
+    name (pass the same folders as to :func:`vbicheck.workflow.run_case`).
+    """
+    p = Path(path)
+    try:
+        if p.is_dir():
+            raise CaseFileError(str(path), "is a folder, not a case file")
+        size = p.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise CaseFileError(str(path), f"{size} bytes: far larger than a case file (at "
+                                           f"most {MAX_FILE_BYTES} bytes); is this the right "
+                                           "file?")
+        raw = p.read_bytes()
+    except FileNotFoundError:
+        raise CaseFileError(str(path), "no such file") from None
+    except PermissionError:
+        raise CaseFileError(str(path), "cannot be read (permission denied)") from None
+    except OSError as exc:
+        raise CaseFileError(str(path), f"cannot be read ({exc.strerror or exc})") from None
+    return parse_case(raw, str(path), codes_dirs=codes_dirs)
+
+
+#: The name vbicheck has always used for :func:`read_case`.
+load_case = read_case
+
+
+def to_case(model: CaseModel, doc: dict, source: str, sha: str) -> Case:
+    """Core objects of a validated case document."""
+    b = model.bridge
+    bridge = Bridge(span=b.span, mass_per_length=b.mass_per_length,
+                    flexural_rigidity=b.flexural_rigidity,
+                    damping_ratio=tuple(b.damping_ratio) if isinstance(b.damping_ratio, list)
+                    else b.damping_ratio, modes=b.modes)
+    vehicle = build_vehicle(model.vehicle)
+    s = model.surface
+    surfaces: list[SurfaceCase] = []
+    for name in s.classes or []:
+        surfaces.append(SurfaceCase(name, class_coefficient(name, s.class_value, s.waviness)))
+    for sd in s.roughness_coefficients or []:
+        surfaces.append(SurfaceCase(f"Sd={sd:.3g}", float(sd)))
+    labels = [x.label for x in surfaces]
+    if len(set(labels)) != len(labels):
+        dup = next(lab for lab in labels if labels.count(lab) > 1)
+        raise CaseFileError(source, f"surface.roughness_coefficients: two surfaces are both "
+                                    f"labelled {dup!r}; give distinct values")
+    roughness = Roughness(band=(s.band[0], s.band[1]), waviness=s.waviness)
+    a = model.analysis
+    if a.speeds is not None:
+        speeds = tuple(float(v) for v in a.speeds)
+    elif a.speeds_kmh is not None:
+        speeds = tuple(float(v) / 3.6 for v in a.speeds_kmh)
+    else:
+        speeds = DEFAULT_SPEEDS
+    settings = AnalysisSettings(peak_factor=a.peak_factor, axle_roughness=a.axle_roughness,
+                                start=a.start, approach_length=a.approach_length,
+                                time_step=a.time_step, frequency_points=a.frequency_points,
+                                error_estimate=a.error_estimate)
+    check = CheckSpec(codes=tuple(model.check.codes), effect=model.check.effect)
+    return Case(title=model.title, bridge=bridge, vehicle=vehicle, surfaces=tuple(surfaces),
+                roughness=roughness, speeds=speeds, settings=settings, check=check,
+                class_value=s.class_value, source=source, sha256=sha, document=doc)

@@ -1,0 +1,202 @@
+"""The case-file schema (pydantic): one model per TOML table, unknown keys rejected.
+
+The format is the public contract of the interface specification, section 1.
+Every bound here is a type constraint or a validator whose ``ValueError``
+reads ``"FIELD: VALUE: what is allowed"``; :mod:`vbicheck.case.messages`
+turns them into one line.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, field_validator, model_validator
+
+from ..core.surface import known_classes
+from ..limits import (
+    BAND_RANGE,
+    MAX_CODES,
+    MAX_FREQUENCY_POINTS,
+    MAX_MODES,
+    MAX_SPAN,
+    MAX_SPEED,
+    MAX_SPEEDS,
+    MAX_SURFACES,
+    MIN_SPEED,
+)
+from .fields import NonNegativeFloat, PositiveFloat, Ratio, Strict, no_duplicates
+from .messages import Vocabulary, show
+from .vehicle_schema import PAIR_FIELDS, VEHICLE_SCHEMAS, VehicleModel
+
+#: What a value means, added when it is out of range (the usual slip is a percentage).
+HINTS = {
+    "damping_ratio": "a fraction of critical, e.g. 0.02 for 2 %",
+    "cg_position": "a fraction of axle_spacing behind the front axle, e.g. 0.5",
+    "peak_factor": "sigmas added to the deterministic peak, the paper uses 1",
+    "waviness": "the PSD exponent w, usually 2",
+}
+
+
+class BridgeModel(Strict):
+    span: Annotated[float, Field(ge=1.0, le=MAX_SPAN, allow_inf_nan=False)] = Field(
+        description="Span length [m]")
+    mass_per_length: Annotated[float, Field(ge=1.0, le=1e6, allow_inf_nan=False)] = Field(
+        description="Mass per unit length [kg/m]")
+    flexural_rigidity: PositiveFloat = Field(description="EI [N m^2]")
+    damping_ratio: Ratio | Annotated[list[Ratio], Field(min_length=1, max_length=MAX_MODES)] = (
+        Field(0.02, description="Modal damping ratio, one value or one per mode [-]"))
+    modes: Annotated[int, Field(ge=1, le=MAX_MODES)] | None = Field(
+        None, description="Number of bending modes (default from the frequencies in play)")
+
+    @model_validator(mode="after")
+    def _ratios_match_modes(self) -> BridgeModel:
+        if isinstance(self.damping_ratio, list) and self.modes is not None \
+                and len(self.damping_ratio) != self.modes:
+            raise ValueError(f"damping_ratio: {len(self.damping_ratio)} values: give one ratio "
+                             f"per mode (modes = {self.modes}) or a single ratio")
+        return self
+
+
+class SurfaceModel(Strict):
+    classes: Annotated[list[str], Field(max_length=MAX_SURFACES)] | None = Field(
+        None, description="Named classes (paper Table 1, ISO 8608)")
+    roughness_coefficients: Annotated[list[NonNegativeFloat], Field(max_length=MAX_SURFACES)] \
+        | None = Field(None, description="Explicit Sd(Omega0) values [m^3]")
+    class_value: Literal["upper", "mean", "lower"] = "upper"
+    band: Annotated[list[Annotated[float, Field(ge=BAND_RANGE[0], le=BAND_RANGE[1],
+                                                 allow_inf_nan=False)]],
+                    Field(min_length=2, max_length=2)] = Field(
+        [0.06, 18.0], description="[low, high] spatial-frequency band [rad/m]")
+    waviness: Annotated[float, Field(gt=0, lt=10, allow_inf_nan=False)] = 2.0
+
+    @field_validator("classes")
+    @classmethod
+    def _known(cls, v: list[str] | None) -> list[str] | None:
+        if v is None:
+            return v
+        known = known_classes()
+        for i, name in enumerate(v):
+            if name not in known:
+                hint = ""
+                alias = name.strip().lower().replace(" ", "-").replace("_", "-")
+                if alias in known:
+                    hint = f" (did you mean {alias!r}?)"
+                raise ValueError(f"[{i}]: {name!r}: not a surface class{hint}; "
+                                 f"use one of {', '.join(known)}")
+        no_duplicates(v, "class")
+        return v
+
+    @field_validator("roughness_coefficients")
+    @classmethod
+    def _plausible(cls, v: list[float] | None) -> list[float] | None:
+        if v is None:
+            return v
+        for i, sd in enumerate(v):
+            if sd > 1e-2:
+                raise ValueError(f"[{i}]: {show(sd)}: far beyond any road (ISO class H is "
+                                 "below 1e-3 m^3); give Sd(Omega0) in m^3, e.g. 2e-6 for 'good'")
+        no_duplicates(v, "coefficient")
+        return v
+
+    @field_validator("band")
+    @classmethod
+    def _ordered(cls, v: list[float]) -> list[float]:
+        if not v[0] < v[1]:
+            raise ValueError(f"reversed or empty band {show(v)}: give [low, high] with "
+                             "low < high [rad/m], e.g. [0.06, 18.0]")
+        return v
+
+    @model_validator(mode="after")
+    def _one_source(self) -> SurfaceModel:
+        if self.classes is None and self.roughness_coefficients is None:
+            raise ValueError("classes: required key is missing: give classes (e.g. "
+                             "[\"good\"]) or roughness_coefficients")
+        n = len(self.classes or []) + len(self.roughness_coefficients or [])
+        if n == 0:
+            raise ValueError("classes: an empty list: name at least one surface class")
+        if n > MAX_SURFACES:
+            raise ValueError(f"classes: {n} surfaces: at most {MAX_SURFACES} in one case")
+        return self
+
+
+SpeedList = Annotated[list[Annotated[float, Field(gt=0, allow_inf_nan=False)]],
+                      Field(min_length=1, max_length=MAX_SPEEDS)]
+
+
+class AnalysisModel(Strict):
+    speeds: SpeedList | None = Field(None, description="Vehicle speeds [m/s]")
+    speeds_kmh: SpeedList | None = Field(
+        None, description="Vehicle speeds [km/h] (instead of speeds)")
+    peak_factor: Annotated[float, Field(ge=0, le=10, allow_inf_nan=False)] = 1.0
+    axle_roughness: Literal["same-track", "independent"] = "same-track"
+    start: Literal["stationary", "rest"] = "stationary"
+    approach_length: Annotated[float, Field(ge=0, le=10000, allow_inf_nan=False)] = 40.0
+    time_step: Annotated[float, Field(ge=1e-5, le=0.1, allow_inf_nan=False)] | None = None
+    frequency_points: Annotated[int, Field(ge=8, le=MAX_FREQUENCY_POINTS)] | None = None
+    error_estimate: bool = True
+
+    @field_validator("speeds", "speeds_kmh")
+    @classmethod
+    def _distinct(cls, v: list[float] | None) -> list[float] | None:
+        if v is not None:
+            no_duplicates(v, "speed")
+        return v
+
+    @model_validator(mode="after")
+    def _one_speed_list(self) -> AnalysisModel:
+        if self.speeds is not None and self.speeds_kmh is not None:
+            raise ValueError("speeds_kmh: given together with speeds: give speeds (m/s) or "
+                             "speeds_kmh, not both")
+        for key, values, scale in (("speeds", self.speeds, 1.0),
+                                   ("speeds_kmh", self.speeds_kmh, 1 / 3.6)):
+            unit = "m/s" if key == "speeds" else "km/h"
+            for i, v in enumerate(values or []):
+                if v * scale < MIN_SPEED:
+                    raise ValueError(f"{key}[{i}]: {show(v)}: too slow to analyse; at least "
+                                     f"{MIN_SPEED / scale:g} {unit}")
+                if v * scale > MAX_SPEED:
+                    hint = " (is it in km/h? then use speeds_kmh)" if key == "speeds" else ""
+                    raise ValueError(f"{key}[{i}]: {show(v)}: beyond road traffic; at most "
+                                     f"{MAX_SPEED / scale:g} {unit}{hint}")
+        return self
+
+
+class CheckModel(Strict):
+    codes: Annotated[list[str], Field(max_length=MAX_CODES)] = Field(
+        ["aashto-lrfd", "as5100.2", "sia160"],
+        description="Provision ids (`vbicheck codes list`)")
+    effect: Literal["deflection", "moment", "both"] = "deflection"
+
+    @field_validator("codes")
+    @classmethod
+    def _distinct(cls, v: list[str]) -> list[str]:
+        no_duplicates(v, "provision id")
+        return v
+
+
+class CaseModel(Strict):
+    title: Annotated[str, Field(max_length=500)] = ""
+    bridge: BridgeModel
+    vehicle: VehicleModel
+    surface: SurfaceModel
+    analysis: AnalysisModel = AnalysisModel()
+    check: CheckModel = CheckModel()
+
+
+#: What the messages of a case file may name (see :func:`~vbicheck.case.messages.one_line_error`).
+CASE_VOCABULARY = Vocabulary(
+    root=CaseModel, tags=VEHICLE_SCHEMAS, tag_noun="vehicle model", hints=HINTS,
+    upper_hints={"span": "is it in mm?", "axle_spacing": "is it in mm?"},
+    pair_fields=PAIR_FIELDS,
+)
+
+
+def json_schema() -> dict:
+    """JSON Schema of case files (for submitters to validate before submitting)."""
+    schema = CaseModel.model_json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "vbicheck case file"
+    schema["description"] = ("A vbicheck case (TOML): a bridge, a vehicle, the surface "
+                             "classes, the analysis options and the code provisions to "
+                             "check. SI units unless a key's name says otherwise.")
+    return schema
