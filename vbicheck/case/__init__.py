@@ -57,7 +57,7 @@ from .guards import (
 )
 from .loading import load_case, parse_case, read_case, to_case, validate_document
 from .messages import Vocabulary, one_line_error
-from .objects import DEFAULT_SPEEDS, Case, CheckSpec, SurfaceCase
+from .objects import DEFAULT_SPEEDS, Case, CheckSpec, ProjectInfo, SurfaceCase
 from .schema import (
     CASE_VOCABULARY,
     HINTS,
@@ -65,6 +65,7 @@ from .schema import (
     BridgeModel,
     CaseModel,
     CheckModel,
+    ProjectModel,
     SurfaceModel,
     json_schema,
 )
@@ -89,8 +90,8 @@ __all__ = [
     "MAX_SPEEDS", "MAX_SURFACES", "MIN_SPEED", "PAIR_FIELDS", "UNITS",
     "VEHICLE_FREQUENCY_RANGE", "VEHICLE_MODELS", "VEHICLE_SCHEMAS",
     "AnalysisModel", "BridgeModel", "Case", "CaseModel", "CheckModel", "CheckSpec",
-    "CostEstimate", "HalfCarModel", "QuarterCarModel", "SprungMassModel", "SurfaceCase",
-    "SurfaceModel", "VehicleModel", "Vocabulary",
+    "CostEstimate", "HalfCarModel", "ProjectInfo", "ProjectModel", "QuarterCarModel",
+    "SprungMassModel", "SurfaceCase", "SurfaceModel", "VehicleModel", "Vocabulary",
     "build_vehicle", "check_codes", "check_cost", "check_plausible", "estimate_cost",
     "json_schema", "load_case", "one_line_error", "parse_case", "read_case", "step_count",
     "to_case", "validate_document",

@@ -24,7 +24,7 @@ from ..errors import CaseFileError, ProvisionError, VbiCheckError
 from ..limits import MAX_FILE_BYTES
 from .guards import check_codes, check_cost, check_plausible
 from .messages import one_line, one_line_error, toml_error
-from .objects import DEFAULT_SPEEDS, Case, CheckSpec, SurfaceCase
+from .objects import DEFAULT_SPEEDS, Case, CheckSpec, ProjectInfo, SurfaceCase
 from .schema import CASE_VOCABULARY, CaseModel
 from .vehicle_schema import build_vehicle
 
@@ -156,4 +156,5 @@ def to_case(model: CaseModel, doc: dict, source: str, sha: str) -> Case:
     check = CheckSpec(codes=tuple(model.check.codes), effect=model.check.effect)
     return Case(title=model.title, bridge=bridge, vehicle=vehicle, surfaces=tuple(surfaces),
                 roughness=roughness, speeds=speeds, settings=settings, check=check,
-                class_value=s.class_value, source=source, sha256=sha, document=doc)
+                class_value=s.class_value, source=source, sha256=sha, document=doc,
+                project=ProjectInfo(**model.project.model_dump()))

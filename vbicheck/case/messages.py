@@ -12,6 +12,7 @@ provision loader reuses :func:`one_line_error` with a vocabulary of its own.
 
 from __future__ import annotations
 
+import datetime as _dt
 import difflib
 import math
 import re
@@ -58,26 +59,46 @@ class Vocabulary:
     pair_fields: tuple[str, ...] = ()
 
 
+_SHOWN = 60  # characters of a value shown at most
+
+
 def show(value: Any) -> str:
-    """A value as the user typed it (short, one line)."""
+    """A value as the user typed it (short, one line: at most 60 characters, lists cut
+    after a few levels, so a huge or deeply nested value costs nothing to show)."""
+    text = _show(value, 0)
+    text = text.replace("\n", "\\n")
+    return text if len(text) <= _SHOWN else text[: _SHOWN - 3] + "..."
+
+
+def _show(value: Any, depth: int) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
         text = f"{value:g}"
         if float(text) != value and math.isfinite(value):
             text = repr(value)
-    elif isinstance(value, int):
-        text = str(value)
-    elif isinstance(value, str):
-        text = repr(value)
-    elif isinstance(value, list | tuple):
-        text = "[" + ", ".join(show(v) for v in value) + "]"
-    elif isinstance(value, dict):
-        text = "a table"
-    else:
-        text = repr(value)
-    text = text.replace("\n", "\\n")
-    return text if len(text) <= 60 else text[:57] + "..."
+        return text
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, str):
+        return repr(value[: 2 * _SHOWN])
+    if isinstance(value, list | tuple):
+        if depth >= 4:
+            return "[...]"
+        parts: list[str] = []
+        length = 0
+        for v in value:
+            if length > _SHOWN:
+                parts.append("...")
+                break
+            parts.append(_show(v, depth + 1))
+            length += len(parts[-1]) + 2
+        return "[" + ", ".join(parts) + "]"
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, _dt.date | _dt.time):
+        return value.isoformat()
+    return repr(value)[: 2 * _SHOWN]
 
 
 def one_line(text: str) -> str:

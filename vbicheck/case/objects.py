@@ -30,6 +30,27 @@ class CheckSpec:
     effect: str = "deflection"
 
 
+@dataclass(frozen=True)
+class ProjectInfo:
+    """The case's ``[project]`` table: every field free text, empty when not given.
+
+    Attributes
+    ----------
+    date : str
+        ISO date ``YYYY-MM-DD`` (validated), or empty.
+    """
+
+    project: str = ""
+    structure: str = ""
+    client: str = ""
+    document_number: str = ""
+    revision: str = ""
+    prepared_by: str = ""
+    checked_by: str = ""
+    approved_by: str = ""
+    date: str = ""
+
+
 @dataclass(frozen=True, eq=False)
 class Case:
     """A validated case: core objects plus where it came from.
@@ -44,6 +65,8 @@ class Case:
         SHA-256 of the file's bytes.
     document : dict
         The parsed TOML document, as written.
+    project : ProjectInfo
+        The ``[project]`` table (empty fields when absent).
     """
 
     title: str
@@ -58,3 +81,4 @@ class Case:
     source: str
     sha256: str
     document: dict[str, Any]
+    project: ProjectInfo = ProjectInfo()

@@ -8,6 +8,8 @@ turns them into one line.
 
 from __future__ import annotations
 
+import datetime as _dt
+import re
 from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
@@ -164,8 +166,10 @@ class AnalysisModel(Strict):
 class CheckModel(Strict):
     codes: Annotated[list[str], Field(max_length=MAX_CODES)] = Field(
         ["aashto-lrfd", "as5100.2", "sia160"],
-        description="Provision ids (`vbicheck codes list`)")
-    effect: Literal["deflection", "moment", "both"] = "deflection"
+        description="Provision ids (`vbicheck codes list`); an empty list checks nothing")
+    effect: Literal["deflection", "moment", "both", "auto"] = Field(
+        "deflection", description="Which DAF the checks compare (\"auto\": the effect each "
+                                  "provision names)")
 
     @field_validator("codes")
     @classmethod
@@ -174,8 +178,43 @@ class CheckModel(Strict):
         return v
 
 
+ProjectText = Annotated[str, Field(max_length=200)]
+_ISO_DATE = re.compile(r"^\d{4}-\d{2}-\d{2}$")
+
+
+class ProjectModel(Strict):
+    """The optional ``[project]`` table: who and what a report is for (all free text)."""
+
+    project: ProjectText = ""
+    structure: ProjectText = ""
+    client: ProjectText = ""
+    document_number: ProjectText = ""
+    revision: ProjectText = ""
+    prepared_by: ProjectText = ""
+    checked_by: ProjectText = ""
+    approved_by: ProjectText = ""
+    date: str | _dt.date = Field("", description="ISO date YYYY-MM-DD (text or a TOML date)")
+
+    @field_validator("date")
+    @classmethod
+    def _iso_date(cls, v: str | _dt.date) -> str:
+        if isinstance(v, _dt.date):  # a TOML date (strict mode refuses a date-time)
+            return v.isoformat()
+        if v == "":
+            return v
+        try:
+            ok = bool(_ISO_DATE.match(v)) and _dt.date.fromisoformat(v).isoformat() == v
+        except ValueError:
+            ok = False
+        if not ok:
+            raise ValueError(f"{show(v)}: not a date; give an ISO date YYYY-MM-DD, e.g. "
+                             "2024-05-01")
+        return v
+
+
 class CaseModel(Strict):
     title: Annotated[str, Field(max_length=500)] = ""
+    project: ProjectModel = ProjectModel()
     bridge: BridgeModel
     vehicle: VehicleModel
     surface: SurfaceModel
