@@ -50,12 +50,19 @@ EXPECTED = {
     "crawling-speed.toml": "analysis.speeds[0]: 0.001: too slow",
     "damping-in-percent.toml": "bridge.damping_ratio: 2:",
     "damping-list-wrong-length.toml": "bridge.damping_ratio: 3 values",
+    "deeply-nested-array.toml": "not a case file: arrays or tables nested hundreds of levels",
     "ei-in-mn-m2.toml": "bridge.flexural_rigidity: 127500:",
     "empty-speeds.toml": "analysis.speeds: []",
+    "eight-frequency-points.toml": "analysis.frequency_points: 8: must be >= 64 (fewer leave "
+                                   "the error estimate nothing coarser",
     "empty.toml": "empty",
     "inf-body-mass.toml": "vehicle.body_mass: inf:",
     "json-not-toml.toml": "not valid TOML",
     "latin1-title.toml": "not UTF-8",
+    "light-deck-heavy-truck.toml": "bridge.flexural_rigidity: 550000: the static mid-span "
+                                   "deflection under the vehicle is 528 m",
+    "mass-in-tonnes-per-metre.toml": "bridge.mass_per_length: 12: the span weighs 0.48 t and "
+                                     "the vehicle 40 t, a mass ratio of 83.3",
     "missing-bridge.toml": "bridge: required key is missing",
     "missing-vehicle-model.toml": "vehicle.model: required key is missing",
     "misspelt-key.toml": "bridge.flexural_rigidty: unknown key",
@@ -79,6 +86,8 @@ EXPECTED = {
     "speeds-in-kmh.toml": "analysis.speeds[2]: 180:",
     "sprung-mass-missing-stiffness.toml": "vehicle.stiffness: required key is missing",
     "stiffness-in-kn-per-m.toml": "vehicle.suspension_stiffness: [9000, 9000]: gives a vehicle",
+    "step-beyond-stability.toml": "analysis.time_step: 0.02: above 0.00497 s, the largest "
+                                  "step for bridge mode 5",
     "surface-class-twice.toml": "surface.classes[2]: 'good': appears twice",
     "surface-without-classes.toml": "surface.classes: required key is missing",
     "thousands-of-modes.toml": "bridge.modes: 5000:",
@@ -90,6 +99,8 @@ EXPECTED = {
     "toml-unclosed-list.toml": "not valid TOML",
     "too-many-frequency-points.toml": "analysis.frequency_points: 1000000:",
     "too-many-speeds.toml": "analysis.speeds: [5, 5.1",
+    "undamped-stationary.toml": "vehicle.suspension_damping: [0, 0]: a vehicle mode is damped "
+                                "0 % of critical",
     "unknown-code.toml": "check.codes[0]: 'aashto': not a provision id",
     "unknown-surface-class.toml": "surface.classes[1]: 'excellent'",
     "unknown-table.toml": "analyses: unknown key (did you mean 'analysis'?)",

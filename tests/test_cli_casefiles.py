@@ -66,8 +66,8 @@ def test_schema_prints_the_json_schema(tmp_path):
     schema = json.loads(res.stdout)
     assert schema == json.loads(json.dumps(json_schema()))
     assert schema["title"] == "vbicheck case file"
-    assert set(schema["properties"]) == {"title", "bridge", "vehicle", "surface", "analysis",
-                                         "check"}
+    assert set(schema["properties"]) == {"title", "project", "bridge", "vehicle", "surface",
+                                         "analysis", "check"}
     bridge = schema["$defs"]["BridgeModel"]
     assert bridge["additionalProperties"] is False
     assert {"span", "mass_per_length", "flexural_rigidity"} <= set(bridge["required"])

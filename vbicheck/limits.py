@@ -27,6 +27,23 @@ BRIDGE_FREQUENCY_RANGE = (0.05, 500.0)
 VEHICLE_FREQUENCY_RANGE = (0.1, 500.0)
 #: Band limits of a road-roughness PSD [rad/m] (ISO 8608 covers 0.07-17.8 rad/m).
 BAND_RANGE = (1e-4, 200.0)
+#: Largest static mid-span deflection under the vehicle, as a fraction of the span [-].
+#: Road bridges are designed to L/800 (AASHTO LRFD 2.5.2.6.2, vehicular load) or L/300 to
+#: L/1000 elsewhere; the paper's Example 2 deflects L/9800. L/50 is 6 to 20 times beyond
+#: any designed bridge, and beyond it the small-deflection, small-slope beam theory of the
+#: model and its level road under the vehicle no longer hold.
+MAX_DEFLECTION_RATIO = 1.0 / 50.0
+#: Largest ratio of the vehicle's mass to the mass of the whole span [-]. The paper's
+#: Example 2 has 0.083 (40 t on 40 m x 12 t/m); road decks weigh 5 to 20 t per metre and
+#: lane, so even a 40 t truck on a 5 m span stays below 2. Beyond it the "bridge" is
+#: lighter than what it carries (or its mass was typed in t/m).
+MAX_MASS_RATIO = 2.0
+#: Smallest modal damping ratio of the vehicle for a stationary start [-]: below 0.1 % of
+#: critical a vehicle mode's stationary response (1/(2 zeta) >= 500 times static, over a
+#: relative band 2 zeta <= 0.2 % wide) is narrower than any frequency grid resolves and
+#: takes more than 1/(zeta omega), about 100 s of driving, to build up; undamped, it has
+#: no steady state at all.
+MIN_STATIONARY_DAMPING_RATIO = 1e-3
 
 # ---------------------------------------------------------------------------
 # Size of one case
@@ -42,6 +59,12 @@ MAX_SURFACES = 50
 MAX_CODES = 50
 #: Most spatial-frequency points of one case.
 MAX_FREQUENCY_POINTS = 20000
+#: Fewest spatial-frequency points a case may ask for. The error estimate compares with a
+#: companion run on half the points; below 64 (a companion of fewer than eight 4-node
+#: panels over the band) it was seen to report 0.005 for a real DAF error of 0.017
+#: (48 points, the paper's Example 2 at 25 m/s on "good"), and at 8 points the companion
+#: was the same run. The default is at least 96.
+FEWEST_FREQUENCY_POINTS = 64
 #: A case file is a page of text; anything larger is not a case file [bytes].
 MAX_FILE_BYTES = 1_000_000
 #: Largest estimated run time of one case (on a typical 2020s core) [s].

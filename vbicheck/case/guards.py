@@ -16,16 +16,20 @@ import numpy as np
 
 from ..core import bridge as bm
 from ..core import vehicle as vm
+from ..core.amplification import statics
 from ..core.bridge import Bridge
 from ..core.crossing import time_grid
-from ..core.settings import AnalysisSettings, quadrature_size, resolve
+from ..core.settings import FAST_MODE_PHASE, AnalysisSettings, quadrature_size, resolve
 from ..core.surface import Roughness
 from ..core.vehicle import Vehicle
 from ..errors import CaseFileError
 from ..limits import (
     BRIDGE_FREQUENCY_RANGE,
+    MAX_DEFLECTION_RATIO,
     MAX_ESTIMATED_BYTES,
     MAX_ESTIMATED_SECONDS,
+    MAX_MASS_RATIO,
+    MIN_STATIONARY_DAMPING_RATIO,
     VEHICLE_FREQUENCY_RANGE,
 )
 from .messages import one_line, show
@@ -37,11 +41,26 @@ from .objects import Case
 
 
 def check_plausible(case: Case) -> None:
-    """Refuse a bridge or vehicle whose natural frequencies no real one has (a unit slip:
-    EI in MN m^2, a mass in tonnes, a stiffness in kN/m).
+    """Refuse what no real bridge and vehicle are, or what breaks the model's assumptions.
+
+    In turn: natural frequencies no real bridge or vehicle has (a unit slip: EI in
+    MN m^2, a mass in tonnes, a stiffness in kN/m); a static deflection beyond
+    :data:`~vbicheck.limits.MAX_DEFLECTION_RATIO` of the span or a vehicle heavier than
+    :data:`~vbicheck.limits.MAX_MASS_RATIO` times the span (:func:`check_statics`); an
+    undamped vehicle asked to start in its stationary state (:func:`check_damping`);
+    a resolution whose error estimate would compare a run with itself
+    (:func:`check_resolution`).
 
     Raises :class:`CaseFileError` naming the field most likely at fault.
     """
+    check_frequencies(case)
+    check_statics(case)
+    check_damping(case)
+    check_resolution(case)
+
+
+def check_frequencies(case: Case) -> None:
+    """Refuse a bridge or vehicle whose natural frequencies no real one has."""
     with np.errstate(all="ignore"):
         f1 = float(bm.natural_frequencies(case.bridge, 1)[0]) / (2 * np.pi)
     lo, hi = BRIDGE_FREQUENCY_RANGE
@@ -77,6 +96,115 @@ def check_plausible(case: Case) -> None:
     raise CaseFileError(case.source, one_line(
         f"{where}: {shown}{what}, outside {lo:g}..{hi:g} Hz of road vehicles; give masses "
         "in kg, stiffnesses in N/m and the pitch inertia in kg m^2"))
+
+
+def check_statics(case: Case) -> None:
+    """Refuse a static deflection or a vehicle-to-bridge mass ratio far outside bridges.
+
+    * static mid-span deflection under the vehicle's static axle loads at most
+      ``MAX_DEFLECTION_RATIO x span`` (L/50; the reason is stated with the limit in
+      :mod:`vbicheck.limits`): the model is linear, small-deflection beam theory;
+    * vehicle mass (static axle loads / g) at most ``MAX_MASS_RATIO`` (2) times the mass
+      of the span ``mass_per_length x span``.
+    """
+    b, v = case.bridge, case.vehicle
+    with np.errstate(all="ignore"):
+        ref = statics(b, v)
+    limit = MAX_DEFLECTION_RATIO * b.span
+    if not ref.deflection <= limit:  # also for nan
+        raise CaseFileError(case.source, one_line(
+            f"bridge.flexural_rigidity: {show(b.flexural_rigidity)}: the static mid-span "
+            f"deflection under the vehicle is {ref.deflection:.3g} m "
+            f"({100 * ref.deflection / b.span:.3g} % of the span), "
+            f"beyond span/{1 / MAX_DEFLECTION_RATIO:g} = {limit:.3g} m: road bridges deflect "
+            "less than span/300 and the model's small-deflection beam theory ends long "
+            "before; give EI in N m^2 (e.g. 1.275e11 for a 40 m span)"))
+    vehicle_mass = float(sum(ref.axle_loads)) / vm.GRAVITY
+    span_mass = b.mass_per_length * b.span
+    ratio = vehicle_mass / span_mass
+    if not ratio <= MAX_MASS_RATIO:
+        raise CaseFileError(case.source, one_line(
+            f"bridge.mass_per_length: {show(b.mass_per_length)}: the span weighs "
+            f"{span_mass / 1e3:.3g} t and the vehicle {vehicle_mass / 1e3:.3g} t, a mass ratio "
+            f"of {ratio:.3g}, far outside road bridges (at most {MAX_MASS_RATIO:g}; the "
+            "paper's Example 2 has 0.083); give the mass per length in kg/m, not t/m"))
+
+
+def _damper_field(v: Vehicle) -> str:
+    return "vehicle.damping" if v.model == "sprung-mass" else "vehicle.suspension_damping"
+
+
+def vehicle_damping_ratios(v: Vehicle) -> np.ndarray:
+    """Modal damping ratios of the vehicle standing on a rigid road, one per mode. [-]
+
+    From the eigenvalues ``lam`` of the first-order system with the rigid-road
+    damping and stiffness (:func:`~vbicheck.core.vehicle.rigid_road_matrices`):
+    ``zeta = -Re(lam) / |lam|`` (1 for an overdamped mode's real eigenvalues).
+    """
+    if v.n_dof == 0:
+        return np.zeros(0)
+    c, k = vm.rigid_road_matrices(v)
+    n = v.n_dof
+    with np.errstate(all="ignore"):
+        minv = np.linalg.inv(v.mass)
+        a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
+        lam = np.linalg.eigvals(a)
+        zeta = np.abs(np.clip(-lam.real / np.abs(lam), 0.0, 1.0))  # rounding: -1e-16, -0
+    return np.sort(zeta[np.isfinite(zeta)])
+
+
+def check_damping(case: Case) -> None:
+    """Refuse an undamped vehicle asked to start in its stationary random state.
+
+    ``start = "stationary"`` takes the vehicle's steady response on the approach
+    road; a vehicle mode damped less than
+    :data:`~vbicheck.limits.MIN_STATIONARY_DAMPING_RATIO` (0.1 % of critical) has
+    none worth the name (undamped: none at all). The fix is named: the dampers'
+    values, or ``start = "rest"`` (the paper's start from rest on the approach).
+    """
+    v = case.vehicle
+    if case.settings.start != "stationary" or v.n_dof == 0:
+        return
+    zeta = vehicle_damping_ratios(v)
+    if zeta.size and zeta.min() >= MIN_STATIONARY_DAMPING_RATIO:
+        return
+    where = _damper_field(v)
+    value = v.parameters.get(where.split(".")[-1])
+    shown = f"{show(value)}: " if value is not None else ""
+    least = f"{100 * zeta.min():.2g} %" if zeta.size else "0 %"
+    raise CaseFileError(case.source, one_line(
+        f"{where}: {shown}a vehicle mode is damped {least} of critical (at least "
+        f"{100 * MIN_STATIONARY_DAMPING_RATIO:g} % needed): an undamped vehicle has no "
+        "stationary random response for start = \"stationary\"; give the dampers' values "
+        "or set [analysis] start = \"rest\""))
+
+
+def check_resolution(case: Case) -> None:
+    """Refuse a time step at which the error estimate's companion run is no coarser.
+
+    The companion (:meth:`~vbicheck.core.settings.Resolution.coarsened`) takes 1.5 times
+    the step but never more than the highest mode's limit ``0.95 pi / omega_N``; a step
+    at or above that limit gives the same run and an error estimate of zero. A given
+    ``time_step`` may therefore be at most the largest the default would choose,
+    ``FAST_MODE_PHASE / omega_N`` (:data:`~vbicheck.core.settings.FAST_MODE_PHASE`), which
+    leaves the companion at least 1.19 times coarser. (Frequency points below
+    :data:`~vbicheck.limits.FEWEST_FREQUENCY_POINTS` are refused by the schema.)
+    """
+    dt = case.settings.time_step
+    if dt is None:
+        return
+    with np.errstate(all="ignore"):
+        res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds),
+                      case.settings)
+        w_fast = float(bm.natural_frequencies(case.bridge, res.modes)[-1])
+    cap = FAST_MODE_PHASE / w_fast
+    if dt <= cap * (1 + 1e-12):
+        return
+    raise CaseFileError(case.source, one_line(
+        f"analysis.time_step: {show(dt)}: above {cap:.3g} s, the largest step for bridge mode "
+        f"{res.modes} ({w_fast / (2 * np.pi):.3g} Hz): beyond it the frozen-matrix steps "
+        "lose that mode's phase and the error estimate's coarser run would be the same "
+        f"run; use at most {cap:.3g} s or leave time_step out"))
 
 
 # ---------------------------------------------------------------------------

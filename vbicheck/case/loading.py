@@ -22,6 +22,7 @@ from ..core.settings import AnalysisSettings
 from ..core.surface import Roughness, class_coefficient
 from ..errors import CaseFileError, ProvisionError, VbiCheckError
 from ..limits import MAX_FILE_BYTES
+from ..safeio import UnreadableFileError, read_capped
 from .guards import check_codes, check_cost, check_plausible
 from .messages import one_line, one_line_error, toml_error
 from .objects import DEFAULT_SPEEDS, Case, CheckSpec, ProjectInfo, SurfaceCase
@@ -57,8 +58,8 @@ def _text_of(data: bytes | str, source: str) -> tuple[str, bytes]:
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise CaseFileError(source, f"not UTF-8 text (byte {exc.start}: "
-                                    f"0x{raw[exc.start]:02x}); save the case as UTF-8") from None
+        raise CaseFileError(source, f"not UTF-8 text (byte {exc.start} is not UTF-8); save "
+                                    "the case as UTF-8") from None
     if text.startswith("\ufeff"):
         text = text[1:]  # a byte-order mark some editors write
     if "\x00" in text:
@@ -78,7 +79,10 @@ def parse_case(data: bytes | str, source: str = "<string>", *,
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise CaseFileError(source, toml_error(exc, text)) from None
+        raise CaseFileError(source, toml_error(exc)) from None
+    except RecursionError:  # tomllib parses nested arrays and inline tables recursively
+        raise CaseFileError(source, "not a case file: arrays or tables nested hundreds of "
+                                    "levels deep (a case nests three at most)") from None
     model = validate_document(doc, source)
     try:
         case = to_case(model, doc, source, hashlib.sha256(raw).hexdigest())
@@ -96,25 +100,18 @@ def parse_case(data: bytes | str, source: str = "<string>", *,
 def read_case(path: str | Path, *, codes_dirs: Iterable[str | Path] | None = ()) -> Case:
     """Read and validate a case file (TOML).
 
+    Only a regular file is read (a FIFO, device or folder is refused with one
+    line before it is opened), and never more than
+    :data:`~vbicheck.limits.MAX_FILE_BYTES` + 1 bytes
+    (:func:`~vbicheck.safeio.read_capped`).
+
     ``codes_dirs``: extra provision folders whose ids ``[check].codes`` may
     name (pass the same folders as to :func:`vbicheck.workflow.run_case`).
     """
-    p = Path(path)
     try:
-        if p.is_dir():
-            raise CaseFileError(str(path), "is a folder, not a case file")
-        size = p.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise CaseFileError(str(path), f"{size} bytes: far larger than a case file (at "
-                                           f"most {MAX_FILE_BYTES} bytes); is this the right "
-                                           "file?")
-        raw = p.read_bytes()
-    except FileNotFoundError:
-        raise CaseFileError(str(path), "no such file") from None
-    except PermissionError:
-        raise CaseFileError(str(path), "cannot be read (permission denied)") from None
-    except OSError as exc:
-        raise CaseFileError(str(path), f"cannot be read ({exc.strerror or exc})") from None
+        raw = read_capped(path, MAX_FILE_BYTES, "case file")
+    except UnreadableFileError as exc:
+        raise CaseFileError(exc.path, exc.detail) from None
     return parse_case(raw, str(path), codes_dirs=codes_dirs)
 
 

@@ -330,17 +330,32 @@ def one_line_error(errors: list[dict], source: str = "",
     return f"{source}: {text}" if source else text
 
 
-def toml_error(exc: tomllib.TOMLDecodeError, text: str) -> str:
-    """One line for a TOML syntax error, quoting the offending line (at most 50 characters)."""
-    msg = str(exc)
-    m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
-    if m:
-        lines = text.splitlines()
-        n = int(m.group(1))
-        if 1 <= n <= len(lines):
-            shown = lines[n - 1].strip()
-            if len(shown) > 50:
-                shown = shown[:47] + "..."
-            if shown:
-                msg += f": {shown!r}"
-    return one_line(f"not valid TOML: {msg}")
+#: tomllib messages that quote the file (a key, a character), with what is said instead:
+#: nothing of a file that is not TOML is ever repeated (it may be a secret behind a symlink).
+_TOML_QUOTING = (
+    (re.compile(r"^Cannot declare .* twice$"), "a key or table is declared twice"),
+    (re.compile(r"^Cannot mutate immutable namespace .*$"),
+     "a table given inline cannot be extended"),
+    (re.compile(r"^Cannot redefine namespace .*$"), "a table is defined twice"),
+    (re.compile(r"^Duplicate inline table key .*$"), "a key appears twice in an inline table"),
+    (re.compile(r"^Found invalid character .*$"), "an invalid character"),
+    (re.compile(r"^Illegal character .*$"), "an illegal character"),
+)
+_TOML_AT = re.compile(r"^(.*?)\s*(\(at (?:line \d+, column \d+|end of document)\))?$", re.S)
+
+
+def toml_error(exc: tomllib.TOMLDecodeError, text: str = "") -> str:
+    """One line for a TOML syntax error: what is wrong and where (line, column).
+
+    Nothing of the file is quoted: a file that is not TOML may be anything a symlink
+    points to (``/etc/passwd``, a key file), so the parser's words that would repeat a
+    key or a character are replaced by a description. ``text`` is not used (kept for
+    callers of the former signature).
+    """
+    m = _TOML_AT.match(one_line(str(exc)))
+    head, where = (m.group(1), m.group(2)) if m else (str(exc), None)
+    for pattern, said in _TOML_QUOTING:
+        if pattern.match(head):
+            head = said
+            break
+    return one_line(f"not valid TOML: {head}" + (f" {where}" if where else ""))

@@ -17,6 +17,7 @@ from pydantic import Field, field_validator, model_validator
 from ..core.surface import known_classes
 from ..limits import (
     BAND_RANGE,
+    FEWEST_FREQUENCY_POINTS,
     MAX_CODES,
     MAX_FREQUENCY_POINTS,
     MAX_MODES,
@@ -36,6 +37,8 @@ HINTS = {
     "cg_position": "a fraction of axle_spacing behind the front axle, e.g. 0.5",
     "peak_factor": "sigmas added to the deterministic peak, the paper uses 1",
     "waviness": "the PSD exponent w, usually 2",
+    "frequency_points": "fewer leave the error estimate nothing coarser to compare with; "
+                        "leave it out for the default",
 }
 
 
@@ -134,7 +137,8 @@ class AnalysisModel(Strict):
     start: Literal["stationary", "rest"] = "stationary"
     approach_length: Annotated[float, Field(ge=0, le=10000, allow_inf_nan=False)] = 40.0
     time_step: Annotated[float, Field(ge=1e-5, le=0.1, allow_inf_nan=False)] | None = None
-    frequency_points: Annotated[int, Field(ge=8, le=MAX_FREQUENCY_POINTS)] | None = None
+    frequency_points: Annotated[int, Field(ge=FEWEST_FREQUENCY_POINTS,
+                                           le=MAX_FREQUENCY_POINTS)] | None = None
     error_estimate: bool = True
 
     @field_validator("speeds", "speeds_kmh")

@@ -7,6 +7,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import InputError
+from ..limits import FEWEST_FREQUENCY_POINTS, MAX_FREQUENCY_POINTS
 from . import bridge as bm
 from . import vehicle as vm
 from .bridge import Bridge
@@ -67,9 +68,10 @@ class AnalysisSettings:
             np.isfinite(self.time_step) and 1e-6 <= self.time_step <= 0.1
         ):
             raise InputError(f"analysis.time_step: {self.time_step!r} must be in [1e-6, 0.1] s")
-        if self.frequency_points is not None and not (8 <= self.frequency_points <= 20000):
+        lo, hi = FEWEST_FREQUENCY_POINTS, MAX_FREQUENCY_POINTS
+        if self.frequency_points is not None and not (lo <= self.frequency_points <= hi):
             raise InputError(
-                f"analysis.frequency_points: {self.frequency_points!r} must be in [8, 20000]"
+                f"analysis.frequency_points: {self.frequency_points!r} must be in [{lo}, {hi}]"
             )
 
 
