@@ -90,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
         _diff(base, new, path.name, args.rtol, args.numbers_only, out)
         print(f"{'ok  ' if not out else 'DIFF'} {path.relative_to(ROOT)}"
               + (f" ({len(out)} differences)" if out else ""))
-        for line in out[:40]:
+        for line in out[:8]:
             print("     " + line)
         failures += bool(out)
     return 1 if failures else 0
