@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import __version__
-from .core.amplification import Amplification, Statics
+from .core.amplification import Amplification, EffectResult, Statics
 from .core.crossing import Crossing
 from .core.settings import Resolution
 
@@ -31,7 +31,10 @@ class ResultRow(Amplification):
     The fields of :class:`~vbicheck.core.amplification.Amplification` (DAFs,
     DLCs, maxima, lift-off), plus: speed [m/s]; surface (label);
     roughness_coefficient Sd(Omega0) [m^3]; error: estimated numerical error
-    (absolute) of daf, daf_moment and dlc.
+    (absolute) of daf, daf_moment and dlc. ``effects`` maps every effect name
+    (``deflection:span-1``, ``moment:support-2``, ...) to its
+    :class:`~vbicheck.core.amplification.EffectResult` (daf, static,
+    max_deterministic, max_rms and the error estimate of its daf).
     """
 
     speed: float
@@ -65,10 +68,20 @@ class ResultRow(Amplification):
             "roughness_coefficient": self.roughness_coefficient,
         }
         for f in fields(Amplification):
+            if f.name == "effects":
+                continue
             v = getattr(self, f.name)
             d[f.name] = list(v) if isinstance(v, tuple) else v
         d["error"] = self.error
+        d["effects"] = {name: e.to_dict() for name, e in self.effects.items()}
         return d
+
+    def effect(self, name: str) -> EffectResult:
+        """The result of effect ``name``."""
+        try:
+            return self.effects[name]
+        except KeyError:
+            raise KeyError(f"no effect {name!r}; effects are {', '.join(self.effects)}") from None
 
 
 @dataclass(frozen=True, eq=False)
@@ -81,6 +94,7 @@ class CaseResult:
     bridge_frequencies: bridge natural frequencies [Hz]
     vehicle_frequencies: vehicle natural frequencies on a rigid road [Hz]
     statics: static axle loads [N], max static mid-span deflection [m] and moment [N m]
+        of span 1, and the static reference of every effect
     resolution: numerical settings used; coarse_resolution: those of the error estimate
     rows: one per speed x surface (speed-major order)
     crossings: the histories per speed (random part per unit Sd)
@@ -106,6 +120,21 @@ class CaseResult:
     codes_dirs: tuple[Path, ...] = ()
 
     @property
+    def spans(self) -> tuple[float, ...]:
+        """Span lengths, left to right. [m]"""
+        return tuple(self.case.bridge.spans)
+
+    @property
+    def supports(self) -> tuple[float, ...]:
+        """Support positions from the left end. [m]"""
+        return tuple(float(x) for x in self.case.bridge.supports)
+
+    @property
+    def effect_statics(self) -> dict[str, float]:
+        """Effect name -> static reference value (m, N m or N)."""
+        return dict(self.statics.effects)
+
+    @property
     def frequency_ratio(self) -> float:
         """Vehicle body-bounce to bridge fundamental frequency ratio (paper Section 5.2). [-]"""
         from .core.vehicle import bounce_frequency
@@ -128,9 +157,14 @@ class CaseResult:
             "title": c.title,
             "bridge": {
                 "span": c.bridge.span,
+                "spans": list(self.spans),
+                "supports": list(self.supports),
                 "frequencies_hz": list(self.bridge_frequencies),
                 "static_midspan_deflection": self.statics.deflection,
                 "static_midspan_moment": self.statics.moment,
+                "effects": self.effect_statics,
+                "effect_units": dict(self.statics.units),
+                "sections": list(c.settings.sections),
             },
             "vehicle": {
                 "model": c.vehicle.model,
@@ -158,7 +192,8 @@ class CaseResult:
         }
 
     def summary_frame(self) -> pd.DataFrame:
-        """One row per speed x surface: DAFs, DLCs, maxima, error estimates (SI units)."""
+        """One row per speed x surface: DAFs, DLCs, maxima, error estimates (SI units),
+        then one ``daf <effect>`` column per load effect."""
         import pandas as pd
 
         records = []
@@ -184,6 +219,8 @@ class CaseResult:
             rec["lift_off"] = r.lift_off
             rec["error_daf"] = r.error.get("daf")
             rec["error_daf_moment"] = r.error.get("daf_moment")
+            for name, e in r.effects.items():
+                rec[f"daf {name}"] = e.daf
             records.append(rec)
         return pd.DataFrame.from_records(records)
 
@@ -197,18 +234,21 @@ class CaseResult:
         sd = 0.0
         if surface is not None:
             sd = next(s.coefficient for s in self.case.surfaces if s.label == surface)
-        sig = np.sqrt(np.clip(cr.variance, 0, None) * sd)
         data: dict[str, Any] = {
             "time": cr.time,
             "front_position": cr.front,
             "deflection": cr.deflection,
-            "rms_deflection": sig[0],
+            "rms_deflection": cr.sigma("deflection:span-1", sd),
             "moment": cr.moment,
-            "rms_moment": sig[1],
+            "rms_moment": cr.sigma("moment:span-1", sd),
         }
         for j in range(cr.n_axles):
-            data[f"axle_force_{j + 1}"] = cr.axle_forces[j]
-            data[f"rms_axle_force_{j + 1}"] = sig[2 + j]
+            name = f"force:axle-{j + 1}"
+            data[f"axle_force_{j + 1}"] = cr.history(name)
+            data[f"rms_axle_force_{j + 1}"] = cr.sigma(name, sd)
         data["body_acceleration"] = cr.body_acceleration
-        data["rms_body_acceleration"] = sig[-1]
+        data["rms_body_acceleration"] = cr.sigma("acceleration:body", sd)
+        for name in self.statics.effects:
+            data[name] = cr.history(name)
+            data[f"rms {name}"] = cr.sigma(name, sd)
         return pd.DataFrame(data)

@@ -8,21 +8,27 @@ from collections.abc import Callable
 import numpy as np
 
 from .case import Case
-from .core.crossing import analyse_crossing
-from .core.montecarlo import ensemble
-from .core.settings import resolve
+from .core.montecarlo import model_ensemble
 
 #: agreement band, in standard errors of the ensemble sigma
 STANDARD_ERRORS = 3.0
 
 
-def output_names(n_axles: int) -> list[str]:
-    """Names of the output rows of a crossing."""
-    return (
-        ["mid-span deflection", "mid-span moment"]
-        + [f"axle {j + 1} force" for j in range(n_axles)]
-        + ["body acceleration"]
-    )
+def describe(name: str, n_spans: int = 1) -> str:
+    """Readable label of an output name: ``deflection:span-1`` -> "mid-span deflection"
+    (on a simple span; "mid-span deflection, span 2" on a continuous one),
+    ``force:axle-1`` -> "axle 1 force", ``moment:support-2`` -> "moment at support 2"."""
+    kind, _, place = name.partition(":")
+    if kind == "force":
+        return f"axle {place.split('-')[1]} force"
+    if kind == "acceleration":
+        return "body acceleration"
+    if place.startswith("span-"):
+        label = f"mid-span {kind}"
+        return label if n_spans == 1 else f"{label}, span {place[5:]}"
+    if place.startswith("support-"):
+        return f"{kind} at support {place[8:]}"
+    return f"{kind} at {place}"
 
 
 def compare_with_ensemble(
@@ -34,44 +40,39 @@ def compare_with_ensemble(
     fractions=(0.25, 0.5, 0.75, 1.0),
     progress: Callable[[int, int], None] | None = None,
 ) -> dict:
-    """Spectral and ensemble sigma of every output at front-axle positions ``fractions * span``.
+    """Spectral and ensemble sigma of every output at front-axle positions
+    ``fractions * length`` (the bridge's total length).
 
-    Returns a JSON-ready dict with one point per output and position; sigma is
-    scaled to the case's roughest surface (the ratio does not depend on it).
+    Returns a JSON-ready dict with one point per output and position (``output`` its
+    name, ``quantity`` a readable label); sigma is scaled to the case's roughest
+    surface (the ratio does not depend on it).
     """
+    from .workflow import case_model
+
+    model = case_model(case)
     v = float(speed if speed is not None else max(case.speeds))
-    res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray([v]), case.settings)
+    res = model.resolve([v])
     t0 = time.perf_counter()
-    cr = analyse_crossing(case.bridge, case.vehicle, case.roughness, v, case.settings, res)
+    cr = model.crossing(v, res)
     t1 = time.perf_counter()
-    positions = np.asarray(fractions, dtype=float) * case.bridge.span
-    mc = ensemble(
-        case.bridge,
-        case.vehicle,
-        case.roughness,
-        v,
-        case.settings,
-        res,
-        positions,
-        n_samples,
-        seed,
-        progress=progress,
-    )
+    positions = np.asarray(fractions, dtype=float) * case.bridge.length
+    mc = model_ensemble(model, v, res, positions, n_samples, seed, progress=progress)
     t2 = time.perf_counter()
     sd = max((s.coefficient for s in case.surfaces), default=0.0) or 2e-6
     band = STANDARD_ERRORS * mc.relative_standard_error
-    names = output_names(case.vehicle.n_axles)
+    n_spans = case.bridge.n_spans
     points = []
     for k, x in enumerate(mc.positions):
-        for row, name in enumerate(names):
-            spectral = float(np.sqrt(max(np.interp(x, cr.front, cr.variance[row]), 0.0) * sd))
-            ens = float(mc.sigma[row, k] * np.sqrt(sd))
+        for name in cr.outputs:
+            spectral = float(np.sqrt(max(np.interp(x, cr.front, cr.variance_of(name)), 0.0) * sd))
+            ens = float(mc.sigma_of(name)[k] * np.sqrt(sd))
             if spectral == 0.0:
                 continue
             ratio = ens / spectral
             points.append(
                 {
-                    "quantity": name,
+                    "output": name,
+                    "quantity": describe(name, n_spans),
                     "position": float(x),
                     "spectral": spectral,
                     "ensemble": ens,

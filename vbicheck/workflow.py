@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -9,46 +10,40 @@ from pathlib import Path
 import numpy as np
 
 from .case import Case
-from .core import bridge as bm
 from .core import vehicle as vm
-from .core.amplification import amplification, statics
-from .core.crossing import Crossing, analyse_crossing
-from .core.settings import resolve
+from .core.amplification import Amplification, amplification
+from .core.crossing import Crossing
+from .core.model import Model
 from .results import CaseResult, ResultRow
 
 TWO_PI = 2.0 * np.pi
 Progress = Callable[[str, int, int], None]
 
 
+def case_model(case: Case) -> Model:
+    """The frozen :class:`~vbicheck.core.model.Model` of a case (bridge, vehicle,
+    roughness spectrum shape and analysis settings)."""
+    return Model(case.bridge, case.vehicle, case.roughness, case.settings)
+
+
 def analyse(
     case: Case, *, progress: Progress | None = None, resolution=None
 ) -> tuple[dict[float, Crossing], dict[float, Crossing] | None]:
     """Crossings at every speed of the case (and the coarse companion runs, if asked)."""
-    res = resolution or resolve(
-        case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings
-    )
+    model = case_model(case)
+    res = resolution or model.resolve(case.speeds)
     need_random = any(s.coefficient > 0 for s in case.surfaces)
     base: dict[float, Crossing] = {}
     coarse: dict[float, Crossing] | None = {} if case.settings.error_estimate else None
     total = len(case.speeds) * (2 if coarse is not None else 1)
     done = 0
     for v in case.speeds:
-        base[v] = analyse_crossing(
-            case.bridge, case.vehicle, case.roughness, v, case.settings, res, random=need_random
-        )
+        base[v] = model.crossing(v, res, random=need_random)
         done += 1
         if progress:
             progress("analysis", done, total)
         if coarse is not None:
-            coarse[v] = analyse_crossing(
-                case.bridge,
-                case.vehicle,
-                case.roughness,
-                v,
-                case.settings,
-                res.coarsened(),
-                random=need_random,
-            )
+            coarse[v] = model.crossing(v, res.coarsened(), random=need_random)
             done += 1
             if progress:
                 progress("analysis", done, total)
@@ -60,10 +55,11 @@ def run_case(
 ) -> CaseResult:
     """Analyse every speed x surface of ``case`` and check it against the case's provisions."""
     t0 = time.perf_counter()
-    res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings)
+    model = case_model(case)
+    res = model.resolve(case.speeds)
     base, coarse = analyse(case, progress=progress, resolution=res)
     t1 = time.perf_counter()
-    ref = statics(case.bridge, case.vehicle)
+    ref = model.statics()
     rows: list[ResultRow] = []
     warnings: list[str] = []
     kappa = case.settings.peak_factor
@@ -78,6 +74,7 @@ def run_case(
                     "daf_moment": abs(a.daf_moment - b.daf_moment),
                     "dlc": [abs(x - y) for x, y in zip(a.dlc, b.dlc, strict=True)],
                 }
+                a = _with_errors(a, b)
             rows.append(
                 ResultRow.from_amplification(
                     a, speed=v, surface=s.label, roughness_coefficient=s.coefficient, error=err
@@ -89,7 +86,7 @@ def run_case(
                     f"{kappa:g} sigma drops to {min(a.min_contact_force) / 1e3:.1f} kN; a wheel "
                     "would leave the surface and the linear model no longer holds"
                 )
-    f_bridge = tuple(float(w / TWO_PI) for w in bm.natural_frequencies(case.bridge, res.modes))
+    f_bridge = tuple(float(w / TWO_PI) for w in case.bridge.frequencies(res.modes))
     f_vehicle = tuple(float(w / TWO_PI) for w in vm.natural_frequencies(case.vehicle))
     from .compare import overall_verdict, run_checks
 
@@ -118,3 +115,12 @@ def run_case(
         timings={"analysis": t1 - t0, "checks": t2 - t1},
         codes_dirs=tuple(Path(d) for d in codes_dirs),
     )
+
+
+def _with_errors(a: Amplification, coarse: Amplification) -> Amplification:
+    """``a`` with each effect's DAF error estimated from the coarse companion run."""
+    effects = {
+        name: dataclasses.replace(e, error=abs(e.daf - coarse.effects[name].daf))
+        for name, e in a.effects.items()
+    }
+    return dataclasses.replace(a, effects=effects)

@@ -1,10 +1,14 @@
-"""DAF and DLC as the paper defines them (Eqs. 25-26), for any class and peak factor.
+"""DAF and DLC as the paper defines them (Eqs. 25-26), for every load effect, class and peak factor.
 
-``DAF = max_t (|deterministic mid-span deflection| + kappa * sigma) / delta_st``
-with ``delta_st`` the maximum static mid-span deflection under the static axle
-loads (Eq. 24 superposed, maximised over position); the same with the
-mid-span moment for ``daf_moment``. ``DLC_j = max_t (P_j + kappa * sigma_Pj) / P_st,j``
-over the time axle j is on the span. ``sigma`` scales with ``sqrt(Sd)``, so a
+For each effect ``e`` (deflection, moment, shear or reaction at a section, see
+:mod:`.bridge.effects`):
+``DAF_e = max_t (|deterministic_e| + kappa * sigma_e) / static_e`` with ``static_e``
+the maximum over vehicle positions of the same effect, in its design sense (a
+hogging moment as hogging), under the static axle loads, from the exact influence
+line. ``daf`` and ``daf_moment`` are those of ``deflection:span-1`` and
+``moment:span-1`` (the paper's mid-span deflection and moment on a simple span).
+``DLC_j = max_t (P_j + kappa * sigma_Pj) / P_st,j`` over the time axle j is on the
+bridge. ``sigma`` scales with ``sqrt(Sd)``, so a
 :class:`~vbicheck.core.crossing.Crossing` computed once per speed serves every
 class and peak factor.
 
@@ -14,38 +18,59 @@ sample and its neighbours.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import bridge as bm
 from . import vehicle as vm
-from .bridge import Bridge
+from .bridge import static_effect
+from .coupled import BODY_ACCELERATION, axle_force_name
 from .crossing import Crossing
-from .vehicle import Vehicle
+from .model import Model
+
+DEFLECTION, MOMENT = "deflection:span-1", "moment:span-1"
 
 
 @dataclass(frozen=True)
 class Statics:
     """Static reference values of a bridge and vehicle.
 
-    Attributes: axle_loads [N], deflection (max static mid-span) [m],
-    moment (max static mid-span) [N m].
+    Attributes
+    ----------
+    axle_loads : tuple of float
+        Static axle loads, front first. [N]
+    deflection, moment : float
+        Maximum static mid-span deflection [m] and sagging moment [N m] of span 1.
+    effects : dict
+        Effect name -> maximum static value in its design sense (m, N m or N).
+    units : dict
+        Effect name -> SI unit.
     """
 
     axle_loads: tuple[float, ...]
     deflection: float
     moment: float
+    effects: dict[str, float] = field(default_factory=dict)
+    units: dict[str, str] = field(default_factory=dict)
 
 
-def statics(bridge: Bridge, vehicle: Vehicle) -> Statics:
-    """Static axle loads and the maximum static mid-span deflection and moment."""
-    loads = vm.static_axle_loads(vehicle)
-    offsets = vehicle.axle_offsets
+def statics(model, vehicle=None) -> Statics:
+    """Static axle loads and the static reference of every effect of ``model``.
+
+    ``statics(bridge, vehicle)`` is accepted for the default effects of a bridge.
+    """
+    if vehicle is not None:
+        model = Model(model, vehicle)
+    loads = vm.static_axle_loads(model.vehicle)
+    offsets = model.vehicle.axle_offsets
+    values = {e.name: static_effect(model.bridge, e, loads, offsets) for e in model.effects}
     return Statics(
         axle_loads=tuple(float(p) for p in loads),
-        deflection=bm.static_midspan_deflection(bridge, loads, offsets),
-        moment=bm.static_midspan_moment(bridge, loads, offsets),
+        deflection=values[DEFLECTION],
+        moment=values[MOMENT],
+        effects=values,
+        units={e.name: e.unit for e in model.effects},
     )
 
 
@@ -65,19 +90,56 @@ def peak(values: np.ndarray, mask: np.ndarray | None = None) -> tuple[float, int
 
 
 @dataclass(frozen=True)
+class EffectResult:
+    """Amplification of one load effect.
+
+    Attributes
+    ----------
+    daf : float
+        ``max_t (|deterministic| + kappa sigma) / static``. [-]
+    static : float
+        Static reference (maximum over positions, in the effect's sense). [m, N m or N]
+    max_deterministic : float
+        Maximum of the deterministic magnitude. [same unit]
+    max_rms : float
+        Maximum RMS (sigma) of the random part. [same unit]
+    error : float or None
+        Estimated numerical error (absolute) of ``daf``, when estimated. [-]
+    """
+
+    daf: float
+    static: float
+    max_deterministic: float
+    max_rms: float
+    error: float | None = None
+
+    def to_dict(self) -> dict:
+        d = {
+            "daf": self.daf,
+            "static": self.static,
+            "max_deterministic": self.max_deterministic,
+            "max_rms": self.max_rms,
+        }
+        if self.error is not None:
+            d["error"] = self.error
+        return d
+
+
+@dataclass(frozen=True)
 class Amplification:
     """DAF, DLC and maxima of one crossing for one roughness coefficient.
 
     Attributes
     ----------
-    daf, daf_moment: deflection and moment DAF [-]
+    daf, daf_moment: DAF of ``deflection:span-1`` and ``moment:span-1`` [-]
     dlc: one per axle, front first [-]
-    max_deterministic_deflection [m], max_deterministic_moment [N m]
-    max_rms_deflection [m], max_rms_moment [N m], max_rms_axle_force per axle [N]
+    max_deterministic_deflection [m], max_deterministic_moment [N m] (span 1)
+    max_rms_deflection [m], max_rms_moment [N m] (span 1), max_rms_axle_force per axle [N]
     max_rms_body_acceleration [m/s^2]
     position_of_max_rms_deflection: front-axle position at the max RMS deflection [m]
-    min_contact_force: smallest ``P_j - kappa sigma_j`` on the span, per axle [N]
+    min_contact_force: smallest ``P_j - kappa sigma_j`` on the bridge, per axle [N]
     lift_off: True when any axle's ``P_j - kappa sigma_j`` drops below zero
+    effects: effect name -> :class:`EffectResult`, every effect of the model
     """
 
     daf: float
@@ -92,36 +154,49 @@ class Amplification:
     position_of_max_rms_deflection: float
     min_contact_force: tuple[float, ...]
     lift_off: bool
+    effects: Mapping[str, EffectResult] = field(default_factory=dict)
 
 
 def amplification(
     crossing: Crossing, ref: Statics, coefficient: float, peak_factor: float
 ) -> Amplification:
     """Amplification of ``crossing`` for roughness coefficient ``Sd(Omega0)`` [m^3]."""
-    sig = np.sqrt(np.clip(crossing.variance, 0.0, None) * coefficient)
-    det = crossing.deterministic
     kappa = peak_factor
-    daf = peak(np.abs(det[0]) + kappa * sig[0])[0] / ref.deflection
-    daf_m = peak(np.abs(det[1]) + kappa * sig[1])[0] / ref.moment
-    na = crossing.n_axles
+    effects: dict[str, EffectResult] = {}
+    k_d = 0
+    for name, static in ref.effects.items():
+        det = np.abs(crossing.history(name))
+        sig = crossing.sigma(name, coefficient)
+        rms, k = peak(sig)
+        if name == DEFLECTION:
+            k_d = k
+        effects[name] = EffectResult(
+            daf=float(peak(det + kappa * sig)[0] / static),
+            static=float(static),
+            max_deterministic=peak(det)[0],
+            max_rms=rms,
+        )
     dlc, rms_p, min_p = [], [], []
-    for j in range(na):
+    for j in range(crossing.n_axles):
         on = crossing.on_span[j]
-        dlc.append(peak(det[2 + j] + kappa * sig[2 + j], on)[0] / ref.axle_loads[j])
-        rms_p.append(peak(sig[2 + j], on)[0])
-        min_p.append(-peak(-(det[2 + j] - kappa * sig[2 + j]), on)[0])
-    rms_d, k_d = peak(sig[0])
+        name = axle_force_name(j)
+        det, sig = crossing.history(name), crossing.sigma(name, coefficient)
+        dlc.append(peak(det + kappa * sig, on)[0] / ref.axle_loads[j])
+        rms_p.append(peak(sig, on)[0])
+        min_p.append(-peak(-(det - kappa * sig), on)[0])
+    d, m = effects[DEFLECTION], effects[MOMENT]
     return Amplification(
-        daf=float(daf),
-        daf_moment=float(daf_m),
-        dlc=tuple(float(d) for d in dlc),
-        max_deterministic_deflection=peak(np.abs(det[0]))[0],
-        max_deterministic_moment=peak(np.abs(det[1]))[0],
-        max_rms_deflection=rms_d,
-        max_rms_moment=peak(sig[1])[0],
+        daf=d.daf,
+        daf_moment=m.daf,
+        dlc=tuple(float(x) for x in dlc),
+        max_deterministic_deflection=d.max_deterministic,
+        max_deterministic_moment=m.max_deterministic,
+        max_rms_deflection=d.max_rms,
+        max_rms_moment=m.max_rms,
         max_rms_axle_force=tuple(rms_p),
-        max_rms_body_acceleration=peak(sig[-1])[0],
+        max_rms_body_acceleration=peak(crossing.sigma(BODY_ACCELERATION, coefficient))[0],
         position_of_max_rms_deflection=float(crossing.front[k_d]),
         min_contact_force=tuple(min_p),
         lift_off=bool(min(min_p) < 0.0),
+        effects=effects,
     )

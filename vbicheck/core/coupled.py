@@ -18,11 +18,18 @@ under it, downward positive):
 The contact force on the bridge (compression positive) is
 ``P = P0 + Kt (T y - Phi q) + Ct (T y' - Phi q' - v Phi' q) - u``.
 
-Mid-span deflection and moment use the modal sum plus the exact quasi-static
-contribution of the truncated modes ("mode acceleration"): with ``g(x)`` the
-exact influence line, ``o = c_q q + sum_j P_j [g(x_j) - sum_i c_i phi_i(x_j) Mn / w_i^2]``.
-The modal sum alone converges like 1/N^3 for the deflection and 1/N for the
-moment; the corrected form converges like the dynamic part only.
+Every load effect of the bridge (a deflection, moment, shear or reaction, see
+:mod:`.bridge.effects`) is the modal sum plus the exact quasi-static contribution
+of the truncated modes ("mode acceleration"): with ``g_e(x)`` the exact influence
+line and ``c_e`` the effect per unit modal coordinate,
+``o_e = c_e q + sum_j P_j [g_e(x_j) - sum_i c_ei phi_i(x_j) Mn_i / w_i^2]``.
+The modal sum alone converges like 1/N^3 for a deflection and 1/N for a moment
+(not at all for a shear or reaction); the corrected form converges like the
+dynamic part only.
+
+Outputs are rows of one matrix, addressed by name (:attr:`System.outputs`):
+the effects, ``force:axle-J`` (contact force of axle J, front first) and
+``acceleration:body`` (body centre-of-mass acceleration).
 """
 
 from __future__ import annotations
@@ -31,33 +38,48 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import bridge as bm
-from .bridge import Bridge
+from .bridge import Effect, ModalBridge
 from .vehicle import Vehicle, contact_matrix
 
-#: output rows of :func:`outputs`: deflection, moment, then axle forces, then body acceleration
-DEFLECTION, MOMENT = 0, 1
+#: name of the body-acceleration output
+BODY_ACCELERATION = "acceleration:body"
+
+
+def axle_force_name(j: int) -> str:
+    """Output name of the contact force of axle ``j`` (0-based, front first)."""
+    return f"force:axle-{j + 1}"
+
+
+def output_names(effects: tuple[Effect, ...], n_axles: int) -> tuple[str, ...]:
+    """Names of the output rows, in row order: the first two effects, the axle forces,
+    the body acceleration, then the other effects (so that row 0 is the deflection and
+    row 1 the moment of span 1, as before the outputs had names)."""
+    head = tuple(e.name for e in effects[:2])
+    axles = tuple(axle_force_name(j) for j in range(n_axles))
+    return head + axles + (BODY_ACCELERATION,) + tuple(e.name for e in effects[2:])
 
 
 @dataclass(frozen=True, eq=False)
 class System:
     """Constant parts of the coupled system for one bridge, vehicle and speed."""
 
-    bridge: Bridge
+    bridge: ModalBridge
     vehicle: Vehicle
     speed: float
     modes: int
+    effects: tuple[Effect, ...]
+    outputs: tuple[str, ...]  # name of each output row
     omega: np.ndarray  # bridge circular frequencies [rad/s]
     zeta: np.ndarray  # bridge damping ratios [-]
-    mn: float  # inverse modal mass [1/kg]
+    mn: np.ndarray  # inverse modal mass of each mode [1/kg]
     minv_v: np.ndarray  # inverse vehicle mass matrix
     contact: np.ndarray  # T
     kt: np.ndarray  # tyre stiffness per axle [N/m]
     ct: np.ndarray  # tyre damping per axle [N s/m]
     offsets: np.ndarray  # axle offsets behind the front axle [m]
     p0: np.ndarray  # constant axle loads (moving-force model) [N]
-    c_defl: np.ndarray  # mid-span mode shape values
-    c_moment: np.ndarray  # mid-span modal moments [N m]
+    c_effects: np.ndarray  # (n_effects, modes) effect per unit modal coordinate
+    effect_rows: np.ndarray  # output row of each effect
 
     @property
     def n_bridge(self) -> int:
@@ -81,11 +103,29 @@ class System:
 
     @property
     def n_outputs(self) -> int:
-        return 3 + self.n_axles
+        return len(self.outputs)
+
+    def row(self, name: str) -> int:
+        """Output row of ``name``."""
+        return self.outputs.index(name)
+
+    @property
+    def axle_rows(self) -> np.ndarray:
+        """Output rows of the axle forces, front first."""
+        return np.array([self.row(axle_force_name(j)) for j in range(self.n_axles)], dtype=int)
 
 
-def build_system(bridge: Bridge, vehicle: Vehicle, speed: float, modes: int) -> System:
-    """Collect the constant matrices of the coupled system. ``speed`` [m/s]."""
+def build_system(
+    bridge: ModalBridge,
+    vehicle: Vehicle,
+    speed: float,
+    modes: int,
+    effects: tuple[Effect, ...] | None = None,
+) -> System:
+    """Collect the constant matrices of the coupled system. ``speed`` [m/s];
+    ``effects``: the load effects to output (default: the bridge's default effects)."""
+    effects = tuple(effects) if effects is not None else bridge.effects()
+    names = output_names(effects, vehicle.n_axles)
     nv = vehicle.n_dof
     minv = np.linalg.inv(vehicle.mass) if nv else np.zeros((0, 0))
     p0 = np.asarray(
@@ -97,17 +137,21 @@ def build_system(bridge: Bridge, vehicle: Vehicle, speed: float, modes: int) -> 
         vehicle=vehicle,
         speed=float(speed),
         modes=modes,
-        omega=bm.natural_frequencies(bridge, modes),
-        zeta=bm.damping_ratios(bridge, modes),
-        mn=bm.modal_mass_inverse(bridge),
+        effects=effects,
+        outputs=names,
+        omega=bridge.frequencies(modes),
+        zeta=bridge.damping_ratios(modes),
+        mn=bridge.modal_mass_inverse(modes),
         minv_v=minv,
         contact=contact_matrix(vehicle),
         kt=np.asarray(vehicle.tyre_stiffness, dtype=float),
         ct=np.asarray(vehicle.tyre_damping, dtype=float),
         offsets=np.asarray(vehicle.axle_offsets, dtype=float),
         p0=p0,
-        c_defl=bm.mode_shapes(bridge, np.array(bridge.span / 2), modes),
-        c_moment=bm.modal_curvature_moment(bridge, bridge.span / 2, modes),
+        c_effects=np.array([bridge.coefficients(e, modes) for e in effects]).reshape(
+            len(effects), modes
+        ),
+        effect_rows=np.array([names.index(e.name) for e in effects], dtype=int),
     )
 
 
@@ -126,9 +170,10 @@ def state_matrices(system: System, front: np.ndarray) -> tuple[np.ndarray, np.nd
     k = front.size
     N, nv, nc = s.modes, s.n_vehicle, s.n_config
     x = axle_positions(s, front)
-    phi = bm.mode_shapes(s.bridge, x, N)  # (k, na, N)
-    dphi = bm.mode_slopes(s.bridge, x, N)
+    phi = s.bridge.shapes(x, N)  # (k, na, N)
+    dphi = s.bridge.slopes(x, N)
     v = s.speed
+    mn = s.mn[:, None]
     T = s.contact
     kt, ct = s.kt, s.ct
     phiT_kt = np.swapaxes(phi, 1, 2) * kt  # (k, N, na)
@@ -136,13 +181,13 @@ def state_matrices(system: System, front: np.ndarray) -> tuple[np.ndarray, np.nd
 
     K = np.zeros((k, nc, nc))
     C = np.zeros((k, nc, nc))
-    K[:, :N, :N] = np.diag(s.omega**2) + s.mn * (phiT_kt @ phi + v * phiT_ct @ dphi)
-    C[:, :N, :N] = np.diag(2 * s.zeta * s.omega) + s.mn * (phiT_ct @ phi)
+    K[:, :N, :N] = np.diag(s.omega**2) + mn * (phiT_kt @ phi + v * phiT_ct @ dphi)
+    C[:, :N, :N] = np.diag(2 * s.zeta * s.omega) + mn * (phiT_ct @ phi)
     if nv:
         kv = s.vehicle.stiffness + T.T @ np.diag(kt) @ T
         cv = s.vehicle.damping + T.T @ np.diag(ct) @ T
-        K[:, :N, N:] = -s.mn * phiT_kt @ T
-        C[:, :N, N:] = -s.mn * phiT_ct @ T
+        K[:, :N, N:] = -mn * phiT_kt @ T
+        C[:, :N, N:] = -mn * phiT_ct @ T
         K[:, N:, :N] = -(T.T * kt) @ phi - v * (T.T * ct) @ dphi
         C[:, N:, :N] = -(T.T * ct) @ phi
         K[:, N:, N:] = kv
@@ -158,12 +203,12 @@ def state_matrices(system: System, front: np.ndarray) -> tuple[np.ndarray, np.nd
     A[:, nc:, nc:] = -C
 
     Bu = np.zeros((k, n, s.n_axles))
-    Bu[:, nc : nc + N, :] = -s.mn * np.swapaxes(phi, 1, 2)
+    Bu[:, nc : nc + N, :] = -mn * np.swapaxes(phi, 1, 2)
     if nv:
         Bu[:, nc + N :, :] = s.minv_v @ T.T
 
     bd = np.zeros((k, n))
-    bd[:, nc : nc + N] = s.mn * np.swapaxes(phi, 1, 2) @ s.p0
+    bd[:, nc : nc + N] = s.mn * (np.swapaxes(phi, 1, 2) @ s.p0)
     if nv:
         bd[:, nc + N :] = s.minv_v @ s.vehicle.gravity_loads
     return A, Bu, bd
@@ -174,9 +219,9 @@ def output_matrices(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Outputs ``o = C s + F u + o0`` at front positions, with A, B_u, b_d at the same positions.
 
-    Rows: mid-span deflection [m], mid-span moment [N m], contact force of each
-    axle [N], body centre-of-mass acceleration [m/s^2]. Shapes C (k, n_out, n),
-    F (k, n_out, n_axles), o0 (k, n_out).
+    Rows as named in ``system.outputs``: the effects [m, N m or N], the contact force
+    of each axle [N], the body centre-of-mass acceleration [m/s^2]. Shapes
+    C (k, n_out, n), F (k, n_out, n_axles), o0 (k, n_out).
     """
     s = system
     front = np.atleast_1d(np.asarray(front, dtype=float))
@@ -184,8 +229,8 @@ def output_matrices(
     N, nv, nc, na = s.modes, s.n_vehicle, s.n_config, s.n_axles
     n = 2 * nc
     x = axle_positions(s, front)
-    phi = bm.mode_shapes(s.bridge, x, N)
-    dphi = bm.mode_slopes(s.bridge, x, N)
+    phi = s.bridge.shapes(x, N)
+    dphi = s.bridge.slopes(x, N)
     v = s.speed
 
     # contact forces P = CP s + FP u + P0
@@ -200,28 +245,28 @@ def output_matrices(
 
     # residual (quasi-static) flexibility of the truncated modes under each axle
     q_static = s.mn * phi / s.omega**2  # (k, na, N) modal coordinate per unit force
-    res_d = bm.midspan_deflection_influence(s.bridge, x) - q_static @ s.c_defl
-    res_m = bm.midspan_moment_influence(s.bridge, x) - q_static @ s.c_moment
+    res = s.bridge.influences(s.effects, x) - q_static @ s.c_effects.T  # (k, na, n_eff)
 
     n_out = s.n_outputs
     C = np.zeros((k, n_out, n))
     F = np.zeros((k, n_out, na))
     o0 = np.zeros((k, n_out))
-    C[:, DEFLECTION, :N] = s.c_defl
-    C[:, MOMENT, :N] = s.c_moment
-    for row, res in ((DEFLECTION, res_d), (MOMENT, res_m)):
-        C[:, row, :] += np.einsum("ka,kan->kn", res, CP)
-        F[:, row, :] = np.einsum("ka,kab->kb", res, FP)
-        o0[:, row] = np.einsum("ka,ka->k", res, P0)
-    C[:, 2 : 2 + na, :] = CP
-    F[:, 2 : 2 + na, :] = FP
-    o0[:, 2 : 2 + na] = P0
+    rows = s.effect_rows
+    C[:, rows, :N] = s.c_effects
+    C[:, rows, :] += np.einsum("kae,kan->ken", res, CP)
+    F[:, rows, :] = np.einsum("kae,kab->keb", res, FP)
+    o0[:, rows] = np.einsum("kae,ka->ke", res, P0)
+    axles = s.axle_rows
+    C[:, axles, :] = CP
+    F[:, axles, :] = FP
+    o0[:, axles] = P0
+    body = s.row(BODY_ACCELERATION)
     if nv:
         acc_rows = slice(nc + N, n)
         bp = s.vehicle.body_point
-        C[:, -1, :] = np.einsum("v,kvn->kn", bp, A[:, acc_rows, :])
-        F[:, -1, :] = np.einsum("v,kva->ka", bp, Bu[:, acc_rows, :])
-        o0[:, -1] = bd[:, acc_rows] @ bp
+        C[:, body, :] = np.einsum("v,kvn->kn", bp, A[:, acc_rows, :])
+        F[:, body, :] = np.einsum("v,kva->ka", bp, Bu[:, acc_rows, :])
+        o0[:, body] = bd[:, acc_rows] @ bp
     return C, F, o0
 
 

@@ -10,8 +10,9 @@ propagated exactly, ``E = V exp(lam h) V^-1``, and so is a harmonic input
     psi = (exp(i w h) - exp(lam h)) / (i w - lam).
 
 The error comes only from the time variation of A over a step (second order
-in h). Step boundaries fall on the instants an axle enters or leaves the span,
-where the tyre-damper term ``v Ct Phi'`` jumps.
+in h). Step boundaries fall on the instants an axle passes a support (enters,
+leaves, or crosses an interior support), where the tyre-damper term ``v Ct Phi'``
+jumps.
 
 Random part (the paper's Section 3.3): for each spatial frequency Omega the
 complex response to the roughness ``r(x) = exp(i Omega x)`` is integrated
@@ -33,7 +34,8 @@ import numpy as np
 
 from ..errors import PhysicsError
 from . import coupled
-from .bridge import Bridge
+from .bridge import ModalBridge
+from .model import Model
 from .settings import AnalysisSettings, Resolution, analysis_grid
 from .surface import Roughness, psd
 from .vehicle import Vehicle
@@ -48,14 +50,16 @@ _BLOCK = 96  # steps per block (bounds memory: block x states x inputs complex)
 class Crossing:
     """Histories of one crossing at one speed, random part per unit roughness coefficient.
 
-    Outputs (rows of ``deterministic`` and ``variance``): 0 mid-span deflection
-    [m], 1 mid-span moment [N m], 2.. contact force of each axle [N], last the
-    body acceleration [m/s^2]. ``variance`` is per unit ``Sd(Omega0)``
-    (multiply by Sd [m^3] for a class), so every class and peak factor is
-    post-processing.
+    Outputs are read by name (:meth:`history`, :meth:`variance_of`): every load
+    effect of the model (``deflection:span-1``, ``moment:support-2``, ... in its
+    design sense, m, N m or N), ``force:axle-J`` [N] and ``acceleration:body``
+    [m/s^2]; ``outputs`` lists them in row order. ``variance`` is per unit
+    ``Sd(Omega0)`` (multiply by Sd [m^3] for a class), so every class and peak
+    factor is post-processing.
 
     Attributes: speed [m/s], time [s] (0 when the front axle enters), front
-    (front-axle position) [m], on_span (n_axles, n_t) bool, resolution.
+    (front-axle position) [m], on_span (n_axles, n_t) bool (axle on the bridge),
+    resolution.
     """
 
     speed: float
@@ -68,37 +72,62 @@ class Crossing:
     n_axles: int
     axle_roughness: str
     start: str
+    outputs: tuple[str, ...] = ()
+
+    def row(self, name: str) -> int:
+        """Row of the output ``name`` in ``deterministic`` and ``variance``."""
+        try:
+            return self.outputs.index(name)
+        except ValueError:
+            raise KeyError(f"no output {name!r}; outputs are {', '.join(self.outputs)}") from None
+
+    def history(self, name: str) -> np.ndarray:
+        """Deterministic history of the output ``name`` (m, N m, N or m/s^2)."""
+        return self.deterministic[self.row(name)]
+
+    def variance_of(self, name: str) -> np.ndarray:
+        """Variance history of ``name`` per unit roughness coefficient ([unit]^2 / m^3)."""
+        return self.variance[self.row(name)]
+
+    def sigma(self, name: str, coefficient: float) -> np.ndarray:
+        """RMS history of ``name`` for roughness coefficient ``Sd(Omega0)`` [m^3]."""
+        return np.sqrt(np.clip(self.variance_of(name), 0.0, None) * coefficient)
 
     @property
     def deflection(self) -> np.ndarray:
-        """Deterministic mid-span deflection, downward positive. [m]"""
-        return self.deterministic[coupled.DEFLECTION]
+        """Deterministic mid-span deflection of span 1, downward positive. [m]"""
+        return self.history("deflection:span-1")
 
     @property
     def moment(self) -> np.ndarray:
-        """Deterministic mid-span sagging moment. [N m]"""
-        return self.deterministic[coupled.MOMENT]
+        """Deterministic mid-span sagging moment of span 1. [N m]"""
+        return self.history("moment:span-1")
 
     @property
     def axle_forces(self) -> np.ndarray:
         """Deterministic contact force of each axle, (n_axles, n_t). [N]"""
-        return self.deterministic[2 : 2 + self.n_axles]
+        return np.stack([self.history(coupled.axle_force_name(j)) for j in range(self.n_axles)])
 
     @property
     def body_acceleration(self) -> np.ndarray:
         """Deterministic body acceleration. [m/s^2]"""
-        return self.deterministic[-1]
+        return self.history(coupled.BODY_ACCELERATION)
 
 
-def time_grid(bridge: Bridge, vehicle: Vehicle, speed: float, max_step: float) -> np.ndarray:
+def event_positions(bridge: ModalBridge, vehicle: Vehicle) -> np.ndarray:
+    """Front-axle positions [m] at which some axle passes a support (sorted, >= 0)."""
+    offsets = np.asarray(vehicle.axle_offsets, dtype=float)
+    events = np.unique((offsets[:, None] + bridge.supports[None, :]).ravel())
+    return events[events >= 0.0]
+
+
+def time_grid(bridge: ModalBridge, vehicle: Vehicle, speed: float, max_step: float) -> np.ndarray:
     """Time nodes from the front axle's entrance until the last axle leaves. [s]
 
-    Every instant an axle enters or leaves the span is a node; between them
-    the step is uniform and at most ``max_step``.
+    Every instant an axle passes a support is a node; between them the step is
+    uniform and at most ``max_step`` [s]. ``speed`` [m/s].
     """
-    offsets = np.asarray(vehicle.axle_offsets, dtype=float)
-    events = np.unique(np.concatenate([offsets, offsets + bridge.span]) / speed)
-    events = events[events >= 0.0]
+    events = np.unique(event_positions(bridge, vehicle) / speed)
     if events[0] > 0:
         events = np.concatenate([[0.0], events])
     pieces = [events[:1]]
@@ -183,7 +212,7 @@ def _input_cases(
 
 
 def analyse_crossing(
-    bridge: Bridge,
+    bridge: ModalBridge,
     vehicle: Vehicle,
     roughness: Roughness,
     speed: float,
@@ -191,13 +220,21 @@ def analyse_crossing(
     resolution: Resolution,
     random: bool = True,
 ) -> Crossing:
-    """Deterministic and random response of one crossing at ``speed`` [m/s].
+    """:func:`crossing` of ``Model(bridge, vehicle, roughness, settings)`` at ``speed`` [m/s]."""
+    return crossing(Model(bridge, vehicle, roughness, settings), speed, resolution, random)
+
+
+def crossing(model: Model, speed: float, resolution: Resolution, random: bool = True) -> Crossing:
+    """Deterministic and random response of one crossing of ``model`` at ``speed`` [m/s].
 
     ``random=False`` skips the random part (variance zero).
     """
+    bridge, vehicle, roughness, settings = (
+        model.bridge, model.vehicle, model.roughness, model.settings
+    )
     if not (np.isfinite(speed) and speed > 0):
         raise PhysicsError(f"analysis.speeds: {speed!r} must be a finite speed > 0 m/s")
-    system = coupled.build_system(bridge, vehicle, speed, resolution.modes)
+    system = coupled.build_system(bridge, vehicle, speed, resolution.modes, model.effects)
     t = time_grid(bridge, vehicle, speed, resolution.time_step)
     front = speed * t
     h = np.diff(t)
@@ -248,8 +285,8 @@ def analyse_crossing(
         )
 
     # Deterministic outputs are sampled finer than the step (dense output of
-    # the same frozen-matrix solution) so that the peaks of the higher
-    # symmetric modes in the moment are not missed; the variance, which
+    # the same frozen-matrix solution) so that the peaks of the higher modes
+    # in the moments are not missed; the variance, which
     # varies slowly, is interpolated onto the same grid.
     sub = _substeps(system, h)
     if sub > 1 and not np.any(bad):
@@ -277,18 +314,28 @@ def analyse_crossing(
         front=front,
         deterministic=det,
         variance=variance,
-        on_span=(x >= 0) & (x <= bridge.span),
+        on_span=(x >= 0) & (x <= bridge.length),
         resolution=resolution,
         n_axles=system.n_axles,
         axle_roughness=settings.axle_roughness,
         start=settings.start,
+        outputs=system.outputs,
     )
 
 
+#: a mode whose coefficient in every deflection and moment output is below this
+#: fraction of the largest does not show in them (an antisymmetric mode at mid-span)
+_SILENT_MODE = 1e-9
+
+
 def _substeps(system: coupled.System, h: np.ndarray) -> int:
-    """Output samples per step: the highest symmetric bridge mode at <= 0.5 rad per sample."""
-    sym = system.omega[::2]
-    return int(min(16, max(1, np.ceil(float(sym[-1]) * float(h.max()) / 0.5))))
+    """Output samples per step: the highest bridge mode that shows in a deflection or
+    moment output at <= 0.5 rad per sample (shears and reactions share the grid)."""
+    kinds = [i for i, e in enumerate(system.effects) if e.kind in ("deflection", "moment")]
+    c = np.abs(system.c_effects[kinds]) if kinds else np.ones((1, system.modes))
+    shows = np.any(c > _SILENT_MODE * c.max(axis=1, keepdims=True), axis=0)
+    w = float(system.omega[np.flatnonzero(shows)[-1]]) if np.any(shows) else float(system.omega[0])
+    return int(min(16, max(1, np.ceil(w * float(h.max()) / 0.5))))
 
 
 def _direct_gain(A: np.ndarray, h: float, iw: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -368,5 +415,4 @@ def _random_part(
         outr = out.view(np.float64)
         outr *= outr
         variance[:, b0:b1] = ((outr[..., 0::2] + outr[..., 1::2]) @ qw).T
-    return variance
     return variance

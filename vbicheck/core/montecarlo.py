@@ -19,7 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import coupled
-from .bridge import Bridge
+from .bridge import ModalBridge
+from .model import Model
 from .settings import AnalysisSettings, Resolution, analysis_grid
 from .surface import Roughness, psd
 from .vehicle import Vehicle
@@ -35,7 +36,8 @@ class EnsembleResult:
     """Ensemble standard deviations of the random outputs at chosen front-axle positions.
 
     Attributes: positions [m]; sigma (n_outputs, n_positions) per unit roughness
-    coefficient (output rows as in :class:`~vbicheck.core.crossing.Crossing`);
+    coefficient, rows named by ``outputs`` (as in
+    :class:`~vbicheck.core.crossing.Crossing`; read them with :meth:`sigma_of`);
     n_samples; seed; time_step [s] of the RK4 integration.
     """
 
@@ -44,6 +46,11 @@ class EnsembleResult:
     n_samples: int
     seed: int
     time_step: float
+    outputs: tuple[str, ...] = ()
+
+    def sigma_of(self, name: str) -> np.ndarray:
+        """Ensemble sigma of output ``name`` at each position, per unit ``sqrt(Sd)``."""
+        return self.sigma[self.outputs.index(name)]
 
     @property
     def relative_standard_error(self) -> float:
@@ -52,7 +59,7 @@ class EnsembleResult:
 
 
 def ensemble(
-    bridge: Bridge,
+    bridge: ModalBridge,
     vehicle: Vehicle,
     roughness: Roughness,
     speed: float,
@@ -64,17 +71,37 @@ def ensemble(
     chunk: int = 250,
     progress=None,
 ) -> EnsembleResult:
+    """:func:`model_ensemble` of ``Model(bridge, vehicle, roughness, settings)``."""
+    return model_ensemble(
+        Model(bridge, vehicle, roughness, settings), speed, resolution, positions, n_samples,
+        seed, chunk=chunk, progress=progress,
+    )
+
+
+def model_ensemble(
+    model: Model,
+    speed: float,
+    resolution: Resolution,
+    positions: np.ndarray,
+    n_samples: int,
+    seed: int,
+    chunk: int = 250,
+    progress=None,
+) -> EnsembleResult:
     """Monte Carlo sigma of every output when the front axle is at ``positions`` [m].
 
     ``speed`` [m/s]; ``seed`` fixes the random phases (reported with the result).
     """
-    system = coupled.build_system(bridge, vehicle, speed, resolution.modes)
+    bridge, vehicle, roughness, settings = (
+        model.bridge, model.vehicle, model.roughness, model.settings
+    )
+    system = coupled.build_system(bridge, vehicle, speed, resolution.modes, model.effects)
     v = system.speed
     omega, weights = analysis_grid(resolution, vehicle, settings.axle_roughness)
     amp = np.sqrt(2.0 * psd(omega, 1.0, roughness.waviness) * weights)
 
     A0 = coupled.state_matrices(system, np.array([-1.0 - vehicle.length]))[0][0]
-    A_mid = coupled.state_matrices(system, np.array([bridge.span / 2]))[0][0]
+    A_mid = coupled.state_matrices(system, np.array([bridge.length / 2]))[0][0]
     lam0 = np.linalg.eigvals(A0)
     w_max = max(
         float(np.abs(lam0).max()),
@@ -114,6 +141,7 @@ def ensemble(
         n_samples=int(n_samples),
         seed=int(seed),
         time_step=float(h),
+        outputs=system.outputs,
     )
 
 

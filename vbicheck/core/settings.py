@@ -7,9 +7,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import InputError
-from . import bridge as bm
 from . import vehicle as vm
-from .bridge import Bridge
+from .bridge import ModalBridge
 from .surface import Roughness
 from .vehicle import Vehicle
 
@@ -39,6 +38,8 @@ class AnalysisSettings:
         Number of spatial-frequency points over the band, or None. [-]
     error_estimate:
         Also run a coarser analysis and report the difference as the numerical error.
+    sections:
+        User sections where deflection and moment are output as well. [m from the left end]
     """
 
     peak_factor: float = 1.0
@@ -48,8 +49,12 @@ class AnalysisSettings:
     time_step: float | None = None
     frequency_points: int | None = None
     error_estimate: bool = True
+    sections: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "sections", tuple(float(x) for x in self.sections))
+        if len(set(self.sections)) != len(self.sections):
+            raise InputError(f"analysis.sections: {list(self.sections)!r} lists a section twice")
         if self.axle_roughness not in AXLE_ROUGHNESS:
             raise InputError(
                 f"analysis.axle_roughness: {self.axle_roughness!r} is not one of "
@@ -97,7 +102,8 @@ class Resolution:
     def coarsened(self) -> Resolution:
         """The companion run used for the error estimate: half the frequency
         points, 1.5 times the step (kept below the highest mode's limit,
-        :data:`FAST_MODE_PHASE`) and two modes fewer (one symmetric mode fewer).
+        :data:`FAST_MODE_PHASE`) and two modes fewer (on a simple span, one
+        symmetric mode fewer).
         Its difference from this run is a conservative estimate of this run's error."""
         return replace(
             self,
@@ -124,7 +130,8 @@ STEP_RESOLUTION = 0.12
 #: The frozen-matrix step approximates the slowly varying coupling as constant
 #: over the step; for a mode whose phase advances close to 2 pi per step these
 #: small errors add up in phase, so the highest bridge mode may advance at most
-#: FAST_MODE_PHASE rad per step (tests/test_convergence.py shows the effect).
+#: FAST_MODE_PHASE rad per step (tests/test_invariants.py,
+#: test_results_converge_as_the_step_shrinks, shows the results converging under it).
 FAST_MODE_PHASE = 2.5
 #: Default frequency points per e-fold of the band (log spacing), and minimum.
 POINTS_PER_EFOLD = 32
@@ -132,7 +139,7 @@ MIN_FREQUENCY_POINTS = 96
 
 
 def resolve(
-    bridge: Bridge,
+    bridge: ModalBridge,
     vehicle: Vehicle,
     roughness: Roughness,
     speeds: np.ndarray,
@@ -141,21 +148,22 @@ def resolve(
     """Choose modes, time step and frequency points from the physics.
 
     * modes: highest bridge frequency at least 2.5 x the vehicle's highest mode
-      (the paper's 5 modes for Example 2);
+      (the paper's 5 modes for Example 2; the same rule on a continuous bridge);
     * time step: see :data:`STEP_RESOLUTION`;
     * frequency points: :data:`POINTS_PER_EFOLD` per e-fold of the band.
     """
     wv = vm.natural_frequencies(vehicle)
     w_high = float(wv.max()) if wv.size else 0.0
-    modes = bm.default_modes(bridge, w_high)
-    w1 = float(bm.natural_frequencies(bridge, 1)[0])
+    modes = bridge.default_modes(w_high)
+    omega = bridge.frequencies(modes)
+    w1 = float(omega[0])
     vmax = float(np.max(speeds))
     w_slow = max(
         w1,
         float(wv[wv < 4 * w1].max()) if np.any(wv < 4 * w1) else 0.0,
-        modes * np.pi * vmax / bridge.span,
+        float(bridge.wavenumbers(modes)[-1]) * vmax,
     )
-    w_fast = float(bm.natural_frequencies(bridge, modes)[-1])
+    w_fast = float(omega[-1])
     dt_max = 0.95 * np.pi / w_fast
     dt = (
         settings.time_step

@@ -1,0 +1,261 @@
+"""Named load effects of a beam on pinned supports and their exact static influence lines.
+
+An effect is one linear output of the bridge, named ``<kind>:<place>``:
+
+* ``deflection:span-N`` / ``moment:span-N``: at mid-span of span N (downward
+  deflection, sagging moment positive);
+* ``moment:support-K``: over interior support K, as a positive *hogging* magnitude;
+* ``shear:support-K``: the shear force at support K on the face of the longer
+  adjacent span (the left one when both are equal), as the upward force the
+  support exerts on that face (positive for loads on that span);
+* ``reaction:support-K``: the upward support reaction;
+* ``deflection:x=12.5`` / ``moment:x=12.5``: at a user section [m from the left
+  end], in the sense (sagging or hogging, down or up) of its larger static extreme.
+
+Supports are numbered 1 ... n+1 from the left end, spans 1 ... n.
+
+Influence lines (value per unit downward force at ``x``) are exact: the support
+moments follow from the three-moment equation of Clapeyron with each span's own
+EI (e.g. Timoshenko & Young, *Theory of Structures*, 2nd ed., Section 9.2), and
+every effect follows from the statics of the span it lies in.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+KINDS = ("deflection", "moment", "shear", "reaction")
+UNITS = {"deflection": "m", "moment": "N m", "shear": "N", "reaction": "N"}
+
+
+@dataclass(frozen=True)
+class Effect:
+    """One named load effect.
+
+    Attributes
+    ----------
+    name : str
+        ``<kind>:<place>``, e.g. ``moment:support-2``.
+    kind : str
+        "deflection", "moment", "shear" or "reaction".
+    x : float
+        Position of the section or support. [m]
+    span : int
+        Index (0-based) of the span whose side of the section is evaluated (for a
+        support section: the face or side used; for a reaction: the support index).
+    side : int
+        For a shear face: +1 the face right of the support, -1 the face left of it.
+    sense : float
+        +1 or -1: the design sense relative to the raw sign convention (downward
+        deflection, sagging moment, upward force); 0 until decided from the static
+        extremes (user sections).
+    """
+
+    name: str
+    kind: str
+    x: float
+    span: int
+    side: int = 0
+    sense: float = 1.0
+
+    @property
+    def unit(self) -> str:
+        """SI unit of the effect."""
+        return UNITS[self.kind]
+
+    def oriented(self, sense: float) -> Effect:
+        """The same effect with its design sense fixed."""
+        return replace(self, sense=float(sense))
+
+
+def section_label(x: float) -> str:
+    """The place part of a user section's name, ``x=12.5``."""
+    return f"x={float(x):g}"
+
+
+def default_effects(spans: Sequence[float], sections: Sequence[float] = ()) -> tuple[Effect, ...]:
+    """The effects computed by default, in a fixed order.
+
+    Every span's mid-span deflection and sagging moment, every interior support's
+    hogging moment, shear and reaction at every support, then the deflection and
+    moment at each user section [m from the left end].
+    """
+    spans = [float(s) for s in spans]
+    supports = np.concatenate([[0.0], np.cumsum(spans)])
+    n = len(spans)
+    out: list[Effect] = []
+    for j in range(n):
+        mid = float(supports[j] + 0.5 * spans[j])
+        out.append(Effect(f"deflection:span-{j + 1}", "deflection", mid, j))
+        out.append(Effect(f"moment:span-{j + 1}", "moment", mid, j))
+    for k in range(1, n):
+        out.append(Effect(f"moment:support-{k + 1}", "moment", float(supports[k]), k - 1,
+                          sense=-1.0))
+    for k in range(n + 1):
+        if k == 0:
+            span, side = 0, 1
+        elif k == n:
+            span, side = n - 1, -1
+        else:  # the face of the longer adjacent span, the left one when equal
+            span, side = (k, 1) if spans[k] > spans[k - 1] else (k - 1, -1)
+        out.append(Effect(f"shear:support-{k + 1}", "shear", float(supports[k]), span, side))
+    for k in range(n + 1):
+        out.append(Effect(f"reaction:support-{k + 1}", "reaction", float(supports[k]), k))
+    for x in sections:
+        j = int(np.clip(np.searchsorted(supports, x, side="right") - 1, 0, n - 1))
+        label = section_label(x)
+        out.append(Effect(f"deflection:{label}", "deflection", float(x), j, sense=0.0))
+        out.append(Effect(f"moment:{label}", "moment", float(x), j, sense=0.0))
+    return tuple(out)
+
+
+# ----------------------------------------------------------------- influence lines
+
+
+class InfluenceLines:
+    """Exact static influence lines of a beam continuous over pinned supports.
+
+    Parameters
+    ----------
+    spans : sequence of float
+        Span lengths, left to right. [m]
+    flexural_rigidity : sequence of float
+        EI of each span. [N m^2]
+    """
+
+    def __init__(self, spans: Sequence[float], flexural_rigidity: Sequence[float]) -> None:
+        self.spans = np.asarray(spans, dtype=float)
+        self.ei = np.asarray(flexural_rigidity, dtype=float)
+        self.supports = np.concatenate([[0.0], np.cumsum(self.spans)])
+        n = self.spans.size
+        f = self.spans / self.ei  # L/EI per span
+        # three-moment equation for the interior support moments (sagging positive)
+        a = np.zeros((max(n - 1, 0), max(n - 1, 0)))
+        for i in range(n - 1):
+            a[i, i] = 2.0 * (f[i] + f[i + 1])
+            if i > 0:
+                a[i, i - 1] = f[i]
+            if i < n - 2:
+                a[i, i + 1] = f[i + 1]
+        self._ainv = np.linalg.inv(a) if n > 1 else np.zeros((0, 0))
+
+    @property
+    def length(self) -> float:
+        """Total length. [m]"""
+        return float(self.supports[-1])
+
+    def _locate(self, x: np.ndarray):
+        """Span index, local position a and on-bridge mask of loads at ``x``."""
+        n = self.spans.size
+        j = np.clip(np.searchsorted(self.supports, x, side="right") - 1, 0, n - 1)
+        a = x - self.supports[j]
+        on = (x >= 0.0) & (x <= self.length)
+        return j, a, on
+
+    def support_moments(self, x: np.ndarray) -> np.ndarray:
+        """Sagging-positive moments at all n+1 supports per unit load at ``x``,
+        shape ``x.shape + (n+1,)`` (zero at the end supports). [m]"""
+        x = np.asarray(x, dtype=float)
+        n = self.spans.size
+        out = np.zeros(x.shape + (n + 1,))
+        if n == 1:
+            return out
+        j, a, on = self._locate(x)
+        L, ei = self.spans[j], self.ei[j]
+        b = L - a
+        # rotations of the loaded simple span: theta_left ~ a b (L + b), theta_right ~ a b (L + a)
+        rhs = np.zeros(x.shape + (n - 1,))
+        right = -a * b * (L + a) / (L * ei)  # equation of the span's right support (index j)
+        left = -a * b * (L + b) / (L * ei)  # equation of its left support (index j - 1)
+        for i in range(n - 1):  # interior support i + 1 is between spans i and i + 1
+            rhs[..., i] = np.where(j == i, right, 0.0) + np.where(j == i + 1, left, 0.0)
+        rhs = np.where(on[..., None], rhs, 0.0)
+        out[..., 1:n] = rhs @ self._ainv.T
+        return out
+
+    def line(self, effect: Effect, x: np.ndarray, ms: np.ndarray | None = None) -> np.ndarray:
+        """Value of ``effect`` (raw sign, before its sense) per unit downward force at
+        ``x`` [m]: m/N for a deflection, m for a moment, - for a shear or reaction.
+        ``ms``: the :meth:`support_moments` at ``x`` if already known."""
+        x = np.asarray(x, dtype=float)
+        j, a, on = self._locate(x)
+        if ms is None:
+            ms = self.support_moments(x)
+        if effect.kind == "reaction":
+            k = effect.span
+            total = np.zeros(x.shape)
+            if k > 0:
+                total += self._face(k - 1, -1, j, a, ms, limit=False)
+            if k < self.spans.size:
+                total += self._face(k, 1, j, a, ms)
+            return np.where(on, total, 0.0)
+        if effect.kind == "shear":
+            return np.where(on, self._face(effect.span, effect.side, j, a, ms), 0.0)
+        s = effect.span
+        L, ei = self.spans[s], self.ei[s]
+        u = (effect.x - self.supports[s]) / L
+        ml, mr = ms[..., s], ms[..., s + 1]
+        inside = j == s
+        p = u * L  # section position in the span
+        if effect.kind == "moment":
+            simple = np.where(a <= p, a * (L - p) / L, p * (L - a) / L)
+            value = np.where(inside, simple, 0.0) + ml * (1.0 - u) + mr * u
+        else:
+            simple = np.where(
+                a <= p,
+                a * (L - p) * (L**2 - a**2 - (L - p) ** 2),
+                (L - a) * p * (L**2 - (L - a) ** 2 - p**2),
+            ) / (6.0 * L * ei)
+            end = L**2 / (6.0 * ei) * u * (1.0 - u)
+            value = np.where(inside, simple, 0.0) + end * (ml * (2.0 - u) + mr * (1.0 + u))
+        return np.where(on, value, 0.0)
+
+    def _face(self, s: int, side: int, j, a, ms, limit: bool = True) -> np.ndarray:
+        """Upward force of the support on the end face of span ``s`` (left end when
+        ``side`` = +1, right end when -1) per unit load; ``limit``: a load exactly on
+        the support counts as just inside the span (the face's extreme)."""
+        L = self.spans[s]
+        ml, mr = ms[..., s], ms[..., s + 1]
+        inside = j == s
+        if side > 0:
+            return np.where(inside, (L - a) / L, 0.0) + (mr - ml) / L
+        # a load exactly at the right end support belongs to the next span in
+        # _locate; its limit from inside this span is the full load
+        at_end = (j == s + 1) & (a == 0.0) & limit
+        return np.where(inside, a / L, 0.0) + np.where(at_end, 1.0, 0.0) + (ml - mr) / L
+
+
+def max_static(
+    line, loads: Sequence[float], offsets: Sequence[float], length: float, kinks: Sequence[float],
+    samples: int = 4001,
+) -> float:
+    """Maximum over vehicle positions of ``sum_j P_j line(x_front - d_j)``.
+
+    ``line`` maps load positions [m] to the effect per unit force; ``loads`` [N] at
+    ``offsets`` [m] behind the front axle; ``kinks``: positions [m] where the line has
+    a kink or a jump (an axle placed there is tried exactly). The maximum of a sum of
+    piecewise-smooth lines lies at a kink or a stationary point: a fine scan plus a
+    bounded refinement finds it to round-off.
+    """
+    from scipy.optimize import minimize_scalar
+
+    loads_a = np.asarray(loads, dtype=float)
+    offsets_a = np.asarray(offsets, dtype=float)
+    front = np.linspace(0.0, length + offsets_a.max(), samples)
+    values = (line(front[:, None] - offsets_a[None, :]) * loads_a).sum(axis=1)
+    k = int(np.argmax(values))
+    lo, hi = front[max(k - 1, 0)], front[min(k + 1, front.size - 1)]
+    res = minimize_scalar(
+        lambda s: -(line(s - offsets_a) * loads_a).sum(),
+        bounds=(lo, hi),
+        method="bounded",
+        options={"xatol": 1e-10 * length},
+    )
+    candidates = [values[k], -res.fun]
+    for p in kinks:
+        for d in offsets_a:
+            candidates.append(float((line(p + d - offsets_a) * loads_a).sum()))
+    return float(max(candidates))

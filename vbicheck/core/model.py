@@ -1,0 +1,75 @@
+"""The model of one analysis: bridge, vehicle, roughness and settings travel together."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from .bridge import Effect, ModalBridge, static_effect
+from .settings import AnalysisSettings
+from .surface import Roughness
+from .vehicle import Vehicle, static_axle_loads
+
+
+@dataclass(frozen=True, eq=False)
+class Model:
+    """What every analysis step needs: the bridge, the vehicle, the surface spectrum
+    shape and the user's analysis settings (``[analysis]``, including its sections).
+
+    Attributes
+    ----------
+    bridge : ModalBridge
+        The bridge model.
+    vehicle : Vehicle
+        The vehicle.
+    roughness : Roughness
+        Band [rad/m] and waviness of the roughness PSD (the class enters as Sd later).
+    settings : AnalysisSettings
+        Peak factor, axle roughness, start, sections and accuracy overrides.
+    """
+
+    bridge: ModalBridge
+    vehicle: Vehicle
+    roughness: Roughness = field(default_factory=Roughness)
+    settings: AnalysisSettings = field(default_factory=AnalysisSettings)
+
+    @cached_property
+    def effects(self) -> tuple[Effect, ...]:
+        """The load effects analysed (see :func:`~vbicheck.core.bridge.default_effects`),
+        each in its design sense; a user section takes the sense of its larger static
+        extreme under this vehicle (sagging or hogging, down or up)."""
+        out = []
+        loads = static_axle_loads(self.vehicle)
+        offsets = self.vehicle.axle_offsets
+        for e in self.bridge.effects(self.settings.sections):
+            if e.sense == 0.0:
+                up = static_effect(self.bridge, e.oriented(1.0), loads, offsets)
+                down = static_effect(self.bridge, e.oriented(-1.0), loads, offsets)
+                e = e.oriented(1.0 if up >= down else -1.0)
+            out.append(e)
+        return tuple(out)
+
+    @property
+    def effect_names(self) -> tuple[str, ...]:
+        """Names of :attr:`effects`, in order."""
+        return tuple(e.name for e in self.effects)
+
+    def resolve(self, speeds):
+        """The :class:`~vbicheck.core.settings.Resolution` for ``speeds`` [m/s]."""
+        from .settings import resolve
+
+        return resolve(self.bridge, self.vehicle, self.roughness, np.asarray(speeds), self.settings)
+
+    def statics(self):
+        """Static axle loads and the static reference of every effect."""
+        from .amplification import statics
+
+        return statics(self)
+
+    def crossing(self, speed: float, resolution, random: bool = True):
+        """One :class:`~vbicheck.core.crossing.Crossing` at ``speed`` [m/s]."""
+        from .crossing import crossing
+
+        return crossing(self, speed, resolution, random)
