@@ -74,14 +74,20 @@ def statics(model, vehicle=None) -> Statics:
     )
 
 
-def peak(values: np.ndarray, mask: np.ndarray | None = None) -> tuple[float, int]:
-    """Maximum of a sampled history, refined by a parabola; returns (value, index)."""
+def peak(
+    values: np.ndarray, mask: np.ndarray | None = None, jumps: np.ndarray | None = None
+) -> tuple[float, int]:
+    """Maximum of a sampled history, refined by a parabola; returns (value, index).
+
+    ``jumps``: sample indices where the history may jump (no parabola across them).
+    """
     v = np.asarray(values, dtype=float)
     if mask is not None:
         v = np.where(mask, v, -np.inf)
     k = int(np.argmax(v))
     best = float(v[k])
-    if 0 < k < v.size - 1 and np.isfinite(v[k - 1]) and np.isfinite(v[k + 1]):
+    smooth = jumps is None or not np.any(np.abs(np.asarray(jumps) - k) <= 1)
+    if smooth and 0 < k < v.size - 1 and np.isfinite(v[k - 1]) and np.isfinite(v[k + 1]):
         a, b, c = v[k - 1], v[k], v[k + 1]
         denom = a - 2 * b + c
         if denom < 0:
@@ -167,13 +173,15 @@ def amplification(
     for name, static in ref.effects.items():
         det = np.abs(crossing.history(name))
         sig = crossing.sigma(name, coefficient)
-        rms, k = peak(sig)
+        # shears and reactions jump as an axle passes a support
+        jumps = crossing.events if name.startswith(("shear:", "reaction:")) else None
+        rms, k = peak(sig, jumps=jumps)
         if name == DEFLECTION:
             k_d = k
         effects[name] = EffectResult(
-            daf=float(peak(det + kappa * sig)[0] / static),
+            daf=float(peak(det + kappa * sig, jumps=jumps)[0] / static),
             static=float(static),
-            max_deterministic=peak(det)[0],
+            max_deterministic=peak(det, jumps=jumps)[0],
             max_rms=rms,
         )
     dlc, rms_p, min_p = [], [], []

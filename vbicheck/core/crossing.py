@@ -28,7 +28,7 @@ because the approach system is constant.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -59,7 +59,8 @@ class Crossing:
 
     Attributes: speed [m/s], time [s] (0 when the front axle enters), front
     (front-axle position) [m], on_span (n_axles, n_t) bool (axle on the bridge),
-    resolution.
+    resolution, events (indices of the samples at which an axle is over a support:
+    shears and reactions jump there).
     """
 
     speed: float
@@ -73,6 +74,7 @@ class Crossing:
     axle_roughness: str
     start: str
     outputs: tuple[str, ...] = ()
+    events: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
 
     def row(self, name: str) -> int:
         """Row of the output ``name`` in ``deterministic`` and ``variance``."""
@@ -308,6 +310,9 @@ def crossing(model: Model, speed: float, resolution: Resolution, random: bool = 
     else:
         det = np.einsum("kon,kn->ok", Cn, states) + o0.T
     x = front[None, :] - system.offsets[:, None]
+    event_t = np.unique(event_positions(bridge, vehicle) / speed)
+    k = np.clip(np.searchsorted(t, event_t), 0, t.size - 1)
+    events = k[np.abs(t[k] - event_t) <= 1e-9 * max(float(t[-1]), 1e-12)]
     return Crossing(
         speed=float(speed),
         time=t,
@@ -320,6 +325,7 @@ def crossing(model: Model, speed: float, resolution: Resolution, random: bool = 
         axle_roughness=settings.axle_roughness,
         start=settings.start,
         outputs=system.outputs,
+        events=events,
     )
 
 
