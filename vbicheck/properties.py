@@ -7,17 +7,19 @@ import numpy as np
 from .case import Case
 from .core import bridge as bm
 from .core import vehicle as vm
-from .core.amplification import statics
-from .core.settings import resolve
 
 TWO_PI = 2.0 * np.pi
 
 
 def case_properties(case: Case) -> dict:
-    """Bridge frequencies [Hz], damping, static deflection [m] and moment [N m], vehicle
+    """Bridge frequencies [Hz], damping, spans and supports [m], the static value of every
+    load effect (m, N m or N; mid-span of span 1 as ``static_midspan_*``), vehicle
     frequencies [Hz] and mode shapes, static axle loads [N], frequency ratio [-]."""
-    res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings)
-    ref = statics(case.bridge, case.vehicle)
+    from .workflow import case_model
+
+    model = case_model(case)
+    res = model.resolve(case.speeds)
+    ref = model.statics()
     fb = bm.natural_frequencies(case.bridge, res.modes) / TWO_PI
     wv, shapes = vm.mode_shapes(case.vehicle)
     fv = wv / TWO_PI
@@ -25,11 +27,16 @@ def case_properties(case: Case) -> dict:
     return {
         "bridge": {
             "span": case.bridge.span,
+            "spans": list(case.bridge.spans),
+            "supports": [float(x) for x in case.bridge.supports],
+            "description": case.bridge.describe(),
             "modes": res.modes,
             "frequencies_hz": fb.tolist(),
             "damping_ratios": bm.damping_ratios(case.bridge, res.modes).tolist(),
             "static_midspan_deflection": ref.deflection,
             "static_midspan_moment": ref.moment,
+            "effects": dict(ref.effects),
+            "effect_units": dict(ref.units),
         },
         "vehicle": {
             "model": case.vehicle.model,

@@ -90,10 +90,16 @@ def run_case(
     f_vehicle = tuple(float(w / TWO_PI) for w in vm.natural_frequencies(case.vehicle))
     from .compare import overall_verdict, run_checks
 
+    if case.bridge.n_spans == 1:
+        where = {"f1_hz": f_bridge[0], "span": case.bridge.span}
+    else:
+        from .quantities import BridgeQuantities
+
+        where = {"quantities": BridgeQuantities(frequencies=f_bridge, spans=case.bridge.spans,
+                                                n_axles=case.vehicle.n_axles)}
     checks = run_checks(
         rows,
-        f1_hz=f_bridge[0],
-        span=case.bridge.span,
+        **where,
         n_axles=case.vehicle.n_axles,
         provision_ids=case.check.codes,
         effect=case.check.effect,

@@ -168,7 +168,8 @@ def register(app: typer.Typer) -> None:
                 return
         b, v = props["bridge"], props["vehicle"]
         typer.echo(c.title or str(case))
-        typer.echo(f"bridge: span {b['span']:g} m, modes {b['modes']}")
+        typer.echo(f"bridge: {b['description']}, modes {b['modes']}")
+        typer.echo("supports at " + ", ".join(f"{x:g}" for x in b["supports"]) + " m")
         typer.echo(
             output.table(
                 ["mode", "frequency Hz", "omega rad/s", "damping"],
@@ -183,6 +184,17 @@ def register(app: typer.Typer) -> None:
         typer.echo(
             f"static mid-span deflection {b['static_midspan_deflection'] * 1e3:.3f} mm, "
             f"moment {b['static_midspan_moment'] / 1e3:.1f} kN m"
+        )
+        scale = {"m": (1e3, "mm"), "N m": (1e-3, "kN m"), "N": (1e-3, "kN")}
+        typer.echo(
+            output.table(
+                ["effect", "static value", "unit"],
+                [
+                    [name, f"{value * scale[b['effect_units'][name]][0]:.4g}",
+                     scale[b["effect_units"][name]][1]]
+                    for name, value in b["effects"].items()
+                ],
+            )
         )
         typer.echo(f"\nvehicle: {v['model']}, {len(v['static_axle_loads'])} axle(s)")
         typer.echo(
