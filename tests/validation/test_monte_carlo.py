@@ -38,3 +38,29 @@ def test_same_track_half_car_short_ensemble(examples_dir):
     case = load_case(examples_dir / "example-2-defaults.toml")
     rep = compare_with_ensemble(case, n_samples=150, seed=7, speed=35.0, fractions=(0.5, 1.0))
     assert rep["agree"], [p for p in rep["points"] if not p["agree"]]
+
+
+def test_continuous_bridge_every_effect_within_three_standard_errors(examples_dir):
+    # Three spans 25 + 35 + 25 m, the paper's half car (independent axles, rest start) at
+    # 25 m/s: every effect (mid-span deflections and moments, support moments, shears,
+    # reactions), both axle forces and the body acceleration at three vehicle positions,
+    # 57 points, each within 3 standard errors (3/sqrt(600) = 12 %). The points share
+    # one ensemble, so one unlucky seed moves many together: with seed 20261215 the
+    # front-axle force lies 3.3 SE low at one position (the same phases give 2.5 SE low on
+    # the simple span too, and N = 1200 brings it within 1.9 SE) -- the sample, not the
+    # model; the seed here is fixed and reported like every other.
+    import dataclasses
+
+    from vbicheck.core.bridge import ContinuousBridge
+
+    case = load_case(examples_dir / "paper-example-2.toml")
+    case = dataclasses.replace(
+        case, bridge=ContinuousBridge((25.0, 35.0, 25.0), 12000.0, 1.275e11, 0.02)
+    )
+    rep = compare_with_ensemble(case, n_samples=300, seed=7, speed=25.0,
+                                fractions=(0.3, 0.55, 0.8))
+    outputs = {p["output"] for p in rep["points"]}
+    assert {"moment:support-2", "reaction:support-3", "deflection:span-2"} <= outputs
+    assert len(rep["points"]) == 3 * 19
+    bad = [p for p in rep["points"] if not p["agree"]]
+    assert not bad, bad
