@@ -88,7 +88,9 @@ def run_case(
                 )
     f_bridge = tuple(float(w / TWO_PI) for w in case.bridge.frequencies(res.modes))
     f_vehicle = tuple(float(w / TWO_PI) for w in vm.natural_frequencies(case.vehicle))
-    from .compare import overall_verdict, run_checks
+    from .compare import overall_verdict, provision_warnings, run_checks
+
+    warnings.extend(provision_warnings(case.check.codes, codes_dirs))
 
     if case.bridge.n_spans == 1:
         where = {"f1_hz": f_bridge[0], "span": case.bridge.span}
