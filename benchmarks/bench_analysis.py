@@ -1,17 +1,22 @@
-"""Speed of the analysis engine on the paper's Example 2 at default accuracy.
+"""Speed of the analysis engine on the paper's Example 2 and a three-span bridge at default accuracy.
 
     python benchmarks/bench_analysis.py [--repeat 5] [--mc 400]
 
 Prints: analysis time for one speed with all five surface classes and for
 three speeds (including the coarse companion run of the error estimate),
-peak memory, and the Monte Carlo ensemble that reaches the same accuracy
-(sigma within 1 %: N = 1/(2 * 0.01^2) = 5000) with its time, as a ratio.
+peak memory, the Monte Carlo ensemble that reaches the same accuracy
+(sigma within 1 %: N = 1/(2 * 0.01^2) = 5000) with its time, as a ratio, and
+the paper's half car on a bridge continuous over 25 + 35 + 25 m (three speeds,
+five classes, every default load effect: 16). Times are wall clock (best of
+``--repeat``) and, beside them, the process CPU time, which a loaded machine
+inflates less.
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
 import resource
 import time
 import tracemalloc
@@ -26,6 +31,7 @@ from vbicheck.workflow import run_case
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "examples" / "example-2-defaults.toml"
+CONTINUOUS = ROOT / "examples" / "continuous" / "three-span-half-car.toml"
 
 
 def best_of(fn, repeat: int) -> float:
@@ -35,6 +41,35 @@ def best_of(fn, repeat: int) -> float:
         fn()
         times.append(time.perf_counter() - t0)
     return min(times)
+
+
+def best_cpu_of(fn, repeat: int) -> tuple[float, float]:
+    """Best wall-clock and best process CPU time of ``fn``'s analysis part. [s]"""
+    wall, cpu = [], []
+    for _ in range(repeat):
+        t0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return min(wall), min(cpu)
+
+
+def continuous_benchmark(repeat: int) -> None:
+    from vbicheck.workflow import analyse
+
+    case = load_case(CONTINUOUS)
+    case = dataclasses.replace(case, settings=dataclasses.replace(case.settings, sections=()))
+    r = run_case(case)
+    print(
+        f"\nthree-span bridge {CONTINUOUS.relative_to(ROOT)} (25 + 35 + 25 m, half car, "
+        f"{len(case.surfaces)} classes, {len(r.statics.effects)} effects): "
+        f"{r.resolution.modes} modes, time step {r.resolution.time_step * 1e3:.2f} ms"
+    )
+    wall, cpu = best_cpu_of(lambda: analyse(case), repeat)
+    print(f"analysis, three speeds with error estimate : {wall:.3f} s wall, {cpu:.3f} s CPU"
+          f"   (target <= 1 s)")
+    wall, cpu = best_cpu_of(lambda: run_case(case), repeat)
+    print(f"run_case (analysis, amplification, checks) : {wall:.3f} s wall, {cpu:.3f} s CPU")
 
 
 def main() -> None:
@@ -67,6 +102,7 @@ def main() -> None:
     print(f"one speed (35 m/s), 5 classes, with error estimate : {t1:.3f} s   (target <= 0.2 s)")
     print(f"three speeds (15, 25, 35 m/s), with error estimate : {t3:.3f} s   (target <= 0.6 s)")
     print(f"three speeds without the error-estimate run       : {t3n:.3f} s")
+    print(f"(machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
 
     tracemalloc.start()
     run_case(case)
@@ -100,6 +136,7 @@ def main() -> None:
         f" about {t_needed:.0f} s (linear in N) = {t_needed / t1:.0f} x the spectral analysis"
         f" of one speed"
     )
+    continuous_benchmark(args.repeat)
 
 
 if __name__ == "__main__":

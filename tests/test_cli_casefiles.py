@@ -70,7 +70,9 @@ def test_schema_prints_the_json_schema(tmp_path):
                                          "analysis", "check"}
     bridge = schema["$defs"]["BridgeModel"]
     assert bridge["additionalProperties"] is False
-    assert {"span", "mass_per_length", "flexural_rigidity"} <= set(bridge["required"])
+    # span (simply supported) or spans (continuous): one of the two, checked by the loader
+    assert {"mass_per_length", "flexural_rigidity"} <= set(bridge["required"])
+    assert {"span", "spans"} <= set(bridge["properties"])
     assert runner.invoke(app, ["schema", "-o", str(tmp_path / "s.json")]).exit_code == 0
     assert json.loads((tmp_path / "s.json").read_text(encoding="utf-8")) == schema
 

@@ -19,6 +19,10 @@ MAX_SPEED = 150.0
 MIN_SPEED = 0.01
 #: Longest span [m] (catches lengths typed in mm).
 MAX_SPAN = 5000.0
+#: Most spans of a continuous bridge (``[bridge] spans``) and user sections
+#: (``[analysis] sections``) in one case.
+MAX_SPANS = 20
+MAX_SECTIONS = 20
 #: Longest axle spacing [m].
 MAX_AXLE_SPACING = 100.0
 #: Plausible fundamental frequency of a bridge (catches EI in MN m^2 or kN m^2) [Hz].

@@ -17,7 +17,7 @@ import numpy as np
 from ..core import bridge as bm
 from ..core import vehicle as vm
 from ..core.amplification import statics
-from ..core.bridge import Bridge
+from ..core.bridge import ModalBridge as Bridge
 from ..core.crossing import time_grid
 from ..core.settings import FAST_MODE_PHASE, AnalysisSettings, quadrature_size, resolve
 from ..core.surface import Roughness
@@ -120,7 +120,7 @@ def check_statics(case: Case) -> None:
             "less than span/300 and the model's small-deflection beam theory ends long "
             "before; give EI in N m^2 (e.g. 1.275e11 for a 40 m span)"))
     vehicle_mass = float(sum(ref.axle_loads)) / vm.GRAVITY
-    span_mass = b.mass_per_length * b.span
+    span_mass = float(np.dot(b.masses, b.spans))
     ratio = vehicle_mass / span_mass
     if not ratio <= MAX_MASS_RATIO:
         raise CaseFileError(case.source, one_line(
@@ -270,14 +270,14 @@ def step_count(bridge: Bridge, vehicle: Vehicle, speed: float, dt: float) -> int
     int
         The core grid's own step count when it has at most :data:`GRID_COUNT_LIMIT`
         steps; otherwise the bound ``ceil(T / dt) + events`` (the crossing lasts
-        ``T = (span + vehicle length) / speed`` and each of the at most ``2 n_axles``
-        gaps between axle events adds at most one step), which never builds the grid
+        ``T = (length + vehicle length) / speed`` and each of the at most
+        ``(n_spans + 1) n_axles`` gaps between axle events adds at most one step), which never builds the grid
         and exceeds the count by at most ``2 n_axles``. ``10**15`` when not finite.
     """
     offsets = np.asarray(vehicle.axle_offsets, dtype=float)
     with np.errstate(all="ignore"):
-        duration = float((offsets.max() + bridge.span) / speed)
-        bound = duration / dt + 2 * offsets.size
+        duration = float((offsets.max() + bridge.length) / speed)
+        bound = duration / dt + (bridge.n_spans + 1) * offsets.size
     if not math.isfinite(bound) or bound > _HUGE:
         return _HUGE
     if bound <= GRID_COUNT_LIMIT:

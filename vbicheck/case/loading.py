@@ -17,7 +17,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from ..core.bridge import Bridge
+from ..core.bridge import make_bridge
 from ..core.settings import AnalysisSettings
 from ..core.surface import Roughness, class_coefficient
 from ..errors import CaseFileError, ProvisionError, VbiCheckError
@@ -122,10 +122,11 @@ load_case = read_case
 def to_case(model: CaseModel, doc: dict, source: str, sha: str) -> Case:
     """Core objects of a validated case document."""
     b = model.bridge
-    bridge = Bridge(span=b.span, mass_per_length=b.mass_per_length,
-                    flexural_rigidity=b.flexural_rigidity,
-                    damping_ratio=tuple(b.damping_ratio) if isinstance(b.damping_ratio, list)
-                    else b.damping_ratio, modes=b.modes)
+    bridge = make_bridge([b.span] if b.spans is None else b.spans, b.mass_per_length,
+                         b.flexural_rigidity,
+                         damping_ratio=tuple(b.damping_ratio)
+                         if isinstance(b.damping_ratio, list) else b.damping_ratio,
+                         modes=b.modes)
     vehicle = build_vehicle(model.vehicle)
     s = model.surface
     surfaces: list[SurfaceCase] = []
@@ -149,7 +150,8 @@ def to_case(model: CaseModel, doc: dict, source: str, sha: str) -> Case:
     settings = AnalysisSettings(peak_factor=a.peak_factor, axle_roughness=a.axle_roughness,
                                 start=a.start, approach_length=a.approach_length,
                                 time_step=a.time_step, frequency_points=a.frequency_points,
-                                error_estimate=a.error_estimate)
+                                error_estimate=a.error_estimate,
+                                sections=tuple(a.sections))
     check = CheckSpec(codes=tuple(model.check.codes), effect=model.check.effect)
     return Case(title=model.title, bridge=bridge, vehicle=vehicle, surfaces=tuple(surfaces),
                 roughness=roughness, speeds=speeds, settings=settings, check=check,

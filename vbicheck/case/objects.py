@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from ..core.bridge import Bridge
+from ..core.bridge import ModalBridge as Bridge
 from ..core.settings import AnalysisSettings
 from ..core.surface import Roughness
 from ..core.vehicle import Vehicle

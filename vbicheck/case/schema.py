@@ -21,7 +21,9 @@ from ..limits import (
     MAX_CODES,
     MAX_FREQUENCY_POINTS,
     MAX_MODES,
+    MAX_SECTIONS,
     MAX_SPAN,
+    MAX_SPANS,
     MAX_SPEED,
     MAX_SPEEDS,
     MAX_SURFACES,
@@ -42,16 +44,43 @@ HINTS = {
 }
 
 
+SpanLength = Annotated[float, Field(ge=1.0, le=MAX_SPAN, allow_inf_nan=False)]
+MassPerLength = Annotated[float, Field(ge=1.0, le=1e6, allow_inf_nan=False)]
+
+
+def _per_span(item):
+    return Annotated[list[item], Field(min_length=1, max_length=MAX_SPANS)]
+
+
 class BridgeModel(Strict):
-    span: Annotated[float, Field(ge=1.0, le=MAX_SPAN, allow_inf_nan=False)] = Field(
-        description="Span length [m]")
-    mass_per_length: Annotated[float, Field(ge=1.0, le=1e6, allow_inf_nan=False)] = Field(
-        description="Mass per unit length [kg/m]")
-    flexural_rigidity: PositiveFloat = Field(description="EI [N m^2]")
+    span: SpanLength | None = Field(
+        None, description="Span length of a simply supported bridge [m]")
+    spans: _per_span(SpanLength) | None = Field(
+        None, description="Span lengths of a bridge continuous over pinned supports, left "
+                          "to right [m] (instead of span)")
+    mass_per_length: MassPerLength | _per_span(MassPerLength) = Field(
+        description="Mass per unit length [kg/m], one value or one per span")
+    flexural_rigidity: PositiveFloat | _per_span(PositiveFloat) = Field(
+        description="EI [N m^2], one value or one per span")
     damping_ratio: Ratio | Annotated[list[Ratio], Field(min_length=1, max_length=MAX_MODES)] = (
         Field(0.02, description="Modal damping ratio, one value or one per mode [-]"))
     modes: Annotated[int, Field(ge=1, le=MAX_MODES)] | None = Field(
         None, description="Number of bending modes (default from the frequencies in play)")
+
+    @model_validator(mode="after")
+    def _one_geometry(self) -> BridgeModel:
+        if self.span is None and self.spans is None:
+            raise ValueError("span: required key is missing: give span (a simply supported "
+                             "bridge) or spans (a continuous one)")
+        if self.span is not None and self.spans is not None:
+            raise ValueError("spans: given together with span: give span or spans, not both")
+        n = 1 if self.spans is None else len(self.spans)
+        for key in ("mass_per_length", "flexural_rigidity"):
+            value = getattr(self, key)
+            if isinstance(value, list) and len(value) not in (1, n):
+                raise ValueError(f"{key}: {len(value)} values for {n} span(s): give one value "
+                                 "or one per span")
+        return self
 
     @model_validator(mode="after")
     def _ratios_match_modes(self) -> BridgeModel:
@@ -140,6 +169,16 @@ class AnalysisModel(Strict):
     frequency_points: Annotated[int, Field(ge=FEWEST_FREQUENCY_POINTS,
                                            le=MAX_FREQUENCY_POINTS)] | None = None
     error_estimate: bool = True
+    sections: Annotated[list[Annotated[float, Field(gt=0, allow_inf_nan=False)]],
+                        Field(max_length=MAX_SECTIONS)] = Field(
+        [], description="Extra sections where deflection and moment are computed "
+                        "[m from the left end]")
+
+    @field_validator("sections")
+    @classmethod
+    def _distinct_sections(cls, v: list[float]) -> list[float]:
+        no_duplicates(v, "section")
+        return v
 
     @field_validator("speeds", "speeds_kmh")
     @classmethod
@@ -224,6 +263,16 @@ class CaseModel(Strict):
     surface: SurfaceModel
     analysis: AnalysisModel = AnalysisModel()
     check: CheckModel = CheckModel()
+
+    @model_validator(mode="after")
+    def _sections_on_the_bridge(self) -> CaseModel:
+        b = self.bridge
+        length = b.span if b.spans is None else sum(b.spans)
+        for i, x in enumerate(self.analysis.sections):
+            if length is not None and not x < length:
+                raise ValueError(f"analysis.sections[{i}]: {show(x)}: beyond the bridge; give "
+                                 f"a position between 0 and {length:g} m from the left end")
+        return self
 
 
 #: What the messages of a case file may name (see :func:`~vbicheck.case.messages.one_line_error`).

@@ -391,8 +391,12 @@ def _random_part(
             s = s * np.exp(1j * omega * x_start)[None, :]
     s = np.ascontiguousarray(s)
 
-    variance = np.empty((Cn.shape[1], t.size))
-    FD = Fn @ D  # (k, n_out, cases) feed-through of the input
+    # outputs that are the same linear function of the state and input (the shear at an
+    # end support is its reaction) are computed once
+    rows, first = _distinct_rows(Cn, Fn)
+    Cu, Fu = Cn[:, rows], Fn[:, rows]
+    var_u = np.empty((rows.size, t.size))
+    qw2 = np.repeat(qw, 2)  # weights of the interleaved real and imaginary parts
     n_steps = h.size
     for b0 in range(0, t.size, _BLOCK):
         b1 = min(b0 + _BLOCK, t.size)
@@ -416,9 +420,25 @@ def _random_part(
                 nxt = E[n] @ block_r[i]
                 s = nxt.view(np.complex128)
                 s += forcing[i]
-        out = (Cn[b0:b1] @ block_r).view(np.complex128)  # real C times complex states
-        out += FD[b0:b1] * phase[:, None, :]
+        out = (Cu[b0:b1] @ block_r).view(np.complex128)  # real C times complex states
+        out += Fu[b0:b1] @ (D[None, :, :] * phase[:, None, :])  # feed-through of the input
         outr = out.view(np.float64)
         outr *= outr
-        variance[:, b0:b1] = ((outr[..., 0::2] + outr[..., 1::2]) @ qw).T
-    return variance
+        var_u[:, b0:b1] = (outr @ qw2).T
+    return var_u[first]
+
+
+def _distinct_rows(C: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rows of the output matrices that differ, and for each output the distinct row it is."""
+    n_out = C.shape[1]
+    rows: list[int] = []
+    first = np.empty(n_out, dtype=int)
+    for o in range(n_out):
+        for i, r in enumerate(rows):
+            if np.array_equal(C[:, o], C[:, r]) and np.array_equal(F[:, o], F[:, r]):
+                first[o] = i
+                break
+        else:
+            first[o] = len(rows)
+            rows.append(o)
+    return np.array(rows, dtype=int), first

@@ -1,0 +1,99 @@
+"""Continuous bridges in case files, results and the command line."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from vbicheck.case import parse_case
+from vbicheck.cli import app
+from vbicheck.core.bridge import Bridge, ContinuousBridge
+from vbicheck.errors import CaseFileError
+from vbicheck.workflow import run_case
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "continuous" / "three-span-half-car.toml"
+
+VEHICLE = """
+[vehicle]
+model = "sprung-mass"
+mass = 40000.0
+stiffness = 4.0e6
+damping = 4.0e4
+
+[surface]
+classes = ["good"]
+
+[analysis]
+speeds = [25.0]
+"""
+
+
+def case_text(bridge: str, analysis: str = "") -> str:
+    text = "[bridge]\n" + bridge + VEHICLE
+    return text.replace("[analysis]\n", "[analysis]\n" + analysis)
+
+
+def test_one_span_list_is_the_simply_supported_case():
+    simple = parse_case(case_text("span = 40.0\nmass_per_length = 12000.0\n"
+                                  "flexural_rigidity = 1.275e11\n"))
+    listed = parse_case(case_text("spans = [40.0]\nmass_per_length = [12000.0]\n"
+                                  "flexural_rigidity = 1.275e11\n"))
+    assert isinstance(listed.bridge, Bridge) and listed.bridge == simple.bridge
+    a, b = run_case(simple).to_json_dict(), run_case(listed).to_json_dict()
+    for key in ("daf", "daf_moment", "dlc", "effects"):
+        assert a["results"][0][key] == b["results"][0][key]
+
+
+def test_continuous_case_with_values_per_span_and_sections():
+    case = parse_case(case_text(
+        "spans = [20.0, 30.0]\nmass_per_length = [10000.0, 12000.0]\n"
+        "flexural_rigidity = [8e10, 1.2e11]\n", "sections = [10.0, 35.5]\n"))
+    b = case.bridge
+    assert isinstance(b, ContinuousBridge)
+    assert b.spans == (20.0, 30.0) and b.masses == (10000.0, 12000.0)
+    assert case.settings.sections == (10.0, 35.5)
+    d = run_case(case).to_json_dict()
+    assert d["bridge"]["spans"] == [20.0, 30.0] and d["bridge"]["supports"] == [0.0, 20.0, 50.0]
+    names = list(d["bridge"]["effects"])
+    assert names[:2] == ["deflection:span-1", "moment:span-1"]
+    assert {"moment:support-2", "reaction:support-3", "deflection:x=10", "moment:x=35.5"} <= set(
+        names)
+    row = d["results"][0]
+    assert set(row["effects"]) == set(names)
+    for name, e in row["effects"].items():
+        assert set(e) >= {"daf", "static", "max_deterministic", "max_rms"}
+        assert e["static"] == d["bridge"]["effects"][name] > 0
+    # the span-1 keys keep their meaning
+    assert row["daf"] == row["effects"]["deflection:span-1"]["daf"]
+    assert row["daf_moment"] == row["effects"]["moment:span-1"]["daf"]
+
+
+@pytest.mark.parametrize("bridge, analysis, where", [
+    ("mass_per_length = 1.2e4\nflexural_rigidity = 1e11\n", "", "span"),
+    ("span = 30.0\nspans = [30.0]\nmass_per_length = 1.2e4\nflexural_rigidity = 1e11\n", "",
+     "spans"),
+    ("spans = [20.0, 30.0]\nmass_per_length = [1.2e4, 1.2e4, 1.2e4]\n"
+     "flexural_rigidity = 1e11\n", "", "mass_per_length"),
+    ("spans = [20.0, 30.0]\nmass_per_length = 1.2e4\nflexural_rigidity = 1e11\n",
+     "sections = [50.0]\n", "analysis.sections"),
+    ("spans = [20.0, 30.0]\nmass_per_length = 1.2e4\nflexural_rigidity = 1e11\n",
+     "sections = [5.0, 5.0]\n", "sections"),
+])
+def test_bad_continuous_input_names_the_field(bridge, analysis, where):
+    with pytest.raises(CaseFileError) as exc:
+        parse_case(case_text(bridge, analysis))
+    assert where in str(exc.value)
+
+
+def test_info_lists_supports_and_effects():
+    res = CliRunner().invoke(app, ["info", str(EXAMPLE), "--json", "-"])
+    assert res.exit_code == 0, res.output
+    b = json.loads(res.stdout)["bridge"]
+    assert b["supports"] == [0.0, 25.0, 60.0, 85.0]
+    assert "moment:support-3" in b["effects"] and "deflection:x=42.5" in b["effects"]
+    text = CliRunner().invoke(app, ["info", str(EXAMPLE)]).stdout
+    assert "continuous over 3 spans" in text and "moment:support-2" in text
