@@ -1,4 +1,4 @@
-"""Speed of the analysis engine on the paper's Example 2 and a three-span bridge at default accuracy.
+"""Speed of the analysis engine at default accuracy: the paper's Example 2, a three-span bridge.
 
     python benchmarks/bench_analysis.py [--repeat 5] [--mc 400]
 
