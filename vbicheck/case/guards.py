@@ -272,7 +272,8 @@ def step_count(bridge: Bridge, vehicle: Vehicle, speed: float, dt: float) -> int
         steps; otherwise the bound ``ceil(T / dt) + events`` (the crossing lasts
         ``T = (length + vehicle length) / speed`` and each of the at most
         ``(n_spans + 1) n_axles`` gaps between axle events adds at most one step),
-        which never builds the grid and exceeds the count by at most that number. ``10**15`` when not finite.
+        which never builds the grid and exceeds the count by at most that number.
+        ``10**15`` when not finite.
     """
     offsets = np.asarray(vehicle.axle_offsets, dtype=float)
     with np.errstate(all="ignore"):
