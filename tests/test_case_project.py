@@ -66,13 +66,13 @@ def test_project_fields_are_text_and_known():
         BASE + f'\n[project]\nproject = "{"x" * 201}"\n')
 
 
-def test_effect_auto_is_accepted_default_unchanged():
-    assert parse_case(BASE).check.effect == "deflection"
-    text = BASE.replace('effect = "deflection"', 'effect = "auto"')
-    assert text != BASE
-    assert parse_case(text).check.effect == "auto"
+def test_effect_auto_is_the_default():
+    assert parse_case(BASE).check.effect == "deflection"  # the paper's example says so
+    omitted = BASE.replace('effect = "deflection"', "")
+    assert omitted != BASE
+    assert parse_case(omitted).check.effect == "auto"  # issue 8: each provision's effects
     msg = _error(BASE.replace('effect = "deflection"', 'effect = "stress"'))
-    assert "check.effect: 'stress': must be one of 'deflection', 'moment', 'both', 'auto'" in msg
+    assert "check.effect: 'stress': must be one of 'auto', 'deflection', 'moment', 'both'" in msg
 
 
 def test_empty_codes_list_stays_accepted():

@@ -16,7 +16,7 @@ def test_user_provision_gets_a_curve(tmp_path, examples_dir):
     mine.mkdir(parents=True)
     (mine / "my-sia.toml").write_text(src.read_text().replace('id = "sia160"', 'id = "my-sia"'))
     case_text = (examples_dir / "example-1-defaults.toml").read_text()
-    case_text = case_text.replace('codes = ["aashto-lrfd", "as5100.2", "sia160"]',
+    case_text = case_text.replace('codes = ["aashto-lrfd", "as5100.2-2017-m1600", "sia160"]',
                                   'codes = ["my-sia"]')
     case_text = case_text.replace("speeds = [15.0, 25.0, 35.0]", "speeds = [35.0]")
     path = tmp_path / "case.toml"

@@ -8,6 +8,7 @@ range, a provision that includes the amplification in its load model, lift-off r
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 from typer.testing import CliRunner
@@ -23,8 +24,8 @@ def _case(tmp_path: Path, *, span: float = 40.0, codes: str, classes: str = '["g
     text = (EXAMPLE.replace("span = 40.0", f"span = {span}")
             .replace('classes = ["smooth", "very-good", "good", "average", "poor"]',
                      f"classes = {classes}")
-            .replace("speeds = [15.0, 25.0, 35.0]", f"speeds = {speeds}")
-            .replace('codes = ["aashto-lrfd", "as5100.2", "sia160"]', f"codes = {codes}"))
+            .replace("speeds = [15.0, 25.0, 35.0]", f"speeds = {speeds}"))
+    text = re.sub(r"^codes = \[.*$", f"codes = {codes}", text, flags=re.M)
     path = tmp_path / "case.toml"
     path.write_text(text)
     return path

@@ -208,11 +208,14 @@ class AnalysisModel(Strict):
 
 class CheckModel(Strict):
     codes: Annotated[list[str], Field(max_length=MAX_CODES)] = Field(
-        ["aashto-lrfd", "as5100.2", "sia160"],
-        description="Provision ids (`vbicheck codes list`); an empty list checks nothing")
-    effect: Literal["deflection", "moment", "both", "auto"] = Field(
-        "deflection", description="Which DAF the checks compare (\"auto\": the effect each "
-                                  "provision names)")
+        ["aashto-lrfd", "as5100.2-2017-m1600", "sia160"],
+        description="Provision ids (`vbicheck codes list`); an empty list checks nothing and "
+                    "the verdict is incomplete")
+    effect: Literal["auto", "deflection", "moment", "both"] = Field(
+        "auto", description="Which DAF each provision is compared with: \"auto\" the effects "
+                            "the provision covers (bending moment, shear, reactions for most "
+                            "codes); \"deflection\" the paper's comparison; \"moment\"; "
+                            "\"both\" deflection and moment")
 
     @field_validator("codes")
     @classmethod

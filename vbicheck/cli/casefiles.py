@@ -74,8 +74,10 @@ start = "stationary"           # "stationary" | "rest" (paper: from rest approac
 approach_length = 40.0         # m, used with start = "rest"
 
 [check]
-codes = ["aashto-lrfd", "as5100.2", "sia160"]   # provision ids: vbicheck codes list
-effect = "deflection"          # DAF compared: "deflection" (paper) | "moment" | "both"
+codes = ["aashto-lrfd", "as5100.2-2017-m1600", "sia160"]   # provision ids: vbicheck codes list
+                               # (global-effect provisions; as5100.2 is W80/A160, local effects)
+effect = "auto"                # "auto": each provision against the effects it covers |
+                               # "deflection" (the paper's comparison) | "moment" | "both"
 '''
 
 _TITLES = {"half-car": "Half car on a 40 m simply supported bridge",
