@@ -50,6 +50,20 @@ def analyse(
     return base, coarse
 
 
+#: above this speed [m/s] (144 km/h) a speed given in m/s is more likely a km/h value
+PLAUSIBLE_SPEED = 40.0
+
+
+def speed_warnings(case: Case) -> list[str]:
+    """A plausibility warning for speeds above :data:`PLAUSIBLE_SPEED` given in m/s."""
+    fast = [v for v in case.speeds if v > PLAUSIBLE_SPEED]
+    if not fast or case.speeds_in_kmh:
+        return []
+    return [f"analysis.speeds: {max(fast):g} m/s ({max(fast) * 3.6:.0f} km/h) is above "
+            f"{PLAUSIBLE_SPEED:g} m/s ({PLAUSIBLE_SPEED * 3.6:.0f} km/h) for highway traffic: "
+            "did you mean km/h? then give speeds_kmh"]
+
+
 def run_case(
     case: Case, *, codes_dirs: Sequence[Path] = (), progress: Progress | None = None
 ) -> CaseResult:
@@ -91,6 +105,7 @@ def run_case(
     from .compare import overall_verdict, provision_warnings, run_checks
 
     warnings.extend(provision_warnings(case.check.codes, codes_dirs))
+    warnings.extend(speed_warnings(case))
 
     if case.bridge.n_spans == 1:
         where = {"f1_hz": f_bridge[0], "span": case.bridge.span}

@@ -156,4 +156,5 @@ def to_case(model: CaseModel, doc: dict, source: str, sha: str) -> Case:
     return Case(title=model.title, bridge=bridge, vehicle=vehicle, surfaces=tuple(surfaces),
                 roughness=roughness, speeds=speeds, settings=settings, check=check,
                 class_value=s.class_value, source=source, sha256=sha, document=doc,
-                project=ProjectInfo(**model.project.model_dump()))
+                project=ProjectInfo(**model.project.model_dump()),
+                speeds_in_kmh=a.speeds is None and a.speeds_kmh is not None)

@@ -67,6 +67,8 @@ class Case:
         The parsed TOML document, as written.
     project : ProjectInfo
         The ``[project]`` table (empty fields when absent).
+    speeds_in_kmh : bool
+        True when the case gave ``speeds_kmh``: outputs show km/h beside m/s.
     """
 
     title: str
@@ -82,3 +84,4 @@ class Case:
     sha256: str
     document: dict[str, Any]
     project: ProjectInfo = ProjectInfo()
+    speeds_in_kmh: bool = False
