@@ -31,6 +31,30 @@ def describe(name: str, n_spans: int = 1) -> str:
     return f"{kind} at {place}"
 
 
+#: units of the outputs by kind [SI]
+_UNITS = {"deflection": "m", "moment": "N m", "shear": "N", "reaction": "N", "force": "N",
+          "acceleration": "m/s^2"}
+#: a band wider than this (relative) cannot tell a sign or factor slip of the size the
+#: suite guards against (0.1 % target, slips of a few per cent) from sampling noise
+WEAK_BAND = 0.10
+
+
+def output_unit(name: str) -> str:
+    """SI unit of an output named ``<kind>:<place>``."""
+    return _UNITS.get(name.partition(":")[0], "")
+
+
+def _power_note(band: float, n_samples: int, n_points: int) -> str:
+    """What the comparison can and cannot detect with this ensemble size."""
+    if n_points == 0:
+        return "nothing was compared: no output has a random response at the positions"
+    if band <= WEAK_BAND:
+        return ""
+    needed = int(np.ceil(n_samples * (band / WEAK_BAND) ** 2))
+    return (f"N = {n_samples} resolves only differences above {band:.0%} (three standard "
+            f"errors): agreement says little; N >= {needed} resolves {WEAK_BAND:.0%}")
+
+
 def compare_with_ensemble(
     case: Case,
     *,
@@ -66,13 +90,15 @@ def compare_with_ensemble(
         for name in cr.outputs:
             spectral = float(np.sqrt(max(np.interp(x, cr.front, cr.variance_of(name)), 0.0) * sd))
             ens = float(mc.sigma_of(name)[k] * np.sqrt(sd))
-            if spectral == 0.0:
-                continue
-            ratio = ens / spectral
+            if spectral == 0.0 and ens == 0.0:
+                continue  # no random response at this point (e.g. the section is at rest)
+            # a zero spectral sigma against a non-zero ensemble one disagrees (ratio inf)
+            ratio = ens / spectral if spectral > 0.0 else float("inf")
             points.append(
                 {
                     "output": name,
                     "quantity": describe(name, n_spans),
+                    "unit": output_unit(name),
                     "position": float(x),
                     "spectral": spectral,
                     "ensemble": ens,
@@ -93,7 +119,11 @@ def compare_with_ensemble(
         "axle_roughness": case.settings.axle_roughness,
         "start": case.settings.start,
         "points": points,
-        "agree": all(p["agree"] for p in points),
+        # nothing compared is never agreement (all([]) would be True)
+        "agree": bool(points) and all(p["agree"] for p in points),
+        "decided": bool(points),
+        "resolving_power": band,
+        "note": _power_note(band, mc.n_samples, len(points)),
         "spectral_seconds": t1 - t0,
         "ensemble_seconds": t2 - t1,
     }

@@ -237,7 +237,7 @@ def register(app: typer.Typer) -> None:
         """Spectral sigma against a seeded Monte Carlo time-domain ensemble.
 
         Exit status 0 when every compared sigma agrees within three standard
-        errors of the ensemble, 1 otherwise.
+        errors of the ensemble, 1 when one does not, 3 when nothing could be compared.
         """
         from ..case import load_case
         from ..verification import verify_case
@@ -263,6 +263,7 @@ def register(app: typer.Typer) -> None:
                 output.table(
                     [
                         "quantity",
+                        "unit",
                         "front at m",
                         "spectral sigma",
                         "ensemble sigma",
@@ -273,6 +274,7 @@ def register(app: typer.Typer) -> None:
                     [
                         [
                             p["quantity"],
+                            p["unit"],
                             f"{p['position']:.2f}",
                             f"{p['spectral']:.4g}",
                             f"{p['ensemble']:.4g}",
@@ -289,4 +291,8 @@ def register(app: typer.Typer) -> None:
                 f"(spectral {report['spectral_seconds']:.3f} s, "
                 f"ensemble {report['ensemble_seconds']:.2f} s)"
             )
+            if report["note"]:
+                typer.echo(f"note: {report['note']}")
+        if not report["decided"]:
+            raise typer.Exit(3)
         raise typer.Exit(0 if report["agree"] else 1)
