@@ -91,3 +91,30 @@ def test_version() -> None:
 
     res = runner.invoke(app, ["--version"])
     assert res.exit_code == 0 and res.stdout.strip() == f"vbicheck {__version__}"
+
+
+def test_a_margin_within_the_error_estimate_is_refined_until_decided(tmp_path: Path) -> None:
+    # Paper Example 2, average class at 35 m/s: deflection DAF 1.801 against SIA 160's 1.8
+    # (f1 = 3.2 Hz), a margin of -0.001 inside the first run's error estimate (1.8e-3)
+    from vbicheck.case import load_case
+    from vbicheck.workflow import run_case
+
+    text = (Path(__file__).parents[1] / "examples" / "paper-example-2.toml").read_text()
+    text = re.sub(r"^classes = .*$", 'classes = ["average"]', text, flags=re.M)
+    text = re.sub(r"^speeds = .*$", "speeds = [35.0]", text, flags=re.M)
+    text = re.sub(r"^codes = .*$", 'codes = ["sia160"]', text, flags=re.M)
+    path = tmp_path / "edge.toml"
+    path.write_text(text)
+    case = load_case(path)
+    coarse = run_case(case, max_refinements=0)
+    (c,) = coarse.checks
+    assert c.verdict == "incomplete" and abs(c.margin) <= c.error
+    assert coarse.verdict == "incomplete"
+    fine = run_case(case)
+    (f,) = fine.checks
+    assert fine.refinements >= 1
+    # decided: the refined error estimate is smaller than the margin, and the refined DAF
+    # lies within the first run's error estimate of the first DAF
+    assert f.verdict in ("covered", "exceeded") and abs(f.margin) > f.error
+    assert abs(f.daf - c.daf) <= c.error
+    assert fine.coarse_resolution.frequency_points == coarse.resolution.frequency_points

@@ -103,6 +103,8 @@ class CaseResult:
     warnings: lift-off and similar validity notes
     timings: wall-clock seconds of the analysis steps
     codes_dirs: extra provision folders the checks used (``--codes-dir``)
+    refinements: how often the analysis was repeated finer because a margin lay within
+        the error estimate (``resolution`` is then the finest run)
     """
 
     case: Case
@@ -118,6 +120,7 @@ class CaseResult:
     warnings: tuple[str, ...] = ()
     timings: dict[str, float] = field(default_factory=dict)
     codes_dirs: tuple[Path, ...] = ()
+    refinements: int = 0
 
     @property
     def spans(self) -> tuple[float, ...]:
@@ -205,6 +208,7 @@ class CaseResult:
                 "band": list(c.roughness.band),
                 "waviness": c.roughness.waviness,
                 **self.resolution.to_dict(),
+                "refinements": self.refinements,
                 "error_estimate_from": (
                     self.coarse_resolution.to_dict() if self.coarse_resolution else None
                 ),

@@ -114,6 +114,19 @@ class Resolution:
             modes=max(1, self.modes - 2),
         )
 
+    def refined(self, *, add_modes: bool = True) -> Resolution:
+        """The next finer analysis: twice the frequency points, the step divided by 1.5
+        and (``add_modes``) two modes more, so that its :meth:`coarsened` companion is this
+        one. Used when a check's margin lies within the error estimate (the verdict is not
+        decided); ``add_modes=False`` when the case fixes the number of modes (then the
+        truncation is part of the model, not of the numerical error)."""
+        return replace(
+            self,
+            time_step=self.time_step / 1.5,
+            frequency_points=2 * self.frequency_points,
+            modes=self.modes + 2 if add_modes else self.modes,
+        )
+
     def to_dict(self) -> dict:
         return {
             "modes": self.modes,
