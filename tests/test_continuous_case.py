@@ -97,3 +97,23 @@ def test_info_lists_supports_and_effects():
     assert "moment:support-3" in b["effects"] and "deflection:x=42.5" in b["effects"]
     text = CliRunner().invoke(app, ["info", str(EXAMPLE)]).stdout
     assert "continuous over 3 spans" in text and "moment:support-2" in text
+
+
+def test_sweep_scales_every_span_and_varies_the_number_of_spans():
+    from vbicheck.batch import sweep
+
+    case = parse_case(case_text("spans = [20.0, 30.0]\nmass_per_length = 12000.0\n"
+                                "flexural_rigidity = 1.275e11\n"))
+    result = sweep(case, [25.0], spans=[30.0, 60.0], span_counts=[1, 3])
+    frame = result.frame
+    assert sorted(set(zip(frame["n_spans"], frame["span"], strict=True))) == [
+        (1, 30.0), (1, 60.0), (3, 30.0), (3, 60.0)]
+    # one span of 30 m is the simple span: f1 = (pi/L)^2 sqrt(EI/m) / (2 pi)
+    f1 = frame[(frame["n_spans"] == 1) & (frame["span"] == 30.0)]["f1"].iloc[0]
+    assert f1 == pytest.approx((3.141592653589793 / 30.0) ** 2 * (1.275e11 / 12000.0) ** 0.5
+                               / (2 * 3.141592653589793), rel=1e-12)
+    # equal spans share the simple span's fundamental frequency (FE error < 1e-6)
+    f3 = frame[(frame["n_spans"] == 3) & (frame["span"] == 30.0)]["f1"].iloc[0]
+    assert f3 == pytest.approx(f1, rel=1e-6)
+    # the scaled two-span bridge keeps its proportions: 20 + 30 -> 40 + 60
+    assert case.bridge.with_span(60.0).spans == (40.0, 60.0)

@@ -588,6 +588,7 @@ class SweepPoint:
     span: float
     axle_spacing: float
     speed: float
+    n_spans: int = 1
 
 
 @dataclass(frozen=True, eq=False)
@@ -644,8 +645,12 @@ def vehicle_with_axle_spacing(case: Case, spacing: float) -> vm.Vehicle:
 
 
 def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | None = None,
-               axle_spacings: Sequence[float] | None = None) -> list[SweepPoint]:
-    """Validate the grid and build one case per point (checks plausibility and cost)."""
+               axle_spacings: Sequence[float] | None = None,
+               span_counts: Sequence[int] | None = None) -> list[SweepPoint]:
+    """Validate the grid and build one case per point (checks plausibility and cost).
+
+    A span value scales every span of a continuous bridge together (the longest takes
+    the value); ``span_counts`` repeats the longest span that many times."""
     speeds = tuple(float(v) for v in speeds)
     spans = tuple(float(s) for s in spans) if spans else (case.bridge.span,)
     if axle_spacings:
@@ -662,7 +667,9 @@ def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | Non
         for v in values:
             if not (math.isfinite(v) and 0 < v <= upper):
                 raise InputError(f"{opt}: {v:g}: must be > 0 and <= {upper:g}")
-    n = len(speeds) * len(spans) * len(spacings)
+    bridges = ({int(k): case.bridge.with_span_count(k) for k in span_counts} if span_counts
+               else {case.bridge.n_spans: case.bridge})
+    n = len(speeds) * len(spans) * len(spacings) * len(bridges)
     if n > MAX_GRID_POINTS:
         raise InputError(f"sweep: {len(spans)} span(s) x {len(spacings)} axle spacing(s) x "
                          f"{len(speeds)} speed(s) = {n} grid points; at most "
@@ -672,8 +679,8 @@ def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | Non
     no_checks = CheckSpec(codes=(), effect=case.check.effect)
     points: list[SweepPoint] = []
     total_seconds = 0.0
-    for span in spans:
-        bridge = dataclasses.replace(case.bridge, span=span)
+    for count, span in ((k, sp) for k in bridges for sp in spans):
+        bridge = bridges[count].with_span(span)
         for s in spacings:
             base = dataclasses.replace(case, bridge=bridge, vehicle=vehicles[s], speeds=speeds,
                                        check=no_checks,
@@ -684,7 +691,8 @@ def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | Non
                 pc = dataclasses.replace(base, speeds=(v,))
                 est = check_cost(pc)
                 total_seconds += est.seconds
-                points.append(SweepPoint(case=pc, span=span, axle_spacing=s, speed=v))
+                points.append(SweepPoint(case=pc, span=span, axle_spacing=s, speed=v,
+                                         n_spans=count))
     if total_seconds > MAX_SWEEP_SECONDS:
         raise InputError(f"sweep: {n} grid points would take about "
                          f"{total_seconds / 3600:.1f} h of computing (at most "
@@ -708,7 +716,7 @@ def _sweep_task(point: SweepPoint) -> dict[str, Any]:
     records = []
     for rec in frame.to_dict(orient="records"):
         out = {"speed": point.speed, "span": point.span, "axle_spacing": point.axle_spacing,
-               "f1": f1,
+               "n_spans": point.n_spans, "f1": f1,
                "frequency_ratio": frequency_ratio(point.case.bridge, point.case.vehicle),
                "length_ratio": point.axle_spacing / point.span}
         out.update({k: v for k, v in rec.items() if k != "speed"})
@@ -727,7 +735,8 @@ def _sweep_task_safe(point: SweepPoint) -> dict[str, Any]:
 
 def sweep(case: Case, speeds: Sequence[float], spans: Sequence[float] | None = None,
           axle_spacings: Sequence[float] | None = None, *, workers: int = 1,
-          scheduler: str | None = None, progress: Progress | None = None) -> SweepResult:
+          scheduler: str | None = None, progress: Progress | None = None,
+          span_counts: Sequence[int] | None = None) -> SweepResult:
     """Analyse ``case`` at every grid point (span x axle spacing x speed).
 
     Spans change the bridge frequency with m and EI kept (paper Section 5.2);
@@ -738,7 +747,7 @@ def sweep(case: Case, speeds: Sequence[float], spans: Sequence[float] | None = N
     import pandas as pd
 
     t0 = time.perf_counter()
-    points = sweep_grid(case, speeds, spans, axle_spacings)
+    points = sweep_grid(case, speeds, spans, axle_spacings, span_counts)
     outs = run_many(_sweep_task_safe, points, workers=workers, scheduler=scheduler,
                     progress=progress, stage="sweep")
     errors = [o["error"] for o in outs if "error" in o]
@@ -747,7 +756,7 @@ def sweep(case: Case, speeds: Sequence[float], spans: Sequence[float] | None = N
                                       if len(errors) > 1 else ""))
     records = [r for o in outs for r in o["records"]]
     frame = pd.DataFrame.from_records(records)
-    frame = frame.sort_values(["span", "axle_spacing", "speed"], kind="mergesort",
+    frame = frame.sort_values(["n_spans", "span", "axle_spacing", "speed"], kind="mergesort",
                               ignore_index=True)
     sp = tuple(dict.fromkeys(p.span for p in points))
     ax = tuple(dict.fromkeys(p.axle_spacing for p in points))

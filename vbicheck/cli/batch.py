@@ -80,6 +80,9 @@ Speeds = Annotated[str | None, typer.Option(
 Spans = Annotated[str | None, typer.Option(
     "--spans", help="Spans L1,L2,... or FROM:TO:STEP [m]; mass and EI are kept, so the bridge "
                     "frequency changes (paper 5.2).")]
+SpanCounts = Annotated[str | None, typer.Option(
+    "--span-counts", help="Numbers of equal spans N1,N2,... or FROM:TO:STEP: the longest span "
+                          "of the case repeated, pinned supports between (continuous bridges).")]
 Spacings = Annotated[str | None, typer.Option(
     "--axle-spacings", help="Axle spacings S1,S2,... [m], half car only; the pitch inertia "
                             "scales with S^2 so the vehicle frequencies stay (paper 5.3).")]
@@ -158,6 +161,7 @@ def register(app: typer.Typer) -> None:
         speeds: Speeds = None,
         spans: Spans = None,
         axle_spacings: Spacings = None,
+        span_counts: SpanCounts = None,
         csv: Csv = None,
         figures: Figures = None,
         fmt: Format = "svg",
@@ -187,13 +191,22 @@ def register(app: typer.Typer) -> None:
                          limit=MAX_GRID_POINTS) if spans else None
         S = parse_values(axle_spacings, "--axle-spacings", unit="m", upper=MAX_AXLE_SPACING,
                          limit=MAX_GRID_POINTS) if axle_spacings else None
+        N = None
+        if span_counts:
+            from ..limits import MAX_SPANS
+
+            N = parse_values(span_counts, "--span-counts", unit="spans", upper=MAX_SPANS)
+            for k in N:
+                if k != int(k):
+                    raise InputError(f"--span-counts: {k:g}: give whole numbers of spans")
         output.check_outputs(csv=csv, json=json_out)
         labels = [x.label for x in c.surfaces]
         if figure_surface is not None and figure_surface not in labels:
             raise InputError(f"--figure-surface: {figure_surface!r} is not a surface of the "
                              f"case; use one of {', '.join(labels)}")
         with output.progress_bar(quiet, "sweeping") as bar:
-            result = run_sweep(c, v, L, S, workers=workers, scheduler=scheduler, progress=bar)
+            result = run_sweep(c, v, L, S, workers=workers, scheduler=scheduler, progress=bar,
+                               span_counts=[int(k) for k in N] if N else None)
         if csv is not None:
             _write(csv, result.frame.to_csv(index=False), "--csv")
         written = []

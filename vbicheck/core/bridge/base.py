@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
+from dataclasses import replace
 from functools import cached_property
 
 import numpy as np
@@ -195,6 +196,37 @@ class ModalBridge(ABC):
     def kinks(self, effect: Effect) -> tuple[float, ...]:
         """Load positions [m] where the influence line of ``effect`` has a kink or a jump."""
         return (effect.x,)  # a shear line jumps there; its value is the limit from the face
+
+    def with_span(self, span: float) -> ModalBridge:
+        """The same bridge with every span scaled so that the longest is ``span`` [m]
+        (section, damping and mode count kept; a parametric study over span length)."""
+        from .continuous import ContinuousBridge
+        from .simple import Bridge
+
+        factor = float(span) / max(self.spans)
+        spans = tuple(s * factor for s in self.spans)
+        if isinstance(self, Bridge):
+            return replace(self, span=spans[0])
+        if isinstance(self, ContinuousBridge):
+            return replace(self, span_lengths=spans)
+        raise TypeError(f"{type(self).__name__} does not scale")  # pragma: no cover
+
+    def with_span_count(self, n: int) -> ModalBridge:
+        """``n`` equal spans as long as this bridge's longest, with its section (one
+        mass and EI for every span), damping and mode count (a study over the number
+        of spans)."""
+        from . import make_bridge
+
+        n = int(n)
+        if n < 1:
+            raise InputError(f"number of spans {n!r}: must be at least 1")
+        for name, values in (("mass_per_length", self.masses),
+                             ("flexural_rigidity", self.rigidities)):
+            if len(set(values)) > 1:
+                raise InputError(f"bridge.{name}: one value per span; a study over the number "
+                                 "of spans needs one value for the whole bridge")
+        return make_bridge([max(self.spans)] * n, self.masses[0], self.rigidities[0],
+                           self.damping_ratio, self.modes)
 
     def describe(self) -> str:
         """One line: the spans and supports."""
