@@ -17,6 +17,13 @@ from .core.amplification import Amplification, EffectResult, Statics
 from .core.crossing import Crossing
 from .core.settings import Resolution
 
+#: Which load effects every analysis computes (stated in the JSON results and docs/bridges.md).
+EFFECT_SET = (
+    "every span's mid-span deflection and sagging moment, every interior support's hogging "
+    "moment, shear and reaction at every support, and deflection and moment at each "
+    "[analysis] section"
+)
+
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
@@ -188,6 +195,7 @@ class CaseResult:
                 "static_midspan_moment": self.statics.moment,
                 "effects": self.effect_statics,
                 "effect_units": dict(self.statics.units),
+                "effect_set": EFFECT_SET,
                 "sections": list(c.settings.sections),
             },
             "vehicle": {
