@@ -160,17 +160,25 @@ def _phi1_scaled(z: np.ndarray) -> np.ndarray:
 _CANCELLATION = 1e-4
 
 
-def _harmonic_gain(lam: np.ndarray, iw: np.ndarray, h) -> np.ndarray:
+def _harmonic_gain(
+    lam: np.ndarray, iw: np.ndarray, h, out: np.ndarray | None = None,
+    work: np.ndarray | None = None,
+) -> np.ndarray:
     """``psi = int_0^h exp(lam (h - t)) exp(i w t) dt`` for lam (..., n, 1), iw (..., 1, k).
 
     ``(exp(i w h) - exp(lam h)) / (i w - lam)``; only where ``|Re lam| h`` is
     tiny (an undamped mode) can ``i w - lam`` vanish, and there the series is used.
+    ``out`` and ``work``: complex arrays of the result's shape to compute in (the hot
+    path reuses them from block to block instead of allocating).
     """
     el = np.exp(lam * h)
     ew = np.exp(iw * h)
-    d = iw - lam
+    shape = np.broadcast_shapes(np.shape(lam), np.shape(iw))
+    d = np.subtract(iw, lam, out=work) if work is not None else iw - lam
+    psi = np.subtract(ew, el, out=out) if out is not None else np.broadcast_to(
+        ew - el, shape).copy()
     with np.errstate(divide="ignore", invalid="ignore"):
-        psi = (ew - el) / d
+        np.divide(psi, d, out=psi)
     rows = np.abs(lam.real * h) < _CANCELLATION
     if np.any(rows):
         zh = d * h
@@ -398,21 +406,29 @@ def _random_part(
     var_u = np.empty((rows.size, t.size))
     qw2 = np.repeat(qw, 2)  # weights of the interleaved real and imaginary parts
     n_steps = h.size
+    # buffers reused by every block (fresh arrays of this size cost page faults)
+    psi_buf = np.empty((_BLOCK, n_state, n_cases), dtype=complex)
+    work_buf = np.empty_like(psi_buf)
+    forcing_buf = np.empty_like(psi_buf)
+    block_buf = np.empty_like(psi_buf)
+    out_buf = np.empty((_BLOCK, rows.size, 2 * n_cases))
     for b0 in range(0, t.size, _BLOCK):
         b1 = min(b0 + _BLOCK, t.size)
         phase = np.exp(1j * np.outer(front[b0:b1], omega))  # (b, cases) roughness phase at nodes
         # forcing of steps b0 .. min(b1, n_steps) - 1
         steps = np.arange(b0, min(b1, n_steps))
         if steps.size:
+            m = steps.size
             WD = (Vinv[steps] @ Bu[steps]) @ D  # (b, n, cases)
-            psi = _harmonic_gain(lam[steps][:, :, None], iw[None, None, :], h[steps][:, None, None])
+            psi = _harmonic_gain(lam[steps][:, :, None], iw[None, None, :],
+                                 h[steps][:, None, None], out=psi_buf[:m], work=work_buf[:m])
             psi *= WD
-            forcing = V[steps] @ psi
-            forcing *= phase[: steps.size, None, :]
+            forcing = np.matmul(V[steps], psi, out=forcing_buf[:m])
+            forcing *= phase[:m, None, :]
             for i, n in enumerate(steps):
                 if bad[n]:
                     forcing[i] = _direct_gain(A[n], h[n], iw, Bu[n] @ D) * phase[i][None, :]
-        block = np.empty((b1 - b0, n_state, n_cases), dtype=complex)
+        block = block_buf[: b1 - b0]
         block_r = block.view(np.float64)
         for i, n in enumerate(range(b0, b1)):
             block[i] = s
@@ -420,9 +436,9 @@ def _random_part(
                 nxt = E[n] @ block_r[i]
                 s = nxt.view(np.complex128)
                 s += forcing[i]
-        out = (Cu[b0:b1] @ block_r).view(np.complex128)  # real C times complex states
+        outr = np.matmul(Cu[b0:b1], block_r, out=out_buf[: b1 - b0])  # real C, complex states
+        out = outr.view(np.complex128)
         out += Fu[b0:b1] @ (D[None, :, :] * phase[:, None, :])  # feed-through of the input
-        outr = out.view(np.float64)
         outr *= outr
         var_u[:, b0:b1] = (outr @ qw2).T
     return var_u[first]
