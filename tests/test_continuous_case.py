@@ -82,6 +82,8 @@ def test_continuous_case_with_values_per_span_and_sections():
      "sections = [50.0]\n", "analysis.sections"),
     ("spans = [20.0, 30.0]\nmass_per_length = 1.2e4\nflexural_rigidity = 1e11\n",
      "sections = [5.0, 5.0]\n", "sections"),
+    ("spans = [20.0, 30.0]\nmass_per_length = 1.2e4\nflexural_rigidity = 1e11\n",
+     "sections = [20.0]\n", "a support"),
 ])
 def test_bad_continuous_input_names_the_field(bridge, analysis, where):
     with pytest.raises(CaseFileError) as exc:

@@ -267,11 +267,16 @@ class CaseModel(Strict):
     @model_validator(mode="after")
     def _sections_on_the_bridge(self) -> CaseModel:
         b = self.bridge
-        length = b.span if b.spans is None else sum(b.spans)
+        spans = [b.span] if b.spans is None else b.spans
+        supports = [sum(spans[:k]) for k in range(1, len(spans))]
+        length = sum(spans)
         for i, x in enumerate(self.analysis.sections):
-            if length is not None and not x < length:
+            if not x < length:
                 raise ValueError(f"analysis.sections[{i}]: {show(x)}: beyond the bridge; give "
                                  f"a position between 0 and {length:g} m from the left end")
+            if any(abs(x - p) <= 1e-9 * length for p in supports):
+                raise ValueError(f"analysis.sections[{i}]: {show(x)}: a support, where the "
+                                 "deflection is zero; its moment is moment:support-K already")
         return self
 
 

@@ -151,6 +151,11 @@ class ModalBridge(ABC):
                     f"analysis.sections: {x!r} must lie on the bridge, between 0 and "
                     f"{self.length:g} m"
                 )
+            if np.any(np.abs(self.supports - x) <= 1e-9 * self.length):
+                raise InputError(
+                    f"analysis.sections: {x!r} is a support, where the deflection is zero; "
+                    "its moment is moment:support-K already"
+                )
         return default_effects(self.spans, sections)
 
     @cached_property
