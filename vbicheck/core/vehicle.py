@@ -305,7 +305,7 @@ def natural_frequencies(vehicle: Vehicle) -> np.ndarray:
     if vehicle.n_dof == 0:
         return np.zeros(0)
     _, k = rigid_road_matrices(vehicle)
-    from scipy.linalg import eigh
+    from .linalg import eigh
 
     w2 = eigh(k, vehicle.mass, eigvals_only=True)
     return np.sqrt(np.clip(w2, 0.0, None))
@@ -316,7 +316,7 @@ def mode_shapes(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     if vehicle.n_dof == 0:
         return np.zeros(0), np.zeros((0, 0))
     _, k = rigid_road_matrices(vehicle)
-    from scipy.linalg import eigh
+    from .linalg import eigh
 
     w2, v = eigh(k, vehicle.mass)
     v = v / np.abs(v).max(axis=0)

@@ -117,7 +117,7 @@ def static_effect(
         loads,
         offsets,
         bridge.length,
-        bridge.kinks(effect),
+        tuple(bridge.supports) + tuple(bridge.kinks(effect)),
         samples=samples,
     )
 

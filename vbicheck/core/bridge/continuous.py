@@ -30,6 +30,9 @@ from .simple import check_damping
 ELEMENTS_PER_HALF_WAVE = 10
 #: fewest elements per span (even, so that mid-span is a node)
 MIN_ELEMENTS_PER_SPAN = 20
+#: up to this many unknowns the eigenproblem is solved densely with numpy (a few ms;
+#: no scipy import), above it by sparse shift-invert Lanczos (scipy)
+DENSE_DOFS = 600
 
 
 def _per_span(name: str, value, n: int) -> tuple[float, ...]:
@@ -214,10 +217,8 @@ def _element_matrices(h: np.ndarray, m: np.ndarray, ei: np.ndarray):
 
 def _solve(spans, masses, rigidities, mesh, modes: int) -> _Modes:
     """Assemble the finite-element model and solve for the lowest ``modes`` modes
-    (sparse shift-invert Lanczos about 0; the matrices are banded)."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.linalg import eigsh
-
+    (dense shift-invert about 0 with numpy up to :data:`DENSE_DOFS` unknowns, sparse
+    shift-invert Lanczos with scipy above; the matrices are banded)."""
     span_of_element = np.repeat(np.arange(len(spans)), mesh)
     h = np.repeat(np.asarray(spans) / np.asarray(mesh), mesh)
     supports = np.concatenate([[0.0], np.cumsum(spans)])
@@ -235,9 +236,21 @@ def _solve(spans, masses, rigidities, mesh, modes: int) -> _Modes:
     free = np.setdiff1d(np.arange(ndof), 2 * support_nodes)
     if modes > free.size - 2:
         raise PhysicsError(f"bridge.modes: {modes} modes need a finer mesh")
-    K = coo_matrix((ke.ravel(), (rows, cols)), shape=(ndof, ndof)).tocsc()[free][:, free]
-    M = coo_matrix((me.ravel(), (rows, cols)), shape=(ndof, ndof)).tocsc()[free][:, free]
-    lam, vec = eigsh(K, k=modes, M=M, sigma=0.0, which="LM")
+    if free.size <= DENSE_DOFS:
+        from ..linalg import lowest_modes
+
+        K = np.zeros((ndof, ndof))
+        M = np.zeros((ndof, ndof))
+        np.add.at(K, (rows, cols), ke.ravel())
+        np.add.at(M, (rows, cols), me.ravel())
+        lam, vec = lowest_modes(K[np.ix_(free, free)], M[np.ix_(free, free)], modes)
+    else:
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.linalg import eigsh
+
+        K = coo_matrix((ke.ravel(), (rows, cols)), shape=(ndof, ndof)).tocsc()[free][:, free]
+        M = coo_matrix((me.ravel(), (rows, cols)), shape=(ndof, ndof)).tocsc()[free][:, free]
+        lam, vec = eigsh(K, k=modes, M=M, sigma=0.0, which="LM")
     order = np.argsort(lam)
     lam, vec = lam[order], vec[:, order]
     d = np.zeros((ndof, modes))

@@ -236,26 +236,72 @@ def max_static(
 
     ``line`` maps load positions [m] to the effect per unit force; ``loads`` [N] at
     ``offsets`` [m] behind the front axle; ``kinks``: positions [m] where the line has
-    a kink or a jump (an axle placed there is tried exactly). The maximum of a sum of
-    piecewise-smooth lines lies at a kink or a stationary point: a fine scan plus a
-    bounded refinement finds it to round-off.
+    a kink, a jump or a change of its cubic (the section, the supports). Every
+    influence line of :class:`InfluenceLines` is a cubic in the load position between
+    those points (the beam's static deflection under a point load), so the sum is a
+    cubic of the front position between the points where some axle meets one of them:
+    its maximum on each piece is at an end (the limit from inside, and the value at the
+    point itself) or at a root of the derivative, found exactly (no search). A piece on
+    which ``line`` is not a cubic (a line from elsewhere) is scanned with ``samples``
+    points over the whole range and refined by golden section.
     """
-    from scipy.optimize import minimize_scalar
-
     loads_a = np.asarray(loads, dtype=float)
     offsets_a = np.asarray(offsets, dtype=float)
-    front = np.linspace(0.0, length + offsets_a.max(), samples)
-    values = (line(front[:, None] - offsets_a[None, :]) * loads_a).sum(axis=1)
+    top = length + offsets_a.max()
+
+    def total(front: np.ndarray) -> np.ndarray:
+        return (line(front[..., None] - offsets_a) * loads_a).sum(axis=-1)
+
+    points = np.concatenate([[0.0, length], np.asarray(kinks, dtype=float)])
+    breaks = np.unique(np.clip((points[:, None] + offsets_a[None, :]).ravel(), 0.0, top))
+    breaks = np.unique(np.concatenate([[0.0, top], breaks]))
+    a, b = breaks[:-1], breaks[1:]
+    keep = b - a > 1e-12 * max(top, 1.0)
+    a, b = a[keep], b[keep]
+    # seven Chebyshev points per piece: a cubic fit, checked by its residual
+    u = np.cos(np.pi * (np.arange(7) + 0.5) / 7)
+    mid, half = 0.5 * (a + b), 0.5 * (b - a)
+    values = total(mid[:, None] + half[:, None] * u[None, :])  # (pieces, 7)
+    vander = np.vander(u, 4, increasing=True)  # c0 + c1 u + c2 u^2 + c3 u^3
+    coef = np.linalg.lstsq(vander, values.T, rcond=None)[0].T  # (pieces, 4)
+    scale = max(float(np.abs(values).max()), 1e-300)
+    cubic = np.abs(values - coef @ vander.T).max(axis=1) <= 1e-9 * scale
+    candidates = [total(breaks), (coef @ np.ones(4))[cubic],
+                  (coef @ np.array([1.0, -1.0, 1.0, -1.0]))[cubic]]
+    # stationary points: 3 c3 u^2 + 2 c2 u + c1 = 0 inside (-1, 1)
+    c1, c2, c3 = coef[:, 1], 2.0 * coef[:, 2], 3.0 * coef[:, 3]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = np.sqrt(np.where(c2 * c2 - 4 * c3 * c1 >= 0, c2 * c2 - 4 * c3 * c1, np.nan))
+        quad = np.abs(c3) > 1e-12 * (np.abs(c1) + np.abs(c2) + 1e-300)
+        r1 = np.where(quad, (-c2 + disc) / (2 * c3), -c1 / c2)
+        r2 = np.where(quad, (-c2 - disc) / (2 * c3), np.nan)
+    for r in (r1, r2):
+        ok = cubic & np.isfinite(r) & (np.abs(r) < 1.0)
+        if np.any(ok):
+            candidates.append(total(mid[ok] + half[ok] * r[ok]))
+    best = max(float(np.max(c)) for c in candidates if np.size(c))
+    if np.all(cubic):
+        return best
+    return max(best, _scan(total, top, samples))
+
+
+def _scan(total, top: float, samples: int) -> float:
+    """Maximum of ``total`` over ``[0, top]`` [m]: a scan, then golden section about the
+    best sample (for lines that are not piecewise cubic)."""
+    front = np.linspace(0.0, top, samples)
+    values = total(front)
     k = int(np.argmax(values))
     lo, hi = front[max(k - 1, 0)], front[min(k + 1, front.size - 1)]
-    res = minimize_scalar(
-        lambda s: -(line(s - offsets_a) * loads_a).sum(),
-        bounds=(lo, hi),
-        method="bounded",
-        options={"xatol": 1e-10 * length},
-    )
-    candidates = [values[k], -res.fun]
-    for p in kinks:
-        for d in offsets_a:
-            candidates.append(float((line(p + d - offsets_a) * loads_a).sum()))
-    return float(max(candidates))
+    g = 0.5 * (np.sqrt(5.0) - 1.0)
+    x1, x2 = hi - g * (hi - lo), lo + g * (hi - lo)
+    f1, f2 = float(total(np.array(x1))), float(total(np.array(x2)))
+    while hi - lo > 1e-10 * max(top, 1.0):
+        if f1 >= f2:
+            hi, x2, f2 = x2, x1, f1
+            x1 = hi - g * (hi - lo)
+            f1 = float(total(np.array(x1)))
+        else:
+            lo, x1, f1 = x1, x2, f2
+            x2 = lo + g * (hi - lo)
+            f2 = float(total(np.array(x2)))
+    return max(float(values[k]), f1, f2)

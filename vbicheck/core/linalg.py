@@ -1,0 +1,54 @@
+"""Small dense linear algebra in numpy alone (the light commands need no scipy).
+
+* :func:`eigh`: the generalised symmetric-definite eigenproblem ``K v = w2 M v`` by
+  the Cholesky transform ``M = L L^T``, ``(L^-1 K L^-T) y = w2 y``, ``v = L^-T y``
+  (Golub & Van Loan, *Matrix Computations*, 4th ed., Sec. 8.7.2): eigenvalues
+  ascending, eigenvectors M-orthonormal, as ``scipy.linalg.eigh(K, M)`` returns them.
+* :func:`lowest_modes`: the lowest modes of a stiff pencil (a finite-element beam) by
+  the dense analogue of shift-invert about 0: the Cholesky factor of K, not M, so that
+  the *largest* eigenvalues ``1/w2`` of ``L_K^-1 M L_K^-T`` are computed, each to
+  round-off relative to itself (the smallest ``w2`` of ``L_M^-1 K L_M^-T`` would carry
+  an absolute error of round-off times the largest).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _lower_inverse(L: np.ndarray) -> np.ndarray:
+    """``L^-1`` of a lower-triangular ``L`` (a solve with the identity)."""
+    return np.linalg.solve(L, np.eye(L.shape[0]))
+
+
+def eigh(a: np.ndarray, b: np.ndarray, eigvals_only: bool = False):
+    """Eigenvalues (ascending) and M-orthonormal eigenvectors (columns) of ``a v = w b v``.
+
+    ``a`` symmetric, ``b`` symmetric positive definite (a mass matrix). Returns the
+    eigenvalues alone when ``eigvals_only``.
+    """
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    Linv = _lower_inverse(np.linalg.cholesky(b))
+    c = Linv @ a @ Linv.T
+    c = 0.5 * (c + c.T)
+    if eigvals_only:
+        return np.linalg.eigvalsh(c)
+    w, y = np.linalg.eigh(c)
+    return w, Linv.T @ y
+
+
+def lowest_modes(k: np.ndarray, m: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """The ``count`` lowest eigenpairs of ``k v = w2 m v`` (both symmetric positive
+    definite): ``w2`` ascending and M-orthonormal vectors (columns)."""
+    k = np.asarray(k, dtype=float)
+    m = np.asarray(m, dtype=float)
+    Linv = _lower_inverse(np.linalg.cholesky(k))
+    c = Linv @ m @ Linv.T
+    c = 0.5 * (c + c.T)
+    mu, y = np.linalg.eigh(c)  # ascending: the largest mu are the lowest modes
+    mu, y = mu[::-1][:count], y[:, ::-1][:, :count]
+    v = Linv.T @ y
+    # v^T m v = y^T c y / ... : normalise to unit modal mass explicitly
+    v = v / np.sqrt(np.einsum("ij,ij->j", v, m @ v))
+    return 1.0 / mu, v
