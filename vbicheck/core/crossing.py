@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import PhysicsError
-from . import coupled
+from . import coupled, knots
 from .bridge import ModalBridge
 from .model import Model
 from .settings import AnalysisSettings, Resolution, analysis_grid
@@ -248,23 +248,26 @@ def crossing(model: Model, speed: float, resolution: Resolution, random: bool = 
     t = time_grid(bridge, vehicle, speed, resolution.time_step)
     front = speed * t
     h = np.diff(t)
-    A, Bu, bd = coupled.state_matrices(system, speed * (t[:-1] + 0.5 * h))
+    event_t = np.unique(event_positions(bridge, vehicle) / speed)
+    # the slowly varying parts exactly at the knots, interpolated at the other steps
+    kp = knots.plan(t, event_t, speed, resolution.knot_step)
+    A, Bu, bd = coupled.state_matrices(system, kp.x)
     lam, V, Vinv, cond = _eigensystem(A)
     bad = cond > MAX_EIGENBASIS_CONDITION
-    E = np.real((V * np.exp(lam * h[:, None])[:, None, :]) @ Vinv)
+    hk = kp.h
+    Ek = np.real((V * np.exp(lam * hk[:, None])[:, None, :]) @ Vinv)
+    # deterministic part: constant (gravity) load over each step
+    gdk = np.real(np.einsum(
+        "kij,kj->ki", V,
+        hk[:, None] * _phi1_scaled(lam * hk[:, None]) * np.einsum("kij,kj->ki", Vinv, bd)))
     if np.any(bad):
         from scipy.linalg import expm
 
         for n in np.flatnonzero(bad):
-            E[n] = expm(A[n] * h[n])
-
-    # deterministic part: constant (gravity) load over each step
-    modal_load = np.einsum("kij,kj->ki", Vinv, bd)
-    gd = np.real(
-        np.einsum("kij,kj->ki", V, h[:, None] * _phi1_scaled(lam * h[:, None]) * modal_load)
-    )
-    for n in np.flatnonzero(bad):
-        gd[n] = _direct_gain(A[n], h[n], np.zeros(1), bd[n][:, None])[:, 0].real
+            Ek[n] = expm(A[n] * hk[n])
+            gdk[n] = _direct_gain(A[n], hk[n], np.zeros(1), bd[n][:, None])[:, 0].real
+    E = kp.interpolate(Ek)
+    gd = kp.interpolate(gdk)
     Cn, Fn, o0 = coupled.output_matrices(system, front, *coupled.state_matrices(system, front))
     s = coupled.initial_deterministic_state(system)
     states = np.empty((t.size, system.n_state))
@@ -275,24 +278,8 @@ def crossing(model: Model, speed: float, resolution: Resolution, random: bool = 
 
     variance = np.zeros((system.n_outputs, t.size))
     if random and vehicle.n_dof > 0:
-        variance = _random_part(
-            system,
-            roughness,
-            settings,
-            resolution,
-            t,
-            front,
-            h,
-            A,
-            Bu,
-            lam,
-            V,
-            Vinv,
-            bad,
-            E,
-            Cn,
-            Fn,
-        )
+        variance = _random_part(system, roughness, settings, resolution, t, front, kp,
+                                (A, Bu, lam, V, Vinv, bad), E, Cn, Fn)
 
     # Deterministic outputs are sampled finer than the step (dense output of
     # the same frozen-matrix solution) so that the peaks of the higher modes
@@ -300,12 +287,18 @@ def crossing(model: Model, speed: float, resolution: Resolution, random: bool = 
     # varies slowly, is interpolated onto the same grid.
     sub = _substeps(system, h)
     if sub > 1 and not np.any(bad):
-        tau = h[:, None] * (np.arange(1, sub) / sub)[None, :]  # (steps, sub-1)
-        y = np.einsum("kij,kj->ki", Vinv, states[:-1])
-        g = np.einsum("kij,kj->ki", Vinv, bd)
-        lt = lam[:, None, :] * tau[:, :, None]  # (steps, sub-1, n)
-        inner = np.exp(lt) * y[:, None, :] + tau[:, :, None] * _phi1_scaled(lt) * g[:, None, :]
-        dense = np.real(np.einsum("kij,ksj->ksi", V, inner))  # (steps, sub-1, n)
+        frac = np.arange(1, sub) / sub
+        lt = lam[:, None, :] * (hk[:, None] * frac[None, :])[:, :, None]  # (knots, sub-1, n)
+        VinvB = np.einsum("kij,kj->ki", Vinv, bd)
+        Et = np.real(np.einsum("kij,ksj,kjl->ksil", V, np.exp(lt), Vinv))
+        gt = np.real(np.einsum("kij,ksj->ksi", V, (hk[:, None, None] * frac[None, :, None])
+                               * _phi1_scaled(lt) * VinvB[:, None, :]))
+        dense = np.empty((h.size, sub - 1, system.n_state))
+        for c0 in range(0, h.size, 512):
+            c = slice(c0, min(c0 + 512, h.size))
+            Ei = kp.interpolate(Et, c)
+            dense[c] = np.einsum("ksij,kj->ksi", Ei, states[:-1][c]) + kp.interpolate(gt, c)
+        tau = h[:, None] * frac[None, :]
         t_fine = np.concatenate([(t[:-1, None] + tau), t[1:, None]], axis=1).ravel()
         t_fine = np.concatenate([t[:1], t_fine])
         st_fine = np.concatenate([dense, states[1:, None, :]], axis=1).reshape(-1, system.n_state)
@@ -318,7 +311,6 @@ def crossing(model: Model, speed: float, resolution: Resolution, random: bool = 
     else:
         det = np.einsum("kon,kn->ok", Cn, states) + o0.T
     x = front[None, :] - system.offsets[:, None]
-    event_t = np.unique(event_positions(bridge, vehicle) / speed)
     k = np.clip(np.searchsorted(t, event_t), 0, t.size - 1)
     events = k[np.abs(t[k] - event_t) <= 1e-9 * max(float(t[-1]), 1e-12)]
     return Crossing(
@@ -373,9 +365,9 @@ def _direct_gain(A: np.ndarray, h: float, iw: np.ndarray, b: np.ndarray) -> np.n
     return out
 
 
-def _random_part(
-    system, roughness, settings, resolution, t, front, h, A, Bu, lam, V, Vinv, bad, E, Cn, Fn
-) -> np.ndarray:
+def _random_part(system, roughness, settings, resolution, t, front, kp, eigen, E, Cn, Fn):
+    """Variance history of every output per unit roughness coefficient (n_out, n_t)."""
+    A, Bu, lam, V, Vinv, bad = eigen
     omega_grid, weights = analysis_grid(resolution, system.vehicle, settings.axle_roughness)
     D, omega, qw = _input_cases(
         system, omega_grid, weights, roughness.waviness, settings.axle_roughness
@@ -405,29 +397,17 @@ def _random_part(
     Cu, Fu = Cn[:, rows], Fn[:, rows]
     var_u = np.empty((rows.size, t.size))
     qw2 = np.repeat(qw, 2)  # weights of the interleaved real and imaginary parts
-    n_steps = h.size
-    # buffers reused by every block (fresh arrays of this size cost page faults)
-    psi_buf = np.empty((_BLOCK, n_state, n_cases), dtype=complex)
-    work_buf = np.empty_like(psi_buf)
-    forcing_buf = np.empty_like(psi_buf)
-    block_buf = np.empty_like(psi_buf)
+    n_steps = t.size - 1
+    block_buf = np.empty((_BLOCK, n_state, n_cases), dtype=complex)
     out_buf = np.empty((_BLOCK, rows.size, 2 * n_cases))
     for b0 in range(0, t.size, _BLOCK):
         b1 = min(b0 + _BLOCK, t.size)
         phase = np.exp(1j * np.outer(front[b0:b1], omega))  # (b, cases) roughness phase at nodes
-        # forcing of steps b0 .. min(b1, n_steps) - 1
-        steps = np.arange(b0, min(b1, n_steps))
-        if steps.size:
-            m = steps.size
-            WD = (Vinv[steps] @ Bu[steps]) @ D  # (b, n, cases)
-            psi = _harmonic_gain(lam[steps][:, :, None], iw[None, None, :],
-                                 h[steps][:, None, None], out=psi_buf[:m], work=work_buf[:m])
-            psi *= WD
-            forcing = np.matmul(V[steps], psi, out=forcing_buf[:m])
-            forcing *= phase[:m, None, :]
-            for i, n in enumerate(steps):
-                if bad[n]:
-                    forcing[i] = _direct_gain(A[n], h[n], iw, Bu[n] @ D) * phase[i][None, :]
+        # forcing of steps b0 .. min(b1, n_steps) - 1, interpolated from its knots
+        s1 = min(b1, n_steps)
+        if s1 > b0:
+            forcing = _forcing(kp, b0, s1, A, Bu, lam, V, Vinv, bad, D, iw)
+            forcing *= phase[: s1 - b0, None, :]
         block = block_buf[: b1 - b0]
         block_r = block.view(np.float64)
         for i, n in enumerate(range(b0, b1)):
@@ -442,6 +422,30 @@ def _random_part(
         outr *= outr
         var_u[:, b0:b1] = (outr @ qw2).T
     return var_u[first]
+
+
+def _forcing(kp, s0, s1, A, Bu, lam, V, Vinv, bad, D, iw) -> np.ndarray:
+    """Forcing ``int exp(A (h - t)) B_u D exp(i w t) dt`` of steps ``s0 .. s1 - 1`` for every
+    case (without the roughness phase at the step's start): exact at the knots the steps
+    use, the cubic through four knots in between. Shape (steps, n_state, cases)."""
+    base, w = kp.base[s0:s1], kp.weights[s0:s1]
+    k0, k1 = int(base[0]), min(int(base[-1]) + knots.ORDER, kp.n_knots)
+    ks = np.arange(k0, k1)
+    g = np.zeros((k1 - k0 + knots.ORDER, V.shape[1], iw.size), dtype=complex)
+    psi = _harmonic_gain(lam[ks][:, :, None], iw[None, None, :], kp.h[ks][:, None, None])
+    psi *= (Vinv[ks] @ Bu[ks]) @ D
+    np.matmul(V[ks], psi, out=g[: ks.size])
+    for i, n in enumerate(ks):
+        if bad[n]:
+            g[i] = _direct_gain(A[n], kp.h[n], iw, Bu[n] @ D)
+    gr = g.reshape(g.shape[0], -1).view(np.float64)  # (knots, 2 n cases)
+    out = np.empty((s1 - s0, gr.shape[1]))
+    # steps that use the same four knots: one small matrix product
+    cuts = np.concatenate([[0], np.flatnonzero(np.diff(base)) + 1, [base.size]])
+    for a, b in zip(cuts[:-1], cuts[1:], strict=True):
+        j = int(base[a]) - k0
+        np.matmul(w[a:b], gr[j : j + knots.ORDER], out=out[a:b])
+    return out.view(np.complex128).reshape(s1 - s0, V.shape[1], iw.size)
 
 
 def _distinct_rows(C: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -92,6 +92,10 @@ class Resolution:
         same-track axles panels wider than half a period of ``exp(-i Omega S)``
         are split, which adds points at the top of the band)
     band: spatial-frequency band [rad/m]
+    knot_step: largest interval between the steps at which the slowly varying parts
+        (eigensystem, propagator, harmonic gains, forcing) are computed exactly; they are
+        interpolated by cubics in between (:mod:`.knots`); 0 computes them at every
+        step [s]
     """
 
     modes: int
@@ -100,29 +104,32 @@ class Resolution:
     band: tuple[float, float]
 
     max_time_step: float = float("inf")
+    knot_step: float = 0.0
 
     def coarsened(self) -> Resolution:
         """The companion run used for the error estimate: half the frequency
         points, 1.5 times the step (kept below the highest mode's limit,
-        :data:`FAST_MODE_PHASE`) and two modes fewer (on a simple span, one
-        symmetric mode fewer).
+        :data:`FAST_MODE_PHASE`) and the knot interval, and two modes fewer (on a
+        simple span, one symmetric mode fewer).
         Its difference from this run is a conservative estimate of this run's error."""
         return replace(
             self,
             time_step=min(1.5 * self.time_step, self.max_time_step),
+            knot_step=1.5 * self.knot_step,
             frequency_points=max(8, self.frequency_points // 2),
             modes=max(1, self.modes - 2),
         )
 
     def refined(self, *, add_modes: bool = True) -> Resolution:
-        """The next finer analysis: twice the frequency points, the step divided by 1.5
-        and (``add_modes``) two modes more, so that its :meth:`coarsened` companion is this
-        one. Used when a check's margin lies within the error estimate (the verdict is not
+        """The next finer analysis: twice the frequency points, the step and the knot
+        interval divided by 1.5 and (``add_modes``) two modes more, so that its
+        :meth:`coarsened` companion is this one. Used when a check's margin lies within the error estimate (the verdict is not
         decided); ``add_modes=False`` when the case fixes the number of modes (then the
         truncation is part of the model, not of the numerical error)."""
         return replace(
             self,
             time_step=self.time_step / 1.5,
+            knot_step=self.knot_step / 1.5,
             frequency_points=2 * self.frequency_points,
             modes=self.modes + 2 if add_modes else self.modes,
         )
@@ -133,6 +140,7 @@ class Resolution:
             "time_step": self.time_step,
             "frequency_points": self.frequency_points,
             "band": list(self.band),
+            "knot_step": self.knot_step,
         }
 
 
@@ -148,6 +156,11 @@ STEP_RESOLUTION = 0.12
 #: FAST_MODE_PHASE rad per step (tests/test_invariants.py,
 #: test_results_converge_as_the_step_shrinks, shows the results converging under it).
 FAST_MODE_PHASE = 2.5
+#: Default knot interval (:attr:`Resolution.knot_step`): the fastest slow motion
+#: advances KNOT_PHASE rad between knots; the cubic through four knots then errs by
+#: about KNOT_PHASE^4 / 384 = 7e-5 of the slowly varying part
+#: (tests/test_knots.py shows the results converging as it shrinks).
+KNOT_PHASE = 0.4
 #: Default frequency points per e-fold of the band (log spacing), and minimum.
 POINTS_PER_EFOLD = 32
 MIN_FREQUENCY_POINTS = 96
@@ -195,6 +208,7 @@ def resolve(
         frequency_points=int(npts),
         band=(float(lo), float(hi)),
         max_time_step=float(max(dt, dt_max)),
+        knot_step=float(KNOT_PHASE / w_slow),
     )
 
 
