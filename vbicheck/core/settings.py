@@ -123,9 +123,10 @@ class Resolution:
     def refined(self, *, add_modes: bool = True) -> Resolution:
         """The next finer analysis: twice the frequency points, the step and the knot
         interval divided by 1.5 and (``add_modes``) two modes more, so that its
-        :meth:`coarsened` companion is this one. Used when a check's margin lies within the error estimate (the verdict is not
-        decided); ``add_modes=False`` when the case fixes the number of modes (then the
-        truncation is part of the model, not of the numerical error)."""
+        :meth:`coarsened` companion is this one. Used when a check's margin lies within
+        the error estimate (the verdict is not decided); ``add_modes=False`` when the
+        case fixes the number of modes (then the truncation is part of the model, not of
+        the numerical error)."""
         return replace(
             self,
             time_step=self.time_step / 1.5,
