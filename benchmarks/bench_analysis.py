@@ -1,9 +1,14 @@
 """Speed of the analysis engine at default accuracy: the paper's Example 2, a three-span bridge.
 
-    python benchmarks/bench_analysis.py [--repeat 5] [--mc 400]
+    python benchmarks/bench_analysis.py [--repeat 5] [--mc 400] [--startup 5]
 
 Prints: analysis time for one speed with all five surface classes and for
-three speeds (including the coarse companion run of the error estimate),
+three speeds (including the coarse companion run of the error estimate), the
+arithmetic lower bound of that analysis (the matrix products it cannot avoid,
+counted from its step, state and frequency counts, at the rate this machine's
+numpy reaches for those shapes) and the ratio, the whole-process time of
+``vbicheck run examples/example-2-defaults.toml --json -`` and the start-up time
+of the light commands (benchmarks/bench_startup.py),
 peak memory, the Monte Carlo ensemble that reaches the same accuracy
 (sigma within 1 %: N = 1/(2 * 0.01^2) = 5000) with its time, as a ratio, and
 the paper's half car on a bridge continuous over 25 + 35 + 25 m (three speeds,
@@ -25,9 +30,10 @@ from pathlib import Path
 import numpy as np
 
 from vbicheck.case import load_case
+from vbicheck.core.crossing import time_grid
 from vbicheck.core.montecarlo import ensemble
-from vbicheck.core.settings import resolve
-from vbicheck.workflow import run_case
+from vbicheck.core.settings import analysis_grid, resolve
+from vbicheck.workflow import analyse, case_model, run_case
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "examples" / "example-2-defaults.toml"
@@ -54,9 +60,60 @@ def best_cpu_of(fn, repeat: int) -> tuple[float, float]:
     return min(wall), min(cpu)
 
 
-def continuous_benchmark(repeat: int) -> None:
-    from vbicheck.workflow import analyse
+def matmul_rate(n: int, cols: int, repeat: int = 3) -> float:
+    """Rate [flop/s of process CPU time] of the product the propagation repeats:
+    (n x n) real times (n x cols) real, one at a time as the step loop does."""
+    rng = np.random.default_rng(0)
+    E = np.linalg.qr(rng.standard_normal((64, n, n)))[0]  # orthogonal: no overflow
+    S = rng.standard_normal((n + 1, n, cols))
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.process_time()
+        for _ in range(8):
+            for k in range(64):
+                np.matmul(E[k], S[k % n], out=S[k % n + 1])
+        best = min(best, time.process_time() - t0)
+    return 8 * 64 * 2.0 * n * n * cols / best
 
+
+def lower_bound(case) -> tuple[float, float, str]:
+    """The arithmetic an analysis of ``case`` (every speed, and the companion run of the
+    error estimate) cannot avoid: propagating the complex state of every roughness
+    frequency through every step (one real (n x n)(n x 2k) product) and forming the
+    outputs (one (n_out x n)(n x 2k) product per node). Returns (flop, seconds at the
+    measured rate, description)."""
+    model = case_model(case)
+    res = model.resolve(case.speeds)
+    runs = [res, res.coarsened()] if case.settings.error_estimate else [res]
+    flops, steps_total, counts = 0.0, 0, []
+    rate_n = None
+    n_out = len(model.effects) + case.vehicle.n_axles + 1
+    for r in runs:
+        n = 2 * (r.modes + case.vehicle.n_dof)
+        k = analysis_grid(r, case.vehicle, case.settings.axle_roughness)[0].size
+        if case.settings.axle_roughness == "independent":
+            k *= case.vehicle.n_axles
+        for v in case.speeds:
+            steps = time_grid(case.bridge, case.vehicle, v, r.time_step).size - 1
+            flops += steps * 2.0 * (n * n + n_out * n) * 2 * k
+            steps_total += steps
+        counts.append(f"{n} states x {k} frequencies")
+        rate_n = rate_n or (n, 2 * k)
+    rate = matmul_rate(*rate_n)
+    text = (f"{steps_total} steps over {len(case.speeds)} speeds and {len(runs)} runs "
+            f"({'; '.join(counts)}), {flops / 1e9:.2f} GFLOP at {rate / 1e9:.1f} GFLOP/s")
+    return flops, flops / rate, text
+
+
+def process_time_of_run(repeat: int) -> float:
+    """Median wall-clock time [s] of the whole ``vbicheck run CASE --json -`` process."""
+    from bench_startup import time_command
+
+    wall, _ = time_command(["run", str(CASE.relative_to(ROOT)), "--json", "-"], repeat)
+    return wall
+
+
+def continuous_benchmark(repeat: int) -> None:
     case = load_case(CONTINUOUS)
     case = dataclasses.replace(case, settings=dataclasses.replace(case.settings, sections=()))
     r = run_case(case)
@@ -78,6 +135,7 @@ def main() -> None:
     ap.add_argument(
         "--mc", type=int, default=400, help="ensemble size actually run (time scales with N)"
     )
+    ap.add_argument("--startup", type=int, default=5, help="processes per start-up figure")
     args = ap.parse_args()
 
     case = load_case(CASE)
@@ -102,6 +160,11 @@ def main() -> None:
     print(f"one speed (35 m/s), 5 classes, with error estimate : {t1:.3f} s   (target <= 0.2 s)")
     print(f"three speeds (15, 25, 35 m/s), with error estimate : {t3:.3f} s   (target <= 0.6 s)")
     print(f"three speeds without the error-estimate run       : {t3n:.3f} s")
+    wall, cpu = best_cpu_of(lambda: analyse(case), args.repeat)
+    flops, bound, text = lower_bound(case)
+    print(f"analysis alone (three speeds + error-estimate run): {wall:.3f} s wall, {cpu:.3f} s CPU")
+    print(f"arithmetic lower bound: {text} = {bound * 1e3:.1f} ms; analysis CPU / bound = "
+          f"{cpu / bound:.1f}   (target <= 5)")
     print(f"(machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
 
     tracemalloc.start()
@@ -137,6 +200,12 @@ def main() -> None:
         f" of one speed"
     )
     continuous_benchmark(args.repeat)
+
+    print(f"\nwhole process `vbicheck run {CASE.relative_to(ROOT)} --json -`: "
+          f"{process_time_of_run(args.startup):.3f} s (median of {args.startup}; target <= 0.35 s)")
+    from bench_startup import report
+
+    report(args.startup)
 
 
 if __name__ == "__main__":

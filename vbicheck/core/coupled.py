@@ -252,10 +252,12 @@ def output_matrices(
     F = np.zeros((k, n_out, na))
     o0 = np.zeros((k, n_out))
     rows = s.effect_rows
-    C[:, rows, :N] = s.c_effects
-    C[:, rows, :] += np.einsum("kae,kan->ken", res, CP)
-    F[:, rows, :] = np.einsum("kae,kab->keb", res, FP)
-    o0[:, rows] = np.einsum("kae,ka->ke", res, P0)
+    res_t = np.swapaxes(res, 1, 2)  # (k, n_eff, na)
+    Ce = np.matmul(res_t, CP)
+    Ce[:, :, :N] += s.c_effects
+    C[:, rows, :] = Ce
+    F[:, rows, :] = np.matmul(res_t, FP)
+    o0[:, rows] = np.matmul(res_t, P0[:, :, None])[:, :, 0]
     axles = s.axle_rows
     C[:, axles, :] = CP
     F[:, axles, :] = FP
@@ -264,8 +266,8 @@ def output_matrices(
     if nv:
         acc_rows = slice(nc + N, n)
         bp = s.vehicle.body_point
-        C[:, body, :] = np.einsum("v,kvn->kn", bp, A[:, acc_rows, :])
-        F[:, body, :] = np.einsum("v,kva->ka", bp, Bu[:, acc_rows, :])
+        C[:, body, :] = np.matmul(bp, A[:, acc_rows, :])
+        F[:, body, :] = np.matmul(bp, Bu[:, acc_rows, :])
         o0[:, body] = bd[:, acc_rows] @ bp
     return C, F, o0
 

@@ -268,7 +268,25 @@ def crossing(model: Model, speed: float, resolution: Resolution, random: bool = 
             gdk[n] = _direct_gain(A[n], hk[n], np.zeros(1), bd[n][:, None])[:, 0].real
     E = kp.interpolate(Ek)
     gd = kp.interpolate(gdk)
-    Cn, Fn, o0 = coupled.output_matrices(system, front, *coupled.state_matrices(system, front))
+    # Deterministic outputs are sampled finer than the step (dense output of
+    # the same frozen-matrix solution) so that the peaks of the higher modes
+    # in the moments are not missed; the variance, which varies slowly, is
+    # interpolated onto the same grid. The output matrices of the nodes are every
+    # sub-th of the fine grid's.
+    sub = _substeps(system, h)
+    dense_output = sub > 1 and not np.any(bad)
+    if dense_output:
+        frac = np.arange(1, sub) / sub
+        tau = h[:, None] * frac[None, :]
+        t_fine = np.concatenate([(t[:-1, None] + tau), t[1:, None]], axis=1).ravel()
+        t_fine = np.concatenate([t[:1], t_fine])
+        f_fine = speed * t_fine
+        Cf, Ff, of = coupled.output_matrices(system, f_fine,
+                                             *coupled.state_matrices(system, f_fine))
+        Cn, Fn, o0 = Cf[::sub], Ff[::sub], of[::sub]
+    else:
+        Cn, Fn, o0 = coupled.output_matrices(system, front,
+                                             *coupled.state_matrices(system, front))
     s = coupled.initial_deterministic_state(system)
     states = np.empty((t.size, system.n_state))
     states[0] = s
@@ -281,35 +299,24 @@ def crossing(model: Model, speed: float, resolution: Resolution, random: bool = 
         variance = _random_part(system, roughness, settings, resolution, t, front, kp,
                                 (A, Bu, lam, V, Vinv, bad), E, Cn, Fn)
 
-    # Deterministic outputs are sampled finer than the step (dense output of
-    # the same frozen-matrix solution) so that the peaks of the higher modes
-    # in the moments are not missed; the variance, which
-    # varies slowly, is interpolated onto the same grid.
-    sub = _substeps(system, h)
-    if sub > 1 and not np.any(bad):
-        frac = np.arange(1, sub) / sub
+    if dense_output:
         lt = lam[:, None, :] * (hk[:, None] * frac[None, :])[:, :, None]  # (knots, sub-1, n)
         VinvB = np.einsum("kij,kj->ki", Vinv, bd)
-        Et = np.real(np.einsum("kij,ksj,kjl->ksil", V, np.exp(lt), Vinv))
-        gt = np.real(np.einsum("kij,ksj->ksi", V, (hk[:, None, None] * frac[None, :, None])
-                               * _phi1_scaled(lt) * VinvB[:, None, :]))
+        Et = np.real((V[:, None, :, :] * np.exp(lt)[:, :, None, :]) @ Vinv[:, None, :, :])
+        gt = np.real(V[:, None, :, :] @ ((hk[:, None, None] * frac[None, :, None])
+                                         * _phi1_scaled(lt) * VinvB[:, None, :])[..., None])[..., 0]
         dense = np.empty((h.size, sub - 1, system.n_state))
         for c0 in range(0, h.size, 512):
             c = slice(c0, min(c0 + 512, h.size))
             Ei = kp.interpolate(Et, c)
-            dense[c] = np.einsum("ksij,kj->ksi", Ei, states[:-1][c]) + kp.interpolate(gt, c)
-        tau = h[:, None] * frac[None, :]
-        t_fine = np.concatenate([(t[:-1, None] + tau), t[1:, None]], axis=1).ravel()
-        t_fine = np.concatenate([t[:1], t_fine])
+            dense[c] = (Ei @ states[:-1][c][:, None, :, None])[..., 0] + kp.interpolate(gt, c)
         st_fine = np.concatenate([dense, states[1:, None, :]], axis=1).reshape(-1, system.n_state)
         st_fine = np.concatenate([states[:1], st_fine])
-        f_fine = speed * t_fine
-        Cf, _, of = coupled.output_matrices(system, f_fine, *coupled.state_matrices(system, f_fine))
-        det = np.einsum("kon,kn->ok", Cf, st_fine) + of.T
+        det = (Cf @ st_fine[:, :, None])[..., 0].T + of.T
         variance = np.stack([np.interp(t_fine, t, row) for row in variance])
         t, front = t_fine, f_fine
     else:
-        det = np.einsum("kon,kn->ok", Cn, states) + o0.T
+        det = (Cn @ states[:, :, None])[..., 0].T + o0.T
     x = front[None, :] - system.offsets[:, None]
     k = np.clip(np.searchsorted(t, event_t), 0, t.size - 1)
     events = k[np.abs(t[k] - event_t) <= 1e-9 * max(float(t[-1]), 1e-12)]
@@ -398,29 +405,30 @@ def _random_part(system, roughness, settings, resolution, t, front, kp, eigen, E
     var_u = np.empty((rows.size, t.size))
     qw2 = np.repeat(qw, 2)  # weights of the interleaved real and imaginary parts
     n_steps = t.size - 1
-    block_buf = np.empty((_BLOCK, n_state, n_cases), dtype=complex)
+    block_buf = np.empty((_BLOCK + 1, n_state, n_cases), dtype=complex)
+    block_buf[0] = s
     out_buf = np.empty((_BLOCK, rows.size, 2 * n_cases))
     for b0 in range(0, t.size, _BLOCK):
         b1 = min(b0 + _BLOCK, t.size)
+        nb = b1 - b0
         phase = np.exp(1j * np.outer(front[b0:b1], omega))  # (b, cases) roughness phase at nodes
-        # forcing of steps b0 .. min(b1, n_steps) - 1, interpolated from its knots
+        # steps b0 .. s1 - 1 give the nodes b0 + 1 .. s1 (s1 = b1: the next block's start)
         s1 = min(b1, n_steps)
+        block = block_buf[: nb + 1]
+        block_r = block.view(np.float64)
         if s1 > b0:
+            # the forcing interpolated from its knots, times the exact roughness phase
             forcing = _forcing(kp, b0, s1, A, Bu, lam, V, Vinv, bad, D, iw)
             forcing *= phase[: s1 - b0, None, :]
-        block = block_buf[: b1 - b0]
-        block_r = block.view(np.float64)
-        for i, n in enumerate(range(b0, b1)):
-            block[i] = s
-            if n < n_steps:
-                nxt = E[n] @ block_r[i]
-                s = nxt.view(np.complex128)
-                s += forcing[i]
-        outr = np.matmul(Cu[b0:b1], block_r, out=out_buf[: b1 - b0])  # real C, complex states
+            for i in range(s1 - b0):
+                np.matmul(E[b0 + i], block_r[i], out=block_r[i + 1])
+                block[i + 1] += forcing[i]
+        outr = np.matmul(Cu[b0:b1], block_r[:nb], out=out_buf[:nb])  # real C, complex states
         out = outr.view(np.complex128)
         out += Fu[b0:b1] @ (D[None, :, :] * phase[:, None, :])  # feed-through of the input
         outr *= outr
         var_u[:, b0:b1] = (outr @ qw2).T
+        block_buf[0] = block_buf[nb]
     return var_u[first]
 
 
