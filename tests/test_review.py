@@ -232,7 +232,7 @@ def test_usage_errors_exit_2(tmp_path):
 def test_scheduler_errors_are_clean(monkeypatch):
     res = runner.invoke(app, ["review", str(CASES / "good"), "--scheduler", "tcp://127.0.0.1:9"])
     assert res.exit_code == 2, res.output
-    assert res.stderr.startswith("error: --scheduler tcp://127.0.0.1:9: cannot connect")
+    assert res.stderr.startswith("error: Dask scheduler tcp://127.0.0.1:9: cannot connect")
     assert len(res.stderr.splitlines()) == 1
     monkeypatch.setitem(sys.modules, "distributed", None)  # as if the extra is not installed
     with pytest.raises(InputError, match=r"pip install 'vbicheck\[dask\]'"):

@@ -28,6 +28,7 @@ from vbicheck.batch import (
 )
 from vbicheck.case import load_case
 from vbicheck.cli import app
+from vbicheck.cli.params import parse_grid
 from vbicheck.core import bridge as bm
 from vbicheck.core import vehicle as vm
 from vbicheck.errors import InputError
@@ -123,7 +124,7 @@ def test_axle_spacing_needs_a_half_car(tmp_path):
     quarter = ROOT / "examples" / "paper-example-1.toml"
     res = runner.invoke(app, ["sweep", str(quarter), "--speeds", "20", "--axle-spacings", "2,4"])
     assert res.exit_code == 2
-    assert res.stderr.startswith("error: --axle-spacings: the case's vehicle is a quarter-car")
+    assert res.stderr.startswith("error: axle spacings: the case's vehicle is a quarter-car")
     assert len(res.stderr.splitlines()) == 1
 
 
@@ -139,25 +140,31 @@ def test_axle_spacing_needs_a_half_car(tmp_path):
     ("1e9", "<= 150"),
 ])
 def test_grid_values_are_validated(text, message):
-    with pytest.raises(InputError, match=message.replace("(", r"\(")):
-        parse_values(text, "--speeds", unit="m/s", upper=150.0)
+    with pytest.raises(ValueError, match=message.replace("(", r"\(")):
+        parse_grid(text, unit="m/s", upper=150.0)
+    with pytest.raises(InputError, match="^--speeds: .*" + message.replace("(", r"\(")):
+        parse_values(text, "--speeds", unit="m/s", upper=150.0)  # the earlier name still works
+    res = runner.invoke(app, ["sweep", str(EXAMPLE2), "--speeds", text])
+    assert res.exit_code == 2 and res.stdout == ""
+    assert res.stderr.startswith("error: Invalid value for '--speeds': ")
+    assert message in res.stderr and len(res.stderr.splitlines()) == 1
 
 
 def test_range_includes_the_end_and_rounds_cleanly():
-    assert parse_values("15:35:5", "--speeds", unit="m/s") == (15, 20, 25, 30, 35)
-    assert parse_values("0.1:0.3:0.1", "--speeds", unit="m/s") == (0.1, 0.2, 0.3)
-    assert parse_values("10:21:5", "--speeds", unit="m/s") == (10, 15, 20)
+    assert parse_grid("15:35:5", unit="m/s") == (15, 20, 25, 30, 35)
+    assert parse_grid("0.1:0.3:0.1", unit="m/s") == (0.1, 0.2, 0.3)
+    assert parse_grid("10:21:5", unit="m/s") == (10, 15, 20)
 
 
 def test_grid_size_and_absurd_spans_refused():
     case = load_case(EXAMPLE2)
-    speeds = parse_values("10:50:0.5", "--speeds", unit="m/s")
+    speeds = parse_grid("10:50:0.5", unit="m/s")
     with pytest.raises(InputError, match=f"at most {MAX_GRID_POINTS}"):
         sweep_grid(case, speeds, spans=list(range(10, 40)))
     with pytest.raises(InputError, match="fundamental frequency"):
         sweep_grid(case, [20.0], spans=[4000.0])  # f1 far below any bridge
     res = runner.invoke(app, ["sweep", str(EXAMPLE2), "--speeds", "1:150:0.001"])
-    assert res.exit_code == 2 and res.stderr.startswith("error: --speeds: ")
+    assert res.exit_code == 2 and res.stderr.startswith("error: Invalid value for '--speeds': ")
     assert "Traceback" not in res.output
 
 

@@ -12,7 +12,11 @@ from typing import Annotated
 
 import typer
 
+from ..batch.runner import MAX_WORKERS
+from ..batch.sweep import MAX_GRID_POINTS, MAX_SPEED, MIN_AXLE_SPACING
+from ..case import MAX_AXLE_SPACING, MAX_SPAN, MAX_SPEEDS
 from . import output
+from .params import Grid
 
 _WORKERS_HELP = "Local worker processes (1 = in this process)."
 _SCHEDULER_HELP = ("Run on a Dask distributed scheduler at this address (tcp://host:8786); "
@@ -68,7 +72,8 @@ Reports = Annotated[Path | None, typer.Option(
                       "into this folder, named from the submission.")]
 JsonOut = Annotated[str | None, typer.Option(
     "--json", help="Write the results as JSON to FILE, or - for stdout (then no table).")]
-Workers = Annotated[int, typer.Option("--workers", "-j", help=_WORKERS_HELP)]
+Workers = Annotated[int, typer.Option("--workers", "-j", min=1, max=MAX_WORKERS,
+                                      help=_WORKERS_HELP)]
 Scheduler = Annotated[str | None, typer.Option("--scheduler", help=_SCHEDULER_HELP)]
 CodesDir = Annotated[list[Path] | None, typer.Option(
     "--codes-dir", help="Extra folder of provision files.")]
@@ -76,13 +81,18 @@ Date = Annotated[str | None, typer.Option(help="Date printed in the reports (YYY
 Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="No progress or diagnostics.")]
 CaseArg = Annotated[Path, typer.Argument(help="Case file (TOML).")]
 Speeds = Annotated[str | None, typer.Option(
-    "--speeds", help="Speeds FROM:TO:STEP (TO included) or v1,v2,... [m/s]; default: the case's.")]
+    "--speeds", parser=Grid("m/s", upper=MAX_SPEED, limit=MAX_SPEEDS), metavar=Grid.METAVAR,
+    help="Speeds FROM:TO:STEP (TO included) or v1,v2,... [m/s]; default: the case's.")]
 Spans = Annotated[str | None, typer.Option(
-    "--spans", help="Spans L1,L2,... or FROM:TO:STEP [m]; mass and EI are kept, so the bridge "
-                    "frequency changes (paper 5.2).")]
+    "--spans", parser=Grid("m", upper=MAX_SPAN, limit=MAX_GRID_POINTS), metavar=Grid.METAVAR,
+    help="Spans L1,L2,... or FROM:TO:STEP [m]; mass and EI are kept, so the bridge "
+         "frequency changes (paper 5.2).")]
 Spacings = Annotated[str | None, typer.Option(
-    "--axle-spacings", help="Axle spacings S1,S2,... [m], half car only; the pitch inertia "
-                            "scales with S^2 so the vehicle frequencies stay (paper 5.3).")]
+    "--axle-spacings", parser=Grid("m", lower=MIN_AXLE_SPACING, lower_inclusive=True,
+                                   upper=MAX_AXLE_SPACING, limit=MAX_GRID_POINTS),
+    metavar=Grid.METAVAR,
+    help=f"Axle spacings S1,S2,... [m] (at least {MIN_AXLE_SPACING:g} m), half car only; the "
+         "pitch inertia scales with S^2 so the vehicle frequencies stay (paper 5.3).")]
 Csv = Annotated[Path | None, typer.Option(
     "--csv", help="Write the tidy table (one row per grid point x surface) as CSV.")]
 Figures = Annotated[Path | None, typer.Option(
@@ -112,11 +122,9 @@ def register(app: typer.Typer) -> None:
         Exit status 0 when every submission passes, 1 when any fails or is invalid,
         2 on bad usage (no case files, a broken --codes-dir, no scheduler).
         """
-        from ..batch import check_workers
         from ..batch import review as run_review
         from ..junit import write_junit
 
-        check_workers(workers)
         output.check_outputs(junit=junit, summary=summary, json=json_out)
         with output.progress_bar(quiet, "reviewing") as bar:
             result = run_review(paths, codes_dirs=tuple(codes_dir or ()), reports_dir=reports,
@@ -172,27 +180,17 @@ def register(app: typer.Typer) -> None:
 
         Exit status 0, or 2 on bad input.
         """
-        from ..batch import MAX_GRID_POINTS, check_workers, parse_values, write_sweep_figures
+        from ..batch import check_figure_options, check_workers, write_sweep_figures
         from ..batch import sweep as run_sweep
-        from ..case import MAX_AXLE_SPACING, MAX_SPAN, load_case
-        from ..errors import InputError
+        from ..case import load_case
 
         check_workers(workers)
-        if fmt not in ("svg", "png"):
-            raise InputError(f"--format: {fmt!r}: use svg or png")
         c = load_case(case, codes_dirs=None)  # the sweep checks no provisions
-        v = parse_values(speeds, "--speeds", unit="m/s", upper=150.0) if speeds else c.speeds
-        L = parse_values(spans, "--spans", unit="m", upper=MAX_SPAN,
-                         limit=MAX_GRID_POINTS) if spans else None
-        S = parse_values(axle_spacings, "--axle-spacings", unit="m", upper=MAX_AXLE_SPACING,
-                         limit=MAX_GRID_POINTS) if axle_spacings else None
+        check_figure_options(c, fmt, figure_surface)
         output.check_outputs(csv=csv, json=json_out)
-        labels = [x.label for x in c.surfaces]
-        if figure_surface is not None and figure_surface not in labels:
-            raise InputError(f"--figure-surface: {figure_surface!r} is not a surface of the "
-                             f"case; use one of {', '.join(labels)}")
         with output.progress_bar(quiet, "sweeping") as bar:
-            result = run_sweep(c, v, L, S, workers=workers, scheduler=scheduler, progress=bar)
+            result = run_sweep(c, speeds or c.speeds, spans, axle_spacings, workers=workers,
+                               scheduler=scheduler, progress=bar)
         if csv is not None:
             _write(csv, result.frame.to_csv(index=False), "--csv")
         written = []
