@@ -6,7 +6,9 @@ formats them. Both run their items in-process, in local processes
 identical results: every item is computed by the same pure function of its
 input, and the results are put back in input order.
 
-* :mod:`.runner`: :func:`run_many`, the process and Dask runner.
+* :mod:`.runner` (and :mod:`.dask`): :func:`run_many`, the process and Dask runner.
+* :mod:`.submissions`: finding and reading the case files of a review.
+* :mod:`.outcome`: the outcome of each submission and of the review.
 * :mod:`.review`: :func:`review` runs every submission (a case file) through
   :func:`vbicheck.workflow.run_case` and gives one :class:`Outcome` each:
   "pass", "fail" (which code, speed and surface exceeded, by how much),
@@ -23,19 +25,10 @@ command line (:mod:`vbicheck.cli.params`).
 
 from __future__ import annotations
 
-from .review import (
-    GoverningCheck,
-    Outcome,
-    ReviewOptions,
-    ReviewResult,
-    Submission,
-    collect_submissions,
-    outcome_of,
-    review,
-    review_one,
-    safe_stem,
-)
+from .outcome import SUMMARY_COLUMNS, GoverningCheck, Outcome, ReviewResult
+from .review import ReviewOptions, incomplete_reasons, outcome_of, review, review_one
 from .runner import MAX_WORKERS, Progress, check_workers, run_many
+from .submissions import Submission, collect_submissions, read_submission, safe_stem
 from .sweep import (
     FIGURE_FORMATS,
     MAX_GRID_POINTS,
@@ -68,7 +61,8 @@ def parse_values(text: str, option: str = "", *, unit: str, lower: float = 0.0,
 
 
 __all__ = [
-    "FIGURE_FORMATS", "MAX_GRID_POINTS", "MAX_SWEEP_SECONDS", "MAX_WORKERS", "GoverningCheck",
+    "FIGURE_FORMATS", "MAX_GRID_POINTS", "MAX_SWEEP_SECONDS", "MAX_WORKERS", "SUMMARY_COLUMNS",
+    "GoverningCheck", "incomplete_reasons", "read_submission",
     "Outcome", "Progress", "ReviewOptions", "ReviewResult", "Submission", "SweepPoint",
     "SweepResult", "body_bounce_frequency", "check_figure_options", "check_workers",
     "collect_submissions", "figure_surface", "outcome_of", "parse_values", "review",

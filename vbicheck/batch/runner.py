@@ -2,16 +2,26 @@
 
 Every item is computed by the same pure function of its input and the results
 are put back in input order, so every way of running gives identical results.
+
+The local pool is a small one of our own rather than
+:class:`concurrent.futures.ProcessPoolExecutor`, because it must know which item each
+worker is running: a worker killed from outside (the out-of-memory killer's SIGKILL)
+costs that one item a retry in a fresh worker, and a second death makes it an error
+entry (``on_lost``) while every other item completes. Workers pay their start-up once
+(spawned, then warmed by an initializer that imports the analysis), take one item at a
+time through a pipe, ignore SIGINT (the parent decides) and end when the parent's end
+of the pipe closes, so that an interrupted or killed parent leaves no orphans.
 """
 
 from __future__ import annotations
 
 import os
-import re
-import uuid
+import signal
+import time
+import traceback
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from contextlib import contextmanager
+from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 from ..errors import InputError
@@ -20,9 +30,16 @@ T = TypeVar("T")
 R = TypeVar("R")
 #: progress(stage, done, total)
 Progress = Callable[[str, int, int], None]
+#: on_lost(item, reason): the result standing for an item whose worker died twice
+OnLost = Callable[[Any, str], Any]
 
 #: Most local worker processes accepted.
 MAX_WORKERS = 256
+#: Attempts of one item when its worker process dies (the first and one retry).
+ATTEMPTS = 2
+#: Seconds a worker is given to leave on its own before it is terminated [s].
+_GRACE = 2.0
+
 
 def check_workers(workers: int) -> int:
     """``workers`` as a count of local processes (1 = in this process)."""
@@ -33,7 +50,7 @@ def check_workers(workers: int) -> int:
 
 def run_many(fn: Callable[[T], R], items: Sequence[T], *, workers: int = 1,
              scheduler: str | None = None, progress: Progress | None = None,
-             stage: str = "items") -> list[R]:
+             stage: str = "items", on_lost: OnLost | None = None) -> list[R]:
     """``[fn(item) for item in items]``, in order, optionally in parallel.
 
     ``fn`` must be a module-level function (it is pickled by reference) that
@@ -41,14 +58,21 @@ def run_many(fn: Callable[[T], R], items: Sequence[T], *, workers: int = 1,
     processes (started with "spawn", so that nothing of this process's state
     leaks into them); ``scheduler`` an existing Dask distributed scheduler
     (``tcp://host:8786``; needs the optional extra ``vbicheck[dask]``).
+    ``on_lost(item, reason)`` gives the result of an item whose worker process
+    died on both attempts (default: raise :class:`RuntimeError`).
     """
     workers = check_workers(workers)
     items = list(items)
     total = len(items)
+    if scheduler is not None:
+        from .dask import check_address, run_dask
+
+        check_address(scheduler)
+        if progress:
+            progress(stage, 0, total)
+        return run_dask(fn, items, scheduler, progress, stage, on_lost)
     if progress:
         progress(stage, 0, total)
-    if scheduler is not None:
-        return _run_dask(fn, items, scheduler, progress, stage)
     if workers == 1 or total <= 1:
         out = []
         for k, item in enumerate(items):
@@ -56,18 +80,8 @@ def run_many(fn: Callable[[T], R], items: Sequence[T], *, workers: int = 1,
             if progress:
                 progress(stage, k + 1, total)
         return out
-    import multiprocessing
-
-    results: list[Any] = [None] * total
-    ctx = multiprocessing.get_context("spawn")
-    with _single_threaded_children(), ProcessPoolExecutor(
-            max_workers=min(workers, total), mp_context=ctx) as pool:
-        futures = {pool.submit(fn, item): k for k, item in enumerate(items)}
-        for done, fut in enumerate(as_completed(futures), start=1):
-            results[futures[fut]] = fut.result()
-            if progress:
-                progress(stage, done, total)
-    return results
+    with _single_threaded_children():
+        return _Pool(fn, min(workers, total), on_lost).run(items, progress, stage)
 
 
 #: Thread-count variables of the BLAS libraries numpy and scipy may use.
@@ -92,50 +106,198 @@ def _single_threaded_children() -> Iterator[None]:
                 os.environ.pop(k, None)
 
 
-def _probe(address: str, timeout: float = 5.0) -> None:
-    """Fail fast (rather than after Dask's connect timeout) when nothing listens at a
-    tcp:// address."""
-    import socket
+# ---------------------------------------------------------------------------
+# Worker side
+# ---------------------------------------------------------------------------
 
-    m = re.match(r"^(?:tcp://)?\[?([^\[\]/]+?)\]?:(\d+)/?$", address.strip())
-    if not m or address.strip().startswith(("inproc://", "tls://", "ucx://", "ws://", "wss://")):
-        return
+
+def _die_with_parent() -> None:
+    """Linux: SIGTERM this worker when the parent process dies (best effort)."""
     try:
-        with socket.create_connection((m.group(1), int(m.group(2))), timeout=timeout):
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGTERM))  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # pragma: no cover - not Linux
+        pass
+
+
+def warm_up() -> None:
+    """Import what every analysis needs, once per worker process, before the first item."""
+    from .. import compare, workflow  # noqa: F401
+    from ..case import load_case  # noqa: F401
+
+
+def _worker_main(conn: Any, fn: Callable[[Any], Any]) -> None:
+    """A worker: items in, results out, until the pipe closes or ``None`` arrives."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C: the parent stops us
+    _die_with_parent()
+    warm_up()
+    while True:
+        try:
+            msg = conn.recv()
+        except (EOFError, OSError):
+            return
+        if msg is None:
+            return
+        k, item = msg
+        try:
+            reply = (k, True, fn(item))
+        except Exception:  # a bug in fn: the parent raises it
+            reply = (k, False, traceback.format_exc())
+        try:
+            conn.send(reply)
+        except (BrokenPipeError, OSError):
+            return
+
+
+# ---------------------------------------------------------------------------
+# Parent side
+# ---------------------------------------------------------------------------
+
+
+@dataclass(eq=False)
+class _Worker:
+    process: Any
+    conn: Any
+    job: int | None = None
+    started: float = field(default_factory=time.perf_counter)
+
+
+def describe_exit(exitcode: int | None) -> str:
+    """How a worker process ended, in words."""
+    if exitcode is not None and exitcode < 0:
+        try:
+            name = signal.Signals(-exitcode).name
+        except ValueError:
+            name = f"signal {-exitcode}"
+        hint = " (as the out-of-memory killer does)" if name == "SIGKILL" else ""
+        return f"the worker process was killed by {name}{hint}"
+    return f"the worker process exited with status {exitcode}"
+
+
+class _Pool:
+    """Local worker processes that know which item each one runs."""
+
+    def __init__(self, fn: Callable[[Any], Any], size: int, on_lost: OnLost | None) -> None:
+        import multiprocessing
+
+        self.ctx = multiprocessing.get_context("spawn")
+        self.fn, self.size, self.on_lost = fn, size, on_lost
+        self.workers: list[_Worker] = []
+        self.starts = 0
+        self.max_starts = size
+
+    def _start(self) -> _Worker:
+        self.starts += 1
+        if self.starts > self.max_starts:  # workers that die without an item: a broken setup
+            raise RuntimeError("vbicheck worker processes keep dying before they take an "
+                               "item; run with one worker to see why")
+        parent, child = self.ctx.Pipe(duplex=True)
+        proc = self.ctx.Process(target=_worker_main, args=(child, self.fn), daemon=True,
+                                name="vbicheck-worker")
+        proc.start()
+        child.close()
+        w = _Worker(process=proc, conn=parent)
+        self.workers.append(w)
+        return w
+
+    def run(self, items: list[Any], progress: Progress | None, stage: str) -> list[Any]:
+        from multiprocessing.connection import wait
+
+        total = len(items)
+        results: list[Any] = [None] * total
+        pending = list(range(total))
+        attempts = [0] * total
+        done = 0
+        self.max_starts = self.size + ATTEMPTS * total
+        try:
+            for _ in range(self.size):
+                self._start()
+            while done < total:
+                for w in list(self.workers):
+                    if w.job is None and pending:
+                        k = pending.pop(0)
+                        try:
+                            w.conn.send((k, items[k]))
+                        except (OSError, ValueError):  # died while idle: a fresh one
+                            pending.insert(0, k)
+                            self._retire(w)
+                            self._start()
+                            continue
+                        attempts[k] += 1
+                        w.job = k
+                busy = [w for w in self.workers if w.job is not None]
+                ready = set(wait([w.conn for w in busy] + [w.process.sentinel for w in busy]))
+                for w in busy:
+                    reply = None
+                    if w.conn in ready or w.process.sentinel in ready:
+                        try:
+                            if w.conn.poll():
+                                reply = w.conn.recv()
+                        except (EOFError, OSError):
+                            reply = None
+                    else:
+                        continue
+                    if reply is not None:
+                        k, ok, value = reply
+                        if not ok:
+                            raise RuntimeError(f"a vbicheck worker failed on item {k}:\n{value}")
+                        results[k] = value
+                        w.job = None
+                        done += 1
+                        if progress:
+                            progress(stage, done, total)
+                        continue
+                    # the worker died with its item
+                    w.process.join(1.0)
+                    k, reason = w.job, describe_exit(w.process.exitcode)
+                    self._retire(w)
+                    if attempts[k] < ATTEMPTS:
+                        pending.insert(0, k)
+                    else:
+                        if self.on_lost is None:
+                            raise RuntimeError(f"item {k}: {reason} on every attempt")
+                        results[k] = self.on_lost(items[k], f"{reason} on {ATTEMPTS} attempts")
+                        done += 1
+                        if progress:
+                            progress(stage, done, total)
+                    if pending and len(self.workers) < self.size:
+                        self._start()
+            return results
+        finally:
+            self.close()
+
+    def _retire(self, w: _Worker) -> None:
+        try:
+            w.conn.close()
+        except OSError:  # pragma: no cover
             pass
-    except OSError as exc:
-        raise InputError(f"Dask scheduler {address}: cannot connect to a Dask scheduler "
-                         f"({exc.strerror or exc}); check the address or start one with "
-                         "`dask scheduler`") from None
+        if w in self.workers:
+            self.workers.remove(w)
+
+    def close(self) -> None:
+        """Ask every worker to leave, then terminate (and kill) the ones that do not."""
+        for w in self.workers:
+            try:
+                w.conn.send(None)
+            except (OSError, ValueError):
+                pass
+        deadline = time.monotonic() + _GRACE
+        for w in self.workers:
+            if w.job is not None:  # interrupted mid-item: do not wait for it
+                w.process.terminate()
+        for w in self.workers:
+            w.process.join(max(0.0, deadline - time.monotonic()))
+            if w.process.is_alive():
+                w.process.terminate()
+                w.process.join(1.0)
+            if w.process.is_alive():  # pragma: no cover - ignores SIGTERM
+                w.process.kill()
+                w.process.join(1.0)
+        for w in list(self.workers):
+            self._retire(w)
 
 
-def _run_dask(fn: Callable[[T], R], items: list[T], address: str, progress: Progress | None,
-              stage: str) -> list[R]:
-    try:
-        from distributed import Client
-        from distributed import as_completed as dask_completed
-    except ImportError:
-        raise InputError(f"Dask scheduler {address}: Dask distributed is not installed; install "
-                         "the optional extra: pip install 'vbicheck[dask]'") from None
-    if not isinstance(address, str) or not address.strip():
-        raise InputError(f"Dask scheduler {address!r}: give the scheduler address, e.g. "
-                         "tcp://10.0.0.5:8786")
-    _probe(address)
-    try:
-        client = Client(address, timeout=20, set_as_default=False)
-    except (OSError, TimeoutError, ValueError) as exc:
-        detail = " ".join(str(exc).split())[:160]
-        raise InputError(f"Dask scheduler {address}: cannot connect to a Dask scheduler "
-                         f"({detail}); check the address or start one with `dask scheduler`"
-                         ) from None
-    tag = uuid.uuid4().hex[:12]
-    try:
-        futures = [client.submit(fn, item, key=f"vbicheck-{stage}-{tag}-{k}", pure=False)
-                   for k, item in enumerate(items)]
-        for done, _ in enumerate(dask_completed(futures, loop=client.loop), start=1):
-            if progress:
-                progress(stage, done, len(items))
-        return list(client.gather(futures))
-    finally:
-        client.close()
-
+__all__ = ["ATTEMPTS", "MAX_WORKERS", "OnLost", "Progress", "check_workers", "describe_exit",
+           "run_many", "warm_up"]

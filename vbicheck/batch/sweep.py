@@ -182,6 +182,10 @@ def _sweep_task_safe(point: SweepPoint) -> dict[str, Any]:
                          f"{' '.join(str(exc).split())}"}
 
 
+def _sweep_lost(point: SweepPoint, reason: str) -> dict[str, Any]:
+    return {"error": f"{point.case.source}, speed {point.speed:g} m/s: not computed: {reason}"}
+
+
 def sweep(case: Case, speeds: Sequence[float], spans: Sequence[float] | None = None,
           axle_spacings: Sequence[float] | None = None, *, workers: int = 1,
           scheduler: str | None = None, progress: Progress | None = None) -> SweepResult:
@@ -197,7 +201,7 @@ def sweep(case: Case, speeds: Sequence[float], spans: Sequence[float] | None = N
     t0 = time.perf_counter()
     points = sweep_grid(case, speeds, spans, axle_spacings)
     outs = run_many(_sweep_task_safe, points, workers=workers, scheduler=scheduler,
-                    progress=progress, stage="sweep")
+                    progress=progress, stage="sweep", on_lost=_sweep_lost)
     errors = [o["error"] for o in outs if "error" in o]
     if errors:
         raise InputError(errors[0] + (f" (and {len(errors) - 1} more grid points)"

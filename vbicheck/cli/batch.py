@@ -23,15 +23,6 @@ _SCHEDULER_HELP = ("Run on a Dask distributed scheduler at this address (tcp://h
                    "needs the extra vbicheck[dask].")
 
 
-def _write(path: Path, text: str, option: str) -> None:
-    from ..errors import InputError
-
-    try:
-        path.write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"{option} {path}: cannot write the file ({exc.strerror})") from None
-
-
 def _review_table(result) -> str:
     rows = []
     for o in result.outcomes:
@@ -65,8 +56,11 @@ Paths = Annotated[list[Path], typer.Argument(
     help="Case files, or folders of *.toml case files (searched recursively).")]
 Junit = Annotated[Path | None, typer.Option(
     "--junit", help="Write a JUnit XML report (one test case per submission).")]
-Summary = Annotated[Path | None, typer.Option(
-    "--summary", help="Write a CSV with one row per submission.")]
+Summary = Annotated[str | None, typer.Option(
+    "--summary", help="Write a CSV with one row per submission to FILE, or - for stdout.")]
+FollowSymlinks = Annotated[bool, typer.Option(
+    "--follow-symlinks", help="Follow symlinks that lead out of the submitted folders "
+                              "(by default they are reported, not read).")]
 Reports = Annotated[Path | None, typer.Option(
     "--reports", help="Write an HTML (and, with WeasyPrint, a PDF) report per submission "
                       "into this folder, named from the submission.")]
@@ -93,8 +87,9 @@ Spacings = Annotated[str | None, typer.Option(
     metavar=Grid.METAVAR,
     help=f"Axle spacings S1,S2,... [m] (at least {MIN_AXLE_SPACING:g} m), half car only; the "
          "pitch inertia scales with S^2 so the vehicle frequencies stay (paper 5.3).")]
-Csv = Annotated[Path | None, typer.Option(
-    "--csv", help="Write the tidy table (one row per grid point x surface) as CSV.")]
+Csv = Annotated[str | None, typer.Option(
+    "--csv", help="Write the tidy table (one row per grid point x surface) as CSV to FILE, "
+                  "or - for stdout.")]
 Figures = Annotated[Path | None, typer.Option(
     "--figures", help="Write the paper's Section 5 figures into this folder.")]
 Format = Annotated[str, typer.Option("--format", help="Figure format: svg or png.")]
@@ -115,47 +110,75 @@ def register(app: typer.Typer) -> None:
         codes_dir: CodesDir = None,
         date: Date = None,
         quiet: Quiet = False,
+        follow_symlinks: FollowSymlinks = False,
     ) -> None:
         """Review submissions: one verdict per case file; one bad submission never stops
         the others.
 
-        Exit status 0 when every submission passes, 1 when any fails or is invalid,
-        2 on bad usage (no case files, a broken --codes-dir, no scheduler).
+        Exit status 0 when every submission passes, 1 when any fails, is incomplete
+        (no valid comparison with a code allowance) or is invalid, 2 on bad usage (no
+        case files, a broken --codes-dir, no scheduler, an output that cannot be
+        written), 130/143 when interrupted or terminated.
         """
+        from ..batch import collect_submissions
         from ..batch import review as run_review
+        from ..batch.review import REPORT_NOT_WRITTEN
+        from ..errors import InputError
         from ..junit import write_junit
+        from ..verdicts import Verdict
 
-        output.check_outputs(junit=junit, summary=summary, json=json_out)
+        dirs = tuple(codes_dir or ())
+        output.one_stdout(summary=summary, json=json_out)
+        subs = collect_submissions(paths, follow_symlinks=follow_symlinks)
+        inputs = output.input_files(None, dirs)
+        inputs["a submission"] = [s.path for s in subs if not s.problem]
+        output.check_outputs(inputs=inputs, junit=junit, summary=summary, json=json_out)
+        if reports is not None:  # every report file is an output too
+            from ..outputs import check_distinct
+
+            produced: dict[str, Path | str | None] = {
+                "--junit": junit, "--summary": summary, "--json": json_out}
+            for s in subs:
+                for ext in ("html", "pdf"):
+                    produced[f"--reports ({s.report_stem}.{ext})"] = (
+                        reports / f"{s.report_stem}.{ext}")
+            check_distinct(produced, inputs)
         with output.progress_bar(quiet, "reviewing") as bar:
-            result = run_review(paths, codes_dirs=tuple(codes_dir or ()), reports_dir=reports,
-                                date=date, workers=workers, scheduler=scheduler, progress=bar)
+            result = run_review(subs, codes_dirs=dirs, reports_dir=reports, date=date,
+                                workers=workers, scheduler=scheduler, progress=bar)
         if junit is not None:
-            write_junit(result, junit)
+            write_junit(result, junit, label="--junit")
         if summary is not None:
-            _write(summary, result.summary_frame().to_csv(index=False), "--summary")
+            output.write_text(result.summary_csv(), summary, "--summary")
         if json_out is not None:
             output.write_json(result.to_json_dict(), json_out)
-        if json_out != "-":
-            typer.echo(_review_table(result))
-            details = [o for o in result.outcomes if o.verdict != "pass"]
+        if "-" not in (json_out, summary):
+            output.echo(_review_table(result))
+            details = [o for o in result.outcomes if not o.passed]
             if details:
-                typer.echo("")
+                output.echo("")
                 for o in details:
                     text = o.message if o.message.startswith(o.name) else f"{o.name}: {o.message}"
-                    typer.echo(f"{o.verdict}: {text}")
-            typer.echo(f"\n{len(result.outcomes)} submission(s): {result.count('pass')} passed, "
-                       f"{result.count('fail')} failed, {result.count('invalid')} invalid")
+                    label = "incomplete" if o.verdict == Verdict.INCOMPLETE else o.verdict
+                    output.echo(f"{label}: {text.removeprefix('incomplete: ')}")
+            output.echo(f"\n{result.tally()}")
         for o in result.outcomes:
             if o.traceback:  # a bug in vbicheck: keep the evidence, on stderr
-                typer.echo(f"internal error reviewing {o.name}:\n{o.traceback}", err=True)
+                output.echo(f"internal error reviewing {o.name}:\n{o.traceback}", err=True)
             for w in o.warnings:
                 output.info(f"warning: {o.name}: {w}", quiet)
         where = f"on {scheduler}" if scheduler else f"with {workers} worker(s)"
         output.info(f"reviewed {len(result.outcomes)} submission(s) in {result.seconds:.1f} s "
                     f"{where} ({result.throughput:.0f} per minute)", quiet)
         for p in (junit, summary):
-            if p is not None:
+            if p is not None and str(p) != "-":
                 output.info(f"wrote {p}", quiet)
+        unwritten = [o for o in result.outcomes
+                     if any(w.startswith(REPORT_NOT_WRITTEN) for w in o.warnings)]
+        if unwritten:
+            first = next(w for w in unwritten[0].warnings if w.startswith(REPORT_NOT_WRITTEN))
+            raise InputError(f"--reports {reports}: {len(unwritten)} report(s) could not be "
+                             f"written ({first})")
         if reports is not None:
             output.info(f"wrote the reports into {reports}", quiet)
         raise typer.Exit(result.exit_code)
@@ -185,26 +208,30 @@ def register(app: typer.Typer) -> None:
         from ..case import load_case
 
         check_workers(workers)
+        output.one_stdout(csv=csv, json=json_out)
         c = load_case(case, codes_dirs=None)  # the sweep checks no provisions
         check_figure_options(c, fmt, figure_surface)
-        output.check_outputs(csv=csv, json=json_out)
+        output.check_outputs(inputs=output.input_files(case), csv=csv, json=json_out)
         with output.progress_bar(quiet, "sweeping") as bar:
             result = run_sweep(c, speeds or c.speeds, spans, axle_spacings, workers=workers,
                                scheduler=scheduler, progress=bar)
         if csv is not None:
-            _write(csv, result.frame.to_csv(index=False), "--csv")
+            from ..outputs import csv_text
+
+            output.write_text(csv_text(list(result.frame.columns),
+                                       result.frame.to_dict(orient="records")), csv, "--csv")
         written = []
         if figures is not None:
             written = write_sweep_figures(result, figures, fmt, figure_surface)
         if json_out is not None:
             output.write_json(result.to_json_dict(), json_out)
-        if json_out != "-":
-            typer.echo(c.title or str(case))
-            typer.echo(_sweep_table(result))
+        if "-" not in (json_out, csv):
+            output.echo(c.title or str(case))
+            output.echo(_sweep_table(result))
         output.info(f"{len(result.frame)} rows ({len(result.spans)} span(s) x "
                     f"{len(result.axle_spacings)} axle spacing(s) x {len(result.speeds)} "
                     f"speed(s) x {result.frame['surface'].nunique()} surface(s)) in "
                     f"{result.seconds:.1f} s", quiet)
         for p in [csv, *written]:
-            if p is not None:
+            if p is not None and str(p) != "-":
                 output.info(f"wrote {p}", quiet)

@@ -1,4 +1,9 @@
-"""Shared output helpers for the CLI: tables on stdout, diagnostics on stderr, JSON files."""
+"""Shared output helpers for the CLI: tables on stdout, diagnostics on stderr, output files.
+
+Every file is written through :mod:`vbicheck.outputs` (a temporary file in the same
+folder, then a rename; one-line errors); ``-`` means standard output for every
+machine-readable output; user text on the console is stripped of escape sequences.
+"""
 
 from __future__ import annotations
 
@@ -31,13 +36,29 @@ def dumps(data: Any) -> str:
     return json.dumps(_clean(data), indent=2, sort_keys=False, ensure_ascii=False)
 
 
-def write_json(data: Any, target: str) -> None:
-    """Write JSON to a file, or to stdout when ``target`` is ``-``."""
-    text = dumps(data) + "\n"
-    if target == "-":
+def write_text(text: str, target: str | Path, option: str) -> None:
+    """Write ``text`` to a file (atomically; one-line error naming ``option``), or to
+    stdout when ``target`` is ``-``."""
+    from ..outputs import write_atomic
+
+    if str(target) == "-":
         sys.stdout.write(text)
+        sys.stdout.flush()
     else:
-        Path(target).write_text(text, encoding="utf-8")
+        write_atomic(target, text, option)
+
+
+def write_json(data: Any, target: str | Path, option: str = "--json") -> None:
+    """Write JSON to a file, or to stdout when ``target`` is ``-``."""
+    write_text(dumps(data) + "\n", target, option)
+
+
+def echo(text: Any = "", err: bool = False) -> None:
+    """A line of user-facing text, stripped of escape sequences and control characters
+    (a title cannot retitle the terminal or write the clipboard)."""
+    from ..outputs import console_text
+
+    typer.echo("\n".join(console_text(line) for line in str(text).split("\n")), err=err)
 
 
 def table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
@@ -62,15 +83,17 @@ def _numeric(s: str) -> bool:
 
 
 def _fmt(c: Any) -> str:
+    from ..outputs import console_text
+
     if isinstance(c, float):
         return f"{c:.3f}" if abs(c) < 1e4 else f"{c:.4g}"
-    return str(c)
+    return console_text(c)
 
 
 def info(msg: str, quiet: bool = False) -> None:
     """A diagnostic line on stderr."""
     if not quiet:
-        typer.echo(msg, err=True)
+        echo(msg, err=True)
 
 
 def show_progress(quiet: bool) -> bool:
@@ -78,19 +101,53 @@ def show_progress(quiet: bool) -> bool:
     return not quiet and sys.stderr.isatty() and not os.environ.get("CI")
 
 
-def check_outputs(**paths: Path | str | None) -> None:
-    """Every output file can be written (its folder exists), checked before computing."""
+def check_outputs(inputs: dict[str, Any] | None = None, **paths: Path | str | None) -> None:
+    """Every output file can be written (its folder exists, it is not a folder), and none
+    is an input or another output of the command; checked before computing.
+
+    ``paths``: option name (``json``, ``csv``...) -> path, ``None`` or ``-``;
+    ``inputs``: label -> the files the command reads.
+    """
     from ..errors import InputError
+    from ..outputs import check_distinct, display_path
 
     for option, p in paths.items():
         if p is None or str(p) == "-":
             continue
+        flag = f"--{option.replace('_', '-')}"
         folder = Path(p).parent
         if not folder.is_dir():
-            raise InputError(f"--{option.replace('_', '-')} {p}: the folder {folder} does "
-                             "not exist")
+            raise InputError(f"{flag} {display_path(p)}: the folder {display_path(folder)} "
+                             "does not exist")
         if Path(p).is_dir():
-            raise InputError(f"--{option.replace('_', '-')} {p}: is a folder; give a file name")
+            raise InputError(f"{flag} {display_path(p)}: is a folder; give a file name")
+    check_distinct({f"--{k.replace('_', '-')}": v for k, v in paths.items()}, inputs or {})
+
+
+def one_stdout(**targets: Path | str | None) -> None:
+    """At most one output may go to standard output (``-``)."""
+    from ..errors import InputError
+
+    dashed = [f"--{k.replace('_', '-')}" for k, v in targets.items() if v is not None
+              and str(v) == "-"]
+    if len(dashed) > 1:
+        raise InputError(f"{' and '.join(dashed)}: only one output can go to standard "
+                         "output (-)")
+
+
+def input_files(case: Path | None = None, codes_dirs: Sequence[Path | str] = ()
+                ) -> dict[str, list[Path]]:
+    """The files a command reads: the case file and every provision file of the folders."""
+    out: dict[str, list[Path]] = {}
+    if case is not None:
+        out["the case file"] = [Path(case)]
+    files: list[Path] = []
+    for d in codes_dirs:
+        if Path(d).is_dir():
+            files.extend(sorted(Path(d).rglob("*.toml")))
+    if files:
+        out["--codes-dir"] = files
+    return out
 
 
 @contextmanager

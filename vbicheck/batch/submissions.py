@@ -1,0 +1,197 @@
+"""Finding and reading the submissions of a review, without surprises.
+
+A folder is searched for ``*.toml`` without following symlinks out of it (unless
+asked); every entry that is not a readable regular file (a FIFO, a device, a socket,
+a dangling symlink, a symlink leaving the folder) becomes a submission with a
+``problem``, reported like any invalid one, never dropped and never opened. A file is
+read with ``O_NONBLOCK`` (a FIFO swapped in later cannot hang the review) and a hard
+byte cap (``/dev/zero`` cannot exhaust memory), after checking it is a regular file.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import stat
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..case import MAX_FILE_BYTES
+from ..errors import CaseFileError, InputError
+from ..outputs import display_path
+
+
+@dataclass(frozen=True)
+class Submission:
+    """One case file to review.
+
+    path: the file to read (as found; may hold bytes of a non-UTF-8 name);
+    name: as the user sees it (the path given, or found in a folder given),
+    printable; report_stem: a file-name-safe stem for its reports, unique in the
+    review; problem: why it is not read at all ("" for a regular file).
+    """
+
+    path: str
+    name: str
+    report_stem: str
+    problem: str = ""
+
+
+_UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
+_RESERVED = {"con", "prn", "aux", "nul", *(f"com{i}" for i in range(1, 10)),
+             *(f"lpt{i}" for i in range(1, 10))}
+
+
+def safe_stem(name: str, limit: int = 80) -> str:
+    """A file-name stem made from a submission name: letters, digits, ``.``, ``_``, ``-``.
+
+    ``"north/Bridge A (rev 2).toml"`` -> ``"north-Bridge-A-rev-2"``.
+    """
+    text = re.sub(r"\.toml$", "", name.replace("\\", "/"), flags=re.I)
+    text = _UNSAFE.sub("-", text.replace("/", "-")).strip("-.")
+    text = re.sub(r"-{2,}", "-", text)[:limit].strip("-.")
+    if not text:
+        text = "submission"
+    if text.split(".")[0].lower() in _RESERVED:
+        text = "_" + text
+    return text
+
+
+def _kind(mode: int) -> str:
+    if stat.S_ISFIFO(mode):
+        return "a FIFO (named pipe)"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    return "not a regular file"
+
+
+def _problem(path: Path, root: Path | None, follow_symlinks: bool) -> str:
+    """Why ``path`` (found under ``root``, or given as it is) is not read, or ""."""
+    try:
+        st = path.lstat()
+    except FileNotFoundError:
+        return "" if root is None else "vanished while the folder was searched"
+    except OSError as exc:
+        return f"cannot be examined ({exc.strerror or exc})"
+    if stat.S_ISLNK(st.st_mode):
+        try:
+            target = path.resolve(strict=True)
+        except (OSError, RuntimeError):
+            return "a dangling symlink (or a symlink loop); not read"
+        if root is not None and not follow_symlinks:
+            base = root.resolve()
+            if target != base and base not in target.parents:
+                return ("a symlink to a file outside the submitted folder; not followed "
+                        "(use --follow-symlinks to allow it)")
+        st = target.stat()
+    if not stat.S_ISREG(st.st_mode):
+        return f"{_kind(st.st_mode)}, not a case file; not read"
+    return ""
+
+
+def _found_in(folder: Path, follow_symlinks: bool) -> list[Path]:
+    """``*.toml`` entries under ``folder`` (any type), sorted, hidden folders skipped."""
+    out = []
+    visited: set[str] = set()
+    for top, dirs, files in os.walk(folder, followlinks=follow_symlinks):
+        top_path = Path(top)
+        if follow_symlinks:  # a symlink loop is walked once
+            real = os.path.realpath(top)
+            if real in visited:
+                dirs[:] = []
+                continue
+            visited.add(real)
+        dirs[:] = sorted(d for d in dirs if not d.startswith("."))
+        # without following, a symlink to a folder is an entry (reported), not a folder
+        names = list(files) + ([] if follow_symlinks else
+                               [d for d in dirs if (top_path / d).is_symlink()])
+        for name in names:
+            if name.lower().endswith(".toml") and not name.startswith("."):
+                out.append(top_path / name)
+    return sorted(out, key=lambda p: p.relative_to(folder).as_posix())
+
+
+def collect_submissions(paths: Iterable[str | Path], *,
+                        follow_symlinks: bool = False) -> list[Submission]:
+    """The case files named by ``paths``: files as given, folders searched for ``*.toml``
+    (recursively, sorted, hidden folders skipped, symlinks not followed out of the
+    folder unless ``follow_symlinks``). A path that does not exist is kept (it becomes
+    an invalid submission), and so is every entry that is not a regular file (with its
+    ``problem``); a folder without case files is an error."""
+    found: list[tuple[Path, str, str]] = []  # (path, name relative to the argument, problem)
+    given = list(paths)
+    if not given:
+        raise InputError("review: no submissions given; name case files or folders of them")
+    for arg in given:
+        p = Path(arg)
+        if p.is_dir():
+            files = _found_in(p, follow_symlinks)
+            if not files:
+                raise InputError(f"{display_path(arg)}: no *.toml case files in this folder")
+            for f in files:
+                found.append((f, f.relative_to(p).as_posix(), _problem(f, p, follow_symlinks)))
+        else:
+            found.append((p, p.name, _problem(p, None, True)))
+    subs: list[Submission] = []
+    seen: set[Path] = set()
+    stems: set[str] = set()
+    for path, rel, problem in found:
+        try:
+            key = path.resolve()
+        except (OSError, RuntimeError):
+            key = Path(os.path.abspath(path))
+        if key in seen and not problem:
+            continue
+        seen.add(key)
+        stem = base = safe_stem(display_path(rel))
+        k = 2
+        while stem.lower() in stems:
+            stem = f"{base}-{k}"
+            k += 1
+        stems.add(stem.lower())
+        subs.append(Submission(path=str(path), name=display_path(path.as_posix()),
+                               report_stem=stem, problem=problem))
+    return subs
+
+
+def read_submission(sub: Submission) -> bytes:
+    """The bytes of a submission: a regular file, at most ``MAX_FILE_BYTES`` (+1 to tell
+    it is larger); never blocks on a FIFO swapped in after collection."""
+    if sub.problem:
+        raise CaseFileError(sub.name, sub.problem)
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0)
+    try:
+        fd = os.open(sub.path, flags)
+    except FileNotFoundError:
+        raise CaseFileError(sub.name, "no such file") from None
+    except PermissionError:
+        raise CaseFileError(sub.name, "cannot be read (permission denied)") from None
+    except OSError as exc:
+        raise CaseFileError(sub.name, f"cannot be read ({exc.strerror or exc})") from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise CaseFileError(sub.name, f"{_kind(st.st_mode)}, not a case file; not read")
+        chunks, size = [], 0
+        while size <= MAX_FILE_BYTES:
+            chunk = os.read(fd, min(1 << 20, MAX_FILE_BYTES + 1 - size))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+    except OSError as exc:
+        raise CaseFileError(sub.name, f"cannot be read ({exc.strerror or exc})") from None
+    finally:
+        os.close(fd)
+    if size > MAX_FILE_BYTES:
+        raise CaseFileError(sub.name, f"more than {MAX_FILE_BYTES} bytes: far larger than a "
+                                      "case file; is this the right file?")
+    return b"".join(chunks)
+
+
+__all__ = ["Submission", "collect_submissions", "read_submission", "safe_stem"]
