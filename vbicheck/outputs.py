@@ -4,7 +4,9 @@
 * :func:`write_atomic` / :func:`staged`: a file is written to a temporary name in its
   own folder and renamed over the target only when complete, so a full disk, a file-size
   limit or a kill never leaves a truncated file that looks like a report, and never
-  destroys the previous good one. Every write error is one :class:`InputError` line.
+  destroys the previous good one. Only regular files are replaced so: a device or a
+  FIFO (``/dev/stdout``, ``/dev/null``) is written as it is, and a symlink's target is
+  replaced, not the link. Every write error is one :class:`InputError` line.
 * :func:`xml_text`, :func:`csv_cell`, :func:`console_text`, :func:`display_path`: user
   text made safe for XML 1.0, spreadsheets, terminals, and UTF-8 output.
 """
@@ -66,6 +68,8 @@ def check_distinct(outputs: Mapping[str, PathLike | None],
     for label, p in outputs.items():
         if p is None or str(p) == "-":
             continue
+        if Path(p).exists() and not Path(p).is_file() and not Path(p).is_dir():
+            continue  # /dev/null twice is harmless
         name, ident = _key(p)
         other = seen.get(name) or (idents.get(ident) if ident is not None else None)
         if other is not None:
@@ -107,9 +111,15 @@ def staged(path: PathLike, label: str = "") -> Iterator[Path]:
     """A temporary path in ``path``'s folder; renamed onto ``path`` when the block ends
     without an exception, removed otherwise. For writers that want a file name
     (WeasyPrint, matplotlib)."""
-    target = Path(path)
+    target = _real_target(Path(path))
     if target.is_dir():
         raise InputError(f"{label} {path}: is a folder; give a file name".lstrip())
+    if target.exists() and not target.is_file():  # /dev/null, /dev/stdout, a FIFO: as is
+        try:
+            yield target
+        except OSError as exc:
+            raise _write_error(label, path, exc) from None
+        return
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name[:40]}.", suffix=".part",
                                    dir=target.parent)
@@ -129,6 +139,17 @@ def staged(path: PathLike, label: str = "") -> Iterator[Path]:
                 tmp_path.unlink()
             except OSError:  # pragma: no cover - nothing more can be done
                 pass
+
+
+def _real_target(p: Path) -> Path:
+    """The regular file a symlink points to (so that the link stays a link), else ``p``."""
+    if p.is_symlink():
+        try:
+            if p.is_file():
+                return p.resolve(strict=True)
+        except (OSError, RuntimeError):  # dangling, or a loop: let the write fail on it
+            return p
+    return p
 
 
 def _keep_mode(target: Path, tmp: Path) -> None:
@@ -153,7 +174,8 @@ def write_atomic(path: PathLike, data: bytes | str, label: str = "") -> Path:
             with open(tmp, "wb") as fh:
                 fh.write(raw)
                 fh.flush()
-                os.fsync(fh.fileno())
+                if tmp.is_file():
+                    os.fsync(fh.fileno())
         except OSError as exc:
             raise _write_error(label, path, exc) from None
     return Path(path)

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 from ..errors import InputError
+from .limits import MAX_WORKERS
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -33,8 +34,6 @@ Progress = Callable[[str, int, int], None]
 #: on_lost(item, reason): the result standing for an item whose worker died twice
 OnLost = Callable[[Any, str], Any]
 
-#: Most local worker processes accepted.
-MAX_WORKERS = 256
 #: Attempts of one item when its worker process dies (the first and one retry).
 ATTEMPTS = 2
 #: Seconds a worker is given to leave on its own before it is terminated [s].

@@ -2,12 +2,16 @@
 
 Errors raised on purpose (:class:`~vbicheck.errors.VbiCheckError`) become one
 ``error: ...`` line on stderr and exit status 2 here, in one place; anything
-else is a bug and keeps its traceback.
+else is a bug and keeps its traceback. A closed standard output (``| head -1``)
+ends the output quietly and the command keeps its own exit status; SIGINT exits
+130 and SIGTERM 143, after the worker processes are stopped.
 """
 
 from __future__ import annotations
 
+import io
 import os
+import signal
 import sys
 
 # The analysis multiplies many small matrices: a multi-threaded BLAS only adds
@@ -26,14 +30,31 @@ from ..errors import VbiCheckError  # noqa: E402
 _UsageError = typer.BadParameter.__mro__[1]
 
 
+def _check_environment() -> None:
+    """Environment variables that would otherwise fail deep inside a library import
+    (numpy's f2py reads ``SOURCE_DATE_EPOCH`` with ``int()`` when scipy loads it)."""
+    from ..errors import InputError
+
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    if epoch is not None and epoch.strip():
+        try:
+            int(epoch.strip())
+        except ValueError:
+            raise InputError(f"SOURCE_DATE_EPOCH: {epoch!r} is not a whole number of seconds "
+                             "since 1970-01-01 UTC; unset it or use --date YYYY-MM-DD") from None
+
+
 class _Group(TyperGroup):
     """Maps vbicheck errors to ``error: ...`` and their exit status for every command."""
 
     def invoke(self, ctx):  # type: ignore[override]
         try:
+            _check_environment()
             return super().invoke(ctx)
         except VbiCheckError as exc:
-            typer.echo(f"error: {exc}", err=True)
+            from ..outputs import console_text
+
+            typer.echo(f"error: {console_text(' '.join(str(exc).split()))}", err=True)
             raise typer.Exit(exc.exit_code) from None
 
     def main(self, *args, standalone_mode: bool = True, **kwargs):  # type: ignore[override]
@@ -48,9 +69,15 @@ class _Group(TyperGroup):
             message = " ".join(exc.format_message().split())
             typer.echo(f"error: {message}{hint}", err=True)
             sys.exit(2)
-        except typer.Abort:
+        except typer.Abort as exc:
+            if isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):
+                typer.echo("error: interrupted", err=True)
+                sys.exit(130)
             typer.echo("error: aborted", err=True)
             sys.exit(1)
+        except KeyboardInterrupt:
+            typer.echo("error: interrupted", err=True)
+            sys.exit(130)
         sys.exit(rv if isinstance(rv, int) else 0)
 
 
@@ -71,6 +98,63 @@ for _module in (_analysis, _codes, _batch, _casefiles, _validate):
     _module.register(app)
 
 
+class _QuietPipe(io.RawIOBase):
+    """A file descriptor that swallows writes once its reader has gone (EPIPE), so that
+    ``vbicheck run ... | head -1`` finishes its work and exits with its own status."""
+
+    def __init__(self, fd: int) -> None:
+        super().__init__()
+        self.fd = fd
+        self.broken = False
+
+    def writable(self) -> bool:
+        return True
+
+    def fileno(self) -> int:
+        return self.fd
+
+    def isatty(self) -> bool:
+        return os.isatty(self.fd)
+
+    def write(self, data) -> int:  # type: ignore[override]
+        if self.broken:
+            return len(data)
+        try:
+            return os.write(self.fd, data)
+        except BrokenPipeError:
+            self.broken = True
+            return len(data)
+
+
+def _quiet_on_closed_pipe(name: str) -> None:
+    stream = getattr(sys, name)
+    try:
+        fd = stream.fileno()
+    except (AttributeError, OSError, ValueError):  # not a real file (tests, embedding)
+        return
+    wrapped = io.TextIOWrapper(io.BufferedWriter(_QuietPipe(fd)), encoding="utf-8",
+                               errors="backslashreplace", line_buffering=stream.line_buffering,
+                               write_through=name == "stderr")
+    setattr(sys, name, wrapped)
+
+
+class Terminated(SystemExit):
+    """SIGTERM arrived: unwinds like an exit (``finally`` blocks stop the workers)."""
+
+
+def _on_sigterm(signum, frame) -> None:  # noqa: ARG001
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a second SIGTERM ends at once
+    raise Terminated(128 + signal.SIGTERM)
+
+
 def main() -> None:
     """Console-script entry point."""
-    sys.exit(app(standalone_mode=True))
+    for name in ("stdout", "stderr"):
+        _quiet_on_closed_pipe(name)
+    signal.signal(signal.SIGTERM, _on_sigterm)
+    try:
+        code = app(standalone_mode=True)
+    except Terminated:
+        typer.echo("error: terminated", err=True)
+        code = 128 + signal.SIGTERM
+    sys.exit(code)

@@ -71,7 +71,10 @@ def register(app: typer.Typer) -> None:
         json_out: Annotated[
             str | None, typer.Option("--json", help="Write JSON results to FILE, or - for stdout.")
         ] = None,
-        csv: Annotated[Path | None, typer.Option(help="Write the summary table as CSV.")] = None,
+        csv: Annotated[
+            str | None,
+            typer.Option(help="Write the summary table as CSV to FILE, or - for stdout."),
+        ] = None,
         codes_dir: Annotated[
             list[Path] | None, typer.Option("--codes-dir", help="Extra folder of provision files.")
         ] = None,
@@ -94,19 +97,23 @@ def register(app: typer.Typer) -> None:
         from ..workflow import run_case
 
         dirs = tuple(codes_dir or ())
-        output.check_outputs(report=report, html=html, json=json_out, csv=csv)
+        output.one_stdout(json=json_out, csv=csv)
+        output.check_outputs(inputs=output.input_files(case, dirs), report=report, html=html,
+                             json=json_out, csv=csv)
+        if report is not None or html is not None:  # a bad date fails before computing
+            from ..report.render import resolve_date
+
+            resolve_date(date)
         c = load_case(case, codes_dirs=dirs)
         result = run_case(c, codes_dirs=dirs)
         if json_out is not None:
             output.write_json(result.to_json_dict(), json_out)
         if csv is not None:
-            result.summary_frame().to_csv(csv, index=False)
+            output.write_frame_csv(result.summary_frame(), csv, "--csv")
         if report is not None or html is not None:
-            from ..report import write_report
-
-            write_report(result, pdf=report, html=html, date=date)
-        if json_out != "-":
-            typer.echo(f"{c.title or case.name}")
+            output.write_reports(result, pdf=report, html=html, date=date)
+        if "-" not in (json_out, csv):
+            output.echo(f"{c.title or case.name}")
             typer.echo(_summary_table(result))
             if result.checks:
                 typer.echo("")
@@ -122,7 +129,7 @@ def register(app: typer.Typer) -> None:
             quiet,
         )
         for p in (report, html, csv):
-            if p is not None:
+            if p is not None and str(p) != "-":
                 output.info(f"wrote {p}", quiet)
         raise typer.Exit(0 if result.verdict == "pass" else 1)
 
@@ -137,6 +144,7 @@ def register(app: typer.Typer) -> None:
         from ..case import load_case
         from ..properties import case_properties
 
+        output.check_outputs(inputs=output.input_files(case), json=json_out)
         c = load_case(case)
         props = case_properties(c)
         if json_out is not None:
@@ -144,7 +152,7 @@ def register(app: typer.Typer) -> None:
             if json_out == "-":
                 return
         b, v = props["bridge"], props["vehicle"]
-        typer.echo(c.title or str(case))
+        output.echo(c.title or str(case))
         typer.echo(f"bridge: span {b['span']:g} m, modes {b['modes']}")
         typer.echo(
             output.table(
@@ -192,7 +200,12 @@ def register(app: typer.Typer) -> None:
         ] = 400,
         seed: Annotated[int, typer.Option(help="Seed of the random phases (reported).")] = 12345,
         speed: Annotated[
-            float | None, typer.Option(help="Speed to verify [m/s] (default: the case's highest).")
+            float | None,
+            typer.Option(
+                min=0.01,
+                max=150.0,
+                help="Speed to verify [m/s], 0.01 to 150 (default: the case's highest).",
+            ),
         ] = None,
         json_out: Annotated[
             str | None, typer.Option("--json", help="Write JSON to FILE or -.")
@@ -207,7 +220,9 @@ def register(app: typer.Typer) -> None:
         from ..case import load_case
         from ..verification import verify_case
 
+        output.check_outputs(inputs=output.input_files(case), json=json_out)
         c = load_case(case)
+        output.check_ensemble_cost(c, monte_carlo, seed, speed)
         with output.progress_bar(quiet, "Monte Carlo") as update:
             report = verify_case(
                 c,

@@ -12,9 +12,7 @@ from typing import Annotated
 
 import typer
 
-from ..batch.runner import MAX_WORKERS
-from ..batch.sweep import MAX_GRID_POINTS, MAX_SPEED, MIN_AXLE_SPACING
-from ..case import MAX_AXLE_SPACING, MAX_SPAN, MAX_SPEEDS
+from ..batch.limits import MAX_GRID_POINTS, MAX_SPEED, MAX_WORKERS, MIN_AXLE_SPACING
 from . import output
 from .params import Grid
 
@@ -75,15 +73,15 @@ Date = Annotated[str | None, typer.Option(help="Date printed in the reports (YYY
 Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="No progress or diagnostics.")]
 CaseArg = Annotated[Path, typer.Argument(help="Case file (TOML).")]
 Speeds = Annotated[str | None, typer.Option(
-    "--speeds", parser=Grid("m/s", upper=MAX_SPEED, limit=MAX_SPEEDS), metavar=Grid.METAVAR,
+    "--speeds", parser=Grid("m/s", upper=MAX_SPEED, limit="MAX_SPEEDS"), metavar=Grid.METAVAR,
     help="Speeds FROM:TO:STEP (TO included) or v1,v2,... [m/s]; default: the case's.")]
 Spans = Annotated[str | None, typer.Option(
-    "--spans", parser=Grid("m", upper=MAX_SPAN, limit=MAX_GRID_POINTS), metavar=Grid.METAVAR,
+    "--spans", parser=Grid("m", upper="MAX_SPAN", limit=MAX_GRID_POINTS), metavar=Grid.METAVAR,
     help="Spans L1,L2,... or FROM:TO:STEP [m]; mass and EI are kept, so the bridge "
          "frequency changes (paper 5.2).")]
 Spacings = Annotated[str | None, typer.Option(
     "--axle-spacings", parser=Grid("m", lower=MIN_AXLE_SPACING, lower_inclusive=True,
-                                   upper=MAX_AXLE_SPACING, limit=MAX_GRID_POINTS),
+                                   upper="MAX_AXLE_SPACING", limit=MAX_GRID_POINTS),
     metavar=Grid.METAVAR,
     help=f"Axle spacings S1,S2,... [m] (at least {MIN_AXLE_SPACING:g} m), half car only; the "
          "pitch inertia scales with S^2 so the vehicle frequencies stay (paper 5.3).")]
@@ -122,7 +120,7 @@ def register(app: typer.Typer) -> None:
         """
         from ..batch import collect_submissions
         from ..batch import review as run_review
-        from ..batch.review import REPORT_NOT_WRITTEN
+        from ..batch.reviewing import REPORT_NOT_WRITTEN
         from ..errors import InputError
         from ..junit import write_junit
         from ..verdicts import Verdict

@@ -103,6 +103,23 @@ SchemaOut = Annotated[Path | None, typer.Option(
     "--output", "-o", help="Write the schema here (default: stdout).")]
 
 
+def _refuse_existing(path: Path, force: bool) -> None:
+    """Never replace a file (a case file, say) without --force."""
+    from ..errors import InputError
+
+    if path.is_dir():
+        raise InputError(f"--output {path}: is a folder; give a file name")
+    if (path.exists() or path.is_symlink()) and not force:
+        raise InputError(f"--output {path}: the file exists; choose another name or add "
+                         "--force")
+
+
+def write_atomic(path: Path, text: str, option: str) -> None:
+    from ..outputs import write_atomic as write
+
+    write(path, text, option)
+
+
 def register(app: typer.Typer) -> None:
     @app.command()
     def init(
@@ -111,37 +128,26 @@ def register(app: typer.Typer) -> None:
         force: Force = False,
     ) -> None:
         """Write a commented template case file that loads and runs as it is."""
-        from ..errors import InputError
-
         text = template(vehicle)
         if output_file is None:
             typer.echo(text, nl=False)
             return
-        if output_file.exists() and not force:
-            raise InputError(f"--output {output_file}: the file exists; choose another name "
-                             "or add --force")
-        try:
-            output_file.write_text(text, encoding="utf-8")
-        except OSError as exc:
-            raise InputError(f"--output {output_file}: cannot write the file "
-                             f"({exc.strerror})") from None
+        _refuse_existing(output_file, force)
+        write_atomic(output_file, text, "--output")
         typer.echo(f"wrote {output_file} ({vehicle}); check it with `vbicheck info "
                    f"{output_file}`", err=True)
 
     @app.command()
     def schema(
         output_file: SchemaOut = None,
+        force: Force = False,
     ) -> None:
         """Print the JSON Schema of case files (validate a submission before submitting)."""
         from ..case import json_schema
-        from ..errors import InputError
 
         text = json.dumps(json_schema(), indent=2, ensure_ascii=False) + "\n"
-        if output_file is None:
+        if output_file is None or str(output_file) == "-":
             typer.echo(text, nl=False)
             return
-        try:
-            output_file.write_text(text, encoding="utf-8")
-        except OSError as exc:
-            raise InputError(f"--output {output_file}: cannot write the file "
-                             f"({exc.strerror})") from None
+        _refuse_existing(output_file, force)
+        write_atomic(output_file, text, "--output")

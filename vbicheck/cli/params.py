@@ -64,6 +64,14 @@ def parse_grid(text: str, *, unit: str, lower: float = 0.0, upper: float = math.
     return values
 
 
+def _constant(value: float | int | str) -> float | int:
+    if isinstance(value, str):
+        from .. import case
+
+        return getattr(case, value)
+    return value
+
+
 class Grid:
     """A Typer parameter type (``typer.Option(parser=Grid(...), metavar=Grid.METAVAR)``):
     ``A:B:STEP`` or ``v1,v2,...`` as a tuple of floats (see :func:`parse_grid`); a bad
@@ -71,8 +79,10 @@ class Grid:
 
     METAVAR = "A:B:STEP|V1,V2,..."
 
-    def __init__(self, unit: str, *, lower: float = 0.0, upper: float = math.inf,
-                 limit: int = 200, lower_inclusive: bool = False) -> None:
+    def __init__(self, unit: str, *, lower: float = 0.0, upper: float | str = math.inf,
+                 limit: int | str = 200, lower_inclusive: bool = False) -> None:
+        """``upper`` and ``limit`` may name a constant of :mod:`vbicheck.case`, looked up
+        only when a value is parsed (the case module is not light)."""
         self.unit, self.lower, self.upper, self.limit = unit, lower, upper, limit
         self.lower_inclusive = lower_inclusive
 
@@ -80,8 +90,10 @@ class Grid:
         if isinstance(value, tuple):
             return value
         try:
-            return parse_grid(value, unit=self.unit, lower=self.lower, upper=self.upper,
-                              limit=self.limit, lower_inclusive=self.lower_inclusive)
+            return parse_grid(value, unit=self.unit, lower=self.lower,
+                              upper=float(_constant(self.upper)),
+                              limit=int(_constant(self.limit)),
+                              lower_inclusive=self.lower_inclusive)
         except ValueError as exc:
             import typer
 

@@ -68,8 +68,10 @@ def register(app: typer.Typer) -> None:
         from ..report.render import resolve_date
         from ..validation import run_validation
 
-        if date is not None:  # a bad --date fails before a minute of computing
-            resolve_date(date)
+        if date is not None or report is not None or html is not None:
+            resolve_date(date)  # a bad --date or SOURCE_DATE_EPOCH fails before computing
+        output.one_stdout(json=json_out)
+        output.check_outputs(report=report, html=html, json=json_out)
         output.info("running the validation cases (closed forms, the paper's numbers, "
                     "invariants, Monte Carlo)" + (" [quick]" if quick else "") + " ...", quiet)
         items = list(run_validation(quick=quick))
@@ -88,9 +90,16 @@ def register(app: typer.Typer) -> None:
                 if r["status"] == "documented deviation" and r["note"]:
                     typer.echo(f"documented deviation: {r['name']}: {r['note']}")
         if report is not None or html is not None:
+            from contextlib import ExitStack
+
+            from ..outputs import staged
             from ..report import write_validation_report
 
-            write_validation_report(items, pdf=report, html=html, date=date, quick=quick)
+            with ExitStack() as stack:
+                tmp_pdf = stack.enter_context(staged(report, "--report")) if report else None
+                tmp_html = stack.enter_context(staged(html, "--html")) if html else None
+                write_validation_report(items, pdf=tmp_pdf, html=tmp_html, date=date,
+                                        quick=quick)
             for p in (report, html):
                 if p is not None:
                     output.info(f"wrote {p}", quiet)

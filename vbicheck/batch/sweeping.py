@@ -22,16 +22,14 @@ if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
     from matplotlib.figure import Figure
 
-#: Most grid points (span x axle spacing x speed) of one sweep.
-MAX_GRID_POINTS = 2000
-#: Largest estimated run time of a whole sweep (one core) [s].
-MAX_SWEEP_SECONDS = 6 * 3600.0
-#: Highest speed of a sweep [m/s] (the case files' own cap).
-MAX_SPEED = 150.0
-#: Shortest axle spacing of a sweep [m] (the case files' own minimum).
-MIN_AXLE_SPACING = 0.1
-#: Figure formats of :func:`write_sweep_figures`.
-FIGURE_FORMATS = ("svg", "png")
+from .limits import (  # noqa: E402,F401 - re-exported names
+    FIGURE_FORMATS,
+    MAX_GRID_POINTS,
+    MAX_SPEED,
+    MAX_SWEEP_SECONDS,
+    MIN_AXLE_SPACING,
+)
+
 
 @dataclass(frozen=True, eq=False)
 class SweepPoint:
