@@ -2,6 +2,7 @@
 
     python benchmarks/bench_review.py                 # 24 submissions, workers 1 and 2
     python benchmarks/bench_review.py --n 48 --workers 1,2,4
+    python benchmarks/bench_review.py --kind tiny --n 200   # the runner's own overhead
 
 The submissions are generated (seeded): the paper's Example 2 half car, or its
 quarter car, on spans of 20-50 m with a realistic deck (mass and EI scaled with
@@ -9,7 +10,12 @@ the span), two or three speeds and two or three surface classes, with the
 default analysis settings (same-track axles, stationary start, error estimate),
 as a reviewing authority receives them. One in eight is malformed on purpose.
 Wall time includes starting the worker processes; the results of every worker
-count are checked to be identical.
+count are checked to be identical. Each line also shows the analysis time summed
+over the submissions and the overhead (wall time minus that sum divided by the
+workers): start-up, reading, result transport. ``--kind tiny`` reviews the smallest
+valid submissions (a sprung mass, one speed, one surface class, two modes, no error
+estimate), where the runner and not the analysis is the limit; the issue-13 target is
+600 such small submissions per minute with 2 workers.
 """
 
 from __future__ import annotations
@@ -74,11 +80,53 @@ def make_submissions(folder: Path, n: int, seed: int = 20240501) -> list[Path]:
     return paths
 
 
+TINY = """title = "Tiny submission {k}: {span:g} m span"
+
+[bridge]
+span = {span}
+mass_per_length = {mass:.1f}
+flexural_rigidity = {ei:.4e}
+modes = 2
+
+[vehicle]
+model = "sprung-mass"
+mass = 40000.0
+stiffness = 1.42e7
+damping = 4.8e4
+
+[surface]
+classes = ["good"]
+
+[analysis]
+speeds = [20.0]
+error_estimate = false
+
+[check]
+codes = ["aashto-lrfd"]
+"""
+
+
+def make_tiny(folder: Path, n: int, seed: int = 20240501) -> list[Path]:
+    """``n`` of the smallest valid submissions."""
+    rng = np.random.default_rng(seed)
+    paths = []
+    for k in range(n):
+        span = float(rng.choice([20.0, 25.0, 30.0, 35.0, 40.0]))
+        text = TINY.format(k=k + 1, span=span, mass=12000.0 * (span / 40.0) ** 0.5,
+                           ei=1.275e11 * (span / 40.0) ** 2.5)
+        p = folder / f"tiny-{k + 1:04d}.toml"
+        p.write_text(text, encoding="utf-8")
+        paths.append(p)
+    return paths
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=24, help="number of submissions (default 24)")
     ap.add_argument("--workers", default="1,2", help="worker counts to time (default 1,2)")
     ap.add_argument("--seed", type=int, default=20240501)
+    ap.add_argument("--kind", choices=("small", "tiny"), default="small",
+                    help="generated Example-2-like submissions, or the smallest valid ones")
     args = ap.parse_args(argv)
     counts = [int(w) for w in args.workers.split(",")]
 
@@ -92,10 +140,13 @@ def main(argv: list[str] | None = None) -> int:
           f"{blas} (1 in each worker process)")
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        make_submissions(folder, args.n, args.seed)
+        (make_tiny if args.kind == "tiny" else make_submissions)(folder, args.n, args.seed)
         reference = None
-        print(f"{args.n} generated submissions (seed {args.seed})")
-        print(f"{'workers':>7}  {'wall s':>7}  {'per minute':>10}  {'pass/fail/invalid':>17}")
+        load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+        print(f"{args.n} generated {args.kind} submissions (seed {args.seed}), load average "
+              f"{load:.1f} at the start")
+        print(f"{'workers':>7}  {'wall s':>7}  {'per minute':>10}  {'analysis s':>10}  "
+              f"{'overhead s':>10}  {'pass/fail/incomplete/invalid':>28}")
         for w in counts:
             t0 = time.perf_counter()
             result = review([folder], workers=w)
@@ -104,8 +155,11 @@ def main(argv: list[str] | None = None) -> int:
             if reference is None:
                 reference = outcome
             same = "" if outcome == reference else "  RESULTS DIFFER"
-            tally = f"{result.count('pass')}/{result.count('fail')}/{result.count('invalid')}"
-            print(f"{w:>7}  {wall:>7.1f}  {60 * args.n / wall:>10.0f}  {tally:>17}{same}")
+            tally = (f"{result.count('pass')}/{result.count('fail')}/"
+                     f"{result.count('incomplete')}/{result.count('invalid')}")
+            busy = sum(o.seconds for o in result.outcomes)
+            print(f"{w:>7}  {wall:>7.1f}  {60 * args.n / wall:>10.0f}  {busy:>10.1f}  "
+                  f"{wall - busy / w:>10.1f}  {tally:>28}{same}")
             if same:
                 return 1
     return 0

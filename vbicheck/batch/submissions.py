@@ -83,12 +83,14 @@ def _problem(path: Path, root: Path | None, follow_symlinks: bool) -> str:
             target = path.resolve(strict=True)
         except (OSError, RuntimeError):
             return "a dangling symlink (or a symlink loop); not read"
+        st = target.stat()
+        if not stat.S_ISREG(st.st_mode):
+            return f"a symlink to {_kind(st.st_mode)}, not a case file; not read"
         if root is not None and not follow_symlinks:
             base = root.resolve()
             if target != base and base not in target.parents:
                 return ("a symlink to a file outside the submitted folder; not followed "
                         "(use --follow-symlinks to allow it)")
-        st = target.stat()
     if not stat.S_ISREG(st.st_mode):
         return f"{_kind(st.st_mode)}, not a case file; not read"
     return ""

@@ -104,7 +104,7 @@ def register(app: typer.Typer) -> None:
             from ..report.render import resolve_date
 
             resolve_date(date)
-        c = load_case(case, codes_dirs=dirs)
+        c = output.printable_source(load_case(case, codes_dirs=dirs))
         result = run_case(c, codes_dirs=dirs)
         if json_out is not None:
             output.write_json(result.to_json_dict(), json_out)

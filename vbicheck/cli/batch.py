@@ -207,9 +207,10 @@ def register(app: typer.Typer) -> None:
 
         check_workers(workers)
         output.one_stdout(csv=csv, json=json_out)
+        inputs = output.input_files(case)
         c = load_case(case, codes_dirs=None)  # the sweep checks no provisions
         check_figure_options(c, fmt, figure_surface)
-        output.check_outputs(inputs=output.input_files(case), csv=csv, json=json_out)
+        output.check_outputs(inputs=inputs, csv=csv, json=json_out)
         with output.progress_bar(quiet, "sweeping") as bar:
             result = run_sweep(c, speeds or c.speeds, spans, axle_spacings, workers=workers,
                                scheduler=scheduler, progress=bar)

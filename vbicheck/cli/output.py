@@ -140,14 +140,49 @@ def input_files(case: Path | None = None, codes_dirs: Sequence[Path | str] = ()
     """The files a command reads: the case file and every provision file of the folders."""
     out: dict[str, list[Path]] = {}
     if case is not None:
+        check_regular(case, "")
         out["the case file"] = [Path(case)]
     files: list[Path] = []
     for d in codes_dirs:
         if Path(d).is_dir():
             files.extend(sorted(Path(d).rglob("*.toml")))
+    for f in files:
+        check_regular(f, "--codes-dir")
     if files:
         out["--codes-dir"] = files
     return out
+
+
+def printable_source(case: Any) -> Any:
+    """The case with its source (file name) as printable UTF-8 text: a non-UTF-8 file
+    name cannot break a report, a JSON file or the console."""
+    import dataclasses
+
+    from ..outputs import display_path
+
+    shown = display_path(case.source)
+    return case if shown == case.source else dataclasses.replace(case, source=shown)
+
+
+def check_regular(path: Path | str, label: str) -> None:
+    """Refuse, in one line, an input that exists but is not a regular file (a FIFO would
+    block for ever, ``/dev/zero`` never ends); a missing file is left to the reader."""
+    import stat
+
+    from ..errors import InputError
+    from ..outputs import display_path
+
+    try:
+        mode = Path(path).stat().st_mode
+    except OSError:
+        return
+    if stat.S_ISREG(mode) or (stat.S_ISDIR(mode) and not label):
+        return
+    kind = ("a FIFO (named pipe)" if stat.S_ISFIFO(mode) else
+            "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else
+            "a socket" if stat.S_ISSOCK(mode) else "not a regular file")
+    raise InputError(f"{label + ' ' if label else ''}{display_path(path)}: is {kind}, not a "
+                     "case or provision file; not read")
 
 
 @contextmanager
