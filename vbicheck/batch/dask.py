@@ -94,13 +94,39 @@ def _connect(address: str) -> Any:
     where = check_address(address)
     if where is not None:
         _probe(address, where[1], where[2])
+    else:
+        _check_inproc(address)
     try:
         return Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
     except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        _disarm(exc)
         detail = " ".join(str(exc).split())[:160]
         raise InputError(f"Dask scheduler {address}: cannot connect to a Dask scheduler "
                          f"({detail}); check the address or start one with `dask scheduler`"
                          ) from None
+
+
+def _check_inproc(address: str) -> None:
+    """An ``inproc://`` scheduler lives in this very process (``inproc://host/pid/n``)."""
+    parts = address.strip().split("://", 1)[1].split("/")
+    if len(parts) < 2 or parts[1] != str(os.getpid()):
+        raise InputError(f"Dask scheduler {address}: an inproc:// scheduler runs inside "
+                         "another process and cannot be reached from here; use its tcp:// "
+                         "address")
+
+
+def _disarm(exc: BaseException) -> None:
+    """A Client that failed to connect would try to close itself again when collected,
+    wait 20 s and print an "Exception ignored" traceback: mark it closed."""
+    tb = exc.__traceback__
+    while tb is not None:
+        obj = tb.tb_frame.f_locals.get("self")
+        if type(obj).__name__ == "Client" and hasattr(obj, "status"):
+            try:
+                obj.status = "closed"
+            except AttributeError:  # pragma: no cover
+                pass
+        tb = tb.tb_next
 
 
 def _n_workers(client: Any) -> int:
