@@ -255,3 +255,98 @@ def test_progress_only_on_a_terminal(monkeypatch):
         assert callable(bar)
         bar("review", 1, 2)
         bar("review", 2, 2)
+
+
+# --- incomplete submissions are not passed (issue 8, item 1: the review side) ----------
+
+OUT_OF_RANGE = """title = "60 m span: f1 below SIA 160's valid range"
+
+[bridge]
+span = 60.0
+mass_per_length = 12000.0
+flexural_rigidity = 1.275e11
+
+[vehicle]
+model = "quarter-car"
+body_mass = 36000.0
+axle_mass = 4000.0
+suspension_stiffness = 1.8e7
+suspension_damping = 1.44e5
+tyre_stiffness = 7.2e7
+tyre_damping = 1.44e5
+
+[surface]
+classes = ["good"]
+
+[analysis]
+speeds = [20.0]
+
+[check]
+codes = ["sia160"]
+"""
+
+
+@pytest.fixture(scope="module")
+def mixed(tmp_path_factory) -> Path:
+    """A batch mixing pass, fail and incomplete (a case whose only provision is out of
+    range: SIA 160 at f1 about 0.7 Hz gives only "not applicable")."""
+    root = tmp_path_factory.mktemp("mixed")
+    shutil.copy(CASES / "good" / "bridge-b-quarter-car.toml", root / "a-pass.toml")
+    shutil.copy(CASES / "failing" / "bridge-d-iso-c.toml", root / "b-fail.toml")
+    (root / "c-incomplete.toml").write_text(OUT_OF_RANGE, encoding="utf-8")
+    return root
+
+
+def test_an_incomplete_submission_is_not_passed(mixed, tmp_path):
+    res = runner.invoke(app, ["review", str(mixed), "--junit", str(tmp_path / "r.xml"),
+                              "--summary", str(tmp_path / "s.csv"), "--json",
+                              str(tmp_path / "r.json")])
+    assert res.exit_code == 1, res.output
+    # JUnit: a failure of type "incomplete" naming the provision and the reason
+    root = ET.parse(tmp_path / "r.xml").getroot()
+    suite = root.find("testsuite")
+    assert suite.get("failures") == "2" and suite.get("errors") == "0"
+    tc = next(t for t in suite.iter("testcase") if t.get("name").endswith("c-incomplete.toml"))
+    failure = tc.find("failure")
+    assert failure is not None and failure.get("type") == "incomplete"
+    assert "sia160: not applicable" in failure.get("message")
+    assert "sia160: not applicable" in failure.text
+    # summary CSV and JSON count the three states
+    frame = pd.read_csv(tmp_path / "s.csv")
+    assert dict(zip(frame["submission"].map(lambda s: Path(s).name), frame["verdict"],
+                    strict=True)) == {"a-pass.toml": "pass", "b-fail.toml": "fail",
+                                      "c-incomplete.toml": "incomplete"}
+    data = json.loads((tmp_path / "r.json").read_text())
+    assert (data["passed"], data["failed"], data["incomplete"], data["invalid"]) == (1, 1, 1, 0)
+    assert data["verdict"] == "fail"
+    # console: the reason, and the summary line with every count
+    assert "incomplete: " in res.stdout and "sia160: not applicable" in res.stdout
+    assert "3 submission(s): 1 passed, 1 failed, 1 incomplete, 0 invalid" in res.stdout
+
+
+def test_outcome_follows_an_incomplete_overall_verdict(mixed):
+    """Against the values of vbicheck.verdicts, whatever compare.overall_verdict says
+    today: a result whose verdict is "incomplete" is an incomplete outcome, and a
+    "pass" without a single valid comparison is never a passed one."""
+    import dataclasses
+
+    from vbicheck.batch import Submission, outcome_of
+    from vbicheck.case import load_case
+    from vbicheck.verdicts import Verdict
+    from vbicheck.workflow import run_case
+
+    sub = Submission(path="x.toml", name="x.toml", report_stem="x")
+    good = run_case(load_case(mixed / "a-pass.toml"))
+    assert outcome_of(sub, good).status == Verdict.PASS
+    fake = dataclasses.replace(good, verdict=Verdict.INCOMPLETE)
+    o = outcome_of(sub, fake)
+    assert o.status == Verdict.INCOMPLETE and not o.passed and o.verdict == "incomplete"
+    nothing = dataclasses.replace(good, checks=[], verdict=Verdict.PASS)
+    o = outcome_of(sub, nothing)
+    assert o.status == Verdict.INCOMPLETE
+    assert o.message == "incomplete: as5100.2: no check was made; sia160: no check was made"
+    no_codes = run_case(dataclasses.replace(load_case(mixed / "a-pass.toml"),
+                                            check=dataclasses.replace(good.case.check,
+                                                                      codes=())))
+    o = outcome_of(sub, no_codes)
+    assert o.status == Verdict.INCOMPLETE and "nothing was checked" in o.message

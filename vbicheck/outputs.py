@@ -202,7 +202,7 @@ def display_path(path: PathLike) -> str:
         try:  # bytes of a file name decoded with surrogateescape
             return os.fsencode(text).decode("utf-8", "backslashreplace")
         except UnicodeEncodeError:  # other lone surrogates
-            return text.encode("utf-8", "backslashreplace").decode("ascii")
+            return text.encode("utf-8", "backslashreplace").decode("utf-8")
 
 
 def xml_text(text: Any) -> str:

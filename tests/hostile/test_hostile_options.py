@@ -1,0 +1,56 @@
+"""Issue 14, items 20-21: options and environment validated before anything is computed."""
+
+from __future__ import annotations
+
+import csv
+import io
+import time
+
+from hostile_helpers import EXAMPLE2, GOOD, one_error_line, vbicheck
+
+
+def test_a_bad_source_date_epoch_is_named_not_blamed_on_the_vehicle():
+    res = vbicheck("run", GOOD, SOURCE_DATE_EPOCH="abc")
+    line = one_error_line(res)
+    assert line.startswith("error: SOURCE_DATE_EPOCH: 'abc'") and "vehicle" not in line
+
+
+def test_a_bad_date_is_refused_before_the_analysis_and_before_any_file(tmp_path):
+    out = tmp_path / "r.json"
+    t0 = time.monotonic()
+    line = one_error_line(vbicheck("run", EXAMPLE2, "--json", out, "--html",
+                                   tmp_path / "r.html", "--date", "2024-13-45"))
+    assert "--date" in line and "2024-13-45" in line
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+    assert "analysis" not in line and time.monotonic() - t0 < 30
+
+
+def test_sweep_axle_spacing_below_the_schema_minimum_is_refused():
+    line = one_error_line(vbicheck("sweep", EXAMPLE2, "--speeds", "20", "--axle-spacings",
+                                   "1e-9"))
+    assert "--axle-spacings" in line and ">= 0.1" in line
+
+
+def test_verify_speed_is_capped_before_computing():
+    t0 = time.monotonic()
+    line = one_error_line(vbicheck("verify", GOOD, "--speed", "1000"))
+    assert "--speed" in line and time.monotonic() - t0 < 20
+
+
+def test_verify_monte_carlo_has_a_cost_guard():
+    """N = 100000 on Example 2 would run for hours: refused after a 40-sample pilot."""
+    t0 = time.monotonic()
+    line = one_error_line(vbicheck("verify", EXAMPLE2, "--monte-carlo", "100000",
+                                   timeout=300))
+    assert "--monte-carlo 100000" in line and "smaller N" in line
+    assert time.monotonic() - t0 < 120
+
+
+def test_csv_dash_means_standard_output(tmp_path):
+    res = vbicheck("run", GOOD, "--csv", "-")
+    assert res.returncode == 0, res.stderr
+    rows = list(csv.DictReader(io.StringIO(res.stdout)))
+    assert rows and float(rows[0]["daf"]) > 1
+    assert "verdict" not in res.stdout  # machine output only
+    line = one_error_line(vbicheck("run", GOOD, "--csv", "-", "--json", "-"))
+    assert "only one output" in line
