@@ -292,7 +292,7 @@ def mixed(tmp_path_factory) -> Path:
     range: SIA 160 at f1 about 0.7 Hz gives only "not applicable")."""
     root = tmp_path_factory.mktemp("mixed")
     shutil.copy(CASES / "good" / "bridge-b-quarter-car.toml", root / "a-pass.toml")
-    shutil.copy(CASES / "failing" / "bridge-d-iso-c.toml", root / "b-fail.toml")
+    shutil.copy(CASES / "failing" / "bridge-d-iso-b.toml", root / "b-fail.toml")
     (root / "c-incomplete.toml").write_text(OUT_OF_RANGE, encoding="utf-8")
     return root
 
@@ -309,8 +309,9 @@ def test_an_incomplete_submission_is_not_passed(mixed, tmp_path):
     tc = next(t for t in suite.iter("testcase") if t.get("name").endswith("c-incomplete.toml"))
     failure = tc.find("failure")
     assert failure is not None and failure.get("type") == "incomplete"
-    assert "sia160: not applicable" in failure.get("message")
-    assert "sia160: not applicable" in failure.text
+    assert failure.get("message").startswith("incomplete: sia160: f0 = ")
+    assert "outside the valid range" in failure.get("message")
+    assert "  sia160: f0 = " in failure.text
     # summary CSV and JSON count the three states
     frame = pd.read_csv(tmp_path / "s.csv")
     assert dict(zip(frame["submission"].map(lambda s: Path(s).name), frame["verdict"],
@@ -320,7 +321,7 @@ def test_an_incomplete_submission_is_not_passed(mixed, tmp_path):
     assert (data["passed"], data["failed"], data["incomplete"], data["invalid"]) == (1, 1, 1, 0)
     assert data["verdict"] == "fail"
     # console: the reason, and the summary line with every count
-    assert "incomplete: " in res.stdout and "sia160: not applicable" in res.stdout
+    assert "incomplete: " in res.stdout and "sia160: f0 = " in res.stdout
     assert "3 submission(s): 1 passed, 1 failed, 1 incomplete, 0 invalid" in res.stdout
 
 
@@ -344,9 +345,9 @@ def test_outcome_follows_an_incomplete_overall_verdict(mixed):
     nothing = dataclasses.replace(good, checks=[], verdict=Verdict.PASS)
     o = outcome_of(sub, nothing)
     assert o.status == Verdict.INCOMPLETE
-    assert o.message == "incomplete: as5100.2: no check was made; sia160: no check was made"
+    assert o.message.startswith("incomplete: as5100.2: ") and "sia160: " in o.message
     no_codes = run_case(dataclasses.replace(load_case(mixed / "a-pass.toml"),
                                             check=dataclasses.replace(good.case.check,
                                                                       codes=())))
     o = outcome_of(sub, no_codes)
-    assert o.status == Verdict.INCOMPLETE and "nothing was checked" in o.message
+    assert o.status == Verdict.INCOMPLETE and "nothing was compared" in o.message

@@ -77,7 +77,8 @@ class Outcome:
     governing exceedance on a fail, the provisions without a valid comparison and
     why on an incomplete, the one-line reason on an error; governing: the check
     with the smallest margin; max_daf: the largest DAF computed (of the effect
-    checked); exceeded: every exceeded check; seconds: wall time.
+    checked); exceeded: every exceeded check; reasons: why it is incomplete, one
+    per provision; seconds: wall time.
     """
 
     submission: Submission
@@ -89,6 +90,7 @@ class Outcome:
     max_daf: float | None = None
     n_checks: int = 0
     exceeded: tuple[GoverningCheck, ...] = ()
+    reasons: tuple[str, ...] = ()
     warnings: tuple[str, ...] = ()
     reports: tuple[str, ...] = ()
     error_type: str = ""
@@ -120,6 +122,7 @@ class Outcome:
             "governing": self.governing.to_dict() if self.governing else None,
             "max_daf": self.max_daf, "checks": self.n_checks,
             "exceeded": [c.to_dict() for c in self.exceeded],
+            "incomplete_reasons": list(self.reasons),
             "warnings": list(self.warnings), "reports": list(self.reports),
             "error_type": self.error_type or None,
         }

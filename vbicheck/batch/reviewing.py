@@ -24,7 +24,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..results import CaseResult
 
 #: check verdicts that are a valid comparison with an allowance
-_COMPARED = (CheckVerdict.COVERED, CheckVerdict.EXCEEDED)
+_COMPARED = (CheckVerdict.COVERED, CheckVerdict.EXCEEDED)  # = compare.COMPARED
 
 
 @dataclass(frozen=True)
@@ -43,29 +43,15 @@ def _governing(checks: Sequence[Check]) -> Check | None:
 
 
 def incomplete_reasons(result: CaseResult) -> list[str]:
-    """Why a result has no valid comparison for some requested provision: one phrase per
-    provision (``"sia160: not applicable (f1 = 0.70 Hz is below ...)"``), or why
-    nothing was checked at all."""
-    codes = list(dict.fromkeys(result.case.check.codes))
-    if not codes:
-        return ["no provision requested ([check] codes is empty): nothing was checked"]
-    out = []
-    for code in codes:
-        mine = [c for c in result.checks if c.code == code]
-        if any(c.verdict in _COMPARED for c in mine):
-            invalid = [c for c in mine if c.verdict == CheckVerdict.INVALID]
-            if invalid:
-                why = "; ".join(dict.fromkeys(c.reason for c in invalid if c.reason))
-                out.append(f"{code}: {len(invalid)} of {len(mine)} checks invalid"
-                           + (f" ({why})" if why else ""))
-            continue
-        if not mine:
-            out.append(f"{code}: no check was made")
-            continue
-        kinds = dict.fromkeys(f"{c.verdict}" + (f" ({c.reason})" if c.reason else "")
-                              for c in mine)
-        out.append(f"{code}: " + "; ".join(kinds))
-    return out
+    """Why a result has no valid comparison for some requested provision, one phrase per
+    provision (see :func:`vbicheck.compare.incomplete_reasons`)."""
+    from ..compare import incomplete_reasons as reasons
+
+    codes = tuple(result.case.check.codes)
+    out = reasons(result.checks, codes)
+    checked = {c.code for c in result.checks}
+    return out + [f"{code}: no check was made" for code in dict.fromkeys(codes)
+                  if code not in checked and not any(r.startswith(f"{code}:") for r in out)]
 
 
 def outcome_of(sub: Submission, result: CaseResult) -> Outcome:
@@ -91,15 +77,16 @@ def outcome_of(sub: Submission, result: CaseResult) -> Outcome:
         message = worst.describe() if exceeded else "failed"
         if len(exceeded) > 1:
             message += f"; {len(exceeded)} of {len(checks)} checks exceeded"
-    elif status == Verdict.INCOMPLETE:
+    reasons: list[str] = []
+    if status == Verdict.INCOMPLETE:
         reasons = incomplete_reasons(result) or ["no valid comparison with an allowance"]
         message = "incomplete: " + "; ".join(reasons)
-    else:
+    elif status != Verdict.FAIL:
         message = ""
     return Outcome(submission=sub, status=status, message=message, title=result.case.title,
                    case_sha256=result.case.sha256, governing=governing,
                    max_daf=float(max(dafs)) if dafs else None, n_checks=len(checks),
-                   exceeded=exceeded, warnings=tuple(result.warnings))
+                   exceeded=exceeded, reasons=tuple(reasons), warnings=tuple(result.warnings))
 
 
 #: prefix of the warning an outcome carries when a report could not be written
