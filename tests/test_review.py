@@ -259,31 +259,11 @@ def test_progress_only_on_a_terminal(monkeypatch):
 
 # --- incomplete submissions are not passed (issue 8, item 1: the review side) ----------
 
-OUT_OF_RANGE = """title = "60 m span: f1 below SIA 160's valid range"
-
-[bridge]
-span = 60.0
-mass_per_length = 12000.0
-flexural_rigidity = 1.275e11
-
-[vehicle]
-model = "quarter-car"
-body_mass = 36000.0
-axle_mass = 4000.0
-suspension_stiffness = 1.8e7
-suspension_damping = 1.44e5
-tyre_stiffness = 7.2e7
-tyre_damping = 1.44e5
-
-[surface]
-classes = ["good"]
-
-[analysis]
-speeds = [20.0]
-
-[check]
-codes = ["sia160"]
-"""
+def _out_of_range() -> str:
+    """Bridge B on a 60 m span checked against SIA 160 only: f1 below its valid range."""
+    text = (CASES / "good" / "bridge-b-quarter-car.toml").read_text(encoding="utf-8")
+    text = text.replace("span = 25.0", "span = 60.0")
+    return text.replace('codes = ["as5100.2", "sia160"]', 'codes = ["sia160"]')
 
 
 @pytest.fixture(scope="module")
@@ -293,7 +273,7 @@ def mixed(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("mixed")
     shutil.copy(CASES / "good" / "bridge-b-quarter-car.toml", root / "a-pass.toml")
     shutil.copy(CASES / "failing" / "bridge-d-iso-b.toml", root / "b-fail.toml")
-    (root / "c-incomplete.toml").write_text(OUT_OF_RANGE, encoding="utf-8")
+    (root / "c-incomplete.toml").write_text(_out_of_range(), encoding="utf-8")
     return root
 
 
