@@ -115,3 +115,18 @@ def test_deeply_nested_toml_is_one_line_in_review(tmp_path):
     sub = json.loads((out / "r.json").read_text())["submissions"][0]
     assert sub["verdict"] == "invalid" and "\n" not in sub["message"]
     assert len((out / "r.xml").read_text()) < 5000
+
+
+@pytest.mark.parametrize("command", ["run", "info", "verify"])
+def test_deeply_nested_toml_is_one_line_for_a_case_file(tmp_path, command):
+    deep = tmp_path / "deep.toml"
+    deep.write_text("a = " + "[" * 20000 + "]" * 20000 + "\n")
+    assert "nested too deeply" in one_error_line(vbicheck(command, deep))
+
+
+def test_an_oversized_provision_file_is_refused(tmp_path):
+    codes = tmp_path / "codes"
+    codes.mkdir()
+    (codes / "huge.toml").write_text("# " + "x" * 1_100_000 + "\n")
+    line = one_error_line(vbicheck("run", GOOD, "--codes-dir", codes))
+    assert "--codes-dir" in line and "far larger than a provision file" in line

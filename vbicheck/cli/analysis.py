@@ -105,7 +105,6 @@ def register(app: typer.Typer) -> None:
         2 bad input, 3 incomplete (a provision could not be compared: not applicable,
         included, only invalid results, or a margin within the numerical error).
         """
-        from ..case import load_case
         from ..compare import incomplete_reasons
         from ..verdicts import EXIT_STATUS
         from ..workflow import run_case
@@ -123,7 +122,7 @@ def register(app: typer.Typer) -> None:
             from ..report.render import resolve_date
 
             resolve_date(date)
-        c = output.printable_source(load_case(case, codes_dirs=dirs))
+        c = output.load_case_file(case, codes_dirs=dirs)
         result = run_case(c, codes_dirs=dirs)
         if json_out is not None:
             output.write_json(result.to_json_dict(), json_out)
@@ -164,11 +163,10 @@ def register(app: typer.Typer) -> None:
         ] = None,
     ) -> None:
         """Bridge frequencies, static deflection, vehicle modes and static axle loads."""
-        from ..case import load_case
         from ..properties import case_properties
 
         output.check_outputs(inputs=output.input_files(case), json=json_out)
-        c = load_case(case)
+        c = output.load_case_file(case)
         props = case_properties(c)
         if json_out is not None:
             output.write_json(props, json_out)
@@ -240,11 +238,10 @@ def register(app: typer.Typer) -> None:
         Exit status 0 when every compared sigma agrees within three standard
         errors of the ensemble, 1 otherwise.
         """
-        from ..case import load_case
         from ..verification import verify_case
 
         output.check_outputs(inputs=output.input_files(case), json=json_out)
-        c = load_case(case)
+        c = output.load_case_file(case)
         output.check_ensemble_cost(c, monte_carlo, seed, speed)
         with output.progress_bar(quiet, "Monte Carlo") as update:
             report = verify_case(

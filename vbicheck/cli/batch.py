@@ -203,12 +203,10 @@ def register(app: typer.Typer) -> None:
         """
         from ..batch import check_figure_options, check_workers, write_sweep_figures
         from ..batch import sweep as run_sweep
-        from ..case import load_case
-
         check_workers(workers)
         output.one_stdout(csv=csv, json=json_out)
         inputs = output.input_files(case)
-        c = load_case(case, codes_dirs=None)  # the sweep checks no provisions
+        c = output.load_case_file(case, codes_dirs=None)  # the sweep checks no provisions
         check_figure_options(c, fmt, figure_surface)
         output.check_outputs(inputs=inputs, csv=csv, json=json_out)
         with output.progress_bar(quiet, "sweeping") as bar:

@@ -154,9 +154,25 @@ def input_files(case: Path | None = None, codes_dirs: Sequence[Path | str] = ()
             files.extend(sorted(Path(d).rglob("*.toml")))
     for f in files:
         check_regular(f, "--codes-dir")
+        _check_size(f, "--codes-dir")
     if files:
         out["--codes-dir"] = files
     return out
+
+
+def load_case_file(path: Path, codes_dirs: Any = ()) -> Any:
+    """:func:`vbicheck.case.load_case` with the case's source printable, and a TOML file
+    nested too deeply for the parser (thousands of ``[``) as one line, not 3000 lines of
+    traceback."""
+    from ..case import load_case
+    from ..errors import CaseFileError
+    from ..outputs import display_path
+
+    try:
+        case = load_case(path, codes_dirs=codes_dirs)
+    except RecursionError:  # raised by tomllib on deep nesting, before any model code
+        raise CaseFileError(display_path(path), "nested too deeply to be a case file") from None
+    return printable_source(case)
 
 
 def printable_source(case: Any) -> Any:
@@ -168,6 +184,18 @@ def printable_source(case: Any) -> Any:
 
     shown = display_path(case.source)
     return case if shown == case.source else dataclasses.replace(case, source=shown)
+
+
+def _check_size(path: Path, label: str) -> None:
+    """A provision file is small: refuse one larger than a case file may be."""
+    from ..case import MAX_FILE_BYTES
+    from ..errors import InputError
+    from ..outputs import display_path
+
+    size = path.stat().st_size
+    if size > MAX_FILE_BYTES:
+        raise InputError(f"{label} {display_path(path)}: {size} bytes: far larger than a "
+                         f"provision file (at most {MAX_FILE_BYTES} bytes)")
 
 
 def check_regular(path: Path | str, label: str) -> None:
