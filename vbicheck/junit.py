@@ -15,7 +15,7 @@ from pathlib import Path
 
 from .batch import Outcome, ReviewResult
 from .batch.outcome import ERROR, INVALID
-from .outputs import display_path, write_atomic, xml_text
+from .safeio import display_path, write_atomic, xml_text
 from .verdicts import Verdict
 
 SUITE = "vbicheck review"

@@ -12,7 +12,7 @@ import pytest
 from hostile_helpers import FAILING, GOOD, one_error_line, vbicheck
 
 from vbicheck.errors import InputError
-from vbicheck.outputs import check_distinct, staged, write_atomic
+from vbicheck.safeio import check_distinct, staged, write_atomic
 
 
 @pytest.fixture()

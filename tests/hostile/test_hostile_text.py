@@ -10,7 +10,7 @@ from pathlib import Path
 
 from hostile_helpers import GOOD, vbicheck
 
-from vbicheck.outputs import console_text, csv_cell, csv_text, xml_text
+from vbicheck.safeio import console_text, csv_cell, csv_text, xml_text
 
 OSC = "\x1b]0;pwned\x07\x1b]52;c;ZXZpbA==\x07\x1b[31m"
 NASTY = "=HYPERLINK(\"http://x\")\ufffe\uffff\x01\x0b" + OSC + "end"

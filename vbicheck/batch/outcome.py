@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from .. import __version__
-from ..outputs import csv_text, display_path
+from ..safeio import csv_text, display_path
 from ..verdicts import Verdict
 from .submissions import Submission
 

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 from ..case import parse_case
 from ..errors import CaseFileError, RenderError, VbiCheckError
-from ..outputs import check_writable_folder, staged
+from ..safeio import check_writable_folder, staged
 from ..verdicts import CheckVerdict, Verdict
 from .outcome import ERROR, GoverningCheck, Outcome, ReviewResult
 from .runner import Progress, check_workers, run_many

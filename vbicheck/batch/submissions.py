@@ -4,8 +4,8 @@ A folder is searched for ``*.toml`` without following symlinks out of it (unless
 asked); every entry that is not a readable regular file (a FIFO, a device, a socket,
 a dangling symlink, a symlink leaving the folder) becomes a submission with a
 ``problem``, reported like any invalid one, never dropped and never opened. A file is
-read with ``O_NONBLOCK`` (a FIFO swapped in later cannot hang the review) and a hard
-byte cap (``/dev/zero`` cannot exhaust memory), after checking it is a regular file.
+read through :func:`vbicheck.safeio.read_capped` (``O_NONBLOCK``: a FIFO swapped in
+later cannot hang the review; a hard byte cap: ``/dev/zero`` cannot exhaust memory).
 """
 
 from __future__ import annotations
@@ -17,9 +17,9 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..case import MAX_FILE_BYTES
 from ..errors import CaseFileError, InputError
-from ..outputs import display_path
+from ..limits import MAX_FILE_BYTES
+from ..safeio import UnreadableFileError, display_path, kind_of, read_capped
 
 
 @dataclass(frozen=True)
@@ -58,18 +58,6 @@ def safe_stem(name: str, limit: int = 80) -> str:
     return text
 
 
-def _kind(mode: int) -> str:
-    if stat.S_ISFIFO(mode):
-        return "a FIFO (named pipe)"
-    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
-        return "a device"
-    if stat.S_ISSOCK(mode):
-        return "a socket"
-    if stat.S_ISDIR(mode):
-        return "a folder"
-    return "not a regular file"
-
-
 def _problem(path: Path, root: Path | None, follow_symlinks: bool) -> str:
     """Why ``path`` (found under ``root``, or given as it is) is not read, or ""."""
     try:
@@ -85,14 +73,14 @@ def _problem(path: Path, root: Path | None, follow_symlinks: bool) -> str:
             return "a dangling symlink (or a symlink loop); not read"
         st = target.stat()
         if not stat.S_ISREG(st.st_mode):
-            return f"a symlink to {_kind(st.st_mode)}, not a case file; not read"
+            return f"a symlink to {kind_of(st.st_mode)}, not a case file; not read"
         if root is not None and not follow_symlinks:
             base = root.resolve()
             if target != base and base not in target.parents:
                 return ("a symlink to a file outside the submitted folder; not followed "
                         "(use --follow-symlinks to allow it)")
     if not stat.S_ISREG(st.st_mode):
-        return f"{_kind(st.st_mode)}, not a case file; not read"
+        return f"{kind_of(st.st_mode)}, not a case file; not read"
     return ""
 
 
@@ -162,38 +150,14 @@ def collect_submissions(paths: Iterable[str | Path], *,
 
 
 def read_submission(sub: Submission) -> bytes:
-    """The bytes of a submission: a regular file, at most ``MAX_FILE_BYTES`` (+1 to tell
-    it is larger); never blocks on a FIFO swapped in after collection."""
+    """The bytes of a submission: a regular file, at most ``MAX_FILE_BYTES``; never blocks
+    on a FIFO swapped in after collection (:func:`vbicheck.safeio.read_capped`)."""
     if sub.problem:
         raise CaseFileError(sub.name, sub.problem)
-    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0)
     try:
-        fd = os.open(sub.path, flags)
-    except FileNotFoundError:
-        raise CaseFileError(sub.name, "no such file") from None
-    except PermissionError:
-        raise CaseFileError(sub.name, "cannot be read (permission denied)") from None
-    except OSError as exc:
-        raise CaseFileError(sub.name, f"cannot be read ({exc.strerror or exc})") from None
-    try:
-        st = os.fstat(fd)
-        if not stat.S_ISREG(st.st_mode):
-            raise CaseFileError(sub.name, f"{_kind(st.st_mode)}, not a case file; not read")
-        chunks, size = [], 0
-        while size <= MAX_FILE_BYTES:
-            chunk = os.read(fd, min(1 << 20, MAX_FILE_BYTES + 1 - size))
-            if not chunk:
-                break
-            chunks.append(chunk)
-            size += len(chunk)
-    except OSError as exc:
-        raise CaseFileError(sub.name, f"cannot be read ({exc.strerror or exc})") from None
-    finally:
-        os.close(fd)
-    if size > MAX_FILE_BYTES:
-        raise CaseFileError(sub.name, f"more than {MAX_FILE_BYTES} bytes: far larger than a "
-                                      "case file; is this the right file?")
-    return b"".join(chunks)
+        return read_capped(sub.path, MAX_FILE_BYTES, "case file")
+    except UnreadableFileError as exc:
+        raise CaseFileError(sub.name, exc.detail) from None
 
 
 __all__ = ["Submission", "collect_submissions", "read_submission", "safe_stem"]

@@ -10,10 +10,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 from .. import __version__
-from ..case import MAX_AXLE_SPACING, MAX_SPAN, Case, CheckSpec, check_cost, check_plausible
+from ..case import Case, CheckSpec, check_cost, check_plausible
 from ..core import vehicle as vm
 from ..errors import InputError, VbiCheckError
 from .runner import Progress, run_many
@@ -22,9 +20,12 @@ if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
     from matplotlib.figure import Figure
 
+from ..properties import bounce_frequency_hz, frequency_ratio
 from .limits import (  # noqa: E402,F401 - re-exported names
     FIGURE_FORMATS,
+    MAX_AXLE_SPACING,
     MAX_GRID_POINTS,
+    MAX_SPAN,
     MAX_SPEED,
     MAX_SWEEP_SECONDS,
     MIN_AXLE_SPACING,
@@ -151,7 +152,7 @@ def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | Non
 def body_bounce_frequency(vehicle: vm.Vehicle) -> float:
     """The vehicle's body-bounce frequency on a rigid road [Hz] (see
     :func:`vbicheck.core.vehicle.bounce_frequency`)."""
-    return vm.bounce_frequency(vehicle) / (2 * np.pi)
+    return bounce_frequency_hz(vehicle)
 
 
 def _sweep_task(point: SweepPoint) -> dict[str, Any]:
@@ -164,7 +165,8 @@ def _sweep_task(point: SweepPoint) -> dict[str, Any]:
     records = []
     for rec in frame.to_dict(orient="records"):
         out = {"speed": point.speed, "span": point.span, "axle_spacing": point.axle_spacing,
-               "f1": f1, "frequency_ratio": body_bounce_frequency(point.case.vehicle) / f1,
+               "f1": f1,
+               "frequency_ratio": frequency_ratio(point.case.bridge, point.case.vehicle),
                "length_ratio": point.axle_spacing / point.span}
         out.update({k: v for k, v in rec.items() if k != "speed"})
         out["static_deflection"] = result.statics.deflection

@@ -52,7 +52,7 @@ class _Group(TyperGroup):
             _check_environment()
             return super().invoke(ctx)
         except VbiCheckError as exc:
-            from ..outputs import console_text
+            from ..safeio import console_text
 
             typer.echo(f"error: {console_text(' '.join(str(exc).split()))}", err=True)
             raise typer.Exit(exc.exit_code) from None

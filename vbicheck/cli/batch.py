@@ -12,7 +12,15 @@ from typing import Annotated
 
 import typer
 
-from ..batch.limits import MAX_GRID_POINTS, MAX_SPEED, MAX_WORKERS, MIN_AXLE_SPACING
+from ..batch.limits import (
+    MAX_AXLE_SPACING,
+    MAX_GRID_POINTS,
+    MAX_SPAN,
+    MAX_SPEED,
+    MAX_SPEEDS,
+    MAX_WORKERS,
+    MIN_AXLE_SPACING,
+)
 from . import output
 from .params import Grid
 
@@ -73,15 +81,15 @@ Date = Annotated[str | None, typer.Option(help="Date printed in the reports (YYY
 Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="No progress or diagnostics.")]
 CaseArg = Annotated[Path, typer.Argument(help="Case file (TOML).")]
 Speeds = Annotated[str | None, typer.Option(
-    "--speeds", parser=Grid("m/s", upper=MAX_SPEED, limit="MAX_SPEEDS"), metavar=Grid.METAVAR,
+    "--speeds", parser=Grid("m/s", upper=MAX_SPEED, limit=MAX_SPEEDS), metavar=Grid.METAVAR,
     help="Speeds FROM:TO:STEP (TO included) or v1,v2,... [m/s]; default: the case's.")]
 Spans = Annotated[str | None, typer.Option(
-    "--spans", parser=Grid("m", upper="MAX_SPAN", limit=MAX_GRID_POINTS), metavar=Grid.METAVAR,
+    "--spans", parser=Grid("m", upper=MAX_SPAN, limit=MAX_GRID_POINTS), metavar=Grid.METAVAR,
     help="Spans L1,L2,... or FROM:TO:STEP [m]; mass and EI are kept, so the bridge "
          "frequency changes (paper 5.2).")]
 Spacings = Annotated[str | None, typer.Option(
     "--axle-spacings", parser=Grid("m", lower=MIN_AXLE_SPACING, lower_inclusive=True,
-                                   upper="MAX_AXLE_SPACING", limit=MAX_GRID_POINTS),
+                                   upper=MAX_AXLE_SPACING, limit=MAX_GRID_POINTS),
     metavar=Grid.METAVAR,
     help=f"Axle spacings S1,S2,... [m] (at least {MIN_AXLE_SPACING:g} m), half car only; the "
          "pitch inertia scales with S^2 so the vehicle frequencies stay (paper 5.3).")]
@@ -132,7 +140,7 @@ def register(app: typer.Typer) -> None:
         inputs["a submission"] = [s.path for s in subs if not s.problem]
         output.check_outputs(inputs=inputs, junit=junit, summary=summary, json=json_out)
         if reports is not None:  # every report file is an output too
-            from ..outputs import check_distinct
+            from ..safeio import check_distinct
 
             produced: dict[str, Path | str | None] = {
                 "--junit": junit, "--summary": summary, "--json": json_out}
@@ -203,6 +211,7 @@ def register(app: typer.Typer) -> None:
         """
         from ..batch import check_figure_options, check_workers, write_sweep_figures
         from ..batch import sweep as run_sweep
+
         check_workers(workers)
         output.one_stdout(csv=csv, json=json_out)
         inputs = output.input_files(case)
@@ -213,7 +222,7 @@ def register(app: typer.Typer) -> None:
             result = run_sweep(c, speeds or c.speeds, spans, axle_spacings, workers=workers,
                                scheduler=scheduler, progress=bar)
         if csv is not None:
-            from ..outputs import csv_text
+            from ..safeio import csv_text
 
             output.write_text(csv_text(list(result.frame.columns),
                                        result.frame.to_dict(orient="records")), csv, "--csv")

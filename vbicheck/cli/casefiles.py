@@ -115,7 +115,7 @@ def _refuse_existing(path: Path, force: bool) -> None:
 
 
 def write_atomic(path: Path, text: str, option: str) -> None:
-    from ..outputs import write_atomic as write
+    from ..safeio import write_atomic as write
 
     write(path, text, option)
 

@@ -1,6 +1,6 @@
 """Shared output helpers for the CLI: tables on stdout, diagnostics on stderr, output files.
 
-Every file is written through :mod:`vbicheck.outputs` (a temporary file in the same
+Every file is written through :mod:`vbicheck.safeio` (a temporary file in the same
 folder, then a rename; one-line errors); ``-`` means standard output for every
 machine-readable output; user text on the console is stripped of escape sequences.
 """
@@ -39,7 +39,7 @@ def dumps(data: Any) -> str:
 def write_text(text: str, target: str | Path, option: str) -> None:
     """Write ``text`` to a file (atomically; one-line error naming ``option``), or to
     stdout when ``target`` is ``-``."""
-    from ..outputs import write_atomic
+    from ..safeio import write_atomic
 
     if str(target) == "-":
         sys.stdout.write(text)
@@ -56,7 +56,7 @@ def write_json(data: Any, target: str | Path, option: str = "--json") -> None:
 def echo(text: Any = "", err: bool = False) -> None:
     """A line of user-facing text, stripped of escape sequences and control characters
     (a title cannot retitle the terminal or write the clipboard)."""
-    from ..outputs import console_text
+    from ..safeio import console_text
 
     typer.echo("\n".join(console_text(line) for line in str(text).split("\n")), err=err)
 
@@ -89,7 +89,7 @@ def _numeric(s: str) -> bool:
 
 
 def _fmt(c: Any) -> str:
-    from ..outputs import console_text
+    from ..safeio import console_text
 
     if isinstance(c, float):
         return f"{c:.3f}" if abs(c) < 1e4 else f"{c:.4g}"
@@ -115,7 +115,7 @@ def check_outputs(inputs: dict[str, Any] | None = None, **paths: Path | str | No
     ``inputs``: label -> the files the command reads.
     """
     from ..errors import InputError
-    from ..outputs import check_distinct, display_path
+    from ..safeio import check_distinct, display_path
 
     for option, p in paths.items():
         if p is None or str(p) == "-":
@@ -166,7 +166,7 @@ def load_case_file(path: Path, codes_dirs: Any = ()) -> Any:
     traceback."""
     from ..case import load_case
     from ..errors import CaseFileError
-    from ..outputs import display_path
+    from ..safeio import display_path
 
     try:
         case = load_case(path, codes_dirs=codes_dirs)
@@ -180,7 +180,7 @@ def printable_source(case: Any) -> Any:
     name cannot break a report, a JSON file or the console."""
     import dataclasses
 
-    from ..outputs import display_path
+    from ..safeio import display_path
 
     shown = display_path(case.source)
     return case if shown == case.source else dataclasses.replace(case, source=shown)
@@ -188,9 +188,9 @@ def printable_source(case: Any) -> Any:
 
 def _check_size(path: Path, label: str) -> None:
     """A provision file is small: refuse one larger than a case file may be."""
-    from ..case import MAX_FILE_BYTES
     from ..errors import InputError
-    from ..outputs import display_path
+    from ..limits import MAX_FILE_BYTES
+    from ..safeio import display_path
 
     size = path.stat().st_size
     if size > MAX_FILE_BYTES:
@@ -204,7 +204,7 @@ def check_regular(path: Path | str, label: str) -> None:
     import stat
 
     from ..errors import InputError
-    from ..outputs import display_path
+    from ..safeio import display_path, kind_of
 
     try:
         mode = Path(path).stat().st_mode
@@ -212,9 +212,7 @@ def check_regular(path: Path | str, label: str) -> None:
         return
     if stat.S_ISREG(mode) or (stat.S_ISDIR(mode) and not label):
         return
-    kind = ("a FIFO (named pipe)" if stat.S_ISFIFO(mode) else
-            "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else
-            "a socket" if stat.S_ISSOCK(mode) else "not a regular file")
+    kind = kind_of(mode)
     raise InputError(f"{label + ' ' if label else ''}{display_path(path)}: is {kind}, not a "
                      "case or provision file; not read")
 
@@ -248,7 +246,7 @@ def progress_bar(quiet: bool, label: str) -> Iterator[Any]:
 
 def write_frame_csv(frame: Any, target: str | Path, option: str) -> None:
     """A pandas frame as CSV (text cells made safe for spreadsheets), to a file or ``-``."""
-    from ..outputs import csv_text
+    from ..safeio import csv_text
 
     write_text(csv_text(list(frame.columns), frame.to_dict(orient="records")), target, option)
 
@@ -258,8 +256,8 @@ def write_reports(result: Any, *, pdf: Path | None, html: Path | None, date: str
     rename (a full disk never leaves a truncated report or destroys the previous one)."""
     from contextlib import ExitStack
 
-    from ..outputs import staged
     from ..report import write_report
+    from ..safeio import staged
 
     with ExitStack() as stack:
         tmp_pdf = stack.enter_context(staged(pdf, "--report")) if pdf is not None else None
@@ -277,8 +275,8 @@ def check_ensemble_cost(case: Any, n_samples: int, seed: int, speed: float | Non
     guard of :func:`vbicheck.case.check_cost`), timed by a small pilot ensemble."""
     if n_samples <= PILOT_ABOVE:
         return
-    from ..case import MAX_ESTIMATED_SECONDS
     from ..errors import InputError
+    from ..limits import MAX_ESTIMATED_SECONDS
     from ..verification import verify_case
 
     pilot = verify_case(case, n_samples=PILOT_SAMPLES, seed=seed, speed=speed)

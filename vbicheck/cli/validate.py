@@ -92,8 +92,8 @@ def register(app: typer.Typer) -> None:
         if report is not None or html is not None:
             from contextlib import ExitStack
 
-            from ..outputs import staged
             from ..report import write_validation_report
+            from ..safeio import staged
 
             with ExitStack() as stack:
                 tmp_pdf = stack.enter_context(staged(report, "--report")) if report else None
