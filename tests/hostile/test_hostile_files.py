@@ -121,7 +121,7 @@ def test_deeply_nested_toml_is_one_line_in_review(tmp_path):
 def test_deeply_nested_toml_is_one_line_for_a_case_file(tmp_path, command):
     deep = tmp_path / "deep.toml"
     deep.write_text("a = " + "[" * 20000 + "]" * 20000 + "\n")
-    assert "nested too deeply" in one_error_line(vbicheck(command, deep))
+    assert "nested" in one_error_line(vbicheck(command, deep))
 
 
 def test_an_oversized_provision_file_is_refused(tmp_path):

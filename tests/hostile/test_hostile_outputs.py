@@ -135,6 +135,8 @@ def test_write_errors_are_one_line_with_exit_2(tmp_path):
     folder.mkdir()
     shutil.copy(GOOD, folder / "a.toml")
     assert "--json" in one_error_line(vbicheck("review", folder, "--json", "/dev/full"))
+    res = vbicheck("review", folder, "--json", ro / "r.json")
+    assert "--json" in one_error_line(res) and res.stdout == ""  # refused before reviewing
     res = vbicheck("review", folder, "--reports", ro / "reports")
     assert "reports folder" in one_error_line(res) and res.stdout == ""  # before reviewing
 

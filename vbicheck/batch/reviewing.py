@@ -127,10 +127,7 @@ def review_one(sub: Submission, opts: ReviewOptions = ReviewOptions()) -> Outcom
     t0 = time.perf_counter()
     try:
         raw = read_submission(sub)
-        try:
-            case = parse_case(raw, sub.name, codes_dirs=opts.codes_dirs)
-        except RecursionError:  # tomllib on arrays nested thousands deep
-            raise CaseFileError(sub.name, "nested too deeply to be a case file") from None
+        case = parse_case(raw, sub.name, codes_dirs=opts.codes_dirs)
         result = run_case(case, codes_dirs=opts.codes_dirs)
         out = outcome_of(sub, result)
         if opts.reports_dir is not None:

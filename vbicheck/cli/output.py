@@ -115,7 +115,7 @@ def check_outputs(inputs: dict[str, Any] | None = None, **paths: Path | str | No
     ``inputs``: label -> the files the command reads.
     """
     from ..errors import InputError
-    from ..safeio import check_distinct, display_path
+    from ..safeio import check_distinct, check_writable_folder, display_path
 
     for option, p in paths.items():
         if p is None or str(p) == "-":
@@ -127,6 +127,8 @@ def check_outputs(inputs: dict[str, Any] | None = None, **paths: Path | str | No
                              "does not exist")
         if Path(p).is_dir():
             raise InputError(f"{flag} {display_path(p)}: is a folder; give a file name")
+        if not (Path(p).exists() and not Path(p).is_file()):  # a device is written as it is
+            check_writable_folder(folder, f"{flag} {display_path(p)}: the folder")
     check_distinct({f"--{k.replace('_', '-')}": v for k, v in paths.items()}, inputs or {})
 
 
@@ -161,18 +163,10 @@ def input_files(case: Path | None = None, codes_dirs: Sequence[Path | str] = ()
 
 
 def load_case_file(path: Path, codes_dirs: Any = ()) -> Any:
-    """:func:`vbicheck.case.load_case` with the case's source printable, and a TOML file
-    nested too deeply for the parser (thousands of ``[``) as one line, not 3000 lines of
-    traceback."""
+    """:func:`vbicheck.case.load_case` with the case's source printable as UTF-8."""
     from ..case import load_case
-    from ..errors import CaseFileError
-    from ..safeio import display_path
 
-    try:
-        case = load_case(path, codes_dirs=codes_dirs)
-    except RecursionError:  # raised by tomllib on deep nesting, before any model code
-        raise CaseFileError(display_path(path), "nested too deeply to be a case file") from None
-    return printable_source(case)
+    return printable_source(load_case(path, codes_dirs=codes_dirs))
 
 
 def printable_source(case: Any) -> Any:
