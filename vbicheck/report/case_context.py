@@ -1,0 +1,498 @@
+"""The report's template context: a pure function of the result.
+
+:func:`build_context` turns a :class:`~vbicheck.results.CaseResult` (plus the
+derived properties of :func:`vbicheck.properties.case_properties`, the
+provision metadata, the library versions, the date and the rendered figures)
+into plain dicts, lists and strings: every number is rounded and given its
+unit here, every check carries its citation, and the templates only place
+what they are given. Nothing here recomputes the analysis, reads a file,
+looks at the clock or the environment.
+
+Strings from the case file are returned as ordinary ``str`` and escaped by
+the template engine (autoescape); only the SVG of the figures that vbicheck
+drew itself is marked safe (:class:`markupsafe.Markup`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import PurePath
+from typing import Any
+
+from markupsafe import Markup
+
+from .. import __version__
+from .labels import (
+    AXLE_ROUGHNESS_TEXT,
+    CASE_KEYS,
+    CLASS_VALUE_TEXT,
+    CONFIRMED,
+    EFFECT_TEXT,
+    FIGURE_KEYS,
+    FIGURE_TEXT,
+    START_TEXT,
+)
+from .numbers import NA, error_text, fixed, general, is_finite, sci, speed_text
+from .records import FigureInput, ProvisionInfo, ReportEnvironment
+
+
+def _doc_get(doc: Mapping[str, Any], dotted: str) -> Any:
+    cur: Any = doc
+    for part in dotted.split("."):
+        if not isinstance(cur, Mapping) or part not in cur:
+            return None
+        cur = cur[part]
+    return cur
+
+
+def _value_text(value: Any) -> str:
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int | float):
+        return general(value, 6)
+    if isinstance(value, list | tuple):
+        return ", ".join(_value_text(v) for v in value)
+    if value is None:
+        return NA
+    return str(value)
+
+
+def _input_row(doc: Mapping[str, Any], key: str, value: Any, *, note: str = "") -> dict[str, str]:
+    label, unit = CASE_KEYS.get(key, (key.split(".")[-1].replace("_", " "), ""))
+    given = _doc_get(doc, key) is not None
+    return {"key": key, "label": label, "value": _value_text(value), "unit": unit,
+            "source": "case file" if given else "default", "note": note}
+
+
+def _short(text: str, limit: int = 90) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def _inputs(result: Any, props: Mapping[str, Any]) -> list[dict[str, Any]]:
+    c = result.case
+    doc = c.document if isinstance(c.document, Mapping) else {}
+    b = c.bridge
+    res = result.resolution
+    bridge_rows = [
+        _input_row(doc, "bridge.span", b.span),
+        _input_row(doc, "bridge.mass_per_length", b.mass_per_length),
+        _input_row(doc, "bridge.flexural_rigidity", b.flexural_rigidity),
+        _input_row(doc, "bridge.damping_ratio", b.damping_ratio),
+        _input_row(doc, "bridge.modes", res.modes,
+                   note="" if b.modes is not None else "chosen from the frequencies in play"),
+    ]
+    vehicle_rows = [_input_row(doc, "vehicle.model", c.vehicle.model)]
+    params = getattr(c.vehicle, "parameters", {}) or {}
+    for name, value in params.items():
+        vehicle_rows.append(_input_row(doc, f"vehicle.{name}", value))
+    surface_rows = []
+    for s in c.surfaces:
+        surface_rows.append({"key": "surface", "label": f"surface “{s.label}”: Sd(Ω₀)",
+                             "value": sci(s.coefficient, 3), "unit": "m³",
+                             "source": "case file", "note": "smooth: no random part"
+                             if s.coefficient == 0 else ""})
+    surface_rows += [
+        _input_row(doc, "surface.class_value", c.class_value,
+                   note=CLASS_VALUE_TEXT.get(c.class_value, "")),
+        _input_row(doc, "surface.band", list(c.roughness.band)),
+        _input_row(doc, "surface.waviness", c.roughness.waviness),
+    ]
+    st = c.settings
+    speeds_key = "analysis.speeds"
+    speeds_row = _input_row(doc, speeds_key, list(c.speeds))
+    if _doc_get(doc, "analysis.speeds_kmh") is not None:
+        speeds_row["source"] = "case file (km/h)"
+    speeds_row["value"] = ", ".join(general(v, 5) for v in c.speeds)
+    analysis_rows = [
+        speeds_row,
+        _input_row(doc, "analysis.peak_factor", st.peak_factor),
+        _input_row(doc, "analysis.axle_roughness", st.axle_roughness),
+        _input_row(doc, "analysis.start", st.start),
+        _input_row(doc, "analysis.approach_length", st.approach_length,
+                   note="" if st.start == "rest" else "not used with start = stationary"),
+        _input_row(doc, "analysis.time_step", res.time_step,
+                   note="" if st.time_step is not None else "chosen from the physics"),
+        _input_row(doc, "analysis.frequency_points", res.frequency_points,
+                   note="" if st.frequency_points is not None else "chosen from the band"),
+        _input_row(doc, "analysis.error_estimate", st.error_estimate),
+    ]
+    analysis_rows[5]["value"] = general(res.time_step, 4)
+    check_rows = [
+        _input_row(doc, "check.codes", list(c.check.codes)),
+        _input_row(doc, "check.effect", c.check.effect),
+    ]
+    return [
+        {"title": "Bridge", "rows": bridge_rows},
+        {"title": "Vehicle", "rows": vehicle_rows},
+        {"title": "Surface", "rows": surface_rows},
+        {"title": "Analysis", "rows": analysis_rows},
+        {"title": "Check", "rows": check_rows},
+    ]
+
+
+def _settings(result: Any, props: Mapping[str, Any]) -> list[dict[str, str]]:
+    c = result.case
+    st = c.settings
+    res = result.resolution
+    fb = props.get("bridge", {}).get("frequencies_hz") or list(result.bridge_frequencies)
+    lo, hi = c.roughness.band
+    out = [
+        {"name": "axle roughness", "value": st.axle_roughness,
+         "meaning": AXLE_ROUGHNESS_TEXT.get(st.axle_roughness, st.axle_roughness)},
+        {"name": "start of the random part", "value": st.start,
+         "meaning": START_TEXT.get(st.start, st.start).format(
+             approach=general(st.approach_length, 4))},
+        {"name": "peak factor κ", "value": general(st.peak_factor, 3),
+         "meaning": f"DAF = max over time of (|deterministic| + {general(st.peak_factor, 3)}·σ) "
+                    "/ static; σ is the standard deviation of the random part"},
+        {"name": "class values", "value": c.class_value,
+         "meaning": CLASS_VALUE_TEXT.get(c.class_value, c.class_value)},
+        {"name": "band", "value": f"{general(lo, 4)} – {general(hi, 4)} rad/m",
+         "meaning": "the roughness variance is integrated over this band of angular spatial "
+                    f"frequency only (wavelengths {general(2 * math.pi / hi, 3)} m to "
+                    f"{general(2 * math.pi / lo, 4)} m)"},
+        {"name": "modes", "value": str(res.modes),
+         "meaning": f"bridge bending modes in the model, up to {fixed(fb[-1], 1)} Hz"
+         if fb else "bridge bending modes in the model"},
+        {"name": "time step", "value": f"{fixed(res.time_step, 2, scale=1e3)} ms",
+         "meaning": "largest step of the exponential integrator; step boundaries fall on the "
+                    "instants an axle enters or leaves the span"},
+        {"name": "frequency points", "value": str(res.frequency_points),
+         "meaning": "quadrature points of the spectral integral over the band (Gauss-Legendre "
+                    "on log-spaced panels)"},
+    ]
+    cr = result.coarse_resolution
+    if cr is not None:
+        out.append({"name": "numerical error", "value": "estimated",
+                    "meaning": f"the analysis was repeated with {cr.modes} modes, a "
+                               f"{fixed(cr.time_step, 2, scale=1e3)} ms step and "
+                               f"{cr.frequency_points} frequency points; the differences are "
+                               "reported as the numerical-error estimate"})
+    else:
+        out.append({"name": "numerical error", "value": "not estimated",
+                    "meaning": "analysis.error_estimate = false: no coarser companion run"})
+    return out
+
+
+def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
+    pb = props.get("bridge", {})
+    pv = props.get("vehicle", {})
+    freqs = pb.get("frequencies_hz") or list(result.bridge_frequencies)
+    damping = pb.get("damping_ratios") or [None] * len(freqs)
+    bridge_modes = [{"mode": str(i + 1), "f": fixed(f, 3), "omega": fixed(2 * math.pi * f, 2),
+                     "zeta": fixed(z, 3)}
+                    for i, (f, z) in enumerate(zip(freqs, damping, strict=False))]
+    vf = pv.get("frequencies_hz") or list(result.vehicle_frequencies)
+    shapes = pv.get("mode_shapes") or []
+    names = pv.get("dof_names") or []
+    vehicle_modes = []
+    for i, f in enumerate(vf):
+        dominant = NA
+        if i < len(shapes) and names:
+            shape = [abs(float(a)) for a in shapes[i]]
+            dominant = str(names[max(range(len(shape)), key=shape.__getitem__)])
+        vehicle_modes.append({"mode": str(i + 1), "f": fixed(f, 3),
+                              "omega": fixed(2 * math.pi * f, 2), "dominant": dominant})
+    offsets = list(pv.get("axle_offsets") or result.case.vehicle.axle_offsets)
+    loads = list(result.statics.axle_loads)
+    axles = [{"axle": str(j + 1), "offset": fixed(d, 2), "load": fixed(p, 2, scale=1e-3)}
+             for j, (d, p) in enumerate(zip(offsets, loads, strict=False))]
+    ratio = props.get("frequency_ratio", None)
+    return {
+        "bridge_modes": bridge_modes,
+        "vehicle_modes": vehicle_modes,
+        "axles": axles,
+        "total_weight": fixed(sum(loads), 2, scale=1e-3),
+        "static_deflection": fixed(result.statics.deflection, 3, scale=1e3),
+        "static_moment": fixed(result.statics.moment, 1, scale=1e-3),
+        "frequency_ratio": fixed(ratio, 3) if ratio is not None else NA,
+        "f1": fixed(freqs[0], 3) if freqs else NA,
+    }
+
+
+def _results(result: Any) -> dict[str, Any]:
+    rows = []
+    n_axles = max((len(r.dlc) for r in result.rows), default=0)
+    for r in result.rows:
+        err = r.error or {}
+        dlc_err = err.get("dlc") or []
+        rows.append({
+            "speed": general(r.speed, 4),
+            "surface": r.surface,
+            "sd": sci(r.roughness_coefficient, 2),
+            "daf": fixed(r.daf, 3),
+            "daf_error": error_text(err.get("daf")),
+            "daf_moment": fixed(r.daf_moment, 3),
+            "daf_moment_error": error_text(err.get("daf_moment")),
+            "dlc": [fixed(d, 3) for d in r.dlc],
+            "dlc_error": error_text(max(dlc_err)) if dlc_err else NA,
+            "max_det_deflection": fixed(r.max_deterministic_deflection, 3, scale=1e3),
+            "max_rms_deflection": fixed(r.max_rms_deflection, 3, scale=1e3),
+            "position_max_rms": fixed(r.position_of_max_rms_deflection / result.case.bridge.span, 2)
+            if r.max_rms_deflection > 0 else NA,
+            "max_det_moment": fixed(r.max_deterministic_moment, 1, scale=1e-3),
+            "max_rms_moment": fixed(r.max_rms_moment, 1, scale=1e-3),
+            "max_rms_axle_force": [fixed(p, 2, scale=1e-3) for p in r.max_rms_axle_force],
+            "max_rms_body_acceleration": fixed(r.max_rms_body_acceleration, 3),
+            "min_contact_force": [fixed(p, 1, scale=1e-3) for p in r.min_contact_force],
+            "lift_off": bool(r.lift_off),
+        })
+    best = max(result.rows, key=lambda r: r.daf) if result.rows else None
+    return {
+        "n_axles": n_axles,
+        "axle_numbers": [str(j + 1) for j in range(n_axles)],
+        "rows": rows,
+        "max_daf": fixed(best.daf, 3) if best else NA,
+        "max_daf_at": f"{general(best.speed, 4)} m/s, {best.surface}" if best else NA,
+        "error_estimated": result.coarse_resolution is not None,
+        "warnings": list(result.warnings),
+    }
+
+
+def _margin(check: Any) -> float | None:
+    m = getattr(check, "margin", None)
+    return float(m) if is_finite(m) else None
+
+
+def _provision_lookup(provisions: Sequence[ProvisionInfo]) -> dict[str, ProvisionInfo]:
+    return {p.id: p for p in provisions}
+
+
+def _status_note(status: str) -> str:
+    s = (status or "").strip()
+    if not s or s.lower() in CONFIRMED:
+        return ""
+    return s
+
+
+def _checks(result: Any, provisions: Sequence[ProvisionInfo]) -> list[dict[str, Any]]:
+    lookup = _provision_lookup(provisions)
+    out = []
+    for ch in result.checks:
+        info = lookup.get(ch.code)
+        status = getattr(ch, "status", "") or (info.status if info else "")
+        verdict = str(ch.verdict)
+        full = ch.citation or (info.citation if info else ch.code)
+        out.append({
+            "code": ch.code,
+            "citation": full,
+            "short_citation": info.short_citation if info and (info.code or info.clause)
+            else full,
+            "basis": getattr(ch, "basis", "") or "",
+            "status": status,
+            "status_note": _status_note(status),
+            "effect": ch.effect,
+            "speed": general(ch.speed, 4),
+            "surface": ch.surface,
+            "allowance": fixed(ch.allowance, 3),
+            "daf": fixed(ch.daf, 3),
+            "margin": fixed(_margin(ch), 3, sign=True),
+            "verdict": verdict,
+            "verdict_class": verdict.replace(" ", "-"),
+            "reason": getattr(ch, "reason", "") or "",
+        })
+    return out
+
+
+def _check_groups(checks: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The checks table split by provision: a heading per provision, then its rows."""
+    groups: dict[str, dict[str, Any]] = {}
+    for c in checks:
+        g = groups.get(c["code"])
+        if g is None:
+            g = groups[c["code"]] = {"code": c["code"], "citation": c["citation"],
+                                     "status_note": c["status_note"], "basis": c["basis"],
+                                     "allowance": c["allowance"], "reasons": [], "rows": []}
+        g["rows"].append(c)
+        if c["reason"] and c["reason"] not in g["reasons"]:
+            g["reasons"].append(c["reason"])
+    return list(groups.values())
+
+
+def _code_summaries(result: Any, provisions: Sequence[ProvisionInfo]) -> list[dict[str, Any]]:
+    """One line per provision (and effect): verdict, smallest margin, governing speed and class."""
+    lookup = _provision_lookup(provisions)
+    groups: dict[tuple[str, str], list[Any]] = {}
+    for ch in result.checks:
+        groups.setdefault((ch.code, ch.effect), []).append(ch)
+    out = []
+    for (code, effect), checks in groups.items():
+        info = lookup.get(code)
+        judged = [c for c in checks if c.verdict in ("covered", "exceeded")]
+        with_margin = [c for c in judged if _margin(c) is not None]
+        gov = min(with_margin, key=lambda c: _margin(c)) if with_margin else None
+        if any(c.verdict == "exceeded" for c in judged):
+            verdict = "exceeded"
+        elif judged:
+            verdict = "covered"
+        elif all(c.verdict == "included" for c in checks):
+            verdict = "included"
+        else:
+            verdict = "not applicable"
+        n_exceeded = sum(c.verdict == "exceeded" for c in judged)
+        status = getattr(checks[0], "status", "") or (info.status if info else "")
+        reasons = sorted({c.reason for c in checks
+                          if c.verdict not in ("covered", "exceeded") and getattr(c, "reason", "")})
+        out.append({
+            "code": code,
+            "effect": effect,
+            "citation": checks[0].citation or (info.citation if info else code),
+            "edition": info.edition if info else "",
+            "status": status,
+            "status_note": _status_note(status),
+            "verdict": verdict,
+            "verdict_class": verdict.replace(" ", "-"),
+            "allowance": fixed(gov.allowance, 3) if gov else NA,
+            "daf": fixed(gov.daf, 3) if gov else NA,
+            "margin": fixed(_margin(gov), 3, sign=True) if gov else NA,
+            "governing_speed": general(gov.speed, 4) if gov else NA,
+            "governing_surface": gov.surface if gov else NA,
+            "governing": f"{general(gov.speed, 4)} m/s, {gov.surface}" if gov else NA,
+            "n_checks": len(checks),
+            "n_judged": len(judged),
+            "n_exceeded": n_exceeded,
+            "exceeded_text": f"{n_exceeded} of {len(judged)}" if judged else NA,
+            "reasons": reasons,
+        })
+    return out
+
+
+
+def figure_keys(result: Any, *, has_curves: bool) -> list[str]:
+    """The figures a result gets, in order: the RMS figure needs a rough surface, the
+    code-allowance figure at least one provision curve."""
+    rough = any(s.coefficient > 0 for s in result.case.surfaces)
+    return [k for k in FIGURE_KEYS
+            if not (k == "rms_deflection" and not rough)
+            and not (k == "code_allowances" and not has_curves)]
+
+
+def _figures(result: Any, figures: Sequence[FigureInput]) -> list[dict[str, Any]]:
+    c = result.case
+    rough = [s for s in c.surfaces if s.coefficient > 0]
+    roughest = max(rough, key=lambda s: s.coefficient).label if rough else "none"
+    values = {
+        "dst": fixed(result.statics.deflection, 3, scale=1e3),
+        "span": general(c.bridge.span, 4),
+        "band": f"{general(c.roughness.band[0], 4)}–{general(c.roughness.band[1], 4)}",
+        "speed": general(max(c.speeds), 4),
+        "kappa": general(c.settings.peak_factor, 3),
+        "surface": roughest,
+        "f1": fixed(result.bridge_frequencies[0], 2),
+    }
+    out = []
+    for n, fig in enumerate(figures, start=1):
+        title, caption = FIGURE_TEXT.get(fig.key, (fig.key.replace("_", " "), ""))
+        out.append({"key": fig.key, "number": n, "id": f"fig-{fig.key.replace('_', '-')}",
+                    "title": title, "caption": caption.format(**values),
+                    "svg": Markup(fig.svg), "src": None})
+    return out
+
+
+def _audit(result: Any, provisions: Sequence[ProvisionInfo],
+           env: ReportEnvironment) -> dict[str, Any]:
+    c = result.case
+    seed = getattr(result, "seed", None)
+    provision_rows = []
+    for pid in c.check.codes:
+        info = _provision_lookup(provisions).get(pid)
+        provision_rows.append({
+            "id": pid,
+            "code": info.code if info else "",
+            "edition": info.edition if info else "",
+            "clause": info.clause if info else "",
+            "status": info.status if info else "",
+            "source": info.source if info else "",
+        })
+    versions = [{"name": k, "version": v} for k, v in env.versions.items()]
+    return {
+        "vbicheck_version": __version__,
+        "case_file": PurePath(c.source).name if c.source else NA,
+        "sha256": c.sha256,
+        "seed": str(seed) if seed is not None else
+        "none (the spectral method uses no random numbers)",
+        "provisions": provision_rows,
+        "versions": versions,
+        "date": env.date,
+        "verdict": result.verdict,
+    }
+
+
+def build_context(result: Any, properties: Mapping[str, Any], *,
+                  environment: ReportEnvironment,
+                  provisions: Sequence[ProvisionInfo] = (),
+                  figures: Sequence[FigureInput] = ()) -> dict[str, Any]:
+    """The whole template context of the design-check report.
+
+    Parameters
+    ----------
+    result: the :class:`~vbicheck.results.CaseResult` to report (never recomputed).
+    properties: :func:`vbicheck.properties.case_properties` of ``result.case``.
+    environment: the date to print and the library versions.
+    provisions: metadata of the checked provisions (edition, clause, status, source).
+    figures: the rendered figures in report order.
+
+    Returns plain data: strings already rounded and with their units, lists
+    of row dicts, and the figures' SVG as :class:`markupsafe.Markup`.
+    """
+    c = result.case
+    source_name = PurePath(c.source).name if c.source else "case"
+    title = c.title.strip() if c.title and c.title.strip() else source_name
+    pv = properties.get("vehicle", {})
+    loads = list(result.statics.axle_loads)
+    n_axles = len(loads)
+    summaries = _code_summaries(result, provisions)
+    checks = _checks(result, provisions)
+    exceeded = [s for s in summaries if s["verdict"] == "exceeded"]
+    bridge_line = (f"simply supported, span {general(c.bridge.span, 4)} m, "
+                   f"f1 = {fixed(result.bridge_frequencies[0], 2)} Hz, "
+                   f"δst = {fixed(result.statics.deflection, 3, scale=1e3)} mm")
+    vehicle_line = (f"{c.vehicle.model}, {n_axles} axle{'s' if n_axles != 1 else ''}, "
+                    f"{fixed(sum(loads), 1, scale=1e-3)} kN")
+    if pv.get("frequencies_hz"):
+        vehicle_line += ", modes " + ", ".join(fixed(f, 2) for f in pv["frequencies_hz"]) + " Hz"
+    surfaces_line = ", ".join(f"{s.label} ({sci(s.coefficient, 2)} m³)" if s.coefficient else
+                              s.label for s in c.surfaces)
+    if result.verdict == "pass":
+        verdict_line = "PASS: every code allowance checked covers the computed DAF"
+    else:
+        names = ", ".join(dict.fromkeys(s["code"] for s in exceeded)) or "a provision"
+        verdict_line = f"FAIL: the computed DAF exceeds the allowance of {names}"
+    return {
+        "title": title,
+        "header_title": _short(title, 70),
+        "date": environment.date,
+        "vbicheck_version": __version__,
+        "verdict": result.verdict,
+        "verdict_line": verdict_line,
+        "summary": {
+            "bridge": bridge_line,
+            "vehicle": vehicle_line,
+            "surfaces": surfaces_line,
+            "speeds": ", ".join(speed_text(v) for v in c.speeds),
+            "effect": EFFECT_TEXT.get(c.check.effect, c.check.effect),
+            "peak_factor": general(c.settings.peak_factor, 3),
+            "codes": summaries,
+            "max_daf": _results(result)["max_daf"],
+            "max_daf_at": _results(result)["max_daf_at"],
+            "n_warnings": len(result.warnings),
+        },
+        "inputs": _inputs(result, properties),
+        "settings": _settings(result, properties),
+        "derived": _derived(result, properties),
+        "results": _results(result),
+        "figures": _figures(result, figures),
+        "checks": checks,
+        "check_groups": _check_groups(checks),
+        "method": {
+            "peak_factor": general(c.settings.peak_factor, 3),
+            "band": f"{general(c.roughness.band[0], 4)}–{general(c.roughness.band[1], 4)}",
+            "waviness": general(c.roughness.waviness, 3),
+            "axle_roughness": c.settings.axle_roughness,
+            "start": c.settings.start,
+        },
+        "audit": _audit(result, provisions, environment),
+    }
+

@@ -1,0 +1,134 @@
+"""Label tables of the reports: the words and units printed beside the values.
+
+Plain data (dicts and tuples of strings), no logic: the case-file keys with
+their labels and units, the meaning of each analysis setting, the figure
+titles and captions, the validation groups.
+"""
+
+from __future__ import annotations
+
+CASE_KEYS: dict[str, tuple[str, str]] = {
+    "bridge.span": ("span L", "m"),
+    "bridge.mass_per_length": ("mass per unit length m", "kg/m"),
+    "bridge.flexural_rigidity": ("flexural rigidity EI", "N·m²"),
+    "bridge.damping_ratio": ("damping ratio ζ (every mode)", "–"),
+    "bridge.modes": ("number of bending modes", "–"),
+    "vehicle.model": ("model", ""),
+    "vehicle.mass": ("mass", "kg"),
+    "vehicle.stiffness": ("stiffness", "N/m"),
+    "vehicle.damping": ("damping", "N·s/m"),
+    "vehicle.body_mass": ("body mass", "kg"),
+    "vehicle.axle_mass": ("axle mass", "kg"),
+    "vehicle.pitch_inertia": ("body pitch inertia", "kg·m²"),
+    "vehicle.axle_spacing": ("axle spacing S", "m"),
+    "vehicle.cg_position": ("centre of mass behind front axle a₁ (/S)", "–"),
+    "vehicle.axle_masses": ("axle masses (front, rear)", "kg"),
+    "vehicle.suspension_stiffness": ("suspension stiffness", "N/m"),
+    "vehicle.suspension_damping": ("suspension damping", "N·s/m"),
+    "vehicle.tyre_stiffness": ("tyre stiffness", "N/m"),
+    "vehicle.tyre_damping": ("tyre damping", "N·s/m"),
+    "surface.class_value": ("value taken from each class band", ""),
+    "surface.band": ("spatial-frequency band Ω", "rad/m"),
+    "surface.waviness": ("waviness w (PSD exponent)", "–"),
+    "analysis.speeds": ("speeds", "m/s"),
+    "analysis.peak_factor": ("peak factor κ", "–"),
+    "analysis.axle_roughness": ("axle roughness model", ""),
+    "analysis.start": ("start of the random part", ""),
+    "analysis.approach_length": ("approach length", "m"),
+    "analysis.time_step": ("largest time step", "s"),
+    "analysis.frequency_points": ("spatial-frequency points", "–"),
+    "analysis.error_estimate": ("numerical-error estimate", ""),
+    "check.codes": ("provisions checked", ""),
+    "check.effect": ("DAF compared with the allowances", ""),
+}
+
+AXLE_ROUGHNESS_TEXT = {
+    "same-track": "same-track: the rear axle runs in the front axle's wheel path and sees its "
+                  "profile delayed by the axle offset (one input with phases e^(−iΩd))",
+    "independent": "independent: front and rear profiles statistically independent "
+                   "(the paper, Appendix A, Eq. A.2); the variances of the axles add",
+}
+START_TEXT = {
+    "stationary": "stationary: the vehicle enters the bridge in its steady random response on the "
+                  "rigid approach road (exact, no start-up transient)",
+    "rest": "rest: the random part starts from rest {approach} m before the bridge "
+            "(the paper, Section 4.1.2); part of the start-up transient may remain",
+}
+CLASS_VALUE_TEXT = {
+    "upper": "upper limit of each class band (the paper's choice, Section 4.1.2)",
+    "mean": "geometric mean of each class band (the ISO 8608 convention)",
+    "lower": "lower limit of each class band",
+}
+EFFECT_TEXT = {
+    "deflection": "mid-span deflection DAF (the paper's comparison)",
+    "moment": "mid-span bending-moment DAF",
+    "both": "both the deflection and the bending-moment DAF",
+}
+VERDICT_TEXT = {"covered": "covered", "exceeded": "exceeded"}
+
+#: Confirmation statuses that need no remark in the summary.
+CONFIRMED = {"confirmed", "code text", "confirmed in the code text", "c2"}
+
+
+#: Every report figure, in report order.
+FIGURE_KEYS = ("deterministic_deflection", "rms_deflection", "axle_forces", "daf_speed",
+               "code_allowances")
+
+
+FIGURE_TEXT: dict[str, tuple[str, str]] = {
+    "deterministic_deflection": (
+        "Deterministic mid-span deflection along the crossing",
+        "Mid-span deflection due to the vehicle weight alone (smooth surface), divided by the "
+        "maximum static deflection δst = {dst} mm, against the position of the front axle x "
+        "divided by the span L = {span} m, one line per speed. The dotted line is the static "
+        "maximum."),
+    "rms_deflection": (
+        "RMS mid-span deflection along the crossing",
+        "Standard deviation σ of the random mid-span deflection due to the surface roughness, "
+        "divided by δst = {dst} mm, against front-axle position x / L, one panel per speed and "
+        "one line per rough surface class (one-sided PSD per rad/m, band {band} rad/m)."),
+    "axle_forces": (
+        "Axle forces along the crossing",
+        "Contact force of each axle divided by its static load, at the highest speed "
+        "({speed} m/s), against the axle's own position on the span / L: the deterministic "
+        "force (black) and, for every rough surface class, deterministic + {kappa}·σ (solid) "
+        "and − {kappa}·σ (dashed). The DLC is the maximum of the upper curve; a lower curve "
+        "below zero means lift-off."),
+    "daf_speed": (
+        "DAF against speed per surface class",
+        "Mid-span deflection DAF = max(|deterministic| + {kappa}·σ) / δst against vehicle speed, "
+        "one line per surface class (compare the paper's Fig. 11)."),
+    "code_allowances": (
+        "Code allowances against bridge fundamental frequency",
+        "Dynamic allowance of each checked provision (as an amplification factor, 1 + "
+        "increment) against the bridge fundamental frequency, drawn only over each provision's "
+        "valid range; the markers (“this bridge”) are this bridge's largest computed deflection "
+        "DAF per surface class (over the speeds), labelled with the class and placed at its "
+        "fundamental frequency f1 = {f1} Hz (compare the paper's Fig. 17)."),
+}
+
+
+VALIDATION_GROUPS: dict[str, tuple[str, str]] = {
+    "closed form": (
+        "Closed forms",
+        "Exact solutions the numerics must reproduce to discretisation accuracy: beam "
+        "frequencies, static deflections and moments, and the moving constant force "
+        "(Frýba's modal series)."),
+    "paper": (
+        "The paper's published numbers",
+        "Values printed in the reference paper (method notes, Section 3). The paper prints two "
+        "or three digits and reads several values off its own figures, so the tolerance is "
+        "±3 % or ±0.02, whichever is larger. A documented deviation is a published number this "
+        "implementation does not reproduce, with the reason."),
+    "invariant": (
+        "Invariants",
+        "Properties every correct result has: σ ∝ √Sd, a smooth surface gives σ = 0, a "
+        "crawling vehicle gives DAF → 1."),
+    "Monte Carlo": (
+        "Monte Carlo agreement",
+        "The spectral σ against the standard deviation of a seeded ensemble of time-domain "
+        "runs over random profiles from the same one-sided PSD; the tolerance is three standard "
+        "errors of a standard deviation, 3/√(2N)."),
+}
+STATUS_TEXT = {"pass": "pass", "fail": "FAIL", "documented deviation": "documented deviation"}
+
