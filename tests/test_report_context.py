@@ -156,7 +156,7 @@ def test_every_check_carries_its_citation(ctx, example2_result):
         assert c["margin"] == fixed(ch.margin, 3, sign=True)
         assert c["verdict"] == ch.verdict
     aashto = next(c for c in checks if c["code"] == "aashto-lrfd")
-    assert aashto["short_citation"] == "AASHTO LRFD, 9th ed. (2020), Art. 3.6.2.1"
+    assert aashto["short_citation"] == "AASHTO LRFD 9th ed. (2020), Art. 3.6.2.1"
     sia = next(c for c in checks if c["code"] == "sia160")  # no ProvisionInfo given
     assert sia["short_citation"] == sia["citation"]
     groups = ctx["check_groups"]
@@ -164,23 +164,33 @@ def test_every_check_carries_its_citation(ctx, example2_result):
     assert sum(len(g["rows"]) for g in groups) == 45
 
 
-def test_summary_per_code_gives_governing_speed_class_and_status(ctx, example2_result):
-    summaries = {s["code"]: s for s in ctx["summary"]["codes"]}
-    assert set(summaries) == {"aashto-lrfd", "as5100.2", "sia160"}
-    for code, s in summaries.items():
+def test_governing_line_per_code_among_valid_rows_only(ctx, example2_result):
+    lines = {s["code"]: s for s in ctx["governing"]}
+    assert list(lines) == ["aashto-lrfd", "as5100.2", "sia160"]
+    lifted = {(r.speed, r.surface) for r in example2_result.rows if r.lift_off}
+    assert lifted  # Example 2: every speed on the poor class lifts off
+    for code, s in lines.items():
         mine = [c for c in example2_result.checks if c.code == code]
-        gov = min(mine, key=lambda c: c.margin)
+        valid = [c for c in mine if (c.speed, c.surface) not in lifted]
+        gov = min(valid, key=lambda c: c.margin)
+        assert (gov.speed, gov.surface) not in lifted
         assert s["margin"] == fixed(gov.margin, 3, sign=True)
         assert s["governing"] == f"{gov.speed:g} m/s, {gov.surface}"
-        assert s["verdict"] == ("exceeded" if any(c.verdict == "exceeded" for c in mine)
+        assert s["verdict"] == ("exceeded" if any(c.verdict == "exceeded" for c in valid)
                                 else "covered")
-        assert s["n_exceeded"] == sum(c.verdict == "exceeded" for c in mine)
-        assert s["exceeded_text"] == f"{s['n_exceeded']} of {len(mine)}"
-    # the confirmation status is shown only where the value is not confirmed
-    assert summaries["aashto-lrfd"]["status_note"] == ""
-    assert summaries["as5100.2"]["status_note"] == "secondary source"
+        n_exc = sum(c.verdict == "exceeded" for c in valid)
+        assert s["exceeded_text"] == f"{n_exc} of {len(valid)}"
+        assert s["n_excluded"] == len(mine) - len(valid) == 3
+        assert s["effect"] == "mid-span deflection"
+    # no value of Example 2's provisions was checked in the code text: each is flagged
+    for s in lines.values():
+        assert any(n["kind"] == "verify" and "verify against the code text before signing"
+                   in n["text"] for n in s["notes"])
     assert ctx["verdict"] == example2_result.verdict == "fail"
     assert ctx["verdict_line"].startswith("FAIL")
+    [excluded] = ctx["excluded"]
+    assert excluded["n"] == 3 and excluded["reason"].startswith("lift-off")
+    assert excluded["rows"] == "15 m/s poor, 25 m/s poor, 35 m/s poor"
 
 
 def test_figures_get_numbers_captions_and_safe_svg(ctx, example2_result):
@@ -234,13 +244,15 @@ def test_not_applicable_and_included_checks(example2_result, props):
     )
     result = dataclasses.replace(example2_result, checks=checks, verdict="pass")
     ctx = build_context(result, props, environment=ENV)
-    s = {x["code"]: x for x in ctx["summary"]["codes"]}
+    s = {x["code"]: x for x in ctx["governing"]}
     assert s["en1991-2-lm1"]["verdict"] == "included"
     assert s["en1991-2-lm1"]["exceeded_text"] == NA
     assert s["ohbdc-1983"]["reasons"] == ["f0 outside 1-6 Hz"]
     assert s["ohbdc-1983"]["margin"] == NA and s["ohbdc-1983"]["governing"] == NA
     assert [c["allowance"] for c in ctx["checks"]] == [NA, NA]
-    assert ctx["verdict_line"].startswith("PASS")
+    # nothing was compared: never PASS, even if the result says so
+    assert ctx["verdict"] == "incomplete"
+    assert ctx["verdict_line"].startswith("INCOMPLETE: no valid comparison for en1991-2-lm1")
 
 
 def test_no_error_estimate(example2_result, props):

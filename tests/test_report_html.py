@@ -160,13 +160,19 @@ def test_every_check_row_has_value_daf_verdict_and_citation(dom, example2_result
         assert all(cell is not None for cell in cells.values()), row.attrs
         assert cells["allowance"].text() == f"{ch.allowance:.3f}"
         assert cells["daf"].text() == f"{ch.daf:.3f}"
-        assert cells["verdict-cell"].text() == ch.verdict
+        lifted = example2_result.row(ch.speed, ch.surface).lift_off
+        assert cells["verdict-cell"].text() == ch.verdict + (" excluded: lift-off" if lifted
+                                                             else "")
+        assert ("excluded" in row.attrs["class"].split()) is lifted
         assert cells["citation"].text()
         assert row.attrs["data-code"] == ch.code
-    # the full citation heads each provision's table
+    # code, edition, clause and table head each provision's table, the full title and the
+    # provenance follow in their own table
     captions = [h.text() for h in dom.iter("h3", "check-head")]
+    assert captions[0].startswith("AASHTO LRFD 9th ed. (2020), Art. 3.6.2.1, Table 3.6.2.1-1")
+    titles = [t.text() for t in dom.iter("td", "citation")]
     for ch in example2_result.checks:
-        assert any(ch.citation in c for c in captions)
+        assert ch.citation in titles
 
 
 def test_every_figure_has_a_caption_and_inline_svg(dom):
@@ -198,6 +204,7 @@ def test_summary_gives_the_verdict_per_code(dom, example2_result):
     assert [r.attrs["data-code"] for r in rows] == list(example2_result.case.check.codes)
     for r in rows:
         assert "exceeded" in r.text() or "covered" in r.text()
+        assert "mid-span deflection" in r.text()
     overall = next(dom.iter("div", "overall"))
     assert overall.text().startswith(f"verdict {example2_result.verdict.upper()}:")
 

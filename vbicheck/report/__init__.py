@@ -84,13 +84,14 @@ def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo],
     freqs = np.linspace(ALLOWANCE_MIN_HZ, top, ALLOWANCE_POINTS)
     infos: list[ProvisionInfo] = []
     curves: list[tuple[str, np.ndarray, np.ndarray]] = []
+    curve_ids: list[str] = []
     for pid in ids:
         try:
             prov = pv.get_provision(pid, result.codes_dirs)
         except (VbiCheckError, LookupError):
             infos.append(ProvisionInfo(id=pid))
             continue
-        infos.append(_provision_info(pid, prov))
+        infos.append(_provision_info(pid, prov, result.codes_dirs))
         try:
             values = np.asarray(pv.allowance_curve(prov, freqs, span=result.case.bridge.span,
                                                    n_axles=result.case.vehicle.n_axles),
@@ -98,21 +99,53 @@ def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo],
         except (VbiCheckError, ValueError, TypeError):
             continue
         if values.shape == freqs.shape and np.isfinite(values).any():
-            edition = infos[-1].edition
-            curves.append((f"{pid} ({edition})" if edition else pid, freqs, values))
+            curves.append((infos[-1].name, freqs, values))
+            curve_ids.append(pid)
+    names = [c[0] for c in curves]  # a name used twice (two load models of one edition)
+    curves = [(f"{n} ({i})" if names.count(n) > 1 else n, f, a)  # gets its id
+              for (n, f, a), i in zip(curves, curve_ids, strict=True)]
     return infos, curves
 
 
-def _provision_info(pid: str, prov: Any) -> ProvisionInfo:
-    """Audit-trail metadata of a :class:`vbicheck.provisions.Provision`."""
+def _provision_info(pid: str, prov: Any, codes_dirs: Sequence[Path] = ()) -> ProvisionInfo:
+    """Audit-trail metadata of a :class:`vbicheck.provisions.Provision` (read with getattr:
+    fields a provision file does not state are left empty)."""
     from .context import ProvisionInfo
 
     source = getattr(prov, "source", None)
     transcribed = getattr(source, "transcribed_from", "") if source is not None else ""
-    return ProvisionInfo(id=pid, code=getattr(prov, "code", ""),
-                         edition=getattr(prov, "edition", ""), clause=getattr(prov, "clause", ""),
-                         status=getattr(prov, "status", ""), source=transcribed,
-                         citation=getattr(prov, "citation", ""))
+    applies = getattr(prov, "applies_to", None)
+    effects = tuple(str(getattr(e, "value", e)) for e in (getattr(prov, "effects", None) or ()))
+    load_model = getattr(prov, "load_model", None) or getattr(applies, "load_model", "") or ""
+    return ProvisionInfo(
+        id=pid, code=getattr(prov, "code", ""), edition=getattr(prov, "edition", ""),
+        clause=getattr(prov, "clause", ""), status=getattr(prov, "status", ""),
+        source=transcribed, citation=getattr(prov, "citation", ""),
+        table=getattr(prov, "table", "") or "", effects=effects,
+        scope=str(getattr(prov, "scope", "") or ""), load_model=str(load_model),
+        load_effect=str(getattr(applies, "load_effect", "") or ""),
+        superseded_by=_superseded_name(getattr(prov, "superseded_by", None), codes_dirs),
+        checked_in_code_text=bool(getattr(source, "checked_in_code_text", False)))
+
+
+def _superseded_name(superseded: Any, codes_dirs: Sequence[Path]) -> str:
+    """The name of the edition that replaced a provision: the id's code and edition when it
+    is a known provision (``AS 5100.2 (2017), as5100.2-2017``), else the text as given."""
+    if not superseded:
+        return ""
+    text = str(superseded)
+    try:
+        from .. import provisions as pv
+        from ..errors import VbiCheckError
+
+        try:
+            newer = pv.get_provision(text, codes_dirs)
+        except (VbiCheckError, LookupError):
+            return text
+    except ImportError:  # pragma: no cover
+        return text
+    code, edition = getattr(newer, "code", ""), getattr(newer, "edition", "")
+    return f"{code} {edition} ({text})".strip() if code else text
 
 
 def build_report_context(result: CaseResult, *, date: str | None = None,

@@ -27,14 +27,16 @@ from .labels import (
     AXLE_ROUGHNESS_TEXT,
     CASE_KEYS,
     CLASS_VALUE_TEXT,
-    CONFIRMED,
     EFFECT_TEXT,
     FIGURE_KEYS,
     FIGURE_TEXT,
     START_TEXT,
 )
-from .numbers import NA, error_text, fixed, general, is_finite, sci, speed_text
-from .records import FigureInput, ProvisionInfo, ReportEnvironment
+from .method import error_estimate_text, method_context
+from .numbers import NA, error_text, fixed, general, sci, speed_text
+from .project import document_control
+from .records import FigureInput, ProvisionInfo, ReportEnvironment, speeds_in_kmh
+from .verdict_context import check_groups, check_rows, provision_rows, verdict_context
 
 
 def _doc_get(doc: Mapping[str, Any], dotted: str) -> Any:
@@ -163,16 +165,9 @@ def _settings(result: Any, props: Mapping[str, Any]) -> list[dict[str, str]]:
          "meaning": "quadrature points of the spectral integral over the band (Gauss-Legendre "
                     "on log-spaced panels)"},
     ]
-    cr = result.coarse_resolution
-    if cr is not None:
-        out.append({"name": "numerical error", "value": "estimated",
-                    "meaning": f"the analysis was repeated with {cr.modes} modes, a "
-                               f"{fixed(cr.time_step, 2, scale=1e3)} ms step and "
-                               f"{cr.frequency_points} frequency points; the differences are "
-                               "reported as the numerical-error estimate"})
-    else:
-        out.append({"name": "numerical error", "value": "not estimated",
-                    "meaning": "analysis.error_estimate = false: no coarser companion run"})
+    out.append({"name": "numerical error",
+                "value": "estimated" if result.coarse_resolution is not None else "not estimated",
+                "meaning": error_estimate_text(result)})
     return out
 
 
@@ -212,7 +207,7 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     }
 
 
-def _results(result: Any) -> dict[str, Any]:
+def _results(result: Any, *, kmh: bool = False) -> dict[str, Any]:
     rows = []
     n_axles = max((len(r.dlc) for r in result.rows), default=0)
     for r in result.rows:
@@ -220,6 +215,7 @@ def _results(result: Any) -> dict[str, Any]:
         dlc_err = err.get("dlc") or []
         rows.append({
             "speed": general(r.speed, 4),
+            "speed_kmh": fixed(r.speed * 3.6, 0) if kmh else "",
             "surface": r.surface,
             "sd": sci(r.roughness_coefficient, 2),
             "daf": fixed(r.daf, 3),
@@ -246,118 +242,10 @@ def _results(result: Any) -> dict[str, Any]:
         "rows": rows,
         "max_daf": fixed(best.daf, 3) if best else NA,
         "max_daf_at": f"{general(best.speed, 4)} m/s, {best.surface}" if best else NA,
+        "kmh": kmh,
         "error_estimated": result.coarse_resolution is not None,
         "warnings": list(result.warnings),
     }
-
-
-def _margin(check: Any) -> float | None:
-    m = getattr(check, "margin", None)
-    return float(m) if is_finite(m) else None
-
-
-def _provision_lookup(provisions: Sequence[ProvisionInfo]) -> dict[str, ProvisionInfo]:
-    return {p.id: p for p in provisions}
-
-
-def _status_note(status: str) -> str:
-    s = (status or "").strip()
-    if not s or s.lower() in CONFIRMED:
-        return ""
-    return s
-
-
-def _checks(result: Any, provisions: Sequence[ProvisionInfo]) -> list[dict[str, Any]]:
-    lookup = _provision_lookup(provisions)
-    out = []
-    for ch in result.checks:
-        info = lookup.get(ch.code)
-        status = getattr(ch, "status", "") or (info.status if info else "")
-        verdict = str(ch.verdict)
-        full = ch.citation or (info.citation if info else ch.code)
-        out.append({
-            "code": ch.code,
-            "citation": full,
-            "short_citation": info.short_citation if info and (info.code or info.clause)
-            else full,
-            "basis": getattr(ch, "basis", "") or "",
-            "status": status,
-            "status_note": _status_note(status),
-            "effect": ch.effect,
-            "speed": general(ch.speed, 4),
-            "surface": ch.surface,
-            "allowance": fixed(ch.allowance, 3),
-            "daf": fixed(ch.daf, 3),
-            "margin": fixed(_margin(ch), 3, sign=True),
-            "verdict": verdict,
-            "verdict_class": verdict.replace(" ", "-"),
-            "reason": getattr(ch, "reason", "") or "",
-        })
-    return out
-
-
-def _check_groups(checks: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
-    """The checks table split by provision: a heading per provision, then its rows."""
-    groups: dict[str, dict[str, Any]] = {}
-    for c in checks:
-        g = groups.get(c["code"])
-        if g is None:
-            g = groups[c["code"]] = {"code": c["code"], "citation": c["citation"],
-                                     "status_note": c["status_note"], "basis": c["basis"],
-                                     "allowance": c["allowance"], "reasons": [], "rows": []}
-        g["rows"].append(c)
-        if c["reason"] and c["reason"] not in g["reasons"]:
-            g["reasons"].append(c["reason"])
-    return list(groups.values())
-
-
-def _code_summaries(result: Any, provisions: Sequence[ProvisionInfo]) -> list[dict[str, Any]]:
-    """One line per provision (and effect): verdict, smallest margin, governing speed and class."""
-    lookup = _provision_lookup(provisions)
-    groups: dict[tuple[str, str], list[Any]] = {}
-    for ch in result.checks:
-        groups.setdefault((ch.code, ch.effect), []).append(ch)
-    out = []
-    for (code, effect), checks in groups.items():
-        info = lookup.get(code)
-        judged = [c for c in checks if c.verdict in ("covered", "exceeded")]
-        with_margin = [c for c in judged if _margin(c) is not None]
-        gov = min(with_margin, key=lambda c: _margin(c)) if with_margin else None
-        if any(c.verdict == "exceeded" for c in judged):
-            verdict = "exceeded"
-        elif judged:
-            verdict = "covered"
-        elif all(c.verdict == "included" for c in checks):
-            verdict = "included"
-        else:
-            verdict = "not applicable"
-        n_exceeded = sum(c.verdict == "exceeded" for c in judged)
-        status = getattr(checks[0], "status", "") or (info.status if info else "")
-        reasons = sorted({c.reason for c in checks
-                          if c.verdict not in ("covered", "exceeded") and getattr(c, "reason", "")})
-        out.append({
-            "code": code,
-            "effect": effect,
-            "citation": checks[0].citation or (info.citation if info else code),
-            "edition": info.edition if info else "",
-            "status": status,
-            "status_note": _status_note(status),
-            "verdict": verdict,
-            "verdict_class": verdict.replace(" ", "-"),
-            "allowance": fixed(gov.allowance, 3) if gov else NA,
-            "daf": fixed(gov.daf, 3) if gov else NA,
-            "margin": fixed(_margin(gov), 3, sign=True) if gov else NA,
-            "governing_speed": general(gov.speed, 4) if gov else NA,
-            "governing_surface": gov.surface if gov else NA,
-            "governing": f"{general(gov.speed, 4)} m/s, {gov.surface}" if gov else NA,
-            "n_checks": len(checks),
-            "n_judged": len(judged),
-            "n_exceeded": n_exceeded,
-            "exceeded_text": f"{n_exceeded} of {len(judged)}" if judged else NA,
-            "reasons": reasons,
-        })
-    return out
-
 
 
 def figure_keys(result: Any, *, has_curves: bool) -> list[str]:
@@ -392,20 +280,9 @@ def _figures(result: Any, figures: Sequence[FigureInput]) -> list[dict[str, Any]
 
 
 def _audit(result: Any, provisions: Sequence[ProvisionInfo],
-           env: ReportEnvironment) -> dict[str, Any]:
+           env: ReportEnvironment, verdict: str) -> dict[str, Any]:
     c = result.case
     seed = getattr(result, "seed", None)
-    provision_rows = []
-    for pid in c.check.codes:
-        info = _provision_lookup(provisions).get(pid)
-        provision_rows.append({
-            "id": pid,
-            "code": info.code if info else "",
-            "edition": info.edition if info else "",
-            "clause": info.clause if info else "",
-            "status": info.status if info else "",
-            "source": info.source if info else "",
-        })
     versions = [{"name": k, "version": v} for k, v in env.versions.items()]
     return {
         "vbicheck_version": __version__,
@@ -413,10 +290,10 @@ def _audit(result: Any, provisions: Sequence[ProvisionInfo],
         "sha256": c.sha256,
         "seed": str(seed) if seed is not None else
         "none (the spectral method uses no random numbers)",
-        "provisions": provision_rows,
+        "provisions": provision_rows(c.check.codes, provisions),
         "versions": versions,
         "date": env.date,
-        "verdict": result.verdict,
+        "verdict": verdict,
     }
 
 
@@ -443,9 +320,9 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
     pv = properties.get("vehicle", {})
     loads = list(result.statics.axle_loads)
     n_axles = len(loads)
-    summaries = _code_summaries(result, provisions)
-    checks = _checks(result, provisions)
-    exceeded = [s for s in summaries if s["verdict"] == "exceeded"]
+    kmh = speeds_in_kmh(c)
+    verdict = verdict_context(result, provisions, kmh=kmh)
+    checks = check_rows(result, provisions, kmh=kmh)
     bridge_line = (f"simply supported, span {general(c.bridge.span, 4)} m, "
                    f"f1 = {fixed(result.bridge_frequencies[0], 2)} Hz, "
                    f"δst = {fixed(result.statics.deflection, 3, scale=1e3)} mm")
@@ -455,18 +332,19 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
         vehicle_line += ", modes " + ", ".join(fixed(f, 2) for f in pv["frequencies_hz"]) + " Hz"
     surfaces_line = ", ".join(f"{s.label} ({sci(s.coefficient, 2)} m³)" if s.coefficient else
                               s.label for s in c.surfaces)
-    if result.verdict == "pass":
-        verdict_line = "PASS: every code allowance checked covers the computed DAF"
-    else:
-        names = ", ".join(dict.fromkeys(s["code"] for s in exceeded)) or "a provision"
-        verdict_line = f"FAIL: the computed DAF exceeds the allowance of {names}"
+    results = _results(result, kmh=kmh)
     return {
         "title": title,
         "header_title": _short(title, 70),
         "date": environment.date,
         "vbicheck_version": __version__,
-        "verdict": result.verdict,
-        "verdict_line": verdict_line,
+        "verdict": verdict["verdict"],
+        "verdict_line": verdict["verdict_line"],
+        "governing": verdict["governing"],
+        "excluded": verdict["excluded"],
+        "verify": verdict["verify"],
+        "n_verify": verdict["n_verify"],
+        "control": document_control(c, report_date=environment.date),
         "summary": {
             "bridge": bridge_line,
             "vehicle": vehicle_line,
@@ -474,25 +352,18 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
             "speeds": ", ".join(speed_text(v) for v in c.speeds),
             "effect": EFFECT_TEXT.get(c.check.effect, c.check.effect),
             "peak_factor": general(c.settings.peak_factor, 3),
-            "codes": summaries,
-            "max_daf": _results(result)["max_daf"],
-            "max_daf_at": _results(result)["max_daf_at"],
+            "max_daf": results["max_daf"],
+            "max_daf_at": results["max_daf_at"],
             "n_warnings": len(result.warnings),
         },
         "inputs": _inputs(result, properties),
         "settings": _settings(result, properties),
         "derived": _derived(result, properties),
-        "results": _results(result),
+        "results": results,
         "figures": _figures(result, figures),
         "checks": checks,
-        "check_groups": _check_groups(checks),
-        "method": {
-            "peak_factor": general(c.settings.peak_factor, 3),
-            "band": f"{general(c.roughness.band[0], 4)}–{general(c.roughness.band[1], 4)}",
-            "waviness": general(c.roughness.waviness, 3),
-            "axle_roughness": c.settings.axle_roughness,
-            "start": c.settings.start,
-        },
-        "audit": _audit(result, provisions, environment),
+        "check_groups": check_groups(checks, provisions),
+        "method": method_context(result),
+        "audit": _audit(result, provisions, environment, verdict["verdict"]),
     }
 

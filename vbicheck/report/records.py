@@ -4,15 +4,27 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
+
+#: Statuses that mean the value was checked against the code text itself.
+CODE_TEXT_STATUSES = frozenset({"code text", "confirmed in the code text"})
 
 
 @dataclass(frozen=True)
 class ProvisionInfo:
     """What the report says about one provision (from :mod:`vbicheck.provisions`).
 
-    Attributes: id, code (name), edition, clause, status (how well the value is
-    confirmed), source (where it was transcribed from), citation (one line:
-    title, edition, clause, table).
+    Attributes
+    ----------
+    id, code (name), edition, clause, table: the citation, most specific last
+    status: how well the value is confirmed; source: where it was transcribed from
+    citation: one line (title, edition, clause, table)
+    effects: the load effects the provision covers ("moment", "shear", "deflection",
+        "reaction"); empty when the provision file does not say
+    scope: "global" | "local" | "" (not stated)
+    load_model: the load model the value is meant for; load_effect: the file's own words
+    superseded_by: the edition (or provision) that replaced this one, "" when current
+    checked_in_code_text: True only when the value was checked against the code text
     """
 
     id: str
@@ -22,6 +34,38 @@ class ProvisionInfo:
     status: str = ""
     source: str = ""
     citation: str = ""
+    table: str = ""
+    effects: tuple[str, ...] = ()
+    scope: str = ""
+    load_model: str = ""
+    load_effect: str = ""
+    superseded_by: str = ""
+    checked_in_code_text: bool = False
+
+    @property
+    def name(self) -> str:
+        """Code and edition as a reader names them: ``AASHTO LRFD 9th ed. (2020)``,
+        ``AS 5100.2 (2004)``; the id when the code is not known."""
+        if not self.code:
+            return self.id
+        if not self.edition:
+            return self.code
+        if self.edition.replace(" ", "").isdigit():
+            return f"{self.code} ({self.edition})"
+        return f"{self.code} {self.edition}"
+
+    @property
+    def code_citation(self) -> str:
+        """Code, edition, clause and table: ``AASHTO LRFD 9th ed. (2020), Art. 3.6.2.1,
+        Table 3.6.2.1-1`` (the citation a checker looks up)."""
+        parts = [p for p in (self.name if self.code else "", self.clause, self.table) if p]
+        return ", ".join(parts) if parts else (self.citation or self.id)
+
+    @property
+    def needs_verification(self) -> bool:
+        """True unless the value was checked against the code text itself."""
+        return not (self.checked_in_code_text
+                    or (self.status or "").strip().lower() in CODE_TEXT_STATUSES)
 
     @property
     def short_citation(self) -> str:
@@ -46,4 +90,13 @@ class ReportEnvironment:
     versions: Mapping[str, str] = field(default_factory=dict)
 
 
-__all__ = ["FigureInput", "ProvisionInfo", "ReportEnvironment"]
+def speeds_in_kmh(case: Any) -> bool:
+    """True when the case file gave its speeds in km/h (``analysis.speeds_kmh``): the report
+    then shows km/h beside m/s in its tables and figures."""
+    doc = getattr(case, "document", None)
+    analysis = doc.get("analysis") if isinstance(doc, Mapping) else None
+    return isinstance(analysis, Mapping) and analysis.get("speeds_kmh") is not None
+
+
+__all__ = ["CODE_TEXT_STATUSES", "FigureInput", "ProvisionInfo", "ReportEnvironment",
+           "speeds_in_kmh"]

@@ -1,0 +1,104 @@
+"""The method text that depends on what was run, generated from the result (pure).
+
+The report, the README and the JSON must never disagree about the numerics,
+so no sentence about them is written by hand: the modes, time step and
+frequency points are those of ``result.resolution``, and the companion run
+of the error estimate is described from ``result.coarse_resolution`` (its
+actual modes, step and points, and their ratios to the main run).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from .numbers import fixed, general
+
+
+def _given(doc: Mapping[str, Any], key: str) -> bool:
+    section = doc.get("analysis") if isinstance(doc, Mapping) else None
+    return isinstance(section, Mapping) and section.get(key) is not None
+
+
+def resolution_text(result: Any) -> dict[str, str]:
+    """Sentences on the main run's modes, step and frequency points, and where each came from.
+
+    Returns ``modes``, ``time_step``, ``frequency_points`` (value with unit) and
+    ``origin`` (one sentence).
+    """
+    res = result.resolution
+    c = result.case
+    doc = c.document if isinstance(c.document, Mapping) else {}
+    bridge_doc = doc.get("bridge") if isinstance(doc, Mapping) else None
+    modes_given = isinstance(bridge_doc, Mapping) and bridge_doc.get("modes") is not None
+    origin = []
+    for what, given in (("modes", modes_given), ("time step", _given(doc, "time_step")),
+                        ("frequency points", _given(doc, "frequency_points"))):
+        origin.append(f"{what} {'from the case file' if given else 'chosen from the physics'}")
+    return {
+        "modes": str(res.modes),
+        "time_step": f"{fixed(res.time_step, 2, scale=1e3)} ms",
+        "frequency_points": str(res.frequency_points),
+        "band": f"{general(res.band[0], 4)}–{general(res.band[1], 4)} rad/m",
+        "origin": "; ".join(origin),
+    }
+
+
+def error_estimate_text(result: Any) -> str:
+    """How the numerical-error estimate was obtained, from the companion run actually made.
+
+    ``"… repeated with 3 modes (2 fewer), a 5.94 ms step (1.19 times the 4.97 ms step) and
+    91 frequency points (0.50 times the 183) …"``, or the sentence that no estimate was made.
+    """
+    res = result.resolution
+    cr = getattr(result, "coarse_resolution", None)
+    if cr is None:
+        return ("No numerical-error estimate was made (analysis.error_estimate = false): "
+                "no companion run.")
+    parts = []
+    fewer = res.modes - cr.modes
+    parts.append(f"{cr.modes} mode{'s' if cr.modes != 1 else ''}"
+                 + (f" ({fewer} fewer)" if fewer > 0 else " (the same)" if fewer == 0 else
+                    f" ({-fewer} more)"))
+    if res.time_step > 0:
+        ratio = cr.time_step / res.time_step
+        parts.append(f"a {fixed(cr.time_step, 2, scale=1e3)} ms step ("
+                     + ("the same" if abs(ratio - 1) < 5e-3 else
+                        f"{fixed(ratio, 2)} times the {fixed(res.time_step, 2, scale=1e3)} ms "
+                        "step") + ")")
+    if res.frequency_points > 0:
+        ratio = cr.frequency_points / res.frequency_points
+        parts.append(f"{cr.frequency_points} frequency points ("
+                     + ("the same" if cr.frequency_points == res.frequency_points else
+                        f"{fixed(ratio, 2)} times the {res.frequency_points}") + ")")
+    listing = ", ".join(parts[:-1]) + " and " + parts[-1] if len(parts) > 1 else parts[0]
+    return (f"The analysis was repeated with {listing}; the difference of every DAF and DLC "
+            "from the main run is reported as its numerical-error estimate (absolute, in "
+            "units of the factor).")
+
+
+def method_context(result: Any) -> dict[str, Any]:
+    """The generated parts of the Method section."""
+    c = result.case
+    st = c.settings
+    spans = tuple(getattr(result, "spans", None) or ())
+    n_spans = len(spans) if spans else 1
+    res = resolution_text(result)
+    return {
+        "peak_factor": general(st.peak_factor, 3),
+        "band": f"{general(c.roughness.band[0], 4)}–{general(c.roughness.band[1], 4)}",
+        "waviness": general(c.roughness.waviness, 3),
+        "axle_roughness": st.axle_roughness,
+        "start": st.start,
+        "continuous": n_spans > 1,
+        "spans": ", ".join(general(s, 4) for s in spans) if spans else general(c.bridge.span, 4),
+        "n_spans": n_spans,
+        "resolution": res,
+        "accuracy": (f"The analysis used {res['modes']} bridge modes, a largest time step of "
+                     f"{res['time_step']} and {res['frequency_points']} spatial-frequency "
+                     f"points over {res['band']} ({res['origin']}; Section 2). "
+                     + error_estimate_text(result)),
+    }
+
+
+__all__ = ["error_estimate_text", "method_context", "resolution_text"]
