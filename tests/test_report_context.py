@@ -175,7 +175,7 @@ def test_governing_line_per_code_among_valid_rows_only(ctx, example2_result):
         gov = min(valid, key=lambda c: c.margin)
         assert (gov.speed, gov.surface) not in lifted
         assert s["margin"] == fixed(gov.margin, 3, sign=True)
-        assert s["governing"] == f"{gov.speed:g} m/s, {gov.surface}"
+        assert s["governing"] == f"{gov.speed:g}\u00a0m/s, {gov.surface}"  # no break in "m/s"
         assert s["verdict"] == ("exceeded" if any(c.verdict == "exceeded" for c in valid)
                                 else "covered")
         n_exc = sum(c.verdict == "exceeded" for c in valid)
@@ -190,7 +190,7 @@ def test_governing_line_per_code_among_valid_rows_only(ctx, example2_result):
     assert ctx["verdict_line"].startswith("FAIL")
     [excluded] = ctx["excluded"]
     assert excluded["n"] == 3 and excluded["reason"].startswith("lift-off")
-    assert excluded["rows"] == "15 m/s poor, 25 m/s poor, 35 m/s poor"
+    assert excluded["rows"].replace("\u00a0", " ") == "15 m/s poor, 25 m/s poor, 35 m/s poor"
 
 
 def test_figures_get_numbers_captions_and_safe_svg(ctx, example2_result):

@@ -17,7 +17,7 @@ import gc
 import platform
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -26,7 +26,7 @@ import numpy as np
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..results import CaseResult
-    from .context import ProvisionInfo
+    from .records import ProvisionCurve, ProvisionInfo
 
 __all__ = ["ReportFiles", "build_report_context", "library_versions", "write_report",
            "write_validation_report"]
@@ -63,8 +63,7 @@ def library_versions() -> dict[str, str]:
     return out
 
 
-def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo],
-                                             list[tuple[str, np.ndarray, np.ndarray]]]:
+def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo], list[ProvisionCurve]]:
     """Metadata and allowance curves of the case's provisions (from :mod:`vbicheck.provisions`).
 
     Provisions come from the shipped ``codes/`` and the result's ``--codes-dir``
@@ -72,7 +71,7 @@ def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo],
     without a curve.
     """
     from ..errors import VbiCheckError
-    from .context import ProvisionInfo
+    from .records import ProvisionCurve, ProvisionInfo
 
     ids = list(result.case.check.codes)
     try:
@@ -83,8 +82,7 @@ def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo],
     top = max(ALLOWANCE_MAX_HZ, float(np.ceil(1.25 * f1)))
     freqs = np.linspace(ALLOWANCE_MIN_HZ, top, ALLOWANCE_POINTS)
     infos: list[ProvisionInfo] = []
-    curves: list[tuple[str, np.ndarray, np.ndarray]] = []
-    curve_ids: list[str] = []
+    curves: list[ProvisionCurve] = []
     for pid in ids:
         try:
             prov = pv.get_provision(pid, result.codes_dirs)
@@ -99,18 +97,17 @@ def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo],
         except (VbiCheckError, ValueError, TypeError):
             continue
         if values.shape == freqs.shape and np.isfinite(values).any():
-            curves.append((infos[-1].name, freqs, values))
-            curve_ids.append(pid)
-    names = [c[0] for c in curves]  # a name used twice (two load models of one edition)
-    curves = [(f"{n} ({i})" if names.count(n) > 1 else n, f, a)  # gets its id
-              for (n, f, a), i in zip(curves, curve_ids, strict=True)]
+            curves.append(ProvisionCurve(pid, infos[-1].name, freqs, values))
+    names = [c.label for c in curves]  # a name used twice (two load models of one edition)
+    curves = [replace(c, label=f"{c.label} ({c.code})") if names.count(c.label) > 1 else c
+              for c in curves]
     return infos, curves
 
 
 def _provision_info(pid: str, prov: Any, codes_dirs: Sequence[Path] = ()) -> ProvisionInfo:
     """Audit-trail metadata of a :class:`vbicheck.provisions.Provision` (read with getattr:
     fields a provision file does not state are left empty)."""
-    from .context import ProvisionInfo
+    from .records import ProvisionInfo
 
     source = getattr(prov, "source", None)
     transcribed = getattr(source, "transcribed_from", "") if source is not None else ""

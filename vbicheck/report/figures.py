@@ -19,7 +19,6 @@ Two kinds of users:
 from __future__ import annotations
 
 import io
-import math
 import re
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
@@ -248,224 +247,23 @@ class RenderedFigure:
     svg: str
 
 
-def _sigma(variance_row: np.ndarray, coefficient: float) -> np.ndarray:
-    """Standard deviation from a variance per unit roughness coefficient."""
-    return np.sqrt(np.clip(variance_row, 0.0, None) * coefficient)
-
-
-def _thin(n: int, *series: np.ndarray) -> np.ndarray:
-    """Indices of at most about :data:`MAX_POINTS` samples out of ``n``, evenly spread, plus
-    the largest and smallest sample of each series, so that no plotted extreme is lost."""
-    if n <= MAX_POINTS:
-        return np.arange(n)
-    keep = [np.unique(np.linspace(0, n - 1, MAX_POINTS).round().astype(int))]
-    for y in series:
-        y = np.asarray(y, dtype=float)
-        if y.size == n and np.isfinite(y).any():
-            keep.append(np.array([np.nanargmax(y), np.nanargmin(y)]))
-    return np.unique(np.concatenate(keep))
-
-
-def _random_surfaces(result: CaseResult) -> list[tuple[int, str, float]]:
-    return [(k, s.label, s.coefficient) for k, s in enumerate(result.case.surfaces)
-            if s.coefficient > 0]
-
-
-def _governing_surface(result: CaseResult) -> tuple[str, float] | None:
-    """The roughest surface of the case (largest coefficient), or None if all are smooth."""
-    rough = _random_surfaces(result)
-    if not rough:
-        return None
-    _, label, sd = max(rough, key=lambda t: (t[2], -t[0]))
-    return label, sd
-
-
-def _speed_order(result: CaseResult) -> list[float]:
-    return sorted(result.crossings)
-
-
-def fig_deterministic_deflection(result: CaseResult) -> Figure:
-    """Deterministic mid-span deflection / delta_st against front-axle position / L, per speed."""
-    span = result.case.bridge.span
-    dst = result.statics.deflection
-    with _style():
-        fig = _new_figure()
-        ax = fig.add_subplot()
-        for k, v in enumerate(_speed_order(result)):
-            cr = result.crossings[v]
-            i = _thin(cr.time.size, cr.deflection)
-            ax.plot(cr.front[i] / span, cr.deflection[i] / dst, color=PALETTE[k % len(PALETTE)],
-                    linestyle=LINESTYLES[k % len(LINESTYLES)], label=f"{v:.4g} m/s")
-        ax.axhline(1.0, color="#777777", linewidth=0.7, linestyle=":")
-        ax.set_xlabel("front-axle position x / L [-]")
-        ax.set_ylabel("deflection / δst [-]")
-        handles, labels = ax.get_legend_handles_labels()
-        right = _frame(fig, legend=labels, legend_title="speed")
-        _side_legend(fig, handles, labels, right, "speed")
-    return fig
-
-
-def fig_rms_deflection(result: CaseResult) -> Figure | None:
-    """RMS mid-span deflection / delta_st along the crossing: one panel per speed, one line per
-    rough surface."""
-    rough = _random_surfaces(result)
-    if not rough:
-        return None
-    span = result.case.bridge.span
-    dst = result.statics.deflection
-    speeds = _speed_order(result)
-    with _style():
-        n = len(speeds)
-        cols = min(n, 3)
-        rows = math.ceil(n / cols)
-        fig = _new_figure((REPORT_SIZE[0], 2.0 * rows + 0.6))
-        axes = fig.subplots(rows, cols, squeeze=False, sharey=True, sharex=True)
-        for i, v in enumerate(speeds):
-            ax = axes[i // cols][i % cols]
-            cr = result.crossings[v]
-            idx = _thin(cr.time.size, cr.variance[0])
-            for k, label, sd in rough:
-                ax.plot(cr.front[idx] / span, _sigma(cr.variance[0][idx], sd) / dst,
-                        color=PALETTE[k % len(PALETTE)], label=label)
-            ax.set_title(f"{v:.4g} m/s")
-            if i + cols >= n:  # no panel below: label the axis
-                ax.set_xlabel("x / L [-]")
-                ax.xaxis.set_tick_params(labelbottom=True)
-            if i % cols == 0:
-                ax.set_ylabel("σ deflection / δst [-]")
-        for j in range(n, rows * cols):
-            axes[j // cols][j % cols].set_visible(False)
-        handles, labels = axes[0][0].get_legend_handles_labels()
-        right = _frame(fig, legend=labels, legend_title="surface", titles=True)
-        _side_legend(fig, handles, labels, right, "surface", center=True)
-    return fig
-
-
-def fig_axle_forces(result: CaseResult) -> Figure:
-    """Axle forces / static load along the crossing at the highest speed: the deterministic
-    force and the bounds deterministic ± peak_factor·σ for every rough surface; one panel
-    per axle."""
-    span = result.case.bridge.span
-    v = _speed_order(result)[-1]
-    cr = result.crossings[v]
-    kappa = result.case.settings.peak_factor
-    rough = _random_surfaces(result)
-    offsets = result.case.vehicle.axle_offsets
-    with _style():
-        na = cr.n_axles
-        cols = min(na, 2)
-        rows = math.ceil(na / cols)
-        fig = _new_figure((REPORT_SIZE[0], 2.4 * rows + 0.3))
-        axes = fig.subplots(rows, cols, squeeze=False, sharey=True)
-        for j in range(na):
-            ax = axes[j // cols][j % cols]
-            p0 = result.statics.axle_loads[j]
-            on = cr.on_span[j]
-            det_full = np.where(on, cr.axle_forces[j], np.nan)
-            sig_max = (_sigma(cr.variance[2 + j], max(sd for _, _, sd in rough))
-                       if rough else np.zeros_like(det_full))
-            idx = _thin(cr.time.size, det_full + kappa * sig_max, det_full - kappa * sig_max,
-                        det_full)
-            xa = (cr.front[idx] - offsets[j]) / span
-            det = det_full[idx] / p0
-            for k, label, sd in rough:
-                sig = _sigma(cr.variance[2 + j][idx], sd) / p0
-                color = PALETTE[k % len(PALETTE)]
-                ax.plot(xa, det + kappa * sig, color=color, linewidth=1.0,
-                        label=f"± {kappa:g}σ, {label}")
-                ax.plot(xa, det - kappa * sig, color=color, linewidth=0.8, linestyle="--")
-            ax.plot(xa, det, color="#000000", linewidth=1.5, label="deterministic")
-            ax.axhline(1.0, color="#777777", linewidth=0.7, linestyle=":")
-            ax.set_title(f"axle {j + 1}" + (" (front)" if j == 0 and na > 1 else ""))
-            ax.set_xlabel("axle position on the span / L [-]")
-            ax.set_xlim(0.0, 1.0)
-            if j % cols == 0:
-                ax.set_ylabel("axle force / static [-]")
-        for j in range(na, rows * cols):
-            axes[j // cols][j % cols].set_visible(False)
-        handles, labels = axes[0][0].get_legend_handles_labels()
-        order = [labels.index("deterministic")] + [i for i, lab in enumerate(labels)
-                                                   if lab != "deterministic"]
-        labels = [labels[i] for i in order]
-        right = _frame(fig, legend=labels, titles=True)
-        _side_legend(fig, [handles[i] for i in order], labels, right, center=True)
-    return fig
-
-
-def fig_daf_speed(result: CaseResult) -> Figure:
-    """DAF (deflection) against speed, one line per surface class, via :func:`sweep_figure`."""
-    import pandas as pd
-
-    frame = pd.DataFrame({"speed": [r.speed for r in result.rows],
-                          "surface": [r.surface for r in result.rows],
-                          "daf": [r.daf for r in result.rows]})
-    return sweep_figure(frame, "speed", "daf", "surface", xlabel="speed [m/s]",
-                        ylabel="DAF, mid-span deflection [-]")
-
-
-AllowanceCurve = Callable[[Any, np.ndarray], np.ndarray]
-
-
-def fig_code_allowances(result: CaseResult, curves: Sequence[tuple[str, np.ndarray, np.ndarray]],
-                        ) -> Figure:
-    """Code allowances against bridge fundamental frequency with this bridge's DAFs (Fig. 17).
-
-    ``curves``: (label, frequencies [Hz], allowance [-]) per provision; NaN
-    outside a provision's valid range leaves a gap. This bridge's largest DAF
-    per surface class (over the speeds) is placed at its fundamental frequency.
-    """
-    f1 = result.bridge_frequencies[0]
-    with _style():
-        fig = _new_figure((REPORT_SIZE[0], 3.3))
-        ax = fig.add_subplot()
-        for k, (label, f, a) in enumerate(curves):
-            ax.plot(f, a, color=PALETTE[k % len(PALETTE)],
-                    linestyle=LINESTYLES[k % len(LINESTYLES)], linewidth=1.6, label=label)
-        surfaces = list(dict.fromkeys(r.surface for r in result.rows))
-        points = [(max(r.daf for r in result.rows if r.surface == name), name)
-                  for name in surfaces]
-        for k, (daf, _name) in enumerate(points):
-            ax.plot([f1], [daf], linestyle="none", marker=MARKERS[k % len(MARKERS)],
-                    color="#222222", markerfacecolor="white" if k % 2 else "#222222",
-                    markersize=5.0, label="this bridge" if k == 0 else None, zorder=5)
-        ax.axvline(f1, color="#999999", linewidth=0.7, linestyle=":")
-        ax.set_xlabel("bridge fundamental frequency f1 [Hz]")
-        ax.set_ylabel("DAF [-]")
-        # class names beside the markers, nudged apart so that close DAFs stay legible
-        lo, hi = ax.get_ylim()
-        gap = 0.055 * (hi - lo)
-        placed: list[float] = []
-        for daf, name in sorted(points):
-            y = max([daf] + [p + gap for p in placed[-1:]])
-            placed.append(y)
-            ax.annotate(f"{name} {daf:.2f}", xy=(f1, y), xytext=(6, 0),
-                        textcoords="offset points", fontsize=6.8, color="#222222",
-                        ha="left", va="center", annotation_clip=False)
-        top = max(placed[-1] + gap, hi) if placed else hi
-        ax.set_ylim(lo, top)
-        handles, labels = ax.get_legend_handles_labels()
-        ncols = min(len(labels), 4)
-        legend_rows = math.ceil(len(labels) / ncols) if labels else 0
-        _frame(fig, xlabel_rows=1 + legend_rows)
-        if labels:
-            fig.legend(handles, labels, loc="lower center", ncols=ncols,
-                       bbox_to_anchor=(0.5, 0.01), bbox_transform=fig.transFigure,
-                       borderaxespad=0.0)
-    return fig
-
-
-def report_figures(result: CaseResult, curves: Sequence[tuple[str, np.ndarray, np.ndarray]] = (),
-                   ) -> list[RenderedFigure]:
+def report_figures(result: CaseResult, curves: Sequence[Any] = ()) -> list[RenderedFigure]:
     """The report's figures as inline SVG, in report order, each with its caption key
-    (the keys and their order are :func:`vbicheck.report.context.figure_keys`)."""
+    (the keys and their order are :func:`vbicheck.report.context.figure_keys`).
+
+    ``curves``: :class:`~.records.ProvisionCurve` of the checked provisions.
+    """
+    from . import figures_checks as fc
+    from . import figures_crossing as fx
     from .context import FIGURE_KEYS, figure_keys
 
+    names = {c.code: c.label for c in curves}
     builders: dict[str, Callable[[], Figure | None]] = {
-        "deterministic_deflection": lambda: fig_deterministic_deflection(result),
-        "rms_deflection": lambda: fig_rms_deflection(result),
-        "axle_forces": lambda: fig_axle_forces(result),
-        "daf_speed": lambda: fig_daf_speed(result),
-        "code_allowances": lambda: fig_code_allowances(result, curves),
+        "deterministic_deflection": lambda: fx.fig_deterministic_deflection(result),
+        "rms_deflection": lambda: fx.fig_rms_deflection(result),
+        "axle_forces": lambda: fx.fig_axle_forces(result),
+        "daf_speed": lambda: fc.fig_daf_speed(result, names),
+        "code_allowances": lambda: fc.fig_code_allowances(result, curves),
     }
     out: list[RenderedFigure] = []
     for key in figure_keys(result, has_curves=bool(curves)):

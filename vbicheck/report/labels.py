@@ -92,19 +92,25 @@ FIGURE_TEXT: dict[str, tuple[str, str]] = {
         "Contact force of each axle divided by its static load, at the highest speed "
         "({speed} m/s), against the axle's own position on the span / L: the deterministic "
         "force (black) and, for every rough surface class, deterministic + {kappa}·σ (solid) "
-        "and − {kappa}·σ (dashed). The DLC is the maximum of the upper curve; a lower curve "
-        "below zero means lift-off."),
+        "and − {kappa}·σ (dashed); one panel per axle, titled with its static load. The DLC "
+        "is the maximum of the upper curve; a lower curve below the red zero line means "
+        "lift-off."),
     "daf_speed": (
         "DAF against speed per surface class",
         "Mid-span deflection DAF = max(|deterministic| + {kappa}·σ) / δst against vehicle speed, "
-        "one line per surface class (compare the paper's Fig. 11)."),
+        "one line per surface class (compare the paper's Fig. 11), with the allowance of every "
+        "checked provision at this bridge (grey and black lines, named at the right). Hollow "
+        "markers are results with lift-off, outside the model's validity: shown, never "
+        "governing."),
     "code_allowances": (
         "Code allowances against bridge fundamental frequency",
         "Dynamic allowance of each checked provision (as an amplification factor, 1 + "
         "increment) against the bridge fundamental frequency, drawn only over each provision's "
-        "valid range; the markers (“this bridge”) are this bridge's largest computed deflection "
-        "DAF per surface class (over the speeds), labelled with the class and placed at its "
-        "fundamental frequency f1 = {f1} Hz (compare the paper's Fig. 17)."),
+        "valid range and named at its right end; where two allowances coincide they are drawn "
+        "with alternating dashes of both colours. The markers at this bridge's fundamental "
+        "frequency f1 = {f1} Hz are its largest computed deflection DAF per surface class "
+        "(over the speeds), named with the class in the legend; a hollow grey marker comes "
+        "from a result with lift-off (compare the paper's Fig. 17)."),
 }
 
 

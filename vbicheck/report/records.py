@@ -90,6 +90,20 @@ class ReportEnvironment:
     versions: Mapping[str, str] = field(default_factory=dict)
 
 
+@dataclass(frozen=True)
+class ProvisionCurve:
+    """A provision's allowance against the bridge fundamental frequency, for the figures.
+
+    Attributes: code (provision id); label (its name, :attr:`ProvisionInfo.name`);
+    frequencies [Hz]; values: the allowance [-], NaN outside the valid range.
+    """
+
+    code: str
+    label: str
+    frequencies: Any
+    values: Any
+
+
 def speeds_in_kmh(case: Any) -> bool:
     """True when the case file gave its speeds in km/h (``analysis.speeds_kmh``): the report
     then shows km/h beside m/s in its tables and figures."""
@@ -98,5 +112,6 @@ def speeds_in_kmh(case: Any) -> bool:
     return isinstance(analysis, Mapping) and analysis.get("speeds_kmh") is not None
 
 
-__all__ = ["CODE_TEXT_STATUSES", "FigureInput", "ProvisionInfo", "ReportEnvironment",
+__all__ = ["CODE_TEXT_STATUSES", "FigureInput", "ProvisionCurve", "ProvisionInfo",
+           "ReportEnvironment",
            "speeds_in_kmh"]

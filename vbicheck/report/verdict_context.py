@@ -16,7 +16,7 @@ from typing import Any
 
 from ..verdicts import CheckVerdict, Verdict
 from .governing import Governing, governing_checks, invalid_rows, overall_verdict, row_key
-from .numbers import NA, fixed, general, is_finite
+from .numbers import NA, fixed, general, is_finite, speed_label
 from .records import ProvisionInfo
 
 #: Flag beside every value not checked against the code text.
@@ -124,10 +124,6 @@ def _margin(check: Any) -> float | None:
     return float(m) if is_finite(m) else None
 
 
-def _speed(v: float, kmh: bool) -> str:
-    return f"{general(v, 4)} m/s ({fixed(v * 3.6, 0)} km/h)" if kmh else f"{general(v, 4)} m/s"
-
-
 def _governing_line(g: Governing, info: ProvisionInfo | None, kmh: bool) -> dict[str, Any]:
     gov = g.check
     checks = g.checks
@@ -151,7 +147,7 @@ def _governing_line(g: Governing, info: ProvisionInfo | None, kmh: bool) -> dict
         "allowance": fixed(gov.allowance, 3) if gov else NA,
         "daf": fixed(gov.daf, 3) if gov else NA,
         "margin": fixed(_margin(gov), 3, sign=True) if gov else NA,
-        "governing": f"{_speed(gov.speed, kmh)}, {gov.surface}" if gov else NA,
+        "governing": f"{speed_label(gov.speed, kmh)}, {gov.surface}" if gov else NA,
         "basis": getattr(gov or checks[0], "basis", "") or "",
         "exceeded_text": f"{g.n_exceeded} of {len(judged)}" if judged else NA,
         "n_excluded": len(g.excluded),
@@ -169,7 +165,7 @@ def _excluded_rows(governing: Sequence[Governing], kmh: bool) -> list[dict[str, 
             by_reason.setdefault(e.reason, {})[(float(e.check.speed), str(e.check.surface))] = None
     out = []
     for reason, keys in by_reason.items():
-        rows = [f"{_speed(v, kmh)} {surface}" for v, surface in keys]
+        rows = [f"{speed_label(v, kmh)} {surface}" for v, surface in keys]
         out.append({"reason": reason, "rows": ", ".join(rows), "n": len(rows)})
     return out
 
