@@ -184,8 +184,8 @@ def test_governing_line_per_code_among_valid_rows_only(ctx, example2_result):
         assert s["effect"] == "mid-span deflection"
     # no value of Example 2's provisions was checked in the code text: each is flagged
     for s in lines.values():
-        assert any(n["kind"] == "verify" and "verify against the code text before signing"
-                   in n["text"] for n in s["notes"])
+        assert s["verify"] and s["verify_reason"].endswith(
+            "verify against the code text before signing")
     assert ctx["verdict"] == example2_result.verdict == "fail"
     assert ctx["verdict_line"].startswith("FAIL")
     [excluded] = ctx["excluded"]

@@ -18,7 +18,7 @@ from vbicheck.report.governing import (
     overall_verdict,
     row_key,
 )
-from vbicheck.report.verdict_context import effect_label, provision_notes
+from vbicheck.report.verdict_context import effect_label, provision_notes, verify_reason
 
 ENV = ReportEnvironment(date="2024-05-31", versions={"python": "3.11.0"})
 
@@ -106,15 +106,16 @@ def test_notes_for_uncovered_effect_local_scope_and_superseded_edition():
                         effects=("moment", "shear"), scope="global", superseded_by="SIA 261")
     notes = provision_notes(sia, ["deflection"])
     kinds = [n["kind"] for n in notes]
-    assert kinds == ["note", "warning", "verify"]
+    assert kinds == ["note", "warning"]
     assert "SIA 160 (1989) covers bending moment, shear (global effects), not the mid-span " \
            "deflection" in notes[0]["text"]
     assert "superseded by SIA 261" in notes[1]["text"]
-    assert notes[2]["text"].endswith("verify against the code text before signing")
-    assert provision_notes(sia, ["moment"])[0]["kind"] == "warning"  # covered: no note
+    assert verify_reason(sia).endswith("verify against the code text before signing")
+    assert [n["kind"] for n in provision_notes(sia, ["moment"])] == ["warning"]  # covered
     local = ProvisionInfo(id="as5100.2", code="AS 5100.2", edition="2004", scope="local",
                           effects=("moment",), load_model="W80 wheel, A160 axle",
                           status="code text")
+    assert verify_reason(local) == ""  # checked in the code text: no flag
     [warning] = provision_notes(local, ["moment"])
     assert warning["kind"] == "warning" and "local effects (W80 wheel, A160 axle)" in \
         warning["text"] and "global effect" in warning["text"]

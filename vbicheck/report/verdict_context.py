@@ -111,12 +111,16 @@ def provision_notes(info: ProvisionInfo | None, effects: Sequence[str],
     for text in dict.fromkeys(n for n in check_notes if n):
         if not any(text in o["text"] for o in out):
             out.append({"kind": "note", "text": text})
-    if info is None:
-        out.append({"kind": "verify", "text": f"provenance of the value unknown: {VERIFY}"})
-    elif info.needs_verification:
-        out.append({"kind": "verify", "text": f"value {info.status or 'of unknown status'}, "
-                                              f"not checked in the code text: {VERIFY}"})
     return out
+
+
+def verify_reason(info: ProvisionInfo | None) -> str:
+    """Why a provision's value must be verified before signing; "" when it need not be."""
+    if info is None:
+        return f"provenance of the value unknown: {VERIFY}"
+    if info.needs_verification:
+        return f"value {info.status or 'of unknown status'}, not checked in the code text: {VERIFY}"
+    return ""
 
 
 def _margin(check: Any) -> float | None:
@@ -154,6 +158,8 @@ def _governing_line(g: Governing, info: ProvisionInfo | None, kmh: bool) -> dict
         "reasons": reasons,
         "notes": notes,
         "status": (getattr(gov or checks[0], "status", "") or (info.status if info else "")),
+        "verify": bool(verify_reason(info)),
+        "verify_reason": verify_reason(info),
     }
 
 
@@ -207,7 +213,7 @@ def verdict_context(result: Any, provisions: Sequence[ProvisionInfo], *,
         "governing": lines,
         "excluded": excluded,
         "verify": VERIFY,
-        "n_verify": sum(any(n["kind"] == "verify" for n in ln["notes"]) for ln in lines),
+        "n_verify": sum(ln["verify"] for ln in lines),
     }
 
 
@@ -299,4 +305,4 @@ def provision_rows(codes: Sequence[str], provisions: Sequence[ProvisionInfo]
 
 
 __all__ = ["VERIFY", "check_groups", "check_rows", "covers", "covers_text", "effect_kind",
-           "effect_label", "provision_notes", "provision_rows", "verdict_context"]
+           "effect_label", "provision_notes", "provision_rows", "verdict_context", "verify_reason"]
