@@ -151,28 +151,36 @@ def test_sections_in_order(dom):
                                                                 "7"]
 
 
-def test_every_check_row_has_value_daf_verdict_and_citation(dom, example2_result):
-    rows = list(dom.iter("tr", "check-row"))
-    assert len(rows) == len(example2_result.checks)
-    for row, ch in zip(rows, example2_result.checks, strict=True):
-        cells = {c: next(row.iter("td", c), None) for c in ("allowance", "daf", "citation",
-                                                             "verdict-cell")}
-        assert all(cell is not None for cell in cells.values()), row.attrs
-        assert cells["allowance"].text() == f"{ch.allowance:.3f}"
-        assert cells["daf"].text() == f"{ch.daf:.3f}"
+def test_every_check_has_its_cell_with_margin_verdict_and_cited_allowance(dom, example2_result):
+    cells = list(dom.iter("td", "check-cell"))
+    assert len(cells) == len(example2_result.checks)
+    by_row = {}
+    for row in dom.iter("tr", "matrix-row"):
+        tds = list(row.iter("td"))
+        key = (float(tds[0].text()), tds[1].text().split()[0])
+        by_row[key] = (row, tds)
+    assert len(by_row) == len(example2_result.rows)
+    heads = {th.attrs["data-code"]: th.text() for th in dom.iter("th", "k-code")}
+    for ch in example2_result.checks:
+        row, tds = by_row[(ch.speed, ch.surface)]
+        assert tds[3].text() == f"{ch.daf:.3f}"  # the DAF compared
+        cell = next(c for c in row.iter("td", "check-cell") if c.attrs["data-code"] == ch.code)
+        assert cell.attrs["data-allowance"] == f"{ch.allowance:.3f}"
+        assert cell.text() == f"{ch.margin:+.3f} {ch.verdict}"
+        assert f"allowance {ch.allowance:.3f}" in heads[ch.code]
         lifted = example2_result.row(ch.speed, ch.surface).lift_off
-        assert cells["verdict-cell"].text() == ch.verdict + (" excluded: lift-off" if lifted
-                                                             else "")
         assert ("excluded" in row.attrs["class"].split()) is lifted
-        assert cells["citation"].text()
-        assert row.attrs["data-code"] == ch.code
-    # code, edition, clause and table head each provision's table, the full title and the
-    # provenance follow in their own table
-    captions = [h.text() for h in dom.iter("h3", "check-head")]
-    assert captions[0].startswith("AASHTO LRFD 9th ed. (2020), Art. 3.6.2.1, Table 3.6.2.1-1")
-    titles = [t.text() for t in dom.iter("td", "citation")]
+    # code, edition, clause and table head each provision's entry; the full title and the
+    # provenance follow in their own column
+    entries = {tr.attrs["data-code"]: tr for tr in dom.iter("tr", "check-head")}
+    assert list(entries) == list(example2_result.case.check.codes)
+    first = next(entries["aashto-lrfd"].iter("span", "code-cite")).text()
+    assert first == "AASHTO LRFD 9th ed. (2020), Art. 3.6.2.1, Table 3.6.2.1-1"
+    titles = [t.text() for t in dom.iter("span", "citation")]
     for ch in example2_result.checks:
         assert ch.citation in titles
+    for tr in entries.values():
+        assert "verify against the code text before signing" in next(tr.iter("td", "src")).text()
 
 
 def test_every_figure_has_a_caption_and_inline_svg(dom):

@@ -186,8 +186,8 @@ def test_excluded_rows_are_listed_with_their_reason(example2_result, props):
     text = item.text().replace(" :", ":")
     assert text.startswith("15 m/s poor, 25 m/s poor, 35 m/s poor: lift-off")
     excluded = list(dom.iter("tr", "excluded"))
-    n_lifted = sum(r.lift_off for r in example2_result.rows)
-    assert len(excluded) == n_lifted * len(example2_result.case.check.codes)
+    assert len(excluded) == sum(r.lift_off for r in example2_result.rows)
+    assert all("excluded: lift-off" in tr.text() for tr in excluded)
 
 
 def _with_project(result, **fields):

@@ -36,7 +36,13 @@ from .method import error_estimate_text, method_context
 from .numbers import NA, error_text, fixed, general, sci, speed_text
 from .project import document_control
 from .records import FigureInput, ProvisionInfo, ReportEnvironment, speeds_in_kmh
-from .verdict_context import check_groups, check_rows, provision_rows, verdict_context
+from .verdict_context import (
+    check_groups,
+    check_matrix,
+    check_rows,
+    provision_rows,
+    verdict_context,
+)
 
 
 def _doc_get(doc: Mapping[str, Any], dotted: str) -> Any:
@@ -121,7 +127,7 @@ def _inputs(result: Any, props: Mapping[str, Any]) -> list[dict[str, Any]]:
         _input_row(doc, "analysis.error_estimate", st.error_estimate),
     ]
     analysis_rows[5]["value"] = general(res.time_step, 4)
-    check_rows = [
+    check_inputs = [
         _input_row(doc, "check.codes", list(c.check.codes)),
         _input_row(doc, "check.effect", c.check.effect),
     ]
@@ -130,7 +136,7 @@ def _inputs(result: Any, props: Mapping[str, Any]) -> list[dict[str, Any]]:
         {"title": "Vehicle", "rows": vehicle_rows},
         {"title": "Surface", "rows": surface_rows},
         {"title": "Analysis", "rows": analysis_rows},
-        {"title": "Check", "rows": check_rows},
+        {"title": "Check", "rows": check_inputs},
     ]
 
 
@@ -363,6 +369,7 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
         "figures": _figures(result, figures),
         "checks": checks,
         "check_groups": check_groups(checks, provisions),
+        "check_matrix": check_matrix(checks),
         "method": method_context(result),
         "audit": _audit(result, provisions, environment, verdict["verdict"]),
     }

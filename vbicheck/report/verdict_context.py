@@ -262,8 +262,9 @@ def check_rows(result: Any, provisions: Sequence[ProvisionInfo], *,
 
 def check_groups(checks: Sequence[Mapping[str, Any]],
                  provisions: Sequence[ProvisionInfo]) -> list[dict[str, Any]]:
-    """The checks table split by provision: a heading per provision (citation first, then
-    provenance), then its rows."""
+    """One entry per provision for the checks section: citation first (code, edition, clause,
+    table), then the title, the provenance apart, the verify flag, the allowance and the
+    reasons of checks without one."""
     lookup = {p.id: p for p in provisions}
     groups: dict[str, dict[str, Any]] = {}
     for c in checks:
@@ -272,14 +273,35 @@ def check_groups(checks: Sequence[Mapping[str, Any]],
             info = lookup.get(c["code"])
             g = groups[c["code"]] = {
                 "code": c["code"], "citation": c["citation"],
+                "name": info.name if info else c["code"],
                 "code_citation": info.code_citation if info else c["citation"],
                 "status": c["status"], "source": info.source if info else "",
-                "verify": bool(info is None or info.needs_verification),
-                "basis": c["basis"], "allowance": c["allowance"], "reasons": [], "rows": []}
+                "verify": bool(verify_reason(info)),
+                "basis": c["basis"], "allowances": [], "reasons": [], "rows": []}
         g["rows"].append(c)
+        if c["allowance"] != NA and c["allowance"] not in g["allowances"]:
+            g["allowances"].append(c["allowance"])
         if c["reason"] and c["reason"] not in g["reasons"] and not c["excluded"]:
             g["reasons"].append(c["reason"])
+    for g in groups.values():
+        g["allowance"] = " / ".join(g["allowances"]) if g["allowances"] else NA
     return list(groups.values())
+
+
+def check_matrix(checks: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The checks as one table: a row per result row and effect (speed, surface, effect, DAF)
+    and a cell per provision (margin and verdict), in the order of the checks."""
+    rows: dict[tuple[str, str, str], dict[str, Any]] = {}
+    for c in checks:
+        key = (c["speed"], c["surface"], c["effect"])
+        row = rows.get(key)
+        if row is None:
+            row = rows[key] = {"speed": c["speed"], "speed_kmh": c["speed_kmh"],
+                               "surface": c["surface"], "effect": c["effect"], "daf": c["daf"],
+                               "excluded": False, "cells": []}
+        row["excluded"] = row["excluded"] or c["excluded"]
+        row["cells"].append(c)
+    return list(rows.values())
 
 
 def provision_rows(codes: Sequence[str], provisions: Sequence[ProvisionInfo]
@@ -304,5 +326,6 @@ def provision_rows(codes: Sequence[str], provisions: Sequence[ProvisionInfo]
     return rows
 
 
-__all__ = ["VERIFY", "check_groups", "check_rows", "covers", "covers_text", "effect_kind",
-           "effect_label", "provision_notes", "provision_rows", "verdict_context", "verify_reason"]
+__all__ = ["VERIFY", "check_groups", "check_matrix", "check_rows", "covers", "covers_text",
+           "effect_kind", "effect_label", "provision_notes", "provision_rows", "verdict_context",
+           "verify_reason"]
