@@ -284,3 +284,23 @@ def test_write_report_restores_the_garbage_collector(example2_result, tmp_path):
     finally:
         gc.enable()
     assert (tmp_path / "a.html").read_bytes() == (tmp_path / "b.html").read_bytes()
+
+
+def test_report_svg_keeps_every_drawn_element_when_groups_are_flattened():
+    import re
+
+    import pandas as pd
+
+    from vbicheck.report.figures import _flatten_groups
+
+    frame = pd.DataFrame({"x": [1.0, 2.0, 3.0], "y": [1.0, 1.2, 1.1], "g": ["a", "a", "a"]})
+    fig = sweep_figure(frame, "x", "y", "g", xlabel="x [m]", ylabel="y [-]")
+    full = figure_svg(fig, inline=False)
+    flat = figure_svg(fig, inline=True)
+    for tag in ("path", "text", "use", "clipPath"):
+        assert len(re.findall(rf"<{tag}\b", flat)) == len(re.findall(rf"<{tag}\b", full)), tag
+    assert len(re.findall(r"<g\b", flat)) < len(re.findall(r"<g\b", full)) / 3
+    assert flat.count("<g") == flat.count("</g>")
+    # a group with a transform or clip path stays, with its closing tag
+    text = '<g id="a"><g transform="x"><g><path/></g></g></g>'
+    assert _flatten_groups(text) == '<g transform="x"><path/></g>'

@@ -208,13 +208,37 @@ def save_figure(fig: Figure, path: str | Path) -> Path:
 _XML_PROLOGUE = re.compile(r"^\s*<\?xml[^>]*\?>\s*(<!DOCTYPE[^>]*>\s*)?", re.S)
 _METADATA = re.compile(r"\s*<metadata>.*?</metadata>", re.S)
 _ID = re.compile(r'\bid="([^"]+)"')
+_GROUP = re.compile(r'<g(\s+id="[^"]*")?\s*>|<g\b[^>]*>|</g>')
+
+
+def _flatten_groups(text: str) -> str:
+    """Drop the ``<g>`` wrappers that carry nothing but an id (matplotlib writes one per
+    artist): the same drawing with a third of the elements, which a PDF renderer walks
+    several times faster. Groups with a transform, clip path or style stay."""
+    out = []
+    stack: list[bool] = []  # per open group: was it dropped
+    pos = 0
+    for m in _GROUP.finditer(text):
+        token = m.group(0)
+        if token == "</g>":
+            dropped = stack.pop() if stack else False
+        else:
+            dropped = m.group(0).startswith("<g") and (token == "<g>" or m.group(1) is not None)
+            stack.append(dropped)
+        out.append(text[pos:m.start()])
+        if not dropped:
+            out.append(token)
+        pos = m.end()
+    out.append(text[pos:])
+    return "".join(out)
 
 
 def figure_svg(fig: Figure, *, inline: bool = True, prefix: str = "") -> str:
     """The figure as SVG text, byte-reproducible.
 
     With ``inline`` the XML prologue and DOCTYPE are dropped so that the text
-    can be placed in an HTML document; ``prefix`` is put in front of every
+    can be placed in an HTML document and the id-only groups are flattened
+    (:func:`_flatten_groups`); ``prefix`` is put in front of every
     element id (and every reference to it) so that several figures in one
     document never share an id.
     """
@@ -225,6 +249,7 @@ def figure_svg(fig: Figure, *, inline: bool = True, prefix: str = "") -> str:
     if inline:
         text = _XML_PROLOGUE.sub("", text, count=1)
         text = _METADATA.sub("", text, count=1)
+        text = _flatten_groups(text)
     if prefix:
         ids = sorted(set(_ID.findall(text)), key=len, reverse=True)
         if ids:
