@@ -7,29 +7,56 @@ import numpy as np
 from .case import Case
 from .core import bridge as bm
 from .core import vehicle as vm
-from .core.amplification import statics
-from .core.settings import resolve
 
 TWO_PI = 2.0 * np.pi
 
 
+def bounce_frequency_hz(vehicle: vm.Vehicle) -> float:
+    """The vehicle's body-bounce frequency on a rigid road (see
+    :func:`vbicheck.core.vehicle.bounce_frequency`). [Hz]"""
+    return vm.bounce_frequency(vehicle) / TWO_PI
+
+
+def frequency_ratio(bridge: bm.Bridge, vehicle: vm.Vehicle) -> float:
+    """Vehicle-to-bridge frequency ratio: body-bounce frequency over the bridge's
+    fundamental frequency (the paper's Section 5.2 parameter). [-]
+
+    Parameters
+    ----------
+    bridge : Bridge
+        The bridge; its first bending frequency is the denominator.
+    vehicle : Vehicle
+        The vehicle; its body-bounce frequency is the numerator.
+    """
+    return bounce_frequency_hz(vehicle) / (float(bm.natural_frequencies(bridge, 1)[0]) / TWO_PI)
+
+
 def case_properties(case: Case) -> dict:
-    """Bridge frequencies [Hz], damping, static deflection [m] and moment [N m], vehicle
+    """Bridge frequencies [Hz], damping, spans and supports [m], the static value of every
+    load effect (m, N m or N; mid-span of span 1 as ``static_midspan_*``), vehicle
     frequencies [Hz] and mode shapes, static axle loads [N], frequency ratio [-]."""
-    res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings)
-    ref = statics(case.bridge, case.vehicle)
+    from .workflow import case_model
+
+    model = case_model(case)
+    res = model.resolve(case.speeds)
+    ref = model.statics()
     fb = bm.natural_frequencies(case.bridge, res.modes) / TWO_PI
     wv, shapes = vm.mode_shapes(case.vehicle)
     fv = wv / TWO_PI
-    bounce = vm.bounce_frequency(case.vehicle) / TWO_PI
+    bounce = bounce_frequency_hz(case.vehicle)
     return {
         "bridge": {
             "span": case.bridge.span,
+            "spans": list(case.bridge.spans),
+            "supports": [float(x) for x in case.bridge.supports],
+            "description": case.bridge.describe(),
             "modes": res.modes,
             "frequencies_hz": fb.tolist(),
             "damping_ratios": bm.damping_ratios(case.bridge, res.modes).tolist(),
             "static_midspan_deflection": ref.deflection,
             "static_midspan_moment": ref.moment,
+            "effects": dict(ref.effects),
+            "effect_units": dict(ref.units),
         },
         "vehicle": {
             "model": case.vehicle.model,
@@ -41,6 +68,6 @@ def case_properties(case: Case) -> dict:
             "total_weight": float(sum(ref.axle_loads)),
         },
         "bounce_frequency_hz": bounce,
-        "frequency_ratio": bounce / float(fb[0]),
+        "frequency_ratio": frequency_ratio(case.bridge, case.vehicle),
         "resolution": res.to_dict(),
     }
