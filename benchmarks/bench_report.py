@@ -4,10 +4,13 @@
 
 The analysis runs once first and is not part of the timing. The first report
 is timed "cold" (it includes loading matplotlib, WeasyPrint and the fonts, as
-``vbicheck run --report`` pays once per process); the next ones "warm". Then
-the steps of one warm report: figures (matplotlib), context and HTML (Jinja),
-PDF layout and PDF writing (WeasyPrint). Budget: 3 s for the cold report on
-the project's 2-core machine; ``--check`` exits 1 when it is exceeded.
+``vbicheck run --report`` pays once per process); the next ones "warm". Each
+is given as wall-clock time and as CPU time of this process and of the child
+that draws the figures meanwhile (on a busy machine the wall clock mostly
+measures the other work; the CPU times do not). Then the steps of one warm
+report: figures (matplotlib), context and HTML (Jinja), PDF layout and PDF
+writing (WeasyPrint). Budget: 1.5 s for the cold report (wall clock, idle
+2-core machine); ``--check`` exits 1 when it is exceeded.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-BUDGET = 3.0  # s, cold HTML + PDF report
+BUDGET = 1.5  # s, cold PDF report (issue 13)
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "paper-example-2.toml"
 
@@ -43,15 +46,14 @@ def main() -> int:
 
     with tempfile.TemporaryDirectory() as tmp:
         pdf, html = Path(tmp) / "check.pdf", Path(tmp) / "check.html"
-        t = time.perf_counter()
-        out = write_report(result, pdf=pdf, html=html, date="2024-05-31")
-        cold = time.perf_counter() - t
+        (cold, cold_own, cold_child), out = _timed(lambda: write_report(
+            result, pdf=pdf, date="2024-05-31"))
         warm = []
         for _ in range(max(0, args.repeat)):
-            t = time.perf_counter()
-            write_report(result, pdf=pdf, html=html, date="2024-05-31")
-            warm.append(time.perf_counter() - t)
-        size_pdf, size_html = pdf.stat().st_size, html.stat().st_size
+            warm.append(_timed(lambda: write_report(result, pdf=pdf, date="2024-05-31"))[0])
+        size_pdf = pdf.stat().st_size
+        write_report(result, html=html, date="2024-05-31")
+        size_html = html.stat().st_size
 
     from vbicheck.report import _no_cyclic_gc
 
@@ -61,20 +63,44 @@ def main() -> int:
           f"{len(result.checks)} checks); analysis {analysis:.2f} s (not timed below)")
     if preloaded:
         print(f"note: {', '.join(preloaded)} already imported before the cold run")
-    print(f"report HTML + PDF, cold (first in this process): {cold:.2f} s "
+    print(f"report PDF, cold (first in this process): {cold:.2f} s wall, CPU {cold_own:.2f} s "
+          f"this process + {cold_child:.2f} s figure child "
           f"[{out.pages} pages, PDF {size_pdf / 1e3:.0f} kB, HTML {size_html / 1e3:.0f} kB]")
     if warm:
-        print(f"report HTML + PDF, warm (median of {len(warm)}): {statistics.median(warm):.2f} s "
-              f"(min {min(warm):.2f}, max {max(warm):.2f})")
-    print("steps of one warm report, one after the other (write_report overlaps the figures "
-          "with the PDF layout in a child process):")
+        walls = [w[0] for w in warm]
+        owns = [w[1] for w in warm]
+        print(f"report PDF, warm (median of {len(warm)}): {statistics.median(walls):.2f} s wall, "
+              f"CPU {statistics.median(owns):.2f} s this process (min {min(owns):.2f})")
+    print("CPU time of the steps of one warm report, one after the other (write_report "
+          "overlaps the figures with the PDF layout in a child process):")
     for name, seconds in steps:
         print(f"  {name:<28} {seconds:6.3f} s")
     print(f"machine: {os.cpu_count()} cores, load average {_load()} "
-          "(other work on the machine slows this down)")
+          "(other work on the machine slows this down); font subsetting by "
+          f"{_subsetter()}")
     ok = cold <= BUDGET
-    print(f"budget {BUDGET:.1f} s (cold): {'OK' if ok else 'EXCEEDED'}")
+    print(f"budget {BUDGET:.1f} s (cold, wall clock): {'OK' if ok else 'EXCEEDED'}; "
+          f"CPU of this process {cold_own:.2f} s")
     return 0 if ok or not args.check else 1
+
+
+def _timed(fn):
+    """(wall [s], CPU of this process [s], CPU of finished children [s]) of ``fn()``, and its
+    value."""
+    t0, c0, k0 = time.perf_counter(), time.process_time(), os.times()
+    value = fn()
+    k1 = os.times()
+    child = (k1.children_user + k1.children_system) - (k0.children_user + k0.children_system)
+    return (time.perf_counter() - t0, time.process_time() - c0, child), value
+
+
+def _subsetter() -> str:
+    """HarfBuzz (fast) or fontTools (the slow fallback WeasyPrint warns about)."""
+    try:
+        from weasyprint.text.ffi import harfbuzz_subset
+    except ImportError:  # pragma: no cover
+        return "unknown"
+    return "HarfBuzz" if harfbuzz_subset else "fontTools (install libharfbuzz-subset0)"
 
 
 def _load() -> str:
@@ -93,23 +119,23 @@ def _steps(result) -> list[tuple[str, float]]:
 
     weasyprint = _load_weasyprint()
     out = []
-    t = time.perf_counter()
+    t = time.process_time()
     infos, curves = _provisions(result)
     figs = report_figures(result, curves)
-    out.append(("figures (matplotlib, SVG)", time.perf_counter() - t))
-    t = time.perf_counter()
+    out.append(("figures (matplotlib, SVG)", time.process_time() - t))
+    t = time.process_time()
     ctx = build_context(result, case_properties(result.case),
                         environment=ReportEnvironment("2024-05-31", library_versions()),
                         provisions=infos, figures=[FigureInput(f.key, f.svg) for f in figs])
     render_html(ctx)
-    out.append(("context and HTML (Jinja)", time.perf_counter() - t))
+    out.append(("context and HTML (Jinja)", time.process_time() - t))
     text, fetcher = pdf_html(ctx)
-    t = time.perf_counter()
+    t = time.process_time()
     document = weasyprint.HTML(string=text, url_fetcher=fetcher).render()
-    out.append(("PDF layout (WeasyPrint)", time.perf_counter() - t))
-    t = time.perf_counter()
+    out.append(("PDF layout (WeasyPrint)", time.process_time() - t))
+    t = time.process_time()
     document.write_pdf()
-    out.append(("PDF writing (WeasyPrint)", time.perf_counter() - t))
+    out.append(("PDF writing (WeasyPrint)", time.process_time() - t))
     return out
 
 

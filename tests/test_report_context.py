@@ -165,32 +165,38 @@ def test_every_check_carries_its_citation(ctx, example2_result):
 
 
 def test_governing_line_per_code_among_valid_rows_only(ctx, example2_result):
+    from vbicheck.compare import governing
+
     lines = {s["code"]: s for s in ctx["governing"]}
     assert list(lines) == ["aashto-lrfd", "as5100.2", "sia160"]
     lifted = {(r.speed, r.surface) for r in example2_result.rows if r.lift_off}
     assert lifted  # Example 2: every speed on the poor class lifts off
+    chosen = governing(example2_result.checks)  # the choice the console and review make
     for code, s in lines.items():
         mine = [c for c in example2_result.checks if c.code == code]
-        valid = [c for c in mine if (c.speed, c.surface) not in lifted]
+        valid = [c for c in mine if c.compared]
         gov = min(valid, key=lambda c: c.margin)
-        assert (gov.speed, gov.surface) not in lifted
+        assert gov is chosen[code].check and (gov.speed, gov.surface) not in lifted
         assert s["margin"] == fixed(gov.margin, 3, sign=True)
         assert s["governing"] == f"{gov.speed:g}\u00a0m/s, {gov.surface}"  # no break in "m/s"
-        assert s["verdict"] == ("exceeded" if any(c.verdict == "exceeded" for c in valid)
-                                else "covered")
+        assert s["verdict"] == chosen[code].verdict
         n_exc = sum(c.verdict == "exceeded" for c in valid)
         assert s["exceeded_text"] == f"{n_exc} of {len(valid)}"
-        assert s["n_excluded"] == len(mine) - len(valid) == 3
+        assert s["n_excluded"] == len(chosen[code].excluded) >= 3
         assert s["effect"] == "mid-span deflection"
+        # the provision covers moment, not the deflection compared: said beside the verdict
+        assert any("not deflection" in n["text"] for n in s["notes"])
+    assert any(n["kind"] == "warning" and "local effects" in n["text"]
+               for n in lines["as5100.2"]["notes"])
     # no value of Example 2's provisions was checked in the code text: each is flagged
     for s in lines.values():
         assert s["verify"] and s["verify_reason"].endswith(
             "verify against the code text before signing")
     assert ctx["verdict"] == example2_result.verdict == "fail"
     assert ctx["verdict_line"].startswith("FAIL")
-    [excluded] = ctx["excluded"]
-    assert excluded["n"] == 3 and excluded["reason"].startswith("lift-off")
-    assert excluded["rows"].replace("\u00a0", " ") == "15 m/s poor, 25 m/s poor, 35 m/s poor"
+    lift = next(e for e in ctx["excluded"] if "lifts off" in e["reason"])
+    assert lift["n"] == 3
+    assert lift["rows"].replace("\u00a0", " ") == "15 m/s poor, 25 m/s poor, 35 m/s poor"
 
 
 def test_figures_get_numbers_captions_and_safe_svg(ctx, example2_result):

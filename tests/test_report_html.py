@@ -217,6 +217,16 @@ def test_summary_gives_the_verdict_per_code(dom, example2_result):
     assert overall.text().startswith(f"verdict {example2_result.verdict.upper()}:")
 
 
+def test_page_one_warns_of_superseded_editions_and_local_effect_provisions(dom):
+    notes = {tr.attrs["data-code"]: tr.text() for tr in dom.iter("tr", "code-notes")}
+    assert "AS 5100.2 (2004) is superseded by AS 5100.2 (2017)" in notes["as5100.2"]
+    assert "SIA 160 (1989) is superseded by SIA 261" in notes["sia160"]
+    assert "warning: as5100.2 is for local effects" in notes["as5100.2"]
+    assert "not deflection" in notes["aashto-lrfd"]
+    summary = next(s for s in dom.iter("section") if s.attrs.get("id") == "summary")
+    assert next(summary.iter("tr", "code-notes"), None) is not None
+
+
 def test_audit_trail_and_pdf_metadata(report_html, example2_result):
     assert example2_result.case.sha256 in report_html
     assert '<meta name="dcterms.created" content="2024-05-31">' in report_html

@@ -11,83 +11,9 @@ import pytest
 
 from vbicheck.properties import case_properties
 from vbicheck.report.context import ProvisionInfo, ReportEnvironment, build_context
-from vbicheck.report.governing import (
-    LIFT_OFF_REASON,
-    governing_checks,
-    invalid_rows,
-    overall_verdict,
-    row_key,
-)
 from vbicheck.report.verdict_context import effect_label, provision_notes, verify_reason
 
 ENV = ReportEnvironment(date="2024-05-31", versions={"python": "3.11.0"})
-
-
-def _check(code="p", speed=10.0, surface="good", allowance=1.3, daf=1.2, verdict=None,
-           effect="deflection", reason=""):
-    if verdict is None:
-        verdict = "covered" if daf <= allowance else "exceeded"
-    margin = None if allowance is None else allowance - daf
-    return SimpleNamespace(code=code, speed=speed, surface=surface, allowance=allowance,
-                           daf=daf, margin=margin, verdict=verdict, effect=effect,
-                           reason=reason, citation=f"{code} citation", status="confirmed",
-                           basis="")
-
-
-# --- the governing choice (pure) ---------------------------------------------------------
-
-
-def test_governing_is_the_smallest_margin_among_valid_rows():
-    checks = [_check(daf=1.1), _check(speed=20.0, daf=1.25), _check(surface="poor", daf=2.0)]
-    bad = {row_key(10.0, "poor"): LIFT_OFF_REASON}
-    [g] = governing_checks(checks, invalid=bad)
-    assert g.check is checks[1] and g.verdict == "covered"
-    assert [e.check for e in g.excluded] == [checks[2]]
-    assert g.excluded[0].reason == LIFT_OFF_REASON
-    assert overall_verdict([g]) == "incomplete"  # a check was excluded: never pass
-    [g0] = governing_checks(checks)  # without the validity flag the lifted row governs
-    assert g0.check is checks[2] and g0.verdict == "exceeded"
-
-
-def test_checks_marked_invalid_are_excluded_without_a_row_table():
-    checks = [_check(daf=1.1), _check(surface="poor", daf=2.0, verdict="invalid",
-                                      reason="lift-off at 10 m/s")]
-    [g] = governing_checks(checks)
-    assert g.check is checks[0] and g.excluded[0].reason == "lift-off at 10 m/s"
-
-
-def test_only_invalid_rows_give_no_valid_comparison():
-    checks = [_check(daf=2.0), _check(speed=20.0, daf=1.0)]
-    bad = {row_key(10.0, "good"): "x", row_key(20.0, "good"): "x"}
-    [g] = governing_checks(checks, invalid=bad)
-    assert g.check is None and g.verdict == "invalid" and not g.valid
-    assert overall_verdict([g]) == "incomplete"
-
-
-@pytest.mark.parametrize("verdicts, expected", [
-    (["covered", "covered"], "pass"),
-    (["covered", "exceeded"], "fail"),
-    (["not applicable"], "incomplete"),
-    (["included"], "incomplete"),
-    ([], "incomplete"),
-])
-def test_overall_verdict(verdicts, expected):
-    checks = [_check(code=f"p{k}", allowance=None if v in ("not applicable", "included") else
-                     1.3, daf=1.5 if v == "exceeded" else 1.0, verdict=v)
-              for k, v in enumerate(verdicts)]
-    assert overall_verdict(governing_checks(checks)) == expected
-
-
-def test_a_valid_exceedance_fails_even_beside_an_inapplicable_provision():
-    checks = [_check(code="a", daf=1.5), _check(code="b", allowance=None,
-                                                  verdict="not applicable")]
-    assert overall_verdict(governing_checks(checks)) == "fail"
-
-
-def test_invalid_rows_from_lift_off_flags():
-    rows = [SimpleNamespace(speed=15.0, surface="poor", lift_off=True),
-            SimpleNamespace(speed=15.0, surface="good", lift_off=False)]
-    assert invalid_rows(rows) == {(15.0, "poor"): LIFT_OFF_REASON}
 
 
 # --- notes beside a verdict --------------------------------------------------------------
@@ -96,29 +22,29 @@ def test_invalid_rows_from_lift_off_flags():
 def test_effect_labels():
     assert effect_label("deflection") == "mid-span deflection"
     assert effect_label("moment:support-2") == "hogging moment over support 2"
-    assert effect_label("moment:span-1") == "sagging moment, mid-span span 1"
+    assert effect_label("moment:span-1") == "mid-span bending moment"
+    assert effect_label("moment:span-2") == "sagging moment, mid-span span 2"
     assert effect_label("shear:support-1") == "shear at support 1"
     assert effect_label("deflection:x=12.5") == "deflection at x = 12.5 m"
 
 
-def test_notes_for_uncovered_effect_local_scope_and_superseded_edition():
+def test_notes_from_the_checks_once_each_with_superseded_edition_and_verify_flag():
     sia = ProvisionInfo(id="sia160", code="SIA 160", edition="1989", status="secondary source",
-                        effects=("moment", "shear"), scope="global", superseded_by="SIA 261")
-    notes = provision_notes(sia, ["deflection"])
-    kinds = [n["kind"] for n in notes]
-    assert kinds == ["note", "warning"]
-    assert "SIA 160 (1989) covers bending moment, shear (global effects), not the mid-span " \
-           "deflection" in notes[0]["text"]
-    assert "superseded by SIA 261" in notes[1]["text"]
+                        effects=("moment", "shear"), scope="global",
+                        superseded_by="SIA 261 (2020) (sia261)")
+    local = ("sia160 is for local effects (W80 wheel); moment:span-1 is a global effect; "
+             "sia160 covers moment, not deflection: compared as asked")
+    notes = provision_notes(sia, [local, local.replace("moment:span-1", "moment:support-2")])
+    assert [n["kind"] for n in notes] == ["warning", "note", "warning"]
+    # the same note for two effects is said once, naming both
+    assert notes[0]["text"] == ("sia160 is for local effects (W80 wheel); moment:span-1, "
+                                "moment:support-2 is a global effect")
+    assert notes[1]["text"] == "sia160 covers moment, not deflection: compared as asked"
+    assert "SIA 160 (1989) is superseded by SIA 261 (2020) (sia261)" in notes[2]["text"]
     assert verify_reason(sia).endswith("verify against the code text before signing")
-    assert [n["kind"] for n in provision_notes(sia, ["moment"])] == ["warning"]  # covered
-    local = ProvisionInfo(id="as5100.2", code="AS 5100.2", edition="2004", scope="local",
-                          effects=("moment",), load_model="W80 wheel, A160 axle",
-                          status="code text")
-    assert verify_reason(local) == ""  # checked in the code text: no flag
-    [warning] = provision_notes(local, ["moment"])
-    assert warning["kind"] == "warning" and "local effects (W80 wheel, A160 axle)" in \
-        warning["text"] and "global effect" in warning["text"]
+    checked = ProvisionInfo(id="x", code="X", edition="1", status="code text")
+    assert verify_reason(checked) == "" and provision_notes(checked) == []
+    assert verify_reason(None).endswith("verify against the code text before signing")
 
 
 # --- the report: banner, excluded rows, document control, sign-off, method ----------------
@@ -166,25 +92,37 @@ def test_banner_pass_and_incomplete(example2_result, props):
     cls, text = _banner(dom)
     assert "overall-pass" in cls.split() and text.startswith("verdict PASS:")
     assert next(dom.iter("div", "excluded"), None) is None
-    # the same all-covered checks with the lift-off rows back: never pass
-    lifted = tuple(dataclasses.replace(c, allowance=3.0, margin=3.0 - c.daf, verdict="covered")
+    # the lift-off rows back (invalid, never compared): incomplete, with the reasons
+    lifted = tuple(dataclasses.replace(c, allowance=3.0, margin=3.0 - c.daf,
+                                       verdict="covered" if (c.speed, c.surface) in keep
+                                       else "invalid",
+                                       reason="" if (c.speed, c.surface) in keep else "lift-off")
                    for c in example2_result.checks)
-    result = dataclasses.replace(example2_result, checks=lifted, verdict="pass")
+    result = dataclasses.replace(example2_result, checks=lifted, verdict="incomplete")
     ctx, dom = _html(result, props)
     cls, text = _banner(dom)
     assert ctx["verdict"] == "incomplete" and "overall-incomplete" in cls.split()
-    assert text.startswith("verdict INCOMPLETE: 3 result rows are outside the model's validity")
-    # a result that already says incomplete keeps it
-    ctx, _ = _html(dataclasses.replace(result, verdict="incomplete"), props)
-    assert ctx["verdict"] == "incomplete"
+    assert text.startswith("verdict INCOMPLETE: 9 check(s) invalid")
+    assert ctx["incomplete_reasons"] and "lift-off" in ctx["incomplete_reasons"][0]
+    lines = {g["code"]: g for g in ctx["governing"]}
+    assert all(g["verdict"] == "incomplete" for g in lines.values())
+    assert all((c.speed, c.surface) in keep for c in lifted if c.verdict == "covered")
+    # nothing compared at all: the provisions are named
+    none = tuple(dataclasses.replace(c, allowance=None, margin=None, verdict="not applicable",
+                                     reason="f0 outside 2-inf Hz") for c in example2_result.checks)
+    ctx, _ = _html(dataclasses.replace(example2_result, checks=none, verdict="incomplete"), props)
+    assert ctx["verdict_line"].startswith("INCOMPLETE: no valid comparison for aashto-lrfd")
 
 
 def test_excluded_rows_are_listed_with_their_reason(example2_result, props):
     _, dom = _html(example2_result, props)
     box = next(dom.iter("div", "excluded"))
-    [item] = list(box.iter("li", "excluded-reason"))
-    text = item.text().replace(" :", ":")
-    assert text.startswith("15 m/s poor, 25 m/s poor, 35 m/s poor: lift-off")
+    items = [i.text().replace(" :", ":") for i in box.iter("li", "excluded-reason")]
+    assert "15 m/s poor, 25 m/s poor, 35 m/s poor: a wheel lifts off" in " ".join(items)
+    undecided = [c for c in example2_result.checks if c.verdict == "incomplete"]
+    for c in undecided:  # a margin within the error estimate: listed, never governing
+        assert any(i.startswith(f"{c.speed:g} m/s {c.surface}") and "undecided" in i
+                   for i in items)
     excluded = list(dom.iter("tr", "excluded"))
     assert len(excluded) == sum(r.lift_off for r in example2_result.rows)
     assert all("excluded: lift-off" in tr.text() for tr in excluded)

@@ -141,8 +141,10 @@ def _superseded_name(superseded: Any, codes_dirs: Sequence[Path]) -> str:
             return text
     except ImportError:  # pragma: no cover
         return text
+    from .records import ProvisionInfo
+
     code, edition = getattr(newer, "code", ""), getattr(newer, "edition", "")
-    return f"{code} {edition} ({text})".strip() if code else text
+    return f"{ProvisionInfo(id=text, code=code, edition=edition).name} ({text})" if code else text
 
 
 def build_report_context(result: CaseResult, *, date: str | None = None,

@@ -23,13 +23,16 @@ from typing import Any
 from markupsafe import Markup
 
 from .. import __version__
+from .bridge_context import effect_context, has_effect_section, spans_of
 from .labels import (
     AXLE_ROUGHNESS_TEXT,
     CASE_KEYS,
     CLASS_VALUE_TEXT,
+    EFFECT_FIGURES,
     EFFECT_TEXT,
     FIGURE_KEYS,
     FIGURE_TEXT,
+    MAX_SHAPES,
     START_TEXT,
 )
 from .method import error_estimate_text, method_context
@@ -40,6 +43,8 @@ from .verdict_context import (
     check_groups,
     check_matrix,
     check_rows,
+    compared_effect,
+    effect_label,
     provision_rows,
     verdict_context,
 )
@@ -256,11 +261,14 @@ def _results(result: Any, *, kmh: bool = False) -> dict[str, Any]:
 
 def figure_keys(result: Any, *, has_curves: bool) -> list[str]:
     """The figures a result gets, in order: the RMS figure needs a rough surface, the
-    code-allowance figure at least one provision curve."""
+    code-allowance figure at least one provision curve, the elevation, mode shapes and DAF
+    per effect a bridge with the load-effect section."""
     rough = any(s.coefficient > 0 for s in result.case.surfaces)
+    effects = has_effect_section(result)
     return [k for k in FIGURE_KEYS
             if not (k == "rms_deflection" and not rough)
-            and not (k == "code_allowances" and not has_curves)]
+            and not (k == "code_allowances" and not has_curves)
+            and not (k in EFFECT_FIGURES and not effects)]
 
 
 def _figures(result: Any, figures: Sequence[FigureInput]) -> list[dict[str, Any]]:
@@ -275,6 +283,12 @@ def _figures(result: Any, figures: Sequence[FigureInput]) -> list[dict[str, Any]
         "kappa": general(c.settings.peak_factor, 3),
         "surface": roughest,
         "f1": fixed(result.bridge_frequencies[0], 2),
+        "effect": effect_label(compared_effect(result)),
+        "spans": " + ".join(general(x, 4) for x in spans_of(result)) + " m",
+        "modes": str(min(result.resolution.modes, MAX_SHAPES)),
+        "more": f" of {result.resolution.modes}" if result.resolution.modes > MAX_SHAPES
+        else "",
+        "valid_surface": _roughest_label(result),
     }
     out = []
     for n, fig in enumerate(figures, start=1):
@@ -283,6 +297,13 @@ def _figures(result: Any, figures: Sequence[FigureInput]) -> list[dict[str, Any]
                     "title": title, "caption": caption.format(**values),
                     "svg": Markup(fig.svg), "src": None})
     return out
+
+
+def _roughest_label(result: Any) -> str:
+    lifted = {r.surface for r in result.rows if getattr(r, "lift_off", False)}
+    order = sorted(result.case.surfaces, key=lambda s: -s.coefficient)
+    return next((s.label for s in order if s.label not in lifted),
+                order[0].label if order else NA)
 
 
 def _audit(result: Any, provisions: Sequence[ProvisionInfo],
@@ -348,6 +369,7 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
         "verdict_line": verdict["verdict_line"],
         "governing": verdict["governing"],
         "excluded": verdict["excluded"],
+        "incomplete_reasons": verdict["incomplete_reasons"],
         "verify": verdict["verify"],
         "n_verify": verdict["n_verify"],
         "control": document_control(c, report_date=environment.date),
@@ -370,6 +392,7 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
         "checks": checks,
         "check_groups": check_groups(checks, provisions),
         "check_matrix": check_matrix(checks),
+        "effects": effect_context(result),
         "method": method_context(result),
         "audit": _audit(result, provisions, environment, verdict["verdict"]),
     }

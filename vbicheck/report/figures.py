@@ -278,6 +278,7 @@ def report_figures(result: CaseResult, curves: Sequence[Any] = ()) -> list[Rende
 
     ``curves``: :class:`~.records.ProvisionCurve` of the checked provisions.
     """
+    from . import figures_bridge as fb
     from . import figures_checks as fc
     from . import figures_crossing as fx
     from .context import FIGURE_KEYS, figure_keys
@@ -289,6 +290,9 @@ def report_figures(result: CaseResult, curves: Sequence[Any] = ()) -> list[Rende
         "axle_forces": lambda: fx.fig_axle_forces(result),
         "daf_speed": lambda: fc.fig_daf_speed(result, names),
         "code_allowances": lambda: fc.fig_code_allowances(result, curves),
+        "bridge_elevation": lambda: fb.fig_bridge_elevation(result),
+        "mode_shapes": lambda: fb.fig_mode_shapes(result),
+        "effect_daf_speed": lambda: fb.fig_effect_daf_speed(result),
     }
     out: list[RenderedFigure] = []
     for key in figure_keys(result, has_curves=bool(curves)):

@@ -20,6 +20,7 @@ from matplotlib.lines import Line2D
 
 from .figures import LINESTYLES, MARKERS, PALETTE, REPORT_SIZE, _frame, _new_figure, _style
 from .records import speeds_in_kmh
+from .verdict_context import compared_effect, effect_daf, effect_label
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..results import CaseResult
@@ -130,20 +131,21 @@ def _right_margin(labels: Sequence[str]) -> list[str]:
     return [str(t) for t in labels] or [""]
 
 
-def _allowances_by_code(result: CaseResult) -> dict[str, list[tuple[float, float]]]:
-    """(speed [m/s], allowance [-]) per provision with an allowance, from ``result.checks``."""
+def _allowances_by_code(result: CaseResult, effect: str) -> dict[str, list[tuple[float, float]]]:
+    """(speed [m/s], allowance [-]) per provision with an allowance for ``effect``."""
     out: dict[str, dict[float, float]] = {}
     for ch in result.checks:
-        if ch.allowance is not None and math.isfinite(ch.allowance):
+        if ch.allowance is not None and math.isfinite(ch.allowance) and ch.effect == effect:
             out.setdefault(ch.code, {}).setdefault(float(ch.speed), float(ch.allowance))
     return {code: sorted(v.items()) for code, v in out.items()}
 
 
 def fig_daf_speed(result: CaseResult, names: dict[str, str] | None = None) -> Figure:
-    """DAF (mid-span deflection) against speed, one line per surface class, with every
-    provision's allowance at this bridge; lift-off points hollow. ``names``: provision id ->
-    name for the labels."""
+    """DAF of the compared effect (:func:`compared_effect`) against speed, one line per
+    surface class, with every provision's allowance at this bridge; lift-off points hollow.
+    ``names``: provision id -> name for the labels."""
     names = names or {}
+    effect = compared_effect(result)
     kmh = speeds_in_kmh(result.case)
     with _style():
         fig = _new_figure((REPORT_SIZE[0], 3.2))
@@ -154,7 +156,7 @@ def fig_daf_speed(result: CaseResult, names: dict[str, str] | None = None) -> Fi
         for k, name in enumerate(surfaces):
             rows = sorted((r for r in result.rows if r.surface == name), key=lambda r: r.speed)
             xs = np.array([r.speed for r in rows])
-            ys = np.array([r.daf for r in rows])
+            ys = np.array([effect_daf(r, effect) for r in rows])
             lift = np.array([bool(r.lift_off) for r in rows])
             colour = PALETTE[k % len(PALETTE)]
             marker = MARKERS[k % len(MARKERS)]
@@ -165,7 +167,7 @@ def fig_daf_speed(result: CaseResult, names: dict[str, str] | None = None) -> Fi
                 ax.plot(xs[lift], ys[lift], linestyle="none", marker=marker, color=colour,
                         markerfacecolor="white", markeredgewidth=1.1)
             handles.append(Line2D([], [], color=colour, marker=marker, label=name))
-        allowances = _allowances_by_code(result)
+        allowances = _allowances_by_code(result, effect)
         speeds = sorted({float(r.speed) for r in result.rows})
         lo_v, hi_v = (speeds[0], speeds[-1]) if speeds else (0.0, 1.0)
         pad = 0.04 * max(hi_v - lo_v, 1.0)
@@ -179,7 +181,7 @@ def fig_daf_speed(result: CaseResult, names: dict[str, str] | None = None) -> Fi
         draw_curves(ax, x, lines, colours, linewidth=1.1)
         ax.set_xlim(x[0], x[-1])
         ax.set_xlabel("speed [m/s]")
-        ax.set_ylabel("DAF, mid-span deflection [-]")
+        ax.set_ylabel(f"DAF, {effect_label(effect)} [-]")
         if kmh:
             top = ax.secondary_xaxis("top", functions=(lambda v: v * 3.6, lambda k: k / 3.6))
             top.set_xlabel("speed [km/h]")
@@ -207,6 +209,7 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
     frequency f1; a class whose largest DAF comes from a lift-off row is drawn hollow.
     """
     f1 = result.bridge_frequencies[0]
+    effect = compared_effect(result)
     with _style():
         fig = _new_figure((REPORT_SIZE[0], 3.5))
         ax = fig.add_subplot()
@@ -216,13 +219,15 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
         surfaces = list(dict.fromkeys(r.surface for r in result.rows))
         marks = []
         for k, name in enumerate(surfaces):
-            best = max((r for r in result.rows if r.surface == name), key=lambda r: r.daf)
+            best = max((r for r in result.rows if r.surface == name),
+                       key=lambda r: effect_daf(r, effect))
             lift = bool(best.lift_off)
-            h = ax.plot([f1], [best.daf], linestyle="none", marker=MARKERS[k % len(MARKERS)],
+            daf = effect_daf(best, effect)
+            h = ax.plot([f1], [daf], linestyle="none", marker=MARKERS[k % len(MARKERS)],
                         color="#888888" if lift else "#222222",
                         markerfacecolor="white" if lift else "#222222", markersize=5.0,
                         zorder=5)[0]
-            marks.append((h, f"{name} {best.daf:.2f}" + (" (lift-off)" if lift else "")))
+            marks.append((h, f"{name} {daf:.2f}" + (" (lift-off)" if lift else "")))
         ax.axvline(f1, color="#999999", linewidth=0.7, linestyle=":")
         ax.set_xlim(f[0], f[-1])
         ax.set_xlabel("bridge fundamental frequency f1 [Hz]")

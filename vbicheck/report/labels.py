@@ -60,6 +60,7 @@ CLASS_VALUE_TEXT = {
     "lower": "lower limit of each class band",
 }
 EFFECT_TEXT = {
+    "auto": "the DAF of each load effect the provision covers (auto)",
     "deflection": "mid-span deflection DAF (the paper's comparison)",
     "moment": "mid-span bending-moment DAF",
     "both": "both the deflection and the bending-moment DAF",
@@ -71,11 +72,29 @@ CONFIRMED = {"confirmed", "code text", "confirmed in the code text", "c2"}
 
 
 #: Every report figure, in report order.
-FIGURE_KEYS = ("deterministic_deflection", "rms_deflection", "axle_forces", "daf_speed",
-               "code_allowances")
+FIGURE_KEYS = ("bridge_elevation", "deterministic_deflection", "rms_deflection", "axle_forces",
+               "daf_speed", "code_allowances", "mode_shapes", "effect_daf_speed")
+#: Most mode shapes drawn (the first ones; the caption says when there are more).
+MAX_SHAPES = 12
+#: The figures only a bridge with the load-effect section gets.
+EFFECT_FIGURES = ("bridge_elevation", "mode_shapes", "effect_daf_speed")
 
 
 FIGURE_TEXT: dict[str, tuple[str, str]] = {
+    "bridge_elevation": (
+        "The bridge in elevation",
+        "Spans ({spans}) between pinned supports numbered from the left end; a tick marks "
+        "every section where a load effect is taken (δ deflection, M bending moment, V shear, "
+        "R reaction; S = support)."),
+    "mode_shapes": (
+        "Mode shapes of the modes used",
+        "The bending modes of the bridge model used in the analysis ({modes} modes{more}), "
+        "each scaled to a largest magnitude of 1, with its natural frequency; dotted lines "
+        "are the supports."),
+    "effect_daf_speed": (
+        "DAF of every load effect against speed",
+        "DAF = max(|deterministic| + {kappa}·σ) / static of every computed load effect, one "
+        "panel per kind, on the roughest surface class without lift-off ({valid_surface})."),
     "deterministic_deflection": (
         "Deterministic mid-span deflection along the crossing",
         "Mid-span deflection due to the vehicle weight alone (smooth surface), divided by the "
@@ -97,7 +116,8 @@ FIGURE_TEXT: dict[str, tuple[str, str]] = {
         "lift-off."),
     "daf_speed": (
         "DAF against speed per surface class",
-        "Mid-span deflection DAF = max(|deterministic| + {kappa}·σ) / δst against vehicle speed, "
+        "DAF of the compared effect ({effect}) = max(|deterministic| + {kappa}·σ) / static "
+        "against vehicle speed, "
         "one line per surface class (compare the paper's Fig. 11), with the allowance of every "
         "checked provision at this bridge (grey and black lines, named at the right). Hollow "
         "markers are results with lift-off, outside the model's validity: shown, never "
@@ -108,7 +128,7 @@ FIGURE_TEXT: dict[str, tuple[str, str]] = {
         "increment) against the bridge fundamental frequency, drawn only over each provision's "
         "valid range and named at its right end; where two allowances coincide they are drawn "
         "with alternating dashes of both colours. The markers at this bridge's fundamental "
-        "frequency f1 = {f1} Hz are its largest computed deflection DAF per surface class "
+        "frequency f1 = {f1} Hz are its largest computed DAF ({effect}) per surface class "
         "(over the speeds), named with the class in the legend; a hollow grey marker comes "
         "from a result with lift-off (compare the paper's Fig. 17)."),
 }

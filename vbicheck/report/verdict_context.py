@@ -1,42 +1,38 @@
 """The verdict part of the report context: banner, governing lines, checks, citations (pure).
 
-Page 1 of the report opens with the overall verdict and one governing line
-per provision (chosen by :func:`vbicheck.report.governing.governing_checks`
-among valid rows only), the load effect each provision was compared with and
-the effects it covers, and the notes a checker must read before signing: an
-effect the provision does not cover, a local-effect provision applied to a
-global effect, a superseded edition, values not confirmed in the code text,
-and the result rows excluded from the choice (lift-off).
+Page 1 of the report opens with the overall verdict (``result.verdict``, from
+:func:`vbicheck.compare.overall_verdict`) and one governing line per provision,
+chosen by :func:`vbicheck.compare.governing` among valid rows only (the same
+choice the console and ``review`` make), with the load effect each provision
+was compared with and the effects it covers, and the notes a checker must read
+before signing: the checks' own notes (an effect the provision does not cover,
+a local-effect provision applied to a global effect), a superseded edition,
+values not confirmed in the code text, and the result rows excluded from the
+choice (lift-off, or a margin within the numerical error).
 """
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from ..compare import governing, incomplete_reasons, overall_verdict
 from ..verdicts import CheckVerdict, Verdict
-from .governing import Governing, governing_checks, invalid_rows, overall_verdict, row_key
 from .numbers import NA, fixed, general, is_finite, speed_label
 from .records import ProvisionInfo
+
+_EFFECT_NAME = re.compile(r"\b(?:deflection|moment|shear|reaction):[A-Za-z0-9=.\-]*[A-Za-z0-9]")
 
 #: Flag beside every value not checked against the code text.
 VERIFY = "verify against the code text before signing"
 
-#: Load effects that are global (of the whole span or support), by kind.
-GLOBAL_KINDS = ("deflection", "moment", "shear", "reaction")
-
-_KIND_WORDS = {"bending moment": "moment", "moments": "moment", "internal forces": "moment",
-               "shear force": "shear", "shears": "shear", "reactions": "reaction",
-               "support reaction": "reaction", "deflections": "deflection",
-               "displacement": "deflection"}
-
-#: Order of severity of the overall verdicts (a report never shows a milder one than its rows).
-_SEVERITY = {Verdict.PASS: 0, Verdict.INCOMPLETE: 1, Verdict.FAIL: 2}
+_KIND_WORDS = {"bending moment": "moment", "moments": "moment", "shear force": "shear",
+               "shears": "shear", "reactions": "reaction", "deflections": "deflection"}
 
 
 def effect_kind(name: str) -> str:
-    """The kind of a load effect name: ``moment:support-2`` -> ``moment``; ``bending moment``
-    -> ``moment``."""
+    """The kind of a load effect name: ``moment:support-2`` -> ``moment``."""
     kind = str(name).split(":", 1)[0].strip().lower()
     return _KIND_WORDS.get(kind, kind)
 
@@ -44,13 +40,14 @@ def effect_kind(name: str) -> str:
 def effect_label(name: str) -> str:
     """A load effect as a reader names it.
 
-    ``deflection`` / ``deflection:span-1`` -> ``mid-span deflection`` (span 1 named when
-    the name says so), ``moment:support-2`` -> ``hogging moment over support 2``,
-    ``shear:support-1`` -> ``shear at support 1``, ``moment:x=12.5`` -> ``moment at x = 12.5 m``.
+    ``deflection`` / ``deflection:span-1`` -> ``mid-span deflection`` (``…, span 1``
+    when the bridge has several), ``moment:support-2`` -> ``hogging moment over support 2``,
+    ``shear:support-1`` -> ``shear at support 1``, ``moment:x=12.5`` -> ``moment at
+    x = 12.5 m``.
     """
     kind, _, place = str(name).partition(":")
-    word = {"moment": "bending moment", "reaction": "reaction", "shear": "shear"}.get(kind, kind)
-    if not place:
+    word = {"moment": "bending moment"}.get(kind, kind)
+    if not place or place == "span-1":
         return f"mid-span {word}" if kind in ("deflection", "moment") else word
     if place.startswith("span-"):
         what = "sagging moment" if kind == "moment" else word
@@ -65,11 +62,22 @@ def effect_label(name: str) -> str:
     return f"{word} at {place}"
 
 
-def covers(info: ProvisionInfo | None, effect: str) -> bool | None:
-    """Whether the provision covers a load effect: None when its file does not say."""
-    if info is None or not info.effects:
-        return None
-    return effect_kind(effect) in {effect_kind(e) for e in info.effects}
+def compared_effect(result: Any) -> str:
+    """The load effect the checks compare most often (the first when tied); the mid-span
+    deflection when nothing was compared."""
+    names = [str(c.effect) for c in result.checks if c.allowance is not None]
+    if not names:
+        return "deflection:span-1"
+    return max(dict.fromkeys(names), key=names.count)
+
+
+def effect_daf(row: Any, name: str) -> float:
+    """The DAF of effect ``name`` of a result row (``row.effects``; the mid-span pair
+    ``daf``/``daf_moment`` of a row without it). [-]"""
+    effects = getattr(row, "effects", None)
+    if effects and name in effects:
+        return float(effects[name].daf)
+    return float(row.daf_moment if name.startswith("moment") else row.daf)
 
 
 def covers_text(info: ProvisionInfo | None) -> str:
@@ -77,40 +85,36 @@ def covers_text(info: ProvisionInfo | None) -> str:
     if info is None:
         return NA
     if info.effects:
-        text = ", ".join(dict.fromkeys(effect_label(effect_kind(e)).removeprefix("mid-span ")
-                                       for e in info.effects))
+        text = ", ".join(dict.fromkeys(
+            {"moment": "bending moment"}.get(effect_kind(e), effect_kind(e))
+            for e in info.effects))
         return f"{text} ({info.scope} effects)" if info.scope else text
     return info.load_effect or "not stated in the provision file"
 
 
-def provision_notes(info: ProvisionInfo | None, effects: Sequence[str],
-                    check_notes: Sequence[str] = ()) -> list[dict[str, str]]:
-    """The notes and warnings beside one provision's verdict.
-
-    ``effects``: the load effects it was compared with; ``check_notes``: notes the
-    checks carry themselves (shown once each).
-    """
+def provision_notes(info: ProvisionInfo | None, check_notes: Sequence[str] = ()
+                    ) -> list[dict[str, str]]:
+    """The notes and warnings beside one provision's verdict: the checks' own notes (each
+    part once; a note starts with the provision id, and a local-effect note is a warning)
+    and a superseded edition."""
     out: list[dict[str, str]] = []
-    name = info.name if info else "the provision"
-    for effect in effects:
-        if covers(info, effect) is False:
-            out.append({"kind": "note", "text": (
-                f"{name} covers {covers_text(info)}, not the {effect_label(effect)} it is "
-                "compared with here: the comparison shows how the allowance relates to this "
-                "effect, it is not the code's check of it")})
-    if info is not None and info.scope == "local" and any(
-            effect_kind(e) in GLOBAL_KINDS for e in effects):
-        model = f" ({info.load_model})" if info.load_model else ""
-        out.append({"kind": "warning", "text": (
-            f"{name} is an allowance for local effects{model}, applied here to a global "
-            "effect; use the code's provision for global effects")})
+    split = re.compile(r"; (?=" + re.escape(info.id) + r"\b)") if info is not None else None
+    parts = dict.fromkeys(p.strip() for n in check_notes if n
+                          for p in (split.split(n) if split else [n]))
+    merged: dict[str, list[str]] = {}  # the same note for several effects: said once
+    for text in parts:
+        if text:
+            names = merged.setdefault(_EFFECT_NAME.sub("{}", text.replace("{", "(")), [])
+            names += [m for m in _EFFECT_NAME.findall(text) if m not in names]
+    for key, names in merged.items():
+        text = key.replace("{}", ", ".join(names), 1).replace("{}", "the effect") \
+            if names else key
+        kind = "warning" if "local effects" in text else "note"
+        out.append({"kind": kind, "text": text})
     if info is not None and info.superseded_by:
         out.append({"kind": "warning", "text": (
-            f"{name} is superseded by {info.superseded_by}; confirm which edition the "
+            f"{info.name} is superseded by {info.superseded_by}; confirm which edition the "
             "authority requires")})
-    for text in dict.fromkeys(n for n in check_notes if n):
-        if not any(text in o["text"] for o in out):
-            out.append({"kind": "note", "text": text})
     return out
 
 
@@ -128,15 +132,19 @@ def _margin(check: Any) -> float | None:
     return float(m) if is_finite(m) else None
 
 
-def _governing_line(g: Governing, info: ProvisionInfo | None, kmh: bool) -> dict[str, Any]:
+def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
+                    kmh: bool) -> dict[str, Any]:
     gov = g.check
-    checks = g.checks
-    reasons = sorted({c.reason for c in checks if c.verdict not in
-                      (CheckVerdict.COVERED, CheckVerdict.EXCEEDED, CheckVerdict.INVALID)
+    excluded = {id(c) for c in g.excluded}
+    reasons = sorted({c.reason for c in checks if id(c) not in excluded and not c.compared
                       and getattr(c, "reason", "")})
-    effect = str(gov.effect) if gov is not None else (g.effects[0] if g.effects else "")
-    notes = provision_notes(info, g.effects, [getattr(c, "note", "") or "" for c in checks])
-    judged = g.judged
+    if gov is None and g.reason and g.reason not in reasons:
+        reasons.insert(0, g.reason)
+    effects = list(dict.fromkeys(str(c.effect) for c in checks))
+    effect = str(gov.effect) if gov is not None else (effects[0] if effects else "")
+    judged = [c for c in checks if c.compared]
+    n_exceeded = sum(c.verdict == CheckVerdict.EXCEEDED for c in judged)
+    verdict = str(g.verdict) or NA
     return {
         "code": g.code,
         "name": info.name if info else g.code,
@@ -144,31 +152,37 @@ def _governing_line(g: Governing, info: ProvisionInfo | None, kmh: bool) -> dict
         "title": checks[0].citation or (info.citation if info else g.code),
         "effect": effect_label(effect) if effect else NA,
         "effect_name": effect,
-        "effects": [effect_label(e) for e in g.effects],
+        "effects": [effect_label(e) for e in effects],
         "covers": covers_text(info),
-        "verdict": g.verdict,
-        "verdict_class": g.verdict.replace(" ", "-"),
+        "verdict": verdict,
+        "verdict_class": verdict.replace(" ", "-"),
         "allowance": fixed(gov.allowance, 3) if gov else NA,
         "daf": fixed(gov.daf, 3) if gov else NA,
         "margin": fixed(_margin(gov), 3, sign=True) if gov else NA,
         "governing": f"{speed_label(gov.speed, kmh)}, {gov.surface}" if gov else NA,
         "basis": getattr(gov or checks[0], "basis", "") or "",
-        "exceeded_text": f"{g.n_exceeded} of {len(judged)}" if judged else NA,
-        "n_excluded": len(g.excluded),
+        "exceeded_text": f"{n_exceeded} of {len(judged)}" if judged else NA,
+        "n_excluded": len(g.excluded) if gov is not None else 0,
         "reasons": reasons,
-        "notes": notes,
+        "notes": provision_notes(info, [getattr(c, "note", "") or "" for c in checks]),
         "status": (getattr(gov or checks[0], "status", "") or (info.status if info else "")),
         "verify": bool(verify_reason(info)),
         "verify_reason": verify_reason(info),
     }
 
 
-def _excluded_rows(governing: Sequence[Governing], kmh: bool) -> list[dict[str, Any]]:
-    """The excluded result rows grouped by reason: ``rows`` (text), ``reason``, ``n``."""
+def _excluded_rows(chosen: Mapping[str, Any], kmh: bool) -> list[dict[str, Any]]:
+    """The checks left out of the governing choice, grouped by reason: ``rows`` (speed and
+    class, text), ``reason``, ``n`` (rows)."""
     by_reason: dict[str, dict[tuple[float, str], None]] = {}
-    for g in governing:
-        for e in g.excluded:
-            by_reason.setdefault(e.reason, {})[(float(e.check.speed), str(e.check.surface))] = None
+    for g in chosen.values():
+        for c in g.excluded:
+            if c.verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE):
+                reason = c.reason.split(": refine")[0] if c.verdict == CheckVerdict.INCOMPLETE \
+                    else c.reason
+                key = "margin within the numerical error estimate (undecided)" \
+                    if c.verdict == CheckVerdict.INCOMPLETE else reason
+                by_reason.setdefault(key, {})[(float(c.speed), str(c.surface))] = None
     out = []
     for reason, keys in by_reason.items():
         rows = [f"{speed_label(v, kmh)} {surface}" for v, surface in keys]
@@ -176,67 +190,68 @@ def _excluded_rows(governing: Sequence[Governing], kmh: bool) -> list[dict[str, 
     return out
 
 
-def _headline(verdict: str, lines: Sequence[Mapping[str, Any]], n_excluded: int) -> str:
+def _headline(verdict: str, lines: Sequence[Mapping[str, Any]], why: Sequence[str]) -> str:
     if verdict == Verdict.FAIL:
         names = ", ".join(ln["name"] for ln in lines if ln["verdict"] == CheckVerdict.EXCEEDED)
         return f"FAIL: the computed DAF of a valid result exceeds the allowance of {names}"
     if verdict == Verdict.INCOMPLETE:
-        if not lines:
-            return "INCOMPLETE: no provision was checked"
         missing = [ln["name"] for ln in lines if ln["allowance"] == NA]
+        if not lines:
+            return "INCOMPLETE: no provision was checked; nothing was compared"
         if missing:
             return ("INCOMPLETE: no valid comparison for " + ", ".join(missing)
                     + "; the check cannot be signed as passed")
-        return (f"INCOMPLETE: {n_excluded} result row{'s are' if n_excluded != 1 else ' is'} "
-                "outside the model's validity and could not be checked")
-    return "PASS: every provision checked covers the computed DAF of every result"
+        return "INCOMPLETE: " + (why[0] if why else "not every comparison could be made")
+    if verdict == Verdict.PASS:
+        return "PASS: every provision checked covers the computed DAF of every result"
+    return f"{verdict.upper()}"
+
+
+_SEVERITY = {str(Verdict.PASS): 0, str(Verdict.INCOMPLETE): 1, str(Verdict.FAIL): 2}
+
+
+def _stricter(given: str, own: str) -> str:
+    """The result's verdict, unless its own checks say worse: a report never shows a milder
+    verdict than :func:`vbicheck.compare.overall_verdict` of the checks it prints."""
+    return own if _SEVERITY.get(own, 1) > _SEVERITY.get(given, 1) else given
 
 
 def verdict_context(result: Any, provisions: Sequence[ProvisionInfo], *,
                     kmh: bool = False) -> dict[str, Any]:
-    """Overall verdict, its headline, one governing line per provision, excluded rows.
-
-    The verdict is ``result.verdict``, except that the report never shows a milder verdict
-    than :func:`~vbicheck.report.governing.overall_verdict` of its own governing lines.
-    """
+    """Overall verdict (``result.verdict``), its headline and the reasons it is incomplete,
+    one governing line per provision (:func:`vbicheck.compare.governing`), excluded rows."""
     lookup = {p.id: p for p in provisions}
-    governing = governing_checks(result.checks, invalid=invalid_rows(result.rows))
-    lines = [_governing_line(g, lookup.get(g.code), kmh) for g in governing]
-    own = overall_verdict(governing)
-    verdict = str(result.verdict)
-    if _SEVERITY.get(Verdict(own), 0) > _SEVERITY.get(_as_verdict(verdict), 0):
-        verdict = own
-    excluded = _excluded_rows(governing, kmh)
+    checks = list(result.checks)
+    chosen = governing(checks)
+    by_code: dict[str, list[Any]] = {}
+    for c in checks:
+        by_code.setdefault(c.code, []).append(c)
+    lines = [_governing_line(g, by_code[code], lookup.get(code), kmh)
+             for code, g in chosen.items()]
+    requested = list(result.case.check.codes)
+    verdict = _stricter(str(result.verdict), str(overall_verdict(checks, requested)))
+    why = incomplete_reasons(checks, requested) if verdict == Verdict.INCOMPLETE else []
     return {
         "verdict": verdict,
-        "verdict_line": _headline(verdict, lines, sum(e["n"] for e in excluded)),
+        "verdict_line": _headline(verdict, lines, why),
+        "incomplete_reasons": why,
         "governing": lines,
-        "excluded": excluded,
+        "excluded": _excluded_rows(chosen, kmh),
         "verify": VERIFY,
         "n_verify": sum(ln["verify"] for ln in lines),
     }
-
-
-def _as_verdict(text: str) -> Verdict:
-    try:
-        return Verdict(text)
-    except ValueError:
-        return Verdict.INCOMPLETE
 
 
 def check_rows(result: Any, provisions: Sequence[ProvisionInfo], *,
                kmh: bool = False) -> list[dict[str, Any]]:
     """Every check as text, with its citation and whether its row was excluded."""
     lookup = {p.id: p for p in provisions}
-    bad = invalid_rows(result.rows)
     out = []
     for ch in result.checks:
         info = lookup.get(ch.code)
         status = getattr(ch, "status", "") or (info.status if info else "")
         verdict = str(ch.verdict)
-        excluded = verdict == CheckVerdict.INVALID or (
-            verdict in (CheckVerdict.COVERED, CheckVerdict.EXCEEDED)
-            and row_key(ch.speed, ch.surface) in bad)
+        excluded = verdict == CheckVerdict.INVALID
         full = ch.citation or (info.citation if info else ch.code)
         out.append({
             "code": ch.code,
@@ -255,6 +270,8 @@ def check_rows(result: Any, provisions: Sequence[ProvisionInfo], *,
             "verdict": verdict,
             "verdict_class": verdict.replace(" ", "-"),
             "excluded": excluded,
+            "excluded_text": ("excluded: lift-off" if "lift" in (ch.reason or "")
+                              else "excluded: invalid") if excluded else "",
             "reason": getattr(ch, "reason", "") or "",
         })
     return out
@@ -298,8 +315,9 @@ def check_matrix(checks: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
         if row is None:
             row = rows[key] = {"speed": c["speed"], "speed_kmh": c["speed_kmh"],
                                "surface": c["surface"], "effect": c["effect"], "daf": c["daf"],
-                               "excluded": False, "cells": []}
-        row["excluded"] = row["excluded"] or c["excluded"]
+                               "excluded": False, "excluded_text": "", "cells": []}
+        if c["excluded"]:
+            row["excluded"], row["excluded_text"] = True, c["excluded_text"]
         row["cells"].append(c)
     return list(rows.values())
 
@@ -326,6 +344,7 @@ def provision_rows(codes: Sequence[str], provisions: Sequence[ProvisionInfo]
     return rows
 
 
-__all__ = ["VERIFY", "check_groups", "check_matrix", "check_rows", "covers", "covers_text",
+__all__ = ["VERIFY", "check_groups", "check_matrix", "check_rows", "compared_effect",
+           "covers_text", "effect_daf",
            "effect_kind", "effect_label", "provision_notes", "provision_rows", "verdict_context",
            "verify_reason"]
