@@ -299,3 +299,28 @@ def test_nan_row_values_print_as_dash(example2_result, props):
     result = dataclasses.replace(example2_result, rows=(r0,) + example2_result.rows[1:])
     ctx = build_context(result, props, environment=ENV)
     assert ctx["results"]["rows"][0]["daf"] == NA
+
+
+def test_report_properties_are_the_case_properties(example2_result, props):
+    """The report derives its properties from the result (no static recomputation); they
+    are the values vbicheck.properties.case_properties gives."""
+    from vbicheck.report import report_properties
+
+    mine = report_properties(example2_result)
+    for section in ("bridge", "vehicle"):
+        for key, value in mine[section].items():
+            assert props[section][key] == value, (section, key)
+    assert mine["frequency_ratio"] == pytest.approx(props["frequency_ratio"], rel=1e-12)
+
+
+def test_library_versions_match_the_package_metadata():
+    from importlib import metadata
+
+    from vbicheck.report import LIBRARIES, library_versions
+
+    versions = library_versions()
+    for name in LIBRARIES:
+        try:
+            assert versions[name] == metadata.version(name), name
+        except metadata.PackageNotFoundError:
+            assert versions[name] == "not installed"

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import gc
 import platform
+import sys
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
@@ -53,9 +54,14 @@ class ReportFiles:
 
 
 def library_versions() -> dict[str, str]:
-    """Versions of Python and the libraries in play (read from package metadata, no imports)."""
+    """Versions of Python and the libraries in play: a loaded module's own ``__version__``
+    (free), else the package metadata (no import; scanning it costs tens of ms)."""
     out = {"python": platform.python_version()}
     for name in LIBRARIES:
+        version = getattr(sys.modules.get(name), "__version__", None)
+        if isinstance(version, str) and version:
+            out[name] = version
+            continue
         try:
             out[name] = metadata.version(name)
         except metadata.PackageNotFoundError:
@@ -164,13 +170,35 @@ def build_report_context(result: CaseResult, *, date: str | None = None,
     return _context(result, day, infos, figures)
 
 
+def report_properties(result: CaseResult) -> dict[str, Any]:
+    """The derived properties the report prints, from the result itself: bridge frequencies
+    [Hz] and damping [-] of the modes used, vehicle frequencies [Hz], mode shapes and
+    degrees of freedom, axle offsets [m], frequency ratio [-]. The same values as
+    :func:`vbicheck.properties.case_properties`, without recomputing the static references
+    the result already holds."""
+    from ..core import bridge as bm
+    from ..core import vehicle as vm
+
+    c = result.case
+    wv, shapes = vm.mode_shapes(c.vehicle)
+    return {
+        "bridge": {"frequencies_hz": list(result.bridge_frequencies),
+                   "damping_ratios": bm.damping_ratios(c.bridge,
+                                                       result.resolution.modes).tolist()},
+        "vehicle": {"model": c.vehicle.model, "dof_names": list(c.vehicle.dof_names),
+                    "frequencies_hz": (np.asarray(wv) / (2.0 * np.pi)).tolist(),
+                    "mode_shapes": np.asarray(shapes).T.tolist(),
+                    "axle_offsets": list(c.vehicle.axle_offsets)},
+        "frequency_ratio": result.frequency_ratio,
+    }
+
+
 def _context(result: CaseResult, day: str, infos: list[ProvisionInfo],
              figures: Sequence[tuple[str, str]]) -> dict[str, Any]:
-    from ..properties import case_properties
     from .context import FigureInput, ReportEnvironment, build_context
 
     env = ReportEnvironment(date=day, versions=library_versions())
-    return build_context(result, case_properties(result.case), environment=env,
+    return build_context(result, report_properties(result), environment=env,
                          provisions=infos, figures=[FigureInput(k, svg) for k, svg in figures])
 
 
