@@ -311,6 +311,21 @@ def test_report_svg_keeps_every_drawn_element_when_groups_are_flattened():
         assert len(re.findall(rf"<{tag}\b", flat)) == len(re.findall(rf"<{tag}\b", full)), tag
     assert len(re.findall(r"<g\b", flat)) < len(re.findall(r"<g\b", full)) / 3
     assert flat.count("<g") == flat.count("</g>")
-    # a group with a transform or clip path stays, with its closing tag
-    text = '<g id="a"><g transform="x"><g><path/></g></g></g>'
+    # a group with a transform or clip path stays, with its closing tag; an empty one goes
+    text = '<g id="a"><g transform="x"><g id="e"/><g><path/></g></g><g id="f" /></g>'
     assert _flatten_groups(text) == '<g transform="x"><path/></g>'
+
+
+def test_every_report_figure_is_well_formed_svg(example2_result):
+    """Each figure parses as XML (a figure WeasyPrint cannot parse would be left out of the
+    PDF with no more than a warning)."""
+    import xml.etree.ElementTree as ET
+
+    from vbicheck.report import _provisions
+    from vbicheck.report.figures import report_figures
+
+    _, curves = _provisions(example2_result)
+    figures = report_figures(example2_result, curves)
+    assert len(figures) == 5
+    for f in figures:
+        ET.fromstring(f.svg)

@@ -144,3 +144,17 @@ def test_a_figure_that_cannot_be_served_is_an_error_not_a_gap():
     with pytest.raises(RenderError, match="figure-1.svg was not drawn"):
         render_pdf(f'<html><body><img src="{url}"></body></html>', fetcher=f,
                    date="2024-05-31")
+
+
+def test_a_figure_that_cannot_be_parsed_is_an_error_not_a_gap():
+    """A served SVG that WeasyPrint cannot parse (it only warns) stops the PDF."""
+    pytest.importorskip("weasyprint", exc_type=ImportError)
+    from vbicheck.errors import RenderError
+    from vbicheck.report.render import render_pdf
+
+    f = RestrictedFetcher()
+    bad = b'<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"><g></svg>'
+    url = f.register("figure-1.svg", bad, "image/svg+xml")
+    with pytest.raises(RenderError, match="figure-1.svg was not drawn"):
+        render_pdf(f'<html><body><img src="{url}"></body></html>', fetcher=f,
+                   date="2024-05-31")

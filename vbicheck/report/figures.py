@@ -208,7 +208,7 @@ def save_figure(fig: Figure, path: str | Path) -> Path:
 _XML_PROLOGUE = re.compile(r"^\s*<\?xml[^>]*\?>\s*(<!DOCTYPE[^>]*>\s*)?", re.S)
 _METADATA = re.compile(r"\s*<metadata>.*?</metadata>", re.S)
 _ID = re.compile(r'\bid="([^"]+)"')
-_GROUP = re.compile(r'<g(\s+id="[^"]*")?\s*>|<g\b[^>]*>|</g>')
+_GROUP = re.compile(r'<g\b[^>]*/>|<g(\s+id="[^"]*")?\s*>|<g\b[^>]*>|</g>')
 
 
 def _flatten_groups(text: str) -> str:
@@ -220,7 +220,9 @@ def _flatten_groups(text: str) -> str:
     pos = 0
     for m in _GROUP.finditer(text):
         token = m.group(0)
-        if token == "</g>":
+        if token.endswith("/>"):  # an empty group: nothing to draw
+            dropped = True
+        elif token == "</g>":
             dropped = stack.pop() if stack else False
         else:
             dropped = m.group(0).startswith("<g") and (token == "<g>" or m.group(1) is not None)

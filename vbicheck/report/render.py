@@ -267,8 +267,11 @@ def render_pdf(html: str, *, fetcher: RestrictedFetcher | None = None,
     finally:
         logger.removeHandler(handler)
         logger.propagate = old_propagate
-    missing = [u for u in fetcher.resources if u not in fetcher.served]
-    if missing:  # a figure of our own could not be drawn: never a PDF without it
+    # a figure of our own not served, or served and not drawn (WeasyPrint only warns when it
+    # cannot parse an image): never a PDF without it
+    missing = [u for u in fetcher.resources if u not in fetcher.served
+               or any(u in m for m in handler.messages)]
+    if missing:
         detail = next((m for m in handler.messages if missing[0] in m), "")
         raise RenderError(f"PDF rendering failed: {missing[0].removeprefix(SCHEME + ':')} "
                           f"was not drawn{': ' + detail[:160] if detail else ''}")
