@@ -61,7 +61,8 @@ def test_pdf_text_holds_verdicts_and_dafs_of_the_json_results(pdf, example2_resu
     assert results["case_sha256"] in text
     for code in example2_result.case.check.codes:
         assert code in text
-    for heading in ("1. Summary", "2. Inputs and assumptions", "3. Results", "4. Figures",
+    for heading in ("1. Verdict per provision", "Document control", "Sign-off",
+                    "2. Inputs and assumptions", "3. Results", "4. Figures",
                     "5. Checks against the code provisions", "6. Method", "7. Audit trail"):
         assert heading in text
 
