@@ -173,7 +173,11 @@ def test_method_text_equals_the_settings_used(example2_result, props):
     para = next(p for p in dom.iter("p") if p.attrs.get("id") == "method-accuracy").text()
     assert f"{res.modes} bridge modes" in para
     assert f"{res.time_step * 1e3:.2f} ms" in para and f"{res.frequency_points} spatial" in para
-    assert f"repeated with {cr.modes} modes ({res.modes - cr.modes} fewer)" in para
+    fewer = res.modes - cr.modes
+    assert f"repeated with {cr.modes} modes (" + (f"{fewer} fewer" if fewer else "the same") \
+        + ")" in para
+    if example2_result.refinements:  # the paper example's SIA 160 margin is refined (issue 14)
+        assert f"refined {example2_result.refinements} time" in para
     assert f"a {cr.time_step * 1e3:.2f} ms step ({cr.time_step / res.time_step:.2f} times" in para
     assert f"{cr.frequency_points} frequency points" in para
     assert "twice the step" not in para

@@ -72,9 +72,16 @@ def error_estimate_text(result: Any) -> str:
                      + ("the same" if cr.frequency_points == res.frequency_points else
                         f"{fixed(ratio, 2)} times the {res.frequency_points}") + ")")
     listing = ", ".join(parts[:-1]) + " and " + parts[-1] if len(parts) > 1 else parts[0]
+    refined = int(getattr(result, "refinements", 0) or 0)
+    why = ""
+    if refined:
+        why = (f" A check's margin lay within the first run's error estimate, so the analysis "
+               f"was refined {refined} time{'s' if refined > 1 else ''} (twice the frequency "
+               "points and the step divided by 1.5 each time, two more modes unless the case "
+               "fixes them); the run before the last refinement is the companion.")
     return (f"The analysis was repeated with {listing}; the difference of every DAF and DLC "
             "from the main run is reported as its numerical-error estimate (absolute, in "
-            "units of the factor).")
+            "units of the factor)." + why)
 
 
 def method_context(result: Any) -> dict[str, Any]:
