@@ -10,7 +10,6 @@ from __future__ import annotations
 import dataclasses
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -21,14 +20,13 @@ from vbicheck.case import (
     MAX_ESTIMATED_SECONDS,
     _step_count,
     check_cost,
-    estimate_cost,
     json_schema,
     load_case,
     parse_case,
 )
 from vbicheck.cli import app
 from vbicheck.core.crossing import time_grid
-from vbicheck.core.settings import frequency_grid, quadrature_size, resolve
+from vbicheck.core.settings import frequency_grid, quadrature_size
 from vbicheck.errors import CaseFileError, InputError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -236,22 +234,6 @@ def test_step_and_node_counts_match_the_core():
             quadrature_size((0.06, 18.0), pts, off)
             == frequency_grid((0.06, 18.0), pts, off)[0].size
         )
-
-
-def test_cost_estimate_is_the_right_order_of_magnitude():
-    """The guard's estimate is a rough model; it must not be off by orders of magnitude
-    (here: within a factor 30 either way of the measured time on this machine)."""
-    from vbicheck.workflow import analyse
-
-    case = load_case(ROOT / "examples" / "example-2-defaults.toml")
-    case = dataclasses.replace(case, speeds=(25.0,))
-    est = estimate_cost(case.bridge, case.vehicle, case.roughness, case.speeds, case.settings)
-    res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings)
-    assert est.modes == res.modes and est.states == 2 * (res.modes + 4)
-    t0 = time.perf_counter()
-    analyse(case)
-    measured = time.perf_counter() - t0
-    assert measured / 30 < est.seconds < measured * 30
 
 
 def test_cost_guard_names_the_setting_and_the_fix():

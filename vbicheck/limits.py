@@ -69,8 +69,11 @@ FEWEST_FREQUENCY_POINTS = 64
 MAX_FILE_BYTES = 1_000_000
 #: Largest estimated run time of one case (on a typical 2020s core) [s].
 MAX_ESTIMATED_SECONDS = 1800.0
-#: Largest estimated peak memory of one case [bytes].
-MAX_ESTIMATED_BYTES = 8e9
+#: Largest estimated peak memory of one case [bytes]. A review on an 8 GB runner runs one
+#: case per worker (two on a 2-core runner): 2 x (2.5 GB + about 0.2 GB of interpreter and
+#: libraries) leaves room for the parent process and the system. The estimate is calibrated
+#: not to fall below the measured peak (:mod:`vbicheck.case.cost`).
+MAX_ESTIMATED_BYTES = 2.5e9
 
 # ---------------------------------------------------------------------------
 # Batch work

@@ -22,7 +22,9 @@ messages
 loading
     :func:`read_case` (a path), :func:`parse_case` (text or bytes), :func:`load_case`.
 guards
-    Plausibility, cost (:func:`estimate_cost`, :func:`check_cost`) and provision ids.
+    Plausibility (:func:`check_plausible`) and provision ids.
+cost
+    The cost guard (:func:`estimate_cost`, :func:`check_cost`).
 objects
     The validated :class:`Case` and its parts.
 """
@@ -47,14 +49,8 @@ from ..limits import (
     VEHICLE_FREQUENCY_RANGE,
 )
 from ..units import UNITS
-from .guards import (
-    CostEstimate,
-    check_codes,
-    check_cost,
-    check_plausible,
-    estimate_cost,
-    step_count,
-)
+from .cost import CostEstimate, check_cost, estimate_cost, step_count
+from .guards import check_codes, check_plausible
 from .loading import load_case, parse_case, read_case, to_case, validate_document
 from .messages import Vocabulary, one_line_error
 from .objects import DEFAULT_SPEEDS, Case, CheckSpec, ProjectInfo, SurfaceCase

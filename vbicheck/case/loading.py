@@ -23,7 +23,8 @@ from ..core.surface import Roughness, class_coefficient
 from ..errors import CaseFileError, ProvisionError, VbiCheckError
 from ..limits import MAX_FILE_BYTES
 from ..safeio import UnreadableFileError, read_capped
-from .guards import check_codes, check_cost, check_plausible
+from .cost import check_cost
+from .guards import check_codes, check_plausible
 from .messages import one_line, one_line_error, toml_error
 from .objects import DEFAULT_SPEEDS, Case, CheckSpec, ProjectInfo, SurfaceCase
 from .schema import CASE_VOCABULARY, CaseModel

@@ -1,0 +1,100 @@
+"""The cost guard counts what the core will do and holds its memory estimate to measurement.
+
+The memory estimate is compared with the tracemalloc peak of real (small) analyses: it must
+not fall below it and not exceed it twice (issue 14 item 4). Time is not asserted (it
+depends on the machine and its load); ``benchmarks/bench_cost_guard.py`` prints it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from vbicheck.case import check_cost, estimate_cost, load_case
+from vbicheck.case.cost import output_substeps, step_count
+from vbicheck.core import coupled
+from vbicheck.core.crossing import _substeps, time_grid
+from vbicheck.core.settings import analysis_grid, resolve
+from vbicheck.errors import CaseFileError
+from vbicheck.limits import MAX_ESTIMATED_BYTES
+from vbicheck.workflow import analyse
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "example-2-defaults.toml"
+
+
+def _case(modes: int, speed: float, points: int, axles: str = "same-track"):
+    case = load_case(EXAMPLE)
+    settings = dataclasses.replace(case.settings, frequency_points=points, axle_roughness=axles)
+    return dataclasses.replace(case, bridge=dataclasses.replace(case.bridge, modes=modes),
+                               speeds=(speed,), settings=settings,
+                               surfaces=tuple(s for s in case.surfaces if s.label == "good"))
+
+
+def _estimate(case):
+    return estimate_cost(case.bridge, case.vehicle, case.roughness, case.speeds, case.settings)
+
+
+@pytest.mark.parametrize("size", [(3, 35.0, 64), (5, 25.0, 183), (3, 30.0, 96, "independent")])
+def test_memory_estimate_within_2x_of_measured_peak(size):
+    """Estimate / measured was 1.24, 1.25 and 1.17 when the guard was calibrated; the bounds
+    1 and 2 are the requirement (never below what is used, at most twice it)."""
+    case = _case(*size)
+    est = _estimate(case)
+    tracemalloc.start()
+    try:
+        analyse(case)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak <= est.memory <= 2 * peak, (est.memory / 1e6, peak / 1e6)
+
+
+def test_counts_are_the_cores_own():
+    case = _case(5, 25.0, 183)
+    res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds),
+                  case.settings)
+    est = _estimate(case)
+    assert est.modes == res.modes and est.states == 2 * (res.modes + case.vehicle.n_dof)
+    assert est.steps == (time_grid(case.bridge, case.vehicle, 25.0, res.time_step).size - 1,)
+    assert est.frequency_points == analysis_grid(res, case.vehicle, "same-track")[0].size
+    for r in (res, res.coarsened()):
+        system = coupled.build_system(case.bridge, case.vehicle, 25.0, r.modes)
+        h = np.diff(time_grid(case.bridge, case.vehicle, 25.0, r.time_step))
+        assert output_substeps(case.bridge, r.modes, r.time_step) == _substeps(system, h)
+
+
+def test_absurd_inputs_are_counted_without_building_anything():
+    case = load_case(EXAMPLE)
+    tracemalloc.start()
+    try:
+        n = step_count(case.bridge, case.vehicle, 0.01, 1e-6)  # 4.2e9 steps
+        huge = step_count(case.bridge, case.vehicle, 1e-300, 1e-6)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert n == pytest.approx(42.0 / 0.01 / 1e-6, rel=1e-6) and huge == 10**15
+    assert peak < 1e6
+
+
+def test_companion_run_is_counted():
+    case = _case(5, 25.0, 183)
+    with_companion = _estimate(case)
+    alone = _estimate(dataclasses.replace(
+        case, settings=dataclasses.replace(case.settings, error_estimate=False)))
+    # the companion (2 modes fewer, half the points, 1.19-1.5 x the step) adds 10-50 %
+    assert 1.1 * alone.seconds < with_companion.seconds < 1.5 * alone.seconds
+    assert with_companion.steps == alone.steps
+
+
+def test_memory_cap_refuses_what_an_8_gb_runner_cannot_hold():
+    assert MAX_ESTIMATED_BYTES <= 3e9  # two workers and the parent fit in 8 GB
+    case = dataclasses.replace(_case(40, 3.0, 64), speeds=(3.0,))
+    est = _estimate(case)
+    assert est.memory > MAX_ESTIMATED_BYTES
+    with pytest.raises(CaseFileError, match=r"GB of memory \(at most .* and 2\.5 GB\)"):
+        check_cost(case, max_seconds=np.inf)

@@ -1,0 +1,256 @@
+"""The cost guard: time steps, quadrature nodes, run time and memory of a case, estimated
+before it runs and refused beyond :data:`~vbicheck.limits.MAX_ESTIMATED_SECONDS` and
+:data:`~vbicheck.limits.MAX_ESTIMATED_BYTES`.
+
+The sizes are the core's own: the steps of
+:func:`~vbicheck.core.crossing.time_grid` (:func:`step_count`), the nodes of
+the spatial-frequency grid (:func:`~vbicheck.core.settings.quadrature_size`),
+the state size and modes of :func:`~vbicheck.core.settings.resolve`, for the
+run and for its coarser companion (:meth:`~vbicheck.core.settings.Resolution.coarsened`).
+Nothing is built: an absurd case is counted as cheaply as a small one.
+
+Calibration (``benchmarks/bench_cost_guard.py`` prints estimate against measurement;
+``--fit`` refits). Peak memory of one crossing, measured with :mod:`tracemalloc` on
+seven sizes (14 to 38 states, 200 to 7600 steps, 64 to 500 roughness cases), is
+``110 k n^2 + 100 B n c + 20 k c`` bytes (k steps, n states, c = nodes x inputs,
+B = 96 steps per block of the random part) within 0.83 to 1.21; with 25 % added the
+estimate of a whole analysis (both runs, stored histories) is 1.1 to 1.5 times the
+measured peak. The time constants are less certain (the 2-core runner was shared while
+they were fitted, and wall times varied threefold between runs): the random part's
+2e-8 s per step x state^2 x case agrees with every fit and with the issue-14
+measurement that found the former 3e-9 6.7 times too low; time is printed by the
+benchmark, never asserted by a test.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core import bridge as bm
+from ..core.bridge import Bridge
+from ..core.crossing import time_grid
+from ..core.settings import AnalysisSettings, Resolution, quadrature_size, resolve
+from ..core.surface import Roughness
+from ..core.vehicle import Vehicle
+from ..errors import CaseFileError
+from ..limits import MAX_ESTIMATED_BYTES, MAX_ESTIMATED_SECONDS
+from .messages import one_line, show
+from .objects import Case
+
+
+@dataclass(frozen=True)
+class CostEstimate:
+    """Size of an analysis, estimated before it runs.
+
+    Attributes
+    ----------
+    steps: time steps of each speed's crossing (the finest run)
+    frequency_points: spatial-frequency quadrature nodes
+    inputs: roughness inputs per node (1 same-track, n_axles independent)
+    states: size of the coupled state vector
+    modes: bridge modes
+    seconds: estimated run time on one core, error estimate included [s]
+    memory: estimated peak memory of the analysis (the largest crossing and every
+        crossing's stored histories) [bytes]
+    """
+
+    steps: tuple[int, ...]
+    frequency_points: int
+    inputs: int
+    states: int
+    modes: int
+    seconds: float
+    memory: float
+
+    @property
+    def total_steps(self) -> int:
+        return int(sum(self.steps))
+
+
+#: Seconds per step x state^3 (the eigen-decomposition of every step's matrix) and per
+#: step x state^2 x roughness case (the random part), fitted by
+#: ``benchmarks/bench_cost_guard.py`` on this project's 2-core runner.
+SECONDS_PER_EIG = 3.0e-8
+SECONDS_PER_RANDOM = 2.0e-8
+#: Bytes per step x state^2 (per-step matrices), per block step x state x case (random
+#: part) and per step x case (input feed-through), from the tracemalloc fit above.
+BYTES_PER_STEP_STATE2 = 110.0
+BYTES_PER_BLOCK_STATE_CASE = 100.0
+BYTES_PER_STEP_CASE = 20.0
+#: Margin on the memory fit (its largest underestimate was 0.83).
+MEMORY_MARGIN = 1.25
+#: Steps per block of the random part (``vbicheck.core.crossing``).
+BLOCK = 96
+#: Up to this many steps the count is that of the core's grid itself
+#: (:func:`~vbicheck.core.crossing.time_grid`, a few MB at most); beyond it, an upper bound.
+GRID_COUNT_LIMIT = 200_000
+#: What "too many to count" is reported as.
+HUGE = 10**15
+
+
+def step_count(bridge: Bridge, vehicle: Vehicle, speed: float, dt: float) -> int:
+    """Number of steps of :func:`~vbicheck.core.crossing.time_grid`.
+
+    Parameters
+    ----------
+    bridge, vehicle : Bridge, Vehicle
+        The crossing.
+    speed : float
+        Vehicle speed. [m/s]
+    dt : float
+        Largest time step. [s]
+
+    Returns
+    -------
+    int
+        The core grid's own step count when it has at most :data:`GRID_COUNT_LIMIT`
+        steps; otherwise the bound ``ceil(T / dt) + events`` (the crossing lasts
+        ``T = (span + vehicle length) / speed`` and each of the at most ``2 n_axles``
+        gaps between axle events adds at most one step), which never builds the grid
+        and exceeds the count by at most ``2 n_axles``. ``10**15`` when not finite.
+    """
+    offsets = np.asarray(vehicle.axle_offsets, dtype=float)
+    with np.errstate(all="ignore"):
+        duration = float((offsets.max() + bridge.span) / speed)
+        bound = duration / dt + 2 * offsets.size
+    if not math.isfinite(bound) or bound > HUGE:
+        return HUGE
+    if bound <= GRID_COUNT_LIMIT:
+        return int(time_grid(bridge, vehicle, speed, dt).size - 1)
+    return int(math.ceil(bound))
+
+
+def output_substeps(bridge: Bridge, modes: int, dt: float) -> int:
+    """Output samples per step of a crossing: the highest symmetric bridge mode sampled at
+    0.5 rad or finer, at most 16 (as :mod:`vbicheck.core.crossing` does, with its largest
+    step taken as ``dt``, an upper bound). [-]"""
+    with np.errstate(all="ignore"):
+        w_sym = float(bm.natural_frequencies(bridge, modes)[::2][-1])
+        n = math.ceil(w_sym * dt / 0.5) if math.isfinite(w_sym * dt) else 16
+    return int(min(16, max(1, n)))
+
+
+@dataclass(frozen=True)
+class _Run:
+    seconds: float
+    peak: float  # bytes while the crossing runs
+    stored: float  # bytes of its histories kept afterwards
+
+
+def _run_cost(bridge: Bridge, vehicle: Vehicle, res: Resolution, speed: float,
+              cases: int) -> tuple[int, _Run]:
+    k = step_count(bridge, vehicle, speed, res.time_step)
+    n = 2 * (res.modes + vehicle.n_dof)
+    sub = output_substeps(bridge, res.modes, res.time_step)
+    n_out = 3 + vehicle.n_axles
+    seconds = k * (SECONDS_PER_EIG * n**3 + SECONDS_PER_RANDOM * n**2 * cases)
+    peak = MEMORY_MARGIN * (BYTES_PER_STEP_STATE2 * k * n**2
+                            + BYTES_PER_BLOCK_STATE_CASE * min(BLOCK, k + 1) * n * cases
+                            + BYTES_PER_STEP_CASE * k * cases)
+    # deterministic and variance histories, time, position (8 bytes) and on-span flags
+    stored = (k * sub + 1) * ((2 * n_out + 2) * 8 + vehicle.n_axles)
+    return k, _Run(float(seconds), float(peak), float(stored))
+
+
+def estimate_cost(bridge: Bridge, vehicle: Vehicle, roughness: Roughness,
+                  speeds: Sequence[float], settings: AnalysisSettings,
+                  random: bool = True) -> CostEstimate:
+    """Estimate the time steps, quadrature nodes, run time and memory of an analysis.
+
+    Uses :func:`~vbicheck.core.settings.resolve` (the resolution the analysis
+    will use) and, when ``settings.error_estimate``, its coarser companion; counts the
+    steps of :func:`~vbicheck.core.crossing.time_grid` at every speed
+    (:func:`step_count`) and the nodes of the spatial-frequency grid
+    (:func:`~vbicheck.core.settings.quadrature_size`). ``random=False``: no random part
+    (no surface is rough). Memory: the largest crossing while it runs plus the
+    histories every crossing keeps (all speeds, both runs).
+    """
+    with np.errstate(all="ignore"):
+        res = resolve(bridge, vehicle, roughness, np.asarray(speeds, dtype=float), settings)
+    same_track = settings.axle_roughness == "same-track"
+    inputs = 1 if same_track else max(1, vehicle.n_axles)
+    offset = vehicle.length if same_track else 0.0
+    runs = [res, res.coarsened()] if settings.error_estimate else [res]
+    random = random and vehicle.n_dof > 0
+    nodes = [quadrature_size(r.band, r.frequency_points, offset) if random else 0
+             for r in runs]
+    steps: list[int] = []
+    seconds = peak = stored = 0.0
+    for v in speeds:
+        for r, m in zip(runs, nodes, strict=True):
+            k, run = _run_cost(bridge, vehicle, r, float(v), m * inputs)
+            if r is res:
+                steps.append(k)
+            seconds += run.seconds
+            peak = max(peak, run.peak)
+            stored += run.stored
+    return CostEstimate(steps=tuple(steps), frequency_points=int(nodes[0]), inputs=inputs,
+                        states=2 * (res.modes + vehicle.n_dof), modes=res.modes,
+                        seconds=float(seconds), memory=float(peak + stored))
+
+
+def duration_text(seconds: float) -> str:
+    """A duration for a message: ``"40 s"``, ``"12 min"``, ``"2.5 h"``, ``"3 days"``."""
+    if not seconds < 1e9:
+        return "longer than anyone can wait"
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    if seconds < 2 * 86400:
+        return f"{seconds / 3600:.1f} h"
+    return f"{seconds / 86400:.0f} days"
+
+
+def _memory_text(nbytes: float) -> str:
+    if not nbytes < 1e18:
+        return "more memory than any machine has"
+    return f"{nbytes / 1e9:.3g} GB of memory"
+
+
+def check_cost(case: Case, *, max_seconds: float = MAX_ESTIMATED_SECONDS,
+               max_memory: float = MAX_ESTIMATED_BYTES) -> CostEstimate:
+    """Refuse a case that would run for hours or exhaust the memory.
+
+    The message names the setting most responsible and how to shrink it.
+    """
+    need_random = any(s.coefficient > 0 for s in case.surfaces)
+    est = estimate_cost(case.bridge, case.vehicle, case.roughness, case.speeds, case.settings,
+                        random=need_random)
+    if est.seconds <= max_seconds and est.memory <= max_memory:  # False for nan
+        return est
+    default = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds),
+                      AnalysisSettings(axle_roughness=case.settings.axle_roughness))
+    st = case.settings
+    slowest = min(case.speeds)
+    if st.time_step is not None and st.time_step < 0.5 * default.time_step:
+        where, value = "analysis.time_step", show(st.time_step)
+        fix = f"use a larger time_step or leave it out (default {default.time_step:.2g} s)"
+    elif st.frequency_points is not None and st.frequency_points > 2 * default.frequency_points:
+        where, value = "analysis.frequency_points", show(st.frequency_points)
+        fix = (f"use fewer frequency_points or leave it out (default "
+               f"{default.frequency_points})")
+    elif est.modes > 20:
+        where, value = "bridge.modes", str(est.modes)
+        fix = "use fewer modes (mid-span results converge with 5 to 10)"
+    elif slowest < 2.0:
+        where, value = "analysis.speeds", f"{slowest:g} m/s"
+        fix = "a crawling vehicle needs very many steps; use speeds of 2 m/s or more"
+    elif len(case.speeds) > 20:
+        where, value = "analysis.speeds", f"{len(case.speeds)} speeds"
+        fix = "use fewer speeds (or `vbicheck sweep` over a coarser grid)"
+    else:
+        where, value = "analysis", "this case"
+        fix = "use fewer speeds, surfaces, modes or frequency points"
+    size = (f"{len(case.speeds)} speed(s), {est.total_steps} time steps in all, "
+            f"{est.frequency_points} frequency points, {est.modes} modes")
+    need = f"about {duration_text(est.seconds)}"
+    if est.memory > max_memory:
+        need += f" and {_memory_text(est.memory)}"
+    raise CaseFileError(case.source, one_line(
+        f"{where}: {value}: {size} would take {need} (at most {duration_text(max_seconds)} "
+        f"and {max_memory / 1e9:.3g} GB); {fix}"))
