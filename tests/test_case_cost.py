@@ -18,6 +18,7 @@ from vbicheck.case import check_cost, estimate_cost, load_case
 from vbicheck.case.cost import output_substeps, step_count
 from vbicheck.core import coupled
 from vbicheck.core.crossing import _substeps, time_grid
+from vbicheck.core.model import Model
 from vbicheck.core.settings import analysis_grid, resolve
 from vbicheck.errors import CaseFileError
 from vbicheck.limits import MAX_ESTIMATED_BYTES
@@ -62,10 +63,11 @@ def test_counts_are_the_cores_own():
     assert est.modes == res.modes and est.states == 2 * (res.modes + case.vehicle.n_dof)
     assert est.steps == (time_grid(case.bridge, case.vehicle, 25.0, res.time_step).size - 1,)
     assert est.frequency_points == analysis_grid(res, case.vehicle, "same-track")[0].size
+    model = Model(case.bridge, case.vehicle, case.roughness, case.settings)
     for r in (res, res.coarsened()):
-        system = coupled.build_system(case.bridge, case.vehicle, 25.0, r.modes)
+        system = coupled.build_system(case.bridge, case.vehicle, 25.0, r.modes, model.effects)
         h = np.diff(time_grid(case.bridge, case.vehicle, 25.0, r.time_step))
-        assert output_substeps(case.bridge, r.modes, r.time_step) == _substeps(system, h)
+        assert output_substeps(model, r, 25.0) == (_substeps(system, h), system.n_outputs)
 
 
 def test_absurd_inputs_are_counted_without_building_anything():

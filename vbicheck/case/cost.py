@@ -30,9 +30,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core import bridge as bm
-from ..core.bridge import Bridge
-from ..core.crossing import time_grid
+from ..core import coupled
+from ..core.bridge import ModalBridge as Bridge
+from ..core.crossing import _substeps, time_grid
+from ..core.model import Model
 from ..core.settings import AnalysisSettings, Resolution, quadrature_size, resolve
 from ..core.surface import Roughness
 from ..core.vehicle import Vehicle
@@ -109,14 +110,15 @@ def step_count(bridge: Bridge, vehicle: Vehicle, speed: float, dt: float) -> int
     int
         The core grid's own step count when it has at most :data:`GRID_COUNT_LIMIT`
         steps; otherwise the bound ``ceil(T / dt) + events`` (the crossing lasts
-        ``T = (span + vehicle length) / speed`` and each of the at most ``2 n_axles``
-        gaps between axle events adds at most one step), which never builds the grid
-        and exceeds the count by at most ``2 n_axles``. ``10**15`` when not finite.
+        ``T = (length + vehicle length) / speed`` and each of the at most
+        ``(n_spans + 1) n_axles`` gaps between axle events adds at most one step),
+        which never builds the grid and exceeds the count by at most that number.
+        ``10**15`` when not finite.
     """
     offsets = np.asarray(vehicle.axle_offsets, dtype=float)
     with np.errstate(all="ignore"):
-        duration = float((offsets.max() + bridge.span) / speed)
-        bound = duration / dt + 2 * offsets.size
+        duration = float((offsets.max() + bridge.length) / speed)
+        bound = duration / dt + (bridge.n_spans + 1) * offsets.size
     if not math.isfinite(bound) or bound > HUGE:
         return HUGE
     if bound <= GRID_COUNT_LIMIT:
@@ -124,14 +126,13 @@ def step_count(bridge: Bridge, vehicle: Vehicle, speed: float, dt: float) -> int
     return int(math.ceil(bound))
 
 
-def output_substeps(bridge: Bridge, modes: int, dt: float) -> int:
-    """Output samples per step of a crossing: the highest symmetric bridge mode sampled at
-    0.5 rad or finer, at most 16 (as :mod:`vbicheck.core.crossing` does, with its largest
-    step taken as ``dt``, an upper bound). [-]"""
-    with np.errstate(all="ignore"):
-        w_sym = float(bm.natural_frequencies(bridge, modes)[::2][-1])
-        n = math.ceil(w_sym * dt / 0.5) if math.isfinite(w_sym * dt) else 16
-    return int(min(16, max(1, n)))
+def output_substeps(model: Model, resolution: Resolution, speed: float) -> tuple[int, int]:
+    """Output samples per step and number of outputs of a crossing, from the core's own
+    coupled system (:func:`~vbicheck.core.coupled.build_system`, small matrices only) and
+    its rule for the samples, with the resolution's largest step. [-]"""
+    system = coupled.build_system(model.bridge, model.vehicle, speed, resolution.modes,
+                                  model.effects)
+    return int(_substeps(system, np.array([resolution.time_step]))), int(system.n_outputs)
 
 
 @dataclass(frozen=True)
@@ -141,17 +142,17 @@ class _Run:
     stored: float  # bytes of its histories kept afterwards
 
 
-def _run_cost(bridge: Bridge, vehicle: Vehicle, res: Resolution, speed: float,
-              cases: int) -> tuple[int, _Run]:
+def _run_cost(model: Model, res: Resolution, speed: float, cases: int,
+              sub: int, n_out: int) -> tuple[int, _Run]:
+    bridge, vehicle = model.bridge, model.vehicle
     k = step_count(bridge, vehicle, speed, res.time_step)
     n = 2 * (res.modes + vehicle.n_dof)
-    sub = output_substeps(bridge, res.modes, res.time_step)
-    n_out = 3 + vehicle.n_axles
     seconds = k * (SECONDS_PER_EIG * n**3 + SECONDS_PER_RANDOM * n**2 * cases)
     peak = MEMORY_MARGIN * (BYTES_PER_STEP_STATE2 * k * n**2
                             + BYTES_PER_BLOCK_STATE_CASE * min(BLOCK, k + 1) * n * cases
                             + BYTES_PER_STEP_CASE * k * cases)
-    # deterministic and variance histories, time, position (8 bytes) and on-span flags
+    # histories of every output and their variances, time and position (8 bytes each),
+    # on-span flags (1 byte per axle)
     stored = (k * sub + 1) * ((2 * n_out + 2) * 8 + vehicle.n_axles)
     return k, _Run(float(seconds), float(peak), float(stored))
 
@@ -178,11 +179,14 @@ def estimate_cost(bridge: Bridge, vehicle: Vehicle, roughness: Roughness,
     random = random and vehicle.n_dof > 0
     nodes = [quadrature_size(r.band, r.frequency_points, offset) if random else 0
              for r in runs]
+    model = Model(bridge, vehicle, roughness, settings)
+    with np.errstate(all="ignore"):
+        shape = [output_substeps(model, r, float(max(speeds))) for r in runs]
     steps: list[int] = []
     seconds = peak = stored = 0.0
     for v in speeds:
-        for r, m in zip(runs, nodes, strict=True):
-            k, run = _run_cost(bridge, vehicle, r, float(v), m * inputs)
+        for r, m, (sub, n_out) in zip(runs, nodes, shape, strict=True):
+            k, run = _run_cost(model, r, float(v), m * inputs, sub, n_out)
             if r is res:
                 steps.append(k)
             seconds += run.seconds

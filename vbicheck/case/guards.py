@@ -114,7 +114,7 @@ def check_statics(case: Case) -> None:
             "less than span/300 and the model's small-deflection beam theory ends long "
             "before; give EI in N m^2 (e.g. 1.275e11 for a 40 m span)"))
     vehicle_mass = float(sum(ref.axle_loads)) / vm.GRAVITY
-    span_mass = b.mass_per_length * b.span
+    span_mass = float(np.dot(b.masses, b.spans))
     ratio = vehicle_mass / span_mass
     if not ratio <= MAX_MASS_RATIO:
         raise CaseFileError(case.source, one_line(
