@@ -103,7 +103,7 @@ def fit(sizes, repeat: int) -> None:
         ts.append(_best(run, repeat))
         ms.append(_peak(run))
         tf.append([k * n**3, k * n**2 * c])
-        tm.append([k * n**2, cost.BLOCK * n * c, k * c])
+        tm.append([k * n**2, cost.BLOCK * n * c])
     for name, x, y in (("time [s]", tf, ts), ("memory [bytes]", tm, ms)):
         x, y = np.asarray(x, float), np.asarray(y, float)
         coef, _ = nnls(x / y[:, None], np.ones_like(y))

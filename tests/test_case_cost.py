@@ -42,7 +42,7 @@ def _estimate(case):
 
 @pytest.mark.parametrize("size", [(3, 35.0, 64), (5, 25.0, 183), (3, 30.0, 96, "independent")])
 def test_memory_estimate_within_2x_of_measured_peak(size):
-    """Estimate / measured was 1.24, 1.25 and 1.17 when the guard was calibrated; the bounds
+    """Estimate / measured was 1.26, 1.32 and 1.19 when the guard was calibrated; the bounds
     1 and 2 are the requirement (never below what is used, at most twice it)."""
     case = _case(*size)
     est = _estimate(case)

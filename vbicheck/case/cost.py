@@ -11,15 +11,15 @@ Nothing is built: an absurd case is counted as cheaply as a small one.
 
 Calibration (``benchmarks/bench_cost_guard.py`` prints estimate against measurement;
 ``--fit`` refits). Peak memory of one crossing, measured with :mod:`tracemalloc` on
-seven sizes (14 to 38 states, 200 to 7600 steps, 64 to 500 roughness cases), is
-``110 k n^2 + 100 B n c + 20 k c`` bytes (k steps, n states, c = nodes x inputs,
-B = 96 steps per block of the random part) within 0.83 to 1.21; with 25 % added the
-estimate of a whole analysis (both runs, stored histories) is 1.1 to 1.5 times the
-measured peak. The time constants are less certain (the 2-core runner was shared while
-they were fitted, and wall times varied threefold between runs): the random part's
-2e-8 s per step x state^2 x case agrees with every fit and with the issue-14
-measurement that found the former 3e-9 6.7 times too low; time is printed by the
-benchmark, never asserted by a test.
+seven sizes (14 to 38 states, 200 to 2200 steps, 64 to 368 roughness cases), is
+``120 k n^2 + 85 B n c`` bytes (k steps, n states, c = nodes x inputs, B = 96 steps
+per block of the random part) within 0.90 to 1.24; with 35 % added, the estimate of a
+whole analysis (both runs and the histories they keep) was 1.19 to 1.8 times the
+measured peak. The time constants are less certain: the 2-core runner was shared by
+other jobs while they were fitted and wall times of the same run varied up to tenfold.
+The random part's 2e-8 s per step x state^2 x case is the lowest of every fit and
+agrees with the issue-14 measurement that found the former 3e-9 6.7 times too low;
+time is printed by the benchmark, never asserted by a test.
 """
 
 from __future__ import annotations
@@ -77,13 +77,13 @@ class CostEstimate:
 #: ``benchmarks/bench_cost_guard.py`` on this project's 2-core runner.
 SECONDS_PER_EIG = 3.0e-8
 SECONDS_PER_RANDOM = 2.0e-8
-#: Bytes per step x state^2 (per-step matrices), per block step x state x case (random
-#: part) and per step x case (input feed-through), from the tracemalloc fit above.
-BYTES_PER_STEP_STATE2 = 110.0
-BYTES_PER_BLOCK_STATE_CASE = 100.0
-BYTES_PER_STEP_CASE = 20.0
-#: Margin on the memory fit (its largest underestimate was 0.83).
-MEMORY_MARGIN = 1.25
+#: Bytes per step x state^2 (per-step matrices) and per block step x state x case (the
+#: random part, which holds one block of steps at a time), from the tracemalloc fit above.
+BYTES_PER_STEP_STATE2 = 120.0
+BYTES_PER_BLOCK_STATE_CASE = 85.0
+#: Margin on the memory fit (its largest underestimate was 0.90; 1.35 keeps every measured
+#: analysis at least 1.19 and at most 1.8 times below its estimate).
+MEMORY_MARGIN = 1.35
 #: Steps per block of the random part (``vbicheck.core.crossing``).
 BLOCK = 96
 #: Up to this many steps the count is that of the core's grid itself
@@ -149,8 +149,7 @@ def _run_cost(model: Model, res: Resolution, speed: float, cases: int,
     n = 2 * (res.modes + vehicle.n_dof)
     seconds = k * (SECONDS_PER_EIG * n**3 + SECONDS_PER_RANDOM * n**2 * cases)
     peak = MEMORY_MARGIN * (BYTES_PER_STEP_STATE2 * k * n**2
-                            + BYTES_PER_BLOCK_STATE_CASE * min(BLOCK, k + 1) * n * cases
-                            + BYTES_PER_STEP_CASE * k * cases)
+                            + BYTES_PER_BLOCK_STATE_CASE * min(BLOCK, k + 1) * n * cases)
     # histories of every output and their variances, time and position (8 bytes each),
     # on-span flags (1 byte per axle)
     stored = (k * sub + 1) * ((2 * n_out + 2) * 8 + vehicle.n_axles)
