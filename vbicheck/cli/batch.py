@@ -12,20 +12,22 @@ from typing import Annotated
 
 import typer
 
+from ..batch.limits import (
+    MAX_AXLE_SPACING,
+    MAX_GRID_POINTS,
+    MAX_SPAN,
+    MAX_SPANS,
+    MAX_SPEED,
+    MAX_SPEEDS,
+    MAX_WORKERS,
+    MIN_AXLE_SPACING,
+)
 from . import output
+from .params import Grid
 
 _WORKERS_HELP = "Local worker processes (1 = in this process)."
 _SCHEDULER_HELP = ("Run on a Dask distributed scheduler at this address (tcp://host:8786); "
                    "needs the extra vbicheck[dask].")
-
-
-def _write(path: Path, text: str, option: str) -> None:
-    from ..errors import InputError
-
-    try:
-        path.write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"{option} {path}: cannot write the file ({exc.strerror})") from None
 
 
 def _review_table(result) -> str:
@@ -61,14 +63,18 @@ Paths = Annotated[list[Path], typer.Argument(
     help="Case files, or folders of *.toml case files (searched recursively).")]
 Junit = Annotated[Path | None, typer.Option(
     "--junit", help="Write a JUnit XML report (one test case per submission).")]
-Summary = Annotated[Path | None, typer.Option(
-    "--summary", help="Write a CSV with one row per submission.")]
+Summary = Annotated[str | None, typer.Option(
+    "--summary", help="Write a CSV with one row per submission to FILE, or - for stdout.")]
+FollowSymlinks = Annotated[bool, typer.Option(
+    "--follow-symlinks", help="Follow symlinks that lead out of the submitted folders "
+                              "(by default they are reported, not read).")]
 Reports = Annotated[Path | None, typer.Option(
     "--reports", help="Write an HTML (and, with WeasyPrint, a PDF) report per submission "
                       "into this folder, named from the submission.")]
 JsonOut = Annotated[str | None, typer.Option(
     "--json", help="Write the results as JSON to FILE, or - for stdout (then no table).")]
-Workers = Annotated[int, typer.Option("--workers", "-j", help=_WORKERS_HELP)]
+Workers = Annotated[int, typer.Option("--workers", "-j", min=1, max=MAX_WORKERS,
+                                      help=_WORKERS_HELP)]
 Scheduler = Annotated[str | None, typer.Option("--scheduler", help=_SCHEDULER_HELP)]
 CodesDir = Annotated[list[Path] | None, typer.Option(
     "--codes-dir", help="Extra folder of provision files.")]
@@ -76,18 +82,26 @@ Date = Annotated[str | None, typer.Option(help="Date printed in the reports (YYY
 Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="No progress or diagnostics.")]
 CaseArg = Annotated[Path, typer.Argument(help="Case file (TOML).")]
 Speeds = Annotated[str | None, typer.Option(
-    "--speeds", help="Speeds FROM:TO:STEP (TO included) or v1,v2,... [m/s]; default: the case's.")]
+    "--speeds", parser=Grid("m/s", upper=MAX_SPEED, limit=MAX_SPEEDS), metavar=Grid.METAVAR,
+    help="Speeds FROM:TO:STEP (TO included) or v1,v2,... [m/s]; default: the case's.")]
 Spans = Annotated[str | None, typer.Option(
-    "--spans", help="Spans L1,L2,... or FROM:TO:STEP [m]; mass and EI are kept, so the bridge "
-                    "frequency changes (paper 5.2).")]
+    "--spans", parser=Grid("m", upper=MAX_SPAN, limit=MAX_GRID_POINTS), metavar=Grid.METAVAR,
+    help="Spans L1,L2,... or FROM:TO:STEP [m]; mass and EI are kept, so the bridge "
+         "frequency changes (paper 5.2).")]
 SpanCounts = Annotated[str | None, typer.Option(
-    "--span-counts", help="Numbers of equal spans N1,N2,... or FROM:TO:STEP: the longest span "
-                          "of the case repeated, pinned supports between (continuous bridges).")]
+    "--span-counts", parser=Grid("spans", upper=MAX_SPANS, limit=MAX_SPANS),
+    metavar=Grid.METAVAR,
+    help="Numbers of equal spans N1,N2,... or FROM:TO:STEP: the longest span of the case "
+         "repeated, pinned supports between (continuous bridges).")]
 Spacings = Annotated[str | None, typer.Option(
-    "--axle-spacings", help="Axle spacings S1,S2,... [m], half car only; the pitch inertia "
-                            "scales with S^2 so the vehicle frequencies stay (paper 5.3).")]
-Csv = Annotated[Path | None, typer.Option(
-    "--csv", help="Write the tidy table (one row per grid point x surface) as CSV.")]
+    "--axle-spacings", parser=Grid("m", lower=MIN_AXLE_SPACING, lower_inclusive=True,
+                                   upper=MAX_AXLE_SPACING, limit=MAX_GRID_POINTS),
+    metavar=Grid.METAVAR,
+    help=f"Axle spacings S1,S2,... [m] (at least {MIN_AXLE_SPACING:g} m), half car only; the "
+         "pitch inertia scales with S^2 so the vehicle frequencies stay (paper 5.3).")]
+Csv = Annotated[str | None, typer.Option(
+    "--csv", help="Write the tidy table (one row per grid point x surface) as CSV to FILE, "
+                  "or - for stdout.")]
 Figures = Annotated[Path | None, typer.Option(
     "--figures", help="Write the paper's Section 5 figures into this folder.")]
 Format = Annotated[str, typer.Option("--format", help="Figure format: svg or png.")]
@@ -108,49 +122,75 @@ def register(app: typer.Typer) -> None:
         codes_dir: CodesDir = None,
         date: Date = None,
         quiet: Quiet = False,
+        follow_symlinks: FollowSymlinks = False,
     ) -> None:
         """Review submissions: one verdict per case file; one bad submission never stops
         the others.
 
-        Exit status 0 when every submission passes, 1 when any fails or is invalid,
-        2 on bad usage (no case files, a broken --codes-dir, no scheduler).
+        Exit status 0 when every submission passes, 1 when any fails, is incomplete
+        (no valid comparison with a code allowance) or is invalid, 2 on bad usage (no
+        case files, a broken --codes-dir, no scheduler, an output that cannot be
+        written), 130/143 when interrupted or terminated.
         """
-        from ..batch import check_workers
+        from ..batch import collect_submissions
         from ..batch import review as run_review
+        from ..batch.reviewing import REPORT_NOT_WRITTEN
+        from ..errors import InputError
         from ..junit import write_junit
+        from ..verdicts import Verdict
 
-        check_workers(workers)
-        output.check_outputs(junit=junit, summary=summary, json=json_out)
+        dirs = tuple(codes_dir or ())
+        output.one_stdout(summary=summary, json=json_out)
+        subs = collect_submissions(paths, follow_symlinks=follow_symlinks)
+        inputs = output.input_files(None, dirs)
+        inputs["a submission"] = [s.path for s in subs if not s.problem]
+        output.check_outputs(inputs=inputs, junit=junit, summary=summary, json=json_out)
+        if reports is not None:  # every report file is an output too
+            from ..safeio import check_distinct
+
+            produced: dict[str, Path | str | None] = {
+                "--junit": junit, "--summary": summary, "--json": json_out}
+            for s in subs:
+                for ext in ("html", "pdf"):
+                    produced[f"--reports ({s.report_stem}.{ext})"] = (
+                        reports / f"{s.report_stem}.{ext}")
+            check_distinct(produced, inputs)
         with output.progress_bar(quiet, "reviewing") as bar:
-            result = run_review(paths, codes_dirs=tuple(codes_dir or ()), reports_dir=reports,
-                                date=date, workers=workers, scheduler=scheduler, progress=bar)
+            result = run_review(subs, codes_dirs=dirs, reports_dir=reports, date=date,
+                                workers=workers, scheduler=scheduler, progress=bar)
         if junit is not None:
-            write_junit(result, junit)
+            write_junit(result, junit, label="--junit")
         if summary is not None:
-            _write(summary, result.summary_frame().to_csv(index=False), "--summary")
+            output.write_text(result.summary_csv(), summary, "--summary")
         if json_out is not None:
             output.write_json(result.to_json_dict(), json_out)
-        if json_out != "-":
-            typer.echo(_review_table(result))
-            details = [o for o in result.outcomes if o.verdict != "pass"]
+        if "-" not in (json_out, summary):
+            output.echo(_review_table(result))
+            details = [o for o in result.outcomes if not o.passed]
             if details:
-                typer.echo("")
+                output.echo("")
                 for o in details:
                     text = o.message if o.message.startswith(o.name) else f"{o.name}: {o.message}"
-                    typer.echo(f"{o.verdict}: {text}")
-            typer.echo(f"\n{len(result.outcomes)} submission(s): {result.count('pass')} passed, "
-                       f"{result.count('fail')} failed, {result.count('invalid')} invalid")
+                    label = "incomplete" if o.verdict == Verdict.INCOMPLETE else o.verdict
+                    output.echo(f"{label}: {text.removeprefix('incomplete: ')}")
+            output.echo(f"\n{result.tally()}")
         for o in result.outcomes:
             if o.traceback:  # a bug in vbicheck: keep the evidence, on stderr
-                typer.echo(f"internal error reviewing {o.name}:\n{o.traceback}", err=True)
+                output.echo(f"internal error reviewing {o.name}:\n{o.traceback}", err=True)
             for w in o.warnings:
                 output.info(f"warning: {o.name}: {w}", quiet)
         where = f"on {scheduler}" if scheduler else f"with {workers} worker(s)"
         output.info(f"reviewed {len(result.outcomes)} submission(s) in {result.seconds:.1f} s "
                     f"{where} ({result.throughput:.0f} per minute)", quiet)
         for p in (junit, summary):
-            if p is not None:
+            if p is not None and str(p) != "-":
                 output.info(f"wrote {p}", quiet)
+        unwritten = [o for o in result.outcomes
+                     if any(w.startswith(REPORT_NOT_WRITTEN) for w in o.warnings)]
+        if unwritten:
+            first = next(w for w in unwritten[0].warnings if w.startswith(REPORT_NOT_WRITTEN))
+            raise InputError(f"--reports {reports}: {len(unwritten)} report(s) could not be "
+                             f"written ({first})")
         if reports is not None:
             output.info(f"wrote the reports into {reports}", quiet)
         raise typer.Exit(result.exit_code)
@@ -176,51 +216,38 @@ def register(app: typer.Typer) -> None:
 
         Exit status 0, or 2 on bad input.
         """
-        from ..batch import check_workers, parse_values, write_sweep_figures
+        from ..batch import check_figure_options, check_workers, write_sweep_figures
         from ..batch import sweep as run_sweep
-        from ..case import load_case
-        from ..errors import InputError
-        from ..limits import MAX_AXLE_SPACING, MAX_GRID_POINTS, MAX_SPAN, MAX_SPEED
 
         check_workers(workers)
-        if fmt not in ("svg", "png"):
-            raise InputError(f"--format: {fmt!r}: use svg or png")
-        c = load_case(case, codes_dirs=None)  # the sweep checks no provisions
-        v = parse_values(speeds, "--speeds", unit="m/s", upper=MAX_SPEED) if speeds else c.speeds
-        L = parse_values(spans, "--spans", unit="m", upper=MAX_SPAN,
-                         limit=MAX_GRID_POINTS) if spans else None
-        S = parse_values(axle_spacings, "--axle-spacings", unit="m", upper=MAX_AXLE_SPACING,
-                         limit=MAX_GRID_POINTS) if axle_spacings else None
-        N = None
-        if span_counts:
-            from ..limits import MAX_SPANS
-
-            N = parse_values(span_counts, "--span-counts", unit="spans", upper=MAX_SPANS)
-            for k in N:
-                if k != int(k):
-                    raise InputError(f"--span-counts: {k:g}: give whole numbers of spans")
-        output.check_outputs(csv=csv, json=json_out)
-        labels = [x.label for x in c.surfaces]
-        if figure_surface is not None and figure_surface not in labels:
-            raise InputError(f"--figure-surface: {figure_surface!r} is not a surface of the "
-                             f"case; use one of {', '.join(labels)}")
+        if span_counts and any(k != int(k) for k in span_counts):
+            raise typer.BadParameter("give whole numbers of spans", param_hint="--span-counts")
+        output.one_stdout(csv=csv, json=json_out)
+        inputs = output.input_files(case)
+        c = output.load_case_file(case, codes_dirs=None)  # the sweep checks no provisions
+        check_figure_options(c, fmt, figure_surface)
+        output.check_outputs(inputs=inputs, csv=csv, json=json_out)
         with output.progress_bar(quiet, "sweeping") as bar:
-            result = run_sweep(c, v, L, S, workers=workers, scheduler=scheduler, progress=bar,
-                               span_counts=[int(k) for k in N] if N else None)
+            result = run_sweep(c, speeds or c.speeds, spans, axle_spacings, workers=workers,
+                               scheduler=scheduler, progress=bar,
+                               span_counts=[int(k) for k in span_counts] if span_counts else None)
         if csv is not None:
-            _write(csv, result.frame.to_csv(index=False), "--csv")
+            from ..safeio import csv_text
+
+            output.write_text(csv_text(list(result.frame.columns),
+                                       result.frame.to_dict(orient="records")), csv, "--csv")
         written = []
         if figures is not None:
             written = write_sweep_figures(result, figures, fmt, figure_surface)
         if json_out is not None:
             output.write_json(result.to_json_dict(), json_out)
-        if json_out != "-":
-            typer.echo(c.title or str(case))
-            typer.echo(_sweep_table(result))
+        if "-" not in (json_out, csv):
+            output.echo(c.title or str(case))
+            output.echo(_sweep_table(result))
         output.info(f"{len(result.frame)} rows ({len(result.spans)} span(s) x "
                     f"{len(result.axle_spacings)} axle spacing(s) x {len(result.speeds)} "
                     f"speed(s) x {result.frame['surface'].nunique()} surface(s)) in "
                     f"{result.seconds:.1f} s", quiet)
         for p in [csv, *written]:
-            if p is not None:
+            if p is not None and str(p) != "-":
                 output.info(f"wrote {p}", quiet)
