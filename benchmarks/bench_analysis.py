@@ -105,22 +105,24 @@ def lower_bound(case) -> tuple[float, float, str]:
     return flops, flops / rate, text
 
 
-def process_time_of_run(repeat: int) -> float:
-    """Median wall-clock time [s] of the whole ``vbicheck run CASE --json -`` process."""
+def process_time_of_run(repeat: int) -> tuple[float, float]:
+    """Median wall-clock and CPU time [s] of the whole ``vbicheck run CASE --json -`` process."""
     from bench_startup import time_command
 
-    wall, _ = time_command(["run", str(CASE.relative_to(ROOT)), "--json", "-"], repeat)
-    return wall
+    return time_command(["run", str(CASE.relative_to(ROOT)), "--json", "-"], repeat)
 
 
 def continuous_benchmark(repeat: int) -> None:
     case = load_case(CONTINUOUS)
     case = dataclasses.replace(case, settings=dataclasses.replace(case.settings, sections=()))
     r = run_case(case)
+    res = case_model(case).resolve(case.speeds)
     print(
         f"\nthree-span bridge {CONTINUOUS.relative_to(ROOT)} (25 + 35 + 25 m, half car, "
         f"{len(case.surfaces)} classes, {len(r.statics.effects)} effects): "
-        f"{r.resolution.modes} modes, time step {r.resolution.time_step * 1e3:.2f} ms"
+        f"{res.modes} modes, time step {res.time_step * 1e3:.2f} ms (run_case refines "
+        f"{r.refinements} time(s), to {r.resolution.modes} modes and "
+        f"{r.resolution.time_step * 1e3:.2f} ms)"
     )
     wall, cpu = best_cpu_of(lambda: analyse(case), repeat)
     print(f"analysis, three speeds with error estimate : {wall:.3f} s wall, {cpu:.3f} s CPU"
@@ -201,8 +203,9 @@ def main() -> None:
     )
     continuous_benchmark(args.repeat)
 
-    print(f"\nwhole process `vbicheck run {CASE.relative_to(ROOT)} --json -`: "
-          f"{process_time_of_run(args.startup):.3f} s (median of {args.startup}; target <= 0.35 s)")
+    wall, cpu = process_time_of_run(args.startup)
+    print(f"\nwhole process `vbicheck run {CASE.relative_to(ROOT)} --json -`: {wall:.3f} s wall, "
+          f"{cpu:.3f} s CPU (median of {args.startup}; target <= 0.35 s)")
     from bench_startup import report
 
     report(args.startup)

@@ -15,7 +15,9 @@ seven sizes (14 to 38 states, 200 to 2200 steps, 64 to 368 roughness cases), is
 ``120 k n^2 + 85 B n c`` bytes (k steps, n states, c = nodes x inputs, B = 96 steps
 per block of the random part) within 0.90 to 1.24; with 35 % added, the estimate of a
 whole analysis (both runs and the histories they keep) was 1.19 to 1.8 times the
-measured peak. The time constants are less certain: the 2-core runner was shared by
+measured peak. Refitted (``--fit``) when the core began to compute the slowly varying
+parts at knots only (:mod:`vbicheck.core.knots`): ``73 k n^2 + 57 B n c`` within 0.92
+to 1.19. The time constants are less certain: the 2-core runner was shared by
 other jobs while they were fitted and wall times of the same run varied up to tenfold.
 The random part's 2e-8 s per step x state^2 x case is the lowest of every fit and
 agrees with the issue-14 measurement that found the former 3e-9 6.7 times too low;
@@ -79,8 +81,8 @@ SECONDS_PER_EIG = 3.0e-8
 SECONDS_PER_RANDOM = 2.0e-8
 #: Bytes per step x state^2 (per-step matrices) and per block step x state x case (the
 #: random part, which holds one block of steps at a time), from the tracemalloc fit above.
-BYTES_PER_STEP_STATE2 = 120.0
-BYTES_PER_BLOCK_STATE_CASE = 85.0
+BYTES_PER_STEP_STATE2 = 73.0
+BYTES_PER_BLOCK_STATE_CASE = 57.0
 #: Margin on the memory fit (its largest underestimate was 0.90; 1.35 keeps every measured
 #: analysis at least 1.19 and at most 1.8 times below its estimate).
 MEMORY_MARGIN = 1.35
