@@ -72,3 +72,22 @@ def test_the_last_worker_leaving_ends_the_wait(monkeypatch):
         with pytest.raises(InputError, match="last worker left and none came back within 2 s"):
             run_many(time.sleep, [3.0] * 4, scheduler=cluster.scheduler_address)
         assert time.monotonic() - t0 < 60
+
+
+def test_a_peer_that_never_answers_is_a_bounded_wait_and_one_line():
+    """Something listens but is no Dask scheduler (the handshake never completes): the
+    connection attempt is bounded, one line, and no "Exception ignored" traceback."""
+    import socket
+    import threading
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(5)
+    held = []
+    threading.Thread(target=lambda: held.append(server.accept()), daemon=True).start()
+    t0 = time.monotonic()
+    line = one_error_line(vbicheck("review", GOOD, "--scheduler",
+                                   f"tcp://127.0.0.1:{server.getsockname()[1]}", timeout=120))
+    assert "cannot connect to a Dask scheduler" in line
+    assert time.monotonic() - t0 < 90
+    server.close()

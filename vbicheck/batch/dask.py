@@ -96,14 +96,26 @@ def _connect(address: str) -> Any:
         _probe(address, where[1], where[2])
     else:
         _check_inproc(address)
-    try:
-        return Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
-    except (OSError, TimeoutError, ValueError, TypeError) as exc:
-        _disarm(exc)
-        detail = " ".join(str(exc).split())[:160]
-        raise InputError(f"Dask scheduler {address}: cannot connect to a Dask scheduler "
-                         f"({detail}); check the address or start one with `dask scheduler`"
-                         ) from None
+    import threading
+
+    box: dict[str, Any] = {}
+
+    def connect() -> None:  # in a thread: a peer that never answers the handshake hangs
+        try:
+            box["client"] = Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
+        except (OSError, TimeoutError, ValueError, TypeError) as exc:
+            _disarm(exc)
+            box["error"] = " ".join(str(exc).split())[:160]
+
+    worker = threading.Thread(target=connect, name="vbicheck-dask-connect", daemon=True)
+    worker.start()
+    worker.join(2 * CONNECT_TIMEOUT)
+    if "client" in box:
+        return box["client"]
+    detail = box.get("error") or (f"no answer as a Dask scheduler within "
+                                  f"{2 * CONNECT_TIMEOUT:g} s")
+    raise InputError(f"Dask scheduler {address}: cannot connect to a Dask scheduler "
+                     f"({detail}); check the address or start one with `dask scheduler`")
 
 
 def _check_inproc(address: str) -> None:
