@@ -83,7 +83,7 @@ def test_a_fifo_in_a_codes_dir_is_refused_at_once(tmp_path):
     codes.mkdir()
     os.mkfifo(codes / "mine.toml")
     line = one_error_line(vbicheck("run", GOOD, "--codes-dir", codes, timeout=60))
-    assert "--codes-dir" in line and "FIFO" in line
+    assert "mine.toml" in line and "not a regular file" in line
 
 
 @pytest.mark.skipif(sys.platform != "linux", reason="needs a file system that takes any bytes")
@@ -129,4 +129,4 @@ def test_an_oversized_provision_file_is_refused(tmp_path):
     codes.mkdir()
     (codes / "huge.toml").write_text("# " + "x" * 1_100_000 + "\n")
     line = one_error_line(vbicheck("run", GOOD, "--codes-dir", codes))
-    assert "--codes-dir" in line and "far larger than a provision file" in line
+    assert "huge.toml" in line and "larger than" in line

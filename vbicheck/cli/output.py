@@ -148,15 +148,11 @@ def input_files(case: Path | None = None, codes_dirs: Sequence[Path | str] = ()
     """The files a command reads: the case file and every provision file of the folders."""
     out: dict[str, list[Path]] = {}
     if case is not None:
-        check_regular(case, "")
         out["the case file"] = [Path(case)]
     files: list[Path] = []
     for d in codes_dirs:
         if Path(d).is_dir():
             files.extend(sorted(Path(d).rglob("*.toml")))
-    for f in files:
-        check_regular(f, "--codes-dir")
-        _check_size(f, "--codes-dir")
     if files:
         out["--codes-dir"] = files
     return out
@@ -178,37 +174,6 @@ def printable_source(case: Any) -> Any:
 
     shown = display_path(case.source)
     return case if shown == case.source else dataclasses.replace(case, source=shown)
-
-
-def _check_size(path: Path, label: str) -> None:
-    """A provision file is small: refuse one larger than a case file may be."""
-    from ..errors import InputError
-    from ..limits import MAX_FILE_BYTES
-    from ..safeio import display_path
-
-    size = path.stat().st_size
-    if size > MAX_FILE_BYTES:
-        raise InputError(f"{label} {display_path(path)}: {size} bytes: far larger than a "
-                         f"provision file (at most {MAX_FILE_BYTES} bytes)")
-
-
-def check_regular(path: Path | str, label: str) -> None:
-    """Refuse, in one line, an input that exists but is not a regular file (a FIFO would
-    block for ever, ``/dev/zero`` never ends); a missing file is left to the reader."""
-    import stat
-
-    from ..errors import InputError
-    from ..safeio import display_path, kind_of
-
-    try:
-        mode = Path(path).stat().st_mode
-    except OSError:
-        return
-    if stat.S_ISREG(mode) or (stat.S_ISDIR(mode) and not label):
-        return
-    kind = kind_of(mode)
-    raise InputError(f"{label + ' ' if label else ''}{display_path(path)}: is {kind}, not a "
-                     "case or provision file; not read")
 
 
 @contextmanager
