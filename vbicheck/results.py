@@ -17,6 +17,13 @@ from .core.amplification import Amplification, EffectResult, Statics
 from .core.crossing import Crossing
 from .core.settings import Resolution
 
+#: Which load effects every analysis computes (stated in the JSON results and docs/bridges.md).
+EFFECT_SET = (
+    "every span's mid-span deflection and sagging moment, every interior support's hogging "
+    "moment, shear and reaction at every support, and deflection and moment at each "
+    "[analysis] section"
+)
+
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
@@ -103,6 +110,8 @@ class CaseResult:
     warnings: lift-off and similar validity notes
     timings: wall-clock seconds of the analysis steps
     codes_dirs: extra provision folders the checks used (``--codes-dir``)
+    refinements: how often the analysis was repeated finer because a margin lay within
+        the error estimate (``resolution`` is then the finest run)
     """
 
     case: Case
@@ -118,6 +127,7 @@ class CaseResult:
     warnings: tuple[str, ...] = ()
     timings: dict[str, float] = field(default_factory=dict)
     codes_dirs: tuple[Path, ...] = ()
+    refinements: int = 0
 
     @property
     def spans(self) -> tuple[float, ...]:
@@ -188,6 +198,7 @@ class CaseResult:
                 "static_midspan_moment": self.statics.moment,
                 "effects": self.effect_statics,
                 "effect_units": dict(self.statics.units),
+                "effect_set": EFFECT_SET,
                 "sections": list(c.settings.sections),
             },
             "vehicle": {
@@ -205,6 +216,7 @@ class CaseResult:
                 "band": list(c.roughness.band),
                 "waviness": c.roughness.waviness,
                 **self.resolution.to_dict(),
+                "refinements": self.refinements,
                 "error_estimate_from": (
                     self.coarse_resolution.to_dict() if self.coarse_resolution else None
                 ),

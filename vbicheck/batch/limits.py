@@ -9,6 +9,7 @@ from ..limits import (  # noqa: F401 - the batch names of the shared limits
     MAX_AXLE_SPACING,
     MAX_GRID_POINTS,
     MAX_SPAN,
+    MAX_SPANS,
     MAX_SPEED,
     MAX_SPEEDS,
     MAX_SWEEP_SECONDS,
@@ -21,5 +22,5 @@ MIN_AXLE_SPACING = 0.1
 #: Figure formats of a sweep.
 FIGURE_FORMATS = ("svg", "png")
 
-__all__ = ["FIGURE_FORMATS", "MAX_AXLE_SPACING", "MAX_GRID_POINTS", "MAX_SPAN", "MAX_SPEED",
-           "MAX_SPEEDS", "MAX_SWEEP_SECONDS", "MAX_WORKERS", "MIN_AXLE_SPACING"]
+__all__ = ["FIGURE_FORMATS", "MAX_AXLE_SPACING", "MAX_GRID_POINTS", "MAX_SPAN", "MAX_SPANS",
+           "MAX_SPEED", "MAX_SPEEDS", "MAX_SWEEP_SECONDS", "MAX_WORKERS", "MIN_AXLE_SPACING"]

@@ -248,7 +248,7 @@ def register(app: typer.Typer) -> None:
         """Spectral sigma against a seeded Monte Carlo time-domain ensemble.
 
         Exit status 0 when every compared sigma agrees within three standard
-        errors of the ensemble, 1 otherwise.
+        errors of the ensemble, 1 when one does not, 3 when nothing could be compared.
         """
         from ..verification import verify_case
 
@@ -275,6 +275,7 @@ def register(app: typer.Typer) -> None:
                 output.table(
                     [
                         "quantity",
+                        "unit",
                         "front at m",
                         "spectral sigma",
                         "ensemble sigma",
@@ -285,6 +286,7 @@ def register(app: typer.Typer) -> None:
                     [
                         [
                             p["quantity"],
+                            p["unit"],
                             f"{p['position']:.2f}",
                             f"{p['spectral']:.4g}",
                             f"{p['ensemble']:.4g}",
@@ -301,4 +303,8 @@ def register(app: typer.Typer) -> None:
                 f"(spectral {report['spectral_seconds']:.3f} s, "
                 f"ensemble {report['ensemble_seconds']:.2f} s)"
             )
+            if report["note"]:
+                typer.echo(f"note: {report['note']}")
+        if not report["decided"]:
+            raise typer.Exit(3)
         raise typer.Exit(0 if report["agree"] else 1)

@@ -16,6 +16,7 @@ from ..batch.limits import (
     MAX_AXLE_SPACING,
     MAX_GRID_POINTS,
     MAX_SPAN,
+    MAX_SPANS,
     MAX_SPEED,
     MAX_SPEEDS,
     MAX_WORKERS,
@@ -87,6 +88,11 @@ Spans = Annotated[str | None, typer.Option(
     "--spans", parser=Grid("m", upper=MAX_SPAN, limit=MAX_GRID_POINTS), metavar=Grid.METAVAR,
     help="Spans L1,L2,... or FROM:TO:STEP [m]; mass and EI are kept, so the bridge "
          "frequency changes (paper 5.2).")]
+SpanCounts = Annotated[str | None, typer.Option(
+    "--span-counts", parser=Grid("spans", upper=MAX_SPANS, limit=MAX_SPANS),
+    metavar=Grid.METAVAR,
+    help="Numbers of equal spans N1,N2,... or FROM:TO:STEP: the longest span of the case "
+         "repeated, pinned supports between (continuous bridges).")]
 Spacings = Annotated[str | None, typer.Option(
     "--axle-spacings", parser=Grid("m", lower=MIN_AXLE_SPACING, lower_inclusive=True,
                                    upper=MAX_AXLE_SPACING, limit=MAX_GRID_POINTS),
@@ -195,6 +201,7 @@ def register(app: typer.Typer) -> None:
         speeds: Speeds = None,
         spans: Spans = None,
         axle_spacings: Spacings = None,
+        span_counts: SpanCounts = None,
         csv: Csv = None,
         figures: Figures = None,
         fmt: Format = "svg",
@@ -213,6 +220,8 @@ def register(app: typer.Typer) -> None:
         from ..batch import sweep as run_sweep
 
         check_workers(workers)
+        if span_counts and any(k != int(k) for k in span_counts):
+            raise typer.BadParameter("give whole numbers of spans", param_hint="--span-counts")
         output.one_stdout(csv=csv, json=json_out)
         inputs = output.input_files(case)
         c = output.load_case_file(case, codes_dirs=None)  # the sweep checks no provisions
@@ -220,7 +229,8 @@ def register(app: typer.Typer) -> None:
         output.check_outputs(inputs=inputs, csv=csv, json=json_out)
         with output.progress_bar(quiet, "sweeping") as bar:
             result = run_sweep(c, speeds or c.speeds, spans, axle_spacings, workers=workers,
-                               scheduler=scheduler, progress=bar)
+                               scheduler=scheduler, progress=bar,
+                               span_counts=[int(k) for k in span_counts] if span_counts else None)
         if csv is not None:
             from ..safeio import csv_text
 

@@ -1,0 +1,399 @@
+"""The report's template context: a pure function of the result.
+
+:func:`build_context` turns a :class:`~vbicheck.results.CaseResult` (plus the
+derived properties of :func:`vbicheck.properties.case_properties`, the
+provision metadata, the library versions, the date and the rendered figures)
+into plain dicts, lists and strings: every number is rounded and given its
+unit here, every check carries its citation, and the templates only place
+what they are given. Nothing here recomputes the analysis, reads a file,
+looks at the clock or the environment.
+
+Strings from the case file are returned as ordinary ``str`` and escaped by
+the template engine (autoescape); only the SVG of the figures that vbicheck
+drew itself is marked safe (:class:`markupsafe.Markup`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import PurePath
+from typing import Any
+
+from markupsafe import Markup
+
+from .. import __version__
+from .bridge_context import effect_context, has_effect_section, spans_of
+from .labels import (
+    AXLE_ROUGHNESS_TEXT,
+    CASE_KEYS,
+    CLASS_VALUE_TEXT,
+    EFFECT_FIGURES,
+    EFFECT_TEXT,
+    FIGURE_KEYS,
+    FIGURE_TEXT,
+    MAX_SHAPES,
+    START_TEXT,
+)
+from .method import error_estimate_text, method_context
+from .numbers import NA, error_text, fixed, general, sci, speed_text
+from .project import document_control
+from .records import FigureInput, ProvisionInfo, ReportEnvironment, speeds_in_kmh
+from .verdict_context import (
+    check_groups,
+    check_matrix,
+    check_rows,
+    compared_effect,
+    effect_label,
+    provision_rows,
+    verdict_context,
+)
+
+
+def _doc_get(doc: Mapping[str, Any], dotted: str) -> Any:
+    cur: Any = doc
+    for part in dotted.split("."):
+        if not isinstance(cur, Mapping) or part not in cur:
+            return None
+        cur = cur[part]
+    return cur
+
+
+def _value_text(value: Any) -> str:
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int | float):
+        return general(value, 6)
+    if isinstance(value, list | tuple):
+        return ", ".join(_value_text(v) for v in value)
+    if value is None:
+        return NA
+    return str(value)
+
+
+def _input_row(doc: Mapping[str, Any], key: str, value: Any, *, note: str = "") -> dict[str, str]:
+    label, unit = CASE_KEYS.get(key, (key.split(".")[-1].replace("_", " "), ""))
+    given = _doc_get(doc, key) is not None
+    return {"key": key, "label": label, "value": _value_text(value), "unit": unit,
+            "source": "case file" if given else "default", "note": note}
+
+
+def _short(text: str, limit: int = 90) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def _inputs(result: Any, props: Mapping[str, Any]) -> list[dict[str, Any]]:
+    c = result.case
+    doc = c.document if isinstance(c.document, Mapping) else {}
+    b = c.bridge
+    res = result.resolution
+    bridge_rows = [
+        _input_row(doc, "bridge.span", b.span),
+        _input_row(doc, "bridge.mass_per_length", b.mass_per_length),
+        _input_row(doc, "bridge.flexural_rigidity", b.flexural_rigidity),
+        _input_row(doc, "bridge.damping_ratio", b.damping_ratio),
+        _input_row(doc, "bridge.modes", res.modes,
+                   note="" if b.modes is not None else "chosen from the frequencies in play"),
+    ]
+    vehicle_rows = [_input_row(doc, "vehicle.model", c.vehicle.model)]
+    params = getattr(c.vehicle, "parameters", {}) or {}
+    for name, value in params.items():
+        vehicle_rows.append(_input_row(doc, f"vehicle.{name}", value))
+    surface_rows = []
+    for s in c.surfaces:
+        surface_rows.append({"key": "surface", "label": f"surface “{s.label}”: Sd(Ω₀)",
+                             "value": sci(s.coefficient, 3), "unit": "m³",
+                             "source": "case file", "note": "smooth: no random part"
+                             if s.coefficient == 0 else ""})
+    surface_rows += [
+        _input_row(doc, "surface.class_value", c.class_value,
+                   note=CLASS_VALUE_TEXT.get(c.class_value, "")),
+        _input_row(doc, "surface.band", list(c.roughness.band)),
+        _input_row(doc, "surface.waviness", c.roughness.waviness),
+    ]
+    st = c.settings
+    speeds_key = "analysis.speeds"
+    speeds_row = _input_row(doc, speeds_key, list(c.speeds))
+    if _doc_get(doc, "analysis.speeds_kmh") is not None:
+        speeds_row["source"] = "case file (km/h)"
+    speeds_row["value"] = ", ".join(general(v, 5) for v in c.speeds)
+    analysis_rows = [
+        speeds_row,
+        _input_row(doc, "analysis.peak_factor", st.peak_factor),
+        _input_row(doc, "analysis.axle_roughness", st.axle_roughness),
+        _input_row(doc, "analysis.start", st.start),
+        _input_row(doc, "analysis.approach_length", st.approach_length,
+                   note="" if st.start == "rest" else "not used with start = stationary"),
+        _input_row(doc, "analysis.time_step", res.time_step,
+                   note="" if st.time_step is not None else "chosen from the physics"),
+        _input_row(doc, "analysis.frequency_points", res.frequency_points,
+                   note="" if st.frequency_points is not None else "chosen from the band"),
+        _input_row(doc, "analysis.error_estimate", st.error_estimate),
+    ]
+    analysis_rows[5]["value"] = general(res.time_step, 4)
+    check_inputs = [
+        _input_row(doc, "check.codes", list(c.check.codes)),
+        _input_row(doc, "check.effect", c.check.effect),
+    ]
+    return [
+        {"title": "Bridge", "rows": bridge_rows},
+        {"title": "Vehicle", "rows": vehicle_rows},
+        {"title": "Surface", "rows": surface_rows},
+        {"title": "Analysis", "rows": analysis_rows},
+        {"title": "Check", "rows": check_inputs},
+    ]
+
+
+def _settings(result: Any, props: Mapping[str, Any]) -> list[dict[str, str]]:
+    c = result.case
+    st = c.settings
+    res = result.resolution
+    fb = props.get("bridge", {}).get("frequencies_hz") or list(result.bridge_frequencies)
+    lo, hi = c.roughness.band
+    out = [
+        {"name": "axle roughness", "value": st.axle_roughness,
+         "meaning": AXLE_ROUGHNESS_TEXT.get(st.axle_roughness, st.axle_roughness)},
+        {"name": "start of the random part", "value": st.start,
+         "meaning": START_TEXT.get(st.start, st.start).format(
+             approach=general(st.approach_length, 4))},
+        {"name": "peak factor κ", "value": general(st.peak_factor, 3),
+         "meaning": f"DAF = max over time of (|deterministic| + {general(st.peak_factor, 3)}·σ) "
+                    "/ static; σ is the standard deviation of the random part"},
+        {"name": "class values", "value": c.class_value,
+         "meaning": CLASS_VALUE_TEXT.get(c.class_value, c.class_value)},
+        {"name": "band", "value": f"{general(lo, 4)} – {general(hi, 4)} rad/m",
+         "meaning": "the roughness variance is integrated over this band of angular spatial "
+                    f"frequency only (wavelengths {general(2 * math.pi / hi, 3)} m to "
+                    f"{general(2 * math.pi / lo, 4)} m)"},
+        {"name": "modes", "value": str(res.modes),
+         "meaning": f"bridge bending modes in the model, up to {fixed(fb[-1], 1)} Hz"
+         if fb else "bridge bending modes in the model"},
+        {"name": "time step", "value": f"{fixed(res.time_step, 2, scale=1e3)} ms",
+         "meaning": "largest step of the exponential integrator; step boundaries fall on the "
+                    "instants an axle enters or leaves the span"},
+        {"name": "frequency points", "value": str(res.frequency_points),
+         "meaning": "quadrature points of the spectral integral over the band (Gauss-Legendre "
+                    "on log-spaced panels)"},
+    ]
+    out.append({"name": "numerical error",
+                "value": "estimated" if result.coarse_resolution is not None else "not estimated",
+                "meaning": error_estimate_text(result)})
+    return out
+
+
+def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
+    pb = props.get("bridge", {})
+    pv = props.get("vehicle", {})
+    freqs = pb.get("frequencies_hz") or list(result.bridge_frequencies)
+    damping = pb.get("damping_ratios") or [None] * len(freqs)
+    bridge_modes = [{"mode": str(i + 1), "f": fixed(f, 3), "omega": fixed(2 * math.pi * f, 2),
+                     "zeta": fixed(z, 3)}
+                    for i, (f, z) in enumerate(zip(freqs, damping, strict=False))]
+    vf = pv.get("frequencies_hz") or list(result.vehicle_frequencies)
+    shapes = pv.get("mode_shapes") or []
+    names = pv.get("dof_names") or []
+    vehicle_modes = []
+    for i, f in enumerate(vf):
+        dominant = NA
+        if i < len(shapes) and names:
+            shape = [abs(float(a)) for a in shapes[i]]
+            dominant = str(names[max(range(len(shape)), key=shape.__getitem__)])
+        vehicle_modes.append({"mode": str(i + 1), "f": fixed(f, 3),
+                              "omega": fixed(2 * math.pi * f, 2), "dominant": dominant})
+    offsets = list(pv.get("axle_offsets") or result.case.vehicle.axle_offsets)
+    loads = list(result.statics.axle_loads)
+    axles = [{"axle": str(j + 1), "offset": fixed(d, 2), "load": fixed(p, 2, scale=1e-3)}
+             for j, (d, p) in enumerate(zip(offsets, loads, strict=False))]
+    ratio = props.get("frequency_ratio", None)
+    return {
+        "bridge_modes": bridge_modes,
+        "vehicle_modes": vehicle_modes,
+        "axles": axles,
+        "total_weight": fixed(sum(loads), 2, scale=1e-3),
+        "static_deflection": fixed(result.statics.deflection, 3, scale=1e3),
+        "static_moment": fixed(result.statics.moment, 1, scale=1e-3),
+        "frequency_ratio": fixed(ratio, 3) if ratio is not None else NA,
+        "f1": fixed(freqs[0], 3) if freqs else NA,
+    }
+
+
+def _results(result: Any, *, kmh: bool = False) -> dict[str, Any]:
+    rows = []
+    n_axles = max((len(r.dlc) for r in result.rows), default=0)
+    for r in result.rows:
+        err = r.error or {}
+        dlc_err = err.get("dlc") or []
+        rows.append({
+            "speed": general(r.speed, 4),
+            "speed_kmh": fixed(r.speed * 3.6, 0) if kmh else "",
+            "surface": r.surface,
+            "sd": sci(r.roughness_coefficient, 2),
+            "daf": fixed(r.daf, 3),
+            "daf_error": error_text(err.get("daf")),
+            "daf_moment": fixed(r.daf_moment, 3),
+            "daf_moment_error": error_text(err.get("daf_moment")),
+            "dlc": [fixed(d, 3) for d in r.dlc],
+            "dlc_error": error_text(max(dlc_err)) if dlc_err else NA,
+            "max_det_deflection": fixed(r.max_deterministic_deflection, 3, scale=1e3),
+            "max_rms_deflection": fixed(r.max_rms_deflection, 3, scale=1e3),
+            "position_max_rms": fixed(r.position_of_max_rms_deflection / result.case.bridge.span, 2)
+            if r.max_rms_deflection > 0 else NA,
+            "max_det_moment": fixed(r.max_deterministic_moment, 1, scale=1e-3),
+            "max_rms_moment": fixed(r.max_rms_moment, 1, scale=1e-3),
+            "max_rms_axle_force": [fixed(p, 2, scale=1e-3) for p in r.max_rms_axle_force],
+            "max_rms_body_acceleration": fixed(r.max_rms_body_acceleration, 3),
+            "min_contact_force": [fixed(p, 1, scale=1e-3) for p in r.min_contact_force],
+            "lift_off": bool(r.lift_off),
+        })
+    best = max(result.rows, key=lambda r: r.daf) if result.rows else None
+    return {
+        "n_axles": n_axles,
+        "axle_numbers": [str(j + 1) for j in range(n_axles)],
+        "rows": rows,
+        "max_daf": fixed(best.daf, 3) if best else NA,
+        "max_daf_at": f"{general(best.speed, 4)} m/s, {best.surface}" if best else NA,
+        "kmh": kmh,
+        "error_estimated": result.coarse_resolution is not None,
+        "warnings": list(result.warnings),
+    }
+
+
+def figure_keys(result: Any, *, has_curves: bool) -> list[str]:
+    """The figures a result gets, in order: the RMS figure needs a rough surface, the
+    code-allowance figure at least one provision curve, the elevation, mode shapes and DAF
+    per effect a bridge with the load-effect section."""
+    rough = any(s.coefficient > 0 for s in result.case.surfaces)
+    effects = has_effect_section(result)
+    return [k for k in FIGURE_KEYS
+            if not (k == "rms_deflection" and not rough)
+            and not (k == "code_allowances" and not has_curves)
+            and not (k in EFFECT_FIGURES and not effects)]
+
+
+def _figures(result: Any, figures: Sequence[FigureInput]) -> list[dict[str, Any]]:
+    c = result.case
+    rough = [s for s in c.surfaces if s.coefficient > 0]
+    roughest = max(rough, key=lambda s: s.coefficient).label if rough else "none"
+    values = {
+        "dst": fixed(result.statics.deflection, 3, scale=1e3),
+        "span": general(c.bridge.span, 4),
+        "band": f"{general(c.roughness.band[0], 4)}–{general(c.roughness.band[1], 4)}",
+        "speed": general(max(c.speeds), 4),
+        "kappa": general(c.settings.peak_factor, 3),
+        "surface": roughest,
+        "f1": fixed(result.bridge_frequencies[0], 2),
+        "effect": effect_label(compared_effect(result)),
+        "spans": " + ".join(general(x, 4) for x in spans_of(result)) + " m",
+        "modes": str(min(result.resolution.modes, MAX_SHAPES)),
+        "more": f" of {result.resolution.modes}" if result.resolution.modes > MAX_SHAPES
+        else "",
+        "valid_surface": _roughest_label(result),
+    }
+    out = []
+    for n, fig in enumerate(figures, start=1):
+        title, caption = FIGURE_TEXT.get(fig.key, (fig.key.replace("_", " "), ""))
+        out.append({"key": fig.key, "number": n, "id": f"fig-{fig.key.replace('_', '-')}",
+                    "title": title, "caption": caption.format(**values),
+                    "svg": Markup(fig.svg), "src": None})
+    return out
+
+
+def _roughest_label(result: Any) -> str:
+    lifted = {r.surface for r in result.rows if getattr(r, "lift_off", False)}
+    order = sorted(result.case.surfaces, key=lambda s: -s.coefficient)
+    return next((s.label for s in order if s.label not in lifted),
+                order[0].label if order else NA)
+
+
+def _audit(result: Any, provisions: Sequence[ProvisionInfo],
+           env: ReportEnvironment, verdict: str) -> dict[str, Any]:
+    c = result.case
+    seed = getattr(result, "seed", None)
+    versions = [{"name": k, "version": v} for k, v in env.versions.items()]
+    return {
+        "vbicheck_version": __version__,
+        "case_file": PurePath(c.source).name if c.source else NA,
+        "sha256": c.sha256,
+        "seed": str(seed) if seed is not None else
+        "none (the spectral method uses no random numbers)",
+        "provisions": provision_rows(c.check.codes, provisions),
+        "versions": versions,
+        "date": env.date,
+        "verdict": verdict,
+    }
+
+
+def build_context(result: Any, properties: Mapping[str, Any], *,
+                  environment: ReportEnvironment,
+                  provisions: Sequence[ProvisionInfo] = (),
+                  figures: Sequence[FigureInput] = ()) -> dict[str, Any]:
+    """The whole template context of the design-check report.
+
+    Parameters
+    ----------
+    result: the :class:`~vbicheck.results.CaseResult` to report (never recomputed).
+    properties: :func:`vbicheck.properties.case_properties` of ``result.case``.
+    environment: the date to print and the library versions.
+    provisions: metadata of the checked provisions (edition, clause, status, source).
+    figures: the rendered figures in report order.
+
+    Returns plain data: strings already rounded and with their units, lists
+    of row dicts, and the figures' SVG as :class:`markupsafe.Markup`.
+    """
+    c = result.case
+    source_name = PurePath(c.source).name if c.source else "case"
+    title = c.title.strip() if c.title and c.title.strip() else source_name
+    pv = properties.get("vehicle", {})
+    loads = list(result.statics.axle_loads)
+    n_axles = len(loads)
+    kmh = speeds_in_kmh(c)
+    verdict = verdict_context(result, provisions, kmh=kmh)
+    checks = check_rows(result, provisions, kmh=kmh)
+    bridge_line = (f"simply supported, span {general(c.bridge.span, 4)} m, "
+                   f"f1 = {fixed(result.bridge_frequencies[0], 2)} Hz, "
+                   f"δst = {fixed(result.statics.deflection, 3, scale=1e3)} mm")
+    vehicle_line = (f"{c.vehicle.model}, {n_axles} axle{'s' if n_axles != 1 else ''}, "
+                    f"{fixed(sum(loads), 1, scale=1e-3)} kN")
+    if pv.get("frequencies_hz"):
+        vehicle_line += ", modes " + ", ".join(fixed(f, 2) for f in pv["frequencies_hz"]) + " Hz"
+    surfaces_line = ", ".join(f"{s.label} ({sci(s.coefficient, 2)} m³)" if s.coefficient else
+                              s.label for s in c.surfaces)
+    results = _results(result, kmh=kmh)
+    return {
+        "title": title,
+        "header_title": _short(title, 70),
+        "date": environment.date,
+        "vbicheck_version": __version__,
+        "verdict": verdict["verdict"],
+        "verdict_line": verdict["verdict_line"],
+        "governing": verdict["governing"],
+        "excluded": verdict["excluded"],
+        "incomplete_reasons": verdict["incomplete_reasons"],
+        "verify": verdict["verify"],
+        "n_verify": verdict["n_verify"],
+        "control": document_control(c, report_date=environment.date),
+        "summary": {
+            "bridge": bridge_line,
+            "vehicle": vehicle_line,
+            "surfaces": surfaces_line,
+            "speeds": ", ".join(speed_text(v) for v in c.speeds),
+            "effect": EFFECT_TEXT.get(c.check.effect, c.check.effect),
+            "peak_factor": general(c.settings.peak_factor, 3),
+            "max_daf": results["max_daf"],
+            "max_daf_at": results["max_daf_at"],
+            "n_warnings": len(result.warnings),
+        },
+        "inputs": _inputs(result, properties),
+        "settings": _settings(result, properties),
+        "derived": _derived(result, properties),
+        "results": results,
+        "figures": _figures(result, figures),
+        "checks": checks,
+        "check_groups": check_groups(checks, provisions),
+        "check_matrix": check_matrix(checks),
+        "effects": effect_context(result),
+        "method": method_context(result),
+        "audit": _audit(result, provisions, environment, verdict["verdict"]),
+    }
+
