@@ -21,7 +21,6 @@ from typer.testing import CliRunner
 from vbicheck.batch import (
     MAX_GRID_POINTS,
     body_bounce_frequency,
-    parse_values,
     sweep,
     sweep_grid,
     vehicle_with_axle_spacing,
@@ -142,8 +141,6 @@ def test_axle_spacing_needs_a_half_car(tmp_path):
 def test_grid_values_are_validated(text, message):
     with pytest.raises(ValueError, match=message.replace("(", r"\(")):
         parse_grid(text, unit="m/s", upper=150.0)
-    with pytest.raises(InputError, match="^--speeds: .*" + message.replace("(", r"\(")):
-        parse_values(text, "--speeds", unit="m/s", upper=150.0)  # the earlier name still works
     res = runner.invoke(app, ["sweep", str(EXAMPLE2), "--speeds", text])
     assert res.exit_code == 2 and res.stdout == ""
     assert res.stderr.startswith("error: Invalid value for '--speeds': ")

@@ -102,26 +102,12 @@ def __getattr__(name: str) -> Any:
     globals()[name] = value
     return value
 
-def parse_values(text: str, option: str = "", *, unit: str, lower: float = 0.0,
-                 upper: float = float("inf"), limit: int = 200) -> tuple[float, ...]:
-    """Kept for callers of the earlier module: the ``A:B:STEP`` / ``v1,v2,...`` grammar of
-    :func:`vbicheck.cli.params.parse_grid`, raising :class:`~vbicheck.errors.InputError`
-    prefixed by ``option``."""
-    from ..cli.params import parse_grid
-    from ..errors import InputError
-
-    try:
-        return parse_grid(text, unit=unit, lower=lower, upper=upper, limit=limit)
-    except ValueError as exc:
-        raise InputError(f"{option}: {exc}" if option else str(exc)) from None
-
-
 __all__ = [  # noqa: F822 - resolved by __getattr__
     "FIGURE_FORMATS", "MAX_GRID_POINTS", "MAX_SWEEP_SECONDS", "MAX_WORKERS", "SUMMARY_COLUMNS",
     "MAX_SPEED", "MIN_AXLE_SPACING", "GoverningCheck", "incomplete_reasons", "read_submission",
     "Outcome", "Progress", "ReviewOptions", "ReviewResult", "Submission", "SweepPoint",
     "SweepResult", "body_bounce_frequency", "check_figure_options", "check_workers",
-    "collect_submissions", "figure_surface", "outcome_of", "parse_values", "review",
+    "collect_submissions", "figure_surface", "outcome_of", "review",
     "review_one", "run_many", "safe_stem", "sweep", "sweep_figures", "sweep_grid",
     "vehicle_with_axle_spacing", "write_sweep_figures",
 ]
