@@ -11,6 +11,7 @@ import json
 import re
 from pathlib import Path
 
+import pytest
 from typer.testing import CliRunner
 
 from vbicheck.cli import app
@@ -118,3 +119,30 @@ def test_a_margin_within_the_error_estimate_is_refined_until_decided(tmp_path: P
     assert f.verdict in ("covered", "exceeded") and abs(f.margin) > f.error
     assert abs(f.daf - c.daf) <= c.error
     assert fine.coarse_resolution.frequency_points == coarse.resolution.frequency_points
+
+
+def test_document_control_options_override_the_case(tmp_path: Path) -> None:
+    html = tmp_path / "r.html"
+    res = runner.invoke(app, ["run", str(_case(tmp_path, codes='["aashto-lrfd"]')), "--quiet",
+                              "--html", str(html), "--prepared-by", "A. Engineer",
+                              "--document-number", "DC-0012", "--revision", "C"])
+    assert res.exit_code in (0, 1, 3) and res.exit_code != 2, res.output
+    text = html.read_text(encoding="utf-8")
+    assert "A. Engineer" in text and "DC-0012" in text
+    bad = runner.invoke(app, ["run", str(_case(tmp_path, codes='["aashto-lrfd"]')),
+                              "--revision", "x" * 201])
+    assert bad.exit_code == 2 and "--revision" in bad.output
+
+
+def test_sweep_and_verify_accept_km_h(tmp_path: Path) -> None:
+    case = _case(tmp_path, codes='["aashto-lrfd"]')
+    res = runner.invoke(app, ["sweep", str(case), "--speeds-kmh", "54,90", "--csv", "-", "-q"])
+    assert res.exit_code == 0, res.output
+    speeds = sorted({float(line.split(",")[0]) for line in res.stdout.splitlines()[1:]})
+    assert speeds == [pytest.approx(15.0), pytest.approx(25.0)]
+    both = runner.invoke(app, ["sweep", str(case), "--speeds", "15", "--speeds-kmh", "54"])
+    assert both.exit_code == 2
+    res = runner.invoke(app, ["verify", str(case), "--speed-kmh", "90", "--monte-carlo", "10",
+                              "--json", "-", "-q"])
+    assert res.exit_code != 2, res.output
+    assert json.loads(res.stdout)["speed"] == pytest.approx(25.0)

@@ -72,6 +72,31 @@ def _governing_table(result) -> str:
          "verdict", "note"], rows)
 
 
+#: longest text of a document-control field (as the case file's [project] table)
+_PROJECT_TEXT = 200
+
+
+def ProjectOpt(what: str):  # noqa: N802 - an Annotated type factory, used like a type
+    """A document-control option: overrides the case file's ``[project]`` field."""
+    return Annotated[str | None, typer.Option(
+        help=f"Document control: {what} (overrides [project] in the case file).")]
+
+
+def with_project(case, **fields: str | None):
+    """The case with the given ``[project]`` fields replaced (None leaves a field as it is)."""
+    import dataclasses
+
+    given = {k: v for k, v in fields.items() if v is not None}
+    for key, value in given.items():
+        if len(value) > _PROJECT_TEXT or not value.isprintable():
+            raise typer.BadParameter(
+                f"{value[:40]!r}: at most {_PROJECT_TEXT} printable characters",
+                param_hint="--" + key.replace("_", "-"))
+    if not given:
+        return case
+    return dataclasses.replace(case, project=dataclasses.replace(case.project, **given))
+
+
 def register(app: typer.Typer) -> None:
     @app.command()
     def run(
@@ -97,6 +122,14 @@ def register(app: typer.Typer) -> None:
         quiet: Annotated[
             bool, typer.Option("--quiet", "-q", help="No progress or diagnostics.")
         ] = False,
+        project: ProjectOpt("project") = None,
+        structure: ProjectOpt("structure") = None,
+        client: ProjectOpt("client") = None,
+        document_number: ProjectOpt("document number") = None,
+        revision: ProjectOpt("revision") = None,
+        prepared_by: ProjectOpt("prepared by") = None,
+        checked_by: ProjectOpt("checked by") = None,
+        approved_by: ProjectOpt("approved by") = None,
     ) -> None:
         """Analyse every speed x surface, compare with the codes, print a summary.
 
@@ -123,6 +156,10 @@ def register(app: typer.Typer) -> None:
 
             resolve_date(date)
         c = output.load_case_file(case, codes_dirs=dirs)
+        c = with_project(c, project=project, structure=structure, client=client,
+                         document_number=document_number, revision=revision,
+                         prepared_by=prepared_by, checked_by=checked_by,
+                         approved_by=approved_by)
         result = run_case(c, codes_dirs=dirs)
         if json_out is not None:
             output.write_json(result.to_json_dict(), json_out)
@@ -240,6 +277,13 @@ def register(app: typer.Typer) -> None:
                 help="Speed to verify [m/s], 0.01 to 150 (default: the case's highest).",
             ),
         ] = None,
+        speed_kmh: Annotated[
+            float | None,
+            typer.Option(
+                "--speed-kmh", min=0.036, max=540.0,
+                help="Speed to verify [km/h] (instead of --speed).",
+            ),
+        ] = None,
         json_out: Annotated[
             str | None, typer.Option("--json", help="Write JSON to FILE or -.")
         ] = None,
@@ -252,6 +296,11 @@ def register(app: typer.Typer) -> None:
         """
         from ..verification import verify_case
 
+        if speed is not None and speed_kmh is not None:
+            raise typer.BadParameter("give --speed [m/s] or --speed-kmh [km/h], not both",
+                                     param_hint="--speed-kmh")
+        if speed_kmh is not None:
+            speed = speed_kmh / 3.6
         output.check_outputs(inputs=output.input_files(case), json=json_out)
         c = output.load_case_file(case)
         output.check_ensemble_cost(c, monte_carlo, seed, speed)

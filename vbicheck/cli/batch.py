@@ -84,6 +84,9 @@ CaseArg = Annotated[Path, typer.Argument(help="Case file (TOML).")]
 Speeds = Annotated[str | None, typer.Option(
     "--speeds", parser=Grid("m/s", upper=MAX_SPEED, limit=MAX_SPEEDS), metavar=Grid.METAVAR,
     help="Speeds FROM:TO:STEP (TO included) or v1,v2,... [m/s]; default: the case's.")]
+SpeedsKmh = Annotated[str | None, typer.Option(
+    "--speeds-kmh", parser=Grid("km/h", upper=MAX_SPEED * 3.6, limit=MAX_SPEEDS),
+    metavar=Grid.METAVAR, help="Speeds FROM:TO:STEP or v1,v2,... [km/h] (instead of --speeds).")]
 Spans = Annotated[str | None, typer.Option(
     "--spans", parser=Grid("m", upper=MAX_SPAN, limit=MAX_GRID_POINTS), metavar=Grid.METAVAR,
     help="Spans L1,L2,... or FROM:TO:STEP [m]; mass and EI are kept, so the bridge "
@@ -199,6 +202,7 @@ def register(app: typer.Typer) -> None:
     def sweep(
         case: CaseArg,
         speeds: Speeds = None,
+        speeds_kmh: SpeedsKmh = None,
         spans: Spans = None,
         axle_spacings: Spacings = None,
         span_counts: SpanCounts = None,
@@ -220,6 +224,11 @@ def register(app: typer.Typer) -> None:
         from ..batch import sweep as run_sweep
 
         check_workers(workers)
+        if speeds and speeds_kmh:
+            raise typer.BadParameter("give --speeds [m/s] or --speeds-kmh [km/h], not both",
+                                     param_hint="--speeds-kmh")
+        if speeds_kmh:
+            speeds = tuple(v / 3.6 for v in speeds_kmh)
         if span_counts and any(k != int(k) for k in span_counts):
             raise typer.BadParameter("give whole numbers of spans", param_hint="--span-counts")
         output.one_stdout(csv=csv, json=json_out)
