@@ -1,0 +1,100 @@
+"""Monte Carlo cross-checks and invariants of the spectral solution."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..case import load_case
+from ..core import bridge as bm
+from ..core.amplification import Amplification, amplification, statics
+from ..core.crossing import analyse_crossing
+from ..core.settings import resolve
+from .items import (
+    ValidationItem,
+    _item,
+)
+from .paper import HC, _paper_run, example_path
+
+# ----------------------------------------------------------------- Monte Carlo, invariants
+
+
+def monte_carlo_items(n_samples: int = 400, seed: int = 20261214) -> list[ValidationItem]:
+    from ..verification import compare_with_ensemble
+
+    items = []
+    for name in ("example-1-defaults.toml", HC):
+        case = load_case(example_path(name))
+        rep = compare_with_ensemble(case, n_samples=n_samples, seed=seed)
+        for p in rep["points"]:
+            items.append(
+                _item(
+                    "Monte Carlo",
+                    f"{name}: sigma of {p['quantity']} at x = {p['position']:.1f} m",
+                    f"ensemble of {n_samples} profiles (seed {seed}), RK4 time integration",
+                    p["spectral"],
+                    p["ensemble"],
+                    p["band"],
+                    note="3 standard errors of a standard deviation, 3/sqrt(2N)",
+                )
+            )
+    return items
+
+
+CRAWL = 1.0  # m/s
+
+
+def crawl_amplification(speed: float = CRAWL) -> tuple[Amplification, float]:
+    """Example 2 on a smooth surface at crawl ``speed`` [m/s], and the speed
+    parameter ``alpha = v / (2 f1 L)``: the moving-force series (Frýba) gives a
+    dynamic increment of order alpha, the tolerance of the DAF -> 1 invariant."""
+    case = load_case(example_path("example-2-defaults.toml"))
+    res = resolve(case.bridge, case.vehicle, case.roughness, np.array([speed]), case.settings)
+    cr = analyse_crossing(
+        case.bridge, case.vehicle, case.roughness, speed, case.settings, res, random=False
+    )
+    f1 = bm.natural_frequencies(case.bridge, 1)[0] / (2 * np.pi)
+    return amplification(cr, statics(case.bridge, case.vehicle), 0.0, 1.0), speed / (
+        2 * f1 * case.bridge.span
+    )
+
+
+def invariant_items() -> list[ValidationItem]:
+    _, crossings, ref = _paper_run("example-2-defaults.toml")
+    cr = crossings[35.0]
+    a1 = amplification(cr, ref, 2e-6, 1.0)
+    a4 = amplification(cr, ref, 8e-6, 1.0)
+    a0 = amplification(cr, ref, 0.0, 1.0)
+    a_crawl, alpha = crawl_amplification()
+
+    return [
+        _item(
+            "invariant",
+            "sigma scales with sqrt(Sd): RMS deflection, Sd x 4",
+            "sigma ~ sqrt(Sd)",
+            2.0,
+            a4.max_rms_deflection / a1.max_rms_deflection,
+            1e-12,
+        ),
+        _item(
+            "invariant",
+            "smooth surface: RMS deflection",
+            "Sd = 0 gives sigma = 0",
+            0.0,
+            a0.max_rms_deflection,
+            1e-15,
+            "absolute",
+            "m",
+        ),
+        _item(
+            "invariant",
+            f"crawl speed ({CRAWL:g} m/s): DAF",
+            "quasi-static crossing gives DAF -> 1",
+            1.0,
+            a_crawl.daf,
+            alpha,
+            "absolute",
+            note="tolerance alpha = v/(2 f1 L): the moving-force increment at this speed",
+        ),
+    ]
+
+
