@@ -218,6 +218,14 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     }
 
 
+def _validity_warnings(result: Any) -> list[str]:
+    """The result's warnings without those about the provisions themselves (superseded
+    editions, values to verify): page 1 shows those beside each provision's verdict."""
+    codes = tuple(result.case.check.codes)
+    return [w for w in result.warnings
+            if not any(w.startswith((f"{c} (", f"{c}: the value")) for c in codes)]
+
+
 def _results(result: Any, *, kmh: bool = False) -> dict[str, Any]:
     rows = []
     n_axles = max((len(r.dlc) for r in result.rows), default=0)
@@ -255,7 +263,7 @@ def _results(result: Any, *, kmh: bool = False) -> dict[str, Any]:
         "max_daf_at": f"{general(best.speed, 4)} m/s, {best.surface}" if best else NA,
         "kmh": kmh,
         "error_estimated": result.coarse_resolution is not None,
-        "warnings": list(result.warnings),
+        "warnings": _validity_warnings(result),
     }
 
 
@@ -382,7 +390,7 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
             "peak_factor": general(c.settings.peak_factor, 3),
             "max_daf": results["max_daf"],
             "max_daf_at": results["max_daf_at"],
-            "n_warnings": len(result.warnings),
+            "n_warnings": len(_validity_warnings(result)),
         },
         "inputs": _inputs(result, properties),
         "settings": _settings(result, properties),
