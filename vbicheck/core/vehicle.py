@@ -49,6 +49,15 @@ class Vehicle:
         A label per DOF.
     fixed_loads:
         For a moving-force model (no DOFs): the constant axle loads. [N]
+    parameters:
+        The model's inputs as given (for reports and sweeps).
+    contact:
+        Optional contact matrix T (n_axles x n_dof): tyre j deflects by
+        ``T[j] @ y``. Needed where a tyre follows more than one DOF (a
+        walking-beam axle group: ``y_G + e_j theta_G``); without it T picks
+        ``contact_dofs``. [-] or [m]
+    axle_labels:
+        A name per axle, front first, for reports (default "axle 1", ...).
     """
 
     model: str
@@ -64,6 +73,8 @@ class Vehicle:
     dof_names: tuple[str, ...]
     fixed_loads: tuple[float, ...] | None = None
     parameters: dict = field(default_factory=dict)
+    contact: np.ndarray | None = None
+    axle_labels: tuple[str, ...] = ()
 
     @property
     def n_dof(self) -> int:
@@ -74,6 +85,13 @@ class Vehicle:
     def n_axles(self) -> int:
         """Number of axles (contact points)."""
         return len(self.axle_offsets)
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        """A name per axle, front first."""
+        if len(self.axle_labels) == self.n_axles:
+            return self.axle_labels
+        return tuple(f"axle {j + 1}" for j in range(self.n_axles))
 
     @property
     def length(self) -> float:
@@ -115,6 +133,7 @@ def sprung_mass(mass: float, stiffness: float, damping: float) -> Vehicle:
         axle_offsets=(0.0,),
         body_point=np.array([1.0]),
         dof_names=("mass",),
+        axle_labels=("axle",),
         parameters={"mass": m, "stiffness": k, "damping": c},
     )
 
@@ -150,6 +169,7 @@ def quarter_car(
         axle_offsets=(0.0,),
         body_point=np.array([1.0, 0.0]),
         dof_names=("body", "axle"),
+        axle_labels=("axle",),
         parameters={
             "body_mass": mb,
             "axle_mass": ma,
@@ -226,6 +246,7 @@ def half_car(
         axle_offsets=(0.0, s),
         body_point=np.array([a2, a1, 0.0, 0.0]),
         dof_names=("body front", "body rear", "front axle", "rear axle"),
+        axle_labels=("front", "rear"),
         parameters={
             "body_mass": m,
             "pitch_inertia": inertia,
@@ -268,7 +289,9 @@ def moving_forces(loads: Sequence[float], offsets: Sequence[float] | None = None
 
 
 def contact_matrix(vehicle: Vehicle) -> np.ndarray:
-    """Matrix T (n_axles x n_dof) picking each tyre's DOF. [-]"""
+    """Matrix T (n_axles x n_dof): tyre j deflects by ``T[j] @ y``. [-]"""
+    if vehicle.contact is not None:
+        return np.array(vehicle.contact, dtype=float)
     t = np.zeros((vehicle.n_axles, vehicle.n_dof))
     for j, dof in enumerate(vehicle.contact_dofs):
         if dof >= 0:
@@ -331,7 +354,8 @@ def bounce_frequency(vehicle: Vehicle) -> float:
     w, shapes = mode_shapes(vehicle)
     if w.size == 0:
         return 0.0
-    body = [i for i in range(vehicle.n_dof) if i not in vehicle.contact_dofs]
+    touched = np.any(contact_matrix(vehicle) != 0.0, axis=0)
+    body = [i for i in range(vehicle.n_dof) if not touched[i]]
     if not body:  # a sprung mass: its one DOF is the body
         return float(w.max())
     m = np.asarray(vehicle.mass)
