@@ -101,45 +101,55 @@ def body(
     fifth_wheel: float | None = None,
     *,
     where: str = "vehicle",
-    axle_count: tuple[int, int] = RIGID_AXLES,
-    first_at_zero: bool = True,
+    role: str = "rigid",
 ) -> Body:
     """Validate one body's keys (units as in :class:`Body`) and return it.
 
+    ``role``: "rigid" (a rigid truck: 2 to 6 axles, the first at 0), "tractor"
+    (2 or 3 axles, the first at 0, a fifth wheel between the steer and the last
+    axle) or "trailer" (1 to 3 axles behind its front end, the kingpin ahead of
+    them). ``where`` prefixes the key in messages ("" for none).
+
     Raises :class:`~vbicheck.errors.PhysicsError` naming the key: list lengths
     that differ from ``axle_positions`` (both lengths named), positions not
-    increasing, groups that do not add up to the axles.
+    increasing, groups that do not add up to the axles, a fifth wheel outside the body.
     """
+
+    def key(name: str) -> str:
+        return f"{where}.{name}" if where else name
+
+    axle_count = {"rigid": RIGID_AXLES, "tractor": TRACTOR_AXLES, "trailer": TRAILER_AXLES}[role]
+    first_at_zero = role != "trailer"
     pos = tuple(float(x) for x in axle_positions)
     lo, hi = axle_count
     if not lo <= len(pos) <= hi:
-        raise PhysicsError(f"{where}.axle_positions: {len(pos)} axles: give {lo} to {hi}")
+        raise PhysicsError(f"{key('axle_positions')}: {len(pos)} axles: give {lo} to {hi}")
     for i, x in enumerate(pos):
-        _finite(f"{where}.axle_positions[{i}]", x, None)
+        _finite(key(f"axle_positions[{i}]"), x, None)
     if first_at_zero and pos[0] != 0.0:
-        raise PhysicsError(f"{where}.axle_positions[0]: {pos[0]:g}: must be 0 (positions are "
+        raise PhysicsError(f"{key('axle_positions[0]')}: {pos[0]:g}: must be 0 (positions are "
                            "measured behind the front axle) [m]")
     if not first_at_zero and pos[0] < 0.0:
-        raise PhysicsError(f"{where}.axle_positions[0]: {pos[0]:g}: must be >= 0 (positions "
+        raise PhysicsError(f"{key('axle_positions[0]')}: {pos[0]:g}: must be >= 0 (positions "
                            "are measured behind the trailer's front end) [m]")
     for i in range(1, len(pos)):
         if not pos[i] > pos[i - 1]:
-            raise PhysicsError(f"{where}.axle_positions[{i}]: {pos[i]:g}: must be greater than "
+            raise PhysicsError(f"{key(f'axle_positions[{i}]')}: {pos[i]:g}: must be greater than "
                                f"axle_positions[{i - 1}] = {pos[i - 1]:g} (front first, "
                                "increasing) [m]")
     lists = {}
-    for key, values, strict in zip(PER_AXLE, (axle_masses, suspension_stiffness,
+    for name, values, strict in zip(PER_AXLE, (axle_masses, suspension_stiffness,
                                               suspension_damping, tyre_stiffness, tyre_damping),
                                    (True, True, False, True, False), strict=True):
         vals = tuple(values)
         if len(vals) != len(pos):
-            raise PhysicsError(f"{where}.{key}: {len(vals)} values but axle_positions has "
+            raise PhysicsError(f"{key(name)}: {len(vals)} values but axle_positions has "
                                f"{len(pos)}: give one value per axle")
-        lists[key] = tuple(_finite(f"{where}.{key}[{i}]", v, 0.0, strict)
+        lists[name] = tuple(_finite(key(f"{name}[{i}]"), v, 0.0, strict)
                            for i, v in enumerate(vals))
     grp = tuple(int(n) for n in groups) if groups is not None else (1,) * len(pos)
     if any(n < 1 for n in grp) or sum(grp) != len(pos):
-        raise PhysicsError(f"{where}.groups: {list(grp)}: the axles of each group, front first, "
+        raise PhysicsError(f"{key('groups')}: {list(grp)}: the axles of each group, front first, "
                            f"must be >= 1 and add up to the {len(pos)} axles")
     multi = [k for k, n in enumerate(grp) if n > 1]
     if group_inertia is None:
@@ -147,16 +157,27 @@ def body(
     else:
         gi = tuple(group_inertia)
         if len(gi) != len(multi):
-            raise PhysicsError(f"{where}.group_inertia: {len(gi)} values but groups has "
+            raise PhysicsError(f"{key('group_inertia')}: {len(gi)} values but groups has "
                                f"{len(multi)} group(s) of two or more axles: give one per group")
-        gi = tuple(_finite(f"{where}.group_inertia[{i}]", v, 0.0)
+        gi = tuple(_finite(key(f"group_inertia[{i}]"), v, 0.0)
                    for i, v in enumerate(gi))
     fw = None
     if fifth_wheel is not None:
-        fw = _finite(f"{where}.fifth_wheel", fifth_wheel, None)
-    return Body(mass=_finite(f"{where}.body_mass", body_mass),
-                inertia=_finite(f"{where}.pitch_inertia", pitch_inertia),
-                cg=_finite(f"{where}.cg_distance", cg_distance, None),
+        if role == "rigid":
+            raise PhysicsError(f"{key('fifth_wheel')}: a rigid truck has no fifth wheel")
+        fw = _finite(key("fifth_wheel"), fifth_wheel, None)
+    elif role != "rigid":
+        raise PhysicsError(f"{key('fifth_wheel')}: required key is missing [m]")
+    if role == "tractor" and not 0.0 < fw <= pos[-1]:
+        raise PhysicsError(f"{key('fifth_wheel')}: {fw:g}: outside the tractor; must be > 0 "
+                           f"and <= its last axle at {pos[-1]:g} m behind the steer axle [m]")
+    if role == "trailer" and not 0.0 <= fw < pos[0]:
+        raise PhysicsError(f"{key('fifth_wheel')}: {fw:g}: outside the trailer; the kingpin "
+                           f"must be >= 0 (its front end) and ahead of its first axle at "
+                           f"{pos[0]:g} m [m]")
+    return Body(mass=_finite(key("body_mass"), body_mass),
+                inertia=_finite(key("pitch_inertia"), pitch_inertia),
+                cg=_finite(key("cg_distance"), cg_distance, None),
                 axles=pos, axle_masses=lists["axle_masses"],
                 ks=lists["suspension_stiffness"], cs=lists["suspension_damping"],
                 kt=lists["tyre_stiffness"], ct=lists["tyre_damping"], groups=grp,
@@ -310,7 +331,7 @@ def rigid_truck(
     """
     b = body(body_mass, pitch_inertia, cg_distance, axle_positions, axle_masses,
              suspension_stiffness, suspension_damping, tyre_stiffness, tyre_damping,
-             groups, group_inertia)
+             groups, group_inertia, where="vehicle")
     asm, _ = _assemble([(b, 0.0, "body")])
     n = len(asm.names)
     names = ["body bounce", "body pitch"] + [s.replace("body ", "", 1) for s in asm.names[2:]]
@@ -347,19 +368,9 @@ def tractor_semitrailer(tractor: dict, trailer: dict) -> Vehicle:
     eliminated by the pin), then each unit. The fifth wheel must lie between
     the steer axle and the tractor's last axle.
     """
-    a = body(**tractor, where="vehicle.tractor", axle_count=TRACTOR_AXLES)
-    b = body(**trailer, where="vehicle.trailer", axle_count=TRAILER_AXLES, first_at_zero=False)
-    for part, key in ((a, "tractor"), (b, "trailer")):
-        if part.fifth_wheel is None:
-            raise PhysicsError(f"vehicle.{key}.fifth_wheel: required key is missing [m]")
-    if not 0.0 < a.fifth_wheel <= a.axles[-1]:
-        raise PhysicsError(f"vehicle.tractor.fifth_wheel: {a.fifth_wheel:g}: outside the "
-                           f"tractor; must be > 0 and <= its last axle at {a.axles[-1]:g} m "
-                           "behind the steer axle [m]")
-    if not 0.0 <= b.fifth_wheel < b.axles[0]:
-        raise PhysicsError(f"vehicle.trailer.fifth_wheel: {b.fifth_wheel:g}: outside the "
-                           "trailer; the kingpin must be >= 0 (its front end) and ahead of "
-                           f"its first axle at {b.axles[0]:g} m [m]")
+    a = body(**tractor, where="vehicle.tractor", role="tractor")
+    b = body(**trailer, where="vehicle.trailer", role="trailer")
+    assert a.fifth_wheel is not None and b.fifth_wheel is not None  # checked by body()
     shift = a.fifth_wheel - b.fifth_wheel  # trailer frame origin behind the steer axle
     asm, (z1, z2) = _assemble([(a, 0.0, "tractor"), (b, shift, "trailer")])
     n = len(asm.names)
@@ -424,7 +435,8 @@ def convoy(vehicles: Sequence[Vehicle], gaps: Sequence[float]) -> Vehicle:
     offsets = tuple(float(s + d) for v, s in zip(vs, starts, strict=True)
                     for d in v.axle_offsets)
     labels = tuple(f"{i + 1}: {lab}" for i, v in enumerate(vs) for lab in v.labels)
-    params = {"vehicles": [{"model": v.model, **v.parameters} for v in vs], "gaps": gs}
+    params = {"vehicles": [{"model": v.model, **v.parameters} for v in vs], "gaps": gs,
+              "starts": starts}
     fixed = [v.fixed_loads is not None for v in vs]
     if all(fixed):
         loads = tuple(p for v in vs for p in v.fixed_loads)  # type: ignore[union-attr]
@@ -432,7 +444,7 @@ def convoy(vehicles: Sequence[Vehicle], gaps: Sequence[float]) -> Vehicle:
 
         out = moving_forces(loads, offsets)
         return Vehicle(**{**out.__dict__, "model": "convoy", "parameters": params,
-                          "axle_labels": labels})
+                          "axle_labels": labels, "members": tuple(vs)})
     if any(fixed):
         raise PhysicsError("vehicles: a convoy cannot mix moving forces with vehicle models")
     from scipy.linalg import block_diag
@@ -458,4 +470,5 @@ def convoy(vehicles: Sequence[Vehicle], gaps: Sequence[float]) -> Vehicle:
         parameters=params,
         contact=block_diag(*[contact_matrix(v) for v in vs]),
         axle_labels=labels,
+        members=tuple(vs),
     )

@@ -58,6 +58,9 @@ class Vehicle:
         ``contact_dofs``. [-] or [m]
     axle_labels:
         A name per axle, front first, for reports (default "axle 1", ...).
+    members:
+        For a convoy: the vehicles it joins, front first (their front axles at
+        ``parameters["starts"]``).
     """
 
     model: str
@@ -75,6 +78,7 @@ class Vehicle:
     parameters: dict = field(default_factory=dict)
     contact: np.ndarray | None = None
     axle_labels: tuple[str, ...] = ()
+    members: tuple[Vehicle, ...] = ()
 
     @property
     def n_dof(self) -> int:

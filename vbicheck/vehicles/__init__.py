@@ -1,0 +1,2 @@
+"""Vehicle models (one module each, see :mod:`.registry`) and the library of published
+vehicles (:mod:`.library`)."""

@@ -1,0 +1,53 @@
+"""``model = "quarter-car"``: a body on a suspension, an axle on a tyre (2 DOF)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from ..core import vehicle as vm
+from ..core.vehicle import Vehicle
+from .fields import AxleMass, Damping, Mass, Preset, Stiffness, Strict
+
+NAME = "quarter-car"
+TITLE = "Quarter car"
+SPACING_RULE = "one axle: no axle spacing to vary"
+
+
+class Table(Strict):
+    model: Literal["quarter-car"]
+    preset: Preset = Field(None, description="Library vehicle this table starts from")
+    body_mass: Mass = Field(description="[kg]")
+    axle_mass: AxleMass = Field(description="[kg]")
+    suspension_stiffness: Stiffness = Field(description="[N/m]")
+    suspension_damping: Damping = Field(description="[N s/m]")
+    tyre_stiffness: Stiffness = Field(description="[N/m]")
+    tyre_damping: Damping = Field(description="[N s/m]")
+
+
+def build(table: Table) -> Vehicle:
+    """Core vehicle of the table."""
+    return vm.quarter_car(**table.model_dump(exclude={"model", "preset"}))
+
+
+def with_axle_spacing(vehicle: Vehicle, spacing: float) -> Vehicle | None:
+    """None: a one-axle model has no axle spacing."""
+    return None
+
+
+def bodies(vehicle: Vehicle) -> list[dict]:
+    """The body outline for a sketch: name, front and rear end [m behind the front axle]."""
+    return [{"name": "body", "front": 0.0, "rear": 0.0}]
+
+
+TEMPLATE = '''\
+[vehicle]                      # quarter car, 2 DOF: body on a suspension, axle on a tyre
+model = "quarter-car"
+body_mass = 36000.0            # kg
+axle_mass = 4000.0             # kg
+suspension_stiffness = 1.8e7   # N/m
+suspension_damping = 1.44e5    # N s/m
+tyre_stiffness = 7.2e7         # N/m
+tyre_damping = 1.44e5          # N s/m
+'''
