@@ -91,7 +91,7 @@ def build_convoy(members: list[Any]) -> Vehicle:
                              "from the rear axle of the vehicle ahead to this one's front "
                              "axle [m]")
         v = build_vehicle(m)
-        for k in range(m.repeat):
+        for _ in range(m.repeat):
             if vehicles:
                 gaps.append(float(m.gap))
             vehicles.append(v)
