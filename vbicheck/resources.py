@@ -1,4 +1,4 @@
-"""Locate the packaged data folders (``codes/`` and ``templates/``).
+"""Locate the packaged data folders (``codes/``, ``templates/`` and ``vehicles/``).
 
 In an installed wheel they live in ``vbicheck/_data``; in a checkout (or an
 editable install) they are the top-level folders beside the package.
@@ -12,7 +12,7 @@ _PACKAGE = Path(__file__).resolve().parent
 
 
 def data_dir(name: str) -> Path:
-    """Return the folder ``name`` ("codes" or "templates") of the installation."""
+    """Return the folder ``name`` ("codes", "templates" or "vehicles") of the installation."""
     for candidate in (_PACKAGE / "_data" / name, _PACKAGE.parent / name):
         if candidate.is_dir():
             return candidate
@@ -27,3 +27,8 @@ def codes_dir() -> Path:
 def templates_dir() -> Path:
     """Folder of the shipped Jinja2 report templates."""
     return data_dir("templates")
+
+
+def vehicles_dir() -> Path:
+    """Folder of the shipped library of published vehicle models."""
+    return data_dir("vehicles")

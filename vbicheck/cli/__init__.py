@@ -66,8 +66,9 @@ from . import batch as _batch  # noqa: E402
 from . import casefiles as _casefiles  # noqa: E402
 from . import codes as _codes  # noqa: E402
 from . import validate as _validate  # noqa: E402
+from . import vehicles as _vehicles  # noqa: E402
 
-for _module in (_analysis, _codes, _batch, _casefiles, _validate):
+for _module in (_analysis, _codes, _batch, _casefiles, _validate, _vehicles):
     _module.register(app)
 
 
