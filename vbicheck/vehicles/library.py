@@ -92,6 +92,9 @@ def _error(path: Path, exc: ValidationError) -> InputError:
     where = ".".join(str(p) for p in err.get("loc", ()) if not str(p).startswith(
         ("function-", "tagged-union")))
     msg = str(err.get("msg", "invalid")).removeprefix("Value error, ")
+    head, _, rest = msg.partition(": ")
+    if rest and head.isidentifier():  # a validator's "key: value: allowed"
+        where, msg = f"{where}.{head}" if where else head, rest
     return InputError(f"{path.name}: {where or '(file)'}: {msg}")
 
 
