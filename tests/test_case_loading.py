@@ -38,6 +38,11 @@ MALFORMED = CASES / "malformed"
 #: file -> what the one-line message must name (the field, or the TOML line)
 EXPECTED = {
     "array-of-tables.toml": "bridge: ",
+    "axle-positions-as-spacings.toml": "vehicle.axle_positions[2]: 1.3: must be greater than",
+    "convoy-without-gap.toml": "vehicles[1].gap: required key is missing",
+    "fifth-wheel-outside-tractor.toml": "vehicle.tractor.fifth_wheel: 6.15: outside the tractor",
+    "rigid-truck-list-lengths.toml": "vehicle.axle_masses: 2 values but axle_positions has 3",
+    "unknown-preset.toml": "vehicle.preset: 'daf-xf-105': not a library vehicle",
     "bad-axle-roughness.toml": "analysis.axle_roughness: 'random'",
     "bad-effect.toml": "check.effect: 'stress'",
     "band-from-zero.toml": "surface.band[0]: 0:",

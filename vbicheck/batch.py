@@ -629,18 +629,14 @@ class SweepResult:
 
 
 def vehicle_with_axle_spacing(case: Case, spacing: float) -> vm.Vehicle:
-    """The case's half car with axle spacing ``spacing`` [m] and the pitch inertia scaled
-    with ``(spacing / S0)^2`` (paper Section 5.3), which keeps the body mass matrix and so
-    the vehicle frequencies unchanged."""
-    v = case.vehicle
-    if v.model != "half-car":
-        raise InputError(f"--axle-spacings: the case's vehicle is a {v.model}; axle spacing "
-                         "can be varied for the half-car only")
-    p = dict(v.parameters)
-    s0 = float(p["axle_spacing"])
-    p["pitch_inertia"] = float(p["pitch_inertia"]) * (spacing / s0) ** 2
-    p["axle_spacing"] = float(spacing)
-    return vm.half_car(**p)
+    """The case's vehicle with front-to-last-axle length ``spacing`` [m], by its model's rule
+    (:func:`vbicheck.vehicles.registry.with_axle_spacing`): the half car scales its pitch
+    inertia with ``(spacing / S0)^2`` (paper Section 5.3); a truck scales every position
+    with ``spacing / S0`` and every pitch inertia with its square. Both keep the vehicle
+    frequencies; a one-axle model or a convoy is an :class:`InputError`."""
+    from .vehicles.registry import with_axle_spacing
+
+    return with_axle_spacing(case.vehicle, spacing)
 
 
 def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | None = None,
@@ -650,8 +646,6 @@ def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | Non
     spans = tuple(float(s) for s in spans) if spans else (case.bridge.span,)
     if axle_spacings:
         spacings = tuple(float(s) for s in axle_spacings)
-        if case.vehicle.model != "half-car":
-            vehicle_with_axle_spacing(case, spacings[0])  # raises the clear error
     else:
         spacings = (case.vehicle.length,)
     for opt, values, upper in (("--speeds", speeds, MAX_SPEED), ("--spans", spans, MAX_SPAN),
@@ -662,6 +656,8 @@ def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | Non
         for v in values:
             if not (math.isfinite(v) and 0 < v <= upper):
                 raise InputError(f"{opt}: {v:g}: must be > 0 and <= {upper:g}")
+    if axle_spacings:
+        vehicle_with_axle_spacing(case, spacings[0])  # a model without one: the clear error
     n = len(speeds) * len(spans) * len(spacings)
     if n > MAX_GRID_POINTS:
         raise InputError(f"sweep: {len(spans)} span(s) x {len(spacings)} axle spacing(s) x "
@@ -731,8 +727,9 @@ def sweep(case: Case, speeds: Sequence[float], spans: Sequence[float] | None = N
     """Analyse ``case`` at every grid point (span x axle spacing x speed).
 
     Spans change the bridge frequency with m and EI kept (paper Section 5.2);
-    axle spacings (half car only) keep the vehicle frequencies by scaling the
-    pitch inertia with S^2 (Section 5.3). Each point is analysed on its own,
+    axle spacings keep the vehicle frequencies by each model's rule
+    (:func:`vehicle_with_axle_spacing`; the half car's pitch inertia scales with
+    S^2, Section 5.3). Each point is analysed on its own,
     so a point's values do not depend on the rest of the grid.
     """
     import pandas as pd

@@ -58,6 +58,7 @@ def case_properties(case: Case) -> dict:
             "mode_shapes": shapes.T.tolist(),
             "static_axle_loads": list(ref.axle_loads),
             "axle_offsets": list(case.vehicle.axle_offsets),
+            "axle_labels": list(case.vehicle.labels),
             "total_weight": float(sum(ref.axle_loads)),
         },
         "bounce_frequency_hz": bounce,

@@ -161,6 +161,7 @@ class CaseResult:
                 "frequencies_hz": list(self.vehicle_frequencies),
                 "static_axle_loads": list(self.statics.axle_loads),
                 "axle_offsets": list(c.vehicle.axle_offsets),
+                "axle_labels": list(c.vehicle.labels),
             },
             "settings": {
                 "peak_factor": c.settings.peak_factor,

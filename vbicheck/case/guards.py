@@ -32,6 +32,7 @@ from ..limits import (
     MIN_STATIONARY_DAMPING_RATIO,
     VEHICLE_FREQUENCY_RANGE,
 )
+from ..vehicles.registry import blame
 from .messages import one_line, show
 from .objects import Case
 
@@ -82,16 +83,15 @@ def check_frequencies(case: Case) -> None:
     lo, hi = VEHICLE_FREQUENCY_RANGE
     if np.all(np.isfinite(fv)) and fv.min() >= lo and fv.max() <= hi:
         return
-    sprung = v.model == "sprung-mass"
+    value = None
     if not np.all(np.isfinite(fv)):
         where, what = "vehicle", "has no finite natural frequencies"
     elif fv.min() < lo:
-        where = "vehicle.stiffness" if sprung else "vehicle.suspension_stiffness"
+        where, value = blame(v, "soft")
         what = f"gives a vehicle frequency of {fv.min():.3g} Hz"
     else:
-        where = "vehicle.stiffness" if sprung else "vehicle.tyre_stiffness"
+        where, value = blame(v, "stiff")
         what = f"gives a vehicle frequency of {fv.max():.3g} Hz"
-    value = v.parameters.get(where.split(".")[-1]) if "." in where else None
     shown = f"{show(value)}: " if value is not None else ""
     raise CaseFileError(case.source, one_line(
         f"{where}: {shown}{what}, outside {lo:g}..{hi:g} Hz of road vehicles; give masses "
@@ -130,10 +130,6 @@ def check_statics(case: Case) -> None:
             "paper's Example 2 has 0.083); give the mass per length in kg/m, not t/m"))
 
 
-def _damper_field(v: Vehicle) -> str:
-    return "vehicle.damping" if v.model == "sprung-mass" else "vehicle.suspension_damping"
-
-
 def vehicle_damping_ratios(v: Vehicle) -> np.ndarray:
     """Modal damping ratios of the vehicle standing on a rigid road, one per mode. [-]
 
@@ -168,8 +164,7 @@ def check_damping(case: Case) -> None:
     zeta = vehicle_damping_ratios(v)
     if zeta.size and zeta.min() >= MIN_STATIONARY_DAMPING_RATIO:
         return
-    where = _damper_field(v)
-    value = v.parameters.get(where.split(".")[-1])
+    where, value = blame(v, "damper")
     shown = f"{show(value)}: " if value is not None else ""
     least = f"{100 * zeta.min():.2g} %" if zeta.size else "0 %"
     raise CaseFileError(case.source, one_line(

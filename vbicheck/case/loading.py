@@ -27,15 +27,24 @@ from .guards import check_codes, check_cost, check_plausible
 from .messages import one_line, one_line_error, toml_error
 from .objects import DEFAULT_SPEEDS, Case, CheckSpec, ProjectInfo, SurfaceCase
 from .schema import CASE_VOCABULARY, CaseModel
-from .vehicle_schema import build_vehicle
+from .vehicle_schema import build_convoy, build_vehicle, expand_document
+
+
+def expand_presets(doc: Any, source: str = "<string>") -> Any:
+    """The document with every vehicle ``preset`` filled in from the library (keys given
+    beside it override the preset's); an unknown preset is one :class:`CaseFileError`."""
+    try:
+        return expand_document(doc)
+    except VbiCheckError as exc:
+        raise CaseFileError(source, one_line(str(exc))) from None
 
 
 def validate_document(doc: Any, source: str = "<string>") -> CaseModel:
-    """Validate a parsed TOML document against the case schema."""
+    """Validate a parsed TOML document against the case schema (presets filled in)."""
     if not isinstance(doc, dict):
         raise CaseFileError(source, "a case file is a TOML table")
     try:
-        return CaseModel.model_validate(doc)
+        return CaseModel.model_validate(expand_presets(doc, source))
     except ValidationError as exc:
         raise CaseFileError(source, one_line_error(exc.errors(), "", CASE_VOCABULARY)) from None
 
@@ -83,6 +92,8 @@ def parse_case(data: bytes | str, source: str = "<string>", *,
     except RecursionError:  # tomllib parses nested arrays and inline tables recursively
         raise CaseFileError(source, "not a case file: arrays or tables nested hundreds of "
                                     "levels deep (a case nests three at most)") from None
+    if isinstance(doc, dict):
+        doc = expand_presets(doc, source)
     model = validate_document(doc, source)
     try:
         case = to_case(model, doc, source, hashlib.sha256(raw).hexdigest())
@@ -126,7 +137,8 @@ def to_case(model: CaseModel, doc: dict, source: str, sha: str) -> Case:
                     flexural_rigidity=b.flexural_rigidity,
                     damping_ratio=tuple(b.damping_ratio) if isinstance(b.damping_ratio, list)
                     else b.damping_ratio, modes=b.modes)
-    vehicle = build_vehicle(model.vehicle)
+    vehicle = (build_vehicle(model.vehicle) if model.vehicle is not None
+               else build_convoy(list(model.vehicles or [])))
     s = model.surface
     surfaces: list[SurfaceCase] = []
     for name in s.classes or []:

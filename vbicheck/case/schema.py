@@ -29,7 +29,7 @@ from ..limits import (
 )
 from .fields import NonNegativeFloat, PositiveFloat, Ratio, Strict, no_duplicates
 from .messages import Vocabulary, show
-from .vehicle_schema import PAIR_FIELDS, VEHICLE_SCHEMAS, VehicleModel
+from .vehicle_schema import PAIR_FIELDS, VEHICLE_SCHEMAS, ConvoyMember, VehicleModel
 
 #: What a value means, added when it is out of range (the usual slip is a percentage).
 HINTS = {
@@ -220,10 +220,29 @@ class CaseModel(Strict):
     title: Annotated[str, Field(max_length=500)] = ""
     project: ProjectModel = ProjectModel()
     bridge: BridgeModel
-    vehicle: VehicleModel
+    vehicle: VehicleModel | None = Field(
+        None, description="One vehicle (a model, or preset = \"ID\" from `vbicheck vehicles "
+                          "list` with keys that override it)")
+    vehicles: Annotated[list[ConvoyMember], Field(min_length=1, max_length=MAX_CONVOY)] \
+        | None = Field(None, description="A convoy instead of [vehicle]: vehicle tables front "
+                                         "first, each after the first with gap [m]")
     surface: SurfaceModel
     analysis: AnalysisModel = AnalysisModel()
     check: CheckModel = CheckModel()
+
+    @model_validator(mode="after")
+    def _one_vehicle_table(self) -> CaseModel:
+        if self.vehicle is None and self.vehicles is None:
+            raise ValueError("vehicle: required key is missing: give [vehicle] (or a convoy "
+                             "as [[vehicles]])")
+        if self.vehicle is not None and self.vehicles is not None:
+            raise ValueError("vehicles: given together with [vehicle]: give one vehicle as "
+                             "[vehicle] or a convoy as [[vehicles]], not both")
+        return self
+
+
+#: Most members of a convoy (``[[vehicles]]``) before repeats.
+MAX_CONVOY = 20
 
 
 #: What the messages of a case file may name (see :func:`~vbicheck.case.messages.one_line_error`).

@@ -196,11 +196,12 @@ def register(app: typer.Typer) -> None:
         )
         typer.echo(
             output.table(
-                ["axle", "offset m", "static load kN"],
+                ["axle", "name", "offset m", "static load kN"],
                 [
-                    [j + 1, f"{d:g}", f"{p / 1e3:.2f}"]
-                    for j, (d, p) in enumerate(
-                        zip(v["axle_offsets"], v["static_axle_loads"], strict=True)
+                    [j + 1, name, f"{d:g}", f"{p / 1e3:.2f}"]
+                    for j, (name, d, p) in enumerate(
+                        zip(v["axle_labels"], v["axle_offsets"], v["static_axle_loads"],
+                            strict=True)
                     )
                 ],
             )

@@ -81,8 +81,9 @@ Spans = Annotated[str | None, typer.Option(
     "--spans", help="Spans L1,L2,... or FROM:TO:STEP [m]; mass and EI are kept, so the bridge "
                     "frequency changes (paper 5.2).")]
 Spacings = Annotated[str | None, typer.Option(
-    "--axle-spacings", help="Axle spacings S1,S2,... [m], half car only; the pitch inertia "
-                            "scales with S^2 so the vehicle frequencies stay (paper 5.3).")]
+    "--axle-spacings", help="Front-to-last-axle lengths S1,S2,... [m] (vehicles with two or "
+                            "more axles): positions scale with S, pitch inertias with S^2, so "
+                            "the vehicle frequencies stay (paper 5.3).")]
 Csv = Annotated[Path | None, typer.Option(
     "--csv", help="Write the tidy table (one row per grid point x surface) as CSV.")]
 Figures = Annotated[Path | None, typer.Option(

@@ -24,39 +24,6 @@ damping_ratio = 0.02           # of critical, every mode (or one value per mode)
 
 '''
 
-_VEHICLES = {
-    "half-car": '''\
-[vehicle]                      # two-axle half car, 4 DOF (the paper's Fig. 1, Table 2)
-model = "half-car"
-body_mass = 36000.0            # kg
-pitch_inertia = 144000.0       # kg m^2
-axle_spacing = 2.0             # m
-cg_position = 0.5              # centre of mass behind the front axle / axle_spacing
-axle_masses = [2000.0, 2000.0]           # kg, front then rear
-suspension_stiffness = [9.0e6, 9.0e6]    # N/m
-suspension_damping = [7.2e4, 7.2e4]      # N s/m
-tyre_stiffness = [3.6e7, 3.6e7]          # N/m
-tyre_damping = [7.2e4, 7.2e4]            # N s/m
-''',
-    "quarter-car": '''\
-[vehicle]                      # quarter car, 2 DOF: body on a suspension, axle on a tyre
-model = "quarter-car"
-body_mass = 36000.0            # kg
-axle_mass = 4000.0             # kg
-suspension_stiffness = 1.8e7   # N/m
-suspension_damping = 1.44e5    # N s/m
-tyre_stiffness = 7.2e7         # N/m
-tyre_damping = 1.44e5          # N s/m
-''',
-    "sprung-mass": '''\
-[vehicle]                      # one mass on one spring-damper standing on the surface
-model = "sprung-mass"
-mass = 40000.0                 # kg (392 kN)
-stiffness = 1.42e7             # N/m (about 3 Hz)
-damping = 4.8e4                # N s/m (about 10 % of critical)
-''',
-}
-
 _TAIL = '''
 [surface]                      # road roughness, one-sided PSD G = Sd (Omega / 1 rad/m)^-waviness
 classes = ["smooth", "very-good", "good", "average", "poor"]
@@ -78,24 +45,18 @@ codes = ["aashto-lrfd", "as5100.2", "sia160"]   # provision ids: vbicheck codes 
 effect = "deflection"          # DAF compared: "deflection" (paper) | "moment" | "both"
 '''
 
-_TITLES = {"half-car": "Half car on a 40 m simply supported bridge",
-           "quarter-car": "Quarter car on a 40 m simply supported bridge",
-           "sprung-mass": "Sprung mass on a 40 m simply supported bridge"}
-
-
 def template(vehicle: str = "half-car") -> str:
-    """The commented template case for a vehicle model."""
-    from ..case import VEHICLE_MODELS
-    from ..errors import InputError
+    """The commented template case for a vehicle model (its table from the registry)."""
+    from ..vehicles import registry
 
-    if vehicle not in _VEHICLES:
-        raise InputError(f"--vehicle: {vehicle!r}: not a vehicle model; use one of "
-                         f"{', '.join(VEHICLE_MODELS)}")
-    return (_HEAD.format(model=vehicle, title=_TITLES[vehicle]) + _VEHICLES[vehicle] + _TAIL)
+    table = registry.template(vehicle)  # an InputError naming the models if unknown
+    return _HEAD.format(model=vehicle, title=registry.title(vehicle)) + table + _TAIL
 
 
 Vehicle = Annotated[str, typer.Option(
-    "--vehicle", help="Vehicle model: half-car, quarter-car or sprung-mass.")]
+    "--vehicle", help="Vehicle model: sprung-mass, quarter-car, half-car, rigid-truck or "
+                      "tractor-semitrailer (a library vehicle: preset = \"ID\", see "
+                      "`vbicheck vehicles list`).")]
 TemplateOut = Annotated[Path | None, typer.Option(
     "--output", "-o", help="Write the template here (default: stdout).")]
 Force = Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")]

@@ -10,8 +10,9 @@ from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field
 
-#: Plausible geometry (catches lengths typed in mm) [m].
-MAX_AXLE_SPACING = 100.0
+from ..limits import MAX_AXLE_SPACING
+
+__all__ = ["MAX_AXLE_SPACING"]
 
 
 class Strict(BaseModel):

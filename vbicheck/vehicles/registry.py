@@ -130,6 +130,27 @@ def spacing_rules() -> dict[str, str]:
     return {name: m.SPACING_RULE for name, m in MODULES.items()}
 
 
+#: The key a plausibility message blames, by what is wrong ("soft": a frequency too low,
+#: "stiff": too high, "damper": a mode undamped).
+_BLAME = {"soft": "suspension_stiffness", "stiff": "tyre_stiffness",
+          "damper": "suspension_damping"}
+_BLAME_SPRUNG = {"soft": "stiffness", "stiff": "stiffness", "damper": "damping"}
+
+
+def blame(vehicle: Vehicle, what: str) -> tuple[str, object]:
+    """The key (as a user reads it) and its value most likely at fault when the vehicle's
+    frequencies or damping are implausible: ``what`` is "soft", "stiff" or "damper"."""
+    if vehicle.model == "sprung-mass":
+        key = _BLAME_SPRUNG[what]
+        return f"vehicle.{key}", vehicle.parameters.get(key)
+    key = _BLAME[what]
+    if vehicle.model == "convoy":
+        return f"vehicles[].{key}", None
+    if vehicle.model == "tractor-semitrailer":
+        return f"vehicle.tractor.{key} or vehicle.trailer.{key}", None
+    return f"vehicle.{key}", vehicle.parameters.get(key)
+
+
 def axle_labels(vehicle: Vehicle) -> tuple[str, ...]:
     """A name per axle, front first ("steer", "drive 1", ...; "2: front" in a convoy)."""
     return vehicle.labels
