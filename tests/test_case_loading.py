@@ -270,5 +270,7 @@ def test_cost_guard_names_the_setting_and_the_fix():
 def test_json_schema_describes_the_case_file():
     schema = json_schema()
     assert schema["$schema"].endswith("2020-12/schema")
-    assert set(schema["required"]) == {"bridge", "vehicle", "surface"}
+    assert set(schema["required"]) == {"bridge", "surface"}
+    # one vehicle or a convoy
+    assert schema["oneOf"] == [{"required": ["vehicle"]}, {"required": ["vehicles"]}]
     assert schema["additionalProperties"] is False

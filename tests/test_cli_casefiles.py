@@ -57,7 +57,8 @@ def test_init_unknown_vehicle_is_a_clean_error():
     res = runner.invoke(app, ["init", "--vehicle", "full-car"])
     assert res.exit_code == 2
     assert res.stderr == ("error: --vehicle: 'full-car': not a vehicle model; use one of "
-                          "sprung-mass, quarter-car, half-car\n")
+                          "sprung-mass, quarter-car, half-car, rigid-truck, "
+                          "tractor-semitrailer\n")
 
 
 def test_schema_prints_the_json_schema(tmp_path):
@@ -66,8 +67,8 @@ def test_schema_prints_the_json_schema(tmp_path):
     schema = json.loads(res.stdout)
     assert schema == json.loads(json.dumps(json_schema()))
     assert schema["title"] == "vbicheck case file"
-    assert set(schema["properties"]) == {"title", "project", "bridge", "vehicle", "surface",
-                                         "analysis", "check"}
+    assert set(schema["properties"]) == {"title", "project", "bridge", "vehicle", "vehicles",
+                                         "surface", "analysis", "check"}
     bridge = schema["$defs"]["BridgeModel"]
     assert bridge["additionalProperties"] is False
     assert {"span", "mass_per_length", "flexural_rigidity"} <= set(bridge["required"])

@@ -261,4 +261,13 @@ def json_schema() -> dict:
     schema["description"] = ("A vbicheck case (TOML): a bridge, a vehicle, the surface "
                              "classes, the analysis options and the code provisions to "
                              "check. SI units unless a key's name says otherwise.")
+    # a vehicle table may name a library preset instead of giving every key
+    from ..vehicles.library import preset_json_schema
+
+    by_preset = preset_json_schema()
+    props = schema["properties"]
+    props["vehicle"]["anyOf"].insert(1, by_preset)
+    members = props["vehicles"]["anyOf"][0]
+    members["items"] = {"anyOf": [members["items"], by_preset]}
+    schema["oneOf"] = [{"required": ["vehicle"]}, {"required": ["vehicles"]}]
     return schema

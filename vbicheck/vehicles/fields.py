@@ -42,5 +42,8 @@ Dampings = list[Damping]
 Positions = list[Position]
 Groups = list[Annotated[int, Field(ge=1, le=3)]]
 GroupInertias = list[GroupInertia]
+#: Keys of a vehicle table that are not the model's parameters (the discriminator, the
+#: preset it started from, and a convoy member's place).
+NOT_PARAMETERS = frozenset({"model", "preset", "gap", "repeat"})
 #: The library model a table started from (`vbicheck vehicles list`).
 Preset = Annotated[str, Field(max_length=100)] | None

@@ -8,7 +8,17 @@ from pydantic import Field
 
 from ..core import vehicle as vm
 from ..core.vehicle import Vehicle
-from .fields import MAX_AXLE_SPACING, AxleMass, Damping, Inertia, Mass, Preset, Stiffness, Strict
+from .fields import (
+    MAX_AXLE_SPACING,
+    NOT_PARAMETERS,
+    AxleMass,
+    Damping,
+    Inertia,
+    Mass,
+    Preset,
+    Stiffness,
+    Strict,
+)
 
 NAME = "half-car"
 TITLE = "Half car"
@@ -23,7 +33,7 @@ PAIR_FIELDS = ("axle_masses", "suspension_stiffness", "suspension_damping", "tyr
                "tyre_damping")
 
 
-class Table(Strict):
+class HalfCarModel(Strict):
     model: Literal["half-car"]
     preset: Preset = Field(None, description="Library vehicle this table starts from")
     body_mass: Mass = Field(description="[kg]")
@@ -39,9 +49,12 @@ class Table(Strict):
     tyre_damping: DampingPair = Field(description="[N s/m]")
 
 
+Table = HalfCarModel
+
+
 def build(table: Table) -> Vehicle:
     """Core vehicle of the table."""
-    return vm.half_car(**table.model_dump(exclude={"model", "preset"}))
+    return vm.half_car(**table.model_dump(exclude=NOT_PARAMETERS))
 
 
 def with_axle_spacing(vehicle: Vehicle, spacing: float) -> Vehicle:

@@ -133,6 +133,15 @@ def preset(name: str, where: str = "vehicle.preset") -> Preset:
     return known[name]
 
 
+def preset_json_schema() -> dict:
+    """JSON Schema of a vehicle table that names a library preset (its other keys override
+    the preset's and are checked once it is filled in)."""
+    return {"type": "object", "required": ["preset"],
+            "properties": {"preset": {"type": "string", "enum": list(presets()),
+                                      "description": "Library vehicle (`vbicheck vehicles "
+                                                     "list`)"}}}
+
+
 def expand(table: Any, where: str = "vehicle") -> Any:
     """A vehicle table with its ``preset`` filled in: the preset's keys, then the table's
     own (nested tables merged key by key); ``preset`` is kept. Anything else is returned

@@ -8,14 +8,14 @@ from pydantic import Field
 
 from ..core import vehicle as vm
 from ..core.vehicle import Vehicle
-from .fields import AxleMass, Damping, Mass, Preset, Stiffness, Strict
+from .fields import NOT_PARAMETERS, AxleMass, Damping, Mass, Preset, Stiffness, Strict
 
 NAME = "quarter-car"
 TITLE = "Quarter car"
 SPACING_RULE = "one axle: no axle spacing to vary"
 
 
-class Table(Strict):
+class QuarterCarModel(Strict):
     model: Literal["quarter-car"]
     preset: Preset = Field(None, description="Library vehicle this table starts from")
     body_mass: Mass = Field(description="[kg]")
@@ -26,9 +26,12 @@ class Table(Strict):
     tyre_damping: Damping = Field(description="[N s/m]")
 
 
+Table = QuarterCarModel
+
+
 def build(table: Table) -> Vehicle:
     """Core vehicle of the table."""
-    return vm.quarter_car(**table.model_dump(exclude={"model", "preset"}))
+    return vm.quarter_car(**table.model_dump(exclude=NOT_PARAMETERS))
 
 
 def with_axle_spacing(vehicle: Vehicle, spacing: float) -> Vehicle | None:

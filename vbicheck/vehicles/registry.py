@@ -48,8 +48,7 @@ Repeat = Annotated[int, Field(ge=1, le=20)]
 
 def _member(table: type) -> type:
     return create_model(
-        f"{table.__name__}InConvoy".replace("Table", table.__module__.rsplit(".", 1)[-1]
-                                            .title().replace("_", "")),
+        table.__name__.removesuffix("Model") + "InConvoy",
         __base__=table,
         gap=(Gap | None, Field(None, description="Clear distance from the rear axle of the "
                                                  "vehicle ahead to this one's front axle [m]")),

@@ -18,9 +18,12 @@ SPACING_RULE = ("axle spacing = front to last axle; every position (axles, centr
                 "vehicle frequencies and static axle loads")
 
 
-class Table(BodyKeys):
+class RigidTruckModel(BodyKeys):
     model: Literal["rigid-truck"]
     preset: Preset = Field(None, description="Library vehicle this table starts from")
+
+
+Table = RigidTruckModel
 
 
 def build(table: Table) -> Vehicle:

@@ -15,12 +15,15 @@ TITLE = "Sprung mass"
 SPACING_RULE = "one axle: no axle spacing to vary"
 
 
-class Table(Strict):
+class SprungMassModel(Strict):
     model: Literal["sprung-mass"]
     preset: Preset = Field(None, description="Library vehicle this table starts from")
     mass: Mass = Field(description="[kg]")
     stiffness: Stiffness = Field(description="[N/m]")
     damping: Damping = Field(description="[N s/m]")
+
+
+Table = SprungMassModel
 
 
 def build(table: Table) -> Vehicle:

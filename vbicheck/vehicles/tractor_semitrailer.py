@@ -37,11 +37,14 @@ class TrailerTable(BodyKeys):
         description="Kingpin behind the trailer's front end, ahead of its axles [m]")
 
 
-class Table(Strict):
+class TractorSemitrailerModel(Strict):
     model: Literal["tractor-semitrailer"]
     preset: Preset = Field(None, description="Library vehicle this table starts from")
     tractor: TractorTable
     trailer: TrailerTable
+
+
+Table = TractorSemitrailerModel
 
 
 def build(table: Table) -> Vehicle:
