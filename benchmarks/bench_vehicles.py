@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import time
+
+from bench_analysis import best_of  # run as a script: benchmarks/ is on the path
 
 from vbicheck.case import parse_case
 from vbicheck.workflow import run_case
@@ -32,15 +33,6 @@ classes = ["smooth", "very-good", "good", "average", "poor"]
 [analysis]
 speeds = [15.0, 25.0, 35.0]
 """
-
-
-def best_of(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def main() -> None:
