@@ -111,7 +111,7 @@ def veqmon_vehicle() -> vm.Vehicle:
     towed = tr.rigid_truck(20000.0, 10000.0, 2.5, [0.0, 5.0], [750.0] * 2, [1e6] * 2,
                            [1e3] * 2, [3.5e6] * 2, [1e4] * 2)
     # towed trailer front axle at 15.5 m: 3.3 m clear behind the tridem's last axle (12.2 m)
-    return tr.convoy([tr.tractor_semitrailer(tractor, trailer), towed], [3.3])
+    return vm.convoy([tr.tractor_semitrailer(tractor, trailer), towed], [3.3])
 
 
 def _printed_digits(x: float) -> float:
@@ -357,7 +357,7 @@ def test_convoy_block_diagonal_offsets_and_labels():
     a = tr.rigid_truck(**_rigid3())
     b = vm.half_car(36000.0, 144000.0, 2.0, 0.5, [2000.0] * 2, [9e6] * 2, [7.2e4] * 2,
                     [3.6e7] * 2, [7.2e4] * 2)
-    c = tr.convoy([a, b], [10.0])
+    c = vm.convoy([a, b], [10.0])
     assert c.axle_offsets == pytest.approx((0.0, 4.2, 5.5, 15.5, 17.5))
     assert c.labels == ("1: front", "1: axle 2", "1: axle 3", "2: front", "2: rear")
     np.testing.assert_allclose(
@@ -367,4 +367,4 @@ def test_convoy_block_diagonal_offsets_and_labels():
     np.testing.assert_allclose(vm.static_axle_loads(c), np.concatenate(
         [vm.static_axle_loads(a), vm.static_axle_loads(b)]), rtol=1e-13)
     with pytest.raises(PhysicsError, match="1 gaps for 3 vehicles"):
-        tr.convoy([a, b, a], [5.0])
+        vm.convoy([a, b, a], [5.0])

@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 from pydantic import TypeAdapter
 
-from vbicheck.core import trucks as tr
 from vbicheck.core import vehicle as vm
 from vbicheck.core.amplification import amplification, statics
 from vbicheck.core.bridge import Bridge
@@ -59,7 +58,7 @@ def _models() -> list[tuple[str, vm.Vehicle]]:
     out = [(pid, library_vehicle(pid)) for pid in
            ("paper-quarter-car", "vbi2d-sprung-mass-5750", "paper-half-car", "vbi2d-e01-2axle",
             "cantero-2a3", "cantero-2a3-g113")]
-    out.append(("convoy", tr.convoy([out[2][1], out[3][1]], [8.0])))
+    out.append(("convoy", vm.convoy([out[2][1], out[3][1]], [8.0])))
     return out
 
 
@@ -92,7 +91,7 @@ def test_convoy_beyond_the_bridge_gives_the_single_vehicle_daf():
     bridge = Bridge(span=40.0, mass_per_length=12000.0, flexural_rigidity=1.275e11,
                     damping_ratio=0.05, modes=3)
     half = library_vehicle("paper-half-car")
-    pair = tr.convoy([half, half], [200.0])
+    pair = vm.convoy([half, half], [200.0])
     st = AnalysisSettings(axle_roughness="independent")
     res = resolve(bridge, pair, ROUGH, np.array([35.0]), st)
     one = analyse_crossing(bridge, half, ROUGH, 35.0, st, res)

@@ -1,4 +1,4 @@
-"""Heavy vehicles: N-axle rigid trucks, tractor-semitrailers, walking-beam groups, convoys.
+"""Heavy vehicles: N-axle rigid trucks, tractor-semitrailers and walking-beam axle groups.
 
 Every model is built from rigid bodies that bounce and pitch (plane model).
 A body carries suspension units; a unit is one axle (a mass on its tyre) or a
@@ -400,75 +400,3 @@ def tractor_semitrailer(tractor: dict, trailer: dict) -> Vehicle:
 
     return _vehicle("tractor-semitrailer", asm, lmat, names, labels,
                     {"tractor": keys(a), "trailer": keys(b)})
-
-
-def convoy(vehicles: Sequence[Vehicle], gaps: Sequence[float]) -> Vehicle:
-    """Several vehicles at one speed as one block-diagonal :class:`Vehicle`.
-
-    Parameters
-    ----------
-    vehicles : sequence of Vehicle
-        Front first. Either all dynamic or all moving-force models.
-    gaps : sequence of float
-        One per following vehicle: the clear distance from the rear axle of
-        the vehicle ahead to the front axle of this one. [m] (> 0)
-
-    The vehicles do not interact except through the bridge, so the matrices
-    are block-diagonal; axle offsets are measured behind the lead vehicle's
-    front axle, DOF names and axle labels are prefixed "1: ", "2: ", ...
-    The body acceleration output is the lead vehicle's.
-    """
-    vs = list(vehicles)
-    gs = [float(g) for g in gaps]
-    if not vs:
-        raise PhysicsError("vehicles: give at least one vehicle")
-    if len(gs) != len(vs) - 1:
-        raise PhysicsError(f"vehicles.gap: {len(gs)} gaps for {len(vs)} vehicles: give one gap "
-                           "per vehicle after the first")
-    for i, g in enumerate(gs):
-        _finite(f"vehicles[{i + 1}].gap", g, 0.0)
-    if len(vs) == 1:
-        return vs[0]
-    starts = [0.0]
-    for v, g in zip(vs[:-1], gs, strict=True):
-        starts.append(starts[-1] + v.length + g)
-    offsets = tuple(float(s + d) for v, s in zip(vs, starts, strict=True)
-                    for d in v.axle_offsets)
-    labels = tuple(f"{i + 1}: {lab}" for i, v in enumerate(vs) for lab in v.labels)
-    params = {"vehicles": [{"model": v.model, **v.parameters} for v in vs], "gaps": gs,
-              "starts": starts}
-    fixed = [v.fixed_loads is not None for v in vs]
-    if all(fixed):
-        loads = tuple(p for v in vs for p in v.fixed_loads)  # type: ignore[union-attr]
-        from .vehicle import moving_forces
-
-        out = moving_forces(loads, offsets)
-        return Vehicle(**{**out.__dict__, "model": "convoy", "parameters": params,
-                          "axle_labels": labels, "members": tuple(vs)})
-    if any(fixed):
-        raise PhysicsError("vehicles: a convoy cannot mix moving forces with vehicle models")
-    from scipy.linalg import block_diag
-
-    from .vehicle import contact_matrix
-
-    shift = np.cumsum([0] + [v.n_dof for v in vs[:-1]])
-    point = np.zeros(sum(v.n_dof for v in vs))
-    point[: vs[0].n_dof] = vs[0].body_point
-    return Vehicle(
-        model="convoy",
-        mass=block_diag(*[v.mass for v in vs]),
-        damping=block_diag(*[v.damping for v in vs]),
-        stiffness=block_diag(*[v.stiffness for v in vs]),
-        gravity_loads=np.concatenate([v.gravity_loads for v in vs]),
-        contact_dofs=tuple(int(d + s) for v, s in zip(vs, shift, strict=True)
-                           for d in v.contact_dofs),
-        tyre_stiffness=tuple(k for v in vs for k in v.tyre_stiffness),
-        tyre_damping=tuple(c for v in vs for c in v.tyre_damping),
-        axle_offsets=offsets,
-        body_point=point,
-        dof_names=tuple(f"{i + 1}: {n}" for i, v in enumerate(vs) for n in v.dof_names),
-        parameters=params,
-        contact=block_diag(*[contact_matrix(v) for v in vs]),
-        axle_labels=labels,
-        members=tuple(vs),
-    )

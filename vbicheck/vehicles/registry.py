@@ -23,7 +23,6 @@ from typing import Annotated, Any, Union
 import numpy as np
 from pydantic import Field, create_model
 
-from ..core import trucks
 from ..core import vehicle as vm
 from ..core.vehicle import Vehicle
 from ..errors import InputError
@@ -76,7 +75,7 @@ def build_vehicle(table: Any) -> Vehicle:
 
 
 def build_convoy(members: list[Any]) -> Vehicle:
-    """One core vehicle (:func:`vbicheck.core.trucks.convoy`) from validated
+    """One core vehicle (:func:`vbicheck.core.vehicle.convoy`) from validated
     ``[[vehicles]]`` members, front first. Raises :class:`InputError` for a missing
     or superfluous gap."""
     vehicles: list[Vehicle] = []
@@ -94,7 +93,7 @@ def build_convoy(members: list[Any]) -> Vehicle:
             if vehicles:
                 gaps.append(float(m.gap))
             vehicles.append(v)
-    return trucks.convoy(vehicles, gaps)
+    return vm.convoy(vehicles, gaps)
 
 
 def template(name: str) -> str:
