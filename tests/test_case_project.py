@@ -83,5 +83,7 @@ def test_empty_codes_list_stays_accepted():
 
 def test_json_schema_lists_project_and_keeps_required():
     schema = json_schema()
-    assert set(schema["required"]) == {"bridge", "vehicle", "surface"}
+    # [vehicle] or a convoy [[vehicles]]: one of the two is required
+    assert set(schema["required"]) == {"bridge", "surface"}
+    assert {"required": ["vehicle"]} in schema["oneOf"]
     assert "project" in schema["properties"]
