@@ -116,3 +116,24 @@ def test_convoy_beyond_the_bridge_gives_the_single_vehicle_daf():
         assert b.daf == pytest.approx(a.daf, abs=3e-4)
         assert b.dlc[:2] == pytest.approx(a.dlc, rel=1e-9)  # the lead vehicle: exact
         assert b.dlc[2:] == pytest.approx(a.dlc, abs=3e-4)  # the second: a bridge at rest
+
+
+@pytest.mark.slow
+def test_frequency_grid_resolves_a_lightly_damped_truck():
+    # the VBI-2D 2A3 truck's body modes are damped about 1 % of critical: its resonances
+    # in the spatial frequency are 2 % wide, so the default grid takes 1/zeta points per
+    # e-fold (551 here) instead of 32 (183). A coarse time step (4 ms) keeps it affordable:
+    # only the frequency grid is compared.
+    v = library_vehicle("cantero-2a3")
+    assert vm.damping_ratios(v).min() == pytest.approx(0.0104, abs=1e-4)
+    sigma = {}
+    for npts in (None, 183, 1102):
+        st = AnalysisSettings(time_step=0.004, frequency_points=npts)
+        res = resolve(BRIDGE, v, ROUGH, np.array([25.0]), st)
+        sigma[res.frequency_points] = np.sqrt(
+            analyse_crossing(BRIDGE, v, ROUGH, 25.0, st, res).variance.max(axis=1))
+    assert sorted(sigma) == [183, 551, 1102]
+    # the default against twice as many points: every output's max sigma within 0.2 %
+    # (observed 0.06 %); the old 32 per e-fold was 9 % off in the deflection
+    np.testing.assert_allclose(sigma[551], sigma[1102], rtol=2e-3)
+    assert sigma[183][0] / sigma[1102][0] - 1 > 0.05

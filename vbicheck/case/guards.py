@@ -131,22 +131,9 @@ def check_statics(case: Case) -> None:
 
 
 def vehicle_damping_ratios(v: Vehicle) -> np.ndarray:
-    """Modal damping ratios of the vehicle standing on a rigid road, one per mode. [-]
-
-    From the eigenvalues ``lam`` of the first-order system with the rigid-road
-    damping and stiffness (:func:`~vbicheck.core.vehicle.rigid_road_matrices`):
-    ``zeta = -Re(lam) / |lam|`` (1 for an overdamped mode's real eigenvalues).
-    """
-    if v.n_dof == 0:
-        return np.zeros(0)
-    c, k = vm.rigid_road_matrices(v)
-    n = v.n_dof
-    with np.errstate(all="ignore"):
-        minv = np.linalg.inv(v.mass)
-        a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
-        lam = np.linalg.eigvals(a)
-        zeta = np.abs(np.clip(-lam.real / np.abs(lam), 0.0, 1.0))  # rounding: -1e-16, -0
-    return np.sort(zeta[np.isfinite(zeta)])
+    """Modal damping ratios of the vehicle standing on a rigid road, ascending. [-]
+    (:func:`vbicheck.core.vehicle.damping_ratios`)"""
+    return vm.damping_ratios(v)
 
 
 def check_damping(case: Case) -> None:

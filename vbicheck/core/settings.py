@@ -131,6 +131,13 @@ FAST_MODE_PHASE = 2.5
 #: Default frequency points per e-fold of the band (log spacing), and minimum.
 POINTS_PER_EFOLD = 32
 MIN_FREQUENCY_POINTS = 96
+#: A vehicle mode of damping ratio zeta is a resonance peak of relative half-power
+#: width 2 zeta in the spatial frequency seen by the tyres (Omega = omega / v): the
+#: default grid takes at least RESONANCE_POINTS / zeta points per e-fold (two across
+#: the half-power band), at most MAX_POINTS_PER_EFOLD. Lightly damped trucks (1 %
+#: body modes) need it; the paper's vehicles (3.4 % and more) keep POINTS_PER_EFOLD.
+RESONANCE_POINTS = 1.0
+MAX_POINTS_PER_EFOLD = 400
 
 
 def resolve(
@@ -145,7 +152,8 @@ def resolve(
     * modes: highest bridge frequency at least 2.5 x the vehicle's highest mode
       (the paper's 5 modes for Example 2);
     * time step: see :data:`STEP_RESOLUTION`;
-    * frequency points: :data:`POINTS_PER_EFOLD` per e-fold of the band.
+    * frequency points: :data:`POINTS_PER_EFOLD` per e-fold of the band, more for a
+      lightly damped vehicle (:data:`RESONANCE_POINTS`).
     """
     wv = vm.natural_frequencies(vehicle)
     w_high = float(wv.max()) if wv.size else 0.0
@@ -167,7 +175,13 @@ def resolve(
     lo, hi = roughness.band
     npts = settings.frequency_points
     if npts is None:
-        npts = max(MIN_FREQUENCY_POINTS, int(np.ceil(POINTS_PER_EFOLD * np.log(hi / lo))))
+        zeta = vm.damping_ratios(vehicle)
+        per_efold = float(POINTS_PER_EFOLD)
+        if zeta.size and zeta.min() * MAX_POINTS_PER_EFOLD < RESONANCE_POINTS:
+            per_efold = float(MAX_POINTS_PER_EFOLD)
+        elif zeta.size:
+            per_efold = max(per_efold, RESONANCE_POINTS / float(zeta.min()))
+        npts = max(MIN_FREQUENCY_POINTS, int(np.ceil(per_efold * np.log(hi / lo))))
     return Resolution(
         modes=int(modes),
         time_step=float(dt),

@@ -351,6 +351,25 @@ def mode_shapes(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     return np.sqrt(np.clip(w2, 0.0, None)), v
 
 
+def damping_ratios(vehicle: Vehicle) -> np.ndarray:
+    """Modal damping ratios of the vehicle standing on a rigid road, ascending. [-]
+
+    From the eigenvalues ``lam`` of the first-order system with the rigid-road
+    damping and stiffness (:func:`rigid_road_matrices`): ``zeta = -Re(lam) / |lam|``
+    (1 for an overdamped mode's real eigenvalues).
+    """
+    if vehicle.n_dof == 0:
+        return np.zeros(0)
+    c, k = rigid_road_matrices(vehicle)
+    n = vehicle.n_dof
+    with np.errstate(all="ignore"):
+        minv = np.linalg.inv(vehicle.mass)
+        a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
+        lam = np.linalg.eigvals(a)
+        zeta = np.abs(np.clip(-lam.real / np.abs(lam), 0.0, 1.0))  # rounding: -1e-16, -0
+    return np.sort(zeta[np.isfinite(zeta)])
+
+
 def bounce_frequency(vehicle: Vehicle) -> float:
     """Body-bounce frequency on a rigid road: the highest mode whose kinetic
     energy lies mostly (> 50 %) in the body DOFs rather than the axles. It is
