@@ -33,10 +33,13 @@ def library_vehicle(pid: str) -> vm.Vehicle:
 @pytest.mark.parametrize("axles", ["same-track", "independent"])
 def test_five_axle_articulated_monte_carlo(axles):
     # VBI-2D's 2A3 tractor-semitrailer; random part from rest 20 m before the bridge (the
-    # ensemble's run-in is then 20 m, not the many e-folds of its lightly damped modes)
+    # ensemble's run-in is then 20 m, not the many e-folds of its lightly damped modes);
+    # both sides use the same 183-point frequency grid (the profiles' cosines), which keeps
+    # the ensemble affordable
     v = library_vehicle("cantero-2a3")
     assert v.n_axles == 5 and v.model == "tractor-semitrailer"
-    st = AnalysisSettings(axle_roughness=axles, start="rest", approach_length=20.0)
+    st = AnalysisSettings(axle_roughness=axles, start="rest", approach_length=20.0,
+                          frequency_points=183)
     res = resolve(BRIDGE, v, ROUGH, np.array([25.0]), st)
     cr = analyse_crossing(BRIDGE, v, ROUGH, 25.0, st, res)
     positions = np.array([0.5, 1.0]) * BRIDGE.span
