@@ -67,10 +67,10 @@ def _models() -> list[tuple[str, vm.Vehicle]]:
 
 @pytest.mark.parametrize("name, vehicle", _models(), ids=[n for n, _ in _models()])
 def test_same_track_and_independent_axles(name, vehicle):
-    # a coarse random part (24 frequency points): only the options' relation is checked
+    # a coarse random part (64 frequency points): only the options' relation is checked
     sigma = {}
     for axles in ("same-track", "independent"):
-        st = AnalysisSettings(axle_roughness=axles, frequency_points=24)
+        st = AnalysisSettings(axle_roughness=axles, frequency_points=64)
         res = resolve(BRIDGE, vehicle, ROUGH, np.array([30.0]), st)
         cr = analyse_crossing(BRIDGE, vehicle, ROUGH, 30.0, st, res)
         assert np.all(np.isfinite(cr.variance)) and np.all(cr.variance >= -1e-30)
