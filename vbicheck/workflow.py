@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -9,61 +10,108 @@ from pathlib import Path
 import numpy as np
 
 from .case import Case
-from .core import bridge as bm
 from .core import vehicle as vm
-from .core.amplification import amplification, statics
-from .core.crossing import Crossing, analyse_crossing
-from .core.settings import resolve
+from .core.amplification import Amplification, amplification
+from .core.crossing import Crossing
+from .core.model import Model
+from .limits import MAX_FREQUENCY_POINTS, MAX_MODES
 from .results import CaseResult, ResultRow
 
 TWO_PI = 2.0 * np.pi
 Progress = Callable[[str, int, int], None]
 
 
+def case_model(case: Case) -> Model:
+    """The frozen :class:`~vbicheck.core.model.Model` of a case (bridge, vehicle,
+    roughness spectrum shape and analysis settings)."""
+    return Model(case.bridge, case.vehicle, case.roughness, case.settings)
+
+
 def analyse(
     case: Case, *, progress: Progress | None = None, resolution=None
 ) -> tuple[dict[float, Crossing], dict[float, Crossing] | None]:
     """Crossings at every speed of the case (and the coarse companion runs, if asked)."""
-    res = resolution or resolve(
-        case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings
-    )
+    model = case_model(case)
+    res = resolution or model.resolve(case.speeds)
     need_random = any(s.coefficient > 0 for s in case.surfaces)
     base: dict[float, Crossing] = {}
     coarse: dict[float, Crossing] | None = {} if case.settings.error_estimate else None
     total = len(case.speeds) * (2 if coarse is not None else 1)
     done = 0
     for v in case.speeds:
-        base[v] = analyse_crossing(
-            case.bridge, case.vehicle, case.roughness, v, case.settings, res, random=need_random
-        )
+        base[v] = model.crossing(v, res, random=need_random)
         done += 1
         if progress:
             progress("analysis", done, total)
         if coarse is not None:
-            coarse[v] = analyse_crossing(
-                case.bridge,
-                case.vehicle,
-                case.roughness,
-                v,
-                case.settings,
-                res.coarsened(),
-                random=need_random,
-            )
+            coarse[v] = model.crossing(v, res.coarsened(), random=need_random)
             done += 1
             if progress:
                 progress("analysis", done, total)
     return base, coarse
 
 
+#: above this speed [m/s] (144 km/h) a speed given in m/s is more likely a km/h value
+PLAUSIBLE_SPEED = 40.0
+
+
+def speed_warnings(case: Case) -> list[str]:
+    """A plausibility warning for speeds above :data:`PLAUSIBLE_SPEED` given in m/s."""
+    fast = [v for v in case.speeds if v > PLAUSIBLE_SPEED]
+    if not fast or case.speeds_in_kmh:
+        return []
+    return [f"analysis.speeds: {max(fast):g} m/s ({max(fast) * 3.6:.0f} km/h) is above "
+            f"{PLAUSIBLE_SPEED:g} m/s ({PLAUSIBLE_SPEED * 3.6:.0f} km/h) for highway traffic: "
+            "did you mean km/h? then give speeds_kmh"]
+
+
+#: how often a case is re-run finer when a check's margin lies within its error estimate;
+#: each level doubles the frequency points, divides the step by 1.5 and adds two modes
+#: (about 3x the cost of the level before), so two levels cost about 13x the first run
+MAX_REFINEMENTS = 2
+
+
 def run_case(
-    case: Case, *, codes_dirs: Sequence[Path] = (), progress: Progress | None = None
+    case: Case,
+    *,
+    codes_dirs: Sequence[Path] = (),
+    progress: Progress | None = None,
+    max_refinements: int = MAX_REFINEMENTS,
 ) -> CaseResult:
-    """Analyse every speed x surface of ``case`` and check it against the case's provisions."""
+    """Analyse every speed x surface of ``case`` and check it against the case's provisions.
+
+    When a check's margin lies within the numerical error estimate of its DAF (the
+    comparison does not decide), the analysis is repeated with :meth:`Resolution.refined`
+    (its companion for the error estimate is then the run before) up to
+    ``max_refinements`` times; a check still undecided stays ``incomplete``.
+    """
     t0 = time.perf_counter()
-    res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings)
+    model = case_model(case)
+    res = model.resolve(case.speeds)
     base, coarse = analyse(case, progress=progress, resolution=res)
+    result = _assemble(case, model, res, res.coarsened() if coarse is not None else None,
+                       base, coarse, codes_dirs, t0, refinements=0)
+    need_random = any(s.coefficient > 0 for s in case.surfaces)
+    for level in range(1, max_refinements + 1):
+        if coarse is None or not any(c.verdict == "incomplete" for c in result.checks):
+            break
+        finer = res.refined(add_modes=case.bridge.modes is None)
+        if finer.frequency_points > MAX_FREQUENCY_POINTS or finer.modes > MAX_MODES:
+            break
+        coarse, base = base, {v: model.crossing(v, finer, random=need_random)
+                              for v in case.speeds}
+        result = _assemble(case, model, finer, res, base, coarse, codes_dirs, t0,
+                           refinements=level)
+        res = finer
+    return result
+
+
+def _assemble(case: Case, model: Model, res, coarse_res, base: dict[float, Crossing],
+              coarse: dict[float, Crossing] | None, codes_dirs: Sequence[Path], t0: float,
+              *, refinements: int) -> CaseResult:
+    """Rows, checks and verdict of computed crossings (``coarse`` the companion runs)."""
     t1 = time.perf_counter()
-    ref = statics(case.bridge, case.vehicle)
+    ref = model.statics()
     rows: list[ResultRow] = []
     warnings: list[str] = []
     kappa = case.settings.peak_factor
@@ -78,6 +126,7 @@ def run_case(
                     "daf_moment": abs(a.daf_moment - b.daf_moment),
                     "dlc": [abs(x - y) for x, y in zip(a.dlc, b.dlc, strict=True)],
                 }
+                a = _with_errors(a, b)
             rows.append(
                 ResultRow.from_amplification(
                     a, speed=v, surface=s.label, roughness_coefficient=s.coefficient, error=err
@@ -89,16 +138,28 @@ def run_case(
                     f"{kappa:g} sigma drops to {min(a.min_contact_force) / 1e3:.1f} kN; a wheel "
                     "would leave the surface and the linear model no longer holds"
                 )
-    f_bridge = tuple(float(w / TWO_PI) for w in bm.natural_frequencies(case.bridge, res.modes))
+    f_bridge = tuple(float(w / TWO_PI) for w in case.bridge.frequencies(res.modes))
     f_vehicle = tuple(float(w / TWO_PI) for w in vm.natural_frequencies(case.vehicle))
     from .compare import overall_verdict, provision_warnings, run_checks
 
     warnings.extend(provision_warnings(case.check.codes, codes_dirs))
+    warnings.extend(speed_warnings(case))
+    if refinements:
+        warnings.append(
+            f"refined {refinements} time(s) (frequency points {res.frequency_points}, step "
+            f"{res.time_step * 1e3:.3g} ms, {res.modes} modes) because a check's margin was "
+            "within the numerical error estimate")
 
+    if case.bridge.n_spans == 1:
+        where = {"f1_hz": f_bridge[0], "span": case.bridge.span}
+    else:
+        from .quantities import BridgeQuantities
+
+        where = {"quantities": BridgeQuantities(frequencies=f_bridge, spans=case.bridge.spans,
+                                                n_axles=case.vehicle.n_axles)}
     checks = run_checks(
         rows,
-        f1_hz=f_bridge[0],
-        span=case.bridge.span,
+        **where,
         n_axles=case.vehicle.n_axles,
         provision_ids=case.check.codes,
         effect=case.check.effect,
@@ -111,12 +172,22 @@ def run_case(
         vehicle_frequencies=f_vehicle,
         statics=ref,
         resolution=res,
-        coarse_resolution=res.coarsened() if coarse is not None else None,
+        coarse_resolution=coarse_res if coarse is not None else None,
         rows=tuple(rows),
         crossings=base,
         checks=tuple(checks),
         verdict=overall_verdict(checks, case.check.codes),
         warnings=tuple(warnings),
         timings={"analysis": t1 - t0, "checks": t2 - t1},
+        refinements=refinements,
         codes_dirs=tuple(Path(d) for d in codes_dirs),
     )
+
+
+def _with_errors(a: Amplification, coarse: Amplification) -> Amplification:
+    """``a`` with each effect's DAF error estimated from the coarse companion run."""
+    effects = {
+        name: dataclasses.replace(e, error=abs(e.daf - coarse.effects[name].daf))
+        for name, e in a.effects.items()
+    }
+    return dataclasses.replace(a, effects=effects)

@@ -62,7 +62,7 @@ def _governing_table(result) -> str:
             continue
         note = c.note or c.reason
         if g.excluded:
-            excluded = f"{len(g.excluded)} invalid/undecided row(s) excluded"
+            excluded = f"{len(g.excluded)} invalid or undecided check(s) excluded"
             note = f"{note}; {excluded}" if note else excluded
         rows.append([code, c.effect, _speed_text(result, c.speed), c.surface,
                      f"{c.allowance:.3f}", f"{c.daf:.3f}", f"{c.margin:+.3f}", g.verdict,
@@ -81,7 +81,10 @@ def register(app: typer.Typer) -> None:
         json_out: Annotated[
             str | None, typer.Option("--json", help="Write JSON results to FILE, or - for stdout.")
         ] = None,
-        csv: Annotated[Path | None, typer.Option(help="Write the summary table as CSV.")] = None,
+        csv: Annotated[
+            str | None,
+            typer.Option(help="Write the summary table as CSV to FILE, or - for stdout."),
+        ] = None,
         codes_dir: Annotated[
             list[Path] | None, typer.Option("--codes-dir", help="Extra folder of provision files.")
         ] = None,
@@ -102,7 +105,6 @@ def register(app: typer.Typer) -> None:
         2 bad input, 3 incomplete (a provision could not be compared: not applicable,
         included, only invalid results, or a margin within the numerical error).
         """
-        from ..case import load_case
         from ..compare import incomplete_reasons
         from ..verdicts import EXIT_STATUS
         from ..workflow import run_case
@@ -113,19 +115,23 @@ def register(app: typer.Typer) -> None:
                 param_hint="--report")
 
         dirs = tuple(codes_dir or ())
-        output.check_outputs(report=report, html=html, json=json_out, csv=csv)
-        c = load_case(case, codes_dirs=dirs)
+        output.one_stdout(json=json_out, csv=csv)
+        output.check_outputs(inputs=output.input_files(case, dirs), report=report, html=html,
+                             json=json_out, csv=csv)
+        if report is not None or html is not None:  # a bad date fails before computing
+            from ..report.render import resolve_date
+
+            resolve_date(date)
+        c = output.load_case_file(case, codes_dirs=dirs)
         result = run_case(c, codes_dirs=dirs)
         if json_out is not None:
             output.write_json(result.to_json_dict(), json_out)
         if csv is not None:
-            result.summary_frame().to_csv(csv, index=False)
+            output.write_frame_csv(result.summary_frame(), csv, "--csv")
         if report is not None or html is not None:
-            from ..report import write_report
-
-            write_report(result, pdf=report, html=html, date=date)
-        if json_out != "-":
-            typer.echo(f"{c.title or case.name}")
+            output.write_reports(result, pdf=report, html=html, date=date)
+        if "-" not in (json_out, csv):
+            output.echo(f"{c.title or case.name}")
             typer.echo(_summary_table(result))
             if result.checks:
                 typer.echo("")
@@ -145,7 +151,7 @@ def register(app: typer.Typer) -> None:
             quiet,
         )
         for p in (report, html, csv):
-            if p is not None:
+            if p is not None and str(p) != "-":
                 output.info(f"wrote {p}", quiet)
         raise typer.Exit(EXIT_STATUS[result.verdict])
 
@@ -157,18 +163,19 @@ def register(app: typer.Typer) -> None:
         ] = None,
     ) -> None:
         """Bridge frequencies, static deflection, vehicle modes and static axle loads."""
-        from ..case import load_case
         from ..properties import case_properties
 
-        c = load_case(case)
+        output.check_outputs(inputs=output.input_files(case), json=json_out)
+        c = output.load_case_file(case)
         props = case_properties(c)
         if json_out is not None:
             output.write_json(props, json_out)
             if json_out == "-":
                 return
         b, v = props["bridge"], props["vehicle"]
-        typer.echo(c.title or str(case))
-        typer.echo(f"bridge: span {b['span']:g} m, modes {b['modes']}")
+        output.echo(c.title or str(case))
+        typer.echo(f"bridge: {b['description']}, modes {b['modes']}")
+        typer.echo("supports at " + ", ".join(f"{x:g}" for x in b["supports"]) + " m")
         typer.echo(
             output.table(
                 ["mode", "frequency Hz", "omega rad/s", "damping"],
@@ -183,6 +190,17 @@ def register(app: typer.Typer) -> None:
         typer.echo(
             f"static mid-span deflection {b['static_midspan_deflection'] * 1e3:.3f} mm, "
             f"moment {b['static_midspan_moment'] / 1e3:.1f} kN m"
+        )
+        scale = {"m": (1e3, "mm"), "N m": (1e-3, "kN m"), "N": (1e-3, "kN")}
+        typer.echo(
+            output.table(
+                ["effect", "static value", "unit"],
+                [
+                    [name, f"{value * scale[b['effect_units'][name]][0]:.4g}",
+                     scale[b["effect_units"][name]][1]]
+                    for name, value in b["effects"].items()
+                ],
+            )
         )
         typer.echo(f"\nvehicle: {v['model']}, {len(v['static_axle_loads'])} axle(s)")
         typer.echo(
@@ -216,7 +234,12 @@ def register(app: typer.Typer) -> None:
         ] = 400,
         seed: Annotated[int, typer.Option(help="Seed of the random phases (reported).")] = 12345,
         speed: Annotated[
-            float | None, typer.Option(help="Speed to verify [m/s] (default: the case's highest).")
+            float | None,
+            typer.Option(
+                min=0.01,
+                max=150.0,
+                help="Speed to verify [m/s], 0.01 to 150 (default: the case's highest).",
+            ),
         ] = None,
         json_out: Annotated[
             str | None, typer.Option("--json", help="Write JSON to FILE or -.")
@@ -226,12 +249,13 @@ def register(app: typer.Typer) -> None:
         """Spectral sigma against a seeded Monte Carlo time-domain ensemble.
 
         Exit status 0 when every compared sigma agrees within three standard
-        errors of the ensemble, 1 otherwise.
+        errors of the ensemble, 1 when one does not, 3 when nothing could be compared.
         """
-        from ..case import load_case
         from ..verification import verify_case
 
-        c = load_case(case)
+        output.check_outputs(inputs=output.input_files(case), json=json_out)
+        c = output.load_case_file(case)
+        output.check_ensemble_cost(c, monte_carlo, seed, speed)
         with output.progress_bar(quiet, "Monte Carlo") as update:
             report = verify_case(
                 c,
@@ -252,6 +276,7 @@ def register(app: typer.Typer) -> None:
                 output.table(
                     [
                         "quantity",
+                        "unit",
                         "front at m",
                         "spectral sigma",
                         "ensemble sigma",
@@ -262,6 +287,7 @@ def register(app: typer.Typer) -> None:
                     [
                         [
                             p["quantity"],
+                            p["unit"],
                             f"{p['position']:.2f}",
                             f"{p['spectral']:.4g}",
                             f"{p['ensemble']:.4g}",
@@ -278,4 +304,8 @@ def register(app: typer.Typer) -> None:
                 f"(spectral {report['spectral_seconds']:.3f} s, "
                 f"ensemble {report['ensemble_seconds']:.2f} s)"
             )
+            if report["note"]:
+                typer.echo(f"note: {report['note']}")
+        if not report["decided"]:
+            raise typer.Exit(3)
         raise typer.Exit(0 if report["agree"] else 1)

@@ -41,8 +41,10 @@ start = "stationary"           # "stationary" | "rest" (paper: from rest approac
 approach_length = 40.0         # m, used with start = "rest"
 
 [check]
-codes = ["aashto-lrfd", "as5100.2", "sia160"]   # provision ids: vbicheck codes list
-effect = "deflection"          # DAF compared: "deflection" (paper) | "moment" | "both"
+codes = ["aashto-lrfd", "as5100.2-2017-m1600", "sia160"]   # provision ids: vbicheck codes list
+                               # (global-effect provisions; as5100.2 is W80/A160, local effects)
+effect = "auto"                # "auto": each provision against the effects it covers |
+                               # "deflection" (the paper's comparison) | "moment" | "both"
 '''
 
 def template(vehicle: str = "half-car") -> str:
@@ -64,6 +66,23 @@ SchemaOut = Annotated[Path | None, typer.Option(
     "--output", "-o", help="Write the schema here (default: stdout).")]
 
 
+def _refuse_existing(path: Path, force: bool) -> None:
+    """Never replace a file (a case file, say) without --force."""
+    from ..errors import InputError
+
+    if path.is_dir():
+        raise InputError(f"--output {path}: is a folder; give a file name")
+    if (path.exists() or path.is_symlink()) and not force:
+        raise InputError(f"--output {path}: the file exists; choose another name or add "
+                         "--force")
+
+
+def write_atomic(path: Path, text: str, option: str) -> None:
+    from ..safeio import write_atomic as write
+
+    write(path, text, option)
+
+
 def register(app: typer.Typer) -> None:
     @app.command()
     def init(
@@ -72,37 +91,26 @@ def register(app: typer.Typer) -> None:
         force: Force = False,
     ) -> None:
         """Write a commented template case file that loads and runs as it is."""
-        from ..errors import InputError
-
         text = template(vehicle)
         if output_file is None:
             typer.echo(text, nl=False)
             return
-        if output_file.exists() and not force:
-            raise InputError(f"--output {output_file}: the file exists; choose another name "
-                             "or add --force")
-        try:
-            output_file.write_text(text, encoding="utf-8")
-        except OSError as exc:
-            raise InputError(f"--output {output_file}: cannot write the file "
-                             f"({exc.strerror})") from None
+        _refuse_existing(output_file, force)
+        write_atomic(output_file, text, "--output")
         typer.echo(f"wrote {output_file} ({vehicle}); check it with `vbicheck info "
                    f"{output_file}`", err=True)
 
     @app.command()
     def schema(
         output_file: SchemaOut = None,
+        force: Force = False,
     ) -> None:
         """Print the JSON Schema of case files (validate a submission before submitting)."""
         from ..case import json_schema
-        from ..errors import InputError
 
         text = json.dumps(json_schema(), indent=2, ensure_ascii=False) + "\n"
-        if output_file is None:
+        if output_file is None or str(output_file) == "-":
             typer.echo(text, nl=False)
             return
-        try:
-            output_file.write_text(text, encoding="utf-8")
-        except OSError as exc:
-            raise InputError(f"--output {output_file}: cannot write the file "
-                             f"({exc.strerror})") from None
+        _refuse_existing(output_file, force)
+        write_atomic(output_file, text, "--output")

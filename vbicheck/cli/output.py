@@ -1,4 +1,9 @@
-"""Shared output helpers for the CLI: tables on stdout, diagnostics on stderr, JSON files."""
+"""Shared output helpers for the CLI: tables on stdout, diagnostics on stderr, output files.
+
+Every file is written through :mod:`vbicheck.safeio` (a temporary file in the same
+folder, then a rename; one-line errors); ``-`` means standard output for every
+machine-readable output; user text on the console is stripped of escape sequences.
+"""
 
 from __future__ import annotations
 
@@ -31,13 +36,29 @@ def dumps(data: Any) -> str:
     return json.dumps(_clean(data), indent=2, sort_keys=False, ensure_ascii=False)
 
 
-def write_json(data: Any, target: str) -> None:
-    """Write JSON to a file, or to stdout when ``target`` is ``-``."""
-    text = dumps(data) + "\n"
-    if target == "-":
+def write_text(text: str, target: str | Path, option: str) -> None:
+    """Write ``text`` to a file (atomically; one-line error naming ``option``), or to
+    stdout when ``target`` is ``-``."""
+    from ..safeio import write_atomic
+
+    if str(target) == "-":
         sys.stdout.write(text)
+        sys.stdout.flush()
     else:
-        Path(target).write_text(text, encoding="utf-8")
+        write_atomic(target, text, option)
+
+
+def write_json(data: Any, target: str | Path, option: str = "--json") -> None:
+    """Write JSON to a file, or to stdout when ``target`` is ``-``."""
+    write_text(dumps(data) + "\n", target, option)
+
+
+def echo(text: Any = "", err: bool = False) -> None:
+    """A line of user-facing text, stripped of escape sequences and control characters
+    (a title cannot retitle the terminal or write the clipboard)."""
+    from ..safeio import console_text
+
+    typer.echo("\n".join(console_text(line) for line in str(text).split("\n")), err=err)
 
 
 def one_line(text: str, limit: int = 200) -> str:
@@ -68,15 +89,17 @@ def _numeric(s: str) -> bool:
 
 
 def _fmt(c: Any) -> str:
+    from ..safeio import console_text
+
     if isinstance(c, float):
         return f"{c:.3f}" if abs(c) < 1e4 else f"{c:.4g}"
-    return str(c)
+    return console_text(c)
 
 
 def info(msg: str, quiet: bool = False) -> None:
     """A diagnostic line on stderr."""
     if not quiet:
-        typer.echo(msg, err=True)
+        echo(msg, err=True)
 
 
 def show_progress(quiet: bool) -> bool:
@@ -84,19 +107,108 @@ def show_progress(quiet: bool) -> bool:
     return not quiet and sys.stderr.isatty() and not os.environ.get("CI")
 
 
-def check_outputs(**paths: Path | str | None) -> None:
-    """Every output file can be written (its folder exists), checked before computing."""
+def check_outputs(inputs: dict[str, Any] | None = None, **paths: Path | str | None) -> None:
+    """Every output file can be written (its folder exists, it is not a folder), and none
+    is an input or another output of the command; checked before computing.
+
+    ``paths``: option name (``json``, ``csv``...) -> path, ``None`` or ``-``;
+    ``inputs``: label -> the files the command reads.
+    """
     from ..errors import InputError
+    from ..safeio import check_distinct, check_writable_folder, display_path
 
     for option, p in paths.items():
         if p is None or str(p) == "-":
             continue
+        flag = f"--{option.replace('_', '-')}"
         folder = Path(p).parent
         if not folder.is_dir():
-            raise InputError(f"--{option.replace('_', '-')} {p}: the folder {folder} does "
-                             "not exist")
+            raise InputError(f"{flag} {display_path(p)}: the folder {display_path(folder)} "
+                             "does not exist")
         if Path(p).is_dir():
-            raise InputError(f"--{option.replace('_', '-')} {p}: is a folder; give a file name")
+            raise InputError(f"{flag} {display_path(p)}: is a folder; give a file name")
+        if not (Path(p).exists() and not Path(p).is_file()):  # a device is written as it is
+            check_writable_folder(folder, f"{flag} {display_path(p)}: the folder")
+    check_distinct({f"--{k.replace('_', '-')}": v for k, v in paths.items()}, inputs or {})
+
+
+def one_stdout(**targets: Path | str | None) -> None:
+    """At most one output may go to standard output (``-``)."""
+    from ..errors import InputError
+
+    dashed = [f"--{k.replace('_', '-')}" for k, v in targets.items() if v is not None
+              and str(v) == "-"]
+    if len(dashed) > 1:
+        raise InputError(f"{' and '.join(dashed)}: only one output can go to standard "
+                         "output (-)")
+
+
+def input_files(case: Path | None = None, codes_dirs: Sequence[Path | str] = ()
+                ) -> dict[str, list[Path]]:
+    """The files a command reads: the case file and every provision file of the folders."""
+    out: dict[str, list[Path]] = {}
+    if case is not None:
+        check_regular(case, "")
+        out["the case file"] = [Path(case)]
+    files: list[Path] = []
+    for d in codes_dirs:
+        if Path(d).is_dir():
+            files.extend(sorted(Path(d).rglob("*.toml")))
+    for f in files:
+        check_regular(f, "--codes-dir")
+        _check_size(f, "--codes-dir")
+    if files:
+        out["--codes-dir"] = files
+    return out
+
+
+def load_case_file(path: Path, codes_dirs: Any = ()) -> Any:
+    """:func:`vbicheck.case.load_case` with the case's source printable as UTF-8."""
+    from ..case import load_case
+
+    return printable_source(load_case(path, codes_dirs=codes_dirs))
+
+
+def printable_source(case: Any) -> Any:
+    """The case with its source (file name) as printable UTF-8 text: a non-UTF-8 file
+    name cannot break a report, a JSON file or the console."""
+    import dataclasses
+
+    from ..safeio import display_path
+
+    shown = display_path(case.source)
+    return case if shown == case.source else dataclasses.replace(case, source=shown)
+
+
+def _check_size(path: Path, label: str) -> None:
+    """A provision file is small: refuse one larger than a case file may be."""
+    from ..errors import InputError
+    from ..limits import MAX_FILE_BYTES
+    from ..safeio import display_path
+
+    size = path.stat().st_size
+    if size > MAX_FILE_BYTES:
+        raise InputError(f"{label} {display_path(path)}: {size} bytes: far larger than a "
+                         f"provision file (at most {MAX_FILE_BYTES} bytes)")
+
+
+def check_regular(path: Path | str, label: str) -> None:
+    """Refuse, in one line, an input that exists but is not a regular file (a FIFO would
+    block for ever, ``/dev/zero`` never ends); a missing file is left to the reader."""
+    import stat
+
+    from ..errors import InputError
+    from ..safeio import display_path, kind_of
+
+    try:
+        mode = Path(path).stat().st_mode
+    except OSError:
+        return
+    if stat.S_ISREG(mode) or (stat.S_ISDIR(mode) and not label):
+        return
+    kind = kind_of(mode)
+    raise InputError(f"{label + ' ' if label else ''}{display_path(path)}: is {kind}, not a "
+                     "case or provision file; not read")
 
 
 @contextmanager
@@ -124,3 +236,46 @@ def progress_bar(quiet: bool, label: str) -> Iterator[Any]:
     finally:
         if "bar" in state:
             state["bar"].__exit__(None, None, None)
+
+
+def write_frame_csv(frame: Any, target: str | Path, option: str) -> None:
+    """A pandas frame as CSV (text cells made safe for spreadsheets), to a file or ``-``."""
+    from ..safeio import csv_text
+
+    write_text(csv_text(list(frame.columns), frame.to_dict(orient="records")), target, option)
+
+
+def write_reports(result: Any, *, pdf: Path | None, html: Path | None, date: str | None) -> None:
+    """The PDF and/or HTML report, each through a temporary file in its folder and a
+    rename (a full disk never leaves a truncated report or destroys the previous one)."""
+    from contextlib import ExitStack
+
+    from ..report import write_report
+    from ..safeio import staged
+
+    with ExitStack() as stack:
+        tmp_pdf = stack.enter_context(staged(pdf, "--report")) if pdf is not None else None
+        tmp_html = stack.enter_context(staged(html, "--html")) if html is not None else None
+        write_report(result, pdf=tmp_pdf, html=tmp_html, date=date)
+
+
+#: ``verify --monte-carlo`` above this many samples is costed by a pilot run first
+PILOT_ABOVE = 2000
+PILOT_SAMPLES = 40
+
+
+def check_ensemble_cost(case: Any, n_samples: int, seed: int, speed: float | None) -> None:
+    """Refuse a Monte Carlo ensemble that would run longer than a case may (the cost
+    guard of :func:`vbicheck.case.check_cost`), timed by a small pilot ensemble."""
+    if n_samples <= PILOT_ABOVE:
+        return
+    from ..errors import InputError
+    from ..limits import MAX_ESTIMATED_SECONDS
+    from ..verification import verify_case
+
+    pilot = verify_case(case, n_samples=PILOT_SAMPLES, seed=seed, speed=speed)
+    estimate = pilot["ensemble_seconds"] / PILOT_SAMPLES * n_samples
+    if estimate > MAX_ESTIMATED_SECONDS:
+        raise InputError(f"--monte-carlo {n_samples}: about {estimate / 60:.0f} min of "
+                         f"computing (at most {MAX_ESTIMATED_SECONDS / 60:.0f} min, timed on "
+                         f"{PILOT_SAMPLES} samples); use a smaller N")

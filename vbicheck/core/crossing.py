@@ -10,8 +10,9 @@ propagated exactly, ``E = V exp(lam h) V^-1``, and so is a harmonic input
     psi = (exp(i w h) - exp(lam h)) / (i w - lam).
 
 The error comes only from the time variation of A over a step (second order
-in h). Step boundaries fall on the instants an axle enters or leaves the span,
-where the tyre-damper term ``v Ct Phi'`` jumps.
+in h). Step boundaries fall on the instants an axle passes a support (enters,
+leaves, or crosses an interior support), where the tyre-damper term ``v Ct Phi'``
+jumps.
 
 Random part (the paper's Section 3.3): for each spatial frequency Omega the
 complex response to the roughness ``r(x) = exp(i Omega x)`` is integrated
@@ -27,13 +28,14 @@ because the approach system is constant.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import PhysicsError
 from . import coupled
-from .bridge import Bridge
+from .bridge import ModalBridge
+from .model import Model
 from .settings import AnalysisSettings, Resolution, analysis_grid
 from .surface import Roughness, psd
 from .vehicle import Vehicle
@@ -48,14 +50,17 @@ _BLOCK = 96  # steps per block (bounds memory: block x states x inputs complex)
 class Crossing:
     """Histories of one crossing at one speed, random part per unit roughness coefficient.
 
-    Outputs (rows of ``deterministic`` and ``variance``): 0 mid-span deflection
-    [m], 1 mid-span moment [N m], 2.. contact force of each axle [N], last the
-    body acceleration [m/s^2]. ``variance`` is per unit ``Sd(Omega0)``
-    (multiply by Sd [m^3] for a class), so every class and peak factor is
-    post-processing.
+    Outputs are read by name (:meth:`history`, :meth:`variance_of`): every load
+    effect of the model (``deflection:span-1``, ``moment:support-2``, ... in its
+    design sense, m, N m or N), ``force:axle-J`` [N] and ``acceleration:body``
+    [m/s^2]; ``outputs`` lists them in row order. ``variance`` is per unit
+    ``Sd(Omega0)`` (multiply by Sd [m^3] for a class), so every class and peak
+    factor is post-processing.
 
     Attributes: speed [m/s], time [s] (0 when the front axle enters), front
-    (front-axle position) [m], on_span (n_axles, n_t) bool, resolution.
+    (front-axle position) [m], on_span (n_axles, n_t) bool (axle on the bridge),
+    resolution, events (indices of the samples at which an axle is over a support:
+    shears and reactions jump there).
     """
 
     speed: float
@@ -68,37 +73,63 @@ class Crossing:
     n_axles: int
     axle_roughness: str
     start: str
+    outputs: tuple[str, ...] = ()
+    events: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+
+    def row(self, name: str) -> int:
+        """Row of the output ``name`` in ``deterministic`` and ``variance``."""
+        try:
+            return self.outputs.index(name)
+        except ValueError:
+            raise KeyError(f"no output {name!r}; outputs are {', '.join(self.outputs)}") from None
+
+    def history(self, name: str) -> np.ndarray:
+        """Deterministic history of the output ``name`` (m, N m, N or m/s^2)."""
+        return self.deterministic[self.row(name)]
+
+    def variance_of(self, name: str) -> np.ndarray:
+        """Variance history of ``name`` per unit roughness coefficient ([unit]^2 / m^3)."""
+        return self.variance[self.row(name)]
+
+    def sigma(self, name: str, coefficient: float) -> np.ndarray:
+        """RMS history of ``name`` for roughness coefficient ``Sd(Omega0)`` [m^3]."""
+        return np.sqrt(np.clip(self.variance_of(name), 0.0, None) * coefficient)
 
     @property
     def deflection(self) -> np.ndarray:
-        """Deterministic mid-span deflection, downward positive. [m]"""
-        return self.deterministic[coupled.DEFLECTION]
+        """Deterministic mid-span deflection of span 1, downward positive. [m]"""
+        return self.history("deflection:span-1")
 
     @property
     def moment(self) -> np.ndarray:
-        """Deterministic mid-span sagging moment. [N m]"""
-        return self.deterministic[coupled.MOMENT]
+        """Deterministic mid-span sagging moment of span 1. [N m]"""
+        return self.history("moment:span-1")
 
     @property
     def axle_forces(self) -> np.ndarray:
         """Deterministic contact force of each axle, (n_axles, n_t). [N]"""
-        return self.deterministic[2 : 2 + self.n_axles]
+        return np.stack([self.history(coupled.axle_force_name(j)) for j in range(self.n_axles)])
 
     @property
     def body_acceleration(self) -> np.ndarray:
         """Deterministic body acceleration. [m/s^2]"""
-        return self.deterministic[-1]
+        return self.history(coupled.BODY_ACCELERATION)
 
 
-def time_grid(bridge: Bridge, vehicle: Vehicle, speed: float, max_step: float) -> np.ndarray:
+def event_positions(bridge: ModalBridge, vehicle: Vehicle) -> np.ndarray:
+    """Front-axle positions [m] at which some axle passes a support (sorted, >= 0)."""
+    offsets = np.asarray(vehicle.axle_offsets, dtype=float)
+    events = np.unique((offsets[:, None] + bridge.supports[None, :]).ravel())
+    return events[events >= 0.0]
+
+
+def time_grid(bridge: ModalBridge, vehicle: Vehicle, speed: float, max_step: float) -> np.ndarray:
     """Time nodes from the front axle's entrance until the last axle leaves. [s]
 
-    Every instant an axle enters or leaves the span is a node; between them
-    the step is uniform and at most ``max_step``.
+    Every instant an axle passes a support is a node; between them the step is
+    uniform and at most ``max_step`` [s]. ``speed`` [m/s].
     """
-    offsets = np.asarray(vehicle.axle_offsets, dtype=float)
-    events = np.unique(np.concatenate([offsets, offsets + bridge.span]) / speed)
-    events = events[events >= 0.0]
+    events = np.unique(event_positions(bridge, vehicle) / speed)
     if events[0] > 0:
         events = np.concatenate([[0.0], events])
     pieces = [events[:1]]
@@ -129,17 +160,25 @@ def _phi1_scaled(z: np.ndarray) -> np.ndarray:
 _CANCELLATION = 1e-4
 
 
-def _harmonic_gain(lam: np.ndarray, iw: np.ndarray, h) -> np.ndarray:
+def _harmonic_gain(
+    lam: np.ndarray, iw: np.ndarray, h, out: np.ndarray | None = None,
+    work: np.ndarray | None = None,
+) -> np.ndarray:
     """``psi = int_0^h exp(lam (h - t)) exp(i w t) dt`` for lam (..., n, 1), iw (..., 1, k).
 
     ``(exp(i w h) - exp(lam h)) / (i w - lam)``; only where ``|Re lam| h`` is
     tiny (an undamped mode) can ``i w - lam`` vanish, and there the series is used.
+    ``out`` and ``work``: complex arrays of the result's shape to compute in (the hot
+    path reuses them from block to block instead of allocating).
     """
     el = np.exp(lam * h)
     ew = np.exp(iw * h)
-    d = iw - lam
+    shape = np.broadcast_shapes(np.shape(lam), np.shape(iw))
+    d = np.subtract(iw, lam, out=work) if work is not None else iw - lam
+    psi = np.subtract(ew, el, out=out) if out is not None else np.broadcast_to(
+        ew - el, shape).copy()
     with np.errstate(divide="ignore", invalid="ignore"):
-        psi = (ew - el) / d
+        np.divide(psi, d, out=psi)
     rows = np.abs(lam.real * h) < _CANCELLATION
     if np.any(rows):
         zh = d * h
@@ -183,7 +222,7 @@ def _input_cases(
 
 
 def analyse_crossing(
-    bridge: Bridge,
+    bridge: ModalBridge,
     vehicle: Vehicle,
     roughness: Roughness,
     speed: float,
@@ -191,13 +230,21 @@ def analyse_crossing(
     resolution: Resolution,
     random: bool = True,
 ) -> Crossing:
-    """Deterministic and random response of one crossing at ``speed`` [m/s].
+    """:func:`crossing` of ``Model(bridge, vehicle, roughness, settings)`` at ``speed`` [m/s]."""
+    return crossing(Model(bridge, vehicle, roughness, settings), speed, resolution, random)
+
+
+def crossing(model: Model, speed: float, resolution: Resolution, random: bool = True) -> Crossing:
+    """Deterministic and random response of one crossing of ``model`` at ``speed`` [m/s].
 
     ``random=False`` skips the random part (variance zero).
     """
+    bridge, vehicle, roughness, settings = (
+        model.bridge, model.vehicle, model.roughness, model.settings
+    )
     if not (np.isfinite(speed) and speed > 0):
         raise PhysicsError(f"analysis.speeds: {speed!r} must be a finite speed > 0 m/s")
-    system = coupled.build_system(bridge, vehicle, speed, resolution.modes)
+    system = coupled.build_system(bridge, vehicle, speed, resolution.modes, model.effects)
     t = time_grid(bridge, vehicle, speed, resolution.time_step)
     front = speed * t
     h = np.diff(t)
@@ -248,8 +295,8 @@ def analyse_crossing(
         )
 
     # Deterministic outputs are sampled finer than the step (dense output of
-    # the same frozen-matrix solution) so that the peaks of the higher
-    # symmetric modes in the moment are not missed; the variance, which
+    # the same frozen-matrix solution) so that the peaks of the higher modes
+    # in the moments are not missed; the variance, which
     # varies slowly, is interpolated onto the same grid.
     sub = _substeps(system, h)
     if sub > 1 and not np.any(bad):
@@ -271,24 +318,38 @@ def analyse_crossing(
     else:
         det = np.einsum("kon,kn->ok", Cn, states) + o0.T
     x = front[None, :] - system.offsets[:, None]
+    event_t = np.unique(event_positions(bridge, vehicle) / speed)
+    k = np.clip(np.searchsorted(t, event_t), 0, t.size - 1)
+    events = k[np.abs(t[k] - event_t) <= 1e-9 * max(float(t[-1]), 1e-12)]
     return Crossing(
         speed=float(speed),
         time=t,
         front=front,
         deterministic=det,
         variance=variance,
-        on_span=(x >= 0) & (x <= bridge.span),
+        on_span=(x >= 0) & (x <= bridge.length),
         resolution=resolution,
         n_axles=system.n_axles,
         axle_roughness=settings.axle_roughness,
         start=settings.start,
+        outputs=system.outputs,
+        events=events,
     )
 
 
+#: a mode whose coefficient in every deflection and moment output is below this
+#: fraction of the largest does not show in them (an antisymmetric mode at mid-span)
+_SILENT_MODE = 1e-9
+
+
 def _substeps(system: coupled.System, h: np.ndarray) -> int:
-    """Output samples per step: the highest symmetric bridge mode at <= 0.5 rad per sample."""
-    sym = system.omega[::2]
-    return int(min(16, max(1, np.ceil(float(sym[-1]) * float(h.max()) / 0.5))))
+    """Output samples per step: the highest bridge mode that shows in a deflection or
+    moment output at <= 0.5 rad per sample (shears and reactions share the grid)."""
+    kinds = [i for i, e in enumerate(system.effects) if e.kind in ("deflection", "moment")]
+    c = np.abs(system.c_effects[kinds]) if kinds else np.ones((1, system.modes))
+    shows = np.any(c > _SILENT_MODE * c.max(axis=1, keepdims=True), axis=0)
+    w = float(system.omega[np.flatnonzero(shows)[-1]]) if np.any(shows) else float(system.omega[0])
+    return int(min(16, max(1, np.ceil(w * float(h.max()) / 0.5))))
 
 
 def _direct_gain(A: np.ndarray, h: float, iw: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -338,24 +399,36 @@ def _random_part(
             s = s * np.exp(1j * omega * x_start)[None, :]
     s = np.ascontiguousarray(s)
 
-    variance = np.empty((Cn.shape[1], t.size))
-    FD = Fn @ D  # (k, n_out, cases) feed-through of the input
+    # outputs that are the same linear function of the state and input (the shear at an
+    # end support is its reaction) are computed once
+    rows, first = _distinct_rows(Cn, Fn)
+    Cu, Fu = Cn[:, rows], Fn[:, rows]
+    var_u = np.empty((rows.size, t.size))
+    qw2 = np.repeat(qw, 2)  # weights of the interleaved real and imaginary parts
     n_steps = h.size
+    # buffers reused by every block (fresh arrays of this size cost page faults)
+    psi_buf = np.empty((_BLOCK, n_state, n_cases), dtype=complex)
+    work_buf = np.empty_like(psi_buf)
+    forcing_buf = np.empty_like(psi_buf)
+    block_buf = np.empty_like(psi_buf)
+    out_buf = np.empty((_BLOCK, rows.size, 2 * n_cases))
     for b0 in range(0, t.size, _BLOCK):
         b1 = min(b0 + _BLOCK, t.size)
         phase = np.exp(1j * np.outer(front[b0:b1], omega))  # (b, cases) roughness phase at nodes
         # forcing of steps b0 .. min(b1, n_steps) - 1
         steps = np.arange(b0, min(b1, n_steps))
         if steps.size:
+            m = steps.size
             WD = (Vinv[steps] @ Bu[steps]) @ D  # (b, n, cases)
-            psi = _harmonic_gain(lam[steps][:, :, None], iw[None, None, :], h[steps][:, None, None])
+            psi = _harmonic_gain(lam[steps][:, :, None], iw[None, None, :],
+                                 h[steps][:, None, None], out=psi_buf[:m], work=work_buf[:m])
             psi *= WD
-            forcing = V[steps] @ psi
-            forcing *= phase[: steps.size, None, :]
+            forcing = np.matmul(V[steps], psi, out=forcing_buf[:m])
+            forcing *= phase[:m, None, :]
             for i, n in enumerate(steps):
                 if bad[n]:
                     forcing[i] = _direct_gain(A[n], h[n], iw, Bu[n] @ D) * phase[i][None, :]
-        block = np.empty((b1 - b0, n_state, n_cases), dtype=complex)
+        block = block_buf[: b1 - b0]
         block_r = block.view(np.float64)
         for i, n in enumerate(range(b0, b1)):
             block[i] = s
@@ -363,10 +436,25 @@ def _random_part(
                 nxt = E[n] @ block_r[i]
                 s = nxt.view(np.complex128)
                 s += forcing[i]
-        out = (Cn[b0:b1] @ block_r).view(np.complex128)  # real C times complex states
-        out += FD[b0:b1] * phase[:, None, :]
-        outr = out.view(np.float64)
+        outr = np.matmul(Cu[b0:b1], block_r, out=out_buf[: b1 - b0])  # real C, complex states
+        out = outr.view(np.complex128)
+        out += Fu[b0:b1] @ (D[None, :, :] * phase[:, None, :])  # feed-through of the input
         outr *= outr
-        variance[:, b0:b1] = ((outr[..., 0::2] + outr[..., 1::2]) @ qw).T
-    return variance
-    return variance
+        var_u[:, b0:b1] = (outr @ qw2).T
+    return var_u[first]
+
+
+def _distinct_rows(C: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rows of the output matrices that differ, and for each output the distinct row it is."""
+    n_out = C.shape[1]
+    rows: list[int] = []
+    first = np.empty(n_out, dtype=int)
+    for o in range(n_out):
+        for i, r in enumerate(rows):
+            if np.array_equal(C[:, o], C[:, r]) and np.array_equal(F[:, o], F[:, r]):
+                first[o] = i
+                break
+        else:
+            first[o] = len(rows)
+            rows.append(o)
+    return np.array(rows, dtype=int), first

@@ -8,9 +8,8 @@ import numpy as np
 
 from ..errors import InputError
 from ..limits import FEWEST_FREQUENCY_POINTS, MAX_FREQUENCY_POINTS
-from . import bridge as bm
 from . import vehicle as vm
-from .bridge import Bridge
+from .bridge import ModalBridge
 from .surface import Roughness
 from .vehicle import Vehicle
 
@@ -40,6 +39,8 @@ class AnalysisSettings:
         Number of spatial-frequency points over the band, or None. [-]
     error_estimate:
         Also run a coarser analysis and report the difference as the numerical error.
+    sections:
+        User sections where deflection and moment are output as well. [m from the left end]
     """
 
     peak_factor: float = 1.0
@@ -49,8 +50,12 @@ class AnalysisSettings:
     time_step: float | None = None
     frequency_points: int | None = None
     error_estimate: bool = True
+    sections: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "sections", tuple(float(x) for x in self.sections))
+        if len(set(self.sections)) != len(self.sections):
+            raise InputError(f"analysis.sections: {list(self.sections)!r} lists a section twice")
         if self.axle_roughness not in AXLE_ROUGHNESS:
             raise InputError(
                 f"analysis.axle_roughness: {self.axle_roughness!r} is not one of "
@@ -99,13 +104,27 @@ class Resolution:
     def coarsened(self) -> Resolution:
         """The companion run used for the error estimate: half the frequency
         points, 1.5 times the step (kept below the highest mode's limit,
-        :data:`FAST_MODE_PHASE`) and two modes fewer (one symmetric mode fewer).
+        :data:`FAST_MODE_PHASE`) and two modes fewer (on a simple span, one
+        symmetric mode fewer).
         Its difference from this run is a conservative estimate of this run's error."""
         return replace(
             self,
             time_step=min(1.5 * self.time_step, self.max_time_step),
             frequency_points=max(8, self.frequency_points // 2),
             modes=max(1, self.modes - 2),
+        )
+
+    def refined(self, *, add_modes: bool = True) -> Resolution:
+        """The next finer analysis: twice the frequency points, the step divided by 1.5
+        and (``add_modes``) two modes more, so that its :meth:`coarsened` companion is this
+        one. Used when a check's margin lies within the error estimate (the verdict is not
+        decided); ``add_modes=False`` when the case fixes the number of modes (then the
+        truncation is part of the model, not of the numerical error)."""
+        return replace(
+            self,
+            time_step=self.time_step / 1.5,
+            frequency_points=2 * self.frequency_points,
+            modes=self.modes + 2 if add_modes else self.modes,
         )
 
     def to_dict(self) -> dict:
@@ -126,7 +145,8 @@ STEP_RESOLUTION = 0.12
 #: The frozen-matrix step approximates the slowly varying coupling as constant
 #: over the step; for a mode whose phase advances close to 2 pi per step these
 #: small errors add up in phase, so the highest bridge mode may advance at most
-#: FAST_MODE_PHASE rad per step (tests/test_convergence.py shows the effect).
+#: FAST_MODE_PHASE rad per step (tests/test_invariants.py,
+#: test_results_converge_as_the_step_shrinks, shows the results converging under it).
 FAST_MODE_PHASE = 2.5
 #: Default frequency points per e-fold of the band (log spacing), and minimum.
 POINTS_PER_EFOLD = 32
@@ -141,7 +161,7 @@ MAX_POINTS_PER_EFOLD = 400
 
 
 def resolve(
-    bridge: Bridge,
+    bridge: ModalBridge,
     vehicle: Vehicle,
     roughness: Roughness,
     speeds: np.ndarray,
@@ -150,22 +170,23 @@ def resolve(
     """Choose modes, time step and frequency points from the physics.
 
     * modes: highest bridge frequency at least 2.5 x the vehicle's highest mode
-      (the paper's 5 modes for Example 2);
+      (the paper's 5 modes for Example 2; the same rule on a continuous bridge);
     * time step: see :data:`STEP_RESOLUTION`;
     * frequency points: :data:`POINTS_PER_EFOLD` per e-fold of the band, more for a
       lightly damped vehicle (:data:`RESONANCE_POINTS`).
     """
     wv = vm.natural_frequencies(vehicle)
     w_high = float(wv.max()) if wv.size else 0.0
-    modes = bm.default_modes(bridge, w_high)
-    w1 = float(bm.natural_frequencies(bridge, 1)[0])
+    modes = bridge.default_modes(w_high)
+    omega = bridge.frequencies(modes)
+    w1 = float(omega[0])
     vmax = float(np.max(speeds))
     w_slow = max(
         w1,
         float(wv[wv < 4 * w1].max()) if np.any(wv < 4 * w1) else 0.0,
-        modes * np.pi * vmax / bridge.span,
+        float(bridge.wavenumbers(modes)[-1]) * vmax,
     )
-    w_fast = float(bm.natural_frequencies(bridge, modes)[-1])
+    w_fast = float(omega[-1])
     dt_max = 0.95 * np.pi / w_fast
     dt = (
         settings.time_step

@@ -109,12 +109,12 @@ def title(name: str) -> str:
 def with_axle_spacing(vehicle: Vehicle, spacing: float) -> Vehicle:
     """The vehicle with front-to-last-axle length ``spacing`` [m], by its model's rule."""
     if vehicle.model == "convoy":
-        raise InputError("--axle-spacings: the case has a convoy; axle spacing can be "
+        raise InputError("axle spacings: the case has a convoy; axle spacing can be "
                          "varied for a single vehicle only")
     m = MODULES.get(vehicle.model)
     out = m.with_axle_spacing(vehicle, float(spacing)) if m is not None else None
     if out is None:
-        raise InputError(f"--axle-spacings: the case's vehicle is a {vehicle.model} with one "
+        raise InputError(f"axle spacings: the case's vehicle is a {vehicle.model} with one "
                          "axle; axle spacing can be varied for vehicles with two or more "
                          f"axles ({', '.join(n for n in VEHICLE_MODELS if n not in _ONE_AXLE)})")
     return out
