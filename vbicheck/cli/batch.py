@@ -100,8 +100,9 @@ Spacings = Annotated[str | None, typer.Option(
     "--axle-spacings", parser=Grid("m", lower=MIN_AXLE_SPACING, lower_inclusive=True,
                                    upper=MAX_AXLE_SPACING, limit=MAX_GRID_POINTS),
     metavar=Grid.METAVAR,
-    help=f"Axle spacings S1,S2,... [m] (at least {MIN_AXLE_SPACING:g} m), half car only; the "
-         "pitch inertia scales with S^2 so the vehicle frequencies stay (paper 5.3).")]
+    help=f"Front-to-last-axle lengths S1,S2,... [m] (at least {MIN_AXLE_SPACING:g} m; vehicles "
+         "with two or more axles): positions scale with S, pitch inertias with S^2, so the "
+         "vehicle frequencies stay (paper 5.3).")]
 Csv = Annotated[str | None, typer.Option(
     "--csv", help="Write the tidy table (one row per grid point x surface) as CSV to FILE, "
                   "or - for stdout.")]
