@@ -1,0 +1,223 @@
+"""Tests that pin what a result promises: the lift-off flag and the contact-force
+minimum, DLC over the time an axle is on the span (the paper's Eqs. 25-26), and the
+exact exit status of ``vbicheck run`` and ``vbicheck verify``.
+
+Every expected value here is recomputed in the test from the crossing's own
+histories (deterministic force and variance per unit Sd) with plain numpy, not
+through :mod:`vbicheck.core.amplification`, so a wrong mask, sign or comparison
+there fails.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from vbicheck.case import load_case
+from vbicheck.cli import app
+from vbicheck.workflow import run_case
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = ROOT / "tests" / "cases"
+runner = CliRunner()
+
+
+def _sigma(crossing, coefficient: float) -> np.ndarray:
+    return np.sqrt(np.clip(crossing.variance, 0.0, None) * coefficient)
+
+
+# ------------------------------------------------------------------------- lift-off
+
+
+def test_example2_poor_lifts_off_at_every_speed_and_the_minimum_is_the_on_span_one(
+    example2_result,
+):
+    # paper Example 2 (paper settings), poor class Sd = 32e-6 m^3: the RMS axle force
+    # (~0.5 x 196 kN at 35 m/s) exceeds the static load, so P - sigma < 0 at all speeds
+    r = example2_result
+    ref = r.statics
+    for v in (15.0, 25.0, 35.0):
+        row = r.row(v, "poor")
+        assert row.lift_off is True, v
+        cr = r.crossings[v]
+        sig = _sigma(cr, row.roughness_coefficient)
+        for j, reported in enumerate(row.min_contact_force):
+            on = cr.on_span[j]
+            sampled = float(np.min((cr.deterministic[2 + j] - sig[2 + j])[on]))
+            # the parabola through the smallest sample and its neighbours may only go
+            # lower, by far less than 1e-4 of the static axle load (sampling at
+            # <= 0.5 rad of the fastest symmetric mode)
+            assert sampled - 1e-4 * ref.axle_loads[j] <= reported <= sampled + 1e-9, (v, j)
+        assert min(row.min_contact_force) < 0.0
+    # the warnings name each lifted-off row once
+    lift = [w for w in r.warnings if w.startswith("lift-off")]
+    assert len(lift) == sum(row.lift_off for row in r.rows) == 3
+    assert all("'poor'" in w for w in lift)
+    # and the JSON rows carry the flag
+    rows = r.to_json_dict()["results"]
+    assert [(x["speed"], x["surface"]) for x in rows if x["lift_off"]] == [
+        (15.0, "poor"),
+        (25.0, "poor"),
+        (35.0, "poor"),
+    ]
+
+
+def test_example2_classes_below_poor_keep_contact(example2_result):
+    # the largest other class (average, Sd = 8e-6) keeps at least 39 kN at 35 m/s
+    for row in example2_result.rows:
+        if row.surface != "poor":
+            assert row.lift_off is False and min(row.min_contact_force) > 35e3, row
+
+
+@pytest.mark.parametrize("name", ["example-1-defaults.toml", "example-2-defaults.toml"])
+def test_a_smooth_surface_never_lifts_off(examples_dir, name):
+    r = run_case(load_case(examples_dir / name))
+    for row in r.rows:
+        if row.surface != "smooth":
+            continue
+        assert row.lift_off is False
+        cr = r.crossings[row.speed]
+        for j, p in enumerate(row.min_contact_force):
+            # no random part: the minimum is the deterministic on-span minimum, within
+            # 5 % of the static load (the smooth-surface DLCs are at most 1.04)
+            det = cr.deterministic[2 + j][cr.on_span[j]]
+            assert p == pytest.approx(float(det.min()), abs=1e-4 * r.statics.axle_loads[j])
+            assert p > 0.95 * r.statics.axle_loads[j]
+
+
+# ----------------------------------------------------------------------------- DLC
+
+REST_CASE = """
+title = "Example 2 vehicle, same-track, random part from rest 40 m before the bridge"
+[bridge]
+span = 40.0
+mass_per_length = 12000.0
+flexural_rigidity = 1.275e11
+damping_ratio = 0.02
+[vehicle]
+model = "half-car"
+body_mass = 36000.0
+pitch_inertia = 144000.0
+axle_spacing = 2.0
+cg_position = 0.5
+axle_masses = [2000.0, 2000.0]
+suspension_stiffness = [9.0e6, 9.0e6]
+suspension_damping = [7.2e4, 7.2e4]
+tyre_stiffness = [3.6e7, 3.6e7]
+tyre_damping = [7.2e4, 7.2e4]
+[surface]
+classes = ["smooth", "poor"]
+[analysis]
+speeds = [25.0]
+axle_roughness = "same-track"
+start = "rest"
+error_estimate = false
+[check]
+codes = ["sia160"]
+"""
+
+
+def test_dlc_is_the_maximum_while_the_axle_is_on_the_span(tmp_path):
+    # Eqs. (25)-(26): DLC_j = max over the time axle j is on the bridge of
+    # (P_j + sigma_j) / P_st,j. In this case the front axle's force peaks after it has
+    # left the span (0.7 % above its on-span maximum), so an unmasked maximum differs.
+    path = tmp_path / "rest.toml"
+    path.write_text(REST_CASE, encoding="utf-8")
+    r = run_case(load_case(path))
+    row = r.row(25.0, "poor")
+    cr = r.crossings[25.0]
+    sig = _sigma(cr, row.roughness_coefficient)
+    for j, dlc in enumerate(row.dlc):
+        p_st = r.statics.axle_loads[j]
+        upper = cr.deterministic[2 + j] + sig[2 + j]
+        on = cr.on_span[j]
+        on_max = float(upper[on].max()) / p_st
+        # parabolic refinement may only raise the sampled maximum, by < 1e-5 here
+        assert on_max - 1e-12 <= dlc <= on_max + 1e-5, (j, dlc, on_max)
+    front = cr.deterministic[2] + sig[2]
+    assert float(front.max()) / r.statics.axle_loads[0] > row.dlc[0] * (1 + 5e-3)
+    # the on-span mask: an axle is on the span from its entry to its exit
+    for j, d in enumerate(cr_offsets(r)):
+        x = cr.front - d
+        np.testing.assert_array_equal(cr.on_span[j], (x >= 0) & (x <= r.case.bridge.span))
+
+
+def cr_offsets(result) -> tuple[float, ...]:
+    return tuple(result.case.vehicle.axle_offsets)
+
+
+# ----------------------------------------------------------------------- exit codes
+
+
+@pytest.mark.parametrize(
+    "path, code",
+    [(p, 0) for p in sorted((CASES / "good").glob("*.toml"))]
+    + [(p, 1) for p in sorted((CASES / "failing").glob("*.toml"))],
+    ids=lambda x: x.name if isinstance(x, Path) else str(x),
+)
+def test_run_exit_status_is_exactly_the_verdict(path, code):
+    res = runner.invoke(app, ["run", str(path), "--json", "-", "--quiet"])
+    data = json.loads(res.stdout)
+    verdicts = {c["verdict"] for c in data["checks"]}
+    if code == 0:
+        assert data["verdict"] == "pass" and verdicts <= {"covered"}, verdicts
+    else:
+        assert data["verdict"] == "fail" and "exceeded" in verdicts
+    assert res.exit_code == code, res.output
+
+
+def _verify(args, case="example-1-defaults.toml"):
+    return runner.invoke(
+        app,
+        ["verify", str(ROOT / "examples" / case), "--monte-carlo", "60", "--seed", "3",
+         "--json", "-", *args],
+    )
+
+
+def test_verify_exit_1_when_the_ensemble_disagrees(monkeypatch):
+    # an ensemble sigma 50 % off is far outside 3 standard errors (3/sqrt(120) = 27 %)
+    import vbicheck.verification as verification
+
+    real = verification.ensemble
+
+    def off(*args, **kwargs):
+        out = real(*args, **kwargs)
+        object.__setattr__(out, "sigma", 1.5 * out.sigma)
+        return out
+
+    monkeypatch.setattr(verification, "ensemble", off)
+    res = _verify([])
+    data = json.loads(res.stdout)
+    assert data["points"] and not data["agree"]
+    assert res.exit_code == 1, res.output
+
+
+def test_verify_exit_0_when_it_agrees_and_every_output_is_compared():
+    res = _verify([])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    # 4 positions x (deflection, moment, axle force, body acceleration), each with a
+    # positive spectral sigma: agreement is never claimed over an empty comparison
+    assert len(data["points"]) == 16
+    assert all(p["spectral"] > 0 and p["agree"] for p in data["points"])
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="library gap (reported to the lead): verification.compare_with_ensemble drops "
+    "every point whose spectral sigma is 0 and reports agree = all([]) = True, so a "
+    "spectral path that returns no random part passes 'vbicheck verify' with exit 0",
+)
+def test_verify_must_not_pass_without_a_random_part(monkeypatch):
+    import vbicheck.verification as verification
+
+    real = verification.analyse_crossing
+    monkeypatch.setattr(
+        verification, "analyse_crossing", lambda *a, **k: real(*a, **{**k, "random": False})
+    )
+    res = _verify([])
+    assert res.exit_code == 1, res.output
