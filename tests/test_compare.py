@@ -60,7 +60,9 @@ def test_verdicts_allowances_margins_and_citations() -> None:
 
 
 def test_daf_equal_to_the_allowance_is_covered() -> None:
-    # 1 + 33/100 is not exactly 1.33 in binary: the check must not fail on round-off
+    # 1 + 33/100 happens to be exactly 1.33 in binary, so this cannot fail on round-off;
+    # allowances that do fall below their printed value (irc6-rc at 6.5 m, sia160 at
+    # 4.9 Hz) and a DAF 1e-6 above are in test_verdict_edges.py
     checks = run_checks([Row(20.0, "good", 1.33, 1.33)], provision_ids=["aashto-lrfd"],
                         **BRIDGE)
     assert checks[0].verdict == "covered"
