@@ -7,6 +7,10 @@ bridges with average to poor road surface condition. SIA 160E [25] provides a go
 estimation of the DAF for most bridges." Its Figs. 13/15 give DAF 1.44 for 35 m/s (good
 surface) against AASHTO LRFD 1.33, AS 5100.2 1.4 and SIA 160 1.8 (2-4 Hz).
 
+vbicheck does not reproduce "AS 5100.2 covers the good surface" at 35 m/s (DAF 1.414 >
+1.4); the tests below assert what vbicheck gives, and tests/validation/README.md documents
+the deviation.
+
 One run of ``vbicheck run examples/paper-example-2.toml --json -`` (which calls
 ``vbicheck.workflow.run_case(vbicheck.case.load_case(...))``) serves every test here.
 """
@@ -72,3 +76,22 @@ def test_overall_verdict_fail_and_exit_1(run_result) -> None:
     r, data = run_result
     assert data["verdict"] == "fail"
     assert r.exit_code == 1, r.output
+
+
+def test_as5100_2_on_the_good_surface_is_exceeded_at_35_m_s_unlike_the_paper(run_result) -> None:
+    # The paper says AS 5100.2 (1.4) "covers the good road surface condition"; its own
+    # Section 5.1 DAF for good at 35 m/s is 1.40, equal to the allowance in two digits.
+    # vbicheck gives 1.414 (1 % above, inside the 3 % band of that paper row), so the
+    # check is exceeded at 35 m/s and covered at 15 and 25 m/s: the deviation from the
+    # paper's text is documented in tests/validation/README.md (Section 6).
+    _, data = run_result
+    verdicts = {}
+    for v in (15.0, 25.0, 35.0):
+        c = check(data, "as5100.2", v, "good")
+        assert c["allowance"] == pytest.approx(1.4, abs=1e-12)
+        verdicts[v] = c["verdict"]
+    assert verdicts == {15.0: "covered", 25.0: "covered", 35.0: "exceeded"}
+    c = check(data, "as5100.2", 35.0, "good")
+    # pinned within 2e-3 (twice the 0.1 % accuracy target of a DAF)
+    assert c["daf"] == pytest.approx(1.4143, rel=2e-3)
+    assert c["margin"] == pytest.approx(1.4 - c["daf"], abs=1e-12) and c["margin"] < -0.01

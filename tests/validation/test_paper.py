@@ -1,34 +1,85 @@
-"""The paper's published numbers (method notes Section 3), with the paper's settings.
+"""The paper's published numbers, with the paper's settings.
 
-Source of every reference value: the paper's section named in the test id
-(``shared/reference/paper-dynamic-axle-loads.md``); tolerance ±3 % or ±0.02,
-whichever is larger (method notes Section 3: two or three printed digits,
-values read off figures).
+Source of every reference value: the section named in the test id (4.1, 4.2, 5.1,
+5.2) of the paper *Evaluation of dynamic vehicle axle loads on bridges with
+different surface conditions*, the method vbicheck implements.
+
+Tolerance: 3 % of the value, or half a unit in the last printed digit, whichever
+is larger. The paper prints two decimals (three for 1.035), so rounding alone
+leaves +-0.005 (+-0.0005); several values were read off its own figures, which
+the 3 % covers. Relative, not the +-0.02 floor of ``vbicheck validate``: on the
+small ratios (RMS values 0.12 ... 0.57) a fixed +-0.02 is 4-17 % and leaves the
+rows insensitive to the random part.
+
+Rows that do not reproduce are pinned twice: to vbicheck's own value (within
+2e-3, twice the 0.1 % accuracy target, so that a change in the physics shows)
+and as outside the band (so a deviation that closes is noticed and the entry
+removed). The reasons are in ``tests/validation/README.md``.
 """
 
 from __future__ import annotations
 
 import pytest
 
-from vbicheck.validation import PAPER_ABSOLUTE, PAPER_RELATIVE, paper_rows
+from vbicheck.validation import paper_rows
 
 ROWS = paper_rows()
+RELATIVE = 0.03
+PIN = 2e-3
+
+#: row id -> (vbicheck's value, why it differs from the paper)
+DEVIATIONS = {
+    "4.1.2: quarter car, good, 15 m/s: max RMS deflection / delta_st": (
+        0.3574,
+        "0.357 against 0.34 (+5 %): the paper's text calls its 35 m/s value 0.57 "
+        "'1.5 times the result at 15 m/s', i.e. 0.38; vbicheck's ratio is 1.54",
+    ),
+    "4.1.2: quarter car, good, 35 m/s: max RMS deflection / delta_st": (
+        0.5511,
+        "0.551 against 0.57 (-3.3 %), with the 15 m/s value the paper's 1.5 ratio",
+    ),
+    "4.1.2: quarter car, good, 15 m/s: RMS axle force / 392 kN": (
+        0.1953,
+        "0.195 against 0.16: below what the paper's own body acceleration gives",
+    ),
+    "4.2.2: half car, good, 15 m/s: max RMS axle force / 392 kN": (
+        0.1337,
+        "0.134 against 0.12: about +0.01 at every speed (the DLC increments too)",
+    ),
+    "4.2.2: half car, good, 25 m/s: max RMS axle force / 392 kN": (
+        0.1708,
+        "0.171 against 0.16: about +0.01 at every speed (the DLC increments too)",
+    ),
+    "4.2.2: half car, good, 35 m/s: max RMS axle force / 392 kN": (
+        0.1973,
+        "0.197 against 0.19: about +0.01 at every speed (the DLC increments too)",
+    ),
+    "5.1: half car, 35 m/s, poor: DLC (front axle)": (
+        2.5716,
+        "2.57 against 2.49 (3.3 %): every DLC increment is 4-5 % above the paper's",
+    ),
+}
 
 
-@pytest.mark.parametrize(
-    "row",
-    [
-        pytest.param(
-            r,
-            id=f"{r.section}: {r.quantity}",
-            marks=[pytest.mark.xfail(strict=True, reason=r.documented)] if r.documented else [],
-        )
-        for r in ROWS
-    ],
-)
+def row_id(r) -> str:
+    return f"{r.section}: {r.quantity}"
+
+
+def tolerance(reference: float) -> float:
+    """3 % or half a unit in the last printed digit (two decimals, three for 1.035)."""
+    decimals = max(2, len(repr(reference).split(".")[1]))
+    return max(RELATIVE * abs(reference), 0.5 * 10.0**-decimals)
+
+
+@pytest.mark.parametrize("row", ROWS, ids=row_id)
 def test_paper_row(row):
     value = row.compute()
-    tol = max(PAPER_RELATIVE * abs(row.reference), PAPER_ABSOLUTE)
+    tol = tolerance(row.reference)
+    if row_id(row) in DEVIATIONS:
+        ours, why = DEVIATIONS[row_id(row)]
+        assert value == pytest.approx(ours, rel=PIN), f"{value:.4f}: vbicheck's value moved"
+        assert abs(value - row.reference) > tol, f"{value:.4f} now reproduces {row.reference}"
+        return
     assert abs(value - row.reference) <= tol, f"{value:.4f} vs paper {row.reference}"
 
 
@@ -36,3 +87,14 @@ def test_every_consistent_row_is_present():
     sections = {r.section for r in ROWS}
     assert sections == {"4.1.1", "4.1.2", "4.2.1", "4.2.2", "5.1", "5.2"}
     assert len(ROWS) == 34
+    ids = {row_id(r) for r in ROWS}
+    assert set(DEVIATIONS) <= ids
+    # the rows vbicheck validate reports as documented deviations are among them
+    assert {row_id(r) for r in ROWS if r.documented} <= set(DEVIATIONS)
+
+
+def test_the_band_is_relative_on_small_values():
+    assert tolerance(0.12) == pytest.approx(0.005)  # printed rounding, not a 17 % floor
+    assert tolerance(0.57) == pytest.approx(0.0171)
+    assert tolerance(1.035) == pytest.approx(0.03105)
+    assert tolerance(2.56) == pytest.approx(0.0768)
