@@ -95,11 +95,16 @@ def test_results_converge_as_the_step_shrinks(example2):
     assert abs(dafs[1] - dafs[2]) <= abs(dafs[0] - dafs[2]) + 1e-6
 
 
-def test_error_estimate_has_the_size_of_the_actual_error(examples_dir, example2):
-    # the reported estimate (difference from a run at lower resolution) is of the
-    # size of the actual error against a run at twice the resolution: within a
-    # factor 2, with 1e-4 (0.01 % of a DAF, ten times below the 0.1 % target) for
-    # the peak-sampling noise of both runs
+def test_error_estimate_is_bounded_by_the_actual_error_from_both_sides(example2):
+    # The reported estimate is |X(run) - X(coarse run)| for X = DAF and moment DAF, the
+    # coarse run at the resolution the result reports (recomputed here: a scaled or
+    # shifted estimate fails at 1e-12). Against a run at twice the resolution (half the
+    # step, twice the frequency points, six modes more), with actual = |X(run) - X(fine)|:
+    # * lower bound: estimate >= actual / 2 in every row (observed actual/estimate
+    #   0.002 ... 1.47 over the 20 values of Example 2 at 15 and 35 m/s);
+    # * upper bound: estimate <= actual + |X(coarse) - X(fine)| (the triangle inequality
+    #   with the refined run; a doubled estimate breaks it wherever
+    #   the estimate exceeds half the bound, 18 of the 20 here).
     from vbicheck.workflow import run_case
 
     case, res, ref = example2
@@ -111,21 +116,29 @@ def test_error_estimate_has_the_size_of_the_actual_error(examples_dir, example2)
         frequency_points=2 * res.frequency_points,
         modes=res.modes + 6,
     )
+    doubled_breaks = 0
     for speed in (15.0, 35.0):
         cr = _run(case, fine, speed)
+        coarse_cr = _run(case, r.coarse_resolution, speed)
         for s in case.surfaces:
             row = r.row(speed, s.label)
             fine_a = amplification(cr, ref, s.coefficient, 1.0)
-            for key, value, reference in (
-                ("daf", row.daf, fine_a.daf),
-                ("daf_moment", row.daf_moment, fine_a.daf_moment),
-            ):
+            coarse_a = amplification(coarse_cr, ref, s.coefficient, 1.0)
+            for key in ("daf", "daf_moment"):
+                value, reference = getattr(row, key), getattr(fine_a, key)
+                coarse = getattr(coarse_a, key)
+                estimate = row.error[key]
+                assert estimate == pytest.approx(abs(value - coarse), rel=1e-12, abs=1e-15)
                 actual = abs(value - reference)
-                assert actual <= 2 * row.error[key] + 1e-4, (speed, s.label, key)
+                assert estimate >= actual / 2, (speed, s.label, key, estimate, actual)
+                bound = actual + abs(coarse - reference)
+                assert estimate <= bound + 1e-15, (speed, s.label, key)
+                doubled_breaks += 2 * estimate > bound
                 # DAF converged to 0.1 % (the issue's target); the moment DAF, whose
                 # higher modes matter more, to 0.2 %
                 assert actual <= (1e-3 if key == "daf" else 2e-3) * reference, (speed, s.label, key)
             assert row.error["daf"] < 1e-2
+    assert doubled_breaks >= 15
 
 
 def test_independent_and_same_track_differ_as_the_notes_say(examples_dir):
@@ -143,3 +156,105 @@ def test_independent_and_same_track_differ_as_the_notes_say(examples_dir):
     assert out["same-track"].dlc[0] / out["independent"].dlc[0] - 1 == pytest.approx(
         -0.05, abs=0.02
     )
+
+
+# ------------------------------------------------------------------ solver-level invariants
+# The invariants above re-process one crossing (variance per unit Sd, any class and
+# peak factor); the ones below run the solver itself.
+
+
+def _rigid_road_variances(speed: float, band=(0.06, 18.0)) -> np.ndarray:
+    """Variance per unit Sd of (front force, rear force, body acceleration) of the paper's
+    half car in stationary random motion on a rigid road, same-track axles, from its own
+    frequency response (assembled here from the equations of motion) and adaptive
+    quadrature of the one-sided PSD Omega^-2 over the band."""
+    from scipy.integrate import quad
+
+    mv, iv, s, a1, ma, ks, cs, kt, ct = 36000.0, 144e3, 2.0, 0.5, 2000.0, 9e6, 7.2e4, 3.6e7, 7.2e4
+    a2, j = 1 - a1, iv / s**2
+    m = np.diag([0.0, 0.0, ma, ma])
+    m[:2, :2] = [[mv * a2**2 + j, mv * a1 * a2 - j], [mv * a1 * a2 - j, mv * a1**2 + j]]
+    k, c = np.zeros((4, 4)), np.zeros((4, 4))
+    for body, axle in ((0, 2), (1, 3)):
+        e = np.zeros(4)
+        e[body], e[axle] = 1.0, -1.0
+        k += ks * np.outer(e, e)
+        c += cs * np.outer(e, e)
+    k[2, 2] += kt
+    k[3, 3] += kt
+    c[2, 2] += ct
+    c[3, 3] += ct
+    offsets = np.array([0.0, s])
+
+    def response(om):
+        w = om * speed
+        r = np.exp(-1j * om * offsets)  # the profile under each axle at t = 0 (front at 0)
+        f = np.zeros(4, complex)
+        f[2:] = (kt + 1j * w * ct) * r
+        y = np.linalg.solve(-(w**2) * m + 1j * w * c + k, f)
+        p = (kt + 1j * w * ct) * (y[2:] - r)
+        return np.array([p[0], p[1], -(w**2) * (a2 * y[0] + a1 * y[1])])
+
+    def var(i):
+        # substitution Omega = e^u: G dOmega = e^-2u e^u du
+        return quad(lambda u: np.exp(-u) * abs(response(np.exp(u))[i]) ** 2, np.log(band[0]),
+                    np.log(band[1]), limit=400, epsabs=0.0, epsrel=1e-11)[0]
+
+    return np.array([var(i) for i in range(3)])
+
+
+def test_stationary_start_is_the_rigid_road_random_vibration(examples_dir):
+    # At t = 0 the front axle reaches the bridge, which is at rest: the axle forces and
+    # the body acceleration are those of the vehicle's stationary random vibration on the
+    # rigid road, int G(Omega) |H(i Omega v)|^2 dOmega (random vibration theory with the
+    # one-sided PSD). This checks the PSD convention, the tyre input kt + i Omega v ct, the
+    # same-track phase and the stationary start of the solver. At 4x the default
+    # frequency points vbicheck's panel quadrature agrees to 4e-7 (1.3e-3 at the default
+    # 183 points, 3e-10 at 8x): tolerance 2e-6.
+    case = load_case(examples_dir / "example-2-defaults.toml")
+    res = resolve(case.bridge, case.vehicle, case.roughness, np.array([35.0]), case.settings)
+    res = dataclasses.replace(res, frequency_points=4 * 183)
+    cr = _run(case, res, 35.0)
+    ours = cr.variance[[2, 3, 4], 0]
+    np.testing.assert_allclose(ours, _rigid_road_variances(35.0), rtol=2e-6)
+    # the bridge is at rest and the front axle at the support: no mid-span response yet
+    assert cr.variance[0, 0] <= 1e-30 and cr.variance[1, 0] <= 1e-20
+
+
+def test_deterministic_part_does_not_see_the_random_settings(example2):
+    # smooth at the solver level: the deterministic crossing is the same whatever the
+    # surface, band, axle correlation or start, and random=False leaves no variance
+    case, res, _ = example2
+    base = analyse_crossing(case.bridge, case.vehicle, case.roughness, 25.0, case.settings, res,
+                            random=False)
+    assert not np.any(base.variance)
+    other = dataclasses.replace(case.settings, axle_roughness="independent", start="rest")
+    rough = dataclasses.replace(case.roughness, band=(0.1, 10.0), waviness=2.5)
+    with_random = analyse_crossing(case.bridge, case.vehicle, rough, 25.0, other, res)
+    assert np.all(with_random.variance[2:4] > 0)
+    np.testing.assert_array_equal(with_random.deterministic, base.deterministic)
+
+
+def test_peak_factor_reaches_the_result_only_through_post_processing(examples_dir):
+    # the solver does not see the peak factor; run_case's DAF with kappa = 2.5 is
+    # max(|deterministic| + 2.5 sigma) / delta_st of the same crossing, recomputed here
+    from vbicheck.workflow import run_case
+
+    case = load_case(examples_dir / "example-1-defaults.toml")
+    case = dataclasses.replace(case, speeds=(25.0,))
+    res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds),
+                  case.settings)
+    kappa = 2.5
+    other = dataclasses.replace(case, settings=dataclasses.replace(
+        case.settings, peak_factor=kappa, error_estimate=False))
+    a = _run(case, res, 25.0)
+    b = analyse_crossing(other.bridge, other.vehicle, other.roughness, 25.0, other.settings, res)
+    np.testing.assert_array_equal(a.variance, b.variance)
+    np.testing.assert_array_equal(a.deterministic, b.deterministic)
+    r = run_case(other)
+    row = r.row(25.0, "good")
+    sig = np.sqrt(b.variance[0] * row.roughness_coefficient)
+    sampled = float(np.max(np.abs(b.deterministic[0]) + kappa * sig)) / r.statics.deflection
+    # parabolic refinement may only raise the sampled maximum (observed by 1.2e-5 here);
+    # 5e-5 is 20x below the 0.1 % accuracy target of a DAF
+    assert sampled - 1e-12 <= row.daf <= sampled + 5e-5
