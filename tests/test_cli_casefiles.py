@@ -36,8 +36,10 @@ def test_init_template_runs(tmp_path):
     target = tmp_path / "case.toml"
     assert runner.invoke(app, ["init", "-o", str(target)]).exit_code == 0
     res = runner.invoke(app, ["run", str(target), "-q"])
-    assert res.exit_code in (0, 1), res.output  # a verdict, not bad input
-    assert "verdict:" in res.stdout
+    # the default template (the paper's half car, every class from smooth to poor) fails:
+    # the poor surface exceeds AASHTO LRFD's 1.33, so the exit status is exactly 1
+    assert res.exit_code == 1, res.output
+    assert "verdict: fail" in res.stdout
 
 
 def test_init_to_stdout_and_no_overwrite(tmp_path):

@@ -67,8 +67,10 @@ def test_run_prints_a_summary_table(examples_dir, tmp_path):
     res = runner.invoke(
         app, ["run", str(examples_dir / "example-1-defaults.toml"), "--csv", str(csv)]
     )
-    assert res.exit_code in (0, 1)
-    assert "DAF" in res.stdout and "verdict:" in res.stdout
+    # example 1 (quarter car, vbicheck defaults): the good surface already exceeds AASHTO
+    # LRFD's 1.33 at 15 m/s (DAF 1.345), so the verdict is fail and the exit status exactly 1
+    assert res.exit_code == 1, res.output
+    assert "DAF" in res.stdout and "verdict: fail" in res.stdout
     import pandas as pd
 
     frame = pd.read_csv(csv)
@@ -118,6 +120,10 @@ def test_verify_exit_0_and_reports_the_seed(examples_dir):
     assert res.exit_code == 0, res.stdout
     data = json.loads(res.stdout)
     assert data["seed"] == 5 and data["n_samples"] == 100 and data["agree"]
+    # agreement over a non-empty comparison: 4 positions x 4 outputs, each with a
+    # positive spectral sigma (all([]) would be True too)
+    assert len(data["points"]) == 16
+    assert all(p["spectral"] > 0 and p["agree"] for p in data["points"])
 
 
 def test_python_api_dataframes(example2_result):

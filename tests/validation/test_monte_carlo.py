@@ -12,7 +12,7 @@ from __future__ import annotations
 import pytest
 
 from vbicheck.case import load_case
-from vbicheck.verification import compare_with_ensemble
+from vbicheck.verification import compare_with_ensemble, output_names
 
 
 @pytest.mark.parametrize(
@@ -26,10 +26,10 @@ def test_spectral_sigma_within_three_standard_errors(examples_dir, example, spee
     case = load_case(examples_dir / example)
     rep = compare_with_ensemble(case, n_samples=400, seed=20261214, speed=speed)
     assert rep["relative_standard_error"] == pytest.approx(1 / (2 * 400) ** 0.5)
-    quantities = {p["quantity"] for p in rep["points"]}
-    assert {"mid-span deflection", "axle 1 force"} <= quantities
+    _assert_every_output_compared(rep, case, positions=4)
     bad = [p for p in rep["points"] if not p["agree"]]
     assert not bad, f"{note}: {bad}"
+    assert rep["agree"] is True
 
 
 def test_same_track_half_car_short_ensemble(examples_dir):
@@ -37,4 +37,14 @@ def test_same_track_half_car_short_ensemble(examples_dir):
     # a smaller ensemble (N = 150, band 3/sqrt(300) = 17 %) keeps the long run-in affordable
     case = load_case(examples_dir / "example-2-defaults.toml")
     rep = compare_with_ensemble(case, n_samples=150, seed=7, speed=35.0, fractions=(0.5, 1.0))
+    _assert_every_output_compared(rep, case, positions=2)
     assert rep["agree"], [p for p in rep["points"] if not p["agree"]]
+
+
+def _assert_every_output_compared(rep, case, positions):
+    # "agree" is all() over the compared points, True for none: every output must have
+    # been compared at every position, with a positive spectral sigma
+    names = output_names(case.vehicle.n_axles)
+    assert len(rep["points"]) == positions * len(names)
+    assert {p["quantity"] for p in rep["points"]} == set(names)
+    assert all(p["spectral"] > 0 and p["ensemble"] > 0 for p in rep["points"])
