@@ -18,9 +18,10 @@ PAPER = Bridge(40.0, 12000.0, 1.275e11, 0.02)
 
 
 def test_frequencies_formula_against_finite_differences():
-    # Independent discretisation of EI w'''' = m w'' (600 nodes, O(h^2) error ~ 1e-5).
+    # Independent discretisation of EI w'''' = m w'' (600 nodes): its O(h^2) error is
+    # 2.3e-6 / 9.1e-6 / 2.1e-5 for modes 1 / 2 / 3 (observed); tolerance 2.4x the largest
     fd = fd_beam_frequencies(PAPER, modes=3)
-    np.testing.assert_allclose(bm.natural_frequencies(PAPER, 3), fd, rtol=1e-4)
+    np.testing.assert_allclose(bm.natural_frequencies(PAPER, 3), fd, rtol=5e-5)
 
 
 def test_fundamental_frequency_of_the_paper_bridge():
@@ -68,13 +69,17 @@ def test_modal_series_converges_to_the_exact_influence_line():
 def test_moving_force_daf_at_alpha_one():
     # Frýba Ch. 1: (96/pi^4)(pi/2) = 1.5481 at alpha = 1, reached as the force leaves.
     assert moving_force_daf_series(1.0) == pytest.approx(96 / np.pi**4 * np.pi / 2, rel=1e-6)
-    assert moving_force_daf(PAPER, 1.0) == pytest.approx(1.5481, abs=5e-4)
+    # vbicheck against the series: observed 7e-6 relative (peak sampling and the
+    # frozen-step error); the same 5e-5 as below
+    assert moving_force_daf(PAPER, 1.0) == pytest.approx(moving_force_daf_series(1.0), rel=5e-5)
+    assert moving_force_daf(PAPER, 1.0) == pytest.approx(1.5481, abs=5e-5)  # printed digits
 
 
 @pytest.mark.parametrize("alpha", [0.1, 0.25, 0.5, 0.62])
 def test_moving_force_against_the_series(alpha):
-    # tolerance: peak sampling and the frozen-step error of the integrator (observed ~2e-5)
-    assert moving_force_daf(PAPER, alpha) == pytest.approx(moving_force_daf_series(alpha), rel=5e-4)
+    # tolerance: peak sampling and the frozen-step error of the integrator, observed
+    # 7e-6 / 2.1e-5 / 2.2e-5 / 1.5e-5 relative at alpha 0.1 / 0.25 / 0.5 / 0.62: 2.3x the largest
+    assert moving_force_daf(PAPER, alpha) == pytest.approx(moving_force_daf_series(alpha), rel=5e-5)
 
 
 def test_moving_force_many_mode_maximum():
