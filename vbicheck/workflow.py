@@ -91,7 +91,9 @@ def run_case(
                 )
     f_bridge = tuple(float(w / TWO_PI) for w in bm.natural_frequencies(case.bridge, res.modes))
     f_vehicle = tuple(float(w / TWO_PI) for w in vm.natural_frequencies(case.vehicle))
-    from .compare import overall_verdict, run_checks
+    from .compare import overall_verdict, provision_warnings, run_checks
+
+    warnings.extend(provision_warnings(case.check.codes, codes_dirs))
 
     checks = run_checks(
         rows,
@@ -113,7 +115,7 @@ def run_case(
         rows=tuple(rows),
         crossings=base,
         checks=tuple(checks),
-        verdict=overall_verdict(checks),
+        verdict=overall_verdict(checks, case.check.codes),
         warnings=tuple(warnings),
         timings={"analysis": t1 - t0, "checks": t2 - t1},
         codes_dirs=tuple(Path(d) for d in codes_dirs),
