@@ -1,43 +1,83 @@
 #!/usr/bin/env bash
-# Mutation run (mutmut) over the numerical core, the check and the provisions, with the
-# fast test subset named in pyproject.toml [tool.mutmut]. Not part of CI or of the normal
-# test run: it takes hours over everything, minutes per module.
+# Mutation run (mutmut) over the numerical core, the check and the provisions, each with a
+# fast test subset. Not part of CI or of the normal test run.
 #
-#   benchmarks/mutation.sh                              # every mutant of the configured files
-#   benchmarks/mutation.sh 'vbicheck.compare*'          # only the mutants whose name matches
-#   benchmarks/mutation.sh 'vbicheck.core.amplification*' 'vbicheck.core.bridge*'
+#   benchmarks/mutation.sh [PROFILE] [MUTANT-GLOB ...]
 #
-# It works in a scratch copy of the checkout (MUTATION_DIR, default a new temporary
-# folder, kept for `mutmut show NAME` afterwards), on one core and one BLAS thread
-# (MUTATION_CHILDREN, default 1), and prints mutmut's per-mutant results and a summary.
+# PROFILE (default quick):
+#   quick   DAF/DLC/lift-off post-processing (core/amplification.py) and the check
+#           (compare.py) against the tests that pin numbers, verdicts and edges (~1 h on
+#           one core of a loaded machine)
+#   core    everything in vbicheck/core/ against the independent and closed-form checks
+#   check   compare.py and the provisions package against the verdict and provision tests
+#   all     the [tool.mutmut] section of pyproject.toml as it stands (many hours)
+# MUTANT-GLOB restricts the run to matching mutant names, e.g. 'vbicheck.compare*'.
+#
+# It works in a scratch copy of the committed files (HEAD) (MUTATION_DIR, default a new temporary
+# folder, kept for `python -m mutmut show NAME` there), on one child process and one BLAS
+# thread (MUTATION_CHILDREN, default 1), and prints every mutant's status and a summary.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 python=${PYTHON:-python}
+profile=${1:-quick}
+[ $# -gt 0 ] && shift
 work=${MUTATION_DIR:-$(mktemp -d -t vbicheck-mutation.XXXXXX)}
 children=${MUTATION_CHILDREN:-1}
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 PYTHONHASHSEED=0
 
+pin="tests/test_pinning.py::test_example2_poor_lifts_off_at_every_speed_and_the_minimum_is_the_on_span_one"
+pin="$pin tests/test_pinning.py::test_dlc_is_the_maximum_while_the_axle_is_on_the_span"
+pin="$pin tests/test_pinning.py::test_a_smooth_surface_never_lifts_off"
+inv="tests/test_invariants.py::test_sigma_scales_with_sqrt_of_the_roughness_coefficient"
+inv="$inv tests/test_invariants.py::test_smooth_surface_has_no_random_part"
+inv="$inv tests/test_invariants.py::test_peak_factor_reaches_the_result_only_through_post_processing"
+inv="$inv tests/test_invariants.py::test_crawl_speed_gives_daf_one"
+check_tests="tests/test_verdict_edges.py tests/test_compare.py tests/test_provisions.py"
+case $profile in
+  quick) mutate="vbicheck/core/amplification.py vbicheck/compare.py"
+         tests="$check_tests $pin $inv tests/validation/test_closed_forms.py" ;;
+  core)  mutate="vbicheck/core/*"
+         tests="tests/validation/test_independent_coupled.py tests/validation/test_closed_forms.py
+                tests/test_core_models.py tests/test_integrator.py $pin $inv" ;;
+  check) mutate="vbicheck/compare.py vbicheck/provisions/*"; tests="$check_tests" ;;
+  all)   mutate=""; tests="" ;;
+  *) echo "error: profile '$profile' is not one of quick, core, check, all" >&2; exit 2 ;;
+esac
+
 "$python" -c "import mutmut" 2>/dev/null || {
   echo "error: mutmut is not installed; pip install 'mutmut>=3.3,<4'" >&2; exit 2; }
 mkdir -p "$work"
-# the tracked files only (no caches, no reports)
-(cd "$root" && git ls-files -z | tar --null -T - -cf -) | tar -xf - -C "$work"
+# the committed state (HEAD), not the working tree
+(cd "$root" && git archive --format=tar HEAD) | tar -xf - -C "$work"
 cd "$work"
-echo "mutation run in $work ($children child process(es))"
+if [ -n "$mutate" ]; then
+  # the profile's files and tests replace those of [tool.mutmut] in the scratch copy
+  MUTATE="$mutate" TESTS="$tests" "$python" - <<'PY'
+import os, re
+text = open("pyproject.toml", encoding="utf-8").read()
+def arr(words):
+    return "[" + ", ".join(f'"{w}"' for w in words.split()) + "]"
+text = re.sub(r"only_mutate = \[[^\]]*\]", "only_mutate = " + arr(os.environ["MUTATE"]), text)
+text = re.sub(r"pytest_add_cli_args_test_selection = \[[^\]]*\]",
+              "pytest_add_cli_args_test_selection = " + arr(os.environ["TESTS"]), text)
+open("pyproject.toml", "w", encoding="utf-8").write(text)
+PY
+fi
+echo "mutation run ($profile) in $work, $children child process(es)"
 set +e
 "$python" -m mutmut run --max-children "$children" "$@"
 status=$?
 set -e
-"$python" -m mutmut results --all true > results.txt 2>&1 || "$python" -m mutmut results > results.txt 2>&1
-cat results.txt
+"$python" -m mutmut results --all true > results.txt 2>&1 || true
+grep -v ": not checked$" results.txt || true
 "$python" - <<'PY'
 import collections, re
 counts = collections.Counter()
 for line in open("results.txt", encoding="utf-8"):
-    m = re.match(r"\s*(\S+): (.+)$", line)
+    m = re.match(r"\s*(\S+__mutmut_\d+): (.+)$", line)
     if m:
         counts[m.group(2).strip()] += 1
-total = sum(counts.values())
-print("summary: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())) + f"; total {total}")
+print("summary: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
+      + f"; total {sum(counts.values())}")
 PY
 exit $status
