@@ -91,34 +91,20 @@ def test_a_smooth_surface_never_lifts_off(examples_dir, name):
 
 # ----------------------------------------------------------------------------- DLC
 
-REST_CASE = """
-title = "Example 2 vehicle, same-track, random part from rest 40 m before the bridge"
-[bridge]
-span = 40.0
-mass_per_length = 12000.0
-flexural_rigidity = 1.275e11
-damping_ratio = 0.02
-[vehicle]
-model = "half-car"
-body_mass = 36000.0
-pitch_inertia = 144000.0
-axle_spacing = 2.0
-cg_position = 0.5
-axle_masses = [2000.0, 2000.0]
-suspension_stiffness = [9.0e6, 9.0e6]
-suspension_damping = [7.2e4, 7.2e4]
-tyre_stiffness = [3.6e7, 3.6e7]
-tyre_damping = [7.2e4, 7.2e4]
-[surface]
-classes = ["smooth", "poor"]
-[analysis]
-speeds = [25.0]
-axle_roughness = "same-track"
-start = "rest"
-error_estimate = false
-[check]
-codes = ["sia160"]
-"""
+def _rest_case_text() -> str:
+    """Example 2 with vbicheck defaults (same-track), but the random part from rest 40 m
+    before the bridge, 25 m/s, smooth and poor, sia160 only."""
+    text = (ROOT / "examples" / "example-2-defaults.toml").read_text(encoding="utf-8")
+    for old, new in (
+        ('start = "stationary"', 'start = "rest"\napproach_length = 40.0\nerror_estimate = false'),
+        ("speeds = [15.0, 25.0, 35.0]", "speeds = [25.0]"),
+        ('classes = ["smooth", "very-good", "good", "average", "poor"]',
+         'classes = ["smooth", "poor"]'),
+        ('codes = ["aashto-lrfd", "as5100.2", "sia160"]', 'codes = ["sia160"]'),
+    ):
+        assert old in text, old
+        text = text.replace(old, new)
+    return text
 
 
 def test_dlc_is_the_maximum_while_the_axle_is_on_the_span(tmp_path):
@@ -126,7 +112,7 @@ def test_dlc_is_the_maximum_while_the_axle_is_on_the_span(tmp_path):
     # (P_j + sigma_j) / P_st,j. In this case the front axle's force peaks after it has
     # left the span (0.7 % above its on-span maximum), so an unmasked maximum differs.
     path = tmp_path / "rest.toml"
-    path.write_text(REST_CASE, encoding="utf-8")
+    path.write_text(_rest_case_text(), encoding="utf-8")
     r = run_case(load_case(path))
     row = r.row(25.0, "poor")
     cr = r.crossings[25.0]

@@ -12,8 +12,8 @@ tolerance that grew to the 1e-3 class, or vanished, fails here.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
@@ -22,17 +22,10 @@ from vbicheck.compare import overall_verdict, run_checks
 ABOVE = 1e-6
 
 
-@dataclass(frozen=True)
-class Row:
-    speed: float
-    surface: str
-    daf: float
-    daf_moment: float
-
-
 def _check(code: str, daf: float, *, f1_hz: float = 3.2, span: float = 40.0, n_axles: int = 2,
            codes_dirs=()):
-    (c,) = run_checks([Row(35.0, "good", daf, daf)], provision_ids=[code], f1_hz=f1_hz,
+    row = SimpleNamespace(speed=35.0, surface="good", daf=daf, daf_moment=daf)
+    (c,) = run_checks([row], provision_ids=[code], f1_hz=f1_hz,
                       span=span, n_axles=n_axles, codes_dirs=codes_dirs)
     return c
 
