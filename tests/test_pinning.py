@@ -207,3 +207,50 @@ def test_verify_must_not_pass_without_a_random_part(monkeypatch):
     )
     res = _verify([])
     assert res.exit_code == 1, res.output
+
+
+# ------------------------------------------------------------ every reported maximum
+
+
+def test_every_reported_maximum_is_the_maximum_of_its_history(example2_result):
+    # Each number of a result row is the extreme of one history of the crossing
+    # (the paper's Eqs. 25-26 for DAF and DLC), recomputed here with numpy. The reported
+    # value is the sampled extreme refined by a parabola, which may only move it outwards,
+    # by less than 1e-4 relative (observed below 1e-5; the accuracy target is 1e-3).
+    r = example2_result
+    ref = r.statics
+    cr = r.crossings[35.0]
+    det = cr.deterministic
+    na = cr.n_axles
+
+    def between(reported, sampled, scale=None):
+        scale = abs(sampled) if scale is None else scale
+        assert sampled - 1e-12 * scale <= reported <= sampled + 1e-4 * scale, (reported, sampled)
+
+    for label in ("smooth", "good", "poor"):
+        row = r.row(35.0, label)
+        sig = _sigma(cr, row.roughness_coefficient)
+        between(row.daf, float(np.max(np.abs(det[0]) + sig[0])) / ref.deflection)
+        between(row.daf_moment, float(np.max(np.abs(det[1]) + sig[1])) / ref.moment)
+        between(row.max_deterministic_deflection, float(np.max(np.abs(det[0]))))
+        between(row.max_deterministic_moment, float(np.max(np.abs(det[1]))))
+        between(row.max_rms_deflection, float(np.max(sig[0])))
+        between(row.max_rms_moment, float(np.max(sig[1])))
+        between(row.max_rms_body_acceleration, float(np.max(sig[2 + na])))
+        for j in range(na):
+            on = cr.on_span[j]
+            between(row.max_rms_axle_force[j], float(np.max(sig[2 + j][on])),
+                    ref.axle_loads[j])
+            between(row.dlc[j], float(np.max((det[2 + j] + sig[2 + j])[on])) / ref.axle_loads[j])
+        if label != "smooth":
+            k = int(np.argmax(sig[0]))
+            assert row.position_of_max_rms_deflection == pytest.approx(cr.front[k], abs=1e-9)
+    # the static references: Eq. (24) superposed over the two 196.2 kN axles 2 m apart,
+    # symmetric about mid-span (b = 19 m); the moment P (L/4 + (L/2 - S)/2) with one axle
+    # at mid-span (the influence line b/2 is linear on each half, so 19 P either way)
+    L, ei, p = 40.0, 1.275e11, 196.2e3
+    b = 19.0
+    assert ref.deflection == pytest.approx(2 * p * b * (3 * L**2 - 4 * b**2) / (48 * ei),
+                                           rel=1e-9)
+    assert ref.moment == pytest.approx(p * (L / 4 + (L / 2 - 2.0) / 2), rel=1e-9)
+    assert ref.axle_loads == pytest.approx((p, p), rel=1e-12)
