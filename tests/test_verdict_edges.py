@@ -161,3 +161,54 @@ def test_sia160_status_range_edges(f1, status, allowance):
 def test_jtg_d60_segment_ends(f1, allowance):
     c = _check("jtg-d60", 1.0, f1_hz=f1)
     assert c.allowance == pytest.approx(allowance, abs=1e-9)
+
+
+# ------------------------------------------- margins within the error estimate (issue 8)
+
+
+@pytest.mark.parametrize("effect, key", [("deflection", "daf"), ("moment", "daf_moment")])
+def test_a_margin_within_the_error_estimate_does_not_decide(effect, key):
+    # aashto-lrfd 1.33 against 1.335: exceeded by 0.005, which a numerical error of 0.01
+    # cannot confirm (incomplete); with an error of 0.001 it is exceeded
+    def verdict(error):
+        row = SimpleNamespace(speed=35.0, surface="good", daf=1.335, daf_moment=1.335,
+                              error={key: error})
+        (c,) = run_checks([row], provision_ids=["aashto-lrfd"], effect=effect, f1_hz=3.2,
+                          span=40.0, n_axles=2)
+        assert c.error == pytest.approx(error)
+        return c.verdict
+
+    assert verdict(0.01) == "incomplete"
+    assert verdict(0.001) == "exceeded"
+
+
+# ------------------------------------------------------------- what a check reports
+
+
+def test_the_check_reports_its_verdict_values_and_edition():
+    c = _check("aashto-lrfd", 1.4)
+    d = c.to_dict()
+    assert (d["code"], d["verdict"], d["allowance"], d["daf"]) == ("aashto-lrfd", "exceeded",
+                                                                  1.33, 1.4)
+    assert d["margin"] == pytest.approx(1.33 - 1.4, abs=1e-15)
+    assert _check("aashto-lrfd", 1.2).to_dict()["verdict"] == "covered"
+    assert c.edition and c.edition in c.citation
+
+
+@pytest.mark.parametrize(
+    "f1, span",
+    [(0.0, 40.0), (-3.2, 40.0), (float("inf"), 40.0), (3.2, 0.0), (3.2, -40.0),
+     (3.2, float("nan")), (3.2, float("inf"))],
+)
+def test_bad_bridge_values_are_input_errors(f1, span):
+    from vbicheck.errors import InputError
+
+    with pytest.raises(InputError):
+        _check("aashto-lrfd", 1.2, f1_hz=f1, span=span)
+
+
+def test_an_unknown_id_names_the_field():
+    from vbicheck.errors import ProvisionError
+
+    with pytest.raises(ProvisionError, match=r"^check\.codes: "):
+        _check("no-such-code", 1.2)
