@@ -120,9 +120,11 @@ def test_verify_exit_0_and_reports_the_seed(examples_dir):
     assert res.exit_code == 0, res.stdout
     data = json.loads(res.stdout)
     assert data["seed"] == 5 and data["n_samples"] == 100 and data["agree"]
-    # agreement over a non-empty comparison: 4 positions x 4 outputs, each with a
+    # agreement over a non-empty comparison: 4 positions x every output, each with a
     # positive spectral sigma (all([]) would be True too)
-    assert len(data["points"]) == 16
+    outputs = {p["output"] for p in data["points"]}
+    assert {"deflection:span-1", "force:axle-1", "acceleration:body"} <= outputs
+    assert len(data["points"]) == 4 * len(outputs)
     assert all(p["spectral"] > 0 and p["agree"] for p in data["points"])
 
 

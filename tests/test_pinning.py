@@ -168,14 +168,15 @@ def test_verify_exit_1_when_the_ensemble_disagrees(monkeypatch):
     # an ensemble sigma 50 % off is far outside 3 standard errors (3/sqrt(120) = 27 %)
     import vbicheck.verification as verification
 
-    real = verification.ensemble
+    name = "model_ensemble" if hasattr(verification, "model_ensemble") else "ensemble"
+    real = getattr(verification, name)
 
     def off(*args, **kwargs):
         out = real(*args, **kwargs)
         object.__setattr__(out, "sigma", 1.5 * out.sigma)
         return out
 
-    monkeypatch.setattr(verification, "ensemble", off)
+    monkeypatch.setattr(verification, name, off)
     res = _verify([])
     data = json.loads(res.stdout)
     assert data["points"] and not data["agree"]
@@ -183,12 +184,18 @@ def test_verify_exit_1_when_the_ensemble_disagrees(monkeypatch):
 
 
 def test_verify_exit_0_when_it_agrees_and_every_output_is_compared():
+    from vbicheck.workflow import case_model
+
     res = _verify([])
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
-    # 4 positions x (deflection, moment, axle force, body acceleration), each with a
-    # positive spectral sigma: agreement is never claimed over an empty comparison
-    assert len(data["points"]) == 16
+    # 4 positions x every output of the crossing, each with a positive spectral sigma:
+    # agreement is never claimed over an empty or partial comparison
+    model = case_model(load_case(ROOT / "examples" / "example-1-defaults.toml"))
+    names = set(model.crossing(35.0, model.resolve([35.0]), False).outputs)
+    assert {"deflection:span-1", "force:axle-1", "acceleration:body"} <= names
+    assert len(data["points"]) == 4 * len(names)
+    assert {p["output"] for p in data["points"]} == names
     assert all(p["spectral"] > 0 and p["agree"] for p in data["points"])
 
 
@@ -199,11 +206,13 @@ def test_verify_exit_0_when_it_agrees_and_every_output_is_compared():
     "spectral path that returns no random part passes 'vbicheck verify' with exit 0",
 )
 def test_verify_must_not_pass_without_a_random_part(monkeypatch):
-    import vbicheck.verification as verification
+    # the spectral path returns no random part (variance zero everywhere)
+    from vbicheck.core.model import Model
 
-    real = verification.analyse_crossing
+    real = Model.crossing
     monkeypatch.setattr(
-        verification, "analyse_crossing", lambda *a, **k: real(*a, **{**k, "random": False})
+        Model, "crossing", lambda self, speed, resolution, random=True: real(
+            self, speed, resolution, False)
     )
     res = _verify([])
     assert res.exit_code == 1, res.output
