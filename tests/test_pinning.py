@@ -263,3 +263,37 @@ def test_every_reported_maximum_is_the_maximum_of_its_history(example2_result):
                                            rel=1e-9)
     assert ref.moment == pytest.approx(p * (L / 4 + (L / 2 - 2.0) / 2), rel=1e-9)
     assert ref.axle_loads == pytest.approx((p, p), rel=1e-12)
+
+
+def test_peak_refinement_stops_at_the_ends_masks_and_jumps():
+    # every maximum above is a sampled maximum refined by the parabola through the largest
+    # sample and its neighbours: the sample itself at an end of the history, never across
+    # a masked-out sample or a jump
+    from vbicheck.core.amplification import peak
+
+    assert peak(np.array([3.0, 2.0, 0.5])) == (3.0, 0)  # at the first sample
+    assert peak(np.array([0.5, 2.0, 3.0])) == (3.0, 2)  # at the last sample
+    # masked: the largest sample (9) is off the span, the on-span maximum is 3 at index 3
+    on = np.array([False, True, True, True, True])
+    value, k = peak(np.array([9.0, 1.0, 2.5, 3.0, 2.0]), on)
+    assert k == 3 and 3.0 < value < 3.1
+    assert peak(np.array([9.0, 1.0, 2.5, 3.0]), np.array([False, True, True, True])) == (3.0, 3)
+    # no parabola across a jump next to the maximum
+    x = np.arange(10.0)
+    assert peak(5.0 - 0.7 * (x - 4.3) ** 2, jumps=np.array([5]))[0] == 5.0 - 0.7 * 0.3**2
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="library bug (reported to the lead): core.amplification.peak refines by "
+    "b - 0.25 (a - c)^2 / (a - 2b + c); the vertex of the parabola through (-1, a), (0, b), "
+    "(1, c) is b - (a - c)^2 / (8 (a - 2b + c)), so every refined maximum is raised by twice "
+    "the true correction (observed up to 1e-5 of a DAF, below the 0.1 % accuracy target)",
+)
+def test_peak_refinement_is_the_vertex_of_the_parabola():
+    from vbicheck.core.amplification import peak
+
+    x = np.arange(10.0)
+    value, k = peak(5.0 - 0.7 * (x - 4.3) ** 2)
+    assert k == 4
+    assert value == pytest.approx(5.0, abs=1e-12)
