@@ -207,6 +207,10 @@ def test_bad_bridge_values_are_input_errors(f1, span):
         _check("aashto-lrfd", 1.2, f1_hz=f1, span=span)
 
 
+def test_small_positive_bridge_values_are_accepted():
+    assert _check("aashto-lrfd", 1.2, f1_hz=0.5, span=0.5).verdict == "covered"
+
+
 def test_an_unknown_id_names_the_field():
     from vbicheck.errors import ProvisionError
 
