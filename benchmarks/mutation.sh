@@ -28,6 +28,8 @@ export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 PYTHONHASHSEED
 pin="tests/test_pinning.py::test_example2_poor_lifts_off_at_every_speed_and_the_minimum_is_the_on_span_one"
 pin="$pin tests/test_pinning.py::test_dlc_is_the_maximum_while_the_axle_is_on_the_span"
 pin="$pin tests/test_pinning.py::test_a_smooth_surface_never_lifts_off"
+pin="$pin tests/test_pinning.py::test_every_reported_maximum_is_the_maximum_of_its_history"
+pin="$pin tests/test_pinning.py::test_peak_refinement_stops_at_the_ends_masks_and_jumps"
 inv="tests/test_invariants.py::test_sigma_scales_with_sqrt_of_the_roughness_coefficient"
 inv="$inv tests/test_invariants.py::test_smooth_surface_has_no_random_part"
 inv="$inv tests/test_invariants.py::test_peak_factor_reaches_the_result_only_through_post_processing"
