@@ -156,7 +156,7 @@ def test_every_check_carries_its_citation(ctx, example2_result):
         assert c["margin"] == fixed(ch.margin, 3, sign=True)
         assert c["verdict"] == ch.verdict
     aashto = next(c for c in checks if c["code"] == "aashto-lrfd")
-    assert aashto["short_citation"] == "AASHTO LRFD, 9th ed. (2020), Art. 3.6.2.1"
+    assert aashto["short_citation"] == "AASHTO LRFD 9th ed. (2020), Art. 3.6.2.1"
     sia = next(c for c in checks if c["code"] == "sia160")  # no ProvisionInfo given
     assert sia["short_citation"] == sia["citation"]
     groups = ctx["check_groups"]
@@ -164,24 +164,39 @@ def test_every_check_carries_its_citation(ctx, example2_result):
     assert sum(len(g["rows"]) for g in groups) == 45
 
 
-def test_summary_per_code_gives_governing_speed_class_and_status(ctx, example2_result):
-    summaries = {s["code"]: s for s in ctx["summary"]["codes"]}
-    assert set(summaries) == {"aashto-lrfd", "as5100.2", "sia160"}
-    for code, s in summaries.items():
-        # invalid (lift-off) and undecided rows never govern (issue 8)
-        mine = [c for c in example2_result.checks if c.code == code and c.compared]
-        gov = min(mine, key=lambda c: c.margin)
+def test_governing_line_per_code_among_valid_rows_only(ctx, example2_result):
+    from vbicheck.compare import governing
+
+    lines = {s["code"]: s for s in ctx["governing"]}
+    assert list(lines) == ["aashto-lrfd", "as5100.2", "sia160"]
+    lifted = {(r.speed, r.surface) for r in example2_result.rows if r.lift_off}
+    assert lifted  # Example 2: every speed on the poor class lifts off
+    chosen = governing(example2_result.checks)  # the choice the console and review make
+    for code, s in lines.items():
+        mine = [c for c in example2_result.checks if c.code == code]
+        valid = [c for c in mine if c.compared]
+        gov = min(valid, key=lambda c: c.margin)
+        assert gov is chosen[code].check and (gov.speed, gov.surface) not in lifted
         assert s["margin"] == fixed(gov.margin, 3, sign=True)
-        assert s["governing"] == f"{gov.speed:g} m/s, {gov.surface}"
-        assert s["verdict"] == ("exceeded" if any(c.verdict == "exceeded" for c in mine)
-                                else "covered")
-        assert s["n_exceeded"] == sum(c.verdict == "exceeded" for c in mine)
-        assert s["exceeded_text"] == f"{s['n_exceeded']} of {len(mine)}"
-    # the confirmation status is shown only where the value is not confirmed
-    assert summaries["aashto-lrfd"]["status_note"] == ""
-    assert summaries["as5100.2"]["status_note"] == "secondary source"
+        assert s["governing"] == f"{gov.speed:g}\u00a0m/s, {gov.surface}"  # no break in "m/s"
+        assert s["verdict"] == chosen[code].verdict
+        n_exc = sum(c.verdict == "exceeded" for c in valid)
+        assert s["exceeded_text"] == f"{n_exc} of {len(valid)}"
+        assert s["n_excluded"] == len(chosen[code].excluded) >= 3
+        assert s["effect"] == "mid-span deflection"
+        # the provision covers moment, not the deflection compared: said beside the verdict
+        assert any("not deflection" in n["text"] for n in s["notes"])
+    assert any(n["kind"] == "warning" and "local effects" in n["text"]
+               for n in lines["as5100.2"]["notes"])
+    # no value of Example 2's provisions was checked in the code text: each is flagged
+    for s in lines.values():
+        assert s["verify"] and s["verify_reason"].endswith(
+            "verify against the code text before signing")
     assert ctx["verdict"] == example2_result.verdict == "fail"
     assert ctx["verdict_line"].startswith("FAIL")
+    lift = next(e for e in ctx["excluded"] if "lifts off" in e["reason"])
+    assert lift["n"] == 3
+    assert lift["rows"].replace("\u00a0", " ") == "15 m/s poor, 25 m/s poor, 35 m/s poor"
 
 
 def test_figures_get_numbers_captions_and_safe_svg(ctx, example2_result):
@@ -235,13 +250,15 @@ def test_not_applicable_and_included_checks(example2_result, props):
     )
     result = dataclasses.replace(example2_result, checks=checks, verdict="pass")
     ctx = build_context(result, props, environment=ENV)
-    s = {x["code"]: x for x in ctx["summary"]["codes"]}
+    s = {x["code"]: x for x in ctx["governing"]}
     assert s["en1991-2-lm1"]["verdict"] == "included"
     assert s["en1991-2-lm1"]["exceeded_text"] == NA
     assert s["ohbdc-1983"]["reasons"] == ["f0 outside 1-6 Hz"]
     assert s["ohbdc-1983"]["margin"] == NA and s["ohbdc-1983"]["governing"] == NA
     assert [c["allowance"] for c in ctx["checks"]] == [NA, NA]
-    assert ctx["verdict_line"].startswith("PASS")
+    # nothing was compared: never PASS, even if the result says so
+    assert ctx["verdict"] == "incomplete"
+    assert ctx["verdict_line"].startswith("INCOMPLETE: no valid comparison for en1991-2-lm1")
 
 
 def test_no_error_estimate(example2_result, props):
@@ -282,3 +299,28 @@ def test_nan_row_values_print_as_dash(example2_result, props):
     result = dataclasses.replace(example2_result, rows=(r0,) + example2_result.rows[1:])
     ctx = build_context(result, props, environment=ENV)
     assert ctx["results"]["rows"][0]["daf"] == NA
+
+
+def test_report_properties_are_the_case_properties(example2_result, props):
+    """The report derives its properties from the result (no static recomputation); they
+    are the values vbicheck.properties.case_properties gives."""
+    from vbicheck.report import report_properties
+
+    mine = report_properties(example2_result)
+    for section in ("bridge", "vehicle"):
+        for key, value in mine[section].items():
+            assert props[section][key] == value, (section, key)
+    assert mine["frequency_ratio"] == pytest.approx(props["frequency_ratio"], rel=1e-12)
+
+
+def test_library_versions_match_the_package_metadata():
+    from importlib import metadata
+
+    from vbicheck.report import LIBRARIES, library_versions
+
+    versions = library_versions()
+    for name in LIBRARIES:
+        try:
+            assert versions[name] == metadata.version(name), name
+        except metadata.PackageNotFoundError:
+            assert versions[name] == "not installed"

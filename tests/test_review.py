@@ -232,7 +232,7 @@ def test_usage_errors_exit_2(tmp_path):
 def test_scheduler_errors_are_clean(monkeypatch):
     res = runner.invoke(app, ["review", str(CASES / "good"), "--scheduler", "tcp://127.0.0.1:9"])
     assert res.exit_code == 2, res.output
-    assert res.stderr.startswith("error: --scheduler tcp://127.0.0.1:9: cannot connect")
+    assert res.stderr.startswith("error: Dask scheduler tcp://127.0.0.1:9: cannot connect")
     assert len(res.stderr.splitlines()) == 1
     monkeypatch.setitem(sys.modules, "distributed", None)  # as if the extra is not installed
     with pytest.raises(InputError, match=r"pip install 'vbicheck\[dask\]'"):
@@ -255,3 +255,79 @@ def test_progress_only_on_a_terminal(monkeypatch):
         assert callable(bar)
         bar("review", 1, 2)
         bar("review", 2, 2)
+
+
+# --- incomplete submissions are not passed (issue 8, item 1: the review side) ----------
+
+def _out_of_range() -> str:
+    """Bridge B on a 60 m span checked against SIA 160 only: f1 below its valid range."""
+    text = (CASES / "good" / "bridge-b-quarter-car.toml").read_text(encoding="utf-8")
+    text = text.replace("span = 25.0", "span = 60.0")
+    return text.replace('codes = ["as5100.2", "sia160"]', 'codes = ["sia160"]')
+
+
+@pytest.fixture(scope="module")
+def mixed(tmp_path_factory) -> Path:
+    """A batch mixing pass, fail and incomplete (a case whose only provision is out of
+    range: SIA 160 at f1 about 0.7 Hz gives only "not applicable")."""
+    root = tmp_path_factory.mktemp("mixed")
+    shutil.copy(CASES / "good" / "bridge-b-quarter-car.toml", root / "a-pass.toml")
+    shutil.copy(CASES / "failing" / "bridge-d-iso-b.toml", root / "b-fail.toml")
+    (root / "c-incomplete.toml").write_text(_out_of_range(), encoding="utf-8")
+    return root
+
+
+def test_an_incomplete_submission_is_not_passed(mixed, tmp_path):
+    res = runner.invoke(app, ["review", str(mixed), "--junit", str(tmp_path / "r.xml"),
+                              "--summary", str(tmp_path / "s.csv"), "--json",
+                              str(tmp_path / "r.json")])
+    assert res.exit_code == 1, res.output
+    # JUnit: a failure of type "incomplete" naming the provision and the reason
+    root = ET.parse(tmp_path / "r.xml").getroot()
+    suite = root.find("testsuite")
+    assert suite.get("failures") == "2" and suite.get("errors") == "0"
+    tc = next(t for t in suite.iter("testcase") if t.get("name").endswith("c-incomplete.toml"))
+    failure = tc.find("failure")
+    assert failure is not None and failure.get("type") == "incomplete"
+    assert failure.get("message").startswith("incomplete: sia160: f0 = ")
+    assert "outside the valid range" in failure.get("message")
+    assert "  sia160: f0 = " in failure.text
+    # summary CSV and JSON count the three states
+    frame = pd.read_csv(tmp_path / "s.csv")
+    assert dict(zip(frame["submission"].map(lambda s: Path(s).name), frame["verdict"],
+                    strict=True)) == {"a-pass.toml": "pass", "b-fail.toml": "fail",
+                                      "c-incomplete.toml": "incomplete"}
+    data = json.loads((tmp_path / "r.json").read_text())
+    assert (data["passed"], data["failed"], data["incomplete"], data["invalid"]) == (1, 1, 1, 0)
+    assert data["verdict"] == "fail"
+    # console: the reason, and the summary line with every count
+    assert "incomplete: " in res.stdout and "sia160: f0 = " in res.stdout
+    assert "3 submission(s): 1 passed, 1 failed, 1 incomplete, 0 invalid" in res.stdout
+
+
+def test_outcome_follows_an_incomplete_overall_verdict(mixed):
+    """Against the values of vbicheck.verdicts, whatever compare.overall_verdict says
+    today: a result whose verdict is "incomplete" is an incomplete outcome, and a
+    "pass" without a single valid comparison is never a passed one."""
+    import dataclasses
+
+    from vbicheck.batch import Submission, outcome_of
+    from vbicheck.case import load_case
+    from vbicheck.verdicts import Verdict
+    from vbicheck.workflow import run_case
+
+    sub = Submission(path="x.toml", name="x.toml", report_stem="x")
+    good = run_case(load_case(mixed / "a-pass.toml"))
+    assert outcome_of(sub, good).status == Verdict.PASS
+    fake = dataclasses.replace(good, verdict=Verdict.INCOMPLETE)
+    o = outcome_of(sub, fake)
+    assert o.status == Verdict.INCOMPLETE and not o.passed and o.verdict == "incomplete"
+    nothing = dataclasses.replace(good, checks=[], verdict=Verdict.PASS)
+    o = outcome_of(sub, nothing)
+    assert o.status == Verdict.INCOMPLETE
+    assert o.message.startswith("incomplete: as5100.2: ") and "sia160: " in o.message
+    no_codes = run_case(dataclasses.replace(load_case(mixed / "a-pass.toml"),
+                                            check=dataclasses.replace(good.case.check,
+                                                                      codes=())))
+    o = outcome_of(sub, no_codes)
+    assert o.status == Verdict.INCOMPLETE and "nothing was compared" in o.message

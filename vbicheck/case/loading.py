@@ -23,7 +23,8 @@ from ..core.surface import Roughness, class_coefficient
 from ..errors import CaseFileError, ProvisionError, VbiCheckError
 from ..limits import MAX_FILE_BYTES
 from ..safeio import UnreadableFileError, read_capped
-from .guards import check_codes, check_cost, check_plausible
+from .cost import check_cost
+from .guards import check_codes, check_plausible
 from .messages import one_line, one_line_error, toml_error
 from .objects import DEFAULT_SPEEDS, Case, CheckSpec, ProjectInfo, SurfaceCase
 from .schema import CASE_VOCABULARY, CaseModel
@@ -156,4 +157,5 @@ def to_case(model: CaseModel, doc: dict, source: str, sha: str) -> Case:
     return Case(title=model.title, bridge=bridge, vehicle=vehicle, surfaces=tuple(surfaces),
                 roughness=roughness, speeds=speeds, settings=settings, check=check,
                 class_value=s.class_value, source=source, sha256=sha, document=doc,
-                project=ProjectInfo(**model.project.model_dump()))
+                project=ProjectInfo(**model.project.model_dump()),
+                speeds_in_kmh=a.speeds is None and a.speeds_kmh is not None)
