@@ -199,13 +199,9 @@ def test_verify_exit_0_when_it_agrees_and_every_output_is_compared():
     assert all(p["spectral"] > 0 and p["agree"] for p in data["points"])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="library gap (reported to the lead): verification.compare_with_ensemble drops "
-    "every point whose spectral sigma is 0 and reports agree = all([]) = True, so a "
-    "spectral path that returns no random part passes 'vbicheck verify' with exit 0",
-)
 def test_verify_must_not_pass_without_a_random_part(monkeypatch):
+    # a zero spectral sigma against a non-zero ensemble disagrees, and nothing compared
+    # is never agreement (all([]) is True)
     # the spectral path returns no random part (variance zero everywhere)
     from vbicheck.core.model import Model
 
