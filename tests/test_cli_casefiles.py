@@ -36,8 +36,10 @@ def test_init_template_runs(tmp_path):
     target = tmp_path / "case.toml"
     assert runner.invoke(app, ["init", "-o", str(target)]).exit_code == 0
     res = runner.invoke(app, ["run", str(target), "-q"])
-    assert res.exit_code in (0, 1), res.output  # a verdict, not bad input
-    assert "verdict:" in res.stdout
+    # the default template (the paper's half car, every class from smooth to poor) fails:
+    # the poor surface exceeds AASHTO LRFD's 1.33, so the exit status is exactly 1
+    assert res.exit_code == 1, res.output
+    assert "verdict: fail" in res.stdout
 
 
 def test_init_to_stdout_and_no_overwrite(tmp_path):
@@ -57,7 +59,8 @@ def test_init_unknown_vehicle_is_a_clean_error():
     res = runner.invoke(app, ["init", "--vehicle", "full-car"])
     assert res.exit_code == 2
     assert res.stderr == ("error: --vehicle: 'full-car': not a vehicle model; use one of "
-                          "sprung-mass, quarter-car, half-car\n")
+                          "sprung-mass, quarter-car, half-car, rigid-truck, "
+                          "tractor-semitrailer\n")
 
 
 def test_schema_prints_the_json_schema(tmp_path):
@@ -66,8 +69,8 @@ def test_schema_prints_the_json_schema(tmp_path):
     schema = json.loads(res.stdout)
     assert schema == json.loads(json.dumps(json_schema()))
     assert schema["title"] == "vbicheck case file"
-    assert set(schema["properties"]) == {"title", "project", "bridge", "vehicle", "surface",
-                                         "analysis", "check"}
+    assert set(schema["properties"]) == {"title", "project", "bridge", "vehicle", "vehicles",
+                                         "surface", "analysis", "check"}
     bridge = schema["$defs"]["BridgeModel"]
     assert bridge["additionalProperties"] is False
     # span (simply supported) or spans (continuous): one of the two, checked by the loader

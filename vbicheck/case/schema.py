@@ -31,7 +31,7 @@ from ..limits import (
 )
 from .fields import NonNegativeFloat, PositiveFloat, Ratio, Strict, no_duplicates
 from .messages import Vocabulary, show
-from .vehicle_schema import PAIR_FIELDS, VEHICLE_SCHEMAS, VehicleModel
+from .vehicle_schema import PAIR_FIELDS, VEHICLE_SCHEMAS, ConvoyMember, VehicleModel
 
 #: What a value means, added when it is out of range (the usual slip is a percentage).
 HINTS = {
@@ -258,14 +258,33 @@ class ProjectModel(Strict):
         return v
 
 
+#: Most members of a convoy (``[[vehicles]]``) before repeats.
+MAX_CONVOY = 20
+
+
 class CaseModel(Strict):
     title: Annotated[str, Field(max_length=500)] = ""
     project: ProjectModel = ProjectModel()
     bridge: BridgeModel
-    vehicle: VehicleModel
+    vehicle: VehicleModel | None = Field(
+        None, description="One vehicle (a model, or preset = \"ID\" from `vbicheck vehicles "
+                          "list` with keys that override it)")
+    vehicles: Annotated[list[ConvoyMember], Field(min_length=1, max_length=MAX_CONVOY)] \
+        | None = Field(None, description="A convoy instead of [vehicle]: vehicle tables front "
+                                         "first, each after the first with gap [m]")
     surface: SurfaceModel
     analysis: AnalysisModel = AnalysisModel()
     check: CheckModel = CheckModel()
+
+    @model_validator(mode="after")
+    def _one_vehicle_table(self) -> CaseModel:
+        if self.vehicle is None and self.vehicles is None:
+            raise ValueError("vehicle: required key is missing: give [vehicle] (or a convoy "
+                             "as [[vehicles]])")
+        if self.vehicle is not None and self.vehicles is not None:
+            raise ValueError("vehicles: given together with [vehicle]: give one vehicle as "
+                             "[vehicle] or a convoy as [[vehicles]], not both")
+        return self
 
     @model_validator(mode="after")
     def _sections_on_the_bridge(self) -> CaseModel:
@@ -299,4 +318,13 @@ def json_schema() -> dict:
     schema["description"] = ("A vbicheck case (TOML): a bridge, a vehicle, the surface "
                              "classes, the analysis options and the code provisions to "
                              "check. SI units unless a key's name says otherwise.")
+    # a vehicle table may name a library preset instead of giving every key
+    from ..vehicles.library import preset_json_schema
+
+    by_preset = preset_json_schema()
+    props = schema["properties"]
+    props["vehicle"]["anyOf"].insert(1, by_preset)
+    members = props["vehicles"]["anyOf"][0]
+    members["items"] = {"anyOf": [members["items"], by_preset]}
+    schema["oneOf"] = [{"required": ["vehicle"]}, {"required": ["vehicles"]}]
     return schema

@@ -5,7 +5,8 @@ Every model is a :class:`Vehicle`: matrices over its degrees of freedom
 unloaded position), the DOF each tyre acts on, the tyre spring and damper,
 the axle offsets behind the front axle and the gravity loads. The solver
 sees nothing else, so a three-axle truck or a tractor-semitrailer is one more
-factory function. A model with no DOFs is a set of constant moving forces.
+factory function (:mod:`.trucks`), and a convoy (:func:`convoy`) is one
+block-diagonal vehicle. A model with no DOFs is a set of constant moving forces.
 
 ``g`` is 9.81 m/s^2 throughout (the paper's value: 196.2 kN per axle).
 """
@@ -49,6 +50,18 @@ class Vehicle:
         A label per DOF.
     fixed_loads:
         For a moving-force model (no DOFs): the constant axle loads. [N]
+    parameters:
+        The model's inputs as given (for reports and sweeps).
+    contact:
+        Optional contact matrix T (n_axles x n_dof): tyre j deflects by
+        ``T[j] @ y``. Needed where a tyre follows more than one DOF (a
+        walking-beam axle group: ``y_G + e_j theta_G``); without it T picks
+        ``contact_dofs``. [-] or [m]
+    axle_labels:
+        A name per axle, front first, for reports (default "axle 1", ...).
+    members:
+        For a convoy: the vehicles it joins, front first (their front axles at
+        ``parameters["starts"]``).
     """
 
     model: str
@@ -64,6 +77,9 @@ class Vehicle:
     dof_names: tuple[str, ...]
     fixed_loads: tuple[float, ...] | None = None
     parameters: dict = field(default_factory=dict)
+    contact: np.ndarray | None = None
+    axle_labels: tuple[str, ...] = ()
+    members: tuple[Vehicle, ...] = ()
 
     @property
     def n_dof(self) -> int:
@@ -74,6 +90,13 @@ class Vehicle:
     def n_axles(self) -> int:
         """Number of axles (contact points)."""
         return len(self.axle_offsets)
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        """A name per axle, front first."""
+        if len(self.axle_labels) == self.n_axles:
+            return self.axle_labels
+        return tuple(f"axle {j + 1}" for j in range(self.n_axles))
 
     @property
     def length(self) -> float:
@@ -115,6 +138,7 @@ def sprung_mass(mass: float, stiffness: float, damping: float) -> Vehicle:
         axle_offsets=(0.0,),
         body_point=np.array([1.0]),
         dof_names=("mass",),
+        axle_labels=("axle",),
         parameters={"mass": m, "stiffness": k, "damping": c},
     )
 
@@ -150,6 +174,7 @@ def quarter_car(
         axle_offsets=(0.0,),
         body_point=np.array([1.0, 0.0]),
         dof_names=("body", "axle"),
+        axle_labels=("axle",),
         parameters={
             "body_mass": mb,
             "axle_mass": ma,
@@ -226,6 +251,7 @@ def half_car(
         axle_offsets=(0.0, s),
         body_point=np.array([a2, a1, 0.0, 0.0]),
         dof_names=("body front", "body rear", "front axle", "rear axle"),
+        axle_labels=("front", "rear"),
         parameters={
             "body_mass": m,
             "pitch_inertia": inertia,
@@ -268,7 +294,9 @@ def moving_forces(loads: Sequence[float], offsets: Sequence[float] | None = None
 
 
 def contact_matrix(vehicle: Vehicle) -> np.ndarray:
-    """Matrix T (n_axles x n_dof) picking each tyre's DOF. [-]"""
+    """Matrix T (n_axles x n_dof): tyre j deflects by ``T[j] @ y``. [-]"""
+    if vehicle.contact is not None:
+        return np.array(vehicle.contact, dtype=float)
     t = np.zeros((vehicle.n_axles, vehicle.n_dof))
     for j, dof in enumerate(vehicle.contact_dofs):
         if dof >= 0:
@@ -323,6 +351,25 @@ def mode_shapes(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     return np.sqrt(np.clip(w2, 0.0, None)), v
 
 
+def damping_ratios(vehicle: Vehicle) -> np.ndarray:
+    """Modal damping ratios of the vehicle standing on a rigid road, ascending. [-]
+
+    From the eigenvalues ``lam`` of the first-order system with the rigid-road
+    damping and stiffness (:func:`rigid_road_matrices`): ``zeta = -Re(lam) / |lam|``
+    (1 for an overdamped mode's real eigenvalues).
+    """
+    if vehicle.n_dof == 0:
+        return np.zeros(0)
+    c, k = rigid_road_matrices(vehicle)
+    n = vehicle.n_dof
+    with np.errstate(all="ignore"):
+        minv = np.linalg.inv(vehicle.mass)
+        a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
+        lam = np.linalg.eigvals(a)
+        zeta = np.abs(np.clip(-lam.real / np.abs(lam), 0.0, 1.0))  # rounding: -1e-16, -0
+    return np.sort(zeta[np.isfinite(zeta)])
+
+
 def bounce_frequency(vehicle: Vehicle) -> float:
     """Body-bounce frequency on a rigid road: the highest mode whose kinetic
     energy lies mostly (> 50 %) in the body DOFs rather than the axles. It is
@@ -331,7 +378,8 @@ def bounce_frequency(vehicle: Vehicle) -> float:
     w, shapes = mode_shapes(vehicle)
     if w.size == 0:
         return 0.0
-    body = [i for i in range(vehicle.n_dof) if i not in vehicle.contact_dofs]
+    touched = np.any(contact_matrix(vehicle) != 0.0, axis=0)
+    body = [i for i in range(vehicle.n_dof) if not touched[i]]
     if not body:  # a sprung mass: its one DOF is the body
         return float(w.max())
     m = np.asarray(vehicle.mass)
@@ -343,3 +391,72 @@ def bounce_frequency(vehicle: Vehicle) -> float:
         if share > 0.5:
             best = max(best, float(w[k]))
     return best
+
+
+def convoy(vehicles: Sequence[Vehicle], gaps: Sequence[float]) -> Vehicle:
+    """Several vehicles at one speed as one block-diagonal :class:`Vehicle`.
+
+    Parameters
+    ----------
+    vehicles : sequence of Vehicle
+        Front first. Either all dynamic or all moving-force models.
+    gaps : sequence of float
+        One per following vehicle: the clear distance from the rear axle of
+        the vehicle ahead to the front axle of this one. [m] (> 0)
+
+    The vehicles do not interact except through the bridge, so the matrices
+    are block-diagonal; axle offsets are measured behind the lead vehicle's
+    front axle, DOF names and axle labels are prefixed "1: ", "2: ", ...
+    The body acceleration output is the lead vehicle's.
+    """
+    vs = list(vehicles)
+    gs = [float(g) for g in gaps]
+    if not vs:
+        raise PhysicsError("vehicles: give at least one vehicle")
+    if len(gs) != len(vs) - 1:
+        raise PhysicsError(f"vehicles.gap: {len(gs)} gaps for {len(vs)} vehicles: give one gap "
+                           "per vehicle after the first")
+    for i, g in enumerate(gs):
+        if not (np.isfinite(g) and g > 0):
+            raise PhysicsError(f"vehicles[{i + 1}].gap: {g!r} must be a finite number > 0 [m]")
+    if len(vs) == 1:
+        return vs[0]
+    starts = [0.0]
+    for v, g in zip(vs[:-1], gs, strict=True):
+        starts.append(starts[-1] + v.length + g)
+    offsets = tuple(float(s + d) for v, s in zip(vs, starts, strict=True)
+                    for d in v.axle_offsets)
+    labels = tuple(f"{i + 1}: {lab}" for i, v in enumerate(vs) for lab in v.labels)
+    params = {"vehicles": [{"model": v.model, **v.parameters} for v in vs], "gaps": gs,
+              "starts": starts}
+    fixed = [v.fixed_loads is not None for v in vs]
+    if all(fixed):
+        loads = tuple(p for v in vs for p in v.fixed_loads)  # type: ignore[union-attr]
+        out = moving_forces(loads, offsets)
+        return Vehicle(**{**out.__dict__, "model": "convoy", "parameters": params,
+                          "axle_labels": labels, "members": tuple(vs)})
+    if any(fixed):
+        raise PhysicsError("vehicles: a convoy cannot mix moving forces with vehicle models")
+    from scipy.linalg import block_diag
+
+    shift = np.cumsum([0] + [v.n_dof for v in vs[:-1]])
+    point = np.zeros(sum(v.n_dof for v in vs))
+    point[: vs[0].n_dof] = vs[0].body_point
+    return Vehicle(
+        model="convoy",
+        mass=block_diag(*[v.mass for v in vs]),
+        damping=block_diag(*[v.damping for v in vs]),
+        stiffness=block_diag(*[v.stiffness for v in vs]),
+        gravity_loads=np.concatenate([v.gravity_loads for v in vs]),
+        contact_dofs=tuple(int(d + s) for v, s in zip(vs, shift, strict=True)
+                           for d in v.contact_dofs),
+        tyre_stiffness=tuple(k for v in vs for k in v.tyre_stiffness),
+        tyre_damping=tuple(c for v in vs for c in v.tyre_damping),
+        axle_offsets=offsets,
+        body_point=point,
+        dof_names=tuple(f"{i + 1}: {n}" for i, v in enumerate(vs) for n in v.dof_names),
+        parameters=params,
+        contact=block_diag(*[contact_matrix(v) for v in vs]),
+        axle_labels=labels,
+        members=tuple(vs),
+    )
