@@ -36,3 +36,10 @@ def test_static_maximum_of_a_line_that_is_not_cubic():
     got = max_static(lambda x: np.where((x >= 0) & (x <= L), np.sin(np.pi * x / L), 0.0),
                      [1.0], [0.0], L, ())
     assert abs(got - 1.0) <= 1e-12
+
+
+def test_block_diag_places_rectangular_blocks():
+    from vbicheck.core.linalg import block_diag
+
+    a, b = np.array([[1.0, 2.0]]), np.array([[3.0], [4.0]])
+    np.testing.assert_array_equal(block_diag(a, b), [[1, 2, 0], [0, 0, 3], [0, 0, 4]])

@@ -52,3 +52,17 @@ def lowest_modes(k: np.ndarray, m: np.ndarray, count: int) -> tuple[np.ndarray, 
     # v^T m v = y^T c y / ... : normalise to unit modal mass explicitly
     v = v / np.sqrt(np.einsum("ij,ij->j", v, m @ v))
     return 1.0 / mu, v
+
+
+def block_diag(*blocks: np.ndarray) -> np.ndarray:
+    """The block-diagonal matrix of 2-D ``blocks`` (rectangular ones too), as
+    ``scipy.linalg.block_diag`` builds it from 2-D arrays."""
+    mats = [np.atleast_2d(np.asarray(b, dtype=float)) for b in blocks]
+    rows = sum(m.shape[0] for m in mats)
+    cols = sum(m.shape[1] for m in mats)
+    out = np.zeros((rows, cols))
+    r = c = 0
+    for m in mats:
+        out[r : r + m.shape[0], c : c + m.shape[1]] = m
+        r, c = r + m.shape[0], c + m.shape[1]
+    return out

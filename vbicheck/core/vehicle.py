@@ -437,7 +437,7 @@ def convoy(vehicles: Sequence[Vehicle], gaps: Sequence[float]) -> Vehicle:
                           "axle_labels": labels, "members": tuple(vs)})
     if any(fixed):
         raise PhysicsError("vehicles: a convoy cannot mix moving forces with vehicle models")
-    from scipy.linalg import block_diag
+    from .linalg import block_diag
 
     shift = np.cumsum([0] + [v.n_dof for v in vs[:-1]])
     point = np.zeros(sum(v.n_dof for v in vs))
