@@ -279,13 +279,7 @@ def test_peak_refinement_stops_at_the_ends_masks_and_jumps():
     assert peak(5.0 - 0.7 * (x - 4.3) ** 2, jumps=np.array([5]))[0] == 5.0 - 0.7 * 0.3**2
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="library bug (reported to the lead): core.amplification.peak refines by "
-    "b - 0.25 (a - c)^2 / (a - 2b + c); the vertex of the parabola through (-1, a), (0, b), "
-    "(1, c) is b - (a - c)^2 / (8 (a - 2b + c)), so every refined maximum is raised by twice "
-    "the true correction (observed up to 1e-5 of a DAF, below the 0.1 % accuracy target)",
-)
+# the refinement once used 0.25 for 1/8 (twice the correction): fixed, pinned here
 def test_peak_refinement_is_the_vertex_of_the_parabola():
     from vbicheck.core.amplification import peak
 

@@ -7,7 +7,7 @@ different surface conditions*, the method vbicheck implements.
 Tolerance: 3 % of the value, or half a unit in the last printed digit, whichever
 is larger. The paper prints two decimals (three for 1.035), so rounding alone
 leaves +-0.005 (+-0.0005); several values were read off its own figures, which
-the 3 % covers. Relative, not the +-0.02 floor of ``vbicheck validate``: on the
+the 3 % covers. Relative, not a fixed +-0.02 floor: on the
 small ratios (RMS values 0.12 ... 0.57) a fixed +-0.02 is 4-17 % and leaves the
 rows insensitive to the random part.
 
@@ -21,54 +21,20 @@ from __future__ import annotations
 
 import pytest
 
-from vbicheck.validation import paper_rows
+from vbicheck.validation import PAPER_DEVIATIONS, paper_rows, paper_tolerance
 
 ROWS = paper_rows()
 RELATIVE = 0.03
 PIN = 2e-3
 
-#: row id -> (vbicheck's value, why it differs from the paper)
-DEVIATIONS = {
-    "4.1.2: quarter car, good, 15 m/s: max RMS deflection / delta_st": (
-        0.3574,
-        "0.357 against 0.34 (+5 %): the paper's text calls its 35 m/s value 0.57 "
-        "'1.5 times the result at 15 m/s', i.e. 0.38; vbicheck's ratio is 1.54",
-    ),
-    "4.1.2: quarter car, good, 35 m/s: max RMS deflection / delta_st": (
-        0.5511,
-        "0.551 against 0.57 (-3.3 %), with the 15 m/s value the paper's 1.5 ratio",
-    ),
-    "4.1.2: quarter car, good, 15 m/s: RMS axle force / 392 kN": (
-        0.1953,
-        "0.195 against 0.16: below what the paper's own body acceleration gives",
-    ),
-    "4.2.2: half car, good, 15 m/s: max RMS axle force / 392 kN": (
-        0.1337,
-        "0.134 against 0.12: about +0.01 at every speed (the DLC increments too)",
-    ),
-    "4.2.2: half car, good, 25 m/s: max RMS axle force / 392 kN": (
-        0.1708,
-        "0.171 against 0.16: about +0.01 at every speed (the DLC increments too)",
-    ),
-    "4.2.2: half car, good, 35 m/s: max RMS axle force / 392 kN": (
-        0.1973,
-        "0.197 against 0.19: about +0.01 at every speed (the DLC increments too)",
-    ),
-    "5.1: half car, 35 m/s, poor: DLC (front axle)": (
-        2.5716,
-        "2.57 against 2.49 (3.3 %): every DLC increment is 4-5 % above the paper's",
-    ),
-}
+DEVIATIONS = PAPER_DEVIATIONS
 
 
 def row_id(r) -> str:
     return f"{r.section}: {r.quantity}"
 
 
-def tolerance(reference: float) -> float:
-    """3 % or half a unit in the last printed digit (two decimals, three for 1.035)."""
-    decimals = max(2, len(repr(reference).split(".")[1]))
-    return max(RELATIVE * abs(reference), 0.5 * 10.0**-decimals)
+tolerance = paper_tolerance  # one rule for the tests and `vbicheck validate`
 
 
 @pytest.mark.parametrize("row", ROWS, ids=row_id)

@@ -91,7 +91,8 @@ def peak(
         a, b, c = v[k - 1], v[k], v[k + 1]
         denom = a - 2 * b + c
         if denom < 0:
-            best = float(b - 0.25 * (a - c) ** 2 / denom)
+            # vertex of the parabola through (-1, a), (0, b), (1, c)
+            best = float(b - (a - c) ** 2 / (8.0 * denom))
     return best, k
 
 

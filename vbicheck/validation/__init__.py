@@ -21,8 +21,9 @@ from .items import (  # noqa: F401
     PAPER_CLASSES,
     PAPER_RELATIVE,
     ValidationItem,
+    paper_tolerance,  # noqa: F401
 )
-from .paper import TOTAL_WEIGHT, PaperRow, example_path, paper_items, paper_rows  # noqa: F401
+from .paper import PAPER_DEVIATIONS, TOTAL_WEIGHT, PaperRow, example_path, paper_items, paper_rows  # noqa: F401
 from .statistics import crawl_amplification, invariant_items, monte_carlo_items  # noqa: F401
 
 

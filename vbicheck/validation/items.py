@@ -17,7 +17,9 @@ PAPER_CLASSES = {
 }
 #: method-notes Section 3: the paper prints two or three digits and read
 #: several values off its own figures: +-3 % or +-0.02, whichever is larger.
-PAPER_RELATIVE, PAPER_ABSOLUTE = 0.03, 0.02
+PAPER_RELATIVE = 0.03
+#: the earlier absolute floor of the paper band (kept for callers; no longer used)
+PAPER_ABSOLUTE = 0.02
 
 
 @dataclass(frozen=True)
@@ -79,8 +81,18 @@ def _item(
     )
 
 
+def paper_tolerance(reference: float) -> float:
+    """The band of a published number: 3 % of it, or half a unit in its last printed digit
+    (two decimals, three for 1.035), whichever is larger. The paper prints two or three
+    digits (rounding alone leaves +-0.005) and reads several values off its figures (the
+    3 %); a fixed +-0.02 would be 4-17 % on the small RMS ratios and blind to the random
+    part."""
+    decimals = max(2, len(repr(float(reference)).split(".")[1]))
+    return max(PAPER_RELATIVE * abs(reference), 0.5 * 10.0**-decimals)
+
+
 def _paper_item(name, source, reference, value, unit="", documented=None) -> ValidationItem:
-    tol = max(PAPER_RELATIVE * abs(reference), PAPER_ABSOLUTE)
+    tol = paper_tolerance(reference)
     return _item(
         "paper",
         name,

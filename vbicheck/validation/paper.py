@@ -75,6 +75,42 @@ _HC_DLC_POOR = (
 )
 
 
+#: row id -> (vbicheck's value, why it differs from the paper)
+PAPER_DEVIATIONS = {
+    "4.1.2: quarter car, good, 15 m/s: max RMS deflection / delta_st": (
+        0.3574,
+        "0.357 against 0.34 (+5 %): the paper's text calls its 35 m/s value 0.57 "
+        "'1.5 times the result at 15 m/s', i.e. 0.38; vbicheck's ratio is 1.54",
+    ),
+    "4.1.2: quarter car, good, 35 m/s: max RMS deflection / delta_st": (
+        0.5511,
+        "0.551 against 0.57 (-3.3 %), with the 15 m/s value the paper's 1.5 ratio",
+    ),
+    "4.1.2: quarter car, good, 15 m/s: RMS axle force / 392 kN": (
+        0.1953,
+        "0.195 against 0.16: below what the paper's own body acceleration gives",
+    ),
+    "4.2.2: half car, good, 15 m/s: max RMS axle force / 392 kN": (
+        0.1337,
+        "0.134 against 0.12: about +0.01 at every speed (the DLC increments too)",
+    ),
+    "4.2.2: half car, good, 25 m/s: max RMS axle force / 392 kN": (
+        0.1708,
+        "0.171 against 0.16: about +0.01 at every speed (the DLC increments too)",
+    ),
+    "4.2.2: half car, good, 35 m/s: max RMS axle force / 392 kN": (
+        0.1973,
+        "0.197 against 0.19: about +0.01 at every speed (the DLC increments too)",
+    ),
+    "5.1: half car, 35 m/s, poor: DLC (front axle)": (
+        2.5716,
+        "2.57 against 2.49 (3.3 %): every DLC increment is 4-5 % above the paper's",
+    ),
+}
+
+
+
+
 def _over_static(name: str, speed: float, sd: float, attribute: str) -> float:
     """An amplification attribute (a deflection [m]) divided by delta_st."""
     a, ref = _amp(name, speed, sd)
@@ -230,7 +266,7 @@ def paper_items() -> list[ValidationItem]:
             r.reference,
             r.compute(),
             r.unit,
-            r.documented,
+            r.documented or PAPER_DEVIATIONS.get(f"{r.section}: {r.quantity}", (None, None))[1],
         )
         for r in paper_rows()
     ]
