@@ -94,16 +94,17 @@ def test_a_smooth_surface_never_lifts_off(examples_dir, name):
 def _rest_case_text() -> str:
     """Example 2 with vbicheck defaults (same-track), but the random part from rest 40 m
     before the bridge, 25 m/s, smooth and poor, sia160 only."""
+    import re
+
     text = (ROOT / "examples" / "example-2-defaults.toml").read_text(encoding="utf-8")
-    for old, new in (
-        ('start = "stationary"', 'start = "rest"\napproach_length = 40.0\nerror_estimate = false'),
-        ("speeds = [15.0, 25.0, 35.0]", "speeds = [25.0]"),
-        ('classes = ["smooth", "very-good", "good", "average", "poor"]',
-         'classes = ["smooth", "poor"]'),
-        ('codes = ["aashto-lrfd", "as5100.2", "sia160"]', 'codes = ["sia160"]'),
+    for key, line in (
+        ("start", 'start = "rest"\napproach_length = 40.0\nerror_estimate = false'),
+        ("speeds", "speeds = [25.0]"),
+        ("classes", 'classes = ["smooth", "poor"]'),
+        ("codes", 'codes = ["sia160"]'),
     ):
-        assert old in text, old
-        text = text.replace(old, new)
+        text, n = re.subn(rf"^{key} = .*$", line, text, count=1, flags=re.M)
+        assert n == 1, key
     return text
 
 
