@@ -97,7 +97,7 @@ def with_project(case, **fields: str | None):
     return dataclasses.replace(case, project=dataclasses.replace(case.project, **given))
 
 
-def register(app: typer.Typer) -> None:
+def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, each measured alone
     @app.command()
     def run(
         case: Annotated[Path, typer.Argument(help="Case file (TOML).")],

@@ -113,7 +113,7 @@ FigureSurface = Annotated[str | None, typer.Option(
     "--figure-surface", help="Surface of the span and axle-spacing figures (default: good).")]
 
 
-def register(app: typer.Typer) -> None:
+def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, each measured alone
     @app.command()
     def review(
         paths: Paths,

@@ -177,6 +177,13 @@ def _check_sanity(fail: _Fail, prov: Provision) -> None:
 
 def _check(fail: _Fail, f: ProvisionFile, path: Path) -> None:
     """The checks that need several fields (pydantic has checked each field)."""
+    _check_identity(fail, f, path)
+    _check_quantity(fail, f)
+    _check_rule_and_ranges(fail, f)
+
+
+def _check_identity(fail: _Fail, f: ProvisionFile, path: Path) -> None:
+    """Format, id, citation, scope and provenance fields."""
     if f.format not in FORMATS:
         raise fail("format", f"{show(f.format)} is not supported; this vbicheck reads "
                              f"format = {FORMAT_VERSION} (and the older 1)")
@@ -210,6 +217,10 @@ def _check(fail: _Fail, f: ProvisionFile, path: Path) -> None:
             raise fail("source.mark", f"{f.source.mark!r} does not go with status "
                                       f"{f.source.status!r} (use "
                                       f"{options(MARKS[f.source.status])})")
+
+
+def _check_quantity(fail: _Fail, f: ProvisionFile) -> None:
+    """The quantity and the variable it depends on."""
     q, v = f.quantity, f.variable
     if q.kind != "included" and not q.symbol.strip("- "):
         raise fail("quantity.symbol", "required for an increment or a factor")
@@ -226,6 +237,11 @@ def _check(fail: _Fail, f: ProvisionFile, path: Path) -> None:
         if v.unit not in v.spec.units:
             raise fail("variable.unit", f"{v.unit!r} is not allowed; use one of "
                                         f"{options(tuple(v.spec.units))}")
+
+
+def _check_rule_and_ranges(fail: _Fail, f: ProvisionFile) -> None:
+    """The rule, its valid range, status ranges and per-effect rules."""
+    q, v = f.quantity, f.variable
     if q.kind == "included":
         for key, t in (("rule", f.rule), ("valid", f.valid)):
             if t is not None:
