@@ -46,7 +46,7 @@ def test_five_axle_articulated_monte_carlo(axles):
     mc = ensemble(BRIDGE, v, ROUGH, 25.0, st, res, positions, n_samples=150, seed=20261215)
     band = 3.0 * mc.relative_standard_error  # three standard errors of a sigma, 3/sqrt(2N)
     checked = 0
-    for row in range(cr.variance.shape[0]):  # deflection, moment, 5 axle forces, body acc.
+    for row in range(cr.variance.shape[0]):  # every effect, the 5 axle forces, body acc.
         for k, x in enumerate(positions):
             spectral = np.sqrt(np.interp(x, cr.front, cr.variance[row]))
             if spectral == 0.0:
@@ -54,7 +54,7 @@ def test_five_axle_articulated_monte_carlo(axles):
             ratio = mc.sigma[row, k] / spectral
             assert abs(ratio - 1.0) <= band, (axles, row, x, ratio, band)
             checked += 1
-    assert checked == 2 * 8
+    assert checked >= 2 * (2 + 5 + 1)  # at least deflection, moment, axle forces, body
 
 
 def _models() -> list[tuple[str, vm.Vehicle]]:
