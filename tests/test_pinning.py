@@ -94,16 +94,17 @@ def test_a_smooth_surface_never_lifts_off(examples_dir, name):
 def _rest_case_text() -> str:
     """Example 2 with vbicheck defaults (same-track), but the random part from rest 40 m
     before the bridge, 25 m/s, smooth and poor, sia160 only."""
+    import re
+
     text = (ROOT / "examples" / "example-2-defaults.toml").read_text(encoding="utf-8")
-    for old, new in (
-        ('start = "stationary"', 'start = "rest"\napproach_length = 40.0\nerror_estimate = false'),
-        ("speeds = [15.0, 25.0, 35.0]", "speeds = [25.0]"),
-        ('classes = ["smooth", "very-good", "good", "average", "poor"]',
-         'classes = ["smooth", "poor"]'),
-        ('codes = ["aashto-lrfd", "as5100.2", "sia160"]', 'codes = ["sia160"]'),
+    for key, line in (
+        ("start", 'start = "rest"\napproach_length = 40.0\nerror_estimate = false'),
+        ("speeds", "speeds = [25.0]"),
+        ("classes", 'classes = ["smooth", "poor"]'),
+        ("codes", 'codes = ["sia160"]'),
     ):
-        assert old in text, old
-        text = text.replace(old, new)
+        text, n = re.subn(rf"^{key} = .*$", line, text, count=1, flags=re.M)
+        assert n == 1, key
     return text
 
 
@@ -279,13 +280,7 @@ def test_peak_refinement_stops_at_the_ends_masks_and_jumps():
     assert peak(5.0 - 0.7 * (x - 4.3) ** 2, jumps=np.array([5]))[0] == 5.0 - 0.7 * 0.3**2
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="library bug (reported to the lead): core.amplification.peak refines by "
-    "b - 0.25 (a - c)^2 / (a - 2b + c); the vertex of the parabola through (-1, a), (0, b), "
-    "(1, c) is b - (a - c)^2 / (8 (a - 2b + c)), so every refined maximum is raised by twice "
-    "the true correction (observed up to 1e-5 of a DAF, below the 0.1 % accuracy target)",
-)
+# the refinement once used 0.25 for 1/8 (twice the correction): fixed, pinned here
 def test_peak_refinement_is_the_vertex_of_the_parabola():
     from vbicheck.core.amplification import peak
 
