@@ -1,41 +1,49 @@
 """Label tables of the reports: the words and units printed beside the values.
 
-Plain data (dicts and tuples of strings), no logic: the case-file keys with
-their labels and units, the meaning of each analysis setting, the figure
-titles and captions, the validation groups.
+Plain data (dicts and tuples of strings): the case-file keys with their labels
+and units (units from the one table, :mod:`vbicheck.units`), the meaning of each
+analysis setting, the figure titles and captions, the validation groups.
 """
 
 from __future__ import annotations
 
+from ..units import typeset, unit_of
+
+
+def _si(key: str) -> str:
+    """The unit of a case-file key from the one unit table (:mod:`vbicheck.units`), typeset."""
+    return typeset(unit_of(key))
+
+
 CASE_KEYS: dict[str, tuple[str, str]] = {
-    "bridge.span": ("span L", "m"),
-    "bridge.mass_per_length": ("mass per unit length m", "kg/m"),
-    "bridge.flexural_rigidity": ("flexural rigidity EI", "N·m²"),
+    "bridge.span": ("span L", _si("bridge.span")),
+    "bridge.mass_per_length": ("mass per unit length m", _si("bridge.mass_per_length")),
+    "bridge.flexural_rigidity": ("flexural rigidity EI", _si("bridge.flexural_rigidity")),
     "bridge.damping_ratio": ("damping ratio ζ (every mode)", "–"),
     "bridge.modes": ("number of bending modes", "–"),
     "vehicle.model": ("model", ""),
-    "vehicle.mass": ("mass", "kg"),
-    "vehicle.stiffness": ("stiffness", "N/m"),
-    "vehicle.damping": ("damping", "N·s/m"),
-    "vehicle.body_mass": ("body mass", "kg"),
-    "vehicle.axle_mass": ("axle mass", "kg"),
-    "vehicle.pitch_inertia": ("body pitch inertia", "kg·m²"),
-    "vehicle.axle_spacing": ("axle spacing S", "m"),
+    "vehicle.mass": ("mass", _si("vehicle.mass")),
+    "vehicle.stiffness": ("stiffness", _si("vehicle.stiffness")),
+    "vehicle.damping": ("damping", _si("vehicle.damping")),
+    "vehicle.body_mass": ("body mass", _si("vehicle.body_mass")),
+    "vehicle.axle_mass": ("axle mass", _si("vehicle.axle_mass")),
+    "vehicle.pitch_inertia": ("body pitch inertia", _si("vehicle.pitch_inertia")),
+    "vehicle.axle_spacing": ("axle spacing S", _si("vehicle.axle_spacing")),
     "vehicle.cg_position": ("centre of mass behind front axle a₁ (/S)", "–"),
-    "vehicle.axle_masses": ("axle masses (front, rear)", "kg"),
-    "vehicle.suspension_stiffness": ("suspension stiffness", "N/m"),
-    "vehicle.suspension_damping": ("suspension damping", "N·s/m"),
-    "vehicle.tyre_stiffness": ("tyre stiffness", "N/m"),
-    "vehicle.tyre_damping": ("tyre damping", "N·s/m"),
+    "vehicle.axle_masses": ("axle masses (front, rear)", _si("vehicle.axle_masses")),
+    "vehicle.suspension_stiffness": ("suspension stiffness", _si("vehicle.suspension_stiffness")),
+    "vehicle.suspension_damping": ("suspension damping", _si("vehicle.suspension_damping")),
+    "vehicle.tyre_stiffness": ("tyre stiffness", _si("vehicle.tyre_stiffness")),
+    "vehicle.tyre_damping": ("tyre damping", _si("vehicle.tyre_damping")),
     "surface.class_value": ("value taken from each class band", ""),
-    "surface.band": ("spatial-frequency band Ω", "rad/m"),
+    "surface.band": ("spatial-frequency band Ω", _si("surface.band")),
     "surface.waviness": ("waviness w (PSD exponent)", "–"),
-    "analysis.speeds": ("speeds", "m/s"),
+    "analysis.speeds": ("speeds", _si("analysis.speeds")),
     "analysis.peak_factor": ("peak factor κ", "–"),
     "analysis.axle_roughness": ("axle roughness model", ""),
     "analysis.start": ("start of the random part", ""),
-    "analysis.approach_length": ("approach length", "m"),
-    "analysis.time_step": ("largest time step", "s"),
+    "analysis.approach_length": ("approach length", _si("analysis.approach_length")),
+    "analysis.time_step": ("largest time step", _si("analysis.time_step")),
     "analysis.frequency_points": ("spatial-frequency points", "–"),
     "analysis.error_estimate": ("numerical-error estimate", ""),
     "check.codes": ("provisions checked", ""),
