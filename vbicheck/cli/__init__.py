@@ -65,9 +65,10 @@ from . import analysis as _analysis  # noqa: E402
 from . import batch as _batch  # noqa: E402
 from . import casefiles as _casefiles  # noqa: E402
 from . import codes as _codes  # noqa: E402
+from . import surface as _surface  # noqa: E402
 from . import validate as _validate  # noqa: E402
 
-for _module in (_analysis, _codes, _batch, _casefiles, _validate):
+for _module in (_analysis, _codes, _batch, _casefiles, _validate, _surface):
     _module.register(app)
 
 

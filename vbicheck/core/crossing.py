@@ -317,7 +317,7 @@ def _random_part(
 ) -> np.ndarray:
     omega_grid, weights = analysis_grid(resolution, system.vehicle, settings.axle_roughness)
     D, omega, qw = _input_cases(
-        system, omega_grid, weights, roughness.waviness, settings.axle_roughness
+        system, omega_grid, weights, roughness.shape_model, settings.axle_roughness
     )
     iw = 1j * omega * system.speed  # temporal circular frequency of each case
     n_state, n_cases = system.n_state, omega.size

@@ -2,7 +2,7 @@
 
 Independent of the spectral route: each sample is a real road profile drawn
 from the same one-sided PSD (a sum of cosines with random phases,
-:func:`vbicheck.core.surface.sample_profiles`), fed through the same coupled
+:func:`vbicheck.core.surface.harmonic_profile`), fed through the same coupled
 equations (:mod:`.coupled`) but integrated with the classical fourth-order
 Runge-Kutta method at a step resolving the highest frequency in play. The
 ensemble standard deviation converges to the spectral sigma(t); the relative
@@ -21,7 +21,7 @@ import numpy as np
 from . import coupled
 from .bridge import Bridge
 from .settings import AnalysisSettings, Resolution, analysis_grid
-from .surface import Roughness, psd
+from .surface import Roughness, harmonic_profile
 from .vehicle import Vehicle
 
 RUN_IN_DECAY = (
@@ -71,7 +71,7 @@ def ensemble(
     system = coupled.build_system(bridge, vehicle, speed, resolution.modes)
     v = system.speed
     omega, weights = analysis_grid(resolution, vehicle, settings.axle_roughness)
-    amp = np.sqrt(2.0 * psd(omega, 1.0, roughness.waviness) * weights)
+    amp = np.sqrt(2.0 * roughness.shape(omega) * weights)
 
     A0 = coupled.state_matrices(system, np.array([-1.0 - vehicle.length]))[0][0]
     A_mid = coupled.state_matrices(system, np.array([bridge.span / 2]))[0][0]
@@ -130,13 +130,7 @@ def slowest_vehicle_decay(vehicle: Vehicle) -> float:
     return float(rates.min()) if rates.size else 1.0
 
 
-def _profile(x: np.ndarray, omega: np.ndarray, ac: np.ndarray, as_: np.ndarray):
-    """Profile r and slope r' at positions x for cosine amplitudes ``ac``, ``as_`` (K, m)."""
-    ph = np.outer(x, omega)
-    c, s = np.cos(ph), np.sin(ph)
-    r = c @ ac - s @ as_
-    dr = -(s * omega) @ ac - (c * omega) @ as_
-    return r, dr
+_profile = harmonic_profile  # the one profile synthesis (core/surface.py)
 
 
 def _inputs(system, x_front: np.ndarray, omega, ac, as_):

@@ -74,6 +74,99 @@ def class_coefficient(name: str, value: str = "upper", waviness: float = 2.0) ->
 
 
 @dataclass(frozen=True)
+class PowerLaw:
+    """Power-law spectrum shape ``(Omega/Omega0)^-w`` per unit ``Sd(Omega0)``.
+
+    Attributes
+    ----------
+    waviness:
+        Exponent w. [-]
+    """
+
+    waviness: float = 2.0
+
+    def shape(self, omega: np.ndarray) -> np.ndarray:
+        """One-sided PSD per unit coefficient at ``omega`` [rad/m]. [-]"""
+        return psd(omega, 1.0, float(self.waviness))
+
+    def describe(self) -> str:
+        return f"power law, w = {self.waviness:g}"
+
+
+@dataclass(frozen=True)
+class Tabulated:
+    """A tabulated (not power-law) one-sided PSD, stored per unit coefficient.
+
+    The table ``G(Omega_i) = scale * values[i]`` [m^3 per rad/m] is interpolated
+    linearly in log-log (exact for a power law between nodes) and extended
+    beyond its ends with the slope of its end segments; :meth:`check_band`
+    refuses a band the table does not cover. ``scale`` is the coefficient a
+    result row reports: the table's fitted ``Sd(Omega0)`` (or any positive
+    reference), so that ``sigma = sqrt(scale * variance per unit coefficient)``.
+
+    Attributes
+    ----------
+    omega:
+        Nodes, increasing. [rad/m]
+    values:
+        PSD per unit coefficient at the nodes, > 0. [-]
+    label:
+        Where the table came from (a file name). [-]
+    """
+
+    omega: tuple[float, ...]
+    values: tuple[float, ...]
+    label: str = "table"
+
+    def __post_init__(self) -> None:
+        om = np.asarray(self.omega, dtype=float)
+        va = np.asarray(self.values, dtype=float)
+        if om.ndim != 1 or om.size < 2 or om.shape != va.shape:
+            raise InputError(f"{self.label}: a PSD table needs at least 2 rows of (frequency, psd)")
+        if not (np.all(np.isfinite(om)) and np.all(np.isfinite(va))):
+            raise InputError(f"{self.label}: the PSD table holds a value that is not a number")
+        if not (om[0] > 0 and np.all(np.diff(om) > 0)):
+            raise InputError(f"{self.label}: PSD frequencies must be > 0 and increasing")
+        if not np.all(va > 0):
+            raise InputError(f"{self.label}: PSD values must be > 0 (log-log interpolation)")
+
+    @classmethod
+    def from_psd(cls, omega: np.ndarray, g: np.ndarray, scale: float, label: str) -> Tabulated:
+        """Table of ``G(Omega)`` [m^3 per rad/m] at ``omega`` [rad/m] divided by ``scale`` [m^3]."""
+        if not (np.isfinite(scale) and scale > 0):
+            raise InputError(f"{label}: PSD reference coefficient {scale!r} must be > 0")
+        vals = np.asarray(g, dtype=float) / scale
+        return cls(tuple(map(float, omega)), tuple(map(float, vals)), label)
+
+    def shape(self, omega: np.ndarray) -> np.ndarray:
+        """PSD per unit coefficient at ``omega`` [rad/m], log-log interpolated. [-]"""
+        lx = np.log(np.asarray(self.omega))
+        ly = np.log(np.asarray(self.values))
+        q = np.log(np.asarray(omega, dtype=float))
+        out = np.interp(q, lx, ly)
+        lo, hi = q < lx[0], q > lx[-1]
+        out[lo] = ly[0] + (q[lo] - lx[0]) * (ly[1] - ly[0]) / (lx[1] - lx[0])
+        out[hi] = ly[-1] + (q[hi] - lx[-1]) * (ly[-1] - ly[-2]) / (lx[-1] - lx[-2])
+        return np.exp(out)
+
+    def check_band(self, band: tuple[float, float]) -> None:
+        """Raise unless the table covers ``band`` [rad/m] (0.1 % slack for rounding)."""
+        lo, hi = band
+        if lo < self.omega[0] * (1 - 1e-3) or hi > self.omega[-1] * (1 + 1e-3):
+            raise InputError(
+                f"surface.band: [{lo:g}, {hi:g}] rad/m is not inside the PSD table "
+                f"{self.label} ([{self.omega[0]:.4g}, {self.omega[-1]:.4g}] rad/m); "
+                "narrow the band or extend the table"
+            )
+
+    def describe(self) -> str:
+        return f"tabulated ({self.label}, {len(self.omega)} points)"
+
+
+Spectrum = PowerLaw | Tabulated
+
+
+@dataclass(frozen=True)
 class Roughness:
     """Shape of the roughness PSD shared by every surface class of a case.
 
@@ -83,10 +176,13 @@ class Roughness:
         (lowest, highest) angular spatial frequency of the PSD. [rad/m]
     waviness:
         Exponent w of ``(Omega/Omega0)^-w``. [-]
+    spectrum:
+        A tabulated shape instead of the power law, or None. [-]
     """
 
     band: tuple[float, float] = (0.06, 18.0)
     waviness: float = 2.0
+    spectrum: Tabulated | None = None
 
     def __post_init__(self) -> None:
         lo, hi = self.band
@@ -96,11 +192,29 @@ class Roughness:
             )
         if not (np.isfinite(self.waviness) and 0 < self.waviness < 10):
             raise InputError(f"surface.waviness: {self.waviness!r} must be in (0, 10)")
+        if self.spectrum is not None:
+            self.spectrum.check_band(self.band)
 
 
-def psd(omega: np.ndarray, coefficient: float, waviness: float = 2.0) -> np.ndarray:
-    """One-sided roughness PSD ``G(Omega)`` [m^3 = m^2/(rad/m)] at ``omega`` [rad/m]."""
+    @property
+    def shape_model(self) -> Spectrum:
+        """The spectrum shape (power law of ``waviness`` unless a table is given)."""
+        return self.spectrum if self.spectrum is not None else PowerLaw(self.waviness)
+
+    def shape(self, omega: np.ndarray) -> np.ndarray:
+        """One-sided PSD per unit coefficient at ``omega`` [rad/m]; times Sd gives m^3. [-]"""
+        return self.shape_model.shape(omega)
+
+
+def psd(omega: np.ndarray, coefficient: float, waviness: float | Spectrum = 2.0) -> np.ndarray:
+    """One-sided roughness PSD ``G(Omega)`` [m^3 = m^2/(rad/m)] at ``omega`` [rad/m].
+
+    ``coefficient`` is ``Sd(Omega0)`` [m^3]; ``waviness`` the power-law exponent
+    w [-] or a spectrum shape (:class:`PowerLaw`, :class:`Tabulated`).
+    """
     omega = np.asarray(omega, dtype=float)
+    if isinstance(waviness, PowerLaw | Tabulated):
+        return coefficient * waviness.shape(omega)
     return coefficient * (omega / REFERENCE_FREQUENCY) ** (-waviness)
 
 
@@ -113,11 +227,45 @@ def profile_variance(coefficient: float, roughness: Roughness) -> float:
     return coefficient * (hi ** (1 - w) - lo ** (1 - w)) / (1 - w)
 
 
+#: Period of a synthetic profile, at least GENERATOR_PERIOD [m] and
+#: GENERATOR_PERIODS profile lengths: its cosines are spaced 1/period in
+#: cycles/m, so that every spectral line the profile can resolve (1/length wide)
+#: sums 64 random-phase components of fixed amplitude. With 16 the scatter of a
+#: fitted Gd(n0) over seeds was 10-15 % above that of a Gaussian profile; with 64
+#: it matches (tests/test_profile_recovery.py).
+GENERATOR_PERIOD = 1000.0
+GENERATOR_PERIODS = 64
+_CHUNK = 2_000_000  # elements of the (positions x frequencies) blocks of harmonic_profile
+
+
+def harmonic_profile(
+    x: np.ndarray, omega: np.ndarray, a_cos: np.ndarray, a_sin: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Sum of cosines ``r(x) = sum_k a_cos[k] cos(Omega_k x) - a_sin[k] sin(Omega_k x)``.
+
+    The one profile synthesis of vbicheck (Monte Carlo, :func:`sample_profiles`,
+    :func:`synthetic_profile`). ``x`` [m] 1-D, ``omega`` [rad/m] (K,), amplitudes
+    [m] (K, m). Returns the profiles [m] and their slopes [-], each (x.size, m);
+    computed in blocks of positions so that memory stays bounded.
+    """
+    xf = np.asarray(x, dtype=float).reshape(-1)
+    m = a_cos.shape[-1]
+    r = np.empty((xf.size, m))
+    dr = np.empty((xf.size, m))
+    step = max(1, _CHUNK // max(1, omega.size))
+    for i0 in range(0, xf.size, step):
+        ph = np.outer(xf[i0 : i0 + step], omega)
+        c, s = np.cos(ph), np.sin(ph)
+        r[i0 : i0 + step] = c @ a_cos - s @ a_sin
+        dr[i0 : i0 + step] = -(s * omega) @ a_cos - (c * omega) @ a_sin
+    return r, dr
+
+
 def sample_profiles(
     x: np.ndarray,
     omega: np.ndarray,
     weights: np.ndarray,
-    waviness: float,
+    waviness: float | Spectrum,
     n_samples: int,
     rng: np.random.Generator,
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -126,16 +274,74 @@ def sample_profiles(
     ``r(x) = sum_k sqrt(2 G(Omega_k) dOmega_k) cos(Omega_k x + theta_k)``, theta
     uniform on [0, 2 pi). Returns the profile [m] and its slope [-], shape
     ``x.shape + (n_samples,)``; scale by ``sqrt(Sd)`` for a class.
-    ``omega`` [rad/m] and ``weights`` [rad/m] are the quadrature of the band.
+    ``omega`` [rad/m] and ``weights`` [rad/m] are the quadrature of the band;
+    ``waviness`` is the power-law exponent w [-] or a spectrum shape.
     """
-    amp = np.sqrt(2.0 * psd(omega, 1.0, waviness) * weights)
+    spec = waviness if isinstance(waviness, PowerLaw | Tabulated) else PowerLaw(waviness)
+    amp = np.sqrt(2.0 * spec.shape(omega) * weights)
     theta = rng.uniform(0.0, 2.0 * np.pi, size=(omega.size, n_samples))
-    a_cos = amp[:, None] * np.cos(theta)
-    a_sin = amp[:, None] * np.sin(theta)
-    xf = np.asarray(x, dtype=float).reshape(-1)
-    phase = np.outer(xf, omega)
-    c, s = np.cos(phase), np.sin(phase)
-    r = c @ a_cos - s @ a_sin
-    dr = -(s * omega) @ a_cos - (c * omega) @ a_sin
+    r, dr = harmonic_profile(x, omega, amp[:, None] * np.cos(theta), amp[:, None] * np.sin(theta))
     shape = np.shape(x) + (n_samples,)
     return r.reshape(shape), dr.reshape(shape)
+
+
+def synthetic_profile(
+    length: float,
+    spacing: float,
+    coefficient: float,
+    spectrum: Spectrum,
+    band: tuple[float, float],
+    seed: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """A seeded road profile with a known one-sided PSD ``coefficient * spectrum.shape``.
+
+    ``length`` and ``spacing`` [m]; ``coefficient`` ``Sd(Omega0)`` [m^3];
+    ``band`` (lowest, highest) angular spatial frequency [rad/m], the highest
+    at most the Nyquist frequency ``pi / spacing``. The cosines of
+    :func:`sample_profiles` (ISO 8608 harmonic superposition, the Monte
+    Carlo's synthesis, random phases from ``seed``) sit at the midpoints of a
+    uniform grid of width ``2 pi / P`` [rad/m] from the band's lower end, with
+    ``P >= max(GENERATOR_PERIODS * length, GENERATOR_PERIOD)`` a whole number of
+    samples; on
+    that grid the same sum is evaluated exactly by one inverse FFT. Returns
+    distance x [m] from 0 and elevation z [m].
+    """
+    from scipy.fft import ifft
+
+    if not (np.isfinite(spacing) and spacing > 0 and np.isfinite(length) and length > spacing):
+        raise InputError(
+            f"length {length!r} m and spacing {spacing!r} m: need length > spacing > 0"
+        )
+    lo, hi = band
+    if not (0 < lo < hi <= np.pi / spacing * (1 + 1e-9)):
+        raise InputError(
+            f"band [{lo:g}, {hi:g}] rad/m must satisfy 0 < low < high <= pi/spacing "
+            f"= {np.pi / spacing:.4g} rad/m (Nyquist)"
+        )
+    if not (np.isfinite(coefficient) and coefficient >= 0):
+        raise InputError(f"roughness coefficient {coefficient!r} must be >= 0")
+    omega, weights, m = generator_grid(length, spacing, band)
+    n = int(round(length / spacing)) + 1
+    x = spacing * np.arange(n)
+    rng = np.random.default_rng(seed)
+    amp = np.sqrt(2.0 * psd(omega, 1.0, spectrum) * weights)
+    theta = rng.uniform(0.0, 2.0 * np.pi, size=(omega.size, 1))[:, 0]  # as sample_profiles
+    spec = np.zeros(m, dtype=complex)
+    spec[: omega.size] = amp * np.exp(1j * theta)
+    z = (np.exp(1j * omega[0] * x) * (m * ifft(spec)[:n])).real
+    return x, np.sqrt(coefficient) * z
+
+
+def generator_grid(
+    length: float, spacing: float, band: tuple[float, float]
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """Nodes [rad/m], weights [rad/m] and FFT length of :func:`synthetic_profile`."""
+    from scipy.fft import next_fast_len
+
+    period = max(GENERATOR_PERIODS * length, GENERATOR_PERIOD)
+    m = next_fast_len(int(np.ceil(period / spacing)))
+    d_omega = 2.0 * np.pi / (m * spacing)
+    lo, hi = band
+    k = max(1, int(round((hi - lo) / d_omega)))
+    omega = lo + d_omega * (np.arange(k) + 0.5)
+    return omega, np.full(k, d_omega), m
