@@ -144,7 +144,7 @@ def check_band(band: tuple[float, float], spacing: float, length: float, source:
     if length < need * (1 - 1e-9):
         raise InputError(
             f"{source}: profile is {length:g} m long, too short for the band's lowest "
-            f"wavelength {1 / lo:g} m (needs at least {need:g} m, {WAVELENGTHS_PER_SEGMENT:g} "
+            f"wavelength {1 / lo:.4g} m (needs at least {need:.4g} m, {WAVELENGTHS_PER_SEGMENT:g} "
             "wavelengths); raise the band's lower end or measure a longer profile"
         )
 

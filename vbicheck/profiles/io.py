@@ -176,7 +176,10 @@ def read_erd(path: str | Path) -> Profile:
         raise InputError(f"{src}: SCALFACT keyword: scale factors are not supported; "
                          "export the profile in engineering units")
     units = keys.get("UNITSNAM")
-    if not units or len(units) != n_chan:
+    if units is None:
+        raise InputError(f"{src}: the header has no UNITSNAM line (one elevation unit per "
+                         "channel, e.g. 'UNITSNAM mm mm')")
+    if len(units) != n_chan:
         raise InputError(f"{src}: UNITSNAM must give one unit per channel ({n_chan}), found "
                          f"{units!r}")
     xunit = (keys.get("XUNITS") or [None])[0]
