@@ -100,13 +100,14 @@ def test_units_from_header_or_option_give_the_same_result(tmp_path):
     x = 0.05 * np.arange(4001)
     z = 0.004 * np.sin(2 * np.pi * x / 7.0) + 0.001 * np.sin(2 * np.pi * x / 1.3)
     a, b = tmp_path / "m.csv", tmp_path / "mm.csv"
-    a.write_text("distance,elevation\n" + "".join(f"{p},{q}\n" for p, q in zip(x, z)))
+    a.write_text("distance,elevation\n" + "".join(f"{p},{q}\n" for p, q in zip(x, z, strict=True)))
     b.write_text("distance [mm];elevation [mm]\n" + "".join(
-        f"{p * 1000};{q * 1000}\n" for p, q in zip(x, z)))
+        f"{p * 1000};{q * 1000}\n" for p, q in zip(x, z, strict=True)))
     ra = json.loads(classify(str(a), "--json", "-").stdout)
     rb = json.loads(classify(str(b), "--json", "-").stdout)
     c = tmp_path / "opt.csv"
-    c.write_text("distance,elevation\n" + "".join(f"{p},{q * 1000}\n" for p, q in zip(x, z)))
+    c.write_text("distance,elevation\n"
+                 + "".join(f"{p},{q * 1000}\n" for p, q in zip(x, z, strict=True)))
     rc = json.loads(classify(str(c), "--json", "-", "--elevation-unit", "mm").stdout)
     for r in (rb, rc):
         assert r["gd_n0"] == pytest.approx(ra["gd_n0"], rel=1e-9)
@@ -121,7 +122,8 @@ def test_erd_channels_are_wheel_paths(tmp_path):
     head = ["ERDFILEV2.00", f"2, {n}, -1, 1, 5, 0.0250, -1,", "TITLE   test deck",
             "UNITSNAM mm      mm", "XUNITS  m", "END"]
     f = tmp_path / "deck.erd"
-    f.write_text("\r\n".join(head + [f" {a:.4f} {b:.4f}" for a, b in zip(left, right)]) + "\r\n")
+    rows = [f" {a:.4f} {b:.4f}" for a, b in zip(left, right, strict=True)]
+    f.write_text("\r\n".join(head + rows) + "\r\n")
     r = classify(str(f), "--json", "-", "--band", "0.05:2.83")
     assert r.exit_code == 0, r.output
     d = json.loads(r.stdout)

@@ -67,7 +67,7 @@ def _fits():
 
 def test_recovery_of_gd_n0_and_waviness_with_stated_coverage():
     fits = _fits()
-    n = len(fits)  # 90
+    assert len(fits) == 90
     in95 = sum(f.interval(0.95)[0] <= gd <= f.interval(0.95)[1] for _, gd, _, f in fits)
     in50 = sum(f.interval(0.50)[0] <= gd <= f.interval(0.50)[1] for _, gd, _, f in fits)
     w95 = sum(f.waviness_interval(0.95)[0] <= w <= f.waviness_interval(0.95)[1]
