@@ -79,6 +79,13 @@ def _rows(text: str, source: str) -> tuple[list[str], list[list[str]], int]:
 
 def _numbers(rows: list[list[str]], cols: list[int], names: list[str], row0: int,
              source: str) -> np.ndarray:
+    try:  # fast path; the loop below finds and names the first bad cell
+        data = np.array([[row[c] for c in cols] for row in rows], dtype=float).T.reshape(
+            len(cols), len(rows))
+        if np.all(np.isfinite(data)):
+            return data
+    except (ValueError, IndexError):
+        pass
     data = np.empty((len(cols), len(rows)))
     for r, row in enumerate(rows):
         for j, c in enumerate(cols):
