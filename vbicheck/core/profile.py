@@ -263,8 +263,13 @@ class Fit:
         return self.gd_n0 * (np.asarray(n, dtype=float) / ISO_REFERENCE_N0) ** (-self.waviness)
 
 
-def fit_power_law(spec: Spectrum, band: tuple[float, float] = ISO_BAND) -> Fit:
-    """Weighted log-log fit of ``spec`` over ``band`` [cycles/m] (see the module text)."""
+def fit_power_law(
+    spec: Spectrum, band: tuple[float, float] = ISO_BAND, waviness: float | None = None
+) -> Fit:
+    """Weighted log-log fit of ``spec`` over ``band`` [cycles/m] (see the module text).
+
+    ``waviness`` [-] fixes w (the ISO 8608 classification fit, and the analysis'
+    power law) so that only ``Gd(n0)`` is fitted; its standard error is then 0."""
     from scipy.special import digamma, polygamma
 
     lo, hi = band
@@ -288,22 +293,31 @@ def fit_power_law(spec: Spectrum, band: tuple[float, float] = ISO_BAND) -> Fit:
     nu = m * spec.dof
     y = np.log(gb) - (digamma(nu / 2) - np.log(nu / 2))
     var = polygamma(1, nu / 2)
-    X = np.column_stack([np.ones_like(nb), np.log(nb / ISO_REFERENCE_N0)])
     W = 1.0 / var
+    lx = np.log(nb / ISO_REFERENCE_N0)
+    if waviness is None:
+        X = np.column_stack([np.ones_like(nb), lx])
+    else:
+        X = np.ones((nb.size, 1))
+        y = y + waviness * lx
     cov = np.linalg.inv(X.T @ (X * W[:, None]))
     beta = cov @ (X.T @ (W * y))
     resid = y - X @ beta
-    dof_fit = max(1, used.size - 2)
+    dof_fit = max(1, used.size - X.shape[1])
     chi2 = float(np.sum(W * resid**2) / dof_fit)
     cov = cov * max(1.0, chi2)
     se = np.sqrt(np.diag(cov))
+    if waviness is not None:
+        beta = np.array([beta[0], -waviness])
+        se = np.array([se[0], 0.0])
+    corr = float(-cov[0, 1] / (se[0] * se[1])) if waviness is None else 0.0
     return Fit(
         gd_n0=float(np.exp(beta[0])),
         waviness=float(-beta[1]),
         band=(float(lo), float(hi)),
         se_log_gd=float(se[0]),
         se_waviness=float(se[1]),
-        correlation=float(-cov[0, 1] / (se[0] * se[1])),
+        correlation=corr,
         reduced_chi2=chi2,
         bands=int(used.size),
     )
