@@ -46,6 +46,7 @@ class ChannelResult:
             "channel": self.name,
             "gd_n0": f.gd_n0,
             "gd_n0_interval": [lo, hi],
+            "gd_n0_se_log": f.se_log_gd,
             "waviness": f.waviness,
             "waviness_interval": [wlo, whi],
             "confidence": LEVEL,

@@ -1,0 +1,115 @@
+"""Measured profiles and PSD tables as surfaces of a case (``[surface] profiles``, ``psd``).
+
+Each channel of each profile gives two surfaces: ``"<file>[:channel] fit"``, the
+power law fitted with ``w`` fixed at the case's waviness (same shape as the
+classes, so the same random run), and ``"<file>[:channel] psd"``, the measured
+spectrum as a tabulated shape (its own random run). A PSD table gives one
+tabulated surface. The case hash covers every referenced file.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..core.profile import ISO_BAND, fit_power_law, tabulated_spectrum
+from ..core.surface import Tabulated
+from ..errors import InputError
+from .classify import classify
+from .io import read_profile, read_psd_table
+
+
+@dataclass(frozen=True)
+class SurfaceFile:
+    """A file a case refers to: name as written, role ("profile" | "psd"), SHA-256."""
+
+    name: str
+    role: str
+    sha256: str
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "role": self.role, "sha256": self.sha256}
+
+
+@dataclass(frozen=True, eq=False)
+class FileSurfaces:
+    """What the referenced files add to a case.
+
+    Attributes: surfaces, (label, Sd(Omega0) [m^3], spectrum or None) per surface;
+    files; profiles, the classification record (JSON form) of each profile.
+    """
+
+    surfaces: tuple[tuple[str, float, Tabulated | None], ...] = ()
+    files: tuple[SurfaceFile, ...] = ()
+    profiles: tuple[dict, ...] = field(default_factory=tuple)
+
+
+def _resolve(name: str, base: Path, key: str) -> Path:
+    p = Path(name)
+    p = p if p.is_absolute() else base / p
+    if not p.is_file():
+        raise InputError(f"surface.{key}: {name!r}: no such file (paths are relative to the "
+                         f"case file's folder, {base})")
+    return p
+
+
+def _sha(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def file_surfaces(
+    profiles: list[str] | None,
+    psd: str | None,
+    base: Path,
+    band: tuple[float, float],
+    waviness: float,
+    profile_band: tuple[float, float] | None = None,
+) -> FileSurfaces:
+    """Surfaces from ``profiles`` and a ``psd`` table (file names relative to ``base``).
+
+    ``band`` [rad/m] is the analysis band, ``waviness`` [-] the case's power-law
+    exponent, ``profile_band`` [cycles/m] the fit band of the profiles (ISO 8608's
+    0.011 ... 2.83 by default).
+    """
+    fit_band = tuple(profile_band) if profile_band is not None else ISO_BAND
+    surfaces: list[tuple[str, float, Tabulated | None]] = []
+    files: list[SurfaceFile] = []
+    records: list[dict] = []
+    for name in profiles or []:
+        path = _resolve(name, base, "profiles")
+        files.append(SurfaceFile(name, "profile", _sha(path)))
+        prof = read_profile(path)
+        result = classify(prof, fit_band, segment=100.0)
+        record = {"name": name, **result.to_dict()}
+        records.append(record)
+        for ch, rec in zip(result.channels, record["channels"], strict=True):
+            tag = name if len(result.channels) == 1 else f"{name}:{ch.name}"
+            fixed = fit_power_law(ch.spectrum, fit_band, waviness)
+            rec["fixed_waviness_fit"] = {"waviness": waviness, "gd_n0": fixed.gd_n0,
+                                         "gd_n0_se_log": fixed.se_log_gd,
+                                         "sd_omega0": fixed.sd_omega0}
+            surfaces.append((f"{tag} fit", fixed.sd_omega0, None))
+            tab = tabulated_spectrum(ch.spectrum, ch.fit, band, f"{tag}")
+            surfaces.append((f"{tag} psd", ch.fit.sd_omega0, tab))
+    if psd is not None:
+        path = _resolve(psd, base, "psd")
+        files.append(SurfaceFile(psd, "psd", _sha(path)))
+        omega, g = read_psd_table(path)
+        scale = float(np.exp(np.interp(0.0, np.log(omega), np.log(g))))
+        if not (omega[0] <= 1.0 <= omega[-1]):  # 1 rad/m outside: log-log end slopes
+            scale = float(Tabulated.from_psd(omega, g, 1.0, psd).shape(np.array([1.0]))[0])
+        tab = Tabulated.from_psd(omega, g, scale, psd)
+        surfaces.append((f"{psd} psd", scale, tab))
+    return FileSurfaces(tuple(surfaces), tuple(files), tuple(records))
+
+
+def case_hash(raw: bytes, files: tuple[SurfaceFile, ...]) -> str:
+    """SHA-256 of the case file's bytes followed by each referenced file's name and
+    SHA-256 (one line each); with no files, the SHA-256 of the bytes alone."""
+    h = hashlib.sha256(raw)
+    for f in files:
+        h.update(f"\n{f.name}\n{f.sha256}".encode())
+    return h.hexdigest()
