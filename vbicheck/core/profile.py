@@ -263,6 +263,15 @@ class Fit:
         return self.gd_n0 * (np.asarray(n, dtype=float) / ISO_REFERENCE_N0) ** (-self.waviness)
 
 
+def _twelfth_octaves(n: np.ndarray, lo: float, hi: float):
+    """1/12-octave band index of each frequency ``n`` [cycles/m] from ``lo``; the count
+    of lines per band and the indices of the bands that hold any."""
+    edges = np.exp(np.arange(np.log(lo), np.log(hi) + np.log(2) / 12, np.log(2) / 12))
+    which = np.clip(np.searchsorted(edges, n, side="right") - 1, 0, edges.size - 1)
+    counts = np.bincount(which)
+    return which, counts, np.flatnonzero(counts)
+
+
 def fit_power_law(
     spec: Spectrum, band: tuple[float, float] = ISO_BAND, waviness: float | None = None
 ) -> Fit:
@@ -283,10 +292,7 @@ def fit_power_law(
     if np.any(g <= 0):
         raise InputError("profile: the PSD is zero somewhere in the band (a flat or constant "
                          "profile has no roughness to fit)")
-    edges = np.exp(np.arange(np.log(lo), np.log(hi) + np.log(2) / 12, np.log(2) / 12))
-    which = np.clip(np.searchsorted(edges, n, side="right") - 1, 0, edges.size - 1)
-    counts = np.bincount(which)
-    used = np.flatnonzero(counts)
+    which, counts, used = _twelfth_octaves(n, lo, hi)
     m = counts[used].astype(float)
     gb = np.bincount(which, weights=g)[used] / m
     nb = np.bincount(which, weights=n)[used] / m
@@ -365,10 +371,7 @@ def smoothed_psd(spec: Spectrum, band: tuple[float, float]) -> tuple[np.ndarray,
     lo, hi = band
     sel = (spec.frequency >= lo * (1 - 1e-9)) & (spec.frequency <= hi * (1 + 1e-9))
     n, g = spec.frequency[sel], spec.gd[sel]
-    edges = np.exp(np.arange(np.log(lo), np.log(hi) + np.log(2) / 12, np.log(2) / 12))
-    which = np.clip(np.searchsorted(edges, n, side="right") - 1, 0, edges.size - 1)
-    cnt = np.bincount(which)
-    used = np.flatnonzero(cnt)
+    which, cnt, used = _twelfth_octaves(n, lo, hi)
     return (np.bincount(which, weights=n)[used] / cnt[used],
             np.bincount(which, weights=g)[used] / cnt[used])
 
