@@ -34,8 +34,9 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from .errors import InputError, NotApplicableError, ProvisionError
-from .provisions import Provision, load_provisions, unknown_id_message
+from .errors import InputError, ProvisionError
+from .provisions import Allowance, Provision, evaluate, load_provisions, unknown_id_message
+from .quantities import BridgeQuantities
 from .verdicts import CheckVerdict, Verdict
 
 EFFECTS = ("auto", "deflection", "moment", "both")
@@ -49,11 +50,6 @@ COMPARED = (CheckVerdict.COVERED, CheckVerdict.EXCEEDED)
 # fall below their printed value by about 2e-16. 1e-9 is far below any modelling accuracy
 # and far above round-off.
 TOLERANCE = 1e-9
-
-#: effect kinds a provision is assumed to cover when its file does not say (most codes
-#: apply their allowance to internal forces)
-DEFAULT_COVERED = ("moment",)
-
 
 @dataclass(frozen=True)
 class Check:
@@ -109,52 +105,6 @@ class Check:
         return {k: d[k] for k in order}
 
 
-@dataclass(frozen=True)
-class _Allowance:
-    value: float | None
-    verdict: str | None  # "not applicable" / "included" when value is None
-    reason: str
-    status: str
-    basis: str
-
-
-def _evaluate(p: Provision, f1_hz: float, span: float, n_axles: int) -> _Allowance:
-    name = p.variable.name
-    x: float | None = None
-    basis = ""
-    if name != "none":
-        try:
-            x = p.variable_value(frequency=f1_hz, span=span, n_axles=n_axles)
-        except NotApplicableError:
-            x = None
-        if x is not None:
-            unit = "" if p.variable.unit == "axles" else f" {p.variable.unit}"
-            basis = f"{p.variable.symbol} = {x:.4g}{unit}"
-            if name == "span" and p.variable.unit != "m":
-                basis += f" ({span:g} m)"
-    status = p.status_at(x)
-    if p.included:
-        return _Allowance(None, "included", "dynamic amplification is included in the "
-                          f"characteristic values of {p.applies_to.load_model}; no separate "
-                          "factor to compare", status, basis)
-    if name == "joint_distance":
-        return _Allowance(None, "not applicable",
-                          f"needs the distance {p.variable.symbol} of the section from an "
-                          "expansion joint, which the case does not give (the check is at "
-                          "mid-span)", status, basis)
-    try:
-        value = p.daf(frequency=f1_hz, span=span, n_axles=n_axles)
-    except NotApplicableError as exc:
-        reason = str(exc)
-        if reason.startswith(f"{p.id}: "):
-            reason = reason[len(p.id) + 2:]
-        return _Allowance(None, "not applicable", reason, status, basis)
-    reason = ""
-    if status != p.status:
-        reason = next((r.note for r in p.status_ranges if r.contains(x)), "") if x else ""
-    return _Allowance(value, None, reason, status, basis)
-
-
 def resolve_provisions(provision_ids: Iterable[str], codes_dirs: Iterable[str | Path] = ()
                        ) -> list[Provision]:
     """The provisions named by ``provision_ids``, in order (an unknown id lists the valid)."""
@@ -167,6 +117,21 @@ def resolve_provisions(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
         if pid not in known:
             raise ProvisionError("check.codes: " + unknown_id_message(pid, known))
         out.append(known[pid])
+    return out
+
+
+def provision_warnings(provision_ids: Iterable[str], codes_dirs: Iterable[str | Path] = ()
+                       ) -> list[str]:
+    """Warnings a reader must see about the requested provisions themselves: superseded
+    editions, and values not confirmed in the code text ("verify before signing")."""
+    out = []
+    for p in resolve_provisions(provision_ids, codes_dirs):
+        if p.superseded_by:
+            out.append(f"{p.id} ({p.edition}) is superseded by {p.superseded_by}: check that "
+                       "the superseded edition is the one the design is to be checked against")
+        if p.status != "confirmed":
+            out.append(f"{p.id}: the value is {p.status}, not confirmed in the code text: "
+                       "verify against the code text before signing")
     return out
 
 
@@ -197,8 +162,7 @@ def _opt(x: Any) -> float | None:
 
 def covered_kinds(p: Provision) -> tuple[str, ...]:
     """Load-effect kinds the provision's allowance applies to (its ``effects`` data)."""
-    kinds = tuple(getattr(p, "effects", ()) or ())
-    return kinds or DEFAULT_COVERED
+    return tuple(p.effects)
 
 
 def _selected(p: Provision, effect: str, computed: Sequence[str]) -> list[str]:
@@ -211,19 +175,6 @@ def _selected(p: Provision, effect: str, computed: Sequence[str]) -> list[str]:
     return [name for name in computed if effect_kind(name) in kinds]
 
 
-def _note(p: Provision, effect_name: str) -> str:
-    kind = effect_kind(effect_name)
-    notes = []
-    if kind not in covered_kinds(p):
-        covers = ", ".join(covered_kinds(p))
-        notes.append(f"{p.id} is stated for {covers}, not {kind}: compared as asked "
-                     f"([check] effect), not as the code applies it")
-    if getattr(p, "scope", "global") == "local":
-        notes.append(f"{p.id} is a local-effect provision (wheel or axle loads on deck "
-                     f"elements) applied here to the global effect {effect_name}")
-    return "; ".join(notes)
-
-
 def _invalid_reason(row: Any) -> str:
     if getattr(row, "lift_off", False):
         return ("a wheel lifts off (contact force minus the peak factor times sigma drops "
@@ -231,7 +182,8 @@ def _invalid_reason(row: Any) -> str:
     return ""
 
 
-def run_checks(rows: Sequence[Any], *, f1_hz: float, span: float, n_axles: int,
+def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float | None = None,
+               n_axles: int | None = None, quantities: BridgeQuantities | None = None,
                provision_ids: Iterable[str], effect: str = "deflection",
                codes_dirs: Iterable[str | Path] = ()) -> list[Check]:
     """One check per provision x result row x compared effect, provision-major.
@@ -242,6 +194,8 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float, span: float, n_axles: int,
         ``.daf`` [-], ``.error`` [-]) or ``.daf``/``.daf_moment`` [-]; ``.lift_off`` (bool)
         marks a row outside the model's validity
     f1_hz: bridge fundamental frequency [Hz]; span [m]; n_axles: axles of the vehicle
+        (a simply supported bridge); or ``quantities``, every bridge quantity a provision
+        may depend on (:class:`~vbicheck.quantities.BridgeQuantities`, continuous bridges)
     provision_ids: provision ids (``vbicheck codes list``); unknown ids raise ProvisionError
     effect: "auto" (the effects each provision covers), "deflection" (paper), "moment",
         or "both"
@@ -250,23 +204,28 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float, span: float, n_axles: int,
     if effect not in EFFECTS:
         raise InputError(f"check.effect: {effect!r} is not allowed; use one of "
                          f"{', '.join(repr(e) for e in EFFECTS)}")
-    if not (math.isfinite(f1_hz) and f1_hz > 0):
-        raise InputError(f"bridge fundamental frequency {f1_hz!r} Hz must be a positive number")
-    if not (math.isfinite(span) and span > 0):
-        raise InputError(f"bridge.span {span!r} m must be a positive number")
+    if quantities is None:
+        if not (f1_hz is not None and math.isfinite(f1_hz) and f1_hz > 0):
+            raise InputError(f"bridge fundamental frequency {f1_hz!r} Hz must be a positive "
+                             "number")
+        if not (span is not None and math.isfinite(span) and span > 0):
+            raise InputError(f"bridge.span {span!r} m must be a positive number")
+        quantities = BridgeQuantities.simple_span(f1_hz, span, n_axles)
     checks: list[Check] = []
     for p in resolve_provisions(provision_ids, codes_dirs):
-        a = _evaluate(p, f1_hz, span, n_axles)
+        allowances: dict[str, Allowance] = {}
         for row in rows:
             computed = row_effects(row)
             invalid = _invalid_reason(row)
             for name in _selected(p, effect, list(computed)):
+                if name not in allowances:
+                    allowances[name] = evaluate(p, quantities, name)
                 daf, error = computed[name]
-                checks.append(_check(p, a, row, name, daf, error, invalid))
+                checks.append(_check(p, allowances[name], row, name, daf, error, invalid))
     return checks
 
 
-def _check(p: Provision, a: _Allowance, row: Any, name: str, daf: float,
+def _check(p: Provision, a: Allowance, row: Any, name: str, daf: float,
            error: float | None, invalid: str) -> Check:
     reason = a.reason
     margin = None if a.value is None else a.value - daf
@@ -283,7 +242,7 @@ def _check(p: Provision, a: _Allowance, row: Any, name: str, daf: float,
     return Check(
         code=p.id, citation=p.citation, status=a.status, effect=name, allowance=a.value,
         speed=float(row.speed), surface=row.surface, daf=daf, margin=margin, verdict=verdict,
-        reason=reason, edition=p.edition, basis=a.basis, error=error, note=_note(p, name))
+        reason=reason, edition=p.edition, basis=a.basis, error=error, note=a.note)
 
 
 @dataclass(frozen=True)
@@ -383,4 +342,5 @@ def overall_verdict(checks: Iterable[Check], requested: Sequence[str] | None = N
 
 __all__ = ["COMPARED", "EFFECTS", "TOLERANCE", "VERDICTS", "Check", "Governing",
            "covered_kinds", "effect_kind", "governing", "incomplete_reasons",
-           "overall_verdict", "resolve_provisions", "row_effects", "run_checks"]
+           "overall_verdict", "provision_warnings", "resolve_provisions", "row_effects",
+           "run_checks"]
