@@ -142,3 +142,23 @@ def test_plot_writes_a_png(tmp_path):
     assert r.exit_code == 0, r.output
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20000
     assert "ISO 8608" in r.stdout and "IRI" in r.stdout
+
+
+def test_psd_table_in_cycles_or_rad_per_m_is_the_same_spectrum(tmp_path):
+    from vbicheck.profiles.io import read_psd_table
+
+    n = np.array([0.01, 0.1, 1.0, 3.0])  # cycles/m
+    gd = 256e-6 * (n / 0.1) ** -2.0  # m^3 per cycles/m
+    a, b = tmp_path / "n.csv", tmp_path / "om.csv"
+    a.write_text("frequency [cycles/m],psd [m^3]\n"
+                 + "".join(f"{p!r},{q!r}\n" for p, q in zip(n.tolist(), gd.tolist(), strict=True)))
+    # per rad/m: Omega = 2 pi n, G = Gd / (2 pi), here in mm^2/(rad/m)
+    b.write_text("frequency [rad/m],psd [mm^2/(rad/m)]\n" + "".join(
+        f"{2 * np.pi * p!r},{q / (2 * np.pi) * 1e6!r}\n"
+        for p, q in zip(n.tolist(), gd.tolist(), strict=True)))
+    oa, ga = read_psd_table(a)
+    ob, gb = read_psd_table(b)
+    np.testing.assert_allclose(oa, 2 * np.pi * n, rtol=1e-12)
+    np.testing.assert_allclose(ob, oa, rtol=1e-12)
+    np.testing.assert_allclose(gb, ga, rtol=1e-12)
+    np.testing.assert_allclose(ga, gd / (2 * np.pi), rtol=1e-12)

@@ -89,6 +89,8 @@ class CaseResult:
     warnings: lift-off and similar validity notes
     timings: wall-clock seconds of the analysis steps
     codes_dirs: extra provision folders the checks used (``--codes-dir``)
+    spectrum_crossings: for surfaces with their own spectrum shape (a measured or
+        tabulated PSD), their crossings per speed, by surface label
     """
 
     case: Case
@@ -104,6 +106,13 @@ class CaseResult:
     warnings: tuple[str, ...] = ()
     timings: dict[str, float] = field(default_factory=dict)
     codes_dirs: tuple[Path, ...] = ()
+    spectrum_crossings: dict[str, dict[float, Crossing]] = field(default_factory=dict)
+
+    def crossing_for(self, speed: float, surface: str | None = None) -> Crossing:
+        """The crossing nearest ``speed`` [m/s] whose random part belongs to ``surface``
+        (its own spectrum shape if it has one, else the case's power law)."""
+        table = self.spectrum_crossings.get(surface, self.crossings) if surface else self.crossings
+        return table[min(table, key=lambda v: abs(v - speed))]
 
     @property
     def frequency_ratio(self) -> float:
@@ -181,6 +190,8 @@ class CaseResult:
             "verdict_reasons": self.verdict_reasons,
             "governing": self.governing_dicts(),
             "warnings": list(self.warnings),
+            **({"surface_files": [f.to_dict() for f in c.surface_files],
+                "profiles": list(c.profiles)} if c.surface_files else {}),
         }
 
     def summary_frame(self) -> pd.DataFrame:
@@ -218,8 +229,7 @@ class CaseResult:
         surface, the RMS (sigma) of each output. Columns in SI units."""
         import pandas as pd
 
-        key = min(self.crossings, key=lambda v: abs(v - speed))
-        cr = self.crossings[key]
+        cr = self.crossing_for(speed, surface)
         sd = 0.0
         if surface is not None:
             sd = next(s.coefficient for s in self.case.surfaces if s.label == surface)

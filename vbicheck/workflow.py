@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -20,21 +21,28 @@ TWO_PI = 2.0 * np.pi
 Progress = Callable[[str, int, int], None]
 
 
+def spectra(case: Case) -> list:
+    """The distinct spectrum shapes of the case's surfaces (:meth:`Case.spectrum_shapes`)."""
+    return case.spectrum_shapes()
+
+
 def analyse(
-    case: Case, *, progress: Progress | None = None, resolution=None
+    case: Case, *, progress: Progress | None = None, resolution=None, spectrum=None
 ) -> tuple[dict[float, Crossing], dict[float, Crossing] | None]:
-    """Crossings at every speed of the case (and the coarse companion runs, if asked)."""
+    """Crossings at every speed of the case (and the coarse companion runs, if asked),
+    for the surfaces of one spectrum shape (None: the case's power law)."""
     res = resolution or resolve(
         case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings
     )
-    need_random = any(s.coefficient > 0 for s in case.surfaces)
+    need_random = any(s.coefficient > 0 for s in case.surfaces if s.spectrum == spectrum)
+    roughness = case.roughness if spectrum is None else replace(case.roughness, spectrum=spectrum)
     base: dict[float, Crossing] = {}
     coarse: dict[float, Crossing] | None = {} if case.settings.error_estimate else None
     total = len(case.speeds) * (2 if coarse is not None else 1)
     done = 0
     for v in case.speeds:
         base[v] = analyse_crossing(
-            case.bridge, case.vehicle, case.roughness, v, case.settings, res, random=need_random
+            case.bridge, case.vehicle, roughness, v, case.settings, res, random=need_random
         )
         done += 1
         if progress:
@@ -43,7 +51,7 @@ def analyse(
             coarse[v] = analyse_crossing(
                 case.bridge,
                 case.vehicle,
-                case.roughness,
+                roughness,
                 v,
                 case.settings,
                 res.coarsened(),
@@ -61,7 +69,9 @@ def run_case(
     """Analyse every speed x surface of ``case`` and check it against the case's provisions."""
     t0 = time.perf_counter()
     res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds), case.settings)
-    base, coarse = analyse(case, progress=progress, resolution=res)
+    runs = {sp: analyse(case, progress=progress, resolution=res, spectrum=sp)
+            for sp in spectra(case)}
+    base, coarse = runs.get(None, next(iter(runs.values())))
     t1 = time.perf_counter()
     ref = statics(case.bridge, case.vehicle)
     rows: list[ResultRow] = []
@@ -69,10 +79,11 @@ def run_case(
     kappa = case.settings.peak_factor
     for v in case.speeds:
         for s in case.surfaces:
-            a = amplification(base[v], ref, s.coefficient, kappa)
+            s_base, s_coarse = runs[s.spectrum]
+            a = amplification(s_base[v], ref, s.coefficient, kappa)
             err: dict = {}
-            if coarse is not None:
-                b = amplification(coarse[v], ref, s.coefficient, kappa)
+            if s_coarse is not None:
+                b = amplification(s_coarse[v], ref, s.coefficient, kappa)
                 err = {
                     "daf": abs(a.daf - b.daf),
                     "daf_moment": abs(a.daf_moment - b.daf_moment),
@@ -114,6 +125,8 @@ def run_case(
         coarse_resolution=res.coarsened() if coarse is not None else None,
         rows=tuple(rows),
         crossings=base,
+        spectrum_crossings={s.label: runs[s.spectrum][0] for s in case.surfaces
+                            if s.spectrum is not None},
         checks=tuple(checks),
         verdict=overall_verdict(checks, case.check.codes),
         warnings=tuple(warnings),

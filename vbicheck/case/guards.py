@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -337,6 +337,8 @@ def check_cost(case: Case, *, max_seconds: float = MAX_ESTIMATED_SECONDS,
     need_random = any(s.coefficient > 0 for s in case.surfaces)
     est = estimate_cost(case.bridge, case.vehicle, case.roughness, case.speeds, case.settings,
                         random=need_random)
+    # one run per spectrum shape (a measured or tabulated PSD has its own random part)
+    est = replace(est, seconds=est.seconds * len(case.spectrum_shapes()))
     if est.seconds <= max_seconds and est.memory <= max_memory:  # False for nan
         return est
     default = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds),

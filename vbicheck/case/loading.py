@@ -22,6 +22,7 @@ from ..core.settings import AnalysisSettings
 from ..core.surface import Roughness, class_coefficient
 from ..errors import CaseFileError, ProvisionError, VbiCheckError
 from ..limits import MAX_FILE_BYTES
+from ..profiles.surfaces import case_hash, file_surfaces
 from ..safeio import UnreadableFileError, read_capped
 from .guards import check_codes, check_cost, check_plausible
 from .messages import one_line, one_line_error, toml_error
@@ -119,8 +120,16 @@ def read_case(path: str | Path, *, codes_dirs: Iterable[str | Path] | None = ())
 load_case = read_case
 
 
+def _folder(source: str) -> Path:
+    """The folder relative file names of a case refer to: the case file's, or the
+    working directory for a case given as text."""
+    p = Path(source)
+    return p.parent if p.is_file() else Path.cwd()
+
+
 def to_case(model: CaseModel, doc: dict, source: str, sha: str) -> Case:
-    """Core objects of a validated case document."""
+    """Core objects of a validated case document (``sha``: SHA-256 of its bytes; with
+    referenced files the case hash covers them too)."""
     b = model.bridge
     bridge = Bridge(span=b.span, mass_per_length=b.mass_per_length,
                     flexural_rigidity=b.flexural_rigidity,
@@ -133,12 +142,16 @@ def to_case(model: CaseModel, doc: dict, source: str, sha: str) -> Case:
         surfaces.append(SurfaceCase(name, class_coefficient(name, s.class_value, s.waviness)))
     for sd in s.roughness_coefficients or []:
         surfaces.append(SurfaceCase(f"Sd={sd:.3g}", float(sd)))
+    roughness = Roughness(band=(s.band[0], s.band[1]), waviness=s.waviness)
+    files = file_surfaces(s.profiles, s.psd, _folder(source), roughness.band, s.waviness,
+                          tuple(s.profile_band) if s.profile_band else None)
+    surfaces += [SurfaceCase(label, sd, spec) for label, sd, spec in files.surfaces]
+    sha = case_hash(sha, files.files)
     labels = [x.label for x in surfaces]
     if len(set(labels)) != len(labels):
         dup = next(lab for lab in labels if labels.count(lab) > 1)
         raise CaseFileError(source, f"surface.roughness_coefficients: two surfaces are both "
                                     f"labelled {dup!r}; give distinct values")
-    roughness = Roughness(band=(s.band[0], s.band[1]), waviness=s.waviness)
     a = model.analysis
     if a.speeds is not None:
         speeds = tuple(float(v) for v in a.speeds)
@@ -154,4 +167,5 @@ def to_case(model: CaseModel, doc: dict, source: str, sha: str) -> Case:
     return Case(title=model.title, bridge=bridge, vehicle=vehicle, surfaces=tuple(surfaces),
                 roughness=roughness, speeds=speeds, settings=settings, check=check,
                 class_value=s.class_value, source=source, sha256=sha, document=doc,
-                project=ProjectInfo(**model.project.model_dump()))
+                project=ProjectInfo(**model.project.model_dump()),
+                surface_files=files.files, profiles=files.profiles)

@@ -7,8 +7,9 @@ from typing import Any
 
 from ..core.bridge import Bridge
 from ..core.settings import AnalysisSettings
-from ..core.surface import Roughness
+from ..core.surface import Roughness, Tabulated
 from ..core.vehicle import Vehicle
+from ..profiles.surfaces import SurfaceFile
 
 #: Speeds analysed when a case gives none [m/s].
 DEFAULT_SPEEDS = (15.0, 25.0, 35.0)
@@ -16,10 +17,13 @@ DEFAULT_SPEEDS = (15.0, 25.0, 35.0)
 
 @dataclass(frozen=True, eq=False)
 class SurfaceCase:
-    """One surface condition: a label and its roughness coefficient ``Sd(Omega0)`` [m^3]."""
+    """One surface condition: a label and its roughness coefficient ``Sd(Omega0)`` [m^3];
+    ``spectrum`` a tabulated shape of its own (a measured or given PSD) or None for the
+    case's power law."""
 
     label: str
     coefficient: float
+    spectrum: Tabulated | None = None
 
 
 @dataclass(frozen=True)
@@ -67,6 +71,11 @@ class Case:
         The parsed TOML document, as written.
     project : ProjectInfo
         The ``[project]`` table (empty fields when absent).
+    surface_files : tuple of SurfaceFile
+        Profile and PSD files the case refers to (name, role, SHA-256); ``sha256``
+        then covers them too.
+    profiles : tuple of dict
+        The classification record of each ``[surface] profiles`` file.
     """
 
     title: str
@@ -82,3 +91,14 @@ class Case:
     sha256: str
     document: dict[str, Any]
     project: ProjectInfo = ProjectInfo()
+    surface_files: tuple[SurfaceFile, ...] = ()
+    profiles: tuple[dict, ...] = ()
+
+    def spectrum_shapes(self) -> list[Tabulated | None]:
+        """The distinct spectrum shapes of the surfaces, in order (None: the power law).
+        The random part runs once per shape: ``sigma ~ sqrt(Sd)`` holds only within one."""
+        out: list[Tabulated | None] = []
+        for s in self.surfaces:
+            if s.spectrum not in out:
+                out.append(s.spectrum)
+        return out or [None]

@@ -73,6 +73,15 @@ class SurfaceModel(Strict):
                     Field(min_length=2, max_length=2)] = Field(
         [0.06, 18.0], description="[low, high] spatial-frequency band [rad/m]")
     waviness: Annotated[float, Field(gt=0, lt=10, allow_inf_nan=False)] = 2.0
+    profiles: Annotated[list[Annotated[str, Field(min_length=1)]],
+                        Field(max_length=MAX_SURFACES // 2)] | None = Field(
+        None, description="Measured profile files (CSV or ERD), relative to the case file")
+    psd: Annotated[str, Field(min_length=1)] | None = Field(
+        None, description="A PSD table file (CSV), relative to the case file")
+    profile_band: Annotated[list[Annotated[float, Field(gt=0, allow_inf_nan=False)]],
+                            Field(min_length=2, max_length=2)] | None = Field(
+        None, description="[low, high] fit band of the profiles [cycles/m], default "
+                          "ISO 8608 [0.011, 2.83]")
 
     @field_validator("classes")
     @classmethod
@@ -113,11 +122,12 @@ class SurfaceModel(Strict):
 
     @model_validator(mode="after")
     def _one_source(self) -> SurfaceModel:
-        if self.classes is None and self.roughness_coefficients is None:
+        if (self.classes is None and self.roughness_coefficients is None
+                and not self.profiles and self.psd is None):
             raise ValueError("classes: required key is missing: give classes (e.g. "
                              "[\"good\"]) or roughness_coefficients")
         n = len(self.classes or []) + len(self.roughness_coefficients or [])
-        if n == 0:
+        if n == 0 and not self.profiles and self.psd is None:
             raise ValueError("classes: an empty list: name at least one surface class")
         if n > MAX_SURFACES:
             raise ValueError(f"classes: {n} surfaces: at most {MAX_SURFACES} in one case")

@@ -246,7 +246,7 @@ def read_psd_table(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     scale = base**2 if m.group(2) else base**3  # L^2/(1/m) or L^3
     rows = [r for r in rows if any(c.strip() for c in r)]
     data = _numbers(rows, [fcol[0], pcol[0]], ["frequency", "psd"], row0, src)
-    f = data[0] / FREQUENCY_UNITS[funit]  # cycles/m
+    f = data[0] * FREQUENCY_UNITS[funit]  # cycles/m
     g = data[1] * scale  # per unit of the column
     if funit != "rad/m":
         g = g / (2.0 * np.pi)  # Gd(n) dn = G(Omega) dOmega

@@ -106,10 +106,11 @@ def file_surfaces(
     return FileSurfaces(tuple(surfaces), tuple(files), tuple(records))
 
 
-def case_hash(raw: bytes, files: tuple[SurfaceFile, ...]) -> str:
-    """SHA-256 of the case file's bytes followed by each referenced file's name and
-    SHA-256 (one line each); with no files, the SHA-256 of the bytes alone."""
-    h = hashlib.sha256(raw)
-    for f in files:
-        h.update(f"\n{f.name}\n{f.sha256}".encode())
-    return h.hexdigest()
+def case_hash(case_sha256: str, files: tuple[SurfaceFile, ...]) -> str:
+    """The case hash: with no referenced files the SHA-256 of the case file's bytes
+    (``case_sha256``, hex); otherwise the SHA-256 of that hex digest followed by each
+    file's name and SHA-256, one per line."""
+    if not files:
+        return case_sha256
+    text = case_sha256 + "".join(f"\n{f.name}\n{f.sha256}" for f in files)
+    return hashlib.sha256(text.encode()).hexdigest()

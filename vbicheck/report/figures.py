@@ -325,7 +325,8 @@ def fig_rms_deflection(result: CaseResult) -> Figure | None:
             cr = result.crossings[v]
             idx = _thin(cr.time.size, cr.variance[0])
             for k, label, sd in rough:
-                ax.plot(cr.front[idx] / span, _sigma(cr.variance[0][idx], sd) / dst,
+                var = result.crossing_for(v, label).variance  # its own spectrum shape
+                ax.plot(cr.front[idx] / span, _sigma(var[0][idx], sd) / dst,
                         color=PALETTE[k % len(PALETTE)], label=label)
             ax.set_title(f"{v:.4g} m/s")
             if i + cols >= n:  # no panel below: label the axis
@@ -369,7 +370,7 @@ def fig_axle_forces(result: CaseResult) -> Figure:
             xa = (cr.front[idx] - offsets[j]) / span
             det = det_full[idx] / p0
             for k, label, sd in rough:
-                sig = _sigma(cr.variance[2 + j][idx], sd) / p0
+                sig = _sigma(result.crossing_for(v, label).variance[2 + j][idx], sd) / p0
                 color = PALETTE[k % len(PALETTE)]
                 ax.plot(xa, det + kappa * sig, color=color, linewidth=1.0,
                         label=f"± {kappa:g}σ, {label}")

@@ -1,0 +1,105 @@
+"""Profiles and PSD tables in a case: ``[surface] profiles`` and ``psd``, one random run per
+spectrum shape, the case hash over the referenced files."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from vbicheck.case import load_case
+from vbicheck.core import surface as sf
+from vbicheck.profiles.io import write_csv
+from vbicheck.workflow import run_case, spectra
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: a stiff 25 m span under a quarter car (the "good" submission of tests/cases), with the
+#: surface table replaced and one speed without the error estimate
+BASE = ROOT / "tests" / "cases" / "good" / "bridge-b-quarter-car.toml"
+
+
+def _case(tmp_path, surface: str, name: str = "case.toml"):
+    text = BASE.read_text(encoding="utf-8")
+    assert '[surface]\nclasses = ["good"]\n' in text and "[analysis]\n" in text
+    text = text.replace('[surface]\nclasses = ["good"]\n', f"[surface]\n{surface}\n")
+    text = text.replace("[analysis]\n", "[analysis]\nerror_estimate = false\n")
+    p = tmp_path / name
+    p.write_text(text, encoding="utf-8")
+    return load_case(p)
+
+
+def test_power_law_table_equals_the_coefficient_path(tmp_path):
+    sd = 3.0e-6
+    om = np.geomspace(0.03, 30.0, 9)
+    (tmp_path / "pl.csv").write_text("frequency [rad/m],psd [m^3]\n" + "".join(
+        f"{float(a)!r},{float(sd * a**-2.0)!r}\n" for a in om))
+    case = _case(tmp_path, f'roughness_coefficients = [{sd!r}]\npsd = "pl.csv"')
+    assert [s.label for s in case.surfaces] == ["Sd=3e-06", "pl.csv psd"]
+    assert len(spectra(case)) == 2  # the table is its own shape, run on its own
+    res = run_case(case)
+    a, b = res.rows
+    assert b.roughness_coefficient == pytest.approx(sd, rel=1e-12)  # the table at 1 rad/m
+    for key in ("daf", "daf_moment"):
+        assert getattr(b, key) == pytest.approx(getattr(a, key), rel=1e-6)
+    assert b.max_rms_deflection == pytest.approx(a.max_rms_deflection, rel=1e-6)
+
+
+def test_profile_gives_the_class_daf_within_its_sampling_uncertainty(tmp_path):
+    gd = 256e-6  # iso-C mean
+    x, z = sf.synthetic_profile(400.0, 0.05, sf.iso_to_angular(gd), sf.PowerLaw(2.0),
+                                (2 * np.pi * 0.0025, 2 * np.pi * 10.0), seed=4)
+    write_csv(tmp_path / "deck.csv", x, z)
+    case = _case(tmp_path, 'classes = ["iso-C"]\nclass_value = "mean"\nprofiles = ["deck.csv"]')
+    assert [s.label for s in case.surfaces] == ["iso-C", "deck.csv fit", "deck.csv psd"]
+    res = run_case(case)
+    cls, fit, psd = res.rows
+    rec = case.profiles[0]
+    # Uncertainty: the fitted Gd(n0) carries the standard error se of ln Gd(n0) from the
+    # chi-square degrees of freedom (docs/profiles.md); sigma ~ sqrt(Sd) within one shape,
+    # so the class DAF evaluated at Sd exp(-+3 se) brackets what a profile of that class can
+    # give at 3 standard errors. The tabulated row integrates the same estimate over the
+    # band, so its variance carries at most the same relative error.
+    from vbicheck.core.amplification import amplification, statics
+
+    ref = statics(case.bridge, case.vehicle)
+    cr = res.crossings[20.0]
+    sd = sf.iso_to_angular(gd)
+    ch = rec["channels"][0]
+    for row, se in ((fit, ch["fixed_waviness_fit"]["gd_n0_se_log"]), (psd, ch["gd_n0_se_log"])):
+        lo = amplification(cr, ref, sd * np.exp(-3 * se), 1.0).daf
+        hi = amplification(cr, ref, sd * np.exp(3 * se), 1.0).daf
+        assert lo < cls.daf < hi
+        assert lo <= row.daf <= hi, (row.surface, row.daf, lo, cls.daf, hi)
+    # the sqrt(Sd) scaling of the power-law rows is exact: the fit row is the class row
+    # evaluated at its own coefficient
+    assert fit.daf == pytest.approx(amplification(cr, ref, fit.roughness_coefficient, 1.0).daf,
+                                    rel=1e-12)
+    # the tabulated row has its own random run
+    assert res.spectrum_crossings["deck.csv psd"][20.0] is not cr
+
+
+def test_case_hash_covers_the_referenced_files(tmp_path):
+    x, z = sf.synthetic_profile(200.0, 0.05, 2e-6, sf.PowerLaw(2.0), (0.0157, 62.8), seed=1)
+    write_csv(tmp_path / "deck.csv", x, z)
+    surface = 'classes = ["good"]\nprofiles = ["deck.csv"]'
+    first = _case(tmp_path, surface)
+    assert [f.name for f in first.surface_files] == ["deck.csv"]
+    import hashlib
+
+    assert first.surface_files[0].sha256 == hashlib.sha256(
+        (tmp_path / "deck.csv").read_bytes()).hexdigest()
+    write_csv(tmp_path / "deck.csv", x, 1.01 * z)
+    second = _case(tmp_path, surface)
+    assert second.sha256 != first.sha256  # same case text, different profile
+    plain = _case(tmp_path, 'classes = ["good"]', "plain.toml")
+    raw = (tmp_path / "plain.toml").read_bytes()
+    assert plain.sha256 == hashlib.sha256(raw).hexdigest()  # no files: unchanged
+
+
+def test_missing_profile_file_is_one_line(tmp_path):
+    from vbicheck.errors import InputError
+
+    with pytest.raises(InputError, match="no-such.csv.*no such file"):
+        _case(tmp_path, 'classes = ["good"]\nprofiles = ["no-such.csv"]')
