@@ -39,6 +39,8 @@ FREQUENCY_UNITS = {"cycles/m": 1.0, "1/m": 1.0, "c/m": 1.0, "rad/m": 1.0 / (2.0 
 GRID_TOLERANCE = 0.05
 #: a step longer than this many sample intervals is a gap [-]
 GAP_FACTOR = 1.5
+#: largest profile or PSD file read (40 km at 25 mm in CSV is about 30 MB) [bytes]
+MAX_FILE_BYTES = 200_000_000
 
 
 def _split_header(cell: str) -> tuple[str, str | None]:
@@ -262,11 +264,13 @@ def write_csv(path: str | Path, x: np.ndarray, z: np.ndarray) -> None:
 
 
 def _text(path: str | Path) -> str:
+    from ..safeio import UnreadableFileError, read_capped
+
     p = Path(path)
     try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise InputError(f"{p.name}: cannot read the file ({exc.strerror})") from None
+        raw = read_capped(p, MAX_FILE_BYTES, "profile file")
+    except UnreadableFileError as exc:
+        raise InputError(f"{p.name}: {exc.detail}") from None
     if b"\x00" in raw[:4096]:
         raise InputError(f"{p.name}: binary data, not a text profile (CSV or ERD)")
     try:
