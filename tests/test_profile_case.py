@@ -103,3 +103,19 @@ def test_missing_profile_file_is_one_line(tmp_path):
 
     with pytest.raises(InputError, match="no-such.csv.*no such file"):
         _case(tmp_path, 'classes = ["good"]\nprofiles = ["no-such.csv"]')
+
+
+def test_each_wheel_path_of_an_erd_file_is_a_surface(tmp_path):
+    x, z = sf.synthetic_profile(200.0, 0.05, 2e-6, sf.PowerLaw(2.0), (0.0157, 62.8), seed=2)
+    head = ["ERDFILEV2.00", f"2, {x.size}, -1, 1, 5, 0.0500, -1,", "UNITSNAM mm      mm",
+            "XUNITS  m", "SHORTNAM left    right", "END"]
+    rows = [f"{1e3 * a:.4f} {2e3 * a:.4f}" for a in z]
+    (tmp_path / "deck.erd").write_text("\n".join(head + rows) + "\n")
+    case = _case(tmp_path, 'profiles = ["deck.erd"]')
+    assert [s.label for s in case.surfaces] == [
+        "deck.erd:left fit", "deck.erd:left psd", "deck.erd:right fit", "deck.erd:right psd"]
+    left_fit, _, right_fit, _ = case.surfaces
+    # twice the elevation: four times the coefficient (same fit, exact up to the 4 decimals)
+    assert right_fit.coefficient == pytest.approx(4 * left_fit.coefficient, rel=1e-5)
+    assert len(case.spectrum_shapes()) == 3  # the power law and two measured shapes
+    assert [c["channel"] for c in case.profiles[0]["channels"]] == ["left", "right"]
