@@ -23,10 +23,11 @@ def psd_figure(result: Classification):
         ax = fig.add_subplot(1, 1, 1)
         lo, hi = result.band
         n_plot = np.geomspace(lo, hi, 50)
+        x_lab = hi * 1.5 * 1.04  # class letters just right of the axes, at their band's middle
         for name, g_lo, g_hi in class_bands(n_plot):
             ax.plot(n_plot, g_lo, color="#b0b0b0", lw=0.6, zorder=1)
-            ax.text(n_plot[-1] * 1.03, np.sqrt(g_lo[-1] * g_hi[-1]), name, fontsize=7,
-                    color="#808080", va="center")
+            mid = np.sqrt(g_lo[-1] * g_hi[-1]) * (x_lab / n_plot[-1]) ** -2.0
+            ax.text(x_lab, mid, name, fontsize=7, color="#808080", va="center", clip_on=False)
         for i, ch in enumerate(result.channels):
             c = PALETTE[i % len(PALETTE)]
             s = ch.spectrum
@@ -37,8 +38,9 @@ def psd_figure(result: Classification):
             ax.loglog(nb, gb, "o", ms=2.5, color=c, zorder=3, label=f"{label} estimate")
             f = ch.fit
             a, b = f.interval(LEVEL)
+            who = f"{ch.name} " if len(result.channels) > 1 else ""
             ax.loglog(n_plot, f.gd(n_plot), color="black" if i == 0 else c, lw=1.2, zorder=4,
-                      label=(f"fit: Gd(n0) = {f.gd_n0 * 1e6:.3g}e-6 m^3 "
+                      label=(f"{who}fit: Gd(n0) = {f.gd_n0 * 1e6:.3g}e-6 m^3 "
                              f"[{a * 1e6:.3g}, {b * 1e6:.3g}], w = {f.waviness:.2f}, "
                              f"ISO {ch.iso_class}, {ch.bridge_class}"))
         ax.axvline(0.1, color="#808080", lw=0.6, ls=":")
@@ -55,7 +57,7 @@ def psd_figure(result: Classification):
                      f"{result.channels[0].spectrum.segment_length:.0f} m Hann segments)",
                      fontsize=9)
         ax.legend(loc="lower left", fontsize=7)
-        fig.subplots_adjust(left=0.11, right=0.95, top=0.93, bottom=0.12)
+        fig.subplots_adjust(left=0.11, right=0.955, top=0.93, bottom=0.12)
     return fig
 
 
