@@ -64,14 +64,34 @@ def _unit(source: str, column: str, given: str | None, option: str | None,
     return table[unit]
 
 
-def _rows(text: str, source: str) -> tuple[list[str], list[list[str]], int]:
-    lines = [ln for ln in text.splitlines()]
+def _delimiter(head: str) -> str | None:
+    return next((d for d in (",", ";", "\t") if d in head), None)
+
+
+def _fast_numbers(text: str, row0: int, cols: list[int]) -> np.ndarray | None:
+    """All columns ``cols`` below the header by numpy's C parser, or None when any cell
+    is not a finite number (then :func:`_numbers` names it)."""
+    lines = text.splitlines()
+    head = lines[row0 - 2]
+    try:
+        data = np.loadtxt(io.StringIO("\n".join(lines[row0 - 1:])), delimiter=_delimiter(head),
+                          usecols=cols, ndmin=2, quotechar='"', dtype=float)
+    except (ValueError, IndexError):
+        return None
+    if data.shape[0] == 0 or not np.all(np.isfinite(data)):
+        return None
+    return data.T.copy()
+
+
+def _rows(text: str, source: str, header_only: bool = False
+          ) -> tuple[list[str], list[list[str]], int]:
+    lines = text.splitlines()
     first = next((i for i, ln in enumerate(lines) if ln.strip()), None)
     if first is None:
         raise InputError(f"{source}: the file is empty")
     head = lines[first]
-    delim = next((d for d in (",", ";", "\t") if d in head), None)
-    body = lines[first + 1:]
+    delim = _delimiter(head)
+    body = [] if header_only else lines[first + 1:]
     if delim is None:
         return head.split(), [ln.split() for ln in body], first + 2
     rd = csv.reader(io.StringIO("\n".join([head, *body])), delimiter=delim)
@@ -135,7 +155,8 @@ def read_csv(path: str | Path, distance_unit: str | None = None,
              elevation_unit: str | None = None) -> Profile:
     """Profile from a CSV file (see the module text); units as stated or m."""
     src = Path(path).name
-    header, rows, row0 = _rows(_text(path), src)
+    text = _text(path)
+    header, rows, row0 = _rows(text, src, header_only=True)
     parsed = [_split_header(c) for c in header]
     dcols = [i for i, (n, _) in enumerate(parsed) if n == "distance"]
     ecols = [i for i, (n, _) in enumerate(parsed) if re.fullmatch(r"elevation([ _-].*)?", n)]
@@ -143,9 +164,12 @@ def read_csv(path: str | Path, distance_unit: str | None = None,
     if len(dcols) != 1 or not ecols:
         raise InputError(f"{src}: the header needs one 'distance' and at least one 'elevation' "
                          f"column (found {found}); e.g. 'distance [m],elevation [mm]'")
-    rows = [r for r in rows if any(c.strip() for c in r)]
     names = [header[i].strip() for i in (dcols[0], *ecols)]
-    data = _numbers(rows, [dcols[0], *ecols], names, row0, src)
+    data = _fast_numbers(text, row0, [dcols[0], *ecols])
+    if data is None:  # the slow path finds and names the first bad cell
+        _, rows, row0 = _rows(text, src)
+        rows = [r for r in rows if any(c.strip() for c in r)]
+        data = _numbers(rows, [dcols[0], *ecols], names, row0, src)
     fx = _unit(src, names[0], parsed[dcols[0]][1], distance_unit, DISTANCE_UNITS)
     fz = [_unit(src, names[1 + j], parsed[c][1], elevation_unit, ELEVATION_UNITS)
           for j, c in enumerate(ecols)]
