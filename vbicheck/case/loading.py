@@ -170,4 +170,5 @@ def to_case(model: CaseModel, doc: dict, source: str, sha: str) -> Case:
                 roughness=roughness, speeds=speeds, settings=settings, check=check,
                 class_value=s.class_value, source=source, sha256=sha, document=doc,
                 project=ProjectInfo(**model.project.model_dump()),
+                speeds_in_kmh=a.speeds is None and a.speeds_kmh is not None,
                 surface_files=files.files, profiles=files.profiles)

@@ -71,6 +71,8 @@ class Case:
         The parsed TOML document, as written.
     project : ProjectInfo
         The ``[project]`` table (empty fields when absent).
+    speeds_in_kmh : bool
+        True when the case gave ``speeds_kmh``: outputs show km/h beside m/s.
     surface_files : tuple of SurfaceFile
         Profile and PSD files the case refers to (name, role, SHA-256); ``sha256``
         then covers them too.
@@ -91,6 +93,7 @@ class Case:
     sha256: str
     document: dict[str, Any]
     project: ProjectInfo = ProjectInfo()
+    speeds_in_kmh: bool = False
     surface_files: tuple[SurfaceFile, ...] = ()
     profiles: tuple[dict, ...] = ()
 
