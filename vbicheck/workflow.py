@@ -15,6 +15,7 @@ from .core import vehicle as vm
 from .core.amplification import Amplification, amplification
 from .core.crossing import Crossing
 from .core.model import Model
+from .limits import MAX_FREQUENCY_POINTS, MAX_MODES
 from .results import CaseResult, ResultRow
 
 TWO_PI = 2.0 * np.pi
@@ -30,8 +31,13 @@ def case_model(case: Case, spectrum=None) -> Model:
 
 
 def spectra(case: Case) -> list:
-    """The distinct spectrum shapes of the case's surfaces (:meth:`Case.spectrum_shapes`)."""
+    """The distinct spectrum shapes of the case's surfaces (:meth:`Case.spectrum_shapes`);
+    the random part runs once per shape (``sigma ~ sqrt(Sd)`` holds only within one)."""
     return case.spectrum_shapes()
+
+
+def _needs_random(case: Case, spectrum) -> bool:
+    return any(s.coefficient > 0 for s in case.surfaces if s.spectrum == spectrum)
 
 
 def analyse(
@@ -41,7 +47,7 @@ def analyse(
     for the surfaces of one spectrum shape (None: the case's power law)."""
     model = case_model(case, spectrum)
     res = resolution or model.resolve(case.speeds)
-    need_random = any(s.coefficient > 0 for s in case.surfaces if s.spectrum == spectrum)
+    need_random = _needs_random(case, spectrum)
     base: dict[float, Crossing] = {}
     coarse: dict[float, Crossing] | None = {} if case.settings.error_estimate else None
     total = len(case.speeds) * (2 if coarse is not None else 1)
@@ -73,15 +79,51 @@ def speed_warnings(case: Case) -> list[str]:
             "did you mean km/h? then give speeds_kmh"]
 
 
+#: how often a case is re-run finer when a check's margin lies within its error estimate;
+#: each level doubles the frequency points, divides the step by 1.5 and adds two modes
+#: (about 3x the cost of the level before), so two levels cost about 13x the first run
+MAX_REFINEMENTS = 2
+
+
 def run_case(
-    case: Case, *, codes_dirs: Sequence[Path] = (), progress: Progress | None = None
+    case: Case,
+    *,
+    codes_dirs: Sequence[Path] = (),
+    progress: Progress | None = None,
+    max_refinements: int = MAX_REFINEMENTS,
 ) -> CaseResult:
-    """Analyse every speed x surface of ``case`` and check it against the case's provisions."""
+    """Analyse every speed x surface of ``case`` and check it against the case's provisions.
+
+    When a check's margin lies within the numerical error estimate of its DAF (the
+    comparison does not decide), the analysis is repeated with :meth:`Resolution.refined`
+    (its companion for the error estimate is then the run before) up to
+    ``max_refinements`` times; a check still undecided stays ``incomplete``.
+    """
     t0 = time.perf_counter()
     model = case_model(case)
     res = model.resolve(case.speeds)
     runs = {sp: analyse(case, progress=progress, resolution=res, spectrum=sp)
             for sp in spectra(case)}
+    with_error = case.settings.error_estimate
+    result = _assemble(case, model, res, res.coarsened() if with_error else None,
+                       runs, codes_dirs, t0, refinements=0)
+    for level in range(1, max_refinements + 1):
+        if not with_error or not any(c.verdict == "incomplete" for c in result.checks):
+            break
+        finer = res.refined(add_modes=case.bridge.modes is None)
+        if finer.frequency_points > MAX_FREQUENCY_POINTS or finer.modes > MAX_MODES:
+            break
+        runs = {sp: ({v: case_model(case, sp).crossing(v, finer, random=_needs_random(case, sp))
+                      for v in case.speeds}, base) for sp, (base, _) in runs.items()}
+        result = _assemble(case, model, finer, res, runs, codes_dirs, t0, refinements=level)
+        res = finer
+    return result
+
+
+def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
+              codes_dirs: Sequence[Path], t0: float, *, refinements: int) -> CaseResult:
+    """Rows, checks and verdict of computed crossings: ``runs`` maps each spectrum shape
+    to its crossings per speed and their companion runs (or None)."""
     base, coarse = runs.get(None, next(iter(runs.values())))
     t1 = time.perf_counter()
     ref = model.statics()
@@ -118,6 +160,11 @@ def run_case(
 
     warnings.extend(provision_warnings(case.check.codes, codes_dirs))
     warnings.extend(speed_warnings(case))
+    if refinements:
+        warnings.append(
+            f"refined {refinements} time(s) (frequency points {res.frequency_points}, step "
+            f"{res.time_step * 1e3:.3g} ms, {res.modes} modes) because a check's margin was "
+            "within the numerical error estimate")
 
     if case.bridge.n_spans == 1:
         where = {"f1_hz": f_bridge[0], "span": case.bridge.span}
@@ -141,7 +188,7 @@ def run_case(
         vehicle_frequencies=f_vehicle,
         statics=ref,
         resolution=res,
-        coarse_resolution=res.coarsened() if coarse is not None else None,
+        coarse_resolution=coarse_res if coarse is not None else None,
         rows=tuple(rows),
         crossings=base,
         spectrum_crossings={s.label: runs[s.spectrum][0] for s in case.surfaces
@@ -150,6 +197,7 @@ def run_case(
         verdict=overall_verdict(checks, case.check.codes),
         warnings=tuple(warnings),
         timings={"analysis": t1 - t0, "checks": t2 - t1},
+        refinements=refinements,
         codes_dirs=tuple(Path(d) for d in codes_dirs),
     )
 
