@@ -151,22 +151,36 @@ def test_sections_in_order(dom):
                                                                 "7"]
 
 
-def test_every_check_row_has_value_daf_verdict_and_citation(dom, example2_result):
-    rows = list(dom.iter("tr", "check-row"))
-    assert len(rows) == len(example2_result.checks)
-    for row, ch in zip(rows, example2_result.checks, strict=True):
-        cells = {c: next(row.iter("td", c), None) for c in ("allowance", "daf", "citation",
-                                                             "verdict-cell")}
-        assert all(cell is not None for cell in cells.values()), row.attrs
-        assert cells["allowance"].text() == f"{ch.allowance:.3f}"
-        assert cells["daf"].text() == f"{ch.daf:.3f}"
-        assert cells["verdict-cell"].text() == ch.verdict
-        assert cells["citation"].text()
-        assert row.attrs["data-code"] == ch.code
-    # the full citation heads each provision's table
-    captions = [h.text() for h in dom.iter("h3", "check-head")]
+def test_every_check_has_its_cell_with_margin_verdict_and_cited_allowance(dom, example2_result):
+    cells = list(dom.iter("td", "check-cell"))
+    assert len(cells) == len(example2_result.checks)
+    by_row = {}
+    for row in dom.iter("tr", "matrix-row"):
+        tds = list(row.iter("td"))
+        key = (float(tds[0].text()), tds[1].text().split()[0])
+        by_row[key] = (row, tds)
+    assert len(by_row) == len(example2_result.rows)
+    heads = {th.attrs["data-code"]: th.text() for th in dom.iter("th", "k-code")}
     for ch in example2_result.checks:
-        assert any(ch.citation in c for c in captions)
+        row, tds = by_row[(ch.speed, ch.surface)]
+        assert tds[3].text() == f"{ch.daf:.3f}"  # the DAF compared
+        cell = next(c for c in row.iter("td", "check-cell") if c.attrs["data-code"] == ch.code)
+        assert cell.attrs["data-allowance"] == f"{ch.allowance:.3f}"
+        assert cell.text() == f"{ch.margin:+.3f} {ch.verdict}"
+        assert f"allowance {ch.allowance:.3f}" in heads[ch.code]
+        lifted = example2_result.row(ch.speed, ch.surface).lift_off
+        assert ("excluded" in row.attrs["class"].split()) is lifted
+    # code, edition, clause and table head each provision's entry; the full title and the
+    # provenance follow in their own column
+    entries = {tr.attrs["data-code"]: tr for tr in dom.iter("tr", "check-head")}
+    assert list(entries) == list(example2_result.case.check.codes)
+    first = next(entries["aashto-lrfd"].iter("span", "code-cite")).text()
+    assert first == "AASHTO LRFD 9th ed. (2020), Art. 3.6.2.1, Table 3.6.2.1-1"
+    titles = [t.text() for t in dom.iter("span", "citation")]
+    for ch in example2_result.checks:
+        assert ch.citation in titles
+    for tr in entries.values():
+        assert "verify against the code text before signing" in next(tr.iter("td", "src")).text()
 
 
 def test_every_figure_has_a_caption_and_inline_svg(dom):
@@ -198,8 +212,19 @@ def test_summary_gives_the_verdict_per_code(dom, example2_result):
     assert [r.attrs["data-code"] for r in rows] == list(example2_result.case.check.codes)
     for r in rows:
         assert "exceeded" in r.text() or "covered" in r.text()
+        assert "mid-span deflection" in r.text()
     overall = next(dom.iter("div", "overall"))
     assert overall.text().startswith(f"verdict {example2_result.verdict.upper()}:")
+
+
+def test_page_one_warns_of_superseded_editions_and_local_effect_provisions(dom):
+    notes = {tr.attrs["data-code"]: tr.text() for tr in dom.iter("tr", "code-notes")}
+    assert "AS 5100.2 (2004) is superseded by AS 5100.2 (2017)" in notes["as5100.2"]
+    assert "SIA 160 (1989) is superseded by SIA 261" in notes["sia160"]
+    assert "warning: as5100.2 is for local effects" in notes["as5100.2"]
+    assert "not deflection" in notes["aashto-lrfd"]
+    summary = next(s for s in dom.iter("section") if s.attrs.get("id") == "summary")
+    assert next(summary.iter("tr", "code-notes"), None) is not None
 
 
 def test_audit_trail_and_pdf_metadata(report_html, example2_result):
@@ -269,3 +294,38 @@ def test_write_report_restores_the_garbage_collector(example2_result, tmp_path):
     finally:
         gc.enable()
     assert (tmp_path / "a.html").read_bytes() == (tmp_path / "b.html").read_bytes()
+
+
+def test_report_svg_keeps_every_drawn_element_when_groups_are_flattened():
+    import re
+
+    import pandas as pd
+
+    from vbicheck.report.figures import _flatten_groups
+
+    frame = pd.DataFrame({"x": [1.0, 2.0, 3.0], "y": [1.0, 1.2, 1.1], "g": ["a", "a", "a"]})
+    fig = sweep_figure(frame, "x", "y", "g", xlabel="x [m]", ylabel="y [-]")
+    full = figure_svg(fig, inline=False)
+    flat = figure_svg(fig, inline=True)
+    for tag in ("path", "text", "use", "clipPath"):
+        assert len(re.findall(rf"<{tag}\b", flat)) == len(re.findall(rf"<{tag}\b", full)), tag
+    assert len(re.findall(r"<g\b", flat)) < len(re.findall(r"<g\b", full)) / 3
+    assert flat.count("<g") == flat.count("</g>")
+    # a group with a transform or clip path stays, with its closing tag; an empty one goes
+    text = '<g id="a"><g transform="x"><g id="e"/><g><path/></g></g><g id="f" /></g>'
+    assert _flatten_groups(text) == '<g transform="x"><path/></g>'
+
+
+def test_every_report_figure_is_well_formed_svg(example2_result):
+    """Each figure parses as XML (a figure WeasyPrint cannot parse would be left out of the
+    PDF with no more than a warning)."""
+    import xml.etree.ElementTree as ET
+
+    from vbicheck.report import _provisions
+    from vbicheck.report.figures import report_figures
+
+    _, curves = _provisions(example2_result)
+    figures = report_figures(example2_result, curves)
+    assert len(figures) == 5
+    for f in figures:
+        ET.fromstring(f.svg)

@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import gc
 import platform
+import sys
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -26,7 +27,7 @@ import numpy as np
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..results import CaseResult
-    from .context import ProvisionInfo
+    from .records import ProvisionCurve, ProvisionInfo
 
 __all__ = ["ReportFiles", "build_report_context", "library_versions", "write_report",
            "write_validation_report"]
@@ -53,9 +54,14 @@ class ReportFiles:
 
 
 def library_versions() -> dict[str, str]:
-    """Versions of Python and the libraries in play (read from package metadata, no imports)."""
+    """Versions of Python and the libraries in play: a loaded module's own ``__version__``
+    (free), else the package metadata (no import; scanning it costs tens of ms)."""
     out = {"python": platform.python_version()}
     for name in LIBRARIES:
+        version = getattr(sys.modules.get(name), "__version__", None)
+        if isinstance(version, str) and version:
+            out[name] = version
+            continue
         try:
             out[name] = metadata.version(name)
         except metadata.PackageNotFoundError:
@@ -63,8 +69,7 @@ def library_versions() -> dict[str, str]:
     return out
 
 
-def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo],
-                                             list[tuple[str, np.ndarray, np.ndarray]]]:
+def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo], list[ProvisionCurve]]:
     """Metadata and allowance curves of the case's provisions (from :mod:`vbicheck.provisions`).
 
     Provisions come from the shipped ``codes/`` and the result's ``--codes-dir``
@@ -72,7 +77,7 @@ def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo],
     without a curve.
     """
     from ..errors import VbiCheckError
-    from .context import ProvisionInfo
+    from .records import ProvisionCurve, ProvisionInfo
 
     ids = list(result.case.check.codes)
     try:
@@ -83,14 +88,14 @@ def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo],
     top = max(ALLOWANCE_MAX_HZ, float(np.ceil(1.25 * f1)))
     freqs = np.linspace(ALLOWANCE_MIN_HZ, top, ALLOWANCE_POINTS)
     infos: list[ProvisionInfo] = []
-    curves: list[tuple[str, np.ndarray, np.ndarray]] = []
+    curves: list[ProvisionCurve] = []
     for pid in ids:
         try:
             prov = pv.get_provision(pid, result.codes_dirs)
         except (VbiCheckError, LookupError):
             infos.append(ProvisionInfo(id=pid))
             continue
-        infos.append(_provision_info(pid, prov))
+        infos.append(_provision_info(pid, prov, result.codes_dirs))
         try:
             values = np.asarray(pv.allowance_curve(prov, freqs, span=result.case.bridge.span,
                                                    n_axles=result.case.vehicle.n_axles),
@@ -98,21 +103,54 @@ def _provisions(result: CaseResult) -> tuple[list[ProvisionInfo],
         except (VbiCheckError, ValueError, TypeError):
             continue
         if values.shape == freqs.shape and np.isfinite(values).any():
-            edition = infos[-1].edition
-            curves.append((f"{pid} ({edition})" if edition else pid, freqs, values))
+            curves.append(ProvisionCurve(pid, infos[-1].name, freqs, values))
+    names = [c.label for c in curves]  # a name used twice (two load models of one edition)
+    curves = [replace(c, label=f"{c.label} ({c.code})") if names.count(c.label) > 1 else c
+              for c in curves]
     return infos, curves
 
 
-def _provision_info(pid: str, prov: Any) -> ProvisionInfo:
-    """Audit-trail metadata of a :class:`vbicheck.provisions.Provision`."""
-    from .context import ProvisionInfo
+def _provision_info(pid: str, prov: Any, codes_dirs: Sequence[Path] = ()) -> ProvisionInfo:
+    """Audit-trail metadata of a :class:`vbicheck.provisions.Provision` (read with getattr:
+    fields a provision file does not state are left empty)."""
+    from .records import ProvisionInfo
 
     source = getattr(prov, "source", None)
     transcribed = getattr(source, "transcribed_from", "") if source is not None else ""
-    return ProvisionInfo(id=pid, code=getattr(prov, "code", ""),
-                         edition=getattr(prov, "edition", ""), clause=getattr(prov, "clause", ""),
-                         status=getattr(prov, "status", ""), source=transcribed,
-                         citation=getattr(prov, "citation", ""))
+    applies = getattr(prov, "applies_to", None)
+    effects = tuple(str(getattr(e, "value", e)) for e in (getattr(prov, "effects", None) or ()))
+    load_model = getattr(prov, "load_model", None) or getattr(applies, "load_model", "") or ""
+    return ProvisionInfo(
+        id=pid, code=getattr(prov, "code", ""), edition=getattr(prov, "edition", ""),
+        clause=getattr(prov, "clause", ""), status=getattr(prov, "status", ""),
+        source=transcribed, citation=getattr(prov, "citation", ""),
+        table=getattr(prov, "table", "") or "", effects=effects,
+        scope=str(getattr(prov, "scope", "") or ""), load_model=str(load_model),
+        load_effect=str(getattr(applies, "load_effect", "") or ""),
+        superseded_by=_superseded_name(getattr(prov, "superseded_by", None), codes_dirs),
+        checked_in_code_text=bool(getattr(source, "checked_in_code_text", False)))
+
+
+def _superseded_name(superseded: Any, codes_dirs: Sequence[Path]) -> str:
+    """The name of the edition that replaced a provision: the id's code and edition when it
+    is a known provision (``AS 5100.2 (2017), as5100.2-2017``), else the text as given."""
+    if not superseded:
+        return ""
+    text = str(superseded)
+    try:
+        from .. import provisions as pv
+        from ..errors import VbiCheckError
+
+        try:
+            newer = pv.get_provision(text, codes_dirs)
+        except (VbiCheckError, LookupError):
+            return text
+    except ImportError:  # pragma: no cover
+        return text
+    from .records import ProvisionInfo
+
+    code, edition = getattr(newer, "code", ""), getattr(newer, "edition", "")
+    return f"{ProvisionInfo(id=text, code=code, edition=edition).name} ({text})" if code else text
 
 
 def build_report_context(result: CaseResult, *, date: str | None = None,
@@ -132,13 +170,35 @@ def build_report_context(result: CaseResult, *, date: str | None = None,
     return _context(result, day, infos, figures)
 
 
+def report_properties(result: CaseResult) -> dict[str, Any]:
+    """The derived properties the report prints, from the result itself: bridge frequencies
+    [Hz] and damping [-] of the modes used, vehicle frequencies [Hz], mode shapes and
+    degrees of freedom, axle offsets [m], frequency ratio [-]. The same values as
+    :func:`vbicheck.properties.case_properties`, without recomputing the static references
+    the result already holds."""
+    from ..core import bridge as bm
+    from ..core import vehicle as vm
+
+    c = result.case
+    wv, shapes = vm.mode_shapes(c.vehicle)
+    return {
+        "bridge": {"frequencies_hz": list(result.bridge_frequencies),
+                   "damping_ratios": bm.damping_ratios(c.bridge,
+                                                       result.resolution.modes).tolist()},
+        "vehicle": {"model": c.vehicle.model, "dof_names": list(c.vehicle.dof_names),
+                    "frequencies_hz": (np.asarray(wv) / (2.0 * np.pi)).tolist(),
+                    "mode_shapes": np.asarray(shapes).T.tolist(),
+                    "axle_offsets": list(c.vehicle.axle_offsets)},
+        "frequency_ratio": result.frequency_ratio,
+    }
+
+
 def _context(result: CaseResult, day: str, infos: list[ProvisionInfo],
              figures: Sequence[tuple[str, str]]) -> dict[str, Any]:
-    from ..properties import case_properties
     from .context import FigureInput, ReportEnvironment, build_context
 
     env = ReportEnvironment(date=day, versions=library_versions())
-    return build_context(result, case_properties(result.case), environment=env,
+    return build_context(result, report_properties(result), environment=env,
                          provisions=infos, figures=[FigureInput(k, svg) for k, svg in figures])
 
 

@@ -1,0 +1,202 @@
+"""Review of many submissions: one verdict per case file, one bad submission never
+stops the others (:func:`review`)."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+import traceback
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from ..case import parse_case
+from ..errors import CaseFileError, RenderError, VbiCheckError
+from ..safeio import check_writable_folder, staged
+from ..verdicts import CheckVerdict, Verdict
+from .outcome import ERROR, GoverningCheck, Outcome, ReviewResult
+from .runner import Progress, check_workers, run_many
+from .submissions import Submission, collect_submissions, read_submission
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..compare import Check
+    from ..results import CaseResult
+
+#: check verdicts that are a valid comparison with an allowance
+_COMPARED = (CheckVerdict.COVERED, CheckVerdict.EXCEEDED)  # = compare.COMPARED
+
+
+@dataclass(frozen=True)
+class ReviewOptions:
+    """What every submission of a review shares."""
+
+    codes_dirs: tuple[str, ...] = ()
+    reports_dir: str | None = None
+    date: str | None = None
+
+
+def _governing(checks: Sequence[Check]) -> Check | None:
+    rated = [c for c in checks if c.allowance is not None and c.margin is not None
+             and c.verdict in _COMPARED]
+    return min(rated, key=lambda c: c.margin) if rated else None
+
+
+def incomplete_reasons(result: CaseResult) -> list[str]:
+    """Why a result has no valid comparison for some requested provision, one phrase per
+    provision (see :func:`vbicheck.compare.incomplete_reasons`)."""
+    from ..compare import incomplete_reasons as reasons
+
+    codes = tuple(result.case.check.codes)
+    out = reasons(result.checks, codes)
+    checked = {c.code for c in result.checks}
+    return out + [f"{code}: no check was made" for code in dict.fromkeys(codes)
+                  if code not in checked and not any(r.startswith(f"{code}:") for r in out)]
+
+
+def outcome_of(sub: Submission, result: CaseResult) -> Outcome:
+    """The outcome of a computed submission.
+
+    Its status is the result's overall verdict (:class:`vbicheck.verdicts.Verdict`),
+    and never "pass" without a valid comparison: a result that says "pass" while no
+    check compared a DAF with an allowance is "incomplete".
+    """
+    checks = result.checks
+    gov = _governing(checks)
+    exceeded = tuple(GoverningCheck.from_check(c) for c in checks
+                     if c.verdict == CheckVerdict.EXCEEDED)
+    effect = result.case.check.effect
+    dafs = [r.daf_moment if effect == "moment" else
+            (max(r.daf, r.daf_moment) if effect == "both" else r.daf) for r in result.rows]
+    governing = GoverningCheck.from_check(gov) if gov is not None else None
+    status = str(result.verdict)
+    if status == Verdict.PASS and (gov is None or incomplete_reasons(result)):
+        status = Verdict.INCOMPLETE  # no PASS without a valid comparison
+    if status == Verdict.FAIL:
+        worst = exceeded[0] if governing is None or governing.verdict != "exceeded" else governing
+        message = worst.describe() if exceeded else "failed"
+        if len(exceeded) > 1:
+            message += f"; {len(exceeded)} of {len(checks)} checks exceeded"
+    reasons: list[str] = []
+    if status == Verdict.INCOMPLETE:
+        reasons = incomplete_reasons(result) or ["no valid comparison with an allowance"]
+        message = "incomplete: " + "; ".join(reasons)
+    elif status != Verdict.FAIL:
+        message = ""
+    return Outcome(submission=sub, status=status, message=message, title=result.case.title,
+                   case_sha256=result.case.sha256, governing=governing,
+                   max_daf=float(max(dafs)) if dafs else None, n_checks=len(checks),
+                   exceeded=exceeded, reasons=tuple(reasons), warnings=tuple(result.warnings))
+
+
+#: prefix of the warning an outcome carries when a report could not be written
+REPORT_NOT_WRITTEN = "report not written"
+
+
+def _write_reports(result: CaseResult, sub: Submission, opts: ReviewOptions
+                   ) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """Write the HTML (and PDF) report, each through a temporary file and a rename."""
+    from ..report import write_report
+
+    folder = Path(opts.reports_dir or ".")
+    html = folder / f"{sub.report_stem}.html"
+    pdf = folder / f"{sub.report_stem}.pdf"
+    try:
+        with staged(html, "report") as tmp_html, staged(pdf, "report") as tmp_pdf:
+            write_report(result, pdf=tmp_pdf, html=tmp_html, date=opts.date)
+        return (str(html), str(pdf)), ()
+    except RenderError as exc:
+        note = f"PDF report not written: {' '.join(str(exc).split())}"
+    with staged(html, "report") as tmp_html:
+        write_report(result, html=tmp_html, date=opts.date)
+    return (str(html),), (note,)
+
+
+def _error(sub: Submission, exc: VbiCheckError) -> Outcome:
+    text = " ".join(str(exc).split())
+    if not isinstance(exc, CaseFileError):
+        text = f"{sub.name}: {text}"
+    return Outcome(submission=sub, status=ERROR, message=text, error_type=type(exc).__name__)
+
+
+def review_one(sub: Submission, opts: ReviewOptions = ReviewOptions()) -> Outcome:
+    """Review one submission. Never raises: every problem becomes an "error" outcome
+    (an unexpected exception, a bug, keeps its traceback in the outcome)."""
+    from ..workflow import run_case
+
+    t0 = time.perf_counter()
+    try:
+        raw = read_submission(sub)
+        case = parse_case(raw, sub.name, codes_dirs=opts.codes_dirs)
+        result = run_case(case, codes_dirs=opts.codes_dirs)
+        out = outcome_of(sub, result)
+        if opts.reports_dir is not None:
+            try:
+                paths, notes = _write_reports(result, sub, opts)
+            except VbiCheckError as exc:
+                paths, notes = (), (f"{REPORT_NOT_WRITTEN}: {' '.join(str(exc).split())}",)
+            out = dataclasses.replace(out, reports=paths, warnings=out.warnings + notes)
+    except VbiCheckError as exc:
+        out = _error(sub, exc)
+    except Exception as exc:  # a bug: keep going with the others, keep the traceback
+        out = Outcome(submission=sub, status=ERROR,
+                      message=f"{sub.name}: internal error ({type(exc).__name__}: "
+                              f"{' '.join(str(exc).split())[:200]}); please report it",
+                      error_type=type(exc).__name__, traceback=traceback.format_exc())
+    return dataclasses.replace(out, seconds=time.perf_counter() - t0)
+
+
+def _review_task(task: tuple[Submission, ReviewOptions]) -> Outcome:
+    return review_one(*task)
+
+
+def _lost(task: tuple[Submission, ReviewOptions], reason: str) -> Outcome:
+    """The outcome of a submission whose worker process died (twice) while reviewing it."""
+    sub = task[0]
+    return Outcome(submission=sub, status=ERROR, error_type="WorkerLost",
+                   message=f"{sub.name}: not reviewed: {reason} while it was being analysed "
+                           "(too large for the memory available?)")
+
+
+def review(paths: Iterable[str | Path | Submission], *, codes_dirs: Iterable[str | Path] = (),
+           reports_dir: str | Path | None = None, date: str | None = None, workers: int = 1,
+           scheduler: str | None = None, progress: Progress | None = None,
+           follow_symlinks: bool = False) -> ReviewResult:
+    """Review every submission under ``paths`` and return the outcomes in order.
+
+    ``paths``: case files and folders (see :func:`collect_submissions`), or the
+    :class:`Submission` objects it returned. ``reports_dir``: write an HTML (and,
+    when WeasyPrint works, a PDF) report per reviewed submission there, named from
+    the submission. ``workers``: local processes; ``scheduler``: a Dask distributed
+    scheduler address. A submission whose worker process is killed (as by the
+    out-of-memory killer) is retried once in a fresh worker, then becomes an error
+    entry; the others complete.
+    """
+    check_workers(workers)
+    given = list(paths)
+    if given and all(isinstance(p, Submission) for p in given):
+        subs = list(given)
+    else:
+        subs = collect_submissions(given, follow_symlinks=follow_symlinks)  # type: ignore[arg-type]
+    dirs = tuple(str(d) for d in codes_dirs)
+    if dirs:  # a broken --codes-dir is a usage error, not every submission's
+        from ..provisions import load_provisions
+
+        load_provisions(dirs)
+    if reports_dir is not None:
+        check_writable_folder(reports_dir, "reports folder")
+    if date is not None:  # a bad date fails before anything is computed
+        from ..report.render import resolve_date
+
+        resolve_date(date)
+    opts = ReviewOptions(codes_dirs=dirs, reports_dir=None if reports_dir is None
+                         else str(reports_dir), date=date)
+    t0 = time.perf_counter()
+    outcomes = run_many(_review_task, [(s, opts) for s in subs], workers=workers,
+                        scheduler=scheduler, progress=progress, stage="review", on_lost=_lost)
+    return ReviewResult(outcomes=tuple(outcomes), workers=workers, scheduler=scheduler,
+                        seconds=time.perf_counter() - t0)
+
+
+__all__ = ["REPORT_NOT_WRITTEN", "ReviewOptions", "incomplete_reasons", "outcome_of", "review",
+           "review_one"]
