@@ -82,18 +82,14 @@ class SweepResult:
 
 
 def vehicle_with_axle_spacing(case: Case, spacing: float) -> vm.Vehicle:
-    """The case's half car with axle spacing ``spacing`` [m] and the pitch inertia scaled
-    with ``(spacing / S0)^2`` (paper Section 5.3), which keeps the body mass matrix and so
-    the vehicle frequencies unchanged."""
-    v = case.vehicle
-    if v.model != "half-car":
-        raise InputError(f"axle spacings: the case's vehicle is a {v.model}; axle spacing "
-                         "can be varied for the half-car only")
-    p = dict(v.parameters)
-    s0 = float(p["axle_spacing"])
-    p["pitch_inertia"] = float(p["pitch_inertia"]) * (spacing / s0) ** 2
-    p["axle_spacing"] = float(spacing)
-    return vm.half_car(**p)
+    """The case's vehicle with front-to-last-axle length ``spacing`` [m], by its model's rule
+    (:func:`vbicheck.vehicles.registry.with_axle_spacing`): the half car scales its pitch
+    inertia with ``(spacing / S0)^2`` (paper Section 5.3); a truck scales every position
+    with ``spacing / S0`` and every pitch inertia with its square. Both keep the vehicle
+    frequencies; a one-axle model or a convoy is an :class:`InputError`."""
+    from ..vehicles.registry import with_axle_spacing
+
+    return with_axle_spacing(case.vehicle, spacing)
 
 
 def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | None = None,
@@ -107,8 +103,6 @@ def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | Non
     spans = tuple(float(s) for s in spans) if spans else (case.bridge.span,)
     if axle_spacings:
         spacings = tuple(float(s) for s in axle_spacings)
-        if case.vehicle.model != "half-car":
-            vehicle_with_axle_spacing(case, spacings[0])  # raises the clear error
     else:
         spacings = (case.vehicle.length,)
     for what, values, lower, upper in (
@@ -202,8 +196,9 @@ def sweep(case: Case, speeds: Sequence[float], spans: Sequence[float] | None = N
     """Analyse ``case`` at every grid point (span x axle spacing x speed).
 
     Spans change the bridge frequency with m and EI kept (paper Section 5.2);
-    axle spacings (half car only) keep the vehicle frequencies by scaling the
-    pitch inertia with S^2 (Section 5.3). Each point is analysed on its own,
+    axle spacings keep the vehicle frequencies by each model's rule
+    (:func:`vehicle_with_axle_spacing`; the half car's pitch inertia scales with
+    S^2, Section 5.3). Each point is analysed on its own,
     so a point's values do not depend on the rest of the grid.
     """
     import pandas as pd

@@ -114,8 +114,9 @@ from . import casefiles as _casefiles  # noqa: E402
 from . import codes as _codes  # noqa: E402
 from . import surface as _surface  # noqa: E402
 from . import validate as _validate  # noqa: E402
+from . import vehicles as _vehicles  # noqa: E402
 
-for _module in (_analysis, _codes, _batch, _casefiles, _validate, _surface):
+for _module in (_analysis, _codes, _batch, _casefiles, _validate, _vehicles, _surface):
     _module.register(app)
 
 
