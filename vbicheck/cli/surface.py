@@ -101,7 +101,7 @@ def classify_cmd(
     prof = read_profile(file, distance_unit, elevation_unit)
     result = classify(prof, _band(band, ISO_BAND), segment, not no_moving_average)
     if plot is not None:
-        from ..profiles.plot import write_psd_plot
+        from ..report.profile_figures import write_psd_plot
 
         write_psd_plot(result, plot)
     if json_out is not None:

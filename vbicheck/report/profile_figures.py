@@ -1,4 +1,4 @@
-"""The PSD figure of ``vbicheck surface classify --plot`` (imported by the CLI only).
+"""The PSD figure of ``vbicheck surface classify --plot`` (the CLI imports it; the report may).
 
 Uses the report's figure style and writer (:mod:`vbicheck.report.figures`).
 """
@@ -10,13 +10,13 @@ from pathlib import Path
 import numpy as np
 
 from ..core.profile import smoothed_psd
-from .classify import LEVEL, Classification, class_bands
+from ..profiles.classify import LEVEL, Classification, class_bands
 
 
 def psd_figure(result: Classification):
     """Narrow-band and 1/12-octave PSD of every channel, the fitted line with its
     confidence band, and the ISO 8608 class limits (w = 2)."""
-    from ..report.figures import PALETTE, _new_figure, _style
+    from .figures import PALETTE, _new_figure, _style
 
     with _style():
         fig = _new_figure((6.3, 4.2))
@@ -63,6 +63,6 @@ def psd_figure(result: Classification):
 
 def write_psd_plot(result: Classification, path: str | Path) -> Path:
     """Draw :func:`psd_figure` into ``path`` (.png or .svg)."""
-    from ..report.figures import save_figure
+    from .figures import save_figure
 
     return save_figure(psd_figure(result), path)
