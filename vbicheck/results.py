@@ -112,6 +112,8 @@ class CaseResult:
     codes_dirs: extra provision folders the checks used (``--codes-dir``)
     refinements: how often the analysis was repeated finer because a margin lay within
         the error estimate (``resolution`` is then the finest run)
+    spectrum_crossings: for surfaces with their own spectrum shape (a measured or
+        tabulated PSD), their crossings per speed, by surface label
     """
 
     case: Case
@@ -128,6 +130,13 @@ class CaseResult:
     timings: dict[str, float] = field(default_factory=dict)
     codes_dirs: tuple[Path, ...] = ()
     refinements: int = 0
+    spectrum_crossings: dict[str, dict[float, Crossing]] = field(default_factory=dict)
+
+    def crossing_for(self, speed: float, surface: str | None = None) -> Crossing:
+        """The crossing nearest ``speed`` [m/s] whose random part belongs to ``surface``
+        (its own spectrum shape if it has one, else the case's power law)."""
+        table = self.spectrum_crossings.get(surface, self.crossings) if surface else self.crossings
+        return table[min(table, key=lambda v: abs(v - speed))]
 
     @property
     def spans(self) -> tuple[float, ...]:
@@ -228,6 +237,8 @@ class CaseResult:
             "verdict_reasons": self.verdict_reasons,
             "governing": self.governing_dicts(),
             "warnings": list(self.warnings),
+            **({"surface_files": [f.to_dict() for f in c.surface_files],
+                "profiles": list(c.profiles)} if c.surface_files else {}),
         }
 
     def summary_frame(self) -> pd.DataFrame:
@@ -268,8 +279,7 @@ class CaseResult:
         surface, the RMS (sigma) of each output. Columns in SI units."""
         import pandas as pd
 
-        key = min(self.crossings, key=lambda v: abs(v - speed))
-        cr = self.crossings[key]
+        cr = self.crossing_for(speed, surface)
         sd = 0.0
         if surface is not None:
             sd = next(s.coefficient for s in self.case.surfaces if s.label == surface)

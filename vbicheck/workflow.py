@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -21,19 +22,32 @@ TWO_PI = 2.0 * np.pi
 Progress = Callable[[str, int, int], None]
 
 
-def case_model(case: Case) -> Model:
+def case_model(case: Case, spectrum=None) -> Model:
     """The frozen :class:`~vbicheck.core.model.Model` of a case (bridge, vehicle,
-    roughness spectrum shape and analysis settings)."""
-    return Model(case.bridge, case.vehicle, case.roughness, case.settings)
+    roughness spectrum shape and analysis settings); ``spectrum`` a tabulated shape
+    instead of the case's power law."""
+    rough = case.roughness if spectrum is None else replace(case.roughness, spectrum=spectrum)
+    return Model(case.bridge, case.vehicle, rough, case.settings)
+
+
+def spectra(case: Case) -> list:
+    """The distinct spectrum shapes of the case's surfaces (:meth:`Case.spectrum_shapes`);
+    the random part runs once per shape (``sigma ~ sqrt(Sd)`` holds only within one)."""
+    return case.spectrum_shapes()
+
+
+def _needs_random(case: Case, spectrum) -> bool:
+    return any(s.coefficient > 0 for s in case.surfaces if s.spectrum == spectrum)
 
 
 def analyse(
-    case: Case, *, progress: Progress | None = None, resolution=None
+    case: Case, *, progress: Progress | None = None, resolution=None, spectrum=None
 ) -> tuple[dict[float, Crossing], dict[float, Crossing] | None]:
-    """Crossings at every speed of the case (and the coarse companion runs, if asked)."""
-    model = case_model(case)
+    """Crossings at every speed of the case (and the coarse companion runs, if asked),
+    for the surfaces of one spectrum shape (None: the case's power law)."""
+    model = case_model(case, spectrum)
     res = resolution or model.resolve(case.speeds)
-    need_random = any(s.coefficient > 0 for s in case.surfaces)
+    need_random = _needs_random(case, spectrum)
     base: dict[float, Crossing] = {}
     coarse: dict[float, Crossing] | None = {} if case.settings.error_estimate else None
     total = len(case.speeds) * (2 if coarse is not None else 1)
@@ -88,28 +102,29 @@ def run_case(
     t0 = time.perf_counter()
     model = case_model(case)
     res = model.resolve(case.speeds)
-    base, coarse = analyse(case, progress=progress, resolution=res)
-    result = _assemble(case, model, res, res.coarsened() if coarse is not None else None,
-                       base, coarse, codes_dirs, t0, refinements=0)
-    need_random = any(s.coefficient > 0 for s in case.surfaces)
+    runs = {sp: analyse(case, progress=progress, resolution=res, spectrum=sp)
+            for sp in spectra(case)}
+    with_error = case.settings.error_estimate
+    result = _assemble(case, model, res, res.coarsened() if with_error else None,
+                       runs, codes_dirs, t0, refinements=0)
     for level in range(1, max_refinements + 1):
-        if coarse is None or not any(c.verdict == "incomplete" for c in result.checks):
+        if not with_error or not any(c.verdict == "incomplete" for c in result.checks):
             break
         finer = res.refined(add_modes=case.bridge.modes is None)
         if finer.frequency_points > MAX_FREQUENCY_POINTS or finer.modes > MAX_MODES:
             break
-        coarse, base = base, {v: model.crossing(v, finer, random=need_random)
-                              for v in case.speeds}
-        result = _assemble(case, model, finer, res, base, coarse, codes_dirs, t0,
-                           refinements=level)
+        runs = {sp: ({v: case_model(case, sp).crossing(v, finer, random=_needs_random(case, sp))
+                      for v in case.speeds}, base) for sp, (base, _) in runs.items()}
+        result = _assemble(case, model, finer, res, runs, codes_dirs, t0, refinements=level)
         res = finer
     return result
 
 
-def _assemble(case: Case, model: Model, res, coarse_res, base: dict[float, Crossing],
-              coarse: dict[float, Crossing] | None, codes_dirs: Sequence[Path], t0: float,
-              *, refinements: int) -> CaseResult:
-    """Rows, checks and verdict of computed crossings (``coarse`` the companion runs)."""
+def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
+              codes_dirs: Sequence[Path], t0: float, *, refinements: int) -> CaseResult:
+    """Rows, checks and verdict of computed crossings: ``runs`` maps each spectrum shape
+    to its crossings per speed and their companion runs (or None)."""
+    base, coarse = runs.get(None, next(iter(runs.values())))
     t1 = time.perf_counter()
     ref = model.statics()
     rows: list[ResultRow] = []
@@ -117,10 +132,11 @@ def _assemble(case: Case, model: Model, res, coarse_res, base: dict[float, Cross
     kappa = case.settings.peak_factor
     for v in case.speeds:
         for s in case.surfaces:
-            a = amplification(base[v], ref, s.coefficient, kappa)
+            s_base, s_coarse = runs[s.spectrum]
+            a = amplification(s_base[v], ref, s.coefficient, kappa)
             err: dict = {}
-            if coarse is not None:
-                b = amplification(coarse[v], ref, s.coefficient, kappa)
+            if s_coarse is not None:
+                b = amplification(s_coarse[v], ref, s.coefficient, kappa)
                 err = {
                     "daf": abs(a.daf - b.daf),
                     "daf_moment": abs(a.daf_moment - b.daf_moment),
@@ -175,6 +191,8 @@ def _assemble(case: Case, model: Model, res, coarse_res, base: dict[float, Cross
         coarse_resolution=coarse_res if coarse is not None else None,
         rows=tuple(rows),
         crossings=base,
+        spectrum_crossings={s.label: runs[s.spectrum][0] for s in case.surfaces
+                            if s.spectrum is not None},
         checks=tuple(checks),
         verdict=overall_verdict(checks, case.check.codes),
         warnings=tuple(warnings),
