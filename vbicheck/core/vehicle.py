@@ -333,7 +333,7 @@ def natural_frequencies(vehicle: Vehicle) -> np.ndarray:
     if vehicle.n_dof == 0:
         return np.zeros(0)
     _, k = rigid_road_matrices(vehicle)
-    from scipy.linalg import eigh
+    from .linalg import eigh
 
     w2 = eigh(k, vehicle.mass, eigvals_only=True)
     return np.sqrt(np.clip(w2, 0.0, None))
@@ -344,7 +344,7 @@ def mode_shapes(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     if vehicle.n_dof == 0:
         return np.zeros(0), np.zeros((0, 0))
     _, k = rigid_road_matrices(vehicle)
-    from scipy.linalg import eigh
+    from .linalg import eigh
 
     w2, v = eigh(k, vehicle.mass)
     v = v / np.abs(v).max(axis=0)
@@ -437,7 +437,7 @@ def convoy(vehicles: Sequence[Vehicle], gaps: Sequence[float]) -> Vehicle:
                           "axle_labels": labels, "members": tuple(vs)})
     if any(fixed):
         raise PhysicsError("vehicles: a convoy cannot mix moving forces with vehicle models")
-    from scipy.linalg import block_diag
+    from .linalg import block_diag
 
     shift = np.cumsum([0] + [v.n_dof for v in vs[:-1]])
     point = np.zeros(sum(v.n_dof for v in vs))
