@@ -38,6 +38,7 @@ from .labels import (
 from .method import error_estimate_text, method_context
 from .numbers import NA, error_text, fixed, general, sci, speed_text
 from .project import document_control
+from .surface_context import surface_context
 from .records import FigureInput, ProvisionInfo, ReportEnvironment, speeds_in_kmh
 from .verdict_context import (
     check_groups,
@@ -273,8 +274,11 @@ def figure_keys(result: Any, *, has_curves: bool) -> list[str]:
     per effect a bridge with the load-effect section."""
     rough = any(s.coefficient > 0 for s in result.case.surfaces)
     effects = has_effect_section(result)
-    return [k for k in FIGURE_KEYS
-            if not (k == "rms_deflection" and not rough)
+    # the PSD of measured profiles opens the list: it is drawn in Section 2 (Surface)
+    surface = ["surface_psd"] if getattr(result.case, "profiles", ()) else []
+    return surface + [k for k in FIGURE_KEYS
+            if not (k == "surface_psd")
+            and not (k == "rms_deflection" and not rough)
             and not (k == "code_allowances" and not has_curves)
             and not (k in EFFECT_FIGURES and not effects)]
 
@@ -323,6 +327,7 @@ def _audit(result: Any, provisions: Sequence[ProvisionInfo],
         "vbicheck_version": __version__,
         "case_file": PurePath(c.source).name if c.source else NA,
         "sha256": c.sha256,
+        "surface_files": [f.name for f in getattr(c, "surface_files", ()) or ()],
         "seed": str(seed) if seed is not None else
         "none (the spectral method uses no random numbers)",
         "provisions": provision_rows(c.check.codes, provisions),
@@ -401,6 +406,7 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
         "check_groups": check_groups(checks, provisions),
         "check_matrix": check_matrix(checks),
         "effects": effect_context(result),
+        "surface": surface_context(result),
         "method": method_context(result),
         "audit": _audit(result, provisions, environment, verdict["verdict"]),
     }

@@ -283,6 +283,7 @@ def report_figures(result: CaseResult, curves: Sequence[Any] = ()) -> list[Rende
     from . import figures_bridge as fb
     from . import figures_checks as fc
     from . import figures_crossing as fx
+    from . import profile_figures as fp
     from .context import FIGURE_KEYS, figure_keys
 
     names = {c.code: c.label for c in curves}
@@ -295,6 +296,7 @@ def report_figures(result: CaseResult, curves: Sequence[Any] = ()) -> list[Rende
         "bridge_elevation": lambda: fb.fig_bridge_elevation(result),
         "mode_shapes": lambda: fb.fig_mode_shapes(result),
         "effect_daf_speed": lambda: fb.fig_effect_daf_speed(result),
+        "surface_psd": lambda: fp.fig_surface_psd(result),
     }
     out: list[RenderedFigure] = []
     for key in figure_keys(result, has_curves=bool(curves)):

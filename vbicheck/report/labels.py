@@ -81,7 +81,7 @@ CONFIRMED = {"confirmed", "code text", "confirmed in the code text", "c2"}
 
 #: Every report figure, in report order.
 FIGURE_KEYS = ("bridge_elevation", "deterministic_deflection", "rms_deflection", "axle_forces",
-               "daf_speed", "code_allowances", "mode_shapes", "effect_daf_speed")
+               "daf_speed", "code_allowances", "mode_shapes", "effect_daf_speed", "surface_psd")
 #: Most mode shapes drawn (the first ones; the caption says when there are more).
 MAX_SHAPES = 12
 #: The figures only a bridge with the load-effect section gets.
@@ -89,6 +89,14 @@ EFFECT_FIGURES = ("bridge_elevation", "mode_shapes", "effect_daf_speed")
 
 
 FIGURE_TEXT: dict[str, tuple[str, str]] = {
+    "surface_psd": (
+        "Displacement PSD of the measured profiles",
+        "One-sided displacement PSD Gd(n) per cycles/m of each profile file against spatial "
+        "frequency n (Welch estimate of the detrended slope: faint line; its 1/12-octave "
+        "averages: markers), the ISO 8608 power law fitted over the fit band (black, with its "
+        "95 % interval in the legend) and the ISO 8608 class limits A–H for w = 2 (grey, "
+        "lettered at the right). Drawn from the files as the analysis read them (same "
+        "SHA-256, table below)."),
     "bridge_elevation": (
         "The bridge in elevation",
         "Spans ({spans}) between pinned supports numbered from the left end; a tick marks "
