@@ -38,8 +38,8 @@ from .labels import (
 from .method import error_estimate_text, method_context
 from .numbers import NA, error_text, fixed, general, sci, speed_text
 from .project import document_control
-from .surface_context import surface_context
 from .records import FigureInput, ProvisionInfo, ReportEnvironment, speeds_in_kmh
+from .surface_context import surface_context
 from .verdict_context import (
     check_groups,
     check_matrix,
@@ -271,16 +271,17 @@ def _results(result: Any, *, kmh: bool = False) -> dict[str, Any]:
 def figure_keys(result: Any, *, has_curves: bool) -> list[str]:
     """The figures a result gets, in order: the RMS figure needs a rough surface, the
     code-allowance figure at least one provision curve, the elevation, mode shapes and DAF
-    per effect a bridge with the load-effect section."""
+    per effect a bridge with the load-effect section, the PSD of measured profiles a case
+    with ``[surface] profiles``."""
     rough = any(s.coefficient > 0 for s in result.case.surfaces)
     effects = has_effect_section(result)
     # the PSD of measured profiles opens the list: it is drawn in Section 2 (Surface)
     surface = ["surface_psd"] if getattr(result.case, "profiles", ()) else []
     return surface + [k for k in FIGURE_KEYS
-            if not (k == "surface_psd")
-            and not (k == "rms_deflection" and not rough)
-            and not (k == "code_allowances" and not has_curves)
-            and not (k in EFFECT_FIGURES and not effects)]
+                      if k != "surface_psd"
+                      and not (k == "rms_deflection" and not rough)
+                      and not (k == "code_allowances" and not has_curves)
+                      and not (k in EFFECT_FIGURES and not effects)]
 
 
 def _figures(result: Any, figures: Sequence[FigureInput]) -> list[dict[str, Any]]:
