@@ -93,10 +93,10 @@ FIGURE_TEXT: dict[str, tuple[str, str]] = {
         "Displacement PSD of the measured profiles",
         "One-sided displacement PSD Gd(n) per cycles/m of each profile file against spatial "
         "frequency n (Welch estimate of the detrended slope: faint line; its 1/12-octave "
-        "averages: markers), the ISO 8608 power law fitted over the fit band (black, with its "
-        "95 % interval in the legend) and the ISO 8608 class limits A–H for w = 2 (grey, "
-        "lettered at the right). Drawn from the files as the analysis read them (same "
-        "SHA-256, table below)."),
+        "averages: markers), the ISO 8608 power law fitted over the fit band (solid line, the "
+        "first wheel path's in black; its 95 % interval in the legend) and the ISO 8608 class "
+        "limits A–H for w = 2 (grey, lettered at the right). Drawn from the files as the "
+        "analysis read them (same SHA-256, table below)."),
     "bridge_elevation": (
         "The bridge in elevation",
         "Spans ({spans}) between pinned supports numbered from the left end; a tick marks "
