@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 
@@ -55,6 +57,86 @@ def _power_note(band: float, n_samples: int, n_points: int) -> str:
             f"errors): agreement says little; N >= {needed} resolves {WEAK_BAND:.0%}")
 
 
+class _Record(Mapping):
+    """Read-only mapping view of a frozen dataclass's fields (``rec["ratio"]`` is
+    ``rec.ratio``), so a result reads like the JSON it writes; :meth:`to_dict` gives it."""
+
+    def __getitem__(self, key: str) -> Any:
+        if key in self._names():
+            return getattr(self, key)
+        raise KeyError(key)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names())
+
+    def __len__(self) -> int:
+        return len(self._names())
+
+    def _names(self) -> tuple[str, ...]:
+        return tuple(f.name for f in fields(self))  # type: ignore[arg-type]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: nested records as dicts, tuples as lists."""
+        def plain(v: Any) -> Any:
+            if isinstance(v, _Record):
+                return v.to_dict()
+            if isinstance(v, tuple | list):
+                return [plain(x) for x in v]
+            return v
+        return {k: plain(getattr(self, k)) for k in self._names()}
+
+
+@dataclass(frozen=True, eq=False)
+class VerificationPoint(_Record):
+    """One output at one front-axle position: spectral against ensemble sigma.
+
+    Attributes: output (name), quantity (label), unit (SI), position (front axle) [m],
+    spectral and ensemble sigma [unit], ratio ensemble / spectral [-], band (three
+    standard errors, relative) [-], agree.
+    """
+
+    output: str
+    quantity: str
+    unit: str
+    position: float
+    spectral: float
+    ensemble: float
+    ratio: float
+    band: float
+    agree: bool
+
+
+@dataclass(frozen=True, eq=False)
+class Verification(_Record):
+    """The result of ``vbicheck verify`` (frozen, like every other result).
+
+    Attributes: speed [m/s]; n_samples; seed; roughness_coefficient Sd [m^3] the sigmas
+    are scaled to; standard_errors of the band; relative_standard_error of an ensemble
+    sigma [-]; rk4_time_step [s]; resolution (dict); axle_roughness; start; points;
+    agree (every point agrees, and at least one was compared); decided (something was
+    compared); resolving_power (the relative band) [-]; note; spectral_seconds and
+    ensemble_seconds [s].
+    """
+
+    speed: float
+    n_samples: int
+    seed: int
+    roughness_coefficient: float
+    standard_errors: float
+    relative_standard_error: float
+    rk4_time_step: float
+    resolution: dict
+    axle_roughness: str
+    start: str
+    points: tuple[VerificationPoint, ...]
+    agree: bool
+    decided: bool
+    resolving_power: float
+    note: str
+    spectral_seconds: float
+    ensemble_seconds: float
+
+
 def compare_with_ensemble(
     case: Case,
     *,
@@ -63,13 +145,13 @@ def compare_with_ensemble(
     speed: float | None = None,
     fractions=(0.25, 0.5, 0.75, 1.0),
     progress: Callable[[int, int], None] | None = None,
-) -> dict:
+) -> Verification:
     """Spectral and ensemble sigma of every output at front-axle positions
     ``fractions * length`` (the bridge's total length).
 
-    Returns a JSON-ready dict with one point per output and position (``output`` its
-    name, ``quantity`` a readable label); sigma is scaled to the case's roughest
-    surface (the ratio does not depend on it).
+    Returns a frozen :class:`Verification` (readable as a mapping; ``to_dict()`` for JSON)
+    with one point per output and position (``output`` its name, ``quantity`` a readable
+    label); sigma is scaled to the case's roughest surface (the ratio does not depend on it).
     """
     from .workflow import case_model
 
@@ -94,39 +176,20 @@ def compare_with_ensemble(
                 continue  # no random response at this point (e.g. the section is at rest)
             # a zero spectral sigma against a non-zero ensemble one disagrees (ratio inf)
             ratio = ens / spectral if spectral > 0.0 else float("inf")
-            points.append(
-                {
-                    "output": name,
-                    "quantity": describe(name, n_spans),
-                    "unit": output_unit(name),
-                    "position": float(x),
-                    "spectral": spectral,
-                    "ensemble": ens,
-                    "ratio": ratio,
-                    "band": band,
-                    "agree": bool(abs(ratio - 1.0) <= band),
-                }
-            )
-    return {
-        "speed": v,
-        "n_samples": mc.n_samples,
-        "seed": mc.seed,
-        "roughness_coefficient": sd,
-        "standard_errors": STANDARD_ERRORS,
-        "relative_standard_error": mc.relative_standard_error,
-        "rk4_time_step": mc.time_step,
-        "resolution": res.to_dict(),
-        "axle_roughness": case.settings.axle_roughness,
-        "start": case.settings.start,
-        "points": points,
+            points.append(VerificationPoint(
+                output=name, quantity=describe(name, n_spans), unit=output_unit(name),
+                position=float(x), spectral=spectral, ensemble=ens, ratio=ratio,
+                band=band, agree=bool(abs(ratio - 1.0) <= band)))
+    return Verification(
+        speed=v, n_samples=mc.n_samples, seed=mc.seed, roughness_coefficient=sd,
+        standard_errors=STANDARD_ERRORS, relative_standard_error=mc.relative_standard_error,
+        rk4_time_step=mc.time_step, resolution=res.to_dict(),
+        axle_roughness=case.settings.axle_roughness, start=case.settings.start,
+        points=tuple(points),
         # nothing compared is never agreement (all([]) would be True)
-        "agree": bool(points) and all(p["agree"] for p in points),
-        "decided": bool(points),
-        "resolving_power": band,
-        "note": _power_note(band, mc.n_samples, len(points)),
-        "spectral_seconds": t1 - t0,
-        "ensemble_seconds": t2 - t1,
-    }
+        agree=bool(points) and all(p.agree for p in points), decided=bool(points),
+        resolving_power=band, note=_power_note(band, mc.n_samples, len(points)),
+        spectral_seconds=t1 - t0, ensemble_seconds=t2 - t1)
 
 
 def verify_case(
@@ -136,8 +199,8 @@ def verify_case(
     seed: int,
     speed: float | None = None,
     progress: Callable[[int, int], None] | None = None,
-) -> dict:
-    """The report of ``vbicheck verify`` (see :func:`compare_with_ensemble`)."""
+) -> Verification:
+    """The result of ``vbicheck verify`` (see :func:`compare_with_ensemble`)."""
     return compare_with_ensemble(
         case, n_samples=n_samples, seed=seed, speed=speed, progress=progress
     )

@@ -314,7 +314,7 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                 progress=(lambda done, total: update("ensemble", done, total)) if update else None,
             )
         if json_out is not None:
-            output.write_json(report, json_out)
+            output.write_json(report.to_dict(), json_out)
         if json_out != "-":
             typer.echo(
                 f"Monte Carlo check at {report['speed']:g} m/s, N = {report['n_samples']}, "
