@@ -36,12 +36,21 @@ class ResultRow(Amplification):
     """Amplification for one speed and one surface.
 
     The fields of :class:`~vbicheck.core.amplification.Amplification` (DAFs,
-    DLCs, maxima, lift-off), plus: speed [m/s]; surface (label);
-    roughness_coefficient Sd(Omega0) [m^3]; error: estimated numerical error
-    (absolute) of daf, daf_moment and dlc. ``effects`` maps every effect name
-    (``deflection:span-1``, ``moment:support-2``, ...) to its
+    DLCs, maxima, lift-off), plus the attributes below. ``effects`` maps every
+    effect name (``deflection:span-1``, ``moment:support-2``, ...) to its
     :class:`~vbicheck.core.amplification.EffectResult` (daf, static,
     max_deterministic, max_rms and the error estimate of its daf).
+
+    Attributes
+    ----------
+    speed : float
+        Vehicle speed. [m/s]
+    surface : str
+        Surface label.
+    roughness_coefficient : float
+        Roughness coefficient Sd(Omega0). [m^3]
+    error : dict
+        Estimated numerical error (absolute) of daf, daf_moment and dlc.
     """
 
     speed: float
@@ -97,23 +106,39 @@ class CaseResult:
 
     Attributes
     ----------
-    case: the validated input
-    bridge_frequencies: bridge natural frequencies [Hz]
-    vehicle_frequencies: vehicle natural frequencies on a rigid road [Hz]
-    statics: static axle loads [N], max static mid-span deflection [m] and moment [N m]
-        of span 1, and the static reference of every effect
-    resolution: numerical settings used; coarse_resolution: those of the error estimate
-    rows: one per speed x surface (speed-major order)
-    crossings: the histories per speed (random part per unit Sd)
-    checks: one per provision x speed x surface (x effect)
-    verdict: "pass" | "fail" | "incomplete" (:func:`vbicheck.compare.overall_verdict`)
-    warnings: lift-off and similar validity notes
-    timings: wall-clock seconds of the analysis steps
-    codes_dirs: extra provision folders the checks used (``--codes-dir``)
-    refinements: how often the analysis was repeated finer because a margin lay within
-        the error estimate (``resolution`` is then the finest run)
-    spectrum_crossings: for surfaces with their own spectrum shape (a measured or
-        tabulated PSD), their crossings per speed, by surface label
+    case : Case
+        The validated input.
+    bridge_frequencies : tuple of float
+        Bridge natural frequencies. [Hz]
+    vehicle_frequencies : tuple of float
+        Vehicle natural frequencies on a rigid road. [Hz]
+    statics : Statics
+        Static axle loads [N], max static mid-span deflection [m] and moment [N m]
+        of span 1, and the static reference of every effect.
+    resolution : Resolution
+        Numerical settings used.
+    coarse_resolution : Resolution or None
+        Numerical settings of the error estimate.
+    rows : tuple of ResultRow
+        One per speed x surface (speed-major order).
+    crossings : dict of float to Crossing
+        The histories per speed (random part per unit Sd).
+    checks : tuple of Check
+        One per provision x speed x surface (x effect).
+    verdict : str
+        "pass" | "fail" | "incomplete" (:func:`vbicheck.compare.overall_verdict`).
+    warnings : tuple of str
+        Lift-off and similar validity notes.
+    timings : dict of str to float
+        Wall-clock seconds of the analysis steps. [s]
+    codes_dirs : tuple of Path
+        Extra provision folders the checks used (``--codes-dir``).
+    refinements : int
+        How often the analysis was repeated finer because a margin lay within
+        the error estimate (``resolution`` is then the finest run).
+    spectrum_crossings : dict of str to dict of float to Crossing
+        For surfaces with their own spectrum shape (a measured or tabulated PSD),
+        their crossings per speed, by surface label.
     """
 
     case: Case
