@@ -57,22 +57,38 @@ class Check:
 
     Attributes
     ----------
-    code: provision id, e.g. "aashto-lrfd"
-    citation: title, edition, clause and table of the provision
-    status: confirmation status of the provision at this bridge
-        ("confirmed" | "secondary source" | "unconfirmed")
-    effect: the load effect compared, ``<kind>:<place>`` (e.g. "deflection:span-1")
-    allowance: the code's DAF (1 + increment, or the factor) for this bridge [-];
-        None when not applicable or included
-    speed [m/s]; surface (label)
-    daf: the computed DAF compared [-]
-    margin: allowance - daf [-]; None without an allowance
-    verdict: a :class:`~vbicheck.verdicts.CheckVerdict` value
-    reason: why not applicable, included, invalid or incomplete, or a status note
-    edition: edition of the code
-    basis: the bridge quantity the allowance was evaluated at (e.g. "f0 = 3.2 Hz")
-    error: estimated numerical error of ``daf`` (absolute) [-]; None when not estimated
-    note: how the comparison is to be read (e.g. the provision does not cover this effect)
+    code : str
+        Provision id, e.g. "aashto-lrfd".
+    citation : str
+        Title, edition, clause and table of the provision.
+    status : str
+        Confirmation status of the provision at this bridge
+        ("confirmed" | "secondary source" | "unconfirmed").
+    effect : str
+        The load effect compared, ``<kind>:<place>`` (e.g. "deflection:span-1").
+    allowance : float or None
+        The code's DAF (1 + increment, or the factor) for this bridge; None when not
+        applicable or included. [-]
+    speed : float
+        Vehicle speed. [m/s]
+    surface : str
+        Surface label.
+    daf : float
+        The computed DAF compared. [-]
+    margin : float or None
+        allowance - daf; None without an allowance. [-]
+    verdict : str
+        A :class:`~vbicheck.verdicts.CheckVerdict` value.
+    reason : str
+        Why not applicable, included, invalid or incomplete, or a status note.
+    edition : str
+        Edition of the code.
+    basis : str
+        The bridge quantity the allowance was evaluated at (e.g. "f0 = 3.2 Hz").
+    error : float or None
+        Estimated numerical error of ``daf`` (absolute); None when not estimated. [-]
+    note : str
+        How the comparison is to be read (e.g. the provision does not cover this effect).
     """
 
     code: str
@@ -190,16 +206,32 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
 
     Parameters
     ----------
-    rows: results with ``.speed`` [m/s], ``.surface`` and either ``.effects`` (name ->
+    rows : sequence
+        Results with ``.speed`` [m/s], ``.surface`` and either ``.effects`` (name ->
         ``.daf`` [-], ``.error`` [-]) or ``.daf``/``.daf_moment`` [-]; ``.lift_off`` (bool)
-        marks a row outside the model's validity
-    f1_hz: bridge fundamental frequency [Hz]; span [m]; n_axles: axles of the vehicle
-        (a simply supported bridge); or ``quantities``, every bridge quantity a provision
-        may depend on (:class:`~vbicheck.quantities.BridgeQuantities`, continuous bridges)
-    provision_ids: provision ids (``vbicheck codes list``); unknown ids raise ProvisionError
-    effect: "auto" (the effects each provision covers), "deflection" (paper), "moment",
-        or "both"
-    codes_dirs: extra folders of provision files
+        marks a row outside the model's validity.
+    f1_hz : float, optional
+        Bridge fundamental frequency (a simply supported bridge, with ``span`` and
+        ``n_axles``). [Hz]
+    span : float, optional
+        Span (a simply supported bridge). [m]
+    n_axles : int, optional
+        Axles of the vehicle (a simply supported bridge).
+    quantities : BridgeQuantities, optional
+        Instead of ``f1_hz``, ``span`` and ``n_axles``: every bridge quantity a provision
+        may depend on (:class:`~vbicheck.quantities.BridgeQuantities`, continuous bridges).
+    provision_ids : iterable of str
+        Provision ids (``vbicheck codes list``); unknown ids raise ProvisionError.
+    effect : str
+        "auto" (the effects each provision covers), "deflection" (paper), "moment",
+        or "both".
+    codes_dirs : iterable of str or Path
+        Extra folders of provision files.
+
+    Returns
+    -------
+    list of Check
+        One check per provision x result row x compared effect, provision-major.
     """
     if effect not in EFFECTS:
         raise InputError(f"check.effect: {effect!r} is not allowed; use one of "
@@ -251,10 +283,14 @@ class Governing:
 
     Attributes
     ----------
-    code: provision id
-    check: the valid, decided check with the smallest margin; None when there is none
-    excluded: checks not eligible to govern (invalid or incomplete rows), in order
-    reason: why nothing governs (not applicable, included, only invalid rows ...)
+    code : str
+        Provision id.
+    check : Check or None
+        The valid, decided check with the smallest margin; None when there is none.
+    excluded : tuple of Check
+        Checks not eligible to govern (invalid or incomplete rows), in order.
+    reason : str
+        Why nothing governs (not applicable, included, only invalid rows ...).
     """
 
     code: str
