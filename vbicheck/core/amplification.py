@@ -138,15 +138,30 @@ class Amplification:
 
     Attributes
     ----------
-    daf, daf_moment: DAF of ``deflection:span-1`` and ``moment:span-1`` [-]
-    dlc: one per axle, front first [-]
-    max_deterministic_deflection [m], max_deterministic_moment [N m] (span 1)
-    max_rms_deflection [m], max_rms_moment [N m] (span 1), max_rms_axle_force per axle [N]
-    max_rms_body_acceleration [m/s^2]
-    position_of_max_rms_deflection: front-axle position at the max RMS deflection [m]
-    min_contact_force: smallest ``P_j - kappa sigma_j`` on the bridge, per axle [N]
-    lift_off: True when any axle's ``P_j - kappa sigma_j`` drops below zero
-    effects: effect name -> :class:`EffectResult`, every effect of the model
+    daf, daf_moment : float
+        DAF of ``deflection:span-1`` and ``moment:span-1``. [-]
+    dlc : tuple of float
+        One per axle, front first. [-]
+    max_deterministic_deflection : float
+        Maximum deterministic deflection of span 1. [m]
+    max_deterministic_moment : float
+        Maximum deterministic moment of span 1. [N m]
+    max_rms_deflection : float
+        Maximum RMS deflection of span 1. [m]
+    max_rms_moment : float
+        Maximum RMS moment of span 1. [N m]
+    max_rms_axle_force : tuple of float
+        Maximum RMS axle force, per axle. [N]
+    max_rms_body_acceleration : float
+        Maximum RMS body acceleration. [m/s^2]
+    position_of_max_rms_deflection : float
+        Front-axle position at the max RMS deflection. [m]
+    min_contact_force : tuple of float
+        Smallest ``P_j - kappa sigma_j`` on the bridge, per axle. [N]
+    lift_off : bool
+        True when any axle's ``P_j - kappa sigma_j`` drops below zero.
+    effects : mapping of str to EffectResult
+        Effect name -> :class:`EffectResult`, every effect of the model.
     """
 
     daf: float
@@ -167,7 +182,24 @@ class Amplification:
 def amplification(
     crossing: Crossing, ref: Statics, coefficient: float, peak_factor: float
 ) -> Amplification:
-    """Amplification of ``crossing`` for roughness coefficient ``Sd(Omega0)`` [m^3]."""
+    """Amplification of ``crossing`` for roughness coefficient ``Sd(Omega0)``.
+
+    Parameters
+    ----------
+    crossing : Crossing
+        Histories of one crossing (random part per unit Sd).
+    ref : Statics
+        Static reference values of the bridge and vehicle.
+    coefficient : float
+        Roughness coefficient Sd(Omega0). [m^3]
+    peak_factor : float
+        Peak factor kappa. [-]
+
+    Returns
+    -------
+    Amplification
+        DAF, DLC and maxima of the crossing.
+    """
     kappa = peak_factor
     effects: dict[str, EffectResult] = {}
     k_d = 0
