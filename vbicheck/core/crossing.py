@@ -57,10 +57,34 @@ class Crossing:
     ``Sd(Omega0)`` (multiply by Sd [m^3] for a class), so every class and peak
     factor is post-processing.
 
-    Attributes: speed [m/s], time [s] (0 when the front axle enters), front
-    (front-axle position) [m], on_span (n_axles, n_t) bool (axle on the bridge),
-    resolution, events (indices of the samples at which an axle is over a support:
-    shears and reactions jump there).
+    Attributes
+    ----------
+    speed : float
+        Vehicle speed. [m/s]
+    time : numpy.ndarray
+        Time, 0 when the front axle enters. [s]
+    front : numpy.ndarray
+        Front-axle position. [m]
+    deterministic : numpy.ndarray
+        Deterministic history of every output, one row per entry of ``outputs``.
+    variance : numpy.ndarray
+        Variance history of every output per unit ``Sd(Omega0)``, one row per entry of
+        ``outputs``. [unit^2 / m^3]
+    on_span : numpy.ndarray
+        Shape (n_axles, n_t), bool: axle on the bridge.
+    resolution : Resolution
+        Numerical settings used.
+    n_axles : int
+        Number of axles.
+    axle_roughness : str
+        "same-track" or "independent" (module docstring).
+    start : str
+        Start of the random part (``settings.start``, module docstring).
+    outputs : tuple of str
+        Output names in row order.
+    events : numpy.ndarray
+        Indices of the samples at which an axle is over a support: shears and
+        reactions jump there.
     """
 
     speed: float
@@ -230,14 +254,46 @@ def analyse_crossing(
     resolution: Resolution,
     random: bool = True,
 ) -> Crossing:
-    """:func:`crossing` of ``Model(bridge, vehicle, roughness, settings)`` at ``speed`` [m/s]."""
+    """:func:`crossing` of ``Model(bridge, vehicle, roughness, settings)`` at ``speed``.
+
+    Parameters
+    ----------
+    bridge : ModalBridge
+        The bridge.
+    vehicle : Vehicle
+        The vehicle.
+    roughness : Roughness
+        The road roughness.
+    speed : float
+        Vehicle speed. [m/s]
+    settings : AnalysisSettings
+        Analysis settings.
+    resolution : Resolution
+        Numerical resolution.
+    random : bool
+        False skips the random part (variance zero).
+    """
     return crossing(Model(bridge, vehicle, roughness, settings), speed, resolution, random)
 
 
 def crossing(model: Model, speed: float, resolution: Resolution, random: bool = True) -> Crossing:
-    """Deterministic and random response of one crossing of ``model`` at ``speed`` [m/s].
+    """Deterministic and random response of one crossing of ``model`` at ``speed``.
 
-    ``random=False`` skips the random part (variance zero).
+    Parameters
+    ----------
+    model : Model
+        Bridge, vehicle, roughness and settings.
+    speed : float
+        Vehicle speed. [m/s]
+    resolution : Resolution
+        Numerical resolution.
+    random : bool
+        ``random=False`` skips the random part (variance zero).
+
+    Returns
+    -------
+    Crossing
+        Histories of the crossing.
     """
     bridge, vehicle, roughness, settings = (
         model.bridge, model.vehicle, model.roughness, model.settings
