@@ -23,24 +23,25 @@ class AnalysisSettings:
 
     Attributes
     ----------
-    peak_factor:
+    peak_factor : float
         DAF uses ``|deterministic| + peak_factor * sigma``. [-]
-    axle_roughness:
+    axle_roughness : str
         "same-track" (the rear axle sees the front axle's profile delayed by
         its offset) or "independent" (statistically independent profiles, the paper).
-    start:
+    start : str
         "stationary" (vehicle already in steady random motion at the entrance)
         or "rest" (random part from rest ``approach_length`` before the bridge).
-    approach_length:
+    approach_length : float
         Run-up length for ``start = "rest"``. [m]
-    time_step:
+    time_step : float or None
         Largest integration step, or None for the physics-based default. [s]
-    frequency_points:
+    frequency_points : int or None
         Number of spatial-frequency points over the band, or None. [-]
-    error_estimate:
+    error_estimate : bool
         Also run a coarser analysis and report the difference as the numerical error.
-    sections:
-        User sections where deflection and moment are output as well. [m from the left end]
+    sections : tuple of float
+        User sections where deflection and moment are output as well, from the left
+        end. [m]
     """
 
     peak_factor: float = 1.0
@@ -86,16 +87,21 @@ class Resolution:
 
     Attributes
     ----------
-    modes: number of bridge modes
-    time_step: largest integration step [s]
-    frequency_points: log-spaced points of the spatial-frequency quadrature (for
-        same-track axles panels wider than half a period of ``exp(-i Omega S)``
-        are split, which adds points at the top of the band)
-    band: spatial-frequency band [rad/m]
-    knot_step: largest interval between the steps at which the slowly varying parts
+    modes : int
+        Number of bridge modes.
+    time_step : float
+        Largest integration step. [s]
+    frequency_points : int
+        Log-spaced points of the spatial-frequency quadrature (for same-track axles
+        panels wider than half a period of ``exp(-i Omega S)`` are split, which adds
+        points at the top of the band).
+    band : tuple of float
+        Spatial-frequency band. [rad/m]
+    knot_step : float
+        Largest interval between the steps at which the slowly varying parts
         (eigensystem, propagator, harmonic gains, forcing) are computed exactly; they are
         interpolated by cubics in between (:mod:`.knots`); 0 computes them at every
-        step [s]
+        step. [s]
     """
 
     modes: int
