@@ -79,7 +79,7 @@ class PowerLaw:
 
     Attributes
     ----------
-    waviness:
+    waviness : float
         Exponent w. [-]
     """
 
@@ -106,11 +106,11 @@ class Tabulated:
 
     Attributes
     ----------
-    omega:
+    omega : tuple of float
         Nodes, increasing. [rad/m]
-    values:
+    values : tuple of float
         PSD per unit coefficient at the nodes, > 0. [-]
-    label:
+    label : str
         Where the table came from (a file name). [-]
     """
 
@@ -172,11 +172,11 @@ class Roughness:
 
     Attributes
     ----------
-    band:
+    band : tuple of float
         (lowest, highest) angular spatial frequency of the PSD. [rad/m]
-    waviness:
+    waviness : float
         Exponent w of ``(Omega/Omega0)^-w``. [-]
-    spectrum:
+    spectrum : Tabulated or None
         A tabulated shape instead of the power law, or None. [-]
     """
 
@@ -207,10 +207,22 @@ class Roughness:
 
 
 def psd(omega: np.ndarray, coefficient: float, waviness: float | Spectrum = 2.0) -> np.ndarray:
-    """One-sided roughness PSD ``G(Omega)`` [m^3 = m^2/(rad/m)] at ``omega`` [rad/m].
+    """One-sided roughness PSD ``G(Omega)`` at ``omega``.
 
-    ``coefficient`` is ``Sd(Omega0)`` [m^3]; ``waviness`` the power-law exponent
-    w [-] or a spectrum shape (:class:`PowerLaw`, :class:`Tabulated`).
+    Parameters
+    ----------
+    omega : numpy.ndarray
+        Angular spatial frequencies. [rad/m]
+    coefficient : float
+        Roughness coefficient ``Sd(Omega0)``. [m^3]
+    waviness : float or Spectrum
+        The power-law exponent w [-] or a spectrum shape (:class:`PowerLaw`,
+        :class:`Tabulated`).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``G(Omega)``. [m^3 = m^2/(rad/m)]
     """
     omega = np.asarray(omega, dtype=float)
     if isinstance(waviness, PowerLaw | Tabulated):
@@ -244,9 +256,22 @@ def harmonic_profile(
     """Sum of cosines ``r(x) = sum_k a_cos[k] cos(Omega_k x) - a_sin[k] sin(Omega_k x)``.
 
     The one profile synthesis of vbicheck (Monte Carlo, :func:`sample_profiles`,
-    :func:`synthetic_profile`). ``x`` [m] 1-D, ``omega`` [rad/m] (K,), amplitudes
-    [m] (K, m). Returns the profiles [m] and their slopes [-], each (x.size, m);
-    computed in blocks of positions so that memory stays bounded.
+    :func:`synthetic_profile`), computed in blocks of positions so that memory stays
+    bounded.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Positions, 1-D. [m]
+    omega : numpy.ndarray
+        Angular spatial frequencies, shape (K,). [rad/m]
+    a_cos, a_sin : numpy.ndarray
+        Amplitudes, shape (K, m). [m]
+
+    Returns
+    -------
+    r, dr : numpy.ndarray
+        The profiles [m] and their slopes [-], each (x.size, m).
     """
     xf = np.asarray(x, dtype=float).reshape(-1)
     m = a_cos.shape[-1]
@@ -272,10 +297,27 @@ def sample_profiles(
     """Random profiles with unit coefficient as sums of cosines with random phases.
 
     ``r(x) = sum_k sqrt(2 G(Omega_k) dOmega_k) cos(Omega_k x + theta_k)``, theta
-    uniform on [0, 2 pi). Returns the profile [m] and its slope [-], shape
-    ``x.shape + (n_samples,)``; scale by ``sqrt(Sd)`` for a class.
-    ``omega`` [rad/m] and ``weights`` [rad/m] are the quadrature of the band;
-    ``waviness`` is the power-law exponent w [-] or a spectrum shape.
+    uniform on [0, 2 pi); scale by ``sqrt(Sd)`` for a class.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Positions. [m]
+    omega : numpy.ndarray
+        Quadrature nodes of the band. [rad/m]
+    weights : numpy.ndarray
+        Quadrature weights of the band. [rad/m]
+    waviness : float or Spectrum
+        The power-law exponent w [-] or a spectrum shape.
+    n_samples : int
+        Number of profiles.
+    rng : numpy.random.Generator
+        Source of the random phases.
+
+    Returns
+    -------
+    r, dr : numpy.ndarray
+        The profile [m] and its slope [-], shape ``x.shape + (n_samples,)``.
     """
     spec = waviness if isinstance(waviness, PowerLaw | Tabulated) else PowerLaw(waviness)
     amp = np.sqrt(2.0 * spec.shape(omega) * weights)
@@ -295,16 +337,34 @@ def synthetic_profile(
 ) -> tuple[np.ndarray, np.ndarray]:
     """A seeded road profile with a known one-sided PSD ``coefficient * spectrum.shape``.
 
-    ``length`` and ``spacing`` [m]; ``coefficient`` ``Sd(Omega0)`` [m^3];
-    ``band`` (lowest, highest) angular spatial frequency [rad/m], the highest
-    at most the Nyquist frequency ``pi / spacing``. The cosines of
-    :func:`sample_profiles` (ISO 8608 harmonic superposition, the Monte
+    The cosines of :func:`sample_profiles` (ISO 8608 harmonic superposition, the Monte
     Carlo's synthesis, random phases from ``seed``) sit at the midpoints of a
     uniform grid of width ``2 pi / P`` [rad/m] from the band's lower end, with
     ``P >= max(GENERATOR_PERIODS * length, GENERATOR_PERIOD)`` a whole number of
-    samples; on
-    that grid the same sum is evaluated exactly by one inverse FFT. Returns
-    distance x [m] from 0 and elevation z [m].
+    samples; on that grid the same sum is evaluated exactly by one inverse FFT.
+
+    Parameters
+    ----------
+    length : float
+        Profile length. [m]
+    spacing : float
+        Sample spacing. [m]
+    coefficient : float
+        Roughness coefficient ``Sd(Omega0)``. [m^3]
+    spectrum : Spectrum
+        Spectrum shape.
+    band : tuple of float
+        (lowest, highest) angular spatial frequency, the highest at most the Nyquist
+        frequency ``pi / spacing``. [rad/m]
+    seed : int
+        Seed of the random phases.
+
+    Returns
+    -------
+    x : numpy.ndarray
+        Distance from 0. [m]
+    z : numpy.ndarray
+        Elevation. [m]
     """
     from scipy.fft import ifft
 
