@@ -29,37 +29,37 @@ class Vehicle:
 
     Attributes
     ----------
-    model:
+    model : str
         Model name ("sprung-mass", "quarter-car", "half-car", "moving-force", ...).
-    mass, damping, stiffness:
+    mass, damping, stiffness : numpy.ndarray
         Matrices over the vehicle DOFs, suspension only (tyres excluded).
         [kg or kg*m^2], [N*s/m], [N/m]
-    gravity_loads:
+    gravity_loads : numpy.ndarray
         Generalised gravity force on each DOF, downward positive. [N]
-    contact_dofs:
+    contact_dofs : tuple of int
         For each axle, front first, the DOF its tyre acts on.
-    tyre_stiffness, tyre_damping:
+    tyre_stiffness, tyre_damping : tuple of float
         Tyre spring and damper of each axle (between ``contact_dofs[j]`` and
         the surface under axle j). [N/m], [N*s/m]
-    axle_offsets:
+    axle_offsets : tuple of float
         Distance of each axle behind the front axle (first is 0). [m]
-    body_point:
+    body_point : numpy.ndarray
         Coefficients giving the body's centre-of-mass displacement from the
         DOFs (for body acceleration). [-]
-    dof_names:
+    dof_names : tuple of str
         A label per DOF.
-    fixed_loads:
+    fixed_loads : tuple of float or None
         For a moving-force model (no DOFs): the constant axle loads. [N]
-    parameters:
+    parameters : dict
         The model's inputs as given (for reports and sweeps).
-    contact:
+    contact : numpy.ndarray or None
         Optional contact matrix T (n_axles x n_dof): tyre j deflects by
         ``T[j] @ y``. Needed where a tyre follows more than one DOF (a
         walking-beam axle group: ``y_G + e_j theta_G``); without it T picks
         ``contact_dofs``. [-] or [m]
-    axle_labels:
+    axle_labels : tuple of str
         A name per axle, front first, for reports (default "axle 1", ...).
-    members:
+    members : tuple of Vehicle
         For a convoy: the vehicles it joins, front first (their front axles at
         ``parameters["starts"]``).
     """
@@ -121,7 +121,14 @@ def _non_negative(name: str, value: float) -> float:
 def sprung_mass(mass: float, stiffness: float, damping: float) -> Vehicle:
     """One mass on one spring-damper standing on the surface (1 DOF).
 
-    Parameters: ``mass`` [kg], ``stiffness`` [N/m], ``damping`` [N*s/m].
+    Parameters
+    ----------
+    mass : float
+        Mass. [kg]
+    stiffness : float
+        Spring stiffness. [N/m]
+    damping : float
+        Damper coefficient. [N*s/m]
     """
     m = _positive("mass", mass)
     k = _positive("stiffness", stiffness)
@@ -153,7 +160,14 @@ def quarter_car(
 ) -> Vehicle:
     """Quarter car: body on a suspension, axle on a tyre (2 DOF: body, axle).
 
-    Masses [kg], stiffnesses [N/m], dampings [N*s/m].
+    Parameters
+    ----------
+    body_mass, axle_mass : float
+        Masses. [kg]
+    suspension_stiffness, tyre_stiffness : float
+        Stiffnesses. [N/m]
+    suspension_damping, tyre_damping : float
+        Dampings. [N*s/m]
     """
     mb = _positive("body_mass", body_mass)
     ma = _positive("axle_mass", axle_mass)
@@ -212,9 +226,22 @@ def half_car(
     ``[[m a2^2 + I/S^2, m a1 a2 - I/S^2], [m a1 a2 - I/S^2, m a1^2 + I/S^2]]``
     (method notes, Section 2).
 
-    ``body_mass`` [kg], ``pitch_inertia`` [kg*m^2], ``axle_spacing`` [m],
-    ``cg_position`` [-], axle masses [kg], stiffnesses [N/m], dampings [N*s/m];
-    the lists are front then rear.
+    Parameters
+    ----------
+    body_mass : float
+        Body mass. [kg]
+    pitch_inertia : float
+        Pitch inertia. [kg*m^2]
+    axle_spacing : float
+        Axle spacing S. [m]
+    cg_position : float
+        a1: centre of mass a1*S behind the front axle. [-]
+    axle_masses : sequence of float
+        Axle masses, front then rear. [kg]
+    suspension_stiffness, tyre_stiffness : sequence of float
+        Stiffnesses, front then rear. [N/m]
+    suspension_damping, tyre_damping : sequence of float
+        Dampings, front then rear. [N*s/m]
     """
     m = _positive("body_mass", body_mass)
     inertia = _positive("pitch_inertia", pitch_inertia)
@@ -269,7 +296,12 @@ def half_car(
 def moving_forces(loads: Sequence[float], offsets: Sequence[float] | None = None) -> Vehicle:
     """Constant forces moving with the vehicle (no vehicle dynamics, no roughness input).
 
-    ``loads`` [N], front first; ``offsets`` [m] behind the front axle.
+    Parameters
+    ----------
+    loads : sequence of float
+        Loads, front first. [N]
+    offsets : sequence of float, optional
+        Offsets behind the front axle. [m]
     """
     loads_t = tuple(_positive(f"loads[{i}]", p) for i, p in enumerate(loads))
     offsets_t = tuple(float(d) for d in (offsets if offsets is not None else [0.0] * len(loads_t)))
