@@ -8,7 +8,7 @@ daf_moment); the paper's own numbers are checked through the real workflow in
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import pytest
@@ -27,6 +27,8 @@ class Row:
     surface: str
     daf: float
     daf_moment: float
+    # an error estimate (zero: these DAFs are exact stand-ins), as every run reports one
+    error: dict = field(default_factory=lambda: {"daf": 0.0, "daf_moment": 0.0})
 
 
 ROWS = [Row(35.0, "good", 1.44, 1.37), Row(35.0, "average", 1.85, 1.75),
@@ -172,7 +174,7 @@ class FullRow:
     daf: float
     daf_moment: float
     lift_off: bool = False
-    error: dict | None = None
+    error: dict | None = field(default_factory=lambda: {"daf": 0.0, "daf_moment": 0.0})
 
 
 def test_lift_off_rows_are_invalid_and_never_govern() -> None:
@@ -237,3 +239,15 @@ def test_no_codes_requested_is_incomplete() -> None:
 
     assert overall_verdict([], []) == "incomplete"
     assert "nothing was compared" in incomplete_reasons([], [])[0]
+
+
+def test_a_covered_check_without_an_error_estimate_never_passes() -> None:
+    # analysis.error_estimate = false: the comparison's accuracy is unknown (issue 8/14)
+    rows = [FullRow(25.0, "good", 1.20, 1.20, error={})]
+    (c,) = run_checks(rows, provision_ids=["aashto-lrfd"], effect="deflection", **BRIDGE)
+    assert c.verdict == "covered" and c.error is None
+    assert overall_verdict([c], ["aashto-lrfd"]) == "incomplete"
+    # an exceedance far beyond any error still fails
+    rows = [FullRow(25.0, "good", 2.0, 2.0, error={})]
+    (c,) = run_checks(rows, provision_ids=["aashto-lrfd"], effect="deflection", **BRIDGE)
+    assert overall_verdict([c], ["aashto-lrfd"]) == "fail"

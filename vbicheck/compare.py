@@ -23,7 +23,8 @@ smaller than the numerical error estimate of the DAF: the comparison does not de
 
 Overall verdict (:func:`overall_verdict`): ``fail`` when a valid row exceeds an allowance;
 otherwise ``incomplete`` when nothing was requested, when a requested provision has no valid
-comparison at all, or when any check is invalid or incomplete; otherwise ``pass``.
+comparison at all, when any check is invalid or incomplete, or when a covered check has no
+numerical-error estimate (``analysis.error_estimate = false``); otherwise ``pass``.
 """
 
 from __future__ import annotations
@@ -317,6 +318,11 @@ def incomplete_reasons(checks: Sequence[Check], requested: Sequence[str]) -> lis
             reasons.append(f"{code}: {g.reason}")
         else:
             decided.add(code)
+    blind = [c for c in checks if c.verdict == CheckVerdict.COVERED and c.error is None]
+    if blind:
+        reasons.append(f"{len(blind)} covered check(s) without a numerical-error estimate "
+                       "(analysis.error_estimate = false): how close the DAF is to the "
+                       "allowance within the analysis' accuracy is unknown")
     for verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE):
         # rows of provisions that were otherwise compared (the others are named above)
         bad = [c for c in checks if c.verdict == verdict and c.code in decided]
