@@ -90,9 +90,24 @@ class _Record(Mapping):
 class VerificationPoint(_Record):
     """One output at one front-axle position: spectral against ensemble sigma.
 
-    Attributes: output (name), quantity (label), unit (SI), position (front axle) [m],
-    spectral and ensemble sigma [unit], ratio ensemble / spectral [-], band (three
-    standard errors, relative) [-], agree.
+    Attributes
+    ----------
+    output : str
+        Output name.
+    quantity : str
+        Readable label of the output.
+    unit : str
+        SI unit of the output.
+    position : float
+        Front-axle position. [m]
+    spectral, ensemble : float
+        Spectral and ensemble sigma. [unit]
+    ratio : float
+        Ensemble / spectral. [-]
+    band : float
+        Three standard errors, relative. [-]
+    agree : bool
+        Whether the point agrees.
     """
 
     output: str
@@ -110,12 +125,40 @@ class VerificationPoint(_Record):
 class Verification(_Record):
     """The result of ``vbicheck verify`` (frozen, like every other result).
 
-    Attributes: speed [m/s]; n_samples; seed; roughness_coefficient Sd [m^3] the sigmas
-    are scaled to; standard_errors of the band; relative_standard_error of an ensemble
-    sigma [-]; rk4_time_step [s]; resolution (dict); axle_roughness; start; points;
-    agree (every point agrees, and at least one was compared); decided (something was
-    compared); resolving_power (the relative band) [-]; note; spectral_seconds and
-    ensemble_seconds [s].
+    Attributes
+    ----------
+    speed : float
+        Vehicle speed. [m/s]
+    n_samples : int
+        Ensemble size.
+    seed : int
+        Seed of the ensemble.
+    roughness_coefficient : float
+        Sd the sigmas are scaled to. [m^3]
+    standard_errors : float
+        Standard errors of the band.
+    relative_standard_error : float
+        Relative standard error of an ensemble sigma. [-]
+    rk4_time_step : float
+        RK4 time step. [s]
+    resolution : dict
+        Numerical settings.
+    axle_roughness : str
+        Axle roughness setting.
+    start : str
+        Start of the random part.
+    points : tuple of VerificationPoint
+        The points compared.
+    agree : bool
+        Every point agrees, and at least one was compared.
+    decided : bool
+        Something was compared.
+    resolving_power : float
+        The relative band. [-]
+    note : str
+        What the comparison can and cannot detect.
+    spectral_seconds, ensemble_seconds : float
+        Wall-clock times. [s]
     """
 
     speed: float
