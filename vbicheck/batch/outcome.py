@@ -73,12 +73,23 @@ class GoverningCheck:
 class Outcome:
     """The review of one submission.
 
-    status: "pass" | "fail" | "incomplete" | "error"; message: "" on a pass, the
-    governing exceedance on a fail, the provisions without a valid comparison and
-    why on an incomplete, the one-line reason on an error; governing: the check
-    with the smallest margin; max_daf: the largest DAF computed (of the effect
-    checked); exceeded: every exceeded check; reasons: why it is incomplete, one
-    per provision; seconds: wall time.
+    Attributes
+    ----------
+    status : str
+        "pass" | "fail" | "incomplete" | "error".
+    message : str
+        "" on a pass, the governing exceedance on a fail, the provisions without a
+        valid comparison and why on an incomplete, the one-line reason on an error.
+    governing : GoverningCheck or None
+        The check with the smallest margin.
+    max_daf : float or None
+        The largest DAF computed (of the effect checked). [-]
+    exceeded : tuple of GoverningCheck
+        Every exceeded check.
+    reasons : tuple of str
+        Why it is incomplete, one per provision.
+    seconds : float
+        Wall time. [s]
     """
 
     submission: Submission
