@@ -61,9 +61,18 @@ def transition(spacing: float) -> tuple[np.ndarray, np.ndarray]:
 class IRIResult:
     """IRI of one channel, overall and per segment.
 
-    Attributes: overall [m/km]; starts, ends [m] of the segments; values
-    [m/km] per segment; moving_average (base used) [m]; rectified, the
-    rectified slope ``|z_s' - z_u'|`` after each step [-].
+    Attributes
+    ----------
+    overall : float
+        Overall IRI. [m/km]
+    starts, ends : numpy.ndarray
+        Starts and ends of the segments. [m]
+    values : numpy.ndarray
+        IRI per segment. [m/km]
+    moving_average : float
+        Moving-average base used. [m]
+    rectified : numpy.ndarray
+        The rectified slope ``|z_s' - z_u'|`` after each step. [-]
     """
 
     overall: float

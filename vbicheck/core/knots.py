@@ -32,9 +32,17 @@ ORDER = 4
 class KnotPlan:
     """Knots of one time grid and the interpolation weights of every step.
 
-    Attributes: x (n_knots,) front-axle position of each knot (a step's midpoint or a
-    point between) [m]; h (n_knots,) the step length of the knot's segment [s];
-    base (n_steps,) first of the four knots each step uses; weights (n_steps, 4).
+    Attributes
+    ----------
+    x : numpy.ndarray
+        Shape (n_knots,): front-axle position of each knot (a step's midpoint or a
+        point between). [m]
+    h : numpy.ndarray
+        Shape (n_knots,): the step length of the knot's segment. [s]
+    base : numpy.ndarray
+        Shape (n_steps,): first of the four knots each step uses.
+    weights : numpy.ndarray
+        Shape (n_steps, 4): interpolation weights of every step.
     """
 
     x: np.ndarray

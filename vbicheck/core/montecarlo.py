@@ -35,10 +35,22 @@ RK4_PHASE = 0.8  # rad per RK4 step at the highest frequency in play (Simpson er
 class EnsembleResult:
     """Ensemble standard deviations of the random outputs at chosen front-axle positions.
 
-    Attributes: positions [m]; sigma (n_outputs, n_positions) per unit roughness
-    coefficient, rows named by ``outputs`` (as in
-    :class:`~vbicheck.core.crossing.Crossing`; read them with :meth:`sigma_of`);
-    n_samples; seed; time_step [s] of the RK4 integration.
+    Attributes
+    ----------
+    positions : numpy.ndarray
+        Front-axle positions. [m]
+    sigma : numpy.ndarray
+        Shape (n_outputs, n_positions), per unit roughness coefficient, rows named by
+        ``outputs`` (as in :class:`~vbicheck.core.crossing.Crossing`; read them with
+        :meth:`sigma_of`).
+    n_samples : int
+        Ensemble size.
+    seed : int
+        Seed of the ensemble.
+    time_step : float
+        Time step of the RK4 integration. [s]
+    outputs : tuple of str
+        Output names, one per row of ``sigma``.
     """
 
     positions: np.ndarray
