@@ -55,15 +55,15 @@ class Profile:
 
     Attributes
     ----------
-    elevation:
+    elevation : numpy.ndarray
         Elevations, shape (n_channels, n_samples). [m]
-    spacing:
+    spacing : float
         Sample interval. [m]
-    start:
+    start : float
         Distance of the first sample. [m]
-    channels:
+    channels : tuple of str
         One name per channel (e.g. "left", "right"). [-]
-    source:
+    source : str
         File name, for messages. [-]
     """
 
@@ -105,9 +105,18 @@ class Profile:
 class Spectrum:
     """Welch estimate of one channel's one-sided displacement PSD.
 
-    Attributes: frequency n [cycles/m]; gd, Gd(n) [m^3 per cycles/m]; dof,
-    equivalent chi-square degrees of freedom of each line [-]; segment length
-    [m]; segments (number averaged) [-].
+    Attributes
+    ----------
+    frequency : numpy.ndarray
+        Spatial frequency n. [cycles/m]
+    gd : numpy.ndarray
+        Gd(n). [m^3 per cycles/m]
+    dof : float
+        Equivalent chi-square degrees of freedom of each line. [-]
+    segment_length : float
+        Segment length. [m]
+    segments : int
+        Number of segments averaged. [-]
     """
 
     frequency: np.ndarray
@@ -210,20 +219,20 @@ class Fit:
 
     Attributes
     ----------
-    gd_n0:
+    gd_n0 : float
         Fitted ``Gd(n0)``, n0 = 0.1 cycles/m. [m^3 per cycles/m]
-    waviness:
+    waviness : float
         Fitted w. [-]
-    band:
+    band : tuple of float
         Fit band. [cycles/m]
-    se_log_gd, se_waviness:
+    se_log_gd, se_waviness : float
         Standard errors of ``ln Gd(n0)`` and of w (sampling, times the Birge
         ratio when that exceeds 1). [-]
-    correlation:
+    correlation : float
         Correlation of the estimates of ``ln Gd(n0)`` and w. [-]
-    reduced_chi2:
+    reduced_chi2 : float
         Scatter about the line relative to sampling (about 1 for a power law). [-]
-    bands:
+    bands : int
         Number of 1/12-octave bands in the regression. [-]
     """
 
