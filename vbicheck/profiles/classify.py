@@ -72,8 +72,16 @@ class ChannelResult:
 class Classification:
     """All channels of one profile file.
 
-    Attributes: profile; band [cycles/m] of the fit; segment [m] of the IRI
-    table (None: one segment); channels.
+    Attributes
+    ----------
+    profile : Profile
+        The profile.
+    band : tuple of float
+        Band of the fit. [cycles/m]
+    segment : float or None
+        Segment of the IRI table (None: one segment). [m]
+    channels : tuple of ChannelResult
+        One result per channel.
     """
 
     profile: Profile

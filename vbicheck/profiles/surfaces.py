@@ -38,8 +38,14 @@ class SurfaceFile:
 class FileSurfaces:
     """What the referenced files add to a case.
 
-    Attributes: surfaces, (label, Sd(Omega0) [m^3], spectrum or None) per surface;
-    files; profiles, the classification record (JSON form) of each profile.
+    Attributes
+    ----------
+    surfaces : tuple of (str, float, Tabulated or None)
+        (label, Sd(Omega0) [m^3], spectrum or None) per surface.
+    files : tuple of SurfaceFile
+        The referenced files.
+    profiles : tuple of dict
+        The classification record (JSON form) of each profile.
     """
 
     surfaces: tuple[tuple[str, float, Tabulated | None], ...] = ()

@@ -16,15 +16,27 @@ class ProvisionInfo:
 
     Attributes
     ----------
-    id, code (name), edition, clause, table: the citation, most specific last
-    status: how well the value is confirmed; source: where it was transcribed from
-    citation: one line (title, edition, clause, table)
-    effects: the load effects the provision covers ("moment", "shear", "deflection",
-        "reaction"); empty when the provision file does not say
-    scope: "global" | "local" | "" (not stated)
-    load_model: the load model the value is meant for; load_effect: the file's own words
-    superseded_by: the edition (or provision) that replaced this one, "" when current
-    checked_in_code_text: True only when the value was checked against the code text
+    id, code, edition, clause, table : str
+        The citation, most specific last (``code`` is the code's name).
+    status : str
+        How well the value is confirmed.
+    source : str
+        Where the value was transcribed from.
+    citation : str
+        One line (title, edition, clause, table).
+    effects : tuple of str
+        The load effects the provision covers ("moment", "shear", "deflection",
+        "reaction"); empty when the provision file does not say.
+    scope : str
+        "global" | "local" | "" (not stated).
+    load_model : str
+        The load model the value is meant for.
+    load_effect : str
+        The file's own words on the load effect.
+    superseded_by : str
+        The edition (or provision) that replaced this one, "" when current.
+    checked_in_code_text : bool
+        True only when the value was checked against the code text.
     """
 
     id: str
@@ -94,8 +106,16 @@ class ReportEnvironment:
 class ProvisionCurve:
     """A provision's allowance against the bridge fundamental frequency, for the figures.
 
-    Attributes: code (provision id); label (its name, :attr:`ProvisionInfo.name`);
-    frequencies [Hz]; values: the allowance [-], NaN outside the valid range.
+    Attributes
+    ----------
+    code : str
+        Provision id.
+    label : str
+        Its name, :attr:`ProvisionInfo.name`.
+    frequencies : array_like
+        Bridge fundamental frequencies. [Hz]
+    values : array_like
+        The allowance, NaN outside the valid range. [-]
     """
 
     code: str
