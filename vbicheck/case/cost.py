@@ -51,14 +51,21 @@ class CostEstimate:
 
     Attributes
     ----------
-    steps: time steps of each speed's crossing (the finest run)
-    frequency_points: spatial-frequency quadrature nodes
-    inputs: roughness inputs per node (1 same-track, n_axles independent)
-    states: size of the coupled state vector
-    modes: bridge modes
-    seconds: estimated run time on one core, error estimate included [s]
-    memory: estimated peak memory of the analysis (the largest crossing and every
-        crossing's stored histories) [bytes]
+    steps : tuple of int
+        Time steps of each speed's crossing (the finest run).
+    frequency_points : int
+        Spatial-frequency quadrature nodes.
+    inputs : int
+        Roughness inputs per node (1 same-track, n_axles independent).
+    states : int
+        Size of the coupled state vector.
+    modes : int
+        Bridge modes.
+    seconds : float
+        Estimated run time on one core, error estimate included. [s]
+    memory : float
+        Estimated peak memory of the analysis (the largest crossing and every
+        crossing's stored histories). [bytes]
     """
 
     steps: tuple[int, ...]

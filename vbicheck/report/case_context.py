@@ -346,14 +346,22 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
 
     Parameters
     ----------
-    result: the :class:`~vbicheck.results.CaseResult` to report (never recomputed).
-    properties: :func:`vbicheck.properties.case_properties` of ``result.case``.
-    environment: the date to print and the library versions.
-    provisions: metadata of the checked provisions (edition, clause, status, source).
-    figures: the rendered figures in report order.
+    result : CaseResult
+        The :class:`~vbicheck.results.CaseResult` to report (never recomputed).
+    properties : mapping
+        :func:`vbicheck.properties.case_properties` of ``result.case``.
+    environment : ReportEnvironment
+        The date to print and the library versions.
+    provisions : sequence of ProvisionInfo
+        Metadata of the checked provisions (edition, clause, status, source).
+    figures : sequence of FigureInput
+        The rendered figures in report order.
 
-    Returns plain data: strings already rounded and with their units, lists
-    of row dicts, and the figures' SVG as :class:`markupsafe.Markup`.
+    Returns
+    -------
+    dict
+        Plain data: strings already rounded and with their units, lists of row dicts,
+        and the figures' SVG as :class:`markupsafe.Markup`.
     """
     c = result.case
     source_name = PurePath(c.source).name if c.source else "case"

@@ -144,14 +144,22 @@ def sweep_figure(frame: pd.DataFrame, x: str, y: str, group: str, *, xlabel: str
 
     Parameters
     ----------
-    frame: tidy table with at least the columns ``x``, ``y`` and ``group``.
-    x, y: column names of the abscissa and the ordinate (numeric).
-    group: column whose distinct values give one line each, in order of first appearance.
-    xlabel, ylabel: axis labels, with the unit (for example ``"speed [m/s]"``).
-    title: optional title above the axes.
+    frame : pandas.DataFrame
+        Tidy table with at least the columns ``x``, ``y`` and ``group``.
+    x, y : str
+        Column names of the abscissa and the ordinate (numeric).
+    group : str
+        Column whose distinct values give one line each, in order of first appearance.
+    xlabel, ylabel : str
+        Axis labels, with the unit (for example ``"speed [m/s]"``).
+    title : str
+        Optional title above the axes.
 
-    Returns a :class:`matplotlib.figure.Figure` (not attached to ``pyplot``);
-    write it with :func:`save_figure`. Non-finite ``y`` values leave gaps.
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Not attached to ``pyplot``; write it with :func:`save_figure`. Non-finite
+        ``y`` values leave gaps.
     """
     for col in (x, y, group):
         if col not in frame.columns:
