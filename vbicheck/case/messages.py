@@ -32,21 +32,21 @@ class Vocabulary:
 
     Attributes
     ----------
-    root:
+    root : type of BaseModel or None
         The pydantic model of the whole document (for "did you mean ...?" hints on
         unknown keys), or None.
-    tags:
+    tags : mapping of str to type of BaseModel
         Discriminator value -> model of that branch (``"half-car"`` -> its model). The
         tags pydantic puts in error locations are left out of the shown location.
-    tag_noun:
+    tag_noun : str
         What a discriminator value names, e.g. ``"vehicle model"``.
-    units:
+    units : mapping of str to str
         Key -> SI unit, shown with "what is allowed".
-    hints:
+    hints : mapping of str to str
         Key -> what the value means, added to range errors (the usual slip is a percentage).
-    upper_hints:
+    upper_hints : mapping of str to str
         Key -> likely slip when the upper bound is exceeded (``"is it in mm?"``).
-    pair_fields:
+    pair_fields : tuple of str
         Keys that hold one value per axle of a two-axle model.
     """
 
