@@ -148,10 +148,26 @@ def event_positions(bridge: ModalBridge, vehicle: Vehicle) -> np.ndarray:
 
 
 def time_grid(bridge: ModalBridge, vehicle: Vehicle, speed: float, max_step: float) -> np.ndarray:
-    """Time nodes from the front axle's entrance until the last axle leaves. [s]
+    """Time nodes from the front axle's entrance until the last axle leaves.
 
     Every instant an axle passes a support is a node; between them the step is
-    uniform and at most ``max_step`` [s]. ``speed`` [m/s].
+    uniform and at most ``max_step``.
+
+    Parameters
+    ----------
+    bridge : ModalBridge
+        The bridge.
+    vehicle : Vehicle
+        The vehicle.
+    speed : float
+        Vehicle speed. [m/s]
+    max_step : float
+        Largest step. [s]
+
+    Returns
+    -------
+    numpy.ndarray
+        Time nodes. [s]
     """
     events = np.unique(event_positions(bridge, vehicle) / speed)
     if events[0] > 0:

@@ -39,9 +39,22 @@ def make_bridge(
     damping_ratio: float | Sequence[float] = 0.02,
     modes: int | None = None,
 ) -> ModalBridge:
-    """The bridge model for ``spans`` [m]: the closed-form :class:`Bridge` for one span
-    with scalar properties, else a :class:`ContinuousBridge`. ``mass_per_length``
-    [kg/m] and ``flexural_rigidity`` [N m^2] one value or one per span."""
+    """The bridge model for ``spans``: the closed-form :class:`Bridge` for one span
+    with scalar properties, else a :class:`ContinuousBridge`.
+
+    Parameters
+    ----------
+    spans : sequence of float
+        Span lengths. [m]
+    mass_per_length : float or sequence of float
+        One value or one per span. [kg/m]
+    flexural_rigidity : float or sequence of float
+        One value or one per span. [N m^2]
+    damping_ratio : float or sequence of float
+        Modal damping ratio. [-]
+    modes : int, optional
+        Number of bridge modes.
+    """
     spans = tuple(float(s) for s in spans)
 
     def one(v):
@@ -109,8 +122,24 @@ def midspan_moment_influence(bridge: ModalBridge, x: np.ndarray) -> np.ndarray:
 def static_effect(
     bridge: ModalBridge, effect: Effect, loads: Sequence[float], offsets: Sequence[float]
 ) -> float:
-    """Maximum over vehicle positions of ``effect`` (in its sense) under axle ``loads`` [N]
-    at ``offsets`` [m] behind the front axle (m, N m or N)."""
+    """Maximum over vehicle positions of ``effect`` (in its sense) under axle ``loads``.
+
+    Parameters
+    ----------
+    bridge : ModalBridge
+        The bridge.
+    effect : Effect
+        The load effect.
+    loads : sequence of float
+        Axle loads. [N]
+    offsets : sequence of float
+        Axle offsets behind the front axle. [m]
+
+    Returns
+    -------
+    float
+        The maximum static effect. [m, N m or N]
+    """
     samples = 4001 if bridge.n_spans == 1 else 2000 * bridge.n_spans + 1
     return max_static(
         lambda x: bridge.influence(effect, x),
@@ -125,8 +154,23 @@ def static_effect(
 def static_midspan_deflection(
     bridge: ModalBridge, loads: Sequence[float], offsets: Sequence[float]
 ) -> float:
-    """Maximum static mid-span deflection (span 1) under axle ``loads`` [N] at ``offsets``
-    [m] behind the front axle, over all vehicle positions (Eq. 24 superposed). [m]"""
+    """Maximum static mid-span deflection (span 1) over all vehicle positions (Eq. 24
+    superposed).
+
+    Parameters
+    ----------
+    bridge : ModalBridge
+        The bridge.
+    loads : sequence of float
+        Axle loads. [N]
+    offsets : sequence of float
+        Axle offsets behind the front axle. [m]
+
+    Returns
+    -------
+    float
+        The maximum static mid-span deflection. [m]
+    """
     return static_effect(bridge, _first_span(bridge, "deflection"), loads, offsets)
 
 
