@@ -51,7 +51,7 @@ def make_bridge(
     flexural_rigidity : float or sequence of float
         One value or one per span. [N m^2]
     damping_ratio : float or sequence of float
-        Modal damping ratio. [-]
+        Damping ratio, one value or one per mode. [-]
     modes : int, optional
         Number of bridge modes.
     """
