@@ -119,12 +119,30 @@ def iri(
     start: float = 0.0,
     moving_average: bool = True,
 ) -> IRIResult:
-    """IRI [m/km] of profile ``y`` [m] sampled at ``spacing`` [m], overall and per
-    ``segment`` [m] (None: one segment); ``start`` [m] is the first sample's distance.
+    """IRI of profile ``y``, overall and per ``segment``.
 
     Segments are the complete ones from ``start`` (a segment at the end of the
     profile lacks the last moving-average base); a shorter remainder counts in
-    the overall value only."""
+    the overall value only.
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        Profile elevations. [m]
+    spacing : float
+        Sample interval. [m]
+    segment : float, optional
+        Segment length (None: one segment). [m]
+    start : float
+        The first sample's distance. [m]
+    moving_average : bool
+        Whether the moving-average base is applied.
+
+    Returns
+    -------
+    IRIResult
+        IRI overall and per segment. [m/km]
+    """
     r = rectified_slope(y, spacing, moving_average)
     k = max(1, int(round(BASE / spacing))) if moving_average else 1
     x_end = start + spacing * np.arange(1, r.size + 1)  # where each step ends
