@@ -182,7 +182,7 @@ def welch_dof(n_segments: int, nperseg: int) -> float:
 
 
 def estimate_psd(z: np.ndarray, spacing: float, band: tuple[float, float] = ISO_BAND) -> Spectrum:
-    """ISO 8608 displacement PSD of one profile channel ``z`` [m] sampled at ``spacing`` [m].
+    """ISO 8608 displacement PSD of one profile channel ``z`` sampled at ``spacing``.
 
     Prewhitened: the slope ``(z[i+1] - z[i]) / spacing`` less its mean (the
     profile's linear trend) goes through Welch (``scipy.signal.welch``: Hann
@@ -193,6 +193,20 @@ def estimate_psd(z: np.ndarray, spacing: float, band: tuple[float, float] = ISO_
     The slope PSD of a road is nearly white (``w = 2``), so the window's
     leakage, which biases the lowest lines of a raw ``n^-2`` spectrum by +20 %,
     is gone.
+
+    Parameters
+    ----------
+    z : numpy.ndarray
+        Elevations of one channel. [m]
+    spacing : float
+        Sample interval. [m]
+    band : tuple of float
+        Band; ``band[0]`` sets the Welch segment length. [cycles/m]
+
+    Returns
+    -------
+    Spectrum
+        The Welch estimate.
     """
     from scipy.signal import welch
 
@@ -284,10 +298,23 @@ def _twelfth_octaves(n: np.ndarray, lo: float, hi: float):
 def fit_power_law(
     spec: Spectrum, band: tuple[float, float] = ISO_BAND, waviness: float | None = None
 ) -> Fit:
-    """Weighted log-log fit of ``spec`` over ``band`` [cycles/m] (see the module text).
+    """Weighted log-log fit of ``spec`` over ``band`` (see the module text).
 
-    ``waviness`` [-] fixes w (the ISO 8608 classification fit, and the analysis'
-    power law) so that only ``Gd(n0)`` is fitted; its standard error is then 0."""
+    Parameters
+    ----------
+    spec : Spectrum
+        The PSD estimate.
+    band : tuple of float
+        Fit band. [cycles/m]
+    waviness : float, optional
+        Fixes w (the ISO 8608 classification fit, and the analysis' power law) so that
+        only ``Gd(n0)`` is fitted; its standard error is then 0. [-]
+
+    Returns
+    -------
+    Fit
+        The fit and its uncertainty.
+    """
     from scipy.special import digamma, polygamma
 
     lo, hi = band
@@ -375,8 +402,22 @@ def check_plausible(profile: Profile) -> None:
 
 def smoothed_psd(spec: Spectrum, band: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
     """ISO-style band smoothing: the mean of all lines in each 1/12-octave band inside
-    ``band`` [cycles/m]. Returns band frequency (mean of its lines) [cycles/m] and
-    ``Gd`` [m^3 per cycles/m]; empty bands are left out."""
+    ``band``; empty bands are left out.
+
+    Parameters
+    ----------
+    spec : Spectrum
+        The PSD estimate.
+    band : tuple of float
+        Band smoothed. [cycles/m]
+
+    Returns
+    -------
+    frequency : numpy.ndarray
+        Band frequency (mean of its lines). [cycles/m]
+    gd : numpy.ndarray
+        ``Gd``. [m^3 per cycles/m]
+    """
     lo, hi = band
     sel = (spec.frequency >= lo * (1 - 1e-9)) & (spec.frequency <= hi * (1 + 1e-9))
     n, g = spec.frequency[sel], spec.gd[sel]
