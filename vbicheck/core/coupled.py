@@ -122,8 +122,21 @@ def build_system(
     modes: int,
     effects: tuple[Effect, ...] | None = None,
 ) -> System:
-    """Collect the constant matrices of the coupled system. ``speed`` [m/s];
-    ``effects``: the load effects to output (default: the bridge's default effects)."""
+    """Collect the constant matrices of the coupled system.
+
+    Parameters
+    ----------
+    bridge : ModalBridge
+        The bridge.
+    vehicle : Vehicle
+        The vehicle.
+    speed : float
+        Vehicle speed. [m/s]
+    modes : int
+        Number of bridge modes.
+    effects : tuple of Effect, optional
+        The load effects to output (default: the bridge's default effects).
+    """
     effects = tuple(effects) if effects is not None else bridge.effects()
     names = output_names(effects, vehicle.n_axles)
     nv = vehicle.n_dof

@@ -73,11 +73,23 @@ def _padded(values: np.ndarray) -> np.ndarray:
 
 
 def plan(t: np.ndarray, event_times: np.ndarray, speed: float, knot_step: float) -> KnotPlan:
-    """Knots for the time grid ``t`` [s] with steps uniform between the ``event_times`` [s]:
-    in a segment of m steps of length h, ``max(min(m, 4), ceil((m - 1) h / knot_step) + 1)``
+    """Knots for the time grid ``t`` with steps uniform between the ``event_times``.
+
+    In a segment of m steps of length h, ``max(min(m, 4), ceil((m - 1) h / knot_step) + 1)``
     knots evenly spaced from the first step's midpoint to the last's (so a segment of at
-    most four steps is computed exactly at every step); ``knot_step`` 0 puts a knot on
-    every step. ``speed`` [m/s]."""
+    most four steps is computed exactly at every step).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Time grid. [s]
+    event_times : numpy.ndarray
+        Instants between which the steps are uniform. [s]
+    speed : float
+        Vehicle speed. [m/s]
+    knot_step : float
+        Largest knot interval; 0 puts a knot on every step. [s]
+    """
     h = np.diff(t)
     n_steps = h.size
     scale = max(float(t[-1]), 1e-12)

@@ -100,9 +100,22 @@ def model_ensemble(
     chunk: int = 250,
     progress=None,
 ) -> EnsembleResult:
-    """Monte Carlo sigma of every output when the front axle is at ``positions`` [m].
+    """Monte Carlo sigma of every output when the front axle is at ``positions``.
 
-    ``speed`` [m/s]; ``seed`` fixes the random phases (reported with the result).
+    Parameters
+    ----------
+    model : Model
+        Bridge, vehicle, roughness and settings.
+    speed : float
+        Vehicle speed. [m/s]
+    resolution : Resolution
+        Numerical resolution.
+    positions : numpy.ndarray
+        Front-axle positions. [m]
+    n_samples : int
+        Ensemble size.
+    seed : int
+        Fixes the random phases (reported with the result).
     """
     bridge, vehicle, roughness, settings = (
         model.bridge, model.vehicle, model.roughness, model.settings
