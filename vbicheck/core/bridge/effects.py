@@ -234,16 +234,29 @@ def max_static(
 ) -> float:
     """Maximum over vehicle positions of ``sum_j P_j line(x_front - d_j)``.
 
-    ``line`` maps load positions [m] to the effect per unit force; ``loads`` [N] at
-    ``offsets`` [m] behind the front axle; ``kinks``: positions [m] where the line has
-    a kink, a jump or a change of its cubic (the section, the supports). Every
-    influence line of :class:`InfluenceLines` is a cubic in the load position between
-    those points (the beam's static deflection under a point load), so the sum is a
+    Every influence line of :class:`InfluenceLines` is a cubic in the load position between
+    the ``kinks`` (the beam's static deflection under a point load), so the sum is a
     cubic of the front position between the points where some axle meets one of them:
     its maximum on each piece is at an end (the limit from inside, and the value at the
     point itself) or at a root of the derivative, found exactly (no search). A piece on
     which ``line`` is not a cubic (a line from elsewhere) is scanned with ``samples``
     points over the whole range and refined by golden section.
+
+    Parameters
+    ----------
+    line : callable
+        Maps load positions [m] to the effect per unit force.
+    loads : sequence of float
+        Axle loads. [N]
+    offsets : sequence of float
+        Axle offsets behind the front axle. [m]
+    length : float
+        Length of the bridge. [m]
+    kinks : sequence of float
+        Positions where the line has a kink, a jump or a change of its cubic (the
+        section, the supports). [m]
+    samples : int
+        Scan points for a piece on which ``line`` is not a cubic.
     """
     loads_a = np.asarray(loads, dtype=float)
     offsets_a = np.asarray(offsets, dtype=float)
