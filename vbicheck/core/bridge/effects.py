@@ -235,7 +235,7 @@ def max_static(
     """Maximum over vehicle positions of ``sum_j P_j line(x_front - d_j)``.
 
     Every influence line of :class:`InfluenceLines` is a cubic in the load position between
-    the ``kinks`` (the beam's static deflection under a point load), so the sum is a
+    the ends and the ``kinks`` (the beam's static deflection under a point load), so the sum is a
     cubic of the front position between the points where some axle meets one of them:
     its maximum on each piece is at an end (the limit from inside, and the value at the
     point itself) or at a root of the derivative, found exactly (no search). A piece on
