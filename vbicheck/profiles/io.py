@@ -125,8 +125,23 @@ def _numbers(rows: list[list[str]], cols: list[int], names: list[str], row0: int
 
 
 def uniform_grid(x: np.ndarray, source: str, row0: int = 2) -> tuple[float, float]:
-    """(start, interval) [m] of distances ``x`` [m]; raise on a decrease, a gap or an
-    irregular grid (more than :data:`GRID_TOLERANCE` of an interval off)."""
+    """(start, interval) of distances ``x``; raise on a decrease, a gap or an irregular
+    grid (more than :data:`GRID_TOLERANCE` of an interval off).
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Distances. [m]
+    source : str
+        File name, for messages.
+    row0 : int
+        Row number of the first sample, for messages.
+
+    Returns
+    -------
+    start, interval : float
+        First distance and sample interval. [m]
+    """
     if x.size < 2:
         raise InputError(f"{source}: {x.size} sample; a profile needs at least 8")
     d = np.diff(x)

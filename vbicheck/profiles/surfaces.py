@@ -76,9 +76,20 @@ def file_surfaces(
 ) -> FileSurfaces:
     """Surfaces from ``profiles`` and a ``psd`` table (file names relative to ``base``).
 
-    ``band`` [rad/m] is the analysis band, ``waviness`` [-] the case's power-law
-    exponent, ``profile_band`` [cycles/m] the fit band of the profiles (ISO 8608's
-    0.011 ... 2.83 by default).
+    Parameters
+    ----------
+    profiles : list of str or None
+        Profile file names.
+    psd : str or None
+        PSD table file name.
+    base : Path
+        Folder the file names are relative to.
+    band : tuple of float
+        The analysis band. [rad/m]
+    waviness : float
+        The case's power-law exponent. [-]
+    profile_band : tuple of float, optional
+        The fit band of the profiles (ISO 8608's 0.011 ... 2.83 by default). [cycles/m]
     """
     fit_band = tuple(profile_band) if profile_band is not None else ISO_BAND
     surfaces: list[tuple[str, float, Tabulated | None]] = []

@@ -44,9 +44,22 @@ CRAWL = 1.0  # m/s
 
 
 def crawl_amplification(speed: float = CRAWL) -> tuple[Amplification, float]:
-    """Example 2 on a smooth surface at crawl ``speed`` [m/s], and the speed
-    parameter ``alpha = v / (2 f1 L)``: the moving-force series (Frýba) gives a
-    dynamic increment of order alpha, the tolerance of the DAF -> 1 invariant."""
+    """Example 2 on a smooth surface at crawl ``speed``, and the speed parameter
+    ``alpha = v / (2 f1 L)``: the moving-force series (Frýba) gives a dynamic increment
+    of order alpha, the tolerance of the DAF -> 1 invariant.
+
+    Parameters
+    ----------
+    speed : float
+        Crawl speed. [m/s]
+
+    Returns
+    -------
+    amplification : Amplification
+        Amplification of the crossing.
+    alpha : float
+        Speed parameter ``v / (2 f1 L)``. [-]
+    """
     case = load_case(example_path("example-2-defaults.toml"))
     res = resolve(case.bridge, case.vehicle, case.roughness, np.array([speed]), case.settings)
     cr = analyse_crossing(
