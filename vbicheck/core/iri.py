@@ -84,11 +84,25 @@ class IRIResult:
 
 
 def rectified_slope(y: np.ndarray, spacing: float, moving_average: bool = True) -> np.ndarray:
-    """``|z_s' - z_u'|`` [-] after each step of the recursion for profile ``y`` [m].
+    """``|z_s' - z_u'|`` after each step of the recursion for profile ``y``.
 
     Exact recursion evaluated by modal decomposition of ``ST`` (four first-order
     filters, ``scipy.signal.lfilter``), identical to the step-by-step loop to
     rounding.
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        Profile elevations. [m]
+    spacing : float
+        Sample interval. [m]
+    moving_average : bool
+        Whether the moving-average base is applied.
+
+    Returns
+    -------
+    numpy.ndarray
+        The rectified slope after each step. [-]
     """
     from scipy.signal import lfilter
 

@@ -137,9 +137,21 @@ class Spectrum:
 
 
 def check_band(band: tuple[float, float], spacing: float, length: float, source: str) -> None:
-    """Raise unless the profile resolves ``band`` [cycles/m]: its highest frequency
-    below Nyquist ``1/(2 spacing)`` and its length at least
-    :data:`WAVELENGTHS_PER_SEGMENT` of the longest wavelength ``1/band[0]`` [m]."""
+    """Raise unless the profile resolves ``band``: its highest frequency below Nyquist
+    ``1/(2 spacing)`` and its length at least :data:`WAVELENGTHS_PER_SEGMENT` of the
+    longest wavelength ``1/band[0]`` [m].
+
+    Parameters
+    ----------
+    band : tuple of float
+        Band to resolve. [cycles/m]
+    spacing : float
+        Sample interval. [m]
+    length : float
+        Profile length. [m]
+    source : str
+        File name, for messages.
+    """
     lo, hi = band
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
         raise InputError(f"band: [{lo!r}, {hi!r}] cycles/m must be [low, high] with 0 < low < high")

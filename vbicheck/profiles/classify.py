@@ -125,8 +125,18 @@ def classify(
 
 
 def class_bands(n: np.ndarray) -> list[tuple[str, np.ndarray, np.ndarray]]:
-    """ISO 8608 class limits as lines over ``n`` [cycles/m] (for the plot): name, lower
-    and upper ``Gd`` [m^3] at w = 2."""
+    """ISO 8608 class limits as lines over ``n`` (for the plot), at w = 2.
+
+    Parameters
+    ----------
+    n : numpy.ndarray
+        Spatial frequencies. [cycles/m]
+
+    Returns
+    -------
+    list of (str, numpy.ndarray, numpy.ndarray)
+        Per class: name, lower and upper ``Gd``. [m^3]
+    """
     from ..core.surface import ISO_CLASSES_GD, ISO_REFERENCE_N0
 
     scale = (np.asarray(n) / ISO_REFERENCE_N0) ** -2.0
