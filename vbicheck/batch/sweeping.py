@@ -82,11 +82,19 @@ class SweepResult:
 
 
 def vehicle_with_axle_spacing(case: Case, spacing: float) -> vm.Vehicle:
-    """The case's vehicle with front-to-last-axle length ``spacing`` [m], by its model's rule
+    """The case's vehicle with front-to-last-axle length ``spacing``, by its model's rule
     (:func:`vbicheck.vehicles.registry.with_axle_spacing`): the half car scales its pitch
     inertia with ``(spacing / S0)^2`` (paper Section 5.3); a truck scales every position
     with ``spacing / S0`` and every pitch inertia with its square. Both keep the vehicle
-    frequencies; a one-axle model or a convoy is an :class:`InputError`."""
+    frequencies; a one-axle model or a convoy is an :class:`InputError`.
+
+    Parameters
+    ----------
+    case : Case
+        The case whose vehicle is changed.
+    spacing : float
+        Front-to-last-axle length. [m]
+    """
     from ..vehicles.registry import with_axle_spacing
 
     return with_axle_spacing(case.vehicle, spacing)

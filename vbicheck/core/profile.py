@@ -441,11 +441,22 @@ def smoothed_psd(spec: Spectrum, band: tuple[float, float]) -> tuple[np.ndarray,
 def tabulated_spectrum(
     spec: Spectrum, fit: Fit, band: tuple[float, float], label: str
 ) -> Tabulated:
-    """The measured PSD as a spectrum shape over the analysis ``band`` [rad/m].
+    """The measured PSD as a spectrum shape over the analysis ``band``.
 
     Inside the fit band the 1/12-octave smoothed estimate (:func:`smoothed_psd`),
     outside it (wavelengths the profile cannot resolve) the fitted line; per
     unit of the fitted ``Sd(Omega0)`` (the coefficient its result rows report).
+
+    Parameters
+    ----------
+    spec : Spectrum
+        The PSD estimate.
+    fit : Fit
+        The power-law fit.
+    band : tuple of float
+        The analysis band. [rad/m]
+    label : str
+        Where the table came from (a file name).
     """
     lo, hi = band[0] / (2 * np.pi), band[1] / (2 * np.pi)
     n_s, g_s = smoothed_psd(spec, fit.band)
