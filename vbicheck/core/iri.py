@@ -61,9 +61,18 @@ def transition(spacing: float) -> tuple[np.ndarray, np.ndarray]:
 class IRIResult:
     """IRI of one channel, overall and per segment.
 
-    Attributes: overall [m/km]; starts, ends [m] of the segments; values
-    [m/km] per segment; moving_average (base used) [m]; rectified, the
-    rectified slope ``|z_s' - z_u'|`` after each step [-].
+    Attributes
+    ----------
+    overall : float
+        Overall IRI. [m/km]
+    starts, ends : numpy.ndarray
+        Starts and ends of the segments. [m]
+    values : numpy.ndarray
+        IRI per segment. [m/km]
+    moving_average : float
+        Moving-average base used. [m]
+    rectified : numpy.ndarray
+        The rectified slope ``|z_s' - z_u'|`` after each step. [-]
     """
 
     overall: float
@@ -75,11 +84,25 @@ class IRIResult:
 
 
 def rectified_slope(y: np.ndarray, spacing: float, moving_average: bool = True) -> np.ndarray:
-    """``|z_s' - z_u'|`` [-] after each step of the recursion for profile ``y`` [m].
+    """``|z_s' - z_u'|`` after each step of the recursion for profile ``y``.
 
     Exact recursion evaluated by modal decomposition of ``ST`` (four first-order
     filters, ``scipy.signal.lfilter``), identical to the step-by-step loop to
     rounding.
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        Profile elevations. [m]
+    spacing : float
+        Sample interval. [m]
+    moving_average : bool
+        Whether the moving-average base is applied.
+
+    Returns
+    -------
+    numpy.ndarray
+        The rectified slope after each step. [-]
     """
     from scipy.signal import lfilter
 
@@ -110,12 +133,30 @@ def iri(
     start: float = 0.0,
     moving_average: bool = True,
 ) -> IRIResult:
-    """IRI [m/km] of profile ``y`` [m] sampled at ``spacing`` [m], overall and per
-    ``segment`` [m] (None: one segment); ``start`` [m] is the first sample's distance.
+    """IRI of profile ``y``, overall and per ``segment``.
 
     Segments are the complete ones from ``start`` (a segment at the end of the
     profile lacks the last moving-average base); a shorter remainder counts in
-    the overall value only."""
+    the overall value only.
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        Profile elevations. [m]
+    spacing : float
+        Sample interval. [m]
+    segment : float, optional
+        Segment length (None: one segment). [m]
+    start : float
+        The first sample's distance. [m]
+    moving_average : bool
+        Whether the moving-average base is applied.
+
+    Returns
+    -------
+    IRIResult
+        IRI overall and per segment. [m/km]
+    """
     r = rectified_slope(y, spacing, moving_average)
     k = max(1, int(round(BASE / spacing))) if moving_average else 1
     x_end = start + spacing * np.arange(1, r.size + 1)  # where each step ends

@@ -55,15 +55,15 @@ class Profile:
 
     Attributes
     ----------
-    elevation:
+    elevation : numpy.ndarray
         Elevations, shape (n_channels, n_samples). [m]
-    spacing:
+    spacing : float
         Sample interval. [m]
-    start:
+    start : float
         Distance of the first sample. [m]
-    channels:
+    channels : tuple of str
         One name per channel (e.g. "left", "right"). [-]
-    source:
+    source : str
         File name, for messages. [-]
     """
 
@@ -105,9 +105,18 @@ class Profile:
 class Spectrum:
     """Welch estimate of one channel's one-sided displacement PSD.
 
-    Attributes: frequency n [cycles/m]; gd, Gd(n) [m^3 per cycles/m]; dof,
-    equivalent chi-square degrees of freedom of each line [-]; segment length
-    [m]; segments (number averaged) [-].
+    Attributes
+    ----------
+    frequency : numpy.ndarray
+        Spatial frequency n. [cycles/m]
+    gd : numpy.ndarray
+        Gd(n). [m^3 per cycles/m]
+    dof : float
+        Equivalent chi-square degrees of freedom of each line. [-]
+    segment_length : float
+        Segment length. [m]
+    segments : int
+        Number of segments averaged. [-]
     """
 
     frequency: np.ndarray
@@ -128,9 +137,21 @@ class Spectrum:
 
 
 def check_band(band: tuple[float, float], spacing: float, length: float, source: str) -> None:
-    """Raise unless the profile resolves ``band`` [cycles/m]: its highest frequency
-    below Nyquist ``1/(2 spacing)`` and its length at least
-    :data:`WAVELENGTHS_PER_SEGMENT` of the longest wavelength ``1/band[0]`` [m]."""
+    """Raise unless the profile resolves ``band``: its highest frequency below Nyquist
+    ``1/(2 spacing)`` and its length at least :data:`WAVELENGTHS_PER_SEGMENT` of the
+    longest wavelength ``1/band[0]`` [m].
+
+    Parameters
+    ----------
+    band : tuple of float
+        Band to resolve. [cycles/m]
+    spacing : float
+        Sample interval. [m]
+    length : float
+        Profile length. [m]
+    source : str
+        File name, for messages.
+    """
     lo, hi = band
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
         raise InputError(f"band: [{lo!r}, {hi!r}] cycles/m must be [low, high] with 0 < low < high")
@@ -173,7 +194,7 @@ def welch_dof(n_segments: int, nperseg: int) -> float:
 
 
 def estimate_psd(z: np.ndarray, spacing: float, band: tuple[float, float] = ISO_BAND) -> Spectrum:
-    """ISO 8608 displacement PSD of one profile channel ``z`` [m] sampled at ``spacing`` [m].
+    """ISO 8608 displacement PSD of one profile channel ``z`` sampled at ``spacing``.
 
     Prewhitened: the slope ``(z[i+1] - z[i]) / spacing`` less its mean (the
     profile's linear trend) goes through Welch (``scipy.signal.welch``: Hann
@@ -184,6 +205,20 @@ def estimate_psd(z: np.ndarray, spacing: float, band: tuple[float, float] = ISO_
     The slope PSD of a road is nearly white (``w = 2``), so the window's
     leakage, which biases the lowest lines of a raw ``n^-2`` spectrum by +20 %,
     is gone.
+
+    Parameters
+    ----------
+    z : numpy.ndarray
+        Elevations of one channel. [m]
+    spacing : float
+        Sample interval. [m]
+    band : tuple of float
+        Band; ``band[0]`` sets the Welch segment length. [cycles/m]
+
+    Returns
+    -------
+    Spectrum
+        The Welch estimate.
     """
     from scipy.signal import welch
 
@@ -210,20 +245,20 @@ class Fit:
 
     Attributes
     ----------
-    gd_n0:
+    gd_n0 : float
         Fitted ``Gd(n0)``, n0 = 0.1 cycles/m. [m^3 per cycles/m]
-    waviness:
+    waviness : float
         Fitted w. [-]
-    band:
+    band : tuple of float
         Fit band. [cycles/m]
-    se_log_gd, se_waviness:
+    se_log_gd, se_waviness : float
         Standard errors of ``ln Gd(n0)`` and of w (sampling, times the Birge
         ratio when that exceeds 1). [-]
-    correlation:
+    correlation : float
         Correlation of the estimates of ``ln Gd(n0)`` and w. [-]
-    reduced_chi2:
+    reduced_chi2 : float
         Scatter about the line relative to sampling (about 1 for a power law). [-]
-    bands:
+    bands : int
         Number of 1/12-octave bands in the regression. [-]
     """
 
@@ -275,10 +310,23 @@ def _twelfth_octaves(n: np.ndarray, lo: float, hi: float):
 def fit_power_law(
     spec: Spectrum, band: tuple[float, float] = ISO_BAND, waviness: float | None = None
 ) -> Fit:
-    """Weighted log-log fit of ``spec`` over ``band`` [cycles/m] (see the module text).
+    """Weighted log-log fit of ``spec`` over ``band`` (see the module text).
 
-    ``waviness`` [-] fixes w (the ISO 8608 classification fit, and the analysis'
-    power law) so that only ``Gd(n0)`` is fitted; its standard error is then 0."""
+    Parameters
+    ----------
+    spec : Spectrum
+        The PSD estimate.
+    band : tuple of float
+        Fit band. [cycles/m]
+    waviness : float, optional
+        Fixes w (the ISO 8608 classification fit, and the analysis' power law) so that
+        only ``Gd(n0)`` is fitted; its standard error is then 0. [-]
+
+    Returns
+    -------
+    Fit
+        The fit and its uncertainty.
+    """
     from scipy.special import digamma, polygamma
 
     lo, hi = band
@@ -366,8 +414,22 @@ def check_plausible(profile: Profile) -> None:
 
 def smoothed_psd(spec: Spectrum, band: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
     """ISO-style band smoothing: the mean of all lines in each 1/12-octave band inside
-    ``band`` [cycles/m]. Returns band frequency (mean of its lines) [cycles/m] and
-    ``Gd`` [m^3 per cycles/m]; empty bands are left out."""
+    ``band``; empty bands are left out.
+
+    Parameters
+    ----------
+    spec : Spectrum
+        The PSD estimate.
+    band : tuple of float
+        Band smoothed. [cycles/m]
+
+    Returns
+    -------
+    frequency : numpy.ndarray
+        Band frequency (mean of its lines). [cycles/m]
+    gd : numpy.ndarray
+        ``Gd``. [m^3 per cycles/m]
+    """
     lo, hi = band
     sel = (spec.frequency >= lo * (1 - 1e-9)) & (spec.frequency <= hi * (1 + 1e-9))
     n, g = spec.frequency[sel], spec.gd[sel]
@@ -379,11 +441,22 @@ def smoothed_psd(spec: Spectrum, band: tuple[float, float]) -> tuple[np.ndarray,
 def tabulated_spectrum(
     spec: Spectrum, fit: Fit, band: tuple[float, float], label: str
 ) -> Tabulated:
-    """The measured PSD as a spectrum shape over the analysis ``band`` [rad/m].
+    """The measured PSD as a spectrum shape over the analysis ``band``.
 
     Inside the fit band the 1/12-octave smoothed estimate (:func:`smoothed_psd`),
     outside it (wavelengths the profile cannot resolve) the fitted line; per
     unit of the fitted ``Sd(Omega0)`` (the coefficient its result rows report).
+
+    Parameters
+    ----------
+    spec : Spectrum
+        The PSD estimate.
+    fit : Fit
+        The power-law fit.
+    band : tuple of float
+        The analysis band. [rad/m]
+    label : str
+        Where the table came from (a file name).
     """
     lo, hi = band[0] / (2 * np.pi), band[1] / (2 * np.pi)
     n_s, g_s = smoothed_psd(spec, fit.band)

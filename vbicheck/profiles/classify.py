@@ -72,8 +72,16 @@ class ChannelResult:
 class Classification:
     """All channels of one profile file.
 
-    Attributes: profile; band [cycles/m] of the fit; segment [m] of the IRI
-    table (None: one segment); channels.
+    Attributes
+    ----------
+    profile : Profile
+        The profile.
+    band : tuple of float
+        Band of the fit. [cycles/m]
+    segment : float or None
+        Segment of the IRI table (None: one segment). [m]
+    channels : tuple of ChannelResult
+        One result per channel.
     """
 
     profile: Profile
@@ -117,8 +125,18 @@ def classify(
 
 
 def class_bands(n: np.ndarray) -> list[tuple[str, np.ndarray, np.ndarray]]:
-    """ISO 8608 class limits as lines over ``n`` [cycles/m] (for the plot): name, lower
-    and upper ``Gd`` [m^3] at w = 2."""
+    """ISO 8608 class limits as lines over ``n`` (for the plot), at w = 2.
+
+    Parameters
+    ----------
+    n : numpy.ndarray
+        Spatial frequencies. [cycles/m]
+
+    Returns
+    -------
+    list of (str, numpy.ndarray, numpy.ndarray)
+        Per class: name, lower and upper ``Gd``. [m^3]
+    """
     from ..core.surface import ISO_CLASSES_GD, ISO_REFERENCE_N0
 
     scale = (np.asarray(n) / ISO_REFERENCE_N0) ** -2.0
