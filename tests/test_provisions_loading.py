@@ -149,7 +149,7 @@ def test_bounded_rules_load(tmp_path: Path) -> None:
 def test_file_size_cap(tmp_path: Path) -> None:
     path = write(tmp_path, NARROW)
     path.write_text(path.read_text() + "# " + "x" * MAX_FILE_BYTES + "\n")
-    refused(path, "larger than 256 kB")
+    refused(path, f"more than {MAX_FILE_BYTES} bytes")
 
 
 def test_fifo_is_refused_without_blocking(tmp_path: Path) -> None:

@@ -129,4 +129,4 @@ def test_an_oversized_provision_file_is_refused(tmp_path):
     codes.mkdir()
     (codes / "huge.toml").write_text("# " + "x" * 1_100_000 + "\n")
     line = one_error_line(vbicheck("run", GOOD, "--codes-dir", codes))
-    assert "huge.toml" in line and "larger than" in line
+    assert "huge.toml" in line and "more than" in line

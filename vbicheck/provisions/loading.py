@@ -1,7 +1,7 @@
 """Read provision files: regular files only, size-capped, validated, one-line errors.
 
-``vbicheck/safeio.py`` (with ``read_capped``) was not on main when this was written, so
-the regular-file and size checks are made here (:func:`read_capped`).
+Files are read through the shared :func:`vbicheck.safeio.read_capped` (regular files
+only, size checked on what is read).
 """
 
 from __future__ import annotations
@@ -20,6 +20,8 @@ from pydantic import ValidationError
 
 from ..errors import ProvisionError
 from ..resources import codes_dir
+from ..safeio import UnreadableFileError
+from ..safeio import read_capped as _read_capped
 from .messages import format_error, options, show
 from .model import (
     FORMAT_VERSION,
@@ -54,35 +56,16 @@ def display(path: Path) -> str:
 
 
 def read_capped(path: Path, limit: int = MAX_FILE_BYTES) -> bytes:
-    """The bytes of a regular file of at most ``limit`` bytes; :class:`ProvisionError` else.
+    """The bytes of a regular provision file of at most ``limit`` [bytes].
 
-    A FIFO, device or folder is refused before it is read (never blocks); the size is
-    checked on what is read, not trusted from ``st_size``.
+    The shared reader (:func:`vbicheck.safeio.read_capped`: a FIFO, device or folder is
+    refused before it is read, the size is checked on what is read), its refusal as a
+    one-line :class:`ProvisionError` naming the file.
     """
-    where = display(path)
     try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-    except OSError as exc:
-        raise ProvisionError(f"{where}: cannot be read ({exc.strerror})") from None
-    try:
-        if not stat.S_ISREG(os.fstat(fd).st_mode):
-            raise ProvisionError(f"{where}: not a regular file (a provision file must be a "
-                                 "plain .toml file)")
-        chunks, total = [], 0
-        while True:
-            chunk = os.read(fd, 65536)
-            if not chunk:
-                break
-            total += len(chunk)
-            if total > limit:
-                raise ProvisionError(f"{where}: larger than {limit // 1024} kB; a provision "
-                                     "file is a few kB")
-            chunks.append(chunk)
-    except OSError as exc:
-        raise ProvisionError(f"{where}: cannot be read ({exc.strerror})") from None
-    finally:
-        os.close(fd)
-    return b"".join(chunks)
+        return _read_capped(path, limit, "provision file")
+    except UnreadableFileError as exc:
+        raise ProvisionError(f"{display(path)}: {exc.detail}") from None
 
 
 class _Fail:
