@@ -13,8 +13,9 @@ peak memory, the Monte Carlo ensemble that reaches the same accuracy
 (sigma within 1 %: N = 1/(2 * 0.01^2) = 5000) with its time, as a ratio, and
 the paper's half car on a bridge continuous over 25 + 35 + 25 m (three speeds,
 five classes, every default load effect: 16). Times are wall clock (best of
-``--repeat``) and, beside them, the process CPU time, which a loaded machine
-inflates less.
+``--repeat``) and, beside them, the CPU time of this process and of the forked child
+that shares the crossings on a machine with two cores (``VBICHECK_ANALYSIS_FORK=0``
+keeps them in one process), which a loaded machine inflates less.
 """
 
 from __future__ import annotations
@@ -49,15 +50,27 @@ def best_of(fn, repeat: int) -> float:
     return min(times)
 
 
-def best_cpu_of(fn, repeat: int) -> tuple[float, float]:
-    """Best wall-clock and best process CPU time of ``fn``'s analysis part. [s]"""
-    wall, cpu = [], []
+def best_cpu_of(fn, repeat: int) -> tuple[float, float, float]:
+    """Best wall-clock time of ``fn``, and the CPU time of this process and of its child
+    processes (the forked child that shares the crossings, vbicheck.forking) in that
+    run. [s]"""
+    best = None
     for _ in range(repeat):
-        t0, c0 = time.perf_counter(), time.process_time()
+        t0, c0, k0 = time.perf_counter(), time.process_time(), _children_cpu()
         fn()
-        wall.append(time.perf_counter() - t0)
-        cpu.append(time.process_time() - c0)
-    return min(wall), min(cpu)
+        run = (time.perf_counter() - t0, time.process_time() - c0, _children_cpu() - k0)
+        best = run if best is None or run[0] < best[0] else best
+    return best
+
+
+def _children_cpu() -> float:
+    t = os.times()
+    return t.children_user + t.children_system
+
+
+def _cpu_text(cpu: float, child: float) -> str:
+    return (f"{cpu + child:.3f} s CPU ({cpu:.3f} s this process + {child:.3f} s forked child)"
+            if child > 0 else f"{cpu:.3f} s CPU (one process)")
 
 
 def matmul_rate(n: int, cols: int, repeat: int = 3) -> float:
@@ -131,11 +144,12 @@ def continuous_benchmark(repeat: int) -> None:
         f"{r.refinements} time(s), to {r.resolution.modes} modes and "
         f"{r.resolution.time_step * 1e3:.2f} ms)"
     )
-    wall, cpu = best_cpu_of(lambda: analyse(case), repeat)
-    print(f"analysis, three speeds with error estimate : {wall:.3f} s wall, {cpu:.3f} s CPU"
-          f"   (target <= 1 s)")
-    wall, cpu = best_cpu_of(lambda: run_case(case), repeat)
-    print(f"run_case (analysis, amplification, checks) : {wall:.3f} s wall, {cpu:.3f} s CPU")
+    wall, cpu, child = best_cpu_of(lambda: analyse(case), repeat)
+    print(f"analysis, three speeds with error estimate : {wall:.3f} s wall   (target <= 1 s);"
+          f" {_cpu_text(cpu, child)}")
+    wall, cpu, child = best_cpu_of(lambda: run_case(case), repeat)
+    print(f"run_case (analysis, amplification, checks) : {wall:.3f} s wall; "
+          f"{_cpu_text(cpu, child)}")
 
 
 def main() -> None:
@@ -172,11 +186,12 @@ def main() -> None:
     print(f"one speed (35 m/s), 5 classes, with error estimate : {t1:.3f} s   (target <= 0.2 s)")
     print(f"three speeds (15, 25, 35 m/s), with error estimate : {t3:.3f} s   (target <= 0.6 s)")
     print(f"three speeds without the error-estimate run       : {t3n:.3f} s")
-    wall, cpu = best_cpu_of(lambda: analyse(case), args.repeat)
+    wall, cpu, child = best_cpu_of(lambda: analyse(case), args.repeat)
     flops, bound, text = lower_bound(case)
-    print(f"analysis alone (three speeds + error-estimate run): {wall:.3f} s wall, {cpu:.3f} s CPU")
-    print(f"arithmetic lower bound: {text} = {bound * 1e3:.1f} ms; analysis CPU / bound = "
-          f"{cpu / bound:.1f}   (target <= 5)")
+    print(f"analysis alone (three speeds + error-estimate runs): {wall:.3f} s wall; "
+          f"{_cpu_text(cpu, child)}")
+    print(f"arithmetic lower bound: {text} = {bound * 1e3:.1f} ms; analysis CPU (both "
+          f"processes) / bound = {(cpu + child) / bound:.1f}   (target <= 5)")
     print(f"(machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
 
     tracemalloc.start()

@@ -6,8 +6,9 @@ The case is the paper's Example 2 bridge with vbicheck's defaults (same-track ax
 stationary start, modes from the frequencies in play), three speeds (15, 25, 35 m/s)
 and the five classes of the paper's Table 1, the vehicle a library preset (default
 the VBI-2D 2A3 truck, 8 DOF). Prints the resolution, the analysis time (every speed, and
-the coarse companion run of the error estimate; target at most 0.6 s) as wall clock and
-process CPU, without the companion, and the whole ``run_case`` with the automatic
+the companion runs of the error estimate; target at most 0.6 s) as wall clock and
+CPU (this process and the forked child that shares the crossings), without the
+companions, and the whole ``run_case`` with the automatic
 refinements it takes when a check's margin lies within the error estimate.
 """
 
@@ -16,7 +17,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
-from bench_analysis import best_cpu_of  # run as a script: benchmarks/ is on the path
+from bench_analysis import _cpu_text, best_cpu_of  # run as a script: benchmarks/ is on the path
 
 from vbicheck.case import parse_case
 from vbicheck.core.settings import analysis_grid
@@ -55,18 +56,18 @@ def main() -> None:
     print(f"resolution: {res.modes} modes, time step {res.time_step * 1e3:.2f} ms, "
           f"{res.frequency_points} frequency points ({nodes} nodes with {len(res.dense_bands)} "
           f"resonance bands); DAF error estimate <= {max(x.error['daf'] for x in r.rows):.1e}")
-    wall, cpu = best_cpu_of(lambda: analyse(case), args.repeat)
-    print(f"analysis, three speeds, five classes, with error estimate : {wall:.3f} s wall, "
-          f"{cpu:.3f} s CPU   (target <= 0.6 s)")
+    wall, cpu, child = best_cpu_of(lambda: analyse(case), args.repeat)
+    print(f"analysis, three speeds, five classes, with error estimate : {wall:.3f} s wall"
+          f"   (target <= 0.6 s); {_cpu_text(cpu, child)}")
     no_err = dataclasses.replace(
         case, settings=dataclasses.replace(case.settings, error_estimate=False))
-    wall, cpu = best_cpu_of(lambda: analyse(no_err), args.repeat)
-    print(f"analysis without the error-estimate run                  : {wall:.3f} s wall, "
-          f"{cpu:.3f} s CPU")
+    wall, cpu, child = best_cpu_of(lambda: analyse(no_err), args.repeat)
+    print(f"analysis without the error-estimate run                  : {wall:.3f} s wall; "
+          f"{_cpu_text(cpu, child)}")
     full = run_case(case)
-    wall, cpu = best_cpu_of(lambda: run_case(case), 1)
+    wall, cpu, child = best_cpu_of(lambda: run_case(case), 1)
     print(f"run_case with its automatic refinements ({full.refinements})           : "
-          f"{wall:.3f} s wall, {cpu:.3f} s CPU")
+          f"{wall:.3f} s wall; {_cpu_text(cpu, child)}")
 
 if __name__ == "__main__":
     main()

@@ -14,6 +14,7 @@ PACKAGE = Path(__file__).parents[1] / "vbicheck"
 #: first-level module or package of vbicheck -> the layer it belongs to
 LAYER_OF = {
     "errors": 0, "limits": 0, "units": 0, "verdicts": 0, "resources": 0, "safeio": 0,
+    "forking": 0,
     "core": 1,
     "quantities": 2, "messages": 2, "provisions": 2, "case": 2, "vehicles": 2, "profiles": 2,
     "compare": 3, "results": 3, "workflow": 3, "properties": 3, "verification": 3,

@@ -136,9 +136,9 @@ def test_forked_figures_give_the_same_bytes(example2_result, tmp_path, monkeypat
     monkeypatch.setenv(ENV_SWITCH, "1")
     if fork_allowed():
         job = FigureJob(example2_result, ())
-        assert job._pid is not None  # a child is drawing
+        assert job.drawing_elsewhere  # a child is drawing
         assert [k for k, _ in job.figures()][0] == "deterministic_deflection"
-        assert job._pid is None  # reaped
+        assert not job.drawing_elsewhere  # reaped
     write_report(example2_result, pdf=tmp_path / "fork.pdf", html=tmp_path / "fork.html",
                  date="2024-05-31")
     monkeypatch.setenv(ENV_SWITCH, "0")
@@ -157,11 +157,13 @@ def test_failing_child_falls_back_to_drawing_here(example2_result, monkeypatch):
     def broken(data):
         raise ValueError("garbled")
 
-    monkeypatch.setattr(parallel.pickle, "loads", broken)  # what the child sent is unusable
+    import vbicheck.forking as forking
+
+    monkeypatch.setattr(forking.pickle, "loads", broken)  # what the child sent is unusable
     keys = [k for k, _ in job.figures()]
     assert keys == ["deterministic_deflection", "rms_deflection", "axle_forces", "daf_speed"]
     assert all(svg.startswith("<svg") for _, svg in job.figures())
-    assert job._pid is None
+    assert not job.drawing_elsewhere
 
 
 def test_weasyprint_loads_without_searching_for_libraries(monkeypatch):

@@ -59,33 +59,38 @@ def _crossings(model: Model, case: Case, res, need_random: bool, *, companions: 
     ``res.coarsened()`` unless given (a refinement's coarse companion is the run before)
     and, unless the case fixes the number of modes (then the truncation is part of the
     model, not of the numerical error) or the run has one mode, the mode-truncation
-    companion, and the time-step companion."""
+    companion, and the time-step companion. The crossings are shared with a forked child
+    process where that is allowed (:func:`vbicheck.forking.share`; the same results)."""
     from .core.settings import SUBSET_STRIDE, companion_drop
+    from .forking import share
 
     fewer = res.modes_companion(companion_drop(case.bridge.n_spans))
     # (a one-mode run's companion would be the run itself: nothing to measure)
     truncation = companions and case.bridge.modes is None and fewer.modes < res.modes
-    base: dict[float, Crossing] = {}
-    own_coarse: dict[float, Crossing] | None = {} if companions and coarse is None else None
-    modes: dict[float, Crossing] | None = {} if truncation else None
-    step: dict[float, Crossing] | None = {} if companions else None
-    total = len(case.speeds) * (1 + (own_coarse is not None) + (modes is not None)
-                                + (step is not None))
-    done = 0
-    for v in case.speeds:
-        base[v] = model.crossing(v, res, random=need_random,
-                                 subset=SUBSET_STRIDE if companions else 0)
-        jobs = [(own_coarse, res.coarsened()), (modes, fewer), (step, res.step_companion())]
-        done += 1
-        if progress:
-            progress("analysis", done, total)
-        for store, r in jobs:
-            if store is not None:
-                store[v] = model.crossing(v, r, random=need_random)
-                done += 1
-                if progress:
-                    progress("analysis", done, total)
-    return Runs(base, coarse if coarse is not None else own_coarse, modes, step)
+    kinds = [("base", res, SUBSET_STRIDE if companions else 0)]
+    if companions and coarse is None:
+        kinds.append(("coarse", res.coarsened(), 0))
+    if truncation:
+        kinds.append(("modes", fewer, 0))
+    if companions:
+        kinds.append(("step", res.step_companion(), 0))
+    # longest first (the child and this process take the next as they finish one): the
+    # runs over the whole grid, then the slowest speeds (the most steps)
+    plan = sorted(((kind, r, sub, float(v)) for kind, r, sub in kinds for v in case.speeds),
+                  key=lambda j: (j[0] != "base", j[3]))
+
+    def job(kind, r, sub, v):
+        return lambda: model.crossing(v, r, random=need_random, subset=sub)
+
+    done = (lambda n: progress("analysis", n, len(plan))) if progress else None
+    crossings = share([job(*j) for j in plan], done=done)
+    out: dict[str, dict[float, Crossing]] = {kind: {} for kind, _, _ in kinds}
+    for (kind, _, _, v), cr in zip(plan, crossings, strict=True):
+        out[kind][v] = cr
+    order = [float(v) for v in case.speeds]
+    out = {kind: {v: table[v] for v in order} for kind, table in out.items()}
+    return Runs(out["base"], coarse if coarse is not None else out.get("coarse"),
+                out.get("modes"), out.get("step"))
 
 
 def analyse(

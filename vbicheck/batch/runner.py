@@ -130,6 +130,10 @@ def warm_up() -> None:
 def _worker_main(conn: Any, fn: Callable[[Any], Any]) -> None:
     """A worker: items in, results out, until the pipe closes or ``None`` arrives."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C: the parent stops us
+    # the workers already share the cores: no child process of their own per analysis
+    from ..forking import ANALYSIS_SWITCH
+
+    os.environ[ANALYSIS_SWITCH] = "0"
     _die_with_parent()
     warm_up()
     while True:

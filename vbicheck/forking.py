@@ -1,0 +1,177 @@
+"""Work shared with one forked child process on a POSIX machine with two or more cores.
+
+Two users: the analysis (:func:`share`: the crossings of a case, the analysis and its
+error-estimate companions, taken one at a time by this process and by a child from a
+common pipe) and the report (:class:`Child`: the figures drawn while the PDF is laid
+out). The child runs exactly the code this process would run on the same data and sends
+the results back pickled through a pipe, so the results are the same bytes either way;
+if the child fails for any reason (killed, an exception, a result that does not
+unpickle), this process computes what is missing itself: an error is then raised here,
+as without the child.
+
+A fork is used only where it is safe and useful: ``os.fork`` exists (POSIX), this
+process runs no other Python thread (a Dask worker, a program embedding vbicheck with
+threads), the machine has more than one core, and the switch's environment variable
+(``VBICHECK_ANALYSIS_FORK``, ``VBICHECK_REPORT_FORK``) is not ``0``. Review worker
+processes, which already share the cores, turn the analysis's switch off.
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+import struct
+import threading
+from collections.abc import Callable, Sequence
+from typing import Any, TypeVar
+
+T = TypeVar("T")
+
+#: environment switch of :func:`share` (the analysis's crossings)
+ANALYSIS_SWITCH = "VBICHECK_ANALYSIS_FORK"
+#: jobs :func:`share` hands out through one pipe (4 bytes each, within any pipe's buffer)
+MAX_SHARED_JOBS = 1024
+
+
+def fork_allowed(switch: str) -> bool:
+    """True when a child process may share the work (see the module docstring);
+    ``switch`` names the environment variable that turns it off with ``0``."""
+    if os.environ.get(switch, "1").strip() == "0":
+        return False
+    if not hasattr(os, "fork") or os.name != "posix":
+        return False
+    return threading.active_count() == 1 and (os.cpu_count() or 1) > 1
+
+
+class Child:
+    """``fn()`` computed in a forked child process.
+
+    :meth:`result` waits for the child and returns ``(True, value)``, or ``(False, None)``
+    when no usable value came back (the caller then computes it itself). ``fn`` must not
+    need anything the child cannot see (it is called after the fork, with this
+    process's memory as it was at the fork).
+    """
+
+    def __init__(self, fn: Callable[[], Any]) -> None:
+        self.pid: int | None = None
+        self._fd: int | None = None
+        try:
+            read_fd, write_fd = os.pipe()
+        except OSError:
+            return
+        try:
+            pid = os.fork()
+        except OSError:
+            os.close(read_fd)
+            os.close(write_fd)
+            return
+        if pid == 0:  # the child: compute, send, leave without the parent's cleanup
+            status = 1
+            try:
+                os.close(read_fd)
+                data = pickle.dumps(fn(), protocol=pickle.HIGHEST_PROTOCOL)
+                with os.fdopen(write_fd, "wb") as pipe:
+                    pipe.write(data)
+                status = 0
+            except BaseException:  # noqa: BLE001 - the parent computes it itself
+                status = 1
+            finally:
+                os._exit(status)
+        os.close(write_fd)
+        self.pid, self._fd = pid, read_fd
+
+    def result(self) -> tuple[bool, Any]:
+        """``(True, value)`` from the child, or ``(False, None)`` if it gave none."""
+        if self.pid is None or self._fd is None:
+            return False, None
+        chunks = []
+        try:
+            with os.fdopen(self._fd, "rb") as pipe:
+                while chunk := pipe.read(1 << 16):
+                    chunks.append(chunk)
+        finally:
+            _, status = os.waitpid(self.pid, 0)
+            self.pid = self._fd = None
+        if status != 0 or not chunks:
+            return False, None
+        try:
+            return True, pickle.loads(b"".join(chunks))
+        except Exception:  # noqa: BLE001 - computed here instead
+            return False, None
+
+    def kill(self) -> None:
+        """Stop the child and reap it (its result is not wanted)."""
+        if self.pid is None:
+            return
+        try:
+            os.kill(self.pid, signal.SIGKILL)
+        except OSError:
+            pass
+        if self._fd is not None:
+            os.close(self._fd)
+        os.waitpid(self.pid, 0)
+        self.pid = self._fd = None
+
+
+def share(jobs: Sequence[Callable[[], T]], *, switch: str = ANALYSIS_SWITCH,
+          done: Callable[[int], None] | None = None) -> list[T]:
+    """``[job() for job in jobs]``, the jobs shared between this process and one forked
+    child when :func:`fork_allowed` (else in order here). Both take the next job from a
+    common pipe as they finish one, so put the longest first. ``done(n)`` is called with
+    the count of jobs finished so far: here after each of this process's jobs, and for
+    the child's when its results arrive. A job that fails in the child is run again
+    here, so that its exception is raised here."""
+    n = len(jobs)
+    if n < 2 or n > MAX_SHARED_JOBS or not fork_allowed(switch):
+        out = []
+        for k, job in enumerate(jobs):
+            out.append(job())
+            if done:
+                done(k + 1)
+        return out
+    read_fd, write_fd = os.pipe()
+    try:
+        tokens = struct.pack(f"<{n}I", *range(n))
+        while tokens:
+            tokens = tokens[os.write(write_fd, tokens):]
+    finally:
+        os.close(write_fd)
+
+    def take() -> int | None:
+        b = os.read(read_fd, 4)
+        return struct.unpack("<I", b)[0] if len(b) == 4 else None
+
+    def child_part() -> dict[int, Any]:
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        got: dict[int, Any] = {}
+        while (k := take()) is not None:
+            try:
+                got[k] = jobs[k]()
+            except Exception:  # noqa: BLE001 - the parent runs it again and raises
+                pass
+        return got
+
+    child = Child(child_part)
+    results: dict[int, Any] = {}
+    try:
+        while (k := take()) is not None:
+            results[k] = jobs[k]()
+            if done:
+                done(len(results))
+    except BaseException:
+        child.kill()
+        raise
+    finally:
+        os.close(read_fd)
+    ok, theirs = child.result()
+    if ok and isinstance(theirs, dict):
+        results.update(theirs)
+        if done and theirs:
+            done(len(results))
+    for k in range(n):  # the child's failures (or the child itself): here
+        if k not in results:
+            results[k] = jobs[k]()
+            if done:
+                done(len(results))
+    return [results[k] for k in range(n)]
