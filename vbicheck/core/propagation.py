@@ -48,8 +48,12 @@ def _harmonic_gain(
     ew = np.exp(iw * h)
     shape = np.broadcast_shapes(np.shape(lam), np.shape(iw))
     d = np.subtract(iw, lam, out=work) if work is not None else iw - lam
-    psi = np.subtract(ew, el, out=out) if out is not None else np.broadcast_to(
-        ew - el, shape).copy()
+    if out is not None:
+        psi = np.subtract(ew, el, out=out)
+    else:
+        psi = ew - el  # a new array, of the full shape unless lam or iw holds it all
+        if psi.shape != shape:
+            psi = np.broadcast_to(psi, shape).copy()
     with np.errstate(divide="ignore", invalid="ignore"):
         np.divide(psi, d, out=psi)
     rows = np.abs(lam.real * h) < _CANCELLATION
