@@ -107,8 +107,8 @@ def test_incomplete_reasons_name_the_blind_and_the_bad_checks():
     checks = run_checks(rows, provision_ids=["csa-s6"], effect="deflection", **EXACT)
     reasons = incomplete_reasons(checks, ["csa-s6"])
     assert reasons[0].startswith("1 covered check(s) without a numerical-error estimate")
-    assert reasons[1].startswith("1 check(s) invalid: csa-s6 at 35 m/s on 'poor' (a wheel "
-                                 "lifts off")
+    assert reasons[1].startswith("1 check(s) invalid: csa-s6 for deflection:span-1 at 35 m/s "
+                                 "on 'poor' (a wheel lifts off")
     assert incomplete_reasons([], [])[0].startswith("no code provision was requested")
 
 

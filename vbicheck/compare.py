@@ -363,8 +363,9 @@ def incomplete_reasons(checks: Sequence[Check], requested: Sequence[str]) -> lis
         # rows of provisions that were otherwise compared (the others are named above)
         bad = [c for c in checks if c.verdict == verdict and c.code in decided]
         if bad:
-            reasons.append(f"{len(bad)} check(s) {verdict}: {bad[0].code} at "
-                           f"{bad[0].speed:g} m/s on '{bad[0].surface}' ({bad[0].reason})")
+            reasons.append(f"{len(bad)} check(s) {verdict}: {bad[0].code} for "
+                           f"{bad[0].effect} at {bad[0].speed:g} m/s on '{bad[0].surface}' "
+                           f"({bad[0].reason})")
     return reasons
 
 
