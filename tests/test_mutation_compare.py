@@ -155,3 +155,30 @@ def test_provision_warnings_read_the_extra_codes_folders(tmp_path):
                                                                   'id = "mine-1"'))
     (w,) = provision_warnings(["mine-1"], [tmp_path / "mine"])
     assert w.startswith("mine-1: the value is unconfirmed")
+
+
+def test_an_undecided_check_names_the_parts_of_its_error_estimate():
+    """The reason gives the mode-truncation and time-step parts (each measured alone) and
+    the coarse companion's remainder, and names a part that makes more than half of the
+    estimate as the one to refine first; without the parts, the three keys alone."""
+    def undecided(error, modes, step):
+        e = SimpleNamespace(daf=1.24, error=error, error_modes=modes, error_step=step)
+        row = SimpleNamespace(speed=20.0, surface="good", daf=1.24, daf_moment=1.24,
+                              effects={"deflection:span-1": e}, lift_off=False)
+        (c,) = run_checks([row], provision_ids=["csa-s6"], effect="deflection", **EXACT)
+        assert c.verdict == "incomplete"  # margin 0.01 within the estimate
+        return c.reason
+
+    keys = "refine the analysis (bridge.modes, analysis.time_step, analysis.frequency_points)"
+    # 0.02 = 0.012 (modes) + 0.0005 (step) + 0.0075 (the coarse companion's remainder)
+    text = undecided(0.02, 0.012, 0.0005)
+    assert text == ("the margin +0.0100 is within the DAF's numerical error estimate 2.0e-02 "
+                    f"(mode truncation 1.2e-02, time step 5.0e-04, coarse companion 7.5e-03): "
+                    f"{keys}, bridge.modes first")
+    assert undecided(0.02, 0.001, 0.011).endswith(f"{keys}, analysis.time_step first")
+    # no part above half (0.01 is not more than half of 0.02): no "first"
+    assert undecided(0.02, 0.01, 0.0).endswith(f"coarse companion 1.0e-02): {keys}")
+    # the case fixes the modes: the time step alone
+    assert "(time step 1.0e-03, coarse companion 1.9e-02)" in undecided(0.02, None, 0.001)
+    assert undecided(0.02, None, None) == (
+        f"the margin +0.0100 is within the DAF's numerical error estimate 2.0e-02: {keys}")

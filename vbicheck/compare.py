@@ -254,12 +254,42 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
                 if name not in allowances:
                     allowances[name] = evaluate(p, quantities, name)
                 daf, error = computed[name]
-                checks.append(_check(p, allowances[name], row, name, daf, error, invalid))
+                checks.append(_check(p, allowances[name], row, name, daf, error, invalid,
+                                     _error_parts(row, name)))
     return checks
 
 
+def _error_parts(row: Any, name: str) -> tuple[float | None, float | None]:
+    """The mode-truncation and time-step parts of effect ``name``'s error estimate in
+    ``row`` (None where the row does not measure them). [-]"""
+    e = (getattr(row, "effects", None) or {}).get(name)
+    return _opt(getattr(e, "error_modes", None)), _opt(getattr(e, "error_step", None))
+
+
+def _undecided(margin: float, error: float, parts: tuple[float | None, float | None]) -> str:
+    """Why a check whose margin lies within its DAF's error estimate is not decided, with
+    the estimate's parts: the mode truncation and the time step each measured alone and
+    the coarse companion (grid, step and modes changed together); a part measured alone
+    that makes more than half of the estimate is named as the one to refine first."""
+    head = (f"the margin {margin:+.4f} is within the DAF's numerical error estimate "
+            f"{error:.1e}")
+    keys = "(bridge.modes, analysis.time_step, analysis.frequency_points)"
+    modes, step = parts
+    if modes is None and step is None:
+        return f"{head}: refine the analysis {keys}"
+    alone = [(x, label, key) for x, label, key in
+             ((modes, "mode truncation", "bridge.modes"),
+              (step, "time step", "analysis.time_step")) if x is not None]
+    rest = max(error - sum(x for x, _, _ in alone), 0.0)
+    listing = ", ".join(f"{label} {x:.1e}" for x, label, _ in alone)
+    first = [key for x, _, key in alone if x > 0.5 * error]
+    return (f"{head} ({listing}, coarse companion {rest:.1e}): refine the analysis {keys}"
+            + (f", {first[0]} first" if first else ""))
+
+
 def _check(p: Provision, a: Allowance, row: Any, name: str, daf: float,
-           error: float | None, invalid: str) -> Check:
+           error: float | None, invalid: str,
+           parts: tuple[float | None, float | None] = (None, None)) -> Check:
     reason = a.reason
     margin = None if a.value is None else a.value - daf
     if a.value is None:
@@ -268,8 +298,7 @@ def _check(p: Provision, a: Allowance, row: Any, name: str, daf: float,
         verdict, reason = CheckVerdict.INVALID, invalid
     elif error is not None and margin is not None and abs(margin) <= error and error > TOLERANCE:
         verdict = CheckVerdict.INCOMPLETE
-        reason = (f"the margin {margin:+.4f} is within the DAF's numerical error estimate "
-                  f"{error:.1e}: refine the analysis (frequency_points, time_step, modes)")
+        reason = _undecided(margin, error, parts)
     else:
         verdict = CheckVerdict.COVERED if daf <= a.value + TOLERANCE else CheckVerdict.EXCEEDED
     return Check(
