@@ -36,6 +36,7 @@ need no phase; the inputs ride below the state in the block buffer, so one real 
 
 from __future__ import annotations
 
+from bisect import bisect_left, bisect_right
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -470,6 +471,8 @@ def _random_part(system, roughness, settings, resolution, t, front, kp, eigen, E
     knot_forcing = _KnotForcing(kp, A, Bu, lam, V, Vinv, bad, D, iw)
     g_buf = np.empty((BLOCK, n_state, n_cases), dtype=complex)
     g_buf_r = g_buf.reshape(BLOCK, -1).view(np.float64)
+    # the steps where the four knots change (a run of steps between two shares them)
+    changes = (np.flatnonzero(np.diff(kp.base)) + 1).tolist()
     for b0 in range(0, t.size, BLOCK):
         b1 = min(b0 + BLOCK, t.size)
         nb = b1 - b0
@@ -481,10 +484,10 @@ def _random_part(system, roughness, settings, resolution, t, front, kp, eigen, E
             # the forcing of the block's steps from their four knots each (one product per
             # run of steps that share them)
             gr, k0 = knot_forcing.window(b0, s1 - 1)
-            base = kp.base[b0:s1]
-            cuts = np.concatenate([[0], np.flatnonzero(np.diff(base)) + 1, [base.size]])
+            cuts = [0, *(c - b0 for c in changes[bisect_right(changes, b0):
+                                                   bisect_left(changes, s1)]), s1 - b0]
             for a, b in zip(cuts[:-1], cuts[1:], strict=True):
-                j = int(base[a]) - k0
+                j = int(kp.base[b0 + a]) - k0
                 np.matmul(kp.weights[b0 + a : b0 + b], gr[j : j + knots.ORDER],
                           out=g_buf_r[a:b])
         for i in range(s1 - b0):
