@@ -90,6 +90,27 @@ def test_a_child_that_dies_costs_its_jobs_a_second_run_here(may_fork, monkeypatc
     assert len(pids) == 1 and _reaped(pids)
 
 
+def test_an_interrupt_here_stops_the_child(may_fork, monkeypatch):
+    """Ctrl-C (or the CLI's SIGTERM exception) while this process runs a job: the child is
+    killed and reaped at once, not waited for through its remaining jobs."""
+    import time
+
+    pids = _count_forks(monkeypatch)
+    parent = os.getpid()
+
+    def job(k):
+        if os.getpid() == parent:
+            raise KeyboardInterrupt
+        time.sleep(5)  # the child's jobs would take 20 s
+        return k
+
+    t0 = time.perf_counter()
+    with pytest.raises(KeyboardInterrupt):
+        forking.share([lambda k=k: job(k) for k in range(4)])
+    assert time.perf_counter() - t0 < 4
+    assert len(pids) == 1 and _reaped(pids)
+
+
 def test_switched_off_nothing_forks(monkeypatch):
     monkeypatch.setenv(forking.ANALYSIS_SWITCH, "0")
 
@@ -139,4 +160,4 @@ def test_in_a_fresh_interpreter():
     done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
                            __file__], env=env, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
-    assert "5 passed, 1 skipped" in done.stdout, done.stdout[-500:]
+    assert "6 passed, 1 skipped" in done.stdout, done.stdout[-500:]

@@ -34,6 +34,17 @@ ANALYSIS_SWITCH = "VBICHECK_ANALYSIS_FORK"
 MAX_SHARED_JOBS = 1024
 
 
+def die_with_parent() -> None:
+    """Linux: SIGTERM this (child or worker) process when its parent dies (best effort)."""
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGTERM))  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # pragma: no cover - not Linux
+        pass
+
+
 def fork_allowed(switch: str) -> bool:
     """True when a child process may share the work (see the module docstring);
     ``switch`` names the environment variable that turns it off with ``0``."""
@@ -69,6 +80,7 @@ class Child:
         if pid == 0:  # the child: compute, send, leave without the parent's cleanup
             status = 1
             try:
+                die_with_parent()
                 os.close(read_fd)
                 data = pickle.dumps(fn(), protocol=pickle.HIGHEST_PROTOCOL)
                 with os.fdopen(write_fd, "wb") as pipe:
@@ -88,11 +100,14 @@ class Child:
         chunks = []
         try:
             with os.fdopen(self._fd, "rb") as pipe:
+                self._fd = None  # the file object closes it
                 while chunk := pipe.read(1 << 16):
                     chunks.append(chunk)
-        finally:
-            _, status = os.waitpid(self.pid, 0)
-            self.pid = self._fd = None
+        except BaseException:  # interrupted (Ctrl-C, SIGTERM): do not wait for its work
+            self.kill()
+            raise
+        _, status = os.waitpid(self.pid, 0)
+        self.pid = None
         if status != 0 or not chunks:
             return False, None
         try:

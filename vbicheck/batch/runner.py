@@ -110,17 +110,6 @@ def _single_threaded_children() -> Iterator[None]:
 # ---------------------------------------------------------------------------
 
 
-def _die_with_parent() -> None:
-    """Linux: SIGTERM this worker when the parent process dies (best effort)."""
-    try:
-        import ctypes
-
-        libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(1, int(signal.SIGTERM))  # PR_SET_PDEATHSIG
-    except (OSError, AttributeError):  # pragma: no cover - not Linux
-        pass
-
-
 def warm_up() -> None:
     """Import what every analysis needs, once per worker process, before the first item."""
     from .. import compare, workflow  # noqa: F401
@@ -131,10 +120,10 @@ def _worker_main(conn: Any, fn: Callable[[Any], Any]) -> None:
     """A worker: items in, results out, until the pipe closes or ``None`` arrives."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C: the parent stops us
     # the workers already share the cores: no child process of their own per analysis
-    from ..forking import ANALYSIS_SWITCH
+    from ..forking import ANALYSIS_SWITCH, die_with_parent
 
     os.environ[ANALYSIS_SWITCH] = "0"
-    _die_with_parent()
+    die_with_parent()
     warm_up()
     while True:
         try:
