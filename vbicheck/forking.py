@@ -23,6 +23,7 @@ import pickle
 import signal
 import struct
 import threading
+import warnings
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
@@ -72,7 +73,13 @@ class Child:
         except OSError:
             return
         try:
-            pid = os.fork()
+            with warnings.catch_warnings():
+                # Python 3.12+ warns on fork when the process has any other OS thread: here
+                # only BLAS's idle workers (no Python thread runs, fork_allowed), which
+                # OpenBLAS prepares for a fork itself (pthread_atfork)
+                warnings.filterwarnings("ignore", message=r".*multi-threaded.*fork",
+                                        category=DeprecationWarning)
+                pid = os.fork()
         except OSError:
             os.close(read_fd)
             os.close(write_fd)
