@@ -19,7 +19,7 @@ def may_fork():
     Dask's offload thread alive (no fork then, by design), and test_in_a_fresh_interpreter
     runs these tests again in a new interpreter."""
     if not forking.fork_allowed(forking.ANALYSIS_SWITCH):
-        pytest.skip("this process may not fork (other threads, one core, not POSIX or "
+        pytest.skip("this process may not fork (other threads, one core, not Linux or "
                     "switched off): test_in_a_fresh_interpreter runs these")
 
 
@@ -153,8 +153,8 @@ def test_in_a_fresh_interpreter():
 
     if os.environ.get(_FRESH) or forking.fork_allowed(forking.ANALYSIS_SWITCH):
         pytest.skip("the tests above ran in this process")  # (they are run first)
-    if not hasattr(os, "fork") or (os.cpu_count() or 1) < 2:
-        pytest.skip("no fork on this machine: the analysis runs in one process")
+    if not sys.platform.startswith("linux") or (os.cpu_count() or 1) < 2:
+        pytest.skip("no fork on this machine (Linux with two cores only): one process")
     env = {k: v for k, v in os.environ.items() if k != forking.ANALYSIS_SWITCH}
     env[_FRESH] = "1"
     done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",

@@ -1,4 +1,4 @@
-"""Work shared with one forked child process on a POSIX machine with two or more cores.
+"""Work shared with one forked child process on a Linux machine with two or more cores.
 
 Two users: the analysis (:func:`share`: the crossings of a case, the analysis and its
 error-estimate companions, taken one at a time by this process and by a child from a
@@ -9,8 +9,9 @@ if the child fails for any reason (killed, an exception, a result that does not
 unpickle), this process computes what is missing itself: an error is then raised here,
 as without the child.
 
-A fork is used only where it is safe and useful: ``os.fork`` exists (POSIX), this
-process runs no other Python thread (a Dask worker, a program embedding vbicheck with
+A fork is used only where it is safe and useful: on Linux (elsewhere numpy may use a BLAS
+whose threads do not survive a fork, Apple's Accelerate), this process runs no other
+Python thread (a Dask worker, a program embedding vbicheck with
 threads), the machine has more than one core, and the switch's environment variable
 (``VBICHECK_ANALYSIS_FORK``, ``VBICHECK_REPORT_FORK``) is not ``0``. Review worker
 processes, which already share the cores, turn the analysis's switch off.
@@ -22,6 +23,7 @@ import os
 import pickle
 import signal
 import struct
+import sys
 import threading
 import warnings
 from collections.abc import Callable, Sequence
@@ -51,7 +53,9 @@ def fork_allowed(switch: str) -> bool:
     ``switch`` names the environment variable that turns it off with ``0``."""
     if os.environ.get(switch, "1").strip() == "0":
         return False
-    if not hasattr(os, "fork") or os.name != "posix":
+    # Linux only: on macOS numpy may sit on Apple's Accelerate, whose thread pools are not
+    # safe to use in a forked child (a hang there would stall the parent on its pipe)
+    if not hasattr(os, "fork") or not sys.platform.startswith("linux"):
         return False
     return threading.active_count() == 1 and (os.cpu_count() or 1) > 1
 

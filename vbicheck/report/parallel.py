@@ -8,7 +8,7 @@ cores they overlap. The child runs exactly the same code as the parent would
 bytes either way.
 
 The fork is used only where it is safe and useful (:func:`vbicheck.forking.fork_allowed`:
-a POSIX ``fork``, no other Python thread in the process, more than one core, and
+Linux, no other Python thread in the process, more than one core, and
 ``VBICHECK_REPORT_FORK`` not set to ``0``). Otherwise, or if the child fails for any
 reason, the figures are drawn in the calling process.
 """
