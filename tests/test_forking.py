@@ -111,6 +111,24 @@ def test_an_interrupt_here_stops_the_child(may_fork, monkeypatch):
     assert len(pids) == 1 and _reaped(pids)
 
 
+def test_a_child_that_hangs_is_killed_and_its_jobs_run_here(may_fork, monkeypatch):
+    import time
+
+    pids = _count_forks(monkeypatch)
+    monkeypatch.setattr(forking, "CHILD_GRACE", 0.5)
+    parent = os.getpid()
+
+    def job(k):
+        if os.getpid() != parent:
+            time.sleep(3600)  # the child never answers
+        return -k
+
+    t0 = time.perf_counter()
+    assert forking.share([lambda k=k: job(k) for k in range(4)]) == [0, -1, -2, -3]
+    assert time.perf_counter() - t0 < 10
+    assert len(pids) == 1 and _reaped(pids)
+
+
 def test_switched_off_nothing_forks(monkeypatch):
     monkeypatch.setenv(forking.ANALYSIS_SWITCH, "0")
 
@@ -160,4 +178,4 @@ def test_in_a_fresh_interpreter():
     done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
                            __file__], env=env, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
-    assert "6 passed, 1 skipped" in done.stdout, done.stdout[-500:]
+    assert "7 passed, 1 skipped" in done.stdout, done.stdout[-500:]

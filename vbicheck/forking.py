@@ -21,10 +21,12 @@ from __future__ import annotations
 
 import os
 import pickle
+import select
 import signal
 import struct
 import sys
 import threading
+import time
 import warnings
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
@@ -33,6 +35,8 @@ T = TypeVar("T")
 
 #: environment switch of :func:`share` (the analysis's crossings)
 ANALYSIS_SWITCH = "VBICHECK_ANALYSIS_FORK"
+#: seconds :func:`share` waits for the child beyond four times its own work [s]
+CHILD_GRACE = 30.0
 #: jobs :func:`share` hands out through one pipe (4 bytes each, within any pipe's buffer)
 MAX_SHARED_JOBS = 1024
 
@@ -104,19 +108,30 @@ class Child:
         os.close(write_fd)
         self.pid, self._fd = pid, read_fd
 
-    def result(self) -> tuple[bool, Any]:
-        """``(True, value)`` from the child, or ``(False, None)`` if it gave none."""
+    def result(self, timeout: float | None = None) -> tuple[bool, Any]:
+        """``(True, value)`` from the child, or ``(False, None)`` if it gave none, or none
+        within ``timeout`` seconds (then it is killed). [s]"""
         if self.pid is None or self._fd is None:
             return False, None
         chunks = []
+        deadline = None if timeout is None else time.monotonic() + timeout
         try:
-            with os.fdopen(self._fd, "rb") as pipe:
-                self._fd = None  # the file object closes it
-                while chunk := pipe.read(1 << 16):
-                    chunks.append(chunk)
+            while True:
+                if deadline is not None:
+                    ready, _, _ = select.select([self._fd], [], [],
+                                                max(0.0, deadline - time.monotonic()))
+                    if not ready:  # a child that hangs: not waited for
+                        self.kill()
+                        return False, None
+                chunk = os.read(self._fd, 1 << 16)
+                if not chunk:
+                    break
+                chunks.append(chunk)
         except BaseException:  # interrupted (Ctrl-C, SIGTERM): do not wait for its work
             self.kill()
             raise
+        os.close(self._fd)
+        self._fd = None
         _, status = os.waitpid(self.pid, 0)
         self.pid = None
         if status != 0 or not chunks:
@@ -147,7 +162,9 @@ def share(jobs: Sequence[Callable[[], T]], *, switch: str = ANALYSIS_SWITCH,
     common pipe as they finish one, so put the longest first. ``done(n)`` is called with
     the count of jobs finished so far: here after each of this process's jobs, and for
     the child's when its results arrive. A job that fails in the child is run again
-    here, so that its exception is raised here."""
+    here, so that its exception is raised here; so are the child's jobs when it dies, or
+    hangs (no result :data:`CHILD_GRACE` seconds plus four times this process's own work
+    after this process ran out of jobs: it is killed)."""
     n = len(jobs)
     if n < 2 or n > MAX_SHARED_JOBS or not fork_allowed(switch):
         out = []
@@ -180,6 +197,7 @@ def share(jobs: Sequence[Callable[[], T]], *, switch: str = ANALYSIS_SWITCH,
 
     child = Child(child_part)
     results: dict[int, Any] = {}
+    start = time.monotonic()
     try:
         while (k := take()) is not None:
             results[k] = jobs[k]()
@@ -190,7 +208,9 @@ def share(jobs: Sequence[Callable[[], T]], *, switch: str = ANALYSIS_SWITCH,
         raise
     finally:
         os.close(read_fd)
-    ok, theirs = child.result()
+    # the child's last job started before this process ran out of jobs: it needs at most
+    # about as long as this process worked; far longer means it hangs
+    ok, theirs = child.result(timeout=CHILD_GRACE + 4.0 * (time.monotonic() - start))
     if ok and isinstance(theirs, dict):
         results.update(theirs)
         if done and theirs:
