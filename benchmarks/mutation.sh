@@ -57,7 +57,7 @@ check_tests="tests/test_verdict_edges.py tests/test_compare.py tests/test_provis
              tests/test_mutation_provisions.py tests/test_mutation_compare.py"
 case $profile in
   quick) mutate="vbicheck/core/amplification.py vbicheck/compare.py"
-         tests="$check_tests $pin $inv tests/validation/test_closed_forms.py" ;;
+         tests="$check_tests $pin $inv tests/validation/test_closed_forms.py tests/test_mutation_amplification.py" ;;
   core)  mutate="vbicheck/core/*"
          tests="$indep tests/validation/test_closed_forms.py tests/test_core_models.py
                 tests/test_integrator.py tests/test_mutation_core.py tests/test_mutation_settings.py

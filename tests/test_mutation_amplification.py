@@ -93,7 +93,8 @@ SHEAR_SIG = np.full(N_T, 4.0e3)  # a constant sigma [N]
 def axle_histories(dip: float = 0.0):
     """Contact forces: deterministic ``P (1 + 0.002 (i - 20))`` and sigma a hump, with
     large values off the span that a maximum or minimum over the whole crossing would
-    take (front axle: 2.5 P after it has left; rear axle: -P before it has entered).
+    take (front axle: 2.5 P after it has left; rear axle: -P before it has entered;
+    sigma twice its on-span maximum off the span).
     ``dip`` [N] lowers the rear axle's on-span force (a uniform shift)."""
     det, sig = [], []
     for j, (p, top, at, curv) in enumerate(
@@ -104,7 +105,7 @@ def axle_histories(dip: float = 0.0):
         off = ~ON[j]
         d = np.where(off, 2.5 * p if j == 0 else -p, d)
         det.append(d)
-        sig.append(s)
+        sig.append(np.where(off, 2.0 * top, s))  # off the span: twice the on-span top
     return det, sig
 
 
@@ -211,6 +212,12 @@ def test_a_shear_peak_at_a_jump_is_the_sample_and_smooth_effects_are_refined():
     assert r.max_deterministic == pytest.approx(hump(*REAC_DET)[22], rel=RTOL)
     assert r.max_deterministic < REAC_DET[0] * (1 - 1e-5)
     assert r.max_rms == pytest.approx(REAC_SIG[0], rel=RTOL)  # at 25.4: 2 samples away
+    # the reaction's sigma next to an event: the sample (25 for the peak at 25.4)
+    b = amplification(crossing(events=(24,)), reference(), SD, KAPPA)
+    r = b.effects["reaction:support-2"]
+    assert r.max_rms == pytest.approx(hump(*REAC_SIG)[25], rel=RTOL)
+    assert r.max_rms < REAC_SIG[0] * (1 - 1e-4)
+    assert r.max_deterministic == pytest.approx(REAC_DET[0], rel=RTOL)  # 22.3: 2 away
 
 
 # ------------------------------------------------------------------------------ DLC
@@ -268,6 +275,10 @@ def test_peak_refinement_next_to_a_jump_and_two_samples_away():
     assert peak(v, x >= 6) == (v[6], 6)
     assert peak(v, x <= 6) == (v[6], 6)
     assert peak(v, x <= 4) == (v[4], 4)
+    # a masked sample two away from the peak does not stop the parabola
+    assert peak(v, x >= 5)[0] == pytest.approx(5.0, rel=RTOL)
+    # the peak at the second sample is refined (its neighbours are the first and third)
+    assert peak(v[5:])[0] == pytest.approx(5.0, rel=RTOL) and peak(v[5:])[1] == 1
     # a list and an integer history are accepted (float values)
     value, k = peak([0, 3, 4, 3, 0])
     assert (value, k) == (4.0, 2) and isinstance(value, float)
@@ -320,3 +331,28 @@ def test_statics_of_one_axle_on_a_simple_span_are_the_beam_formulas():
     assert q.axle_loads == pytest.approx((w,), rel=1e-12)
     assert q.deflection == pytest.approx(w * L**3 / (48 * ei), rel=1e-9)
     assert q.moment == pytest.approx(w * L / 4, rel=1e-9)
+
+
+def test_lift_off_edge_a_contact_force_of_exactly_zero_keeps_contact():
+    # "a contact force minus kappa sigma drops below zero" (docs/method.md, section 4): a
+    # minimum of exactly 0 N touches and is not lift-off; 0.5 N above it neither. One
+    # axle, P = 8e4 N constant, sigma 3e4, 4e4, 3e4 N around the middle sample (exact in
+    # binary: variance 1.6e9 N^2 at Sd = 1, kappa 2), so P - 2 sigma is 0 there exactly
+    # and its parabola has its vertex at that sample (symmetric neighbours)
+    n = 9
+    sig = np.full(n, 1.0e4)
+    sig[3:6] = (3.0e4, 4.0e4, 3.0e4)
+    for extra, lifts in ((0.0, False), (0.5, False), (-0.5, True)):
+        det = np.full(n, 8.0e4 + extra)
+        cr = Crossing(
+            speed=10.0, time=np.arange(n) * 0.1, front=np.arange(n) * 1.0,
+            deterministic=np.array([det, det, det, np.zeros(n)]),
+            variance=np.array([sig**2] * 4), on_span=np.ones((1, n), dtype=bool),
+            resolution=None, n_axles=1, axle_roughness="same-track", start="stationary",
+            outputs=(DEFLECTION, MOMENT, "force:axle-1", "acceleration:body"))
+        ref = Statics(axle_loads=(8.0e4,), deflection=1.0, moment=1.0,
+                      effects={DEFLECTION: 1.0, MOMENT: 1.0})
+        a = amplification(cr, ref, 1.0, 2.0)
+        assert a.min_contact_force == (extra,), extra
+        assert a.lift_off is lifts, extra
+        assert a.dlc == pytest.approx(((8.0e4 + extra + 8.0e4) / 8.0e4,), rel=RTOL)
