@@ -14,6 +14,14 @@
 #           surface}.py (the 23 s harmonic-roughness independent cases
 #           and the crawl invariant are left to `all` for speed; a survivor costs ~20 s).
 #           Too slow for one sitting: restrict it, e.g. 'vbicheck.core.bridge.simple.*'
+#   bridge  core/bridge/effects.py (named effects, influence lines, static maxima, loaded
+#           parts) and core/bridge/continuous.py (the finite-element continuous beam)
+#           against the `core` subset plus a fast selection of the continuous-beam tests
+#           (tests/test_continuous.py, test_continuous_dynamics.py, test_continuous_case.py
+#           without their three slowest tests, ~7 s of 16 s: the three-span exact
+#           frequencies, the effect convergence in modes and elements and the sweep),
+#           tests/test_linalg_statics.py and tests/test_loaded_parts.py (~40 s in all
+#           on a loaded machine; a survivor of effects.py, which every test uses, ~40 s)
 #   check   compare.py and the provisions package against the verdict and provision tests
 #           and tests/test_mutation_{provisions,compare}.py (~35 min)
 #   all     the [tool.mutmut] section of pyproject.toml as it stands (many hours)
@@ -51,6 +59,30 @@ inv="$inv tests/test_invariants.py::test_crawl_speed_gives_daf_one"
 # the independent integration of the coupled equations: the deterministic crossings (3 s);
 # the harmonic-roughness cases (23 s) run in `all`, not in `core`, for speed
 indep="tests/validation/test_independent_coupled.py::test_deterministic_crossing_against_an_independent_integration"
+core_tests="$indep tests/validation/test_closed_forms.py tests/test_core_models.py
+            tests/test_integrator.py tests/test_mutation_core.py tests/test_mutation_settings.py
+            tests/test_mutation_propagation.py tests/test_mutation_coupled.py
+            tests/test_mutation_crossing.py tests/test_mutation_vehicle.py
+            tests/test_mutation_surface.py $pin $inv_fast"
+# the continuous-beam tests but the three slowest (8 s of 16 s; they stay in `all`)
+cont="tests/test_continuous.py::test_two_equal_spans_first_two_frequencies"
+cont="$cont tests/test_continuous.py::test_stiffness_and_mass_per_span_against_the_exact_solution"
+cont="$cont tests/test_continuous.py::test_mesh_convergence_of_frequencies_shapes_and_curvatures"
+cont="$cont tests/test_continuous.py::test_two_span_hogging_influence_line_three_moment_equation"
+cont="$cont tests/test_continuous.py::test_unequal_spans_three_moment_and_statics"
+cont="$cont tests/test_continuous.py::test_modal_flexibility_converges_to_the_exact_influence_line"
+cont="$cont tests/test_continuous.py::test_default_effects_and_names"
+cont="$cont tests/test_continuous.py::test_one_span_continuous_model_is_the_simple_beam"
+cont="$cont tests/test_continuous_dynamics.py::test_direct_beam_sign_convention_static"
+cont="$cont tests/test_continuous_dynamics.py::test_moving_force_on_two_spans_against_direct_newmark_integration"
+cont="$cont tests/test_continuous_dynamics.py::test_one_span_finite_element_model_is_the_closed_form"
+cont="$cont tests/test_continuous_dynamics.py::test_a_continuous_bridge_where_the_hogging_moment_governs"
+cont="$cont tests/test_continuous_case.py::test_one_span_list_is_the_simply_supported_case"
+cont="$cont tests/test_continuous_case.py::test_continuous_case_with_values_per_span_and_sections"
+cont="$cont tests/test_continuous_case.py::test_bad_continuous_input_names_the_field"
+cont="$cont tests/test_continuous_case.py::test_info_lists_supports_and_effects"
+cont="$cont tests/test_continuous_case.py::test_the_hogging_moment_governs_a_provision_end_to_end"
+cont="$cont tests/test_linalg_statics.py tests/test_loaded_parts.py"
 check_tests="tests/test_verdict_edges.py tests/test_compare.py tests/test_provisions.py
              tests/test_provisions_bounds.py tests/test_provisions_effects.py
              tests/test_provisions_loading.py tests/test_verdict_cli.py
@@ -58,15 +90,12 @@ check_tests="tests/test_verdict_edges.py tests/test_compare.py tests/test_provis
 case $profile in
   quick) mutate="vbicheck/core/amplification.py vbicheck/compare.py"
          tests="$check_tests $pin $inv tests/validation/test_closed_forms.py" ;;
-  core)  mutate="vbicheck/core/*"
-         tests="$indep tests/validation/test_closed_forms.py tests/test_core_models.py
-                tests/test_integrator.py tests/test_mutation_core.py tests/test_mutation_settings.py
-                tests/test_mutation_propagation.py tests/test_mutation_coupled.py
-                tests/test_mutation_crossing.py tests/test_mutation_vehicle.py
-                tests/test_mutation_surface.py $pin $inv_fast" ;;
+  core)  mutate="vbicheck/core/*"; tests="$core_tests" ;;
+  bridge) mutate="vbicheck/core/bridge/effects.py vbicheck/core/bridge/continuous.py"
+         tests="$core_tests $cont" ;;
   check) mutate="vbicheck/compare.py vbicheck/provisions/*"; tests="$check_tests" ;;
   all)   mutate=""; tests="" ;;
-  *) echo "error: profile '$profile' is not one of quick, core, check, all" >&2; exit 2 ;;
+  *) echo "error: profile '$profile' is not one of quick, core, bridge, check, all" >&2; exit 2 ;;
 esac
 
 "$python" -c "import mutmut" 2>/dev/null || {
