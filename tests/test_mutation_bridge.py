@@ -1,0 +1,66 @@
+"""core/bridge/effects.py and core/bridge/continuous.py at the places mutation testing found
+unpinned (``benchmarks/mutation.sh bridge``; docs/validation.md, "Mutation testing").
+
+Each expectation is a closed form (of a beam's statics, of a function whose maximum is
+known), an invariant or a published value, with the tolerance stated beside it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from vbicheck.core.bridge.effects import max_static
+
+# ------------------------------------------------------------- the static maximum's scan
+
+
+def _bumps(length, peaks):
+    """A line that is not piecewise cubic: narrow Gaussian bumps ``(height, centre, width)``
+    on ``[0, length]`` [m], zero off it; its maximum is the highest bump's height when the
+    bumps are far apart (> 20 widths: the tails add below 1e-170)."""
+    def line(x):
+        x = np.asarray(x, dtype=float)
+        v = sum(h * np.exp(-(((x - c) / w) ** 2)) for h, c, w in peaks)
+        return np.where((x >= 0.0) & (x <= length), v, 0.0)
+    return line
+
+
+@pytest.mark.parametrize("peaks", [
+    # the highest bump off every scan point (0.5123 m: 2e-4 m from the nearest of 4001 on
+    # 10 m, a scan-only value 1.6e-5 low), a lower one exactly on a point of a 50-point scan
+    # (6.1224 m) and beyond 1 m; the golden section must find the top to 1e-12
+    [(1.0, 0.5123, 0.05), (0.99, 30 * 10.0 / 49, 0.05)],
+    # the top 1 mm from the left end, between the first two scan points (2.5 mm apart)
+    [(1.0, 0.001, 0.05)],
+    # and 1 mm from the right end, between the last two
+    [(1.0, 9.999, 0.05)],
+    # the same away from the ends with a wider bump, the lower one first
+    [(0.97, 2.0, 0.3), (1.0, 7.777, 0.3)],
+])
+def test_the_scan_of_a_line_that_is_not_cubic_finds_its_maximum_between_the_points(peaks):
+    L = 10.0
+    got = max_static(_bumps(L, peaks), [1.0], [0.0], L, ())
+    # the golden section stops at 1e-9 m, a value below the top by (1e-9 / 0.05)^2 = 4e-16
+    assert abs(got - max(h for h, _, _ in peaks)) <= 1e-12
+
+
+def test_the_scan_of_a_line_that_is_not_cubic_reaches_the_right_end():
+    # sin(pi x / 2L) rises to 1 at the right end x = L (the last scan point)
+    L = 10.0
+    got = max_static(lambda x: np.where((x >= 0) & (x <= L), np.sin(np.pi * x / (2 * L)), 0.0),
+                     [1.0], [0.0], L, ())
+    assert abs(got - 1.0) <= 1e-12  # the end value itself, to round-off
+
+
+def test_the_scan_sums_the_axles_of_a_line_that_is_not_cubic():
+    # two unit loads 3 m apart on one narrow bump of height 1 at 4.321 m (width 0.05 m):
+    # one axle at a time is on it, the other's share is exp(-3600) = 0; then two loads
+    # 0.02 m apart: the top of exp(-((x - c)/w)^2) + exp(-((x - c - d)/w)^2) is at the
+    # midpoint, 2 exp(-(d / 2w)^2) (closed form, for d < sqrt(2) w)
+    L, c, w = 10.0, 4.321, 0.05
+    line = _bumps(L, [(1.0, c, w)])
+    assert abs(max_static(line, [1.0, 1.0], [0.0, 3.0], L, ()) - 1.0) <= 1e-12
+    d = 0.02
+    exact = 2 * np.exp(-((d / (2 * w)) ** 2))
+    assert abs(max_static(line, [1.0, 1.0], [0.0, d], L, ()) - exact) <= 1e-12
