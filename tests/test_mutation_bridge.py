@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from vbicheck.core.bridge.effects import max_static
+from vbicheck.core.bridge import ContinuousBridge
+from vbicheck.core.bridge.effects import axles_on, max_static
 
 # ------------------------------------------------------------- the static maximum's scan
 
@@ -64,3 +65,36 @@ def test_the_scan_sums_the_axles_of_a_line_that_is_not_cubic():
     d = 0.02
     exact = 2 * np.exp(-((d / (2 * w)) ** 2))
     assert abs(max_static(line, [1.0, 1.0], [0.0, d], L, ()) - exact) <= 1e-12
+
+
+# ------------------------------------------------------------- the continuous beam's modes
+
+
+@pytest.mark.parametrize("spans, m, ei", [
+    ((10.0, 40.0), 1.2e4, 5.0e10),                      # very unequal spans
+    ((20.0, 30.0), (1.2e4, 2.0e4), (8.0e10, 2.0e10)),   # mass and stiffness per span
+])
+def test_default_modes_of_a_continuous_bridge_reach_the_target_frequency(spans, m, ei):
+    # ModalBridge.default_modes: the first mode whose frequency reaches 2.5 x the highest
+    # frequency in play (at least 3, at most 60). The count is read here from the 30 lowest
+    # frequencies of the same beam, for targets half-way (geometrically) between two of
+    # them, where the meshes of different mode counts (frequencies within 1e-5) agree;
+    # the bound of the eigen-solve (interlacing: the simple spans' modes below the target
+    # plus one per span and support) must not cut the count short
+    w = ContinuousBridge(spans, m, ei).frequencies(30)
+    for k in (8, 20):  # target between w[k - 1] and w[k]: k modes below it
+        target = float(np.sqrt(w[k - 1] * w[k]))
+        assert w[k] / w[k - 1] > 1.01 and target > 2.5 * w[0]  # room on both sides
+        assert ContinuousBridge(spans, m, ei).default_modes(target / 2.5) == k + 1, k
+
+
+# ------------------------------------------------------------- axles on a loaded length
+
+
+def test_axles_on_a_short_part_and_without_axles():
+    # a part shorter than 1 m holds one axle (any positive length holds one); no axles,
+    # none; a part of zero length, none (the docstring's count)
+    assert axles_on([0.0, 3.0], 0.5) == 1
+    assert axles_on([0.0, 0.4, 3.0], 0.5) == 2
+    assert axles_on([], 5.0) == 0
+    assert axles_on([0.0, 3.0], 0.0) == 0
