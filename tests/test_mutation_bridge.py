@@ -98,3 +98,27 @@ def test_axles_on_a_short_part_and_without_axles():
     assert axles_on([0.0, 0.4, 3.0], 0.5) == 2
     assert axles_on([], 5.0) == 0
     assert axles_on([0.0, 3.0], 0.0) == 0
+
+
+# ------------------------------------------------------------- Krylov-Duncan functions
+
+
+def test_krylov_duncan_functions_against_their_closed_forms():
+    # S, T, U, V = (cosh z + cos z)/2, (sinh z + sin z)/2, (cosh z - cos z)/2,
+    # (sinh z - sin z)/2 (e.g. Timoshenko, Young & Weaver, Vibration Problems in
+    # Engineering, 4th ed., 5.3); the code sums their series below z = 2 and uses these
+    # forms above. From z = 0.5 on the forms lose at most 10 bits to cancellation: 1e-13
+    from vbicheck.core.bridge.continuous import _krylov
+
+    z = np.array([0.5, 1.0, 1.5, 1.99, 2.0, 2.5, 4.0, 9.0])
+    ch, c, sh, s = np.cosh(z), np.cos(z), np.sinh(z), np.sin(z)
+    exact = ((ch + c) / 2, (sh + s) / 2, (ch - c) / 2, (sh - s) / 2)
+    for got, want in zip(_krylov(z), exact, strict=True):
+        np.testing.assert_allclose(got, want, rtol=1e-13)
+    # at small z, where the closed forms cancel, the leading terms of the series:
+    # S = 1 + z^4/24, T = z + z^5/120, U = z^2/2 + z^6/720, V = z^3/6 + z^7/5040
+    # (the next terms are z^8 below these: 1e-24 at z = 1e-3)
+    z = np.array([1e-3, 1e-2])
+    want = (1 + z**4 / 24, z + z**5 / 120, z**2 / 2 + z**6 / 720, z**3 / 6 + z**7 / 5040)
+    for got, w in zip(_krylov(z), want, strict=True):
+        np.testing.assert_allclose(got, w, rtol=1e-14)
