@@ -122,3 +122,21 @@ def test_krylov_duncan_functions_against_their_closed_forms():
     want = (1 + z**4 / 24, z + z**5 / 120, z**2 / 2 + z**6 / 720, z**3 / 6 + z**7 / 5040)
     for got, w in zip(_krylov(z), want, strict=True):
         np.testing.assert_allclose(got, w, rtol=1e-14)
+
+
+def test_derivatives_at_a_support_are_the_limits_from_the_chosen_span():
+    # at a support the slope, curvature and its derivative are taken on the side of the
+    # span asked for (a shear face, a reaction): the limits from inside that span, here
+    # 1e-9 m from the support (the third derivative changes by w'''' 1e-9 m, ~1e-11 of it)
+    br = ContinuousBridge((25.0, 35.0, 25.0), 1.2e4, 5.0e10)
+    modes, eps = 6, 1e-9
+    for k, x in enumerate(br.supports):
+        for span, side in ((k - 1, -1.0), (k, 1.0)):
+            if not 0 <= span < br.n_spans:
+                continue
+            for order in (1, 2, 3):
+                got = br.derivatives(np.array([x]), modes, order, span)
+                limit = br.derivatives(np.array([x + side * eps]), modes, order)
+                scale = np.abs(br.derivatives(np.linspace(0, 85, 341), modes, order)).max(0)
+                np.testing.assert_allclose(got, limit, rtol=0, atol=1e-9 * scale.max(),
+                                           err_msg=f"support {k + 1}, span {span + 1}")
