@@ -140,3 +140,14 @@ def test_derivatives_at_a_support_are_the_limits_from_the_chosen_span():
                 scale = np.abs(br.derivatives(np.linspace(0, 85, 341), modes, order)).max(0)
                 np.testing.assert_allclose(got, limit, rtol=0, atol=1e-9 * scale.max(),
                                            err_msg=f"support {k + 1}, span {span + 1}")
+
+
+def test_continuous_coefficients_are_cached_read_only():
+    # the coefficients are computed once per effect and mode count and shared by every
+    # crossing of an analysis: a caller must not be able to change them in place
+    br = ContinuousBridge((30.0, 30.0), 1.2e4, 5.0e10)
+    e = br.effects()[0]
+    c = br.coefficients(e, 3)
+    assert br.coefficients(e, 3) is c
+    with pytest.raises(ValueError):
+        c[0] = 0.0
