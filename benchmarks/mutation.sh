@@ -20,8 +20,9 @@
 #           (tests/test_continuous.py, test_continuous_dynamics.py, test_continuous_case.py
 #           without their three slowest tests, ~7 s of 16 s: the three-span exact
 #           frequencies, the effect convergence in modes and elements and the sweep),
-#           tests/test_linalg_statics.py and tests/test_loaded_parts.py (~40 s in all
-#           on a loaded machine; a survivor of effects.py, which every test uses, ~40 s)
+#           tests/test_linalg_statics.py, tests/test_loaded_parts.py and
+#           tests/test_mutation_bridge.py (~45 s in all on a loaded machine: a survivor of
+#           effects.py, which every test uses, costs that; ~1100 mutants each file)
 #   check   compare.py and the provisions package against the verdict and provision tests
 #           and tests/test_mutation_{provisions,compare}.py (~35 min)
 #   all     the [tool.mutmut] section of pyproject.toml as it stands (many hours)
@@ -82,7 +83,7 @@ cont="$cont tests/test_continuous_case.py::test_continuous_case_with_values_per_
 cont="$cont tests/test_continuous_case.py::test_bad_continuous_input_names_the_field"
 cont="$cont tests/test_continuous_case.py::test_info_lists_supports_and_effects"
 cont="$cont tests/test_continuous_case.py::test_the_hogging_moment_governs_a_provision_end_to_end"
-cont="$cont tests/test_linalg_statics.py tests/test_loaded_parts.py"
+cont="$cont tests/test_linalg_statics.py tests/test_loaded_parts.py tests/test_mutation_bridge.py"
 check_tests="tests/test_verdict_edges.py tests/test_compare.py tests/test_provisions.py
              tests/test_provisions_bounds.py tests/test_provisions_effects.py
              tests/test_provisions_loading.py tests/test_verdict_cli.py

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from vbicheck.core.bridge import ContinuousBridge
-from vbicheck.core.bridge.effects import axles_on, max_static
+from vbicheck.core.bridge.effects import axles_on, loaded_part, max_static
 
 # ------------------------------------------------------------- the static maximum's scan
 
@@ -151,3 +151,61 @@ def test_continuous_coefficients_are_cached_read_only():
     assert br.coefficients(e, 3) is c
     with pytest.raises(ValueError):
         c[0] = 0.0
+
+
+# ------------------------------------------------------------- loaded parts
+
+
+def test_a_zero_inside_the_middle_of_three_spans_against_the_three_moment_equation():
+    # spans 10, 40, 10 m (one EI), the sagging moment at x = 48.6 m (38.6 m into span 2):
+    # for a unit load at a in span 2 (b = L2 - a), Clapeyron's three-moment equation
+    #   2 (L1 + L2) M2 + L2 M3 = -a b (L2 + b) / L2,  L2 M2 + 2 (L2 + L3) M3 = -a b (L2 + a) / L2
+    # gives the support moments (sagging positive), and the section's moment for a < p is
+    # a (L2 - p) / L2 + M2 (1 - p / L2) + M3 p / L2. Its root a0 splits span 2: hogging from
+    # support 2 to a0, sagging from a0 to support 3 (the section near it); each part ends
+    # there (the fitted cubic's root, to round-off: 1e-9 m on 60 m)
+    from scipy.optimize import brentq
+
+    L1, L2, L3, p = 10.0, 40.0, 10.0, 38.6
+    br = ContinuousBridge((L1, L2, L3), 1.2e4, 5.0e10)
+    (e,) = [e for e in br.effects((L1 + p,)) if e.name == "moment:x=48.6"]
+
+    def moment(a):
+        b = L2 - a
+        A = np.array([[2 * (L1 + L2), L2], [L2, 2 * (L2 + L3)]])
+        m2, m3 = np.linalg.solve(A, [-a * b * (L2 + b) / L2, -a * b * (L2 + a) / L2])
+        return a * (L2 - p) / L2 + m2 * (1 - p / L2) + m3 * p / L2
+
+    a0 = brentq(moment, 20.0, p, xtol=1e-14)
+    sagging = br.loaded_part(e.oriented(1.0), [0.0, 1.2, 5.0])
+    assert sagging.start == pytest.approx(L1 + a0, abs=1e-9) and sagging.end == L1 + L2
+    assert sagging.axles == 2  # 1.98 m: the axles 1.2 m apart
+    hogging = br.loaded_part(e.oriented(-1.0), [0.0, 1.2, 5.0])
+    assert hogging.start == L1 and hogging.end == pytest.approx(L1 + a0, abs=1e-9)
+    assert hogging.axles == 3  # 38 m
+
+
+@pytest.mark.parametrize("scale", [5e-14, 1.0, 1e3])
+def test_a_loaded_part_ends_at_the_roots_of_a_cubic_whatever_its_size(scale):
+    # scale (x - 2)(8 - x)(x + 5): positive exactly on (2, 8) for every scale; a
+    # deflection line per unit load is ~1e-11 m/N on a short stiff span, a moment line ~10 m:
+    # the sign is read relative to the line's own size (1e-12 of it), not in absolute terms
+    def line(x):
+        x = np.asarray(x, dtype=float)
+        return scale * (x - 2.0) * (8.0 - x) * (x + 5.0)
+
+    part = loaded_part(line, 10.0, (0.0, 10.0))
+    assert part.start == pytest.approx(2.0, abs=1e-9)  # the cubic's roots, to round-off
+    assert part.end == pytest.approx(8.0, abs=1e-9)
+
+
+def test_a_lobe_of_round_off_size_is_not_loaded():
+    # a line that touches zero at its kinks (every continuous-beam line does at the
+    # supports) and goes on with values of round-off size, 1e-14 of its top: the part ends
+    # at the zero (the sign is read against 1e-12 of the line's largest sample value)
+    def line(x):
+        x = np.asarray(x, dtype=float)
+        return np.where(x <= 10.0, x * (10.0 - x), 1e-14 * (x - 10.0) * (20.0 - x))
+
+    part = loaded_part(line, 20.0, (0.0, 10.0, 20.0))
+    assert part.start == 0.0 and part.end == 10.0
