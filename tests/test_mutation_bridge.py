@@ -209,3 +209,29 @@ def test_a_lobe_of_round_off_size_is_not_loaded():
 
     part = loaded_part(line, 20.0, (0.0, 10.0, 20.0))
     assert part.start == 0.0 and part.end == 10.0
+
+
+def test_the_real_root_beside_a_complex_pair_ends_the_part():
+    # (x - 7.5)((x - 7.6)^2 + 0.25^2): one real root, 7.5 m, and a complex pair whose real
+    # part 7.6 m lies between the same two samples (0.42 m apart); the part is [7.5, 10]
+    def line(x):
+        x = np.asarray(x, dtype=float)
+        return (x - 7.5) * ((x - 7.6) ** 2 + 0.25**2)
+
+    part = loaded_part(line, 10.0, (0.0, 10.0))
+    assert part.start == pytest.approx(7.5, abs=1e-9) and part.end == 10.0
+
+
+@pytest.mark.parametrize("scale", [1.0, 1e-6])
+def test_a_line_that_is_not_cubic_is_bisected_whatever_its_size(scale):
+    # sin(pi x / 10)(1 - x / 100) with a kink at 7 m: the piece [7, 30] is not a cubic
+    # (its fit misses by 1e-2 of the line), so its zeros at 10 and 20 m are bisected on
+    # the line itself (to 1e-9 m), for a line of any size
+    def line(x):
+        x = np.asarray(x, dtype=float)
+        return scale * np.sin(np.pi * x / 10.0) * (1.0 - x / 100.0)
+
+    part = loaded_part(line, 30.0, (7.0,))
+    assert part.start == 0.0 and part.end == pytest.approx(10.0, abs=1e-9)
+    lobe = loaded_part(lambda x: -line(x), 30.0, (7.0,))
+    assert lobe.start == pytest.approx(10.0, abs=1e-9) and lobe.end == pytest.approx(20.0, abs=1e-9)
