@@ -235,3 +235,18 @@ def test_a_line_that_is_not_cubic_is_bisected_whatever_its_size(scale):
     assert part.start == 0.0 and part.end == pytest.approx(10.0, abs=1e-9)
     lobe = loaded_part(lambda x: -line(x), 30.0, (7.0,))
     assert lobe.start == pytest.approx(10.0, abs=1e-9) and lobe.end == pytest.approx(20.0, abs=1e-9)
+
+
+def test_a_jump_at_a_kink_ends_the_part_where_the_sign_changes():
+    # a line that jumps from positive to negative at a kink (5 m): the part ends at the
+    # kink itself, from either side (loaded_part's docstring: "a jump ... ends it where
+    # the sign changes")
+    def line(x):
+        x = np.asarray(x, dtype=float)
+        return np.where(x < 5.0, 1.0 - x / 10.0, -1.0)
+
+    part = loaded_part(line, 10.0, (0.0, 5.0, 10.0))
+    assert part.start == 0.0 and part.end == 5.0
+    mirror = loaded_part(lambda x: line(10.0 - np.asarray(x, dtype=float)), 10.0,
+                         (0.0, 5.0, 10.0))
+    assert mirror.start == 5.0 and mirror.end == 10.0
