@@ -12,6 +12,7 @@ import pytest
 
 from vbicheck.core.bridge import ContinuousBridge
 from vbicheck.core.bridge.effects import axles_on, loaded_part, max_static
+from vbicheck.errors import PhysicsError
 
 # ------------------------------------------------------------- the static maximum's scan
 
@@ -250,3 +251,36 @@ def test_a_jump_at_a_kink_ends_the_part_where_the_sign_changes():
     mirror = loaded_part(lambda x: line(10.0 - np.asarray(x, dtype=float)), 10.0,
                          (0.0, 5.0, 10.0))
     assert mirror.start == 5.0 and mirror.end == 10.0
+
+
+def test_the_mode_cache_does_not_change_the_modes():
+    # a continuous bridge solves its mesh once and serves fewer modes from a larger solve
+    # on the same mesh: the frequencies asked in any order are those of a fresh bridge
+    # (to the dense eigen-solver's round-off, 1e-12; another mesh differs by 1e-7), and as
+    # many as asked
+    spans, m, ei = (30.0, 30.0), 1.2e4, 5.0e10
+    fresh = {n: ContinuousBridge(spans, m, ei).frequencies(n) for n in (1, 2, 10)}
+    br = ContinuousBridge(spans, m, ei)
+    for n in (10, 1, 2, 1, 10):  # 1 and 2 modes share a mesh (20 elements a span), 10 not
+        w = br.frequencies(n)
+        assert w.shape == (n,)
+        np.testing.assert_allclose(w, fresh[n], rtol=1e-12)
+
+
+def test_a_fixed_mesh_is_even_and_refuses_too_many_modes():
+    # elements_per_span is rounded up to an even count (mid-span a node): 21 is 22
+    spans, m, ei = (30.0, 30.0), 1.2e4, 5.0e10
+    np.testing.assert_array_equal(
+        ContinuousBridge(spans, m, ei, elements_per_span=21).frequencies(3),
+        ContinuousBridge(spans, m, ei, elements_per_span=22).frequencies(3))
+    assert not np.array_equal(
+        ContinuousBridge(spans, m, ei, elements_per_span=20).frequencies(3),
+        ContinuousBridge(spans, m, ei, elements_per_span=22).frequencies(3))
+    # one span of two elements: 4 free DOFs (two slopes at the supports, the mid-span
+    # deflection and slope) serve at most 2 modes; the 2-element beam's first frequency is
+    # the simple span's to 0.6 % (pi^2 sqrt(EI/m)/L^2 = 22.34 rad/s; observed 22.47)
+    coarse = ContinuousBridge((30.0,), m, ei, elements_per_span=2)
+    w = coarse.frequencies(2)
+    assert w[0] == pytest.approx(np.pi**2 * np.sqrt(ei / m) / 30.0**2, rel=0.01)
+    with pytest.raises(PhysicsError, match="3 modes need a finer mesh"):
+        ContinuousBridge((30.0,), m, ei, elements_per_span=2).frequencies(3)
