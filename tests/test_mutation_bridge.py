@@ -284,3 +284,14 @@ def test_a_fixed_mesh_is_even_and_refuses_too_many_modes():
     assert w[0] == pytest.approx(np.pi**2 * np.sqrt(ei / m) / 30.0**2, rel=0.01)
     with pytest.raises(PhysicsError, match="3 modes need a finer mesh"):
         ContinuousBridge((30.0,), m, ei, elements_per_span=2).frequencies(3)
+
+
+@pytest.mark.parametrize("field", ["mass_per_length", "flexural_rigidity"])
+@pytest.mark.parametrize("bad", [float("inf"), float("nan"), 0.0, -1.0])
+def test_a_continuous_bridge_refuses_a_value_per_span_that_is_not_finite_and_positive(field, bad):
+    good = {"mass_per_length": 1.2e4, "flexural_rigidity": 5.0e10}
+    for value in (bad, (good[field], bad)):  # one value, or one of the values per span
+        with pytest.raises(PhysicsError, match=f"bridge.{field}: .* must be a finite number > 0"):
+            ContinuousBridge((30.0, 30.0), **{**good, field: value})
+    # any positive finite value is taken, however small (0.5 kg/m, 0.5 N m^2)
+    assert ContinuousBridge((30.0, 30.0), **{**good, field: 0.5}).frequencies(1)[0] > 0
