@@ -295,3 +295,24 @@ def test_a_continuous_bridge_refuses_a_value_per_span_that_is_not_finite_and_pos
             ContinuousBridge((30.0, 30.0), **{**good, field: value})
     # any positive finite value is taken, however small (0.5 kg/m, 0.5 N m^2)
     assert ContinuousBridge((30.0, 30.0), **{**good, field: 0.5}).frequencies(1)[0] > 0
+
+
+@pytest.mark.parametrize("bad", [float("inf"), float("nan"), 0.0, -1.0])
+def test_a_continuous_bridge_refuses_a_span_that_is_not_finite_and_positive(bad):
+    with pytest.raises(PhysicsError, match="bridge.spans: .* must be a finite length > 0 m"):
+        ContinuousBridge((30.0, bad), 1.2e4, 5.0e10)
+    assert ContinuousBridge((30.0, 0.5), 1.2e4, 5.0e10).span == 30.0  # any positive length
+
+
+def test_a_continuous_bridge_keeps_its_spans_and_values_in_one_form():
+    # spans as a tuple of floats whatever was given (the bridge is hashable, equal to one
+    # given the same numbers); one mass or EI for all spans collapses to the number
+    m, ei = 1.2e4, 5.0e10
+    a = ContinuousBridge([30, 40], [m, m], [ei, ei])
+    assert a.spans == (30.0, 40.0) and isinstance(a.spans, tuple)
+    assert a.mass_per_length == m and a.flexural_rigidity == ei
+    same = ContinuousBridge((30.0, 40.0), m, ei)
+    assert a == same and hash(a) == hash(same)
+    b = ContinuousBridge((30.0, 40.0), [m, 2 * m], (ei, 3 * ei))
+    assert b.mass_per_length == (m, 2 * m) and b.flexural_rigidity == (ei, 3 * ei)
+    assert b.masses == (m, 2 * m) and a.masses == (m, m)
