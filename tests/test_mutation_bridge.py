@@ -316,3 +316,14 @@ def test_a_continuous_bridge_keeps_its_spans_and_values_in_one_form():
     b = ContinuousBridge((30.0, 40.0), [m, 2 * m], (ei, 3 * ei))
     assert b.mass_per_length == (m, 2 * m) and b.flexural_rigidity == (ei, 3 * ei)
     assert b.masses == (m, 2 * m) and a.masses == (m, m)
+
+
+def test_a_continuous_bridge_checks_its_damping_against_its_modes():
+    m, ei = 1.2e4, 5.0e10
+    b = ContinuousBridge((30.0, 40.0), m, ei, damping_ratio=[0.01, 0.02], modes=2)
+    assert b.damping_ratio == (0.01, 0.02) and isinstance(b.damping_ratio, tuple)
+    assert b.default_modes(100.0) == 2
+    with pytest.raises(PhysicsError, match="2 values given but bridge.modes = 3"):
+        ContinuousBridge((30.0, 40.0), m, ei, damping_ratio=(0.01, 0.02), modes=3)
+    with pytest.raises(PhysicsError, match="bridge.modes: 0 must be >= 1"):
+        ContinuousBridge((30.0, 40.0), m, ei, modes=0)
