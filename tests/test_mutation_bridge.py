@@ -327,3 +327,34 @@ def test_a_continuous_bridge_checks_its_damping_against_its_modes():
         ContinuousBridge((30.0, 40.0), m, ei, damping_ratio=(0.01, 0.02), modes=3)
     with pytest.raises(PhysicsError, match="bridge.modes: 0 must be >= 1"):
         ContinuousBridge((30.0, 40.0), m, ei, modes=0)
+
+
+def test_the_static_maximum_at_a_stationary_point_inside_a_piece():
+    # mid-span deflection of a simple span, g(a) = a (3 L^2 - 4 a^2) / (48 EI) for a load at
+    # a <= L/2 (mirrored beyond), under two loads P1 (front) and P2 a distance d behind.
+    # With the front axle at x in (L/2, L/2 + d) the total is P1 g(L - x) + P2 g(x - d),
+    # stationary where P1 (3 L^2 - 12 (L - x)^2) = P2 (3 L^2 - 12 (x - d)^2): inside a
+    # piece (no axle on a kink) and, for P1 != P2, off its middle. max_static finds it as
+    # the root of the piece's cubic (exact to round-off: 1e-12)
+    from scipy.optimize import brentq
+
+    from vbicheck.core.bridge import Bridge, static_effect
+    from vbicheck.core.bridge.effects import Effect
+
+    L, m, ei = 30.0, 1.2e4, 5.0e10
+    br = Bridge(L, m, ei)
+    e = Effect("deflection:span-1", "deflection", L / 2, 0)
+
+    def g(a):
+        return a * (3 * L**2 - 4 * a**2) / (48 * ei)
+
+    for p1, p2, d in ((1.0e5, 1.0e5, 4.0), (1.0e5, 1.6e5, 4.0), (1.6e5, 0.7e5, 7.5)):
+        def slope(x, p1=p1, p2=p2, d=d):
+            return p1 * (3 * L**2 - 12 * (L - x) ** 2) - p2 * (3 * L**2 - 12 * (x - d) ** 2)
+
+        x = brentq(slope, L / 2, L / 2 + d, xtol=1e-14)
+        exact = p1 * g(L - x) + p2 * g(x - d)
+        assert static_effect(br, e, [p1, p2], [0.0, d]) == pytest.approx(exact, rel=1e-12)
+        # and through max_static itself, the kinks (supports, section) given here
+        got = max_static(lambda x: br.influence(e, x), [p1, p2], [0.0, d], L, (0.0, L / 2, L))
+        assert got == pytest.approx(exact, rel=1e-12)
