@@ -358,3 +358,31 @@ def test_the_static_maximum_at_a_stationary_point_inside_a_piece():
         # and through max_static itself, the kinks (supports, section) given here
         got = max_static(lambda x: br.influence(e, x), [p1, p2], [0.0, d], L, (0.0, L / 2, L))
         assert got == pytest.approx(exact, rel=1e-12)
+
+
+def test_static_maxima_of_two_equal_spans_against_the_three_moment_equation():
+    # two equal spans L, one load P. A load at a in span 1 gives the hogging moment
+    # a (L^2 - a^2) / (4 L^2) over the middle support (three-moment equation), so the
+    # sagging moment at mid-span of span 1 is a/2 - a (L^2 - a^2)/(8 L^2) for a <= L/2,
+    # rising to its top 13 P L / 64 with the load at mid-span (its slope 1/2 - (L^2 -
+    # 3a^2)/(8 L^2) > 0 there, -0.53 just beyond), and mirrored for span 2; the hogging
+    # moment's top is at a = L/sqrt(3), P L / (6 sqrt 3), inside a piece (a cubic's
+    # stationary point). No load lifts a simple span: its upward deflection is 0.
+    # Exact to round-off: 1e-12 of the value (the upward one: of the downward, P L^3/48EI)
+    from vbicheck.core.bridge import Bridge, static_effect
+
+    L, m, ei, P = 30.0, 1.2e4, 5.0e10, 1.0e5
+    two = ContinuousBridge((L, L), m, ei)
+    names = {e.name: e for e in two.effects()}
+    for name in ("moment:span-1", "moment:span-2"):
+        got = static_effect(two, names[name], [P], [0.0])
+        assert got == pytest.approx(13 * P * L / 64, rel=1e-12), name
+    hog = names["moment:support-2"]
+    assert hog.sense == -1.0
+    assert static_effect(two, hog, [P], [0.0]) == pytest.approx(P * L / (6 * np.sqrt(3)),
+                                                                  rel=1e-12)
+    one = Bridge(L, m, ei)
+    down = next(e for e in one.effects() if e.name == "deflection:span-1")
+    assert static_effect(one, down, [P], [0.0]) == pytest.approx(P * L**3 / (48 * ei), rel=1e-12)
+    up = static_effect(one, down.oriented(-1.0), [P], [0.0])
+    assert abs(up) <= 1e-12 * P * L**3 / (48 * ei)
