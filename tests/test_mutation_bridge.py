@@ -386,3 +386,42 @@ def test_static_maxima_of_two_equal_spans_against_the_three_moment_equation():
     assert static_effect(one, down, [P], [0.0]) == pytest.approx(P * L**3 / (48 * ei), rel=1e-12)
     up = static_effect(one, down.oriented(-1.0), [P], [0.0])
     assert abs(up) <= 1e-12 * P * L**3 / (48 * ei)
+
+
+def test_a_single_load_deflects_a_section_most_off_the_section():
+    # a simple span's deflection at p under a load at a >= p is P p t (L^2 - p^2 - t^2) /
+    # (6 EI L), t = L - a (Timoshenko & Young; Maxwell's reciprocity), greatest at
+    # t = sqrt((L^2 - p^2) / 3): P p (L^2 - p^2)^(3/2) / (9 sqrt(3) EI L) (Roark's maximum
+    # deflection of a beam under an off-centre load): a stationary point inside a piece
+    from vbicheck.core.bridge import Bridge, static_effect
+
+    L, m, ei, P, p = 30.0, 1.2e4, 5.0e10, 1.0e5, 11.1
+    br = Bridge(L, m, ei)
+    e = next(e for e in br.effects((p,)) if e.name == "deflection:x=11.1").oriented(1.0)
+    exact = P * p * (L**2 - p**2) ** 1.5 / (9 * np.sqrt(3) * ei * L)
+    assert static_effect(br, e, [P], [0.0]) == pytest.approx(exact, rel=1e-12)
+
+
+@pytest.mark.parametrize("spans", [(30.0,), (30.0, 30.0), (25.0, 35.0, 25.0)])
+def test_the_static_maximum_is_at_least_every_position_and_not_above_them(spans):
+    # an invariant of a maximum over vehicle positions: at least the sum at every one of
+    # 20001 front positions (to round-off, 1e-12 of the effect's size), and above their
+    # best by no more than the sum changes over one spacing (its largest step between two
+    # neighbours: a top at a kink lies within one spacing of a sample; 1e-4 of the size)
+    from vbicheck.core.bridge import Bridge, static_effect
+
+    m, ei = 1.2e4, 5.0e10
+    br = ContinuousBridge(spans, m, ei) if len(spans) > 1 else Bridge(spans[0], m, ei)
+    L = sum(spans)
+    vehicles = (([6e4, 1.2e5], [0.0, 4.3]), ([6e4, 1.2e5, 1.2e5], [0.0, 4.3, 5.6]))
+    for e in br.effects((0.37 * L, 0.81 * L)):
+        for sense in (1.0, -1.0):
+            eo = e.oriented(sense)
+            for loads, offsets in vehicles:
+                front = np.linspace(0.0, L + offsets[-1], 20001)
+                sums = sum(P * br.influence(eo, front - d) for P, d in zip(loads, offsets,
+                                                                           strict=True))
+                size = max(np.abs(sums).max(), 1e-300)
+                got = static_effect(br, eo, loads, offsets)
+                assert got >= sums.max() - 1e-12 * size, (e.name, sense)
+                assert got <= sums.max() + np.abs(np.diff(sums)).max(), (e.name, sense)
