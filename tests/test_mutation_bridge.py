@@ -425,3 +425,45 @@ def test_the_static_maximum_is_at_least_every_position_and_not_above_them(spans)
                 got = static_effect(br, eo, loads, offsets)
                 assert got >= sums.max() - 1e-12 * size, (e.name, sense)
                 assert got <= sums.max() + np.abs(np.diff(sums)).max(), (e.name, sense)
+
+
+# ------------------------------------------------------------- influence lines
+
+
+def test_support_moments_of_four_unequal_spans_against_the_three_moment_equation():
+    # four spans (one EI), a unit load at a in span j: Clapeyron's equations
+    #   L_i M_i + 2 (L_i + L_{i+1}) M_{i+1} + L_{i+1} M_{i+2} = -(loaded-span terms)
+    # with the loaded span's terms a b (L + a) / L at its right support and a b (L + b) / L
+    # at its left one (sagging positive; M at the end supports 0), solved here as their own
+    # 3 x 3 system; the hogging lines over supports 2-4 are -M (exact to round-off: 1e-12).
+    # And Maxwell's reciprocity: the deflection at x1 under a load at x2 is that at x2
+    # under a load at x1
+    spans = (20.0, 30.0, 25.0, 35.0)
+    br = ContinuousBridge(spans, 1.2e4, 5.0e10)
+    names = {e.name: e for e in br.effects()}
+    supports = np.concatenate([[0.0], np.cumsum(spans)])
+    A = np.zeros((3, 3))
+    for i in range(3):  # the equation of interior support i + 2 (spans i, i + 1)
+        A[i, i] = 2 * (spans[i] + spans[i + 1])
+        if i > 0:
+            A[i, i - 1] = spans[i]
+        if i < 2:
+            A[i, i + 1] = spans[i + 1]
+    for j, frac in ((0, 0.3), (1, 0.5), (2, 0.71), (3, 0.45)):
+        L = spans[j]
+        a = frac * L
+        b = L - a
+        rhs = np.zeros(3)
+        if j - 1 >= 0:
+            rhs[j - 1] -= a * b * (L + b) / L   # left support of span j: equation j - 1
+        if j <= 2:
+            rhs[j] -= a * b * (L + a) / L       # right support of span j: equation j
+        m = np.linalg.solve(A, rhs)
+        x = np.array([supports[j] + a])
+        for k in range(3):
+            got = br.influence(names[f"moment:support-{k + 2}"], x)[0]
+            assert got == pytest.approx(-m[k], rel=1e-12, abs=1e-12 * L), (j, k)
+    x = np.linspace(1.0, 109.0, 13)
+    e = [br.effects((s,))[-2] for s in x]  # deflection:x=s
+    flex = np.array([[br.influence(ei.oriented(1.0), np.array([s]))[0] for s in x] for ei in e])
+    np.testing.assert_allclose(flex, flex.T, rtol=1e-10, atol=1e-12 * np.abs(flex).max())
