@@ -467,3 +467,18 @@ def test_support_moments_of_four_unequal_spans_against_the_three_moment_equation
     e = [br.effects((s,))[-2] for s in x]  # deflection:x=s
     flex = np.array([[br.influence(ei.oriented(1.0), np.array([s]))[0] for s in x] for ei in e])
     np.testing.assert_allclose(flex, flex.T, rtol=1e-10, atol=1e-12 * np.abs(flex).max())
+
+
+@pytest.mark.parametrize("spans", [(35.0, 25.0), (25.0, 35.0)])
+def test_a_shear_line_at_its_support_is_the_limit_from_its_face(spans):
+    # shear:support-2 is taken on the face of the longer span (left for 35 + 25, right for
+    # 25 + 35); its line jumps at the support, and its value there is the limit from that
+    # face (the face's extreme, which the loaded part and the static maximum start from):
+    # 1e-9 m inside it the line differs by its slope times 1e-9 m (< 1e-9)
+    br = ContinuousBridge(spans, 1.2e4, 5.0e10)
+    e = next(e for e in br.effects() if e.name == "shear:support-2")
+    x0 = spans[0]
+    inside = x0 - 1e-9 if spans[0] > spans[1] else x0 + 1e-9
+    at, near = br.influence(e, np.array([x0, inside]))
+    assert at == pytest.approx(near, abs=1e-9)
+    assert at > 0.9  # nearly the whole load on the face (the rest from continuity)
