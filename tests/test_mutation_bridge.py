@@ -482,3 +482,23 @@ def test_a_shear_line_at_its_support_is_the_limit_from_its_face(spans):
     at, near = br.influence(e, np.array([x0, inside]))
     assert at == pytest.approx(near, abs=1e-9)
     assert at > 0.9  # nearly the whole load on the face (the rest from continuity)
+
+
+def test_static_reactions_of_two_axles_entering_and_leaving_a_simple_span():
+    # reactions of a simple span per unit load at a: R1 = 1 - a/L, R2 = a/L, none for a
+    # load off the span. Two loads P1 (front) and P2 d behind: R1 is greatest with the rear
+    # load on support 1 (the front d further on), P2 + P1 (1 - d/L), or with the front
+    # alone on it, P1; R2 with the front on support 2: P1 + P2 (1 - d/L). A simple span's
+    # end shears are its reactions (the support's force on the face). Exact: 1e-12
+    from vbicheck.core.bridge import Bridge, static_effect
+
+    L, P1, P2, d = 30.0, 0.8e5, 1.2e5, 4.0
+    br = Bridge(L, 1.2e4, 5.0e10)
+    names = {e.name: e for e in br.effects()}
+    r1 = static_effect(br, names["reaction:support-1"], [P1, P2], [0.0, d])
+    assert r1 == pytest.approx(max(P1, P2 + P1 * (1 - d / L)), rel=1e-12)
+    r2 = static_effect(br, names["reaction:support-2"], [P1, P2], [0.0, d])
+    assert r2 == pytest.approx(P1 + P2 * (1 - d / L), rel=1e-12)
+    for name, exact in (("shear:support-1", r1), ("shear:support-2", r2)):
+        got = static_effect(br, names[name], [P1, P2], [0.0, d])
+        assert got == pytest.approx(exact, rel=1e-12), name
