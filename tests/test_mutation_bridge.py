@@ -502,3 +502,13 @@ def test_static_reactions_of_two_axles_entering_and_leaving_a_simple_span():
     for name, exact in (("shear:support-1", r1), ("shear:support-2", r2)):
         got = static_effect(br, names[name], [P1, P2], [0.0, d])
         assert got == pytest.approx(exact, rel=1e-12), name
+
+
+def test_the_shear_over_a_support_between_equal_spans_is_on_the_left_face():
+    # effects.py: the shear at an interior support is on the face of the longer adjacent
+    # span, the left one when both are equal; the vehicle crosses left to right, so the two
+    # faces' histories differ (the one not chosen is not the same check)
+    faces = {e.name: (e.span, e.side) for e in ContinuousBridge((30.0, 30.0, 30.0), 1.2e4,
+                                                                  5.0e10).effects()}
+    assert faces["shear:support-2"] == (0, -1) and faces["shear:support-3"] == (1, -1)
+    assert faces["shear:support-1"] == (0, 1) and faces["shear:support-4"] == (2, -1)
