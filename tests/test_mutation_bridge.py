@@ -512,3 +512,29 @@ def test_the_shear_over_a_support_between_equal_spans_is_on_the_left_face():
                                                                   5.0e10).effects()}
     assert faces["shear:support-2"] == (0, -1) and faces["shear:support-3"] == (1, -1)
     assert faces["shear:support-1"] == (0, 1) and faces["shear:support-4"] == (2, -1)
+
+
+def test_a_section_takes_the_sense_of_its_larger_static_extreme():
+    # a short middle span between long ones (40 + 10 + 40 m): loads on the long spans lift
+    # it and hog it more than loads on it sag it, so its sections' deflection and moment
+    # are checked upward and hogging: each section's sense gives the larger static extreme
+    # (Model.effects), here -1 for all four
+    from vbicheck.case import parse_case
+    from vbicheck.core.bridge import static_effect
+    from vbicheck.core.model import Model
+    from vbicheck.core.vehicle import static_axle_loads
+
+    case = parse_case(
+        "[bridge]\nspans = [40.0, 10.0, 40.0]\nmass_per_length = 12000.0\n"
+        "flexural_rigidity = 1.275e11\n[vehicle]\nmodel = \"sprung-mass\"\n"
+        "mass = 40000.0\nstiffness = 4.0e6\ndamping = 4.0e4\n[surface]\n"
+        "classes = [\"good\"]\n[analysis]\nspeeds = [25.0]\nsections = [45.0, 41.0]\n")
+    model = Model(case.bridge, case.vehicle, settings=case.settings)
+    loads, offsets = static_axle_loads(case.vehicle), case.vehicle.axle_offsets
+    sections = [e for e in model.effects if "x=" in e.name]
+    assert len(sections) == 4
+    for e in sections:
+        assert e.sense == -1.0, e.name
+        chosen = static_effect(case.bridge, e, loads, offsets)
+        other = static_effect(case.bridge, e.oriented(-e.sense), loads, offsets)
+        assert chosen > 1.2 * other, e.name  # observed 1.28 to 7.4
