@@ -17,6 +17,10 @@
 #   check   compare.py and the provisions package against the verdict and provision tests
 #           and tests/test_mutation_{provisions,compare}.py (~35 min)
 #   all     the [tool.mutmut] section of pyproject.toml as it stands (many hours)
+#   measured  the measured-profile and truck parts of the core (core/profile.py, iri.py,
+#           trucks.py, linalg.py, model.py, montecarlo.py) against the profile, IRI, truck,
+#           linear-algebra, core-model and loaded-part tests (~30 s per full subset run;
+#           restrict it by file, e.g. 'vbicheck.core.profile.*')
 # MUTANT-GLOB restricts the run to matching mutant names, e.g. 'vbicheck.compare*' or
 # 'vbicheck.core.bridge.x_*' (the functions of core/bridge/__init__.py). mutmut numbers a
 # function's mutants anew when the covered lines change: compare survivors of two runs by
@@ -66,7 +70,15 @@ case $profile in
                 tests/test_mutation_surface.py $pin $inv_fast" ;;
   check) mutate="vbicheck/compare.py vbicheck/provisions/*"; tests="$check_tests" ;;
   all)   mutate=""; tests="" ;;
-  *) echo "error: profile '$profile' is not one of quick, core, check, all" >&2; exit 2 ;;
+  measured)
+         mutate="vbicheck/core/profile.py vbicheck/core/iri.py vbicheck/core/trucks.py
+                 vbicheck/core/linalg.py vbicheck/core/model.py vbicheck/core/montecarlo.py"
+         tests="tests/test_profile_iri.py tests/test_profile_spectrum.py tests/test_profile_case.py
+                tests/test_vehicles_core.py tests/test_vehicles_dynamics.py
+                tests/test_vehicles_cases.py tests/test_vehicles_library.py
+                tests/test_linalg_statics.py tests/test_core_models.py
+                tests/test_loaded_parts.py" ;;
+  *) echo "error: profile '$profile' is not one of quick, core, check, all, measured" >&2; exit 2 ;;
 esac
 
 "$python" -c "import mutmut" 2>/dev/null || {
