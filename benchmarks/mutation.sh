@@ -20,7 +20,8 @@
 #   measured  the measured-profile and truck parts of the core (core/profile.py, iri.py,
 #           trucks.py, linalg.py, model.py, montecarlo.py) against the profile, IRI, truck,
 #           linear-algebra, core-model and loaded-part tests (~30 s per full subset run;
-#           restrict it by file, e.g. 'vbicheck.core.profile.*')
+#           the docs test of the library is left out: docs/ is not copied). Restrict it by
+#           file, e.g. 'vbicheck.core.profile.*'
 # MUTANT-GLOB restricts the run to matching mutant names, e.g. 'vbicheck.compare*' or
 # 'vbicheck.core.bridge.x_*' (the functions of core/bridge/__init__.py). mutmut numbers a
 # function's mutants anew when the covered lines change: compare survivors of two runs by
@@ -77,7 +78,8 @@ case $profile in
                 tests/test_vehicles_core.py tests/test_vehicles_dynamics.py
                 tests/test_vehicles_cases.py tests/test_vehicles_library.py
                 tests/test_linalg_statics.py tests/test_core_models.py
-                tests/test_loaded_parts.py" ;;
+                tests/test_loaded_parts.py
+                --deselect tests/test_vehicles_library.py::test_the_docs_say_which_truck_sizes_the_library_lacks" ;;
   *) echo "error: profile '$profile' is not one of quick, core, check, all, measured" >&2; exit 2 ;;
 esac
 
