@@ -1,0 +1,260 @@
+"""Measured profiles, the IRI, trucks, the small linear algebra and the model
+(vbicheck/core/profile.py, iri.py, trucks.py, linalg.py, model.py) against closed forms,
+published values and the documented rules.
+
+Written against the survivors of ``benchmarks/mutation.sh measured`` (docs/validation.md,
+"Mutation testing"). The golden car (k1 = 653 s^-2, k2 = 63.3 s^-2, c = 6.0 s^-1,
+mu = 0.15, 80 km/h) is that of ASTM E1926 and Sayers, Gillespie & Paterson (1986), World
+Bank Technical Paper 46, as /work/shared/reference/profiles-iri.md section 3.1 tabulates
+it; the ISO 8608 conventions are those of docs/profiles.md.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from vbicheck.core import iri
+from vbicheck.core import profile as pr
+from vbicheck.errors import InputError
+
+# products and quotients of a few numbers: 1e-12 relative is round-off
+RTOL = 1e-12
+
+
+# --------------------------------------------------------------------------- profile.py
+
+
+def test_a_profile_holds_its_channels_as_rows_of_floats():
+    p = pr.Profile(np.arange(10), 0.5, start=2.0)
+    assert p.elevation.shape == (1, 10)  # one channel from a 1-D array
+    np.testing.assert_array_equal(p.distance, 2.0 + 0.5 * np.arange(10))
+    assert p.length == 4.5
+
+
+@pytest.mark.parametrize("spacing", [0.0, -0.1, np.inf, np.nan])
+def test_a_profile_refuses_a_sample_interval_that_is_not_positive_and_finite(spacing):
+    with pytest.raises(InputError, match="sample interval .* must be > 0"):
+        pr.Profile(np.zeros(20), spacing, source="p.csv")
+
+
+def test_a_profile_needs_eight_samples_and_names_a_drop_out():
+    pr.Profile(np.zeros(8), 0.1)  # eight are enough
+    with pytest.raises(InputError, match="7 samples; a profile needs at least 8"):
+        pr.Profile(np.zeros(7), 0.1)
+    z = np.zeros((2, 20))
+    z[1, 5] = np.nan
+    with pytest.raises(InputError, match=r"p.csv: right at x = 0.5 m is not a number"):
+        pr.Profile(z, 0.1, channels=("left", "right"), source="p.csv")
+
+
+@pytest.mark.parametrize("band", [(2.0, 1.0), (1.0, 1.0), (0.0, 1.0), (-0.1, 1.0),
+                                  (0.1, np.inf), (np.nan, 1.0)])
+def test_a_band_must_be_low_below_high_and_positive(band):
+    with pytest.raises(InputError, match=r"must be \[low, high\] with 0 < low < high"):
+        pr.check_band(band, 0.01, 1e4, "p.csv")
+
+
+def test_a_band_may_reach_the_nyquist_frequency_and_two_wavelengths_of_its_low_end():
+    # Nyquist 1 / (2 dx) = 5 cycles/m at dx = 0.1 m; two wavelengths of 0.02 cycles/m: 100 m
+    pr.check_band((0.02, 5.0), 0.1, 100.0, "p.csv")
+    with pytest.raises(InputError, match="above the Nyquist frequency 5 cycles/m"):
+        pr.check_band((0.02, 5.01), 0.1, 100.0, "p.csv")
+    with pytest.raises(InputError, match="above the Nyquist frequency"):
+        pr.check_band((0.02, 7.6), 0.1, 100.0, "p.csv")  # 1.5 Nyquist
+    with pytest.raises(InputError, match="profile is 99.9 m long"):
+        pr.check_band((0.02, 5.0), 0.1, 99.9, "p.csv")
+
+
+def test_the_fitted_line_is_the_iso_power_law():
+    fit = pr.Fit(2e-4, 2.5, pr.ISO_BAND, 0.1, 0.0, 0.0, 1.0, 10)
+    n = np.array([0.05, 0.1, 0.2, 1.0])
+    np.testing.assert_allclose(fit.gd(n), 2e-4 * (n / 0.1) ** -2.5, rtol=RTOL)
+
+
+def _sine_profile(rms_slope: float, dx: float = 0.01, wavelength: float = 5.0) -> pr.Profile:
+    # z = a sin(2 pi x / L) over whole periods: the sampled slope's RMS is
+    # (2 a sin(pi dx / L) / dx) / sqrt(2)
+    x = dx * np.arange(int(round(100.0 / dx)) + 1)
+    a = rms_slope * np.sqrt(2) * dx / (2 * np.sin(np.pi * dx / wavelength))
+    return pr.Profile(a * np.sin(2 * np.pi * x / wavelength), dx, source="p.csv")
+
+
+def test_a_profile_steeper_than_an_rms_slope_of_2_is_refused():
+    pr.check_plausible(_sine_profile(1.6))  # 20 % below the limit (the detrend changes the
+    # RMS by far less: the sine has no trend over whole periods)
+    with pytest.raises(InputError, match="RMS slope of 2.4 "):
+        pr.check_plausible(_sine_profile(2.4))
+
+
+def _lines(step: float = 0.01, top: float = 4.0) -> pr.Spectrum:
+    # lines at k * step, a smooth spectrum Gd = 1 / (1 + n^2)
+    n = step * np.arange(int(round(top / step)) + 1)
+    return pr.Spectrum(n, 1.0 / (1.0 + n**2), 10.0, 1.0 / step, 5)
+
+
+def _octave_means(spec: pr.Spectrum, lo: float, hi: float):
+    # the definition (docs/profiles.md): the mean of the lines in each 1/12-octave band
+    # [lo 2^(i/12), lo 2^((i+1)/12)) inside [lo, hi], empty bands left out
+    n, g = spec.frequency, spec.gd
+    out_n, out_g = [], []
+    i = 0
+    while lo * 2 ** (i / 12) <= hi * (1 + 1e-12):
+        a, b = lo * 2 ** (i / 12), lo * 2 ** ((i + 1) / 12)
+        sel = (n >= a * (1 - 1e-12)) & (n < b * (1 - 1e-12)) & (n <= hi * (1 + 1e-12))
+        if sel.any():
+            out_n.append(n[sel].mean())
+            out_g.append(g[sel].mean())
+        i += 1
+    return np.array(out_n), np.array(out_g)
+
+
+@pytest.mark.parametrize("ends", [(11, 20), (25, 47), (113, 220)])
+def test_the_smoothed_psd_is_the_mean_of_the_lines_in_each_twelfth_octave(ends):
+    # bands less than an octave whose ends are lines (bit for bit), so the end lines count
+    # and no other line lies on a band edge; lines below and above the band are left out
+    spec = _lines()
+    band = (spec.frequency[ends[0]], spec.frequency[ends[1]])
+    n, g = pr.smoothed_psd(spec, band)
+    n_ref, g_ref = _octave_means(spec, *band)
+    np.testing.assert_allclose(n, n_ref, rtol=RTOL)
+    np.testing.assert_allclose(g, g_ref, rtol=RTOL)
+
+
+def _fitted(lo: float, hi: float) -> pr.Fit:
+    return pr.Fit(2e-4, 2.2, (lo, hi), 0.1, 0.05, 0.3, 1.0, 12)
+
+
+def _line(n, fit):  # the ISO line written out: Gd(n0) (n / n0)^-w, n0 = 0.1 cycles/m
+    return fit.gd_n0 * (np.asarray(n) / 0.1) ** -fit.waviness
+
+
+def test_the_measured_table_is_the_smoothed_estimate_with_the_fitted_line_beyond_it():
+    # docs/profiles.md: inside the fit band the 1/12-octave smoothed estimate, beyond it the
+    # fitted line, on three log-spaced nodes from each end of the analysis band to the fit
+    # band's end; per unit of the fitted Sd(Omega0) (the coefficient the row reports)
+    spec = _lines()
+    fit = _fitted(0.1105, 2.2055)  # no line on a band edge (lines at 0.01 k)
+    band = (2 * np.pi * 0.03, 2 * np.pi * 3.5)  # rad/m, beyond the fit band at both ends
+    tab = pr.tabulated_spectrum(spec, fit, band, "deck.csv")
+    assert tab.label == "deck.csv"
+    n_s, g_s = _octave_means(spec, *fit.band)
+    below = np.geomspace(0.03, fit.band[0], 4)[:-1]
+    above = np.geomspace(fit.band[1], 3.5, 4)[1:]
+    n = np.concatenate([below, n_s, above])
+    gd = np.concatenate([_line(below, fit), g_s, _line(above, fit)])
+    np.testing.assert_allclose(tab.omega, 2 * np.pi * n, rtol=RTOL)
+    np.testing.assert_allclose(np.array(tab.values) * fit.sd_omega0, gd / (2 * np.pi),
+                               rtol=1e-9)
+    assert fit.sd_omega0 == pytest.approx(2e-4 * (0.2 * np.pi) ** 2.2 / (2 * np.pi), rel=RTOL)
+
+
+def test_a_measured_table_for_a_band_inside_the_estimate_is_the_estimate_alone():
+    # an analysis band between the first two and the last two smoothed points: no line nodes
+    spec = _lines()
+    fit = _fitted(0.1105, 2.2055)  # no line on a band edge (lines at 0.01 k)
+    n_s, g_s = _octave_means(spec, *fit.band)
+    band = (np.pi * (n_s[0] + n_s[1]), np.pi * (n_s[-2] + n_s[-1]))  # rad/m: the midpoints
+    tab = pr.tabulated_spectrum(spec, fit, band, "deck.csv")
+    np.testing.assert_allclose(tab.omega, 2 * np.pi * n_s, rtol=RTOL)
+    np.testing.assert_allclose(np.array(tab.values) * fit.sd_omega0, g_s / (2 * np.pi),
+                               rtol=1e-9)
+
+
+# --------------------------------------------------------------------------- iri.py
+
+
+def _golden_car():
+    # the golden car written out (profiles-iri.md 3.1): states [z_s, z_s', z_u, z_u'] in
+    # slope units, per unit sprung mass, driven by the profile slope; 80 km/h
+    k1, k2, c, mu = 653.0, 63.3, 6.0, 0.15
+    a = np.array([[0, 1, 0, 0], [-k2, -c, k2, c], [0, 0, 0, 1],
+                  [k2 / mu, c / mu, -(k1 + k2) / mu, -c / mu]])
+    return a, np.array([0, 0, 0, k1 / mu]), 80 / 3.6
+
+
+def _golden_gain(wavelength: float) -> float:
+    # |H| of z_s' - z_u' to the input slope at f = v / L
+    a, b, v = _golden_car()
+    w = 2 * np.pi * v / wavelength
+    return abs(np.array([-1.0, 0, 1.0, 0]) @ np.linalg.solve(1j * w * np.eye(4) - a, b))
+
+
+@pytest.mark.parametrize("moving_average", [True, False])
+def test_the_iri_of_a_sinusoid_per_segment_with_and_without_the_moving_average(moving_average):
+    # y = A sin(2 pi x / L): the input slope over a base b is A (2 pi / L) sinc(b / L) cos(.),
+    # so after the start transient the rectified slope averages
+    # (2 / pi) |H(v / L)| A (2 pi / L) sinc(b / L); b = 0.25 m (k = 25 at 0.01 m) with the
+    # moving average, b = dx without. L = 1.07 m, where sinc(0.25 / L) = 0.91 tells them apart.
+    a_amp, lam, dx = 0.002, 1.07, 0.01
+    x = dx * np.arange(int(round(600 / dx)) + 1)
+    y = a_amp * np.sin(2 * np.pi * x / lam)
+    res = iri.iri(y, dx, segment=100.0, moving_average=moving_average)
+    base = 0.25 if moving_average else dx
+    slope = a_amp * 2 * np.pi / lam * np.sinc(base / lam)
+    expected = 1000 * (2 / np.pi) * _golden_gain(lam) * slope
+    # from 200 m on (the body mode, decay 2.6/s, has died out: e^-23); 100 m segments hold
+    # 93 periods whose samples fall at incommensurate phases: the mean of |cos| and the
+    # O((dx / L)^2) of the sampling to 1e-3 (observed at most 4e-4)
+    np.testing.assert_allclose(res.values[2:], expected, rtol=1e-3)
+    assert res.moving_average == (0.25 if moving_average else 0.0)  # the base reported [m]
+    np.testing.assert_array_equal(res.rectified, iri.rectified_slope(y, dx, moving_average))
+
+
+def test_the_moving_average_base_is_reported_only_when_it_averages():
+    # k = max(1, round(0.25 / dx)): two samples at 0.125 m, none at 0.25 m (Sayers' rule)
+    y = np.cumsum(np.random.default_rng(1).normal(0, 1e-3, 400))
+    assert iri.iri(y, 0.125).moving_average == 0.25
+    assert iri.iri(y, 0.25).moving_average == 0.0
+
+
+def test_only_complete_segments_are_reported_and_each_averages_its_own_steps():
+    # 400 samples at 0.25 m (99.75 m, k = 1: steps end at 0.25 j, j = 1 ... 399); 49.9 m
+    # segments: one complete one, holding the 199 steps that end by 49.75 m; the
+    # remainder counts in the overall value only
+    y = np.cumsum(np.random.default_rng(3).normal(0, 1e-3, 400))
+    r = iri.rectified_slope(y, 0.25)
+    res = iri.iri(y, 0.25, segment=49.9, start=10.0)
+    assert res.starts.tolist() == [10.0] and res.ends.tolist() == [pytest.approx(59.9)]
+    np.testing.assert_allclose(res.values, [1000 * r[:199].mean()], rtol=RTOL)
+    assert res.overall == pytest.approx(1000 * r.mean(), rel=RTOL)
+    # a segment of one sample interval holds one step each
+    one = iri.iri(y, 0.25, segment=0.25)
+    np.testing.assert_allclose(one.values, 1000 * r, rtol=RTOL)
+
+
+@pytest.mark.parametrize("segment", [0.1, 0.0, np.inf, np.nan])
+def test_a_segment_shorter_than_the_sample_interval_is_refused(segment):
+    y = np.zeros(100)
+    with pytest.raises(InputError, match="segment: .* must be at least the"):
+        iri.iri(y, 0.25, segment=segment)
+
+
+
+def test_a_profile_shorter_than_11_m_starts_at_its_own_mean_slope():
+    # Sayers' start: the mean slope of the first 11 m (profiles-iri.md 3.4), of the whole
+    # profile when it is shorter; then x_(i+1) = ST x_i + PR s_i with ST = exp(A dx / v),
+    # PR = A^-1 (ST - I) B (3.2), written out here step by step
+    dx = 0.25  # k = 1: plain first differences
+    y = 0.02 * np.arange(25) * dx + np.random.default_rng(5).normal(0, 1e-3, 25)  # 6 m
+    a, b, v = _golden_car()
+    st = expm(a * dx / v)
+    pr_ = np.linalg.solve(a, (st - np.eye(4)) @ b)
+    s0 = (y[-1] - y[0]) / (6.0)
+    x = np.array([s0, 0.0, s0, 0.0])
+    ref = []
+    for si in np.diff(y) / dx:
+        x = st @ x + pr_ * si
+        ref.append(abs(x[0] - x[2]))
+    np.testing.assert_allclose(iri.rectified_slope(y, dx), ref, rtol=1e-9,
+                               atol=1e-12 * max(ref))
+    # a constant grade shorter than 11 m: the start is its steady state, nothing moves
+    assert iri.iri(0.03 * dx * np.arange(25), dx).overall == pytest.approx(0.0, abs=1e-9)
+
+
+def test_the_slope_needs_two_samples_beyond_its_base():
+    # k + 2 samples at least (k = 1 at 0.25 m): three give two steps, two are refused
+    assert iri.rectified_slope(np.array([0.0, 0.01, 0.0]), 0.25).size == 2
+    with pytest.raises(InputError, match="IRI: 2 samples are too few for a 0.25 m slope base"):
+        iri.rectified_slope(np.array([0.0, 0.01]), 0.25)
