@@ -227,7 +227,7 @@ def test_only_complete_segments_are_reported_and_each_averages_its_own_steps():
 @pytest.mark.parametrize("segment", [0.1, 0.0, np.inf, np.nan])
 def test_a_segment_shorter_than_the_sample_interval_is_refused(segment):
     y = np.zeros(100)
-    with pytest.raises(InputError, match="segment: .* must be at least the"):
+    with pytest.raises(InputError, match="must be at least the slope base 0.25 m"):
         iri.iri(y, 0.25, segment=segment)
 
 
@@ -258,3 +258,14 @@ def test_the_slope_needs_two_samples_beyond_its_base():
     assert iri.rectified_slope(np.array([0.0, 0.01, 0.0]), 0.25).size == 2
     with pytest.raises(InputError, match="IRI: 2 samples are too few for a 0.25 m slope base"):
         iri.rectified_slope(np.array([0.0, 0.01]), 0.25)
+
+
+def test_a_segment_shorter_than_the_moving_average_base_is_refused():
+    # with the 250 mm moving average at 0.025 m (k = 10) the profile's last 0.225 m end no
+    # step: a 0.2 m segment there held none and was reported as an IRI of 0 m/km
+    y = np.cumsum(np.random.default_rng(0).normal(0, 1e-3, 4001))
+    with pytest.raises(InputError, match="must be at least the slope base 0.25 m"):
+        iri.iri(y, 0.025, segment=0.2)
+    res = iri.iri(y, 0.025, segment=0.25)  # the base itself: every segment holds steps
+    assert res.values.size == 400 and np.all(res.values > 0)
+    assert iri.iri(y, 0.025, segment=0.2, moving_average=False).values.size == 500

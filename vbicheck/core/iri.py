@@ -137,7 +137,8 @@ def iri(
 
     Segments are the complete ones from ``start`` (a segment at the end of the
     profile lacks the last moving-average base); a shorter remainder counts in
-    the overall value only.
+    the overall value only. A segment must be at least the slope base ``k spacing``
+    [m], so that every one holds a step.
 
     Parameters
     ----------
@@ -162,9 +163,12 @@ def iri(
     x_end = start + spacing * np.arange(1, r.size + 1)  # where each step ends
     total = spacing * (y.size - 1)
     seg = total if segment is None else float(segment)
-    if not (np.isfinite(seg) and seg >= spacing):
+    # a segment at least the slope base k spacing holds a step, the last one too (the
+    # profile's last k - 1 intervals end no step); a shorter one could hold none
+    if not (np.isfinite(seg) and seg >= k * spacing * (1 - 1e-9)):
         raise InputError(
-            f"segment: {segment!r} m must be at least the sample interval {spacing:g} m"
+            f"segment: {segment!r} m must be at least the slope base {k * spacing:g} m (the "
+            "sample interval, or the 250 mm moving average when it applies)"
         )
     n_seg = max(1, int(np.floor(total / seg + 1e-9)))
     edges = start + seg * np.arange(n_seg + 1)
