@@ -17,7 +17,8 @@ from scipy.linalg import expm
 
 from vbicheck.core import iri
 from vbicheck.core import profile as pr
-from vbicheck.errors import InputError
+from vbicheck.core import trucks as tr
+from vbicheck.errors import InputError, PhysicsError
 
 # products and quotients of a few numbers: 1e-12 relative is round-off
 RTOL = 1e-12
@@ -269,3 +270,174 @@ def test_a_segment_shorter_than_the_moving_average_base_is_refused():
     res = iri.iri(y, 0.025, segment=0.25)  # the base itself: every segment holds steps
     assert res.values.size == 400 and np.all(res.values > 0)
     assert iri.iri(y, 0.025, segment=0.2, moving_average=False).values.size == 500
+
+
+# --------------------------------------------------------------------------- trucks.py
+
+
+def _rigid3(**change):
+    # a three-axle rigid truck (tests/test_vehicles_core.py's)
+    p = dict(body_mass=18000.0, pitch_inertia=90000.0, cg_distance=3.2,
+             axle_positions=[0.0, 4.2, 5.5], axle_masses=[700.0, 1000.0, 900.0],
+             suspension_stiffness=[4.0e5, 1.0e6, 8.0e5], suspension_damping=[1e4] * 3,
+             tyre_stiffness=[1.75e6, 3.5e6, 3.0e6], tyre_damping=[0.0] * 3)
+    return dict(p, **change)
+
+
+def _tractor(**change):  # VBI-2D's 2A3 tractor (tests/test_vehicles_core.py's cantero_2a3)
+    return dict(dict(body_mass=4500.0, pitch_inertia=4604.0, cg_distance=0.5,
+                     fifth_wheel=2.65, axle_positions=[0.0, 3.0], axle_masses=[700.0, 1100.0],
+                     suspension_stiffness=[4e5, 1e6], suspension_damping=[1e3, 1e3],
+                     tyre_stiffness=[1.75e6, 3.5e6], tyre_damping=[1e4, 1e4]), **change)
+
+
+def _trailer(**change):  # its tridem semitrailer, measured from the kingpin
+    return dict(dict(body_mass=31450.0, pitch_inertia=16302.0, cg_distance=6.15,
+                     fifth_wheel=0.0, axle_positions=[7.95, 9.05, 10.15],
+                     axle_masses=[750.0] * 3, suspension_stiffness=[7.5e5] * 3,
+                     suspension_damping=[1e3] * 3, tyre_stiffness=[3.5e6] * 3,
+                     tyre_damping=[1e4] * 3), **change)
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("body_mass", 0.0, "vehicle.body_mass: 0.0 must be a finite number > 0"),
+    ("body_mass", np.inf, "vehicle.body_mass: inf must be a finite number > 0"),
+    ("axle_masses", [0.0, 1000.0, 900.0],
+     "vehicle.axle_masses[0]: 0.0 must be a finite number > 0"),
+    ("suspension_stiffness", [4e5, 0.0, 8e5],
+     "vehicle.suspension_stiffness[1]: 0.0 must be a finite number > 0"),
+    ("tyre_damping", [0.0, -1.0, 0.0],
+     "vehicle.tyre_damping[1]: -1.0 must be a finite number >= 0"),
+    ("axle_positions", [0.0, np.nan, 5.5],
+     "vehicle.axle_positions[1]: nan must be a finite number"),
+    ("axle_positions", [0.5, 4.2, 5.5], "vehicle.axle_positions[0]: 0.5: must be 0"),
+    ("axle_positions", [0.0, 0.0, 5.5],
+     "vehicle.axle_positions[1]: 0: must be greater than axle_positions[0] = 0"),
+    ("axle_positions", [0.0, 4.2, 3.0],
+     "vehicle.axle_positions[2]: 3: must be greater than axle_positions[1] = 4.2"),
+])
+def test_a_truck_key_out_of_range_is_one_message_naming_it(key, value, message):
+    with pytest.raises(PhysicsError) as exc:
+        tr.rigid_truck(**_rigid3(**{key: value}))
+    assert str(exc.value).startswith(message), str(exc.value)
+
+
+def test_a_truck_takes_any_positive_mass_and_inertia_and_zero_suspension_damping():
+    # the rules are > 0 for masses, inertias and stiffnesses, >= 0 for dampings
+    v = tr.rigid_truck(**_rigid3(pitch_inertia=0.5, suspension_damping=[0.0] * 3))
+    assert v.mass[1, 1] == 0.5 and np.all(v.damping == 0.0)
+
+
+def test_a_trailer_axle_ahead_of_its_front_end_or_the_kingpin_is_refused():
+    with pytest.raises(PhysicsError,
+                       match=r"vehicle.trailer.axle_positions\[0\]: -1: must be >= 0"):
+        tr.tractor_semitrailer(_tractor(), _trailer(axle_positions=[-1.0, 9.05, 10.15]))
+    with pytest.raises(PhysicsError, match="vehicle.trailer.fifth_wheel: 0: outside the trailer"):
+        tr.tractor_semitrailer(_tractor(), _trailer(axle_positions=[0.0, 9.05, 10.15]))
+    # an axle 0.5 m behind the front end, the kingpin 0.2 m behind it: inside
+    tr.tractor_semitrailer(_tractor(), _trailer(fifth_wheel=0.2,
+                                                axle_positions=[0.5, 9.05, 10.15]))
+
+
+def test_a_trailer_measured_from_another_origin_is_the_same_vehicle():
+    # the trailer's frame origin is only a reference: the kingpin and every position 1 m
+    # further back describe the same articulated vehicle (axles 8.0 ... 10.2 m behind the
+    # fifth wheel, 2.65 m behind the steer axle)
+    a = tr.tractor_semitrailer(_tractor(), _trailer())
+    b = tr.tractor_semitrailer(_tractor(), _trailer(fifth_wheel=1.0, cg_distance=7.15,
+                                                    axle_positions=[8.95, 10.05, 11.15]))
+    np.testing.assert_allclose(b.axle_offsets, [0.0, 3.0, 10.6, 11.7, 12.8], rtol=RTOL)
+    for name in ("mass", "stiffness", "damping", "gravity_loads", "contact"):
+        np.testing.assert_allclose(getattr(b, name), getattr(a, name), rtol=RTOL, atol=1e-9)
+
+
+def test_dof_names_axle_labels_and_parameters_of_a_rigid_truck_with_walking_beams():
+    # docs/vehicles.md: body bounce and pitch, then each unit's bounce (and pitch for a
+    # group); axles labelled front, axle 2 ...; two beams with their own inertias
+    p = _rigid3(axle_positions=[0.0, 4.2, 5.5, 7.0, 8.3], axle_masses=[700.0] + [900.0] * 4,
+                suspension_stiffness=[4e5] + [5e5] * 4, suspension_damping=[1e4] * 5,
+                tyre_stiffness=[1.75e6] + [3.5e6] * 4, tyre_damping=[0.0] * 5)
+    v = tr.rigid_truck(**p, groups=[1, 2, 2], group_inertia=[150.0, 260.0])
+    assert v.dof_names == ("body bounce", "body pitch", "axle 1", "group 2-3 bounce",
+                           "group 2-3 pitch", "group 4-5 bounce", "group 4-5 pitch")
+    assert v.axle_labels == ("front", "axle 2", "axle 3", "axle 4", "axle 5")
+    # the kinetic energy: each beam's mass (its axles') and its own pitch inertia
+    np.testing.assert_allclose(np.diag(v.mass), [18000.0, 90000.0, 700.0, 1800.0, 150.0,
+                                                 1800.0, 260.0], rtol=RTOL)
+    assert v.parameters["groups"] == [1, 2, 2]
+    assert v.parameters["group_inertia"] == [150.0, 260.0]
+    assert "groups" not in tr.rigid_truck(**_rigid3()).parameters
+    assert tr.rigid_truck(**_rigid3()).dof_names == ("body bounce", "body pitch", "axle 1",
+                                                     "axle 2", "axle 3")
+
+
+def test_dof_names_axle_labels_and_parameters_of_a_tractor_semitrailer():
+    v = tr.tractor_semitrailer(_tractor(), _trailer())
+    assert v.dof_names == ("tractor bounce", "tractor pitch", "trailer pitch",
+                           "tractor axle 1", "tractor axle 2", "trailer axle 1",
+                           "trailer axle 2", "trailer axle 3")
+    assert v.axle_labels == ("steer", "drive", "trailer 1", "trailer 2", "trailer 3")
+    assert "groups" not in v.parameters["tractor"] and "groups" not in v.parameters["trailer"]
+    w = tr.tractor_semitrailer(
+        _tractor(fifth_wheel=3.0, axle_positions=[0.0, 3.0, 4.3], axle_masses=[700.0] * 3,
+                 suspension_stiffness=[4e5] * 3, suspension_damping=[1e3] * 3,
+                 tyre_stiffness=[1.75e6] + [3.5e6] * 2, tyre_damping=[1e4] * 3,
+                 groups=[1, 2], group_inertia=[200.0]),
+        _trailer(axle_positions=[7.95], axle_masses=[750.0], suspension_stiffness=[7.5e5],
+                 suspension_damping=[1e3], tyre_stiffness=[3.5e6], tyre_damping=[1e4]))
+    assert w.dof_names == ("tractor bounce", "tractor pitch", "trailer pitch",
+                           "tractor axle 1", "tractor group 2-3 bounce",
+                           "tractor group 2-3 pitch", "trailer axle 1")
+    assert w.axle_labels == ("steer", "drive 1", "drive 2", "trailer")
+    assert w.parameters["tractor"]["groups"] == [1, 2]
+    assert w.parameters["tractor"]["group_inertia"] == [200.0]
+    # a tridem walking beam is named by its first and last axle
+    t = tr.tractor_semitrailer(_tractor(), _trailer(groups=[3], group_inertia=[300.0]))
+    assert t.dof_names[-2:] == ("trailer group 1-3 bounce", "trailer group 1-3 pitch")
+
+
+# --------------------------------------------------------------------------- linalg.py
+
+
+def test_the_lowest_modes_of_a_pencil_with_their_vectors():
+    # k v = w2 m v for a random symmetric positive definite pair: the `count` lowest w2,
+    # ascending, each with its own M-orthonormal vector (residuals to round-off); the
+    # eigenvalues against scipy's generalised solver
+    from scipy.linalg import eigh as scipy_eigh
+
+    from vbicheck.core.linalg import lowest_modes
+
+    rng = np.random.default_rng(8)
+    a, b = rng.normal(size=(6, 6)), rng.normal(size=(6, 6))
+    k, m = a @ a.T + 6 * np.eye(6), b @ b.T + 6 * np.eye(6)
+    w2, v = lowest_modes(k, m, 3)
+    np.testing.assert_allclose(w2, scipy_eigh(k, m, eigvals_only=True)[:3], rtol=1e-12)
+    np.testing.assert_allclose(k @ v, m @ v * w2, rtol=0, atol=1e-12 * np.abs(k).max())
+    np.testing.assert_allclose(v.T @ m @ v, np.eye(3), rtol=0, atol=1e-12)
+
+
+# --------------------------------------------------------------------------- model.py
+
+
+def test_a_model_crossing_has_its_random_part_unless_told_not_to():
+    # verify and run read the random part of Model.crossing: by default it is computed
+    from vbicheck.core.bridge import Bridge
+    from vbicheck.core.crossing import crossing
+    from vbicheck.core.model import Model
+    from vbicheck.core.surface import Roughness
+    from vbicheck.core.vehicle import quarter_car
+
+    model = Model(Bridge(20.0, 1.0e4, 2.0e10, damping_ratio=0.02),
+                  quarter_car(36000, 4000, 1.8e7, 1.44e5, 7.2e7, 1.44e5),
+                  Roughness(band=(0.5, 4.0)))
+    res = model.resolve([20.0])
+    cr = model.crossing(20.0, res)
+    assert cr.variance.max() > 0
+    ref = crossing(model, 20.0, res, random=True)
+    np.testing.assert_array_equal(cr.variance, ref.variance)
+    assert model.crossing(20.0, res, random=False).variance.max() == 0
+    # the error estimate's panel subset is passed on (workflow asks for every 4th panel)
+    sub = model.crossing(20.0, res, subset=4)
+    assert cr.variance_subset is None and sub.variance_subset is not None
+    np.testing.assert_array_equal(sub.variance_subset,
+                                  crossing(model, 20.0, res, subset=4).variance_subset)
