@@ -315,11 +315,56 @@ def _trailer(**change):  # its tridem semitrailer, measured from the kingpin
      "vehicle.axle_positions[1]: 0: must be greater than axle_positions[0] = 0"),
     ("axle_positions", [0.0, 4.2, 3.0],
      "vehicle.axle_positions[2]: 3: must be greater than axle_positions[1] = 4.2"),
+    ("tyre_stiffness", [1.75e6, 0.0, 3e6],
+     "vehicle.tyre_stiffness[1]: 0.0 must be a finite number > 0"),
+    ("groups", [1, 1], "vehicle.groups: [1, 1]: the axles of each group, front first, "
+                       "must be >= 1 and add up to the 3 axles"),
 ])
 def test_a_truck_key_out_of_range_is_one_message_naming_it(key, value, message):
     with pytest.raises(PhysicsError) as exc:
         tr.rigid_truck(**_rigid3(**{key: value}))
     assert str(exc.value).startswith(message), str(exc.value)
+
+
+@pytest.mark.parametrize("inertia, message", [
+    ([0.0], "vehicle.group_inertia[0]: 0.0 must be a finite number > 0"),
+    ([np.nan], "vehicle.group_inertia[0]: nan must be a finite number > 0"),
+    ([1.0, 2.0], "vehicle.group_inertia: 2 values but groups has 1 group(s) of two or more"),
+])
+def test_a_walking_beam_inertia_out_of_range_is_refused_by_name(inertia, message):
+    with pytest.raises(PhysicsError) as exc:
+        tr.rigid_truck(**_rigid3(), groups=[1, 2], group_inertia=inertia)
+    assert str(exc.value).startswith(message), str(exc.value)
+
+
+def test_a_walking_beam_without_an_inertia_takes_its_axle_masses_about_the_pivot():
+    # docs/vehicles.md: default sum m_j e_j^2; axles 1000 and 900 kg at 4.2 and 5.5 m,
+    # pivot 4.85 m: (1000 + 900) 0.65^2 = 802.75 kg m^2; a given 0.5 kg m^2 is taken
+    v = tr.rigid_truck(**_rigid3(), groups=[1, 2])
+    assert v.mass[4, 4] == pytest.approx(1900.0 * 0.65**2, rel=RTOL)
+    assert v.dof_names[4] == "group 2-3 pitch"
+    assert tr.rigid_truck(**_rigid3(), groups=[1, 2], group_inertia=[0.5]).mass[4, 4] == 0.5
+
+
+def test_a_fifth_wheel_is_checked_by_name_and_place():
+    with pytest.raises(PhysicsError, match="vehicle.fifth_wheel: a rigid truck has no fifth"):
+        tr.body(**_rigid3(), fifth_wheel=2.0, role="rigid")
+    with pytest.raises(PhysicsError, match="vehicle.tractor.fifth_wheel: nan must be a finite"):
+        tr.tractor_semitrailer(_tractor(fifth_wheel=np.nan), _trailer())
+    with pytest.raises(PhysicsError, match="vehicle.tractor.fifth_wheel: 0: outside the tractor"):
+        tr.tractor_semitrailer(_tractor(fifth_wheel=0.0), _trailer())
+    with pytest.raises(PhysicsError, match="vehicle.trailer.fifth_wheel: 7.95: outside the "
+                       "trailer; the kingpin must be >= 0 \\(its front end\\) and ahead of its "
+                       "first axle at 7.95 m"):
+        tr.tractor_semitrailer(_tractor(), _trailer(fifth_wheel=7.95))
+    three = dict(axle_positions=[0.0, 3.0, 4.3], axle_masses=[700.0] * 3,
+                 suspension_stiffness=[4e5] * 3, suspension_damping=[1e3] * 3,
+                 tyre_stiffness=[1.75e6] + [3.5e6] * 2, tyre_damping=[1e4] * 3)
+    with pytest.raises(PhysicsError, match="must be > 0 and <= its last axle at 4.3 m behind"):
+        tr.tractor_semitrailer(_tractor(fifth_wheel=4.4, **three), _trailer())
+    # inside: 0.5 m behind the steer axle, between the drive axles, at the last axle
+    for fw in (0.5, 3.6, 4.3):
+        tr.tractor_semitrailer(_tractor(fifth_wheel=fw, **three), _trailer())
 
 
 def test_a_truck_takes_any_positive_mass_and_inertia_and_zero_suspension_damping():
