@@ -163,6 +163,139 @@ def test_a_measured_table_for_a_band_inside_the_estimate_is_the_estimate_alone()
                                rtol=1e-9)
 
 
+def test_welch_segments_are_the_shortest_holding_two_wavelengths_of_the_band_end():
+    # docs/profiles.md: segments of two of the band's longest wavelengths, 50 % overlap:
+    # 2 / 0.02 = 100 m = 2000 samples at 0.05 m exactly (an integer: neither 1999 nor
+    # 2001), K = 1 + (N - 1 - 2000) // 1000 segments; at least 8 samples (0.8 m at 0.1 m
+    # for a band starting at 4 cycles/m, where two wavelengths are 5 samples)
+    z = np.random.default_rng(2).normal(0, 1e-3, 10001)
+    s = pr.estimate_psd(z, 0.05, band=(0.02, 2.0))
+    assert s.segment_length == pytest.approx(100.0, rel=RTOL) and s.segments == 9
+    assert s.frequency[1] == pytest.approx(0.01, rel=RTOL)  # 1 / segment length
+    assert pr.estimate_psd(z, 0.1, band=(4.0, 5.0)).segment_length == pytest.approx(0.8)
+
+
+def test_the_intervals_are_normal_in_ln_gd_and_in_w_at_95_percent_by_default():
+    # z_0.975 = 1.959963985 (normal quantile)
+    fit = pr.Fit(2e-4, 2.3, pr.ISO_BAND, 0.15, 0.07, -0.4, 1.0, 20)
+    z = 1.959963985
+    assert fit.interval() == pytest.approx((2e-4 * np.exp(-z * 0.15), 2e-4 * np.exp(z * 0.15)),
+                                           rel=1e-9)
+    assert fit.waviness_interval() == pytest.approx((2.3 - z * 0.07, 2.3 + z * 0.07), rel=1e-9)
+    lo, hi = fit.waviness_interval(0.5)  # z_0.75 = 0.6744897502
+    assert (lo, hi) == pytest.approx((2.3 - 0.6744897502 * 0.07, 2.3 + 0.6744897502 * 0.07),
+                                     rel=1e-9)
+
+
+#: lines at 0.011 + 0.0047 j cycles/m (j >= -2): the ISO band's lower end is a line, no
+#: other line lies on a 1/12-octave edge (the nearest is 0.2 % away), 2.831 (j = 600) is
+#: a line that the every-second rule keeps
+LINES = 0.011 + 0.0047 * np.arange(-2, 800)
+BAND = (0.011, 0.011 + 0.0047 * 600)
+
+
+def _chi2_spectrum(seed: int, dof: float = 10.0, kink: bool = False) -> pr.Spectrum:
+    # lines G (n / n0)^-w chi2_nu / nu, independent (what Welch's lines are, every second
+    # one), G = 2e-4 m^3, w = 2; with a kink (w = 1.5 below 0.3 cycles/m, 3 above) the
+    # spectrum is no power law and the scatter about one line exceeds sampling
+    rng = np.random.default_rng(seed)
+    w = np.where(LINES < 0.3, 1.5, 3.0) if kink else 2.0
+    base = 0.3 if kink else 0.1
+    g = 2e-4 * (0.3 / 0.1) ** (-1.5 if kink else 0.0) * (LINES / base) ** -w
+    return pr.Spectrum(LINES, g * rng.chisquare(dof, LINES.size) / dof, dof, 200.0, 9)
+
+
+def _reference_fit(spec: pr.Spectrum, band, waviness=None):
+    # docs/profiles.md "Fit", written out: every second line of the band from its first,
+    # 1/12-octave bands from the band's lower end, nu_b = m nu, ln G_b less
+    # psi(nu_b / 2) - ln(nu_b / 2), weights 1 / psi'(nu_b / 2), weighted least squares
+    # (numpy.polyfit), the covariance times max(1, reduced chi-square)
+    from scipy.special import digamma, polygamma
+
+    lo, hi = band
+    idx = np.flatnonzero((spec.frequency >= lo) & (spec.frequency <= hi))[::2]
+    n, g = spec.frequency[idx], spec.gd[idx]
+    which = np.floor(np.log(n / lo) / (np.log(2) / 12) + 1e-12).astype(int)
+    bands = sorted(set(which))
+    m = np.array([np.sum(which == b) for b in bands], dtype=float)
+    gb = np.array([g[which == b].mean() for b in bands])
+    nb = np.array([n[which == b].mean() for b in bands])
+    nu = m * spec.dof
+    y = np.log(gb) - (digamma(nu / 2) - np.log(nu / 2))
+    var = polygamma(1, nu / 2)
+    x = np.log(nb / 0.1)
+    if waviness is None:
+        (slope, icept), cov = np.polyfit(x, y, 1, w=1 / np.sqrt(var), cov="unscaled")
+        resid = y - (icept + slope * x)
+        chi2 = np.sum(resid**2 / var) / max(1, len(bands) - 2)
+        cov = cov * max(1.0, chi2)
+        se_w, se_g = np.sqrt(np.diag(cov))
+        corr = -cov[0, 1] / (se_w * se_g)
+        return np.exp(icept), -slope, se_g, se_w, corr, chi2, len(bands)
+    yy = y + waviness * x
+    c = np.sum(yy / var) / np.sum(1 / var)
+    chi2 = np.sum((yy - c) ** 2 / var) / max(1, len(bands) - 1)
+    se = np.sqrt(max(1.0, chi2) / np.sum(1 / var))
+    return np.exp(c), waviness, se, 0.0, 0.0, chi2, len(bands)
+
+
+def _fields(f: pr.Fit):
+    return (f.gd_n0, f.waviness, f.se_log_gd, f.se_waviness, f.correlation, f.reduced_chi2,
+            f.bands)
+
+
+@pytest.mark.parametrize("kink", [False, True])
+@pytest.mark.parametrize("waviness", [None, 2.0])
+def test_the_power_law_fit_is_the_documented_weighted_regression(kink, waviness):
+    for seed in range(3):
+        spec = _chi2_spectrum(seed, kink=kink)
+        fit = pr.fit_power_law(spec, BAND, waviness)
+        ref = _reference_fit(spec, BAND, waviness)
+        # two least-squares routes: agreement to round-off of the normal equations
+        np.testing.assert_allclose(_fields(fit)[:6], ref[:6], rtol=1e-9, atol=1e-12)
+        assert fit.bands == ref[6] and fit.band == BAND
+    # the kinked spectrum is no power law: its scatter is beyond sampling (the Birge ratio
+    # widens the interval; classify's notice is at chi2 > 2, observed 3.9); a power law's
+    # reduced chi-square of 65 degrees of freedom is 1 +- 0.18
+    chi2 = pr.fit_power_law(_chi2_spectrum(0, kink=kink), BAND).reduced_chi2
+    assert (chi2 > 2) == kink, chi2
+
+
+def test_the_stated_errors_of_the_fit_are_the_scatter_of_its_estimates():
+    # 400 spectra of independent chi2 lines (nu = 10): the mean of ln Gd(n0) and w is the
+    # truth within 3 standard errors of the mean, and their spread is the stated standard
+    # error within 10 % (the SE of an SD from 400 samples is 3.5 %); the correlation too
+    fits = [pr.fit_power_law(_chi2_spectrum(100 + s), BAND) for s in range(400)]
+    lg = np.log([f.gd_n0 for f in fits]) - np.log(2e-4)
+    w = np.array([f.waviness for f in fits]) - 2.0
+    se_g = np.mean([f.se_log_gd for f in fits])
+    se_w = np.mean([f.se_waviness for f in fits])
+    assert abs(lg.mean()) < 3 * se_g / 20 and abs(w.mean()) < 3 * se_w / 20
+    assert lg.std() == pytest.approx(se_g, rel=0.1) and w.std() == pytest.approx(se_w, rel=0.1)
+    assert np.corrcoef(lg, w)[0, 1] == pytest.approx(np.mean([f.correlation for f in fits]),
+                                                     abs=0.1)
+    # a power law: the reduced chi-square is about 1 (mean of 400: 1 within 0.1)
+    assert np.mean([f.reduced_chi2 for f in fits]) == pytest.approx(1.0, abs=0.1)
+
+
+def test_a_fit_needs_three_lines_and_a_spectrum_without_zeros():
+    spec = _chi2_spectrum(1)
+    # lines 20, 22, 24 kept (0.0956 ... 0.1144 cycles/m, 9.8 % apart: three 1/12-octave
+    # bands, 5.9 % wide), one degree of freedom: the reference's numbers
+    three = (LINES[20], LINES[24] + 1e-4)
+    fit = pr.fit_power_law(spec, three)
+    assert fit.bands == 3
+    np.testing.assert_allclose(_fields(fit)[:6], _reference_fit(spec, three)[:6], rtol=1e-9)
+    with pytest.raises(InputError, match=r"holds 2 spectral lines; widen it"):
+        pr.fit_power_law(spec, (LINES[20], LINES[22] + 1e-4))
+    with pytest.raises(InputError, match=r"holds 0 spectral lines"):
+        pr.fit_power_law(spec, (LINES[50] + 1e-4, LINES[51] - 1e-4))
+    g = spec.gd.copy()
+    g[40] = 0.0  # a kept line (j = 38 from the band's first)
+    with pytest.raises(InputError, match="the PSD is zero somewhere in the band"):
+        pr.fit_power_law(pr.Spectrum(LINES, g, 10.0, 200.0, 9), BAND)
+
+
 # --------------------------------------------------------------------------- iri.py
 
 
@@ -319,6 +452,8 @@ def _trailer(**change):  # its tridem semitrailer, measured from the kingpin
      "vehicle.tyre_stiffness[1]: 0.0 must be a finite number > 0"),
     ("groups", [1, 1], "vehicle.groups: [1, 1]: the axles of each group, front first, "
                        "must be >= 1 and add up to the 3 axles"),
+    ("pitch_inertia", 0.0, "vehicle.pitch_inertia: 0.0 must be a finite number > 0"),
+    ("cg_distance", np.nan, "vehicle.cg_distance: nan must be a finite number"),
 ])
 def test_a_truck_key_out_of_range_is_one_message_naming_it(key, value, message):
     with pytest.raises(PhysicsError) as exc:
@@ -371,6 +506,9 @@ def test_a_truck_takes_any_positive_mass_and_inertia_and_zero_suspension_damping
     # the rules are > 0 for masses, inertias and stiffnesses, >= 0 for dampings
     v = tr.rigid_truck(**_rigid3(pitch_inertia=0.5, suspension_damping=[0.0] * 3))
     assert v.mass[1, 1] == 0.5 and np.all(v.damping == 0.0)
+    # the centre of mass may be at or ahead of the front axle (any finite distance)
+    for cg in (0.0, -0.5):
+        tr.rigid_truck(**_rigid3(cg_distance=cg))
 
 
 def test_a_trailer_axle_ahead_of_its_front_end_or_the_kingpin_is_refused():
