@@ -173,6 +173,24 @@ def test_welch_segments_are_the_shortest_holding_two_wavelengths_of_the_band_end
     assert s.segment_length == pytest.approx(100.0, rel=RTOL) and s.segments == 9
     assert s.frequency[1] == pytest.approx(0.01, rel=RTOL)  # 1 / segment length
     assert pr.estimate_psd(z, 0.1, band=(4.0, 5.0)).segment_length == pytest.approx(0.8)
+    # a profile exactly two wavelengths long (the shortest check_band accepts) is one
+    # segment of its whole length
+    one = pr.estimate_psd(z[:2001], 0.05, band=(0.02, 2.0))
+    assert one.segments == 1 and one.segment_length == pytest.approx(100.0, rel=RTOL)
+
+
+def test_the_estimate_warns_of_nothing():
+    # the zero-frequency line is set to 0 (the difference filter's gain is 0 there): no
+    # division warning reaches the user, for a rough profile, a constant grade (x / 0 at
+    # n = 0) or a flat one (0 / 0)
+    import warnings
+
+    x = 0.05 * np.arange(4001)
+    for z in (np.random.default_rng(4).normal(0, 1e-3, 4001), 0.02 * x, np.full(4001, 1.5)):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            s = pr.estimate_psd(z, 0.05)
+        assert s.gd[0] == 0.0
 
 
 def test_the_intervals_are_normal_in_ln_gd_and_in_w_at_95_percent_by_default():
@@ -597,6 +615,15 @@ def test_the_lowest_modes_of_a_pencil_with_their_vectors():
     np.testing.assert_allclose(w2, scipy_eigh(k, m, eigvals_only=True)[:3], rtol=1e-12)
     np.testing.assert_allclose(k @ v, m @ v * w2, rtol=0, atol=1e-12 * np.abs(k).max())
     np.testing.assert_allclose(v.T @ m @ v, np.eye(3), rtol=0, atol=1e-12)
+
+
+def test_sorted_unique_drops_every_repeat():
+    from vbicheck.core.linalg import sorted_unique
+
+    assert sorted_unique([3.0, 3.0]).tolist() == [3.0]
+    assert sorted_unique([2.0, 1.0]).tolist() == [1.0, 2.0]
+    assert sorted_unique([2.0, 1.0, 2.0, 1.0]).tolist() == [1.0, 2.0]
+    assert sorted_unique([5.0]).tolist() == [5.0] and sorted_unique([]).size == 0
 
 
 # --------------------------------------------------------------------------- model.py
