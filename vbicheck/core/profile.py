@@ -199,7 +199,8 @@ def estimate_psd(z: np.ndarray, spacing: float, band: tuple[float, float] = ISO_
     Prewhitened: the slope ``(z[i+1] - z[i]) / spacing`` less its mean (the
     profile's linear trend) goes through Welch (``scipy.signal.welch``: Hann
     segments of the smallest length holding :data:`WAVELENGTHS_PER_SEGMENT`
-    wavelengths of ``band[0]`` [cycles/m], 50 % overlap, each segment's mean
+    wavelengths of ``band[0]`` [cycles/m] (at least 8 samples, at most the
+    whole profile), 50 % overlap, each segment's mean
     removed, one-sided density, so ``sum G dn = var``), and the result is
     divided by the difference filter's gain ``(2 sin(pi n spacing) / spacing)^2``.
     The slope PSD of a road is nearly white (``w = 2``), so the window's
