@@ -27,7 +27,7 @@ RTOL = 1e-12
 # --------------------------------------------------------------------------- profile.py
 
 
-def test_a_profile_holds_its_channels_as_rows_of_floats():
+def test_a_profile_holds_its_channels_as_rows():
     p = pr.Profile(np.arange(10), 0.5, start=2.0)
     assert p.elevation.shape == (1, 10)  # one channel from a 1-D array
     np.testing.assert_array_equal(p.distance, 2.0 + 0.5 * np.arange(10))
@@ -310,7 +310,8 @@ def test_a_fit_needs_three_lines_and_a_spectrum_without_zeros():
         pr.fit_power_law(spec, (LINES[50] + 1e-4, LINES[51] - 1e-4))
     g = spec.gd.copy()
     g[40] = 0.0  # a kept line (j = 38 from the band's first)
-    with pytest.raises(InputError, match="the PSD is zero somewhere in the band"):
+    with pytest.raises(InputError, match=r"^profile: the PSD is zero somewhere in the band "
+                       r"\(a flat or constant profile has no roughness to fit\)$"):
         pr.fit_power_law(pr.Spectrum(LINES, g, 10.0, 200.0, 9), BAND)
 
 
