@@ -153,12 +153,18 @@ def test_loaded_parts_agree_with_a_fine_scan_of_the_line():
             assert part.end == pytest.approx(xs[hi], abs=2 * step), e.name
 
 
-def test_model_loaded_parts_use_the_vehicle_and_the_sections_sense():
-    case = parse_case(
-        "[bridge]\nspans = [6.0, 30.0]\nmass_per_length = 12000.0\n"
+def sprung_mass_case(spans, sections):
+    """A 40 t sprung mass on a continuous bridge of ``spans`` [m] (the paper's deck), one
+    speed and class, with user ``sections`` [m]."""
+    return parse_case(
+        f"[bridge]\nspans = {list(spans)}\nmass_per_length = 12000.0\n"
         "flexural_rigidity = 1.275e11\n[vehicle]\nmodel = \"sprung-mass\"\n"
         "mass = 40000.0\nstiffness = 4.0e6\ndamping = 4.0e4\n[surface]\n"
-        "classes = [\"good\"]\n[analysis]\nspeeds = [25.0]\nsections = [35.0]\n")
+        f"classes = [\"good\"]\n[analysis]\nspeeds = [25.0]\nsections = {list(sections)}\n")
+
+
+def test_model_loaded_parts_use_the_vehicle_and_the_sections_sense():
+    case = sprung_mass_case([6.0, 30.0], [35.0])
     model = Model(case.bridge, case.vehicle, settings=case.settings)
     p = model.loaded_parts
     assert list(p) == list(model.effect_names)

@@ -519,16 +519,13 @@ def test_a_section_takes_the_sense_of_its_larger_static_extreme():
     # it and hog it more than loads on it sag it, so its sections' deflection and moment
     # are checked upward and hogging: each section's sense gives the larger static extreme
     # (Model.effects), here -1 for all four
-    from vbicheck.case import parse_case
+    from test_loaded_parts import sprung_mass_case  # (pytest puts tests/ on the path)
+
     from vbicheck.core.bridge import static_effect
     from vbicheck.core.model import Model
     from vbicheck.core.vehicle import static_axle_loads
 
-    case = parse_case(
-        "[bridge]\nspans = [40.0, 10.0, 40.0]\nmass_per_length = 12000.0\n"
-        "flexural_rigidity = 1.275e11\n[vehicle]\nmodel = \"sprung-mass\"\n"
-        "mass = 40000.0\nstiffness = 4.0e6\ndamping = 4.0e4\n[surface]\n"
-        "classes = [\"good\"]\n[analysis]\nspeeds = [25.0]\nsections = [45.0, 41.0]\n")
+    case = sprung_mass_case([40.0, 10.0, 40.0], [45.0, 41.0])
     model = Model(case.bridge, case.vehicle, settings=case.settings)
     loads, offsets = static_axle_loads(case.vehicle), case.vehicle.axle_offsets
     sections = [e for e in model.effects if "x=" in e.name]
