@@ -29,7 +29,8 @@
 #   measured  the measured-profile and truck parts of the core (core/profile.py, iri.py,
 #           trucks.py, linalg.py, model.py, montecarlo.py) against the profile, IRI, truck,
 #           linear-algebra, core-model and loaded-part tests and
-#           tests/test_mutation_measured.py (~40 s per full subset run;
+#           tests/test_mutation_measured.py, tests/test_mutation_montecarlo.py (~40 s per full
+#           subset run before the Monte Carlo file, which adds ~13 s;
 #           the docs test of the library is left out: docs/ is not copied). Restrict it by
 #           file, e.g. 'vbicheck.core.profile.*'
 # MUTANT-GLOB restricts the run to matching mutant names, e.g. 'vbicheck.compare*' or
@@ -110,6 +111,7 @@ case $profile in
                 tests/test_vehicles_cases.py tests/test_vehicles_library.py
                 tests/test_linalg_statics.py tests/test_core_models.py
                 tests/test_loaded_parts.py tests/test_mutation_measured.py
+                tests/test_mutation_montecarlo.py
                 --deselect tests/test_vehicles_library.py::test_the_docs_say_which_truck_sizes_the_library_lacks" ;;
   *) echo "error: profile '$profile' is not one of quick, core, bridge, check, all, measured" >&2; exit 2 ;;
 esac
