@@ -113,7 +113,7 @@ def _draws(seed, model, res, n_samples, chunk):
     return out
 
 
-def _check(model, positions, n_samples, seed, chunk=250, reported=None):
+def _check(model, positions, n_samples, seed, chunk=250):
     res = resolve(model.bridge, model.vehicle, model.roughness, np.array([SPEED]),
                   model.settings)
     mc = model_ensemble(model, SPEED, res, positions, n_samples, seed, chunk=chunk)
@@ -123,8 +123,6 @@ def _check(model, positions, n_samples, seed, chunk=250, reported=None):
     # every position sampled at the nearest node of the step grid from the start
     nodes = t_start + h * np.round((np.maximum(positions / SPEED, t_start) - t_start) / h)
     np.testing.assert_allclose(mc.positions, SPEED * nodes, rtol=0, atol=1e-9)
-    if reported is not None:
-        np.testing.assert_allclose(mc.positions, reported, rtol=0, atol=1e-9)
     t_grid = t_start + h * np.arange(int(round((nodes.max() - t_start) / h)) + 1)
     keep = sorted({int(round((t - t_start) / h)) for t in nodes})
     names, out = _reference(model, res, positions, _draws(seed, model, res, n_samples, chunk),
@@ -157,9 +155,9 @@ def test_quarter_car_one_chunk_and_chunks_of_one():
     # chunks of one sample and one chunk of all: both the mean over all samples
     model = Model(BRIDGE, QUARTER, ROUGH, _settings("independent"))
     positions = np.array([-APPROACH, 5.0, 12.0])
-    mc1, _ = _check(model, positions, n_samples=3, seed=5, chunk=1)
-    mc3, _ = _check(model, positions, n_samples=3, seed=5)
-    assert mc1.positions[0] == pytest.approx(-APPROACH, abs=1e-12)
+    for chunk in (1, 250):
+        mc, _ = _check(model, positions, n_samples=3, seed=5, chunk=chunk)
+        assert mc.positions[0] == pytest.approx(-APPROACH, abs=1e-12)
 
 
 LIGHT = Bridge(12.0, 3.0e2, 2.0e7, damping_ratio=0.02, modes=2)
