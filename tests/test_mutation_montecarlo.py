@@ -36,11 +36,12 @@ BRIDGE = Bridge(12.0, 5.0e3, 2.0e9, damping_ratio=0.02, modes=2)
 ROUGH = Roughness(band=(0.5, 6.0), waviness=2.0)
 APPROACH = 3.0  # rest start this far before the bridge [m]
 # a stiff tyre damper (2e4 N s/m): its v ct r' is a large part of the input
-HALF = half_car(
+HALF_PARAMETERS = dict(
     body_mass=1.8e4, pitch_inertia=6.5e4, axle_spacing=4.0, cg_position=0.4,
     axle_masses=[700.0, 1100.0], suspension_stiffness=[4.0e5, 9.0e5],
     suspension_damping=[1.0e4, 2.5e4], tyre_stiffness=[1.5e6, 3.0e6],
     tyre_damping=[2.0e4, 3.0e4])
+HALF = half_car(**HALF_PARAMETERS)
 QUARTER = quarter_car(3.0e3, 400.0, 2.0e5, 6.0e3, 1.2e6, 2.0e4)
 # the RK4 error of the ensemble's step (<= 0.8 rad at the highest frequency), measured
 # here as a fraction of the largest sigma of an output over the positions: up to 2.6e-4
@@ -161,11 +162,9 @@ def test_quarter_car_one_chunk_and_chunks_of_one():
 
 
 LIGHT = Bridge(12.0, 3.0e2, 2.0e7, damping_ratio=0.02, modes=2)
-STIFF_HALF = half_car(
-    body_mass=1.8e4, pitch_inertia=6.5e4, axle_spacing=4.0, cg_position=0.4,
-    axle_masses=[100.0, 1100.0], suspension_stiffness=[4.0e5, 9.0e5],
-    suspension_damping=[1.0e4, 2.5e4], tyre_stiffness=[6.0e7, 3.0e6],
-    tyre_damping=[2.0e3, 3.0e4])
+# HALF with a light front axle on a stiff, lightly damped tyre
+STIFF_HALF = half_car(**{**HALF_PARAMETERS, "axle_masses": [100.0, 1100.0],
+                         "tyre_stiffness": [6.0e7, 3.0e6], "tyre_damping": [2.0e3, 3.0e4]})
 STIFF_QUARTER = quarter_car(3.0e3, 100.0, 2.0e5, 6.0e3, 6.0e7, 1.0e3)
 
 

@@ -79,16 +79,16 @@ def _crossings(model: Model, case: Case, res, need_random: bool, *, companions: 
     plan = sorted(((kind, r, sub, float(v)) for kind, r, sub in kinds for v in case.speeds),
                   key=lambda j: (j[0] != "base", j[3]))
 
-    def job(kind, r, sub, v):
+    def job(r, sub, v):
         return lambda: model.crossing(v, r, random=need_random, subset=sub)
 
     done = (lambda n: progress("analysis", n, len(plan))) if progress else None
-    crossings = share([job(*j) for j in plan], done=done)
-    out: dict[str, dict[float, Crossing]] = {kind: {} for kind, _, _ in kinds}
+    crossings = share([job(r, sub, v) for _, r, sub, v in plan], done=done)
+    # each kind's crossings keyed in the case's order of speeds
+    out: dict[str, dict[float, Crossing]] = {
+        kind: dict.fromkeys(float(v) for v in case.speeds) for kind, _, _ in kinds}
     for (kind, _, _, v), cr in zip(plan, crossings, strict=True):
         out[kind][v] = cr
-    order = [float(v) for v in case.speeds]
-    out = {kind: {v: table[v] for v in order} for kind, table in out.items()}
     return Runs(out["base"], coarse if coarse is not None else out.get("coarse"),
                 out.get("modes"), out.get("step"))
 
