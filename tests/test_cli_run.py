@@ -190,3 +190,15 @@ def test_frequency_ratio_uses_the_body_bounce_mode(examples_dir):
     assert case_properties(case)["bounce_frequency_hz"] == pytest.approx(3.18, abs=0.01)
     short = dataclasses.replace(case, bridge=dataclasses.replace(case.bridge, span=20.0))
     assert case_properties(short)["frequency_ratio"] == pytest.approx(0.25, abs=0.01)
+
+
+def test_console_shows_an_undecided_checks_reason_whole(examples_dir):
+    # Example 2 with the defaults has checks whose margin lies within the error estimate;
+    # the console line names the estimate's parts and every setting to refine, in whole
+    # (it was cut at 200 characters, in the middle of the parts).
+    res = runner.invoke(app, ["run", str(examples_dir / "example-2-defaults.toml")])
+    lines = [ln for ln in res.stdout.splitlines() if "check(s) incomplete" in ln]
+    assert lines, res.stdout
+    assert lines[0].rstrip().endswith(
+        "refine the analysis (bridge.modes, analysis.time_step, analysis.frequency_points))")
+    assert "…" not in lines[0]

@@ -77,6 +77,10 @@ def _governing_table(result) -> str:
 
 #: longest text of a document-control field (as the case file's [project] table)
 _PROJECT_TEXT = 200
+#: characters of a reason the console shows: the longest vbicheck writes (an undecided
+#: check's estimate parts and the setting to refine first, ~420) in whole; only a very
+#: long label in it (a surface's, a provision's) is cut
+_REASON_TEXT = 600
 
 
 def ProjectOpt(what: str):  # noqa: N802 - an Annotated type factory, used like a type
@@ -180,7 +184,7 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
             typer.echo(f"\nverdict: {result.verdict}")
             label = "why" if result.verdict == "incomplete" else "also not decided"
             for reason in incomplete_reasons(result.checks, result.case.check.codes):
-                typer.echo(f"  {label}: {output.one_line(reason, 200)}")
+                typer.echo(f"  {label}: {output.one_line(reason, _REASON_TEXT)}")
         for w in result.warnings:
             output.info(f"warning: {w}", quiet)
         output.info(
