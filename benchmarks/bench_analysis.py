@@ -68,7 +68,7 @@ def _children_cpu() -> float:
     return t.children_user + t.children_system
 
 
-def _cpu_text(cpu: float, child: float) -> str:
+def cpu_text(cpu: float, child: float) -> str:
     return (f"{cpu + child:.3f} s CPU ({cpu:.3f} s this process + {child:.3f} s forked child)"
             if child > 0 else f"{cpu:.3f} s CPU (one process)")
 
@@ -146,10 +146,10 @@ def continuous_benchmark(repeat: int) -> None:
     )
     wall, cpu, child = best_cpu_of(lambda: analyse(case), repeat)
     print(f"analysis, three speeds with error estimate : {wall:.3f} s wall   (target <= 1 s);"
-          f" {_cpu_text(cpu, child)}")
+          f" {cpu_text(cpu, child)}")
     wall, cpu, child = best_cpu_of(lambda: run_case(case), repeat)
     print(f"run_case (analysis, amplification, checks) : {wall:.3f} s wall; "
-          f"{_cpu_text(cpu, child)}")
+          f"{cpu_text(cpu, child)}")
 
 
 def main() -> None:
@@ -189,7 +189,7 @@ def main() -> None:
     wall, cpu, child = best_cpu_of(lambda: analyse(case), args.repeat)
     flops, bound, text = lower_bound(case)
     print(f"analysis alone (three speeds + error-estimate runs): {wall:.3f} s wall; "
-          f"{_cpu_text(cpu, child)}")
+          f"{cpu_text(cpu, child)}")
     print(f"arithmetic lower bound: {text} = {bound * 1e3:.1f} ms; analysis CPU (both "
           f"processes) / bound = {(cpu + child) / bound:.1f}   (target <= 5)")
     print(f"(machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")

@@ -17,7 +17,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
-from bench_analysis import _cpu_text, best_cpu_of  # run as a script: benchmarks/ is on the path
+from bench_analysis import best_cpu_of, cpu_text  # run as a script: benchmarks/ is on the path
 
 from vbicheck.case import parse_case
 from vbicheck.core.settings import analysis_grid
@@ -58,16 +58,16 @@ def main() -> None:
           f"resonance bands); DAF error estimate <= {max(x.error['daf'] for x in r.rows):.1e}")
     wall, cpu, child = best_cpu_of(lambda: analyse(case), args.repeat)
     print(f"analysis, three speeds, five classes, with error estimate : {wall:.3f} s wall"
-          f"   (target <= 0.6 s); {_cpu_text(cpu, child)}")
+          f"   (target <= 0.6 s); {cpu_text(cpu, child)}")
     no_err = dataclasses.replace(
         case, settings=dataclasses.replace(case.settings, error_estimate=False))
     wall, cpu, child = best_cpu_of(lambda: analyse(no_err), args.repeat)
     print(f"analysis without the error-estimate run                  : {wall:.3f} s wall; "
-          f"{_cpu_text(cpu, child)}")
-    full = run_case(case)
-    wall, cpu, child = best_cpu_of(lambda: run_case(case), 1)
-    print(f"run_case with its automatic refinements ({full.refinements})           : "
-          f"{wall:.3f} s wall; {_cpu_text(cpu, child)}")
+          f"{cpu_text(cpu, child)}")
+    full = []
+    wall, cpu, child = best_cpu_of(lambda: full.append(run_case(case)), 1)
+    print(f"run_case with its automatic refinements ({full[0].refinements})           : "
+          f"{wall:.3f} s wall; {cpu_text(cpu, child)}")
 
 if __name__ == "__main__":
     main()
