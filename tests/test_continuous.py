@@ -126,27 +126,19 @@ def test_mesh_convergence_of_frequencies_shapes_and_curvatures():
         assert abs(a[0] - b[0]) < 1e-7 * np.abs(b).max(), e.name
 
 
-def test_the_sparse_eigensolver_gives_the_same_modes_to_the_last_bit_every_time():
-    # above DENSE_DOFS unknowns the modes come from ARPACK, whose own starting vector is
-    # drawn from a generator that every ARPACK call advances: without the fixed starting
-    # vector the same bridge differed in the last bits (omega 1.6e-13) after another call
-    from scipy.sparse import diags
-    from scipy.sparse.linalg import eigsh
-
+def test_the_sparse_eigensolver_gives_the_dense_ones_modes():
+    # above DENSE_DOFS unknowns the modes come from ARPACK (its fixed starting vector, that
+    # keeps them the same to the last bit after other ARPACK work in the process, is
+    # tested on one span by test_mutation_bridge.py, in the mutation run's bridge subset)
     from vbicheck.core.bridge import continuous
 
     spans, mesh = (25.0, 35.0, 25.0), (120, 160, 120)
     assert 2 * sum(mesh) > continuous.DENSE_DOFS
-    first = continuous._solve(spans, (M,) * 3, (EI,) * 3, mesh, 8)
-    eigsh(diags(np.arange(1.0, 200.0)), k=3)  # some other ARPACK work in the process
-    again = continuous._solve(spans, (M,) * 3, (EI,) * 3, mesh, 8)
-    assert np.array_equal(first.omega, again.omega)
-    assert np.array_equal(first.w, again.w) and np.array_equal(first.t, again.t)
-    # and the sparse solution is the dense one's (to round-off of the solvers)
+    sparse = continuous._solve(spans, (M,) * 3, (EI,) * 3, mesh, 8)
     dense = continuous._solve(spans, (M,) * 3, (EI,) * 3, (60, 80, 60), 8)
     assert 2 * sum((60, 80, 60)) < continuous.DENSE_DOFS
     # (the two meshes' frequencies differ by 2e-8 to 3e-7, the finite-element error)
-    np.testing.assert_allclose(first.omega, dense.omega, rtol=1e-6)
+    np.testing.assert_allclose(sparse.omega, dense.omega, rtol=1e-6)
 
 
 def test_two_span_hogging_influence_line_three_moment_equation():

@@ -561,7 +561,7 @@ def test_the_sparse_modes_are_the_same_to_the_last_bit_after_other_arpack_work()
     # above DENSE_DOFS unknowns ARPACK solves for the modes; its own starting vector comes
     # from a generator that every ARPACK call in the process advances, so without the
     # seeded one (ARPACK_START_SEED) the same bridge differs in the last bits after other
-    # work (a cheap twin of test_continuous.py's three-span case, in the `bridge` subset:
+    # work (on one span, so that it is cheap enough for the `bridge` subset:
     # one 30 m span of 310 elements, 620 unknowns less the two pinned deflections)
     from scipy.sparse import diags
     from scipy.sparse.linalg import eigsh
