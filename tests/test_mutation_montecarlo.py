@@ -283,3 +283,20 @@ def test_positions_all_at_or_before_the_start_are_refused(last):
     mc = model_ensemble(model, SPEED, res, np.array([-20.0, -APPROACH + SPEED * h]), 2, 1)
     assert mc.time_step == pytest.approx(h, rel=1e-12)
     np.testing.assert_allclose(mc.positions, [-APPROACH, -APPROACH + SPEED * h], atol=1e-12)
+
+
+@pytest.mark.parametrize("positions, n, message", [
+    ([], 2, "positions: [] must be one or more finite front-axle positions [m]"),
+    ([5.0, float("nan")], 2, "positions: [5.0, nan] must be one or more finite front-axle "
+                             "positions [m]"),
+    ([5.0], 0, "n_samples: 0 must be a whole number of at least 1"),
+    ([5.0], 2.5, "n_samples: 2.5 must be a whole number of at least 1"),
+])
+def test_no_position_or_no_sample_is_refused_by_name(positions, n, message):
+    # the library call (`vbicheck verify` asks for neither): an empty array failed inside
+    # numpy ("zero-size array to reduction operation"), no sample divided by zero
+    model = Model(BRIDGE, QUARTER, ROUGH, _settings("independent"))
+    res = resolve(BRIDGE, QUARTER, ROUGH, np.array([SPEED]), model.settings)
+    with pytest.raises(PhysicsError) as err:
+        model_ensemble(model, SPEED, res, np.array(positions), n, 1)
+    assert str(err.value) == message

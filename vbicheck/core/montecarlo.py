@@ -122,7 +122,8 @@ def model_ensemble(
     ------
     PhysicsError
         No position is past the start of the run (the approach or run-in before the
-        bridge): there would be nothing to integrate.
+        bridge): there would be nothing to integrate; no position or a non-finite one; an
+        ensemble of fewer than one sample.
     """
     bridge, vehicle, roughness, settings = (
         model.bridge, model.vehicle, model.roughness, model.settings
@@ -145,7 +146,12 @@ def model_ensemble(
         run_in = settings.approach_length
     else:
         run_in = RUN_IN_DECAY / slowest_vehicle_decay(vehicle) * v
-    positions = np.asarray(positions, dtype=float)
+    positions = np.asarray(positions, dtype=float).ravel()
+    if positions.size == 0 or not np.all(np.isfinite(positions)):
+        raise PhysicsError(f"positions: {positions.tolist()!r} must be one or more finite "
+                           "front-axle positions [m]")
+    if int(n_samples) != n_samples or n_samples < 1:
+        raise PhysicsError(f"n_samples: {n_samples!r} must be a whole number of at least 1")
     t_end = float(positions.max()) / v
     t_start = -run_in / v
     if not t_end > t_start:
