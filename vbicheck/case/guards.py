@@ -29,6 +29,7 @@ from ..limits import (
 from ..vehicles.registry import blame
 from .messages import one_line, show
 from .objects import Case
+from .vehicle_guards import check_vehicle
 
 # ---------------------------------------------------------------------------
 # Plausibility
@@ -66,6 +67,7 @@ def check_frequencies(case: Case) -> None:
             f"{show(b.span)} m and mass_per_length {show(b.mass_per_length)} kg/m the "
             f"fundamental frequency is {f1:.3g} Hz, outside {lo:g}..{hi:g} Hz of real "
             "bridges; give EI in N m^2 and the mass in kg/m (e.g. 1.275e11 and 12000)"))
+    check_vehicle(case)  # each key, the gross mass, axle loads, tyre deflections first
     v = case.vehicle
     if v.n_dof == 0:
         return
@@ -149,7 +151,7 @@ def check_damping(case: Case) -> None:
     zeta = vehicle_damping_ratios(v)
     if zeta.size and zeta.min() >= MIN_STATIONARY_DAMPING_RATIO:
         return
-    where, value = blame(v, "damper")
+    where, value = blame(v, undamped_dampers(v))
     shown = f"{show(value)}: " if value is not None else ""
     least = f"{100 * zeta.min():.2g} %" if zeta.size else "0 %"
     raise CaseFileError(case.source, one_line(
@@ -157,6 +159,37 @@ def check_damping(case: Case) -> None:
         f"{100 * MIN_STATIONARY_DAMPING_RATIO:g} % needed): an undamped vehicle has no "
         "stationary random response for start = \"stationary\"; give the dampers' values "
         "or set [analysis] start = \"rest\""))
+
+
+def undamped_dampers(v: Vehicle) -> str:
+    """Which dampers leave the vehicle's least-damped mode undamped: "damper" (the
+    suspension's) or "tyre-damper" (the tyres').
+
+    For each undamped rigid-road mode ``phi`` the strain energy splits between the
+    suspension springs (``phi K_s phi``) and the tyres (``sum kt_j (T_j phi)^2``), the
+    dissipation likewise between the dampers (``C_s``, ``ct_j``). In the mode with the
+    least modal damping the dampers to blame are those of the springs that do more of
+    its springing than its damping: the tyres when their share of the strain energy
+    exceeds their share of the dissipation (when nothing dissipates, when they hold more
+    than half the strain energy; a walking beam's pitch, which only its tyres spring).
+    """
+    w, shapes = vm.mode_shapes(v)
+    if w.size == 0:
+        return "damper"
+    t = vm.contact_matrix(v)
+    kt, ct = np.asarray(v.tyre_stiffness), np.asarray(v.tyre_damping)
+    zetas, tyre = [], []
+    for k in range(w.size):
+        phi = shapes[:, k]
+        u = (t @ phi) ** 2
+        es, et = float(phi @ v.stiffness @ phi), float(kt @ u)
+        ds, dt = float(phi @ v.damping @ phi), float(ct @ u)
+        mass = float(phi @ v.mass @ phi)
+        zetas.append((ds + dt) / (2 * max(w[k], 1e-300) * mass) if mass > 0 else 0.0)
+        e_share = et / (es + et) if es + et > 0 else 0.0
+        d_share = dt / (ds + dt) if ds + dt > 0 else 0.5
+        tyre.append(e_share > d_share)
+    return "tyre-damper" if tyre[int(np.argmin(zetas))] else "damper"
 
 
 def check_resolution(case: Case) -> None:

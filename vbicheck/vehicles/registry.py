@@ -127,15 +127,18 @@ def spacing_rules() -> dict[str, str]:
 
 
 #: The key a plausibility message blames, by what is wrong ("soft": a frequency too low,
-#: "stiff": too high, "damper": a mode undamped).
+#: "stiff": too high, "damper": a mode undamped that the suspension dampers should damp,
+#: "tyre-damper": one the tyres' dampers should).
 _BLAME = {"soft": "suspension_stiffness", "stiff": "tyre_stiffness",
-          "damper": "suspension_damping"}
-_BLAME_SPRUNG = {"soft": "stiffness", "stiff": "stiffness", "damper": "damping"}
+          "damper": "suspension_damping", "tyre-damper": "tyre_damping"}
+_BLAME_SPRUNG = {"soft": "stiffness", "stiff": "stiffness", "damper": "damping",
+                 "tyre-damper": "damping"}
 
 
 def blame(vehicle: Vehicle, what: str) -> tuple[str, object]:
     """The key (as a user reads it) and its value most likely at fault when the vehicle's
-    frequencies or damping are implausible: ``what`` is "soft", "stiff" or "damper"."""
+    frequencies or damping are implausible: ``what`` is "soft", "stiff", "damper" or
+    "tyre-damper"."""
     if vehicle.model == "sprung-mass":
         key = _BLAME_SPRUNG[what]
         return f"vehicle.{key}", vehicle.parameters.get(key)
