@@ -139,15 +139,28 @@ def _folder(source: str) -> Path:
     return p.parent if p.is_file() else Path.cwd()
 
 
+def _damping_and_modes(ratio: float | list[float],
+                       modes: int | None) -> tuple[float | tuple[float, ...], int | None]:
+    """The bridge's damping ratio(s) and number of modes from ``[bridge] damping_ratio``
+    and ``modes``: a list of one value is that value for every mode, like the scalar
+    (the modes still chosen from the physics unless given); a list of n >= 2, one ratio
+    per mode, fixes the number of modes at n exactly as ``modes = n`` does (the schema
+    refuses a different ``modes``), so the mode truncation is part of the model and is
+    reported as such, not estimated."""
+    if not isinstance(ratio, list):
+        return ratio, modes
+    if len(ratio) == 1:
+        return float(ratio[0]), modes
+    return tuple(ratio), len(ratio) if modes is None else modes
+
+
 def to_case(model: CaseModel, doc: dict, source: str, sha: str) -> Case:
     """Core objects of a validated case document (``sha``: SHA-256 of its bytes; with
     referenced files the case hash covers them too)."""
     b = model.bridge
+    ratio, modes = _damping_and_modes(b.damping_ratio, b.modes)
     bridge = make_bridge([b.span] if b.spans is None else b.spans, b.mass_per_length,
-                         b.flexural_rigidity,
-                         damping_ratio=tuple(b.damping_ratio)
-                         if isinstance(b.damping_ratio, list) else b.damping_ratio,
-                         modes=b.modes)
+                         b.flexural_rigidity, damping_ratio=ratio, modes=modes)
     vehicle = (build_vehicle(model.vehicle) if model.vehicle is not None
                else build_convoy(list(model.vehicles or [])))
     s = model.surface

@@ -30,7 +30,9 @@ def resolution_text(result: Any) -> dict[str, str]:
     c = result.case
     doc = c.document if isinstance(c.document, Mapping) else {}
     bridge_doc = doc.get("bridge") if isinstance(doc, Mapping) else None
-    modes_given = isinstance(bridge_doc, Mapping) and bridge_doc.get("modes") is not None
+    # [bridge] modes or a damping_ratio list of one ratio per mode (case.bridge.modes)
+    modes_given = c.bridge.modes is not None or (
+        isinstance(bridge_doc, Mapping) and bridge_doc.get("modes") is not None)
     origin = []
     for what, given in (("modes", modes_given), ("time step", _given(doc, "time_step")),
                         ("frequency points", _given(doc, "frequency_points"))):
