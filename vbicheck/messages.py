@@ -314,7 +314,8 @@ def _format_error(errors: list[dict], vocab: Vocabulary) -> str:
         msg = str(err.get("msg", ""))
         if msg.startswith("Value error, "):
             msg = msg[len("Value error, "):]
-        m = re.match(r"^(\[\d+\]|[a-z_]+(?:\[\d+\])?): (.*)$", msg)
+        # (a dotted key, "analysis.sections[0]", from a validator of the whole document)
+        m = re.match(r"^(\[\d+\]|[a-z_]+(?:\[\d+\])?(?:\.[a-z_]+(?:\[\d+\])?)*): (.*)$", msg)
         if m:
             head, rest = m.groups()
             where = f"{where}{head}" if head.startswith("[") else (

@@ -396,20 +396,28 @@ def bridge_class(sd_omega0: float) -> str:
     return "beyond-poor"
 
 
-def check_plausible(profile: Profile) -> None:
+def check_plausible(profile: Profile, *, in_case: bool = False) -> None:
     """Raise when a channel's RMS slope after detrending exceeds :data:`MAX_RMS_SLOPE`.
 
-    The usual cause is elevations in mm read as m."""
+    The usual cause is elevations in mm read as m. ``in_case``: the profile is a file a
+    case file refers to (``[surface] profiles``): the message then names the channel by
+    its number, not by the file's header text, and says to state the unit in the header
+    (a case file has no unit option, unlike ``vbicheck surface classify``)."""
     from scipy.signal import detrend
 
-    for name, z in zip(profile.channels, profile.elevation, strict=True):
+    for k, (name, z) in enumerate(zip(profile.channels, profile.elevation, strict=True)):
         slope = np.diff(detrend(z, type="linear")) / profile.spacing
         rms = float(np.sqrt(np.mean(slope**2)))
         if rms > MAX_RMS_SLOPE:
+            who = f"elevation column {k + 1}" if in_case else name
+            fix = ("state the unit in the header, e.g. 'elevation [mm]' (a case file has no "
+                   "unit option)" if in_case else
+                   "state the unit in the header, e.g. 'elevation [mm]', or give the unit "
+                   "option")
             raise InputError(
-                f"{profile.source}: {name} has an RMS slope of {rms:.3g} (elevation per distance), "
-                f"not a road (at most {MAX_RMS_SLOPE:g}); are the elevations in mm? state the "
-                "unit in the header, e.g. 'elevation [mm]', or give the unit option"
+                f"{profile.source}: {who} has an RMS slope of {rms:.3g} (elevation per "
+                f"distance), not a road (at most {MAX_RMS_SLOPE:g}); are the elevations in "
+                f"mm? {fix}"
             )
 
 

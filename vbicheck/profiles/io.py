@@ -21,9 +21,12 @@ the file, the place and the fix.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import csv
 import io
 import re
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -43,6 +46,27 @@ GAP_FACTOR = 1.5
 MAX_FILE_BYTES = 200_000_000
 
 
+#: False while a case file's referenced files are read (:func:`not_quoting`): messages
+#: then never repeat the file's text (a header, a cell, a unit), only what was expected,
+#: row and column numbers and counts, so that a case naming a file it should not (a
+#: submission with ``profiles = ["/etc/shadow"]``) cannot print its content.
+_QUOTE: contextvars.ContextVar[bool] = contextvars.ContextVar("quote", default=True)
+
+
+@contextlib.contextmanager
+def not_quoting() -> Iterator[None]:
+    """Within it, the readers' messages quote nothing of the file (:data:`_QUOTE`)."""
+    token = _QUOTE.set(False)
+    try:
+        yield
+    finally:
+        _QUOTE.reset(token)
+
+
+def _quoting() -> bool:
+    return _QUOTE.get()
+
+
 def _split_header(cell: str) -> tuple[str, str | None]:
     """``"elevation [mm]"`` -> ("elevation", "mm"); brackets or parentheses."""
     cell = cell.strip().strip('"').strip()
@@ -53,7 +77,16 @@ def _split_header(cell: str) -> tuple[str, str | None]:
 
 
 def _unit(source: str, column: str, given: str | None, option: str | None,
-          table: dict[str, float]) -> float:
+          table: dict[str, float], index: int | None = None) -> float:
+    """The factor of a column's unit (``index``: its 0-based column, named instead of its
+    header text when not quoting)."""
+    if not _quoting():
+        where = f"column {index + 1}" if index is not None else column  # ERD: a keyword
+        unit = given if given is not None else (option if option is not None else "m")
+        if unit not in table:
+            raise InputError(f"{source}: {where} states a unit that is not one of "
+                             f"{', '.join(table)}")
+        return table[unit]
     if given is not None and option is not None and given != option:
         raise InputError(f"{source}: column {column!r} says [{given}] but the option says "
                          f"{option!r}; drop one of them")
@@ -112,14 +145,18 @@ def _numbers(rows: list[list[str]], cols: list[int], names: list[str], row0: int
     for r, row in enumerate(rows):
         for j, c in enumerate(cols):
             cell = row[c].strip() if c < len(row) else ""
+            quote = _quoting()
+            col = repr(names[j]) if quote else f"{c + 1}"
             try:
                 data[j, r] = float(cell)
             except ValueError:
-                what = "is empty" if not cell else f"is {cell!r}, not a number"
-                raise InputError(f"{source}: row {row0 + r}, column {names[j]!r} {what}; "
+                what = ("is empty" if not cell else f"is {cell!r}, not a number" if quote
+                        else "is not a number")
+                raise InputError(f"{source}: row {row0 + r}, column {col} {what}; "
                                  "fill or cut the drop-outs") from None
             if not np.isfinite(data[j, r]):
-                raise InputError(f"{source}: row {row0 + r}, column {names[j]!r} is {cell!r}; "
+                what = f"is {cell!r}" if quote else "is not a finite number"
+                raise InputError(f"{source}: row {row0 + r}, column {col} {what}; "
                                  "fill or cut the drop-outs") from None
     return data
 
@@ -175,7 +212,8 @@ def read_csv(path: str | Path, distance_unit: str | None = None,
     parsed = [_split_header(c) for c in header]
     dcols = [i for i, (n, _) in enumerate(parsed) if n == "distance"]
     ecols = [i for i, (n, _) in enumerate(parsed) if re.fullmatch(r"elevation([ _-].*)?", n)]
-    found = ", ".join(repr(c.strip()) for c in header)
+    found = (", ".join(repr(c.strip()) for c in header) if _quoting() else
+             f"{len(header)} column(s), {len(dcols)} named distance, {len(ecols)} elevation")
     if len(dcols) != 1 or not ecols:
         raise InputError(f"{src}: the header needs one 'distance' and at least one 'elevation' "
                          f"column (found {found}); e.g. 'distance [m],elevation [mm]'")
@@ -185,14 +223,14 @@ def read_csv(path: str | Path, distance_unit: str | None = None,
         _, rows, row0 = _rows(text, src)
         rows = [r for r in rows if any(c.strip() for c in r)]
         data = _numbers(rows, [dcols[0], *ecols], names, row0, src)
-    fx = _unit(src, names[0], parsed[dcols[0]][1], distance_unit, DISTANCE_UNITS)
-    fz = [_unit(src, names[1 + j], parsed[c][1], elevation_unit, ELEVATION_UNITS)
+    fx = _unit(src, names[0], parsed[dcols[0]][1], distance_unit, DISTANCE_UNITS, dcols[0])
+    fz = [_unit(src, names[1 + j], parsed[c][1], elevation_unit, ELEVATION_UNITS, c)
           for j, c in enumerate(ecols)]
     start, step = uniform_grid(data[0] * fx, src, row0)
     z = data[1:] * np.asarray(fz)[:, None]
     channels = tuple(re.sub(r"^elevation[ _-]*", "", parsed[c][0]) or "elevation" for c in ecols)
     prof = Profile(z, step, start, channels, src)
-    check_plausible(prof)
+    check_plausible(prof, in_case=not _quoting())
     return prof
 
 
@@ -207,7 +245,8 @@ def read_erd(path: str | Path) -> Profile:
         n_chan, n_samp, dx = int(fields[0]), int(fields[1]), float(fields[5])
     except (IndexError, ValueError):
         raise InputError(f"{src}: line 2 must be a comma list with the channel count, sample "
-                         f"count and (6th) sample interval, not {lines[1:2]!r}") from None
+                         "count and (6th) sample interval"
+                         + (f", not {lines[1:2]!r}" if _quoting() else "")) from None
     keys: dict[str, list[str]] = {}
     end = None
     for i, ln in enumerate(lines[2:], start=2):
@@ -228,8 +267,9 @@ def read_erd(path: str | Path) -> Profile:
         raise InputError(f"{src}: the header has no UNITSNAM line (one elevation unit per "
                          "channel, e.g. 'UNITSNAM mm mm')")
     if len(units) != n_chan:
+        found = f"{units!r}" if _quoting() else f"{len(units)}"
         raise InputError(f"{src}: UNITSNAM must give one unit per channel ({n_chan}), found "
-                         f"{units!r}")
+                         f"{found}")
     xunit = (keys.get("XUNITS") or [None])[0]
     if xunit is None:
         raise InputError(f"{src}: the header has no XUNITS line (unit of the sample interval)")
@@ -249,7 +289,7 @@ def read_erd(path: str | Path) -> Profile:
              else [f"channel {j + 1}" for j in range(n_chan)])
     data = _numbers(body, list(range(n_chan)), names, end + 2, src)
     prof = Profile(data * np.asarray(fz)[:, None], dx * fx, 0.0, tuple(names), src)
-    check_plausible(prof)
+    check_plausible(prof, in_case=not _quoting())
     return prof
 
 
@@ -277,12 +317,15 @@ def read_psd_table(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
                          "a 'psd [m^3]' column")
     funit, punit = parsed[fcol[0]][1], parsed[pcol[0]][1]
     if funit not in FREQUENCY_UNITS:
-        raise InputError(f"{src}: frequency unit {funit!r}; state it as [cycles/m] or [rad/m]")
+        shown = f" {funit!r}" if _quoting() else ""
+        raise InputError(f"{src}: frequency unit{shown} not understood; state it as "
+                         "[cycles/m] or [rad/m]")
     per = "rad/m" if funit == "rad/m" else "cycles/m"
     m = re.fullmatch(r"(m|mm|cm)(?:\^?3|\^?2\s*/\s*\((cycles/m|rad/m|1/m|c/m)\))", punit or "")
     if not m or (m.group(2) and FREQUENCY_UNITS[m.group(2)] != FREQUENCY_UNITS[funit]):
-        raise InputError(f"{src}: psd unit {punit!r}; use [m^3] or [m^2/({per})] (per unit of "
-                         "the frequency column)")
+        shown = f" {punit!r}" if _quoting() else ""
+        raise InputError(f"{src}: psd unit{shown} not understood; use [m^3] or [m^2/({per})] "
+                         "(per unit of the frequency column)")
     base = {"m": 1.0, "cm": 0.01, "mm": 0.001}[m.group(1)]
     scale = base**2 if m.group(2) else base**3  # L^2/(1/m) or L^3
     rows = [r for r in rows if any(c.strip() for c in r)]
@@ -291,6 +334,15 @@ def read_psd_table(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     g = data[1] * scale  # per unit of the column
     if funit != "rad/m":
         g = g / (2.0 * np.pi)  # Gd(n) dn = G(Omega) dOmega
+    # before any logarithm (the log-log interpolation and the reference value): a value
+    # <= 0 or a frequency not increasing is refused here, in one line, not as a numpy
+    # RuntimeWarning printed ahead of the error
+    if not (f.size >= 2 and f[0] > 0 and np.all(np.diff(f) > 0)):
+        raise InputError(f"{src}: PSD frequencies must be > 0 and increasing, at least 2 rows")
+    bad = np.flatnonzero(~(g > 0))
+    if bad.size:
+        raise InputError(f"{src}: PSD values must be > 0 (log-log interpolation); "
+                         f"{bad.size} of {g.size} are not, the first at data row {bad[0] + 1}")
     return 2.0 * np.pi * f, g
 
 

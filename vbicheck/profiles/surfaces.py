@@ -19,7 +19,7 @@ from ..core.profile import ISO_BAND, fit_power_law, tabulated_spectrum
 from ..core.surface import Tabulated
 from ..errors import InputError
 from .classify import classify
-from .io import read_profile, read_psd_table
+from .io import not_quoting, read_profile, read_psd_table
 
 
 @dataclass(frozen=True)
@@ -62,6 +62,17 @@ def _resolve(name: str, base: Path, key: str) -> Path:
     return p
 
 
+def _read(key: str, reader, path: Path):
+    """``reader(path)`` for the case key ``key`` ("surface.profiles[0]", "surface.psd"):
+    its messages name the key and repeat nothing of the file's text
+    (:func:`~vbicheck.profiles.io.not_quoting`)."""
+    try:
+        with not_quoting():
+            return reader(path)
+    except InputError as exc:
+        raise InputError(f"{key}: {exc}") from None
+
+
 def _sha(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
@@ -95,10 +106,10 @@ def file_surfaces(
     surfaces: list[tuple[str, float, Tabulated | None]] = []
     files: list[SurfaceFile] = []
     records: list[dict] = []
-    for name in profiles or []:
-        path = _resolve(name, base, "profiles")
+    for i, name in enumerate(profiles or []):
+        path = _resolve(name, base, f"profiles[{i}]")
         files.append(SurfaceFile(name, "profile", _sha(path)))
-        prof = read_profile(path)
+        prof = _read(f"surface.profiles[{i}]", read_profile, path)
         result = classify(prof, fit_band, segment=100.0)
         record = {"name": name, **result.to_dict()}
         records.append(record)
@@ -114,7 +125,7 @@ def file_surfaces(
     if psd is not None:
         path = _resolve(psd, base, "psd")
         files.append(SurfaceFile(psd, "psd", _sha(path)))
-        omega, g = read_psd_table(path)
+        omega, g = _read("surface.psd", read_psd_table, path)
         scale = float(np.exp(np.interp(0.0, np.log(omega), np.log(g))))
         if not (omega[0] <= 1.0 <= omega[-1]):  # 1 rad/m outside: log-log end slopes
             scale = float(Tabulated.from_psd(omega, g, 1.0, psd).shape(np.array([1.0]))[0])
