@@ -40,7 +40,9 @@ def check_plausible(case: Case) -> None:
     """Refuse what no real bridge and vehicle are, or what breaks the model's assumptions.
 
     In turn: natural frequencies no real bridge or vehicle has (a unit slip: EI in
-    MN m^2, a mass in tonnes, a stiffness in kN/m); a static deflection beyond
+    MN m^2, a mass in tonnes, a stiffness in kN/m), the vehicle's keys, gross mass, static
+    axle loads and tyre deflections judged first (:func:`.vehicle_guards.check_vehicle`,
+    so that the key named is the one at fault); a static deflection beyond
     :data:`~vbicheck.limits.MAX_DEFLECTION_RATIO` of the span or a vehicle heavier than
     :data:`~vbicheck.limits.MAX_MASS_RATIO` times the span (:func:`check_statics`); an
     undamped vehicle asked to start in its stationary state (:func:`check_damping`);

@@ -27,21 +27,21 @@ from .objects import Case
 #: Plausible band of each per-axle (or per-vehicle) key, in SI [kg] or [N/m], with the
 #: reason. Each is about ten times wider, on the side a unit slip goes, than the real
 #: vehicles it covers, and holds every example, test case, ``init`` template and library
-#: vehicle (the lightest axle there 200 kg, tyres 1.6e6..7.2e7 N/m, suspensions
-#: 4e5..1.8e7 N/m):
+#: vehicle (measured with this module's test: the lightest axle there 200 kg, tyres
+#: 1.6e6..7.2e7 N/m, suspensions 4e5..1.8e7 N/m). Typical values are those of the
+#: vehicle-dynamics textbooks (T. D. Gillespie, Fundamentals of Vehicle Dynamics, SAE
+#: 1992; J. Y. Wong, Theory of Ground Vehicles, Wiley):
 #:
-#: * ``axle_masses`` >= 4 kg: the lightest real axle, a small car's two wheels with
-#:   tyres, hubs and brakes, weighs about 40 kg (Gillespie, Fundamentals of Vehicle
-#:   Dynamics, 1992, Table 5.1: unsprung mass 30-60 kg per axle of a passenger car); an
-#:   axle typed in tonnes (0.7 for 700 kg) falls below a tenth of it;
-#: * ``tyre_stiffness`` 1e4..1e9 N/m: a passenger-car radial tyre is about 1.5e5..2.5e5
-#:   N/m, a truck tyre 0.8e6..1.2e6 N/m, a dual-tyred axle up to 4e6 N/m (Wong, Theory
-#:   of Ground Vehicles, 4th ed., 2008, Section 1.5); the paper's idealised axles have
-#:   3.6e7 and 7.2e7 N/m. 1e4 is 1/15 of the softest car tyre (kN/m typed for N/m gives
-#:   1e3..4e3 for a truck), 1e9 is 14 times the paper's stiffest;
+#: * ``axle_masses`` (``axle_mass``) >= 4 kg: the lightest real axle, a small car's two
+#:   wheels with tyres, hubs and brakes, weighs some 40 kg or more; an axle typed in
+#:   tonnes (0.7 for 700 kg) falls below a tenth of it;
+#: * ``tyre_stiffness`` 1e4..1e9 N/m: a passenger-car tyre is of the order of 2e5 N/m, a
+#:   truck tyre 1e6 N/m, a dual-tyred axle a few 1e6 N/m; the paper's idealised axles
+#:   have 3.6e7 and 7.2e7 N/m. 1e4 is a twentieth of a car tyre (a truck's tyres typed in
+#:   kN/m give 1e3..4e3), 1e9 is 14 times the paper's stiffest;
 #: * ``suspension_stiffness`` (and a sprung mass's ``stiffness``) 1e3..1e9 N/m: a car's
-#:   softest road spring is about 1.5e4 N/m per wheel (Gillespie, Chapter 6), a truck
-#:   axle's 2e5..2e6 N/m, the paper's 9e6..1.8e7 N/m.
+#:   softest road springs are of the order of 1.5e4 N/m per wheel, a truck axle's
+#:   2e5..2e6 N/m, the paper's 9e6..1.8e7 N/m.
 KEY_RANGES: dict[str, tuple[float, float, str]] = {
     "axle_masses": (4.0, np.inf, "kg"),
     "axle_mass": (4.0, np.inf, "kg"),
@@ -50,20 +50,19 @@ KEY_RANGES: dict[str, tuple[float, float, str]] = {
     "stiffness": (1e3, 1e9, "N/m"),
 }
 
-#: Least gross mass of a vehicle (body plus axles) [kg]. The lightest road motor
-#: vehicles (a quadricycle, EU Regulation 168/2013 L6e/L7e: 425-450 kg unladen without
-#: batteries) and passenger cars (about 1000 kg) weigh ten times more; the lightest
-#: vehicle shipped (vehicles/vbi2d-sprung-mass-5750.toml) 5750 kg, the paper's 40 000 kg.
-#: A vehicle typed in tonnes (36 for 36 000 kg) falls below it by far; its frequencies
-#: and tyre deflections are those of the real one, so only its mass can show the slip.
+#: Least gross mass of a vehicle (body plus axles) [kg]. A motorcycle weighs some
+#: 150-250 kg, a small passenger car about 1000 kg, the lightest vehicle shipped
+#: (vehicles/vbi2d-sprung-mass-5750.toml) 5750 kg, the paper's 40 000 kg. A vehicle
+#: typed in tonnes (36 for 36 000 kg, with kN/m and kN s/m) falls below it by far; its
+#: frequencies and tyre deflections are those of the real one, so only its mass can
+#: show the slip.
 MIN_GROSS_MASS = 100.0
 
 #: Plausible static tyre deflection, static axle load / tyre stiffness [m]. Real tyres
-#: deflect about 1-5 cm under their rated load (Wong, Section 1.5: a truck tyre of
-#: 1e6 N/m under 25 kN, 2.5 cm; the library's vehicles 7-50 mm; the paper's idealised
-#: axles 5.45 mm); 1 mm..0.5 m is ten times wider on either side. A tyre stiffness in
-#: kN/m gives metres (the paper's half car: 5.4 m), a mass in tonnes over an N/m tyre
-#: micrometres.
+#: deflect about 1-5 cm under their rated load (a truck tyre of 1e6 N/m under 25 kN:
+#: 2.5 cm; the library's vehicles 7-50 mm; the paper's idealised axles 5.45 mm); 1 mm to
+#: 0.5 m is ten times wider on either side. A tyre stiffness in kN/m gives metres (the
+#: paper's half car: 5.4 m), a mass in tonnes over an N/m tyre micrometres.
 TYRE_DEFLECTION_RANGE = (1e-3, 0.5)
 
 
