@@ -74,11 +74,34 @@ def _sweep_size(result) -> str:
             f"speed(s) x {result.frame['surface'].nunique()} surface(s))")
 
 
+def _review_inputs(subs, dirs) -> dict[str, list]:
+    """The files a review reads: the provision files, the submissions and the profiles
+    and PSD tables they name."""
+    inputs = output.input_files(None, dirs)
+    inputs["a submission"] = [s.path for s in subs if not s.problem]
+    for s in subs:
+        if not s.problem:
+            for label, files in output.case_inputs(s.path).items():
+                inputs.setdefault(f"{s.name}'s {label}", []).extend(files)
+    return inputs
+
+
+def _write_junit(result, junit: Path) -> None:
+    """The JUnit XML to the file ``junit``, or to standard output for ``-``."""
+    from ..junit import junit_xml, write_junit
+
+    if str(junit) == "-":
+        output.write_text(junit_xml(result), "-", "--junit")
+    else:
+        write_junit(result, junit, label="--junit")
+
+
 # Options (type aliases keep the command signatures readable)
 Paths = Annotated[list[Path], typer.Argument(
     help="Case files, or folders of *.toml case files (searched recursively).")]
 Junit = Annotated[Path | None, typer.Option(
-    "--junit", help="Write a JUnit XML report (one test case per submission).")]
+    "--junit", help="Write a JUnit XML report (one test case per submission) to FILE, or - "
+                    "for stdout.")]
 Summary = Annotated[str | None, typer.Option(
     "--summary", help="Write a CSV with one row per submission to FILE, or - for stdout.")]
 FollowSymlinks = Annotated[bool, typer.Option(
@@ -160,14 +183,12 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         from ..batch import review as run_review
         from ..batch.reviewing import REPORT_NOT_WRITTEN
         from ..errors import InputError
-        from ..junit import write_junit
         from ..verdicts import Verdict
 
         dirs = tuple(codes_dir or ())
-        output.one_stdout(summary=summary, json=json_out)
+        output.one_stdout(summary=summary, json=json_out, junit=junit)
         subs = collect_submissions(paths, follow_symlinks=follow_symlinks)
-        inputs = output.input_files(None, dirs)
-        inputs["a submission"] = [s.path for s in subs if not s.problem]
+        inputs = _review_inputs(subs, dirs)
         output.check_outputs(inputs=inputs, junit=junit, summary=summary, json=json_out)
         if reports is not None:  # every report file is an output too
             from ..safeio import check_distinct
@@ -183,12 +204,12 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
             result = run_review(subs, codes_dirs=dirs, reports_dir=reports, date=date,
                                 workers=workers, scheduler=scheduler, progress=bar)
         if junit is not None:
-            write_junit(result, junit, label="--junit")
+            _write_junit(result, junit)
         if summary is not None:
             output.write_text(result.summary_csv(), summary, "--summary")
         if json_out is not None:
             output.write_json(result.to_json_dict(), json_out)
-        if "-" not in (json_out, summary):
+        if "-" not in (json_out, summary, str(junit)):
             output.echo(_review_table(result))
             details = [o for o in result.outcomes if not o.passed]
             if details:
@@ -259,10 +280,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         if span_counts and any(k != int(k) for k in span_counts):
             raise typer.BadParameter("give whole numbers of spans", param_hint="--span-counts")
         output.one_stdout(csv=csv, json=json_out)
-        inputs = output.input_files(case)
+        output.check_outputs(inputs=output.input_files(case), csv=csv, json=json_out)
         c = output.load_case_file(case, codes_dirs=None)  # the sweep checks no provisions
         check_figure_options(c, fmt, figure_surface)
-        output.check_outputs(inputs=inputs, csv=csv, json=json_out)
         with output.progress_bar(quiet, "sweeping") as bar:
             result = run_sweep(c, speeds or c.speeds, spans, axle_spacings, workers=workers,
                                scheduler=scheduler, progress=bar,

@@ -111,9 +111,15 @@ def show_progress(quiet: bool) -> bool:
     return not quiet and sys.stderr.isatty() and not os.environ.get("CI")
 
 
+#: outputs that only go to a file (``-`` is refused: a PDF on a terminal, or an HTML
+#: report or a figure mixed with the console's table)
+NOT_TO_STDOUT = {"report": "a PDF report", "html": "an HTML report", "plot": "a figure"}
+
+
 def check_outputs(inputs: dict[str, Any] | None = None, **paths: Path | str | None) -> None:
-    """Every output file can be written (its folder exists, it is not a folder), and none
-    is an input or another output of the command; checked before computing.
+    """Every output file can be written (its folder exists, it is not a folder), none is
+    an input or another output of the command, at most one goes to standard output (``-``)
+    and none of :data:`NOT_TO_STDOUT` does; checked before computing.
 
     ``paths``: option name (``json``, ``csv``...) -> path, ``None`` or ``-``;
     ``inputs``: label -> the files the command reads.
@@ -121,10 +127,14 @@ def check_outputs(inputs: dict[str, Any] | None = None, **paths: Path | str | No
     from ..errors import InputError
     from ..safeio import check_distinct, check_writable_folder, display_path
 
+    one_stdout(**paths)
     for option, p in paths.items():
+        flag = f"--{option.replace('_', '-')}"
+        if p is not None and str(p) == "-" and option in NOT_TO_STDOUT:
+            raise InputError(f"{flag} -: {NOT_TO_STDOUT[option]} is not written to standard "
+                             "output; give a file name")
         if p is None or str(p) == "-":
             continue
-        flag = f"--{option.replace('_', '-')}"
         folder = Path(p).parent
         if not folder.is_dir():
             raise InputError(f"{flag} {display_path(p)}: the folder {display_path(folder)} "
@@ -147,12 +157,16 @@ def one_stdout(**targets: Path | str | None) -> None:
                          "output (-)")
 
 
-def input_files(case: Path | None = None, codes_dirs: Sequence[Path | str] = ()
+def input_files(case: Path | str | None = None, codes_dirs: Sequence[Path | str] = ()
                 ) -> dict[str, list[Path]]:
-    """The files a command reads: the case file and every provision file of the folders."""
+    """The files a command reads: the case file, the files it names (``[surface]
+    profiles`` and ``psd``, see :func:`case_inputs`) and every provision file of the
+    folders."""
     out: dict[str, list[Path]] = {}
     if case is not None:
         out["the case file"] = [Path(case)]
+        for label, paths in case_inputs(case).items():
+            out.setdefault(label, []).extend(paths)
     files: list[Path] = []
     for d in codes_dirs:
         if Path(d).is_dir():
@@ -160,6 +174,37 @@ def input_files(case: Path | None = None, codes_dirs: Sequence[Path | str] = ()
     if files:
         out["--codes-dir"] = files
     return out
+
+
+def case_inputs(case: Path | str) -> dict[str, list[Path]]:
+    """The files a case file names, resolved as the loader resolves them (relative to the
+    case file's folder): label (``surface.profiles``, ``surface.psd``) -> paths.
+
+    Only the TOML is read (no profile, no validation), so that an output can be refused
+    before anything is computed; a case that cannot be read or parsed names nothing here
+    (loading it reports why).
+    """
+    import tomllib
+
+    from ..errors import VbiCheckError
+    from ..limits import MAX_FILE_BYTES
+    from ..profiles.surfaces import referenced_path
+    from ..safeio import read_capped
+
+    try:
+        doc = tomllib.loads(read_capped(case, MAX_FILE_BYTES, "case file").decode("utf-8-sig"))
+    except (OSError, ValueError, RecursionError, VbiCheckError):
+        return {}
+    surface = doc.get("surface")
+    if not isinstance(surface, dict):
+        return {}
+    base = Path(case).parent
+    profiles = surface.get("profiles")
+    names = {"surface.profiles": profiles if isinstance(profiles, list) else [],
+             "surface.psd": [surface.get("psd")]}
+    return {label: [referenced_path(n, base) for n in found if isinstance(n, str) and n]
+            for label, found in names.items()
+            if any(isinstance(n, str) and n for n in found)}
 
 
 def load_case_file(path: Path, codes_dirs: Any = ()) -> Any:

@@ -98,6 +98,7 @@ def classify_cmd(
 
     if not (segment > 0):
         raise InputError(f"--segment: {segment!r} must be a length > 0 m")
+    output.check_outputs(inputs={"the profile": [file]}, json=json_out, plot=plot)
     prof = read_profile(file, distance_unit, elevation_unit)
     result = classify(prof, _band(band, ISO_BAND), segment, not no_moving_average)
     if plot is not None:

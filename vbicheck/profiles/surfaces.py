@@ -53,11 +53,25 @@ class FileSurfaces:
     profiles: tuple[dict, ...] = field(default_factory=tuple)
 
 
-def _resolve(name: str, base: Path, key: str) -> Path:
+def referenced_path(name: str, base: Path) -> Path:
+    """Where a file name of ``[surface] profiles`` / ``psd`` points: as given when
+    absolute, else relative to ``base`` (the case file's folder)."""
     p = Path(name)
-    p = p if p.is_absolute() else base / p
+    return p if p.is_absolute() else base / p
+
+
+def _resolve(name: str, base: Path, key: str) -> Path:
+    import os
+
+    from ..safeio import kind_of
+
+    p = referenced_path(name, base)
     if not p.is_file():
-        raise InputError(f"surface.{key}: {name!r}: no such file (paths are relative to the "
+        try:
+            what = f"is {kind_of(os.stat(p).st_mode)}, not a regular file"
+        except OSError:
+            what = "no such file"
+        raise InputError(f"surface.{key}: {name!r}: {what} (paths are relative to the "
                          f"case file's folder, {base})")
     return p
 
