@@ -3,6 +3,7 @@ synthetic road profiles (ISO 8608 spectrum, class, IRI)."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated
 
@@ -112,6 +113,41 @@ def classify_cmd(
     typer.echo(_report(result))
 
 
+#: largest synthetic profile ``generate`` writes [samples]: its inverse FFT runs over some
+#: 64 profile lengths, so a sample costs about 4 kB of memory at the peak (measured: 2e6
+#: samples 6.5 GB, 250 000 samples 1.2 GB for the whole process); 200 000 samples
+#: (10 km at 0.05 m less one sample) stay near 1 GB
+MAX_GENERATE_SAMPLES = 200_000
+#: largest --seed: numpy takes any whole number >= 0; 2**32 - 1 keeps the seed in the
+#: JSON exact for every reader (the range verify --seed takes)
+MAX_SEED = 2**32 - 1
+BYTES_PER_SAMPLE = 4_000
+
+
+def _seed(value: int) -> int:
+    """``--seed``: a whole number from 0 to :data:`MAX_SEED` (numpy refuses a negative
+    one with a traceback)."""
+    if not 0 <= value <= MAX_SEED:
+        raise typer.BadParameter(f"{value}: must be a whole number from 0 to {MAX_SEED}")
+    return value
+
+
+def _check_size(length: float, spacing: float) -> None:
+    """Refuse a profile of more than :data:`MAX_GENERATE_SAMPLES` samples before
+    anything is allocated."""
+    from ..errors import InputError
+
+    if not (math.isfinite(length) and math.isfinite(spacing) and spacing > 0 and length > 0):
+        return  # synthetic_profile says what is wrong
+    ratio = length / spacing
+    if ratio + 1 > MAX_GENERATE_SAMPLES:
+        samples = f"{int(round(ratio)) + 1}" if ratio < 1e15 else f"about {min(ratio, 1e308):.3g}"
+        raise InputError(
+            f"--length {length:g} m at --spacing {spacing:g} m: {samples} samples; at most "
+            f"{MAX_GENERATE_SAMPLES} (about {BYTES_PER_SAMPLE // 1000} kB of memory each); use "
+            "a shorter --length or a larger --spacing")
+
+
 @surface_app.command("generate")
 def generate_cmd(
     out: Annotated[Path, typer.Option("-o", "--output", help="CSV file to write.")],
@@ -123,12 +159,17 @@ def generate_cmd(
     value: Annotated[str, typer.Option(
         "--class-value", help="Which value of the class band: mean (ISO), upper, lower.")] = "mean",
     waviness: Annotated[float, typer.Option("--waviness", help="Exponent w.")] = 2.0,
-    length: Annotated[float, typer.Option("--length", help="Profile length in m.")] = 200.0,
+    length: Annotated[float, typer.Option(
+        "--length", help=f"Profile length in m (at most {MAX_GENERATE_SAMPLES} samples: "
+                         "length / spacing + 1).")] = 200.0,
     spacing: Annotated[float, typer.Option("--spacing", help="Sample interval in m.")] = 0.05,
     band: Annotated[str | None, typer.Option(
         "--band",
         help="PSD band LOW:HIGH in cycles/m (default 0.0025 to min(10, Nyquist)).")] = None,
-    seed: Annotated[int, typer.Option("--seed", help="Seed of the random phases.")] = 1,
+    seed: Annotated[int, typer.Option(
+        "--seed", callback=_seed,
+        help=f"Seed of the random phases, a whole number from 0 to {MAX_SEED}.")] = 1,
+    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
 ) -> None:
     """Write a synthetic profile with a known PSD (the Monte Carlo's generator)."""
     import numpy as np
@@ -136,9 +177,16 @@ def generate_cmd(
     from ..core import surface as sf
     from ..errors import InputError
     from ..profiles.io import write_csv
+    from ..safeio import staged
+    from .casefiles import _refuse_existing  # the rule of init and schema
 
     if (surface_class is None) == (gd_n0 is None):
         raise InputError("give either --class or --gd-n0")
+    _check_size(length, spacing)
+    if str(out) == "-":
+        raise InputError("--output -: a profile is written to a file; give a file name")
+    _refuse_existing(out, force)
+    output.check_outputs(output=out)
     if not (np.isfinite(waviness) and 0 < waviness < 10):
         raise InputError(f"--waviness: {waviness!r} must be in (0, 10)")
     if gd_n0 is not None:
@@ -153,10 +201,8 @@ def generate_cmd(
     lo, hi = _band(band, (0.0025, min(10.0, nyq)))
     x, z = sf.synthetic_profile(length, spacing, sd, sf.PowerLaw(waviness),
                                 (2 * np.pi * lo, 2 * np.pi * hi), seed)
-    try:
-        write_csv(out, x, z)
-    except OSError as exc:
-        raise InputError(f"{out}: cannot write ({exc.strerror})") from None
+    with staged(out, "--output") as tmp:  # a failed write never leaves half a profile
+        write_csv(tmp, x, z)
     output.info(f"{out}: {x.size} samples, {length:g} m at {spacing:g} m; {what}, "
                 f"Sd(1 rad/m) = {sd:.4g} m^3, w = {waviness:g}, band {lo:g}-{hi:g} cycles/m, "
                 f"seed {seed}")
