@@ -41,6 +41,17 @@ def test_generate_refuses_a_profile_too_large_before_allocating(tmp_path, length
     assert not out.exists()
 
 
+def test_generate_refuses_a_short_profile_at_a_very_fine_spacing(tmp_path):
+    """200 000 samples or fewer, but the inverse FFT spans at least 1000 m: 1 m at 5 um is
+    2e8 points (some 14 GB); refused by the FFT's size, before anything is allocated."""
+    out = tmp_path / "g.csv"
+    res = runner.invoke(app, [*GEN, "--length", "0.999", "--spacing", "0.000005",
+                              "-o", str(out)])
+    _one_line(res, "--length 0.999 m at --spacing 5e-06 m", "200000000 points; at most "
+              f"{surface.MAX_GENERATE_FFT}", "use --spacing >= 7.81e-05 m")
+    assert not out.exists()
+
+
 def test_generate_limit_is_inclusive(tmp_path, monkeypatch):
     """At most MAX_GENERATE_SAMPLES samples: exactly that many is written (the limit made
     small here: the real one is about 1 GB of memory)."""

@@ -118,6 +118,10 @@ def classify_cmd(
 #: samples 6.5 GB, 250 000 samples 1.2 GB for the whole process); 200 000 samples
 #: (10 km at 0.05 m less one sample) stay near 1 GB
 MAX_GENERATE_SAMPLES = 200_000
+#: largest inverse FFT of ``generate`` [points]: its period is at least 1000 m, so a short
+#: profile at a very fine spacing costs far more than its samples (1 m at 5 um: 2e8 points,
+#: some 14 GB); about 70 bytes a point (measured: 12.8e6 points 0.7-1 GB)
+MAX_GENERATE_FFT = 64 * MAX_GENERATE_SAMPLES
 #: largest --seed: numpy takes any whole number >= 0; 2**32 - 1 keeps the seed in the
 #: JSON exact for every reader (the range verify --seed takes)
 MAX_SEED = 2**32 - 1
@@ -133,8 +137,9 @@ def _seed(value: int) -> int:
 
 
 def _check_size(length: float, spacing: float) -> None:
-    """Refuse a profile of more than :data:`MAX_GENERATE_SAMPLES` samples before
-    anything is allocated."""
+    """Refuse a profile of more than :data:`MAX_GENERATE_SAMPLES` samples, or whose
+    inverse FFT would have more than :data:`MAX_GENERATE_FFT` points, before anything is
+    allocated."""
     from ..errors import InputError
 
     if not (math.isfinite(length) and math.isfinite(spacing) and spacing > 0 and length > 0):
@@ -146,6 +151,15 @@ def _check_size(length: float, spacing: float) -> None:
             f"--length {length:g} m at --spacing {spacing:g} m: {samples} samples; at most "
             f"{MAX_GENERATE_SAMPLES} (about {BYTES_PER_SAMPLE // 1000} kB of memory each); use "
             "a shorter --length or a larger --spacing")
+    from ..core.surface import GENERATOR_PERIOD, GENERATOR_PERIODS
+
+    period = max(GENERATOR_PERIODS * length, GENERATOR_PERIOD)
+    if period / spacing > MAX_GENERATE_FFT:
+        raise InputError(
+            f"--length {length:g} m at --spacing {spacing:g} m: the generator's inverse FFT "
+            f"spans max({GENERATOR_PERIODS} x length, {GENERATOR_PERIOD:g} m) = {period:g} m, "
+            f"{math.ceil(period / spacing)} points; at most {MAX_GENERATE_FFT} (about 70 "
+            f"bytes each): use --spacing >= {period / MAX_GENERATE_FFT:.3g} m")
 
 
 @surface_app.command("generate")
