@@ -68,7 +68,8 @@ def _resolve(name: str, base: Path, key: str) -> Path:
     p = referenced_path(name, base)
     if not p.is_file():
         try:
-            what = f"is {kind_of(os.stat(p).st_mode)}, not a regular file"
+            kind = kind_of(os.stat(p).st_mode)
+            what = kind if kind.startswith("not ") else f"is {kind}, not a regular file"
         except OSError:
             what = "no such file"
         raise InputError(f"surface.{key}: {name!r}: {what} (paths are relative to the "
