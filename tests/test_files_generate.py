@@ -124,7 +124,7 @@ def case_naming(tmp_path, examples_dir):
 def test_a_fifo_a_case_names_is_called_a_fifo(case_naming, tmp_path):
     os.mkfifo(tmp_path / "mp" / "pipe.csv")
     res = runner.invoke(app, ["info", str(case_naming("pipe.csv"))])
-    line = _one_line(res, "surface.profiles: 'pipe.csv': is a FIFO (named pipe), not a "
+    line = _one_line(res, "surface.profiles[0]: 'pipe.csv': is a FIFO (named pipe), not a "
                           "regular file")
     assert "no such file" not in line
 
@@ -132,15 +132,15 @@ def test_a_fifo_a_case_names_is_called_a_fifo(case_naming, tmp_path):
 def test_a_folder_a_case_names_is_called_a_folder(case_naming, tmp_path):
     (tmp_path / "mp" / "prof").mkdir()
     _one_line(runner.invoke(app, ["info", str(case_naming("prof"))]),
-              "surface.profiles: 'prof': is a folder, not a regular file")
+              "surface.profiles[0]: 'prof': is a folder, not a regular file")
 
 
 @pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="no /dev/zero")
 def test_a_device_a_case_names_is_called_a_device(case_naming):
     _one_line(runner.invoke(app, ["info", str(case_naming("/dev/zero"))]),
-              "surface.profiles: '/dev/zero': is a character device, not a regular file")
+              "surface.profiles[0]: '/dev/zero': is a character device, not a regular file")
 
 
 def test_a_missing_profile_is_still_no_such_file(case_naming):
     _one_line(runner.invoke(app, ["info", str(case_naming("gone.csv"))]),
-              "surface.profiles: 'gone.csv': no such file")
+              "surface.profiles[0]: 'gone.csv': no such file")
