@@ -89,3 +89,46 @@ def test_schema_accepts_the_examples_and_rejects_a_typo():
     doc["bridge"]["spam"] = 1
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(doc, schema)
+
+
+@pytest.mark.parametrize("vehicle, valid", [
+    ({"preset": "paper-half-car"}, True),
+    ({"preset": "paper-half-car", "body_mass": 30000.0, "model": "half-car"}, True),
+    ({"preset": "cantero-2a3", "trailer": {"cg_distance": 6.0}}, True),  # key by key
+    ({"preset": "paper-half-car", "bodymass": 5}, False),  # a typo
+    ({"preset": "paper-half-car", "axle_masses": "lots"}, False),
+    ({"preset": "paper-half-car", "body_mass": -5}, False),
+    ({"preset": "paper-half-car", "model": "quarter-car"}, False),
+    ({"preset": "cantero-2a3", "trailer": {"cg_distanc": 6.0}}, False),
+    ({"preset": "nope"}, False),
+])
+def test_schema_checks_the_keys_beside_a_preset_as_its_model_does(vehicle, valid):
+    # the preset branch let anything through beside `preset` (found by a user test)
+    jsonschema = pytest.importorskip("jsonschema")
+    doc = tomllib.loads((ROOT / "examples" / "paper-example-2.toml").read_text(encoding="utf-8"))
+    doc["vehicle"] = vehicle
+    assert _valid(jsonschema, doc) is valid
+    del doc["vehicle"]
+    doc["vehicles"] = [{"preset": "paper-half-car"}, {**vehicle, "gap": 10.0}]
+    assert _valid(jsonschema, doc) is valid
+
+
+def test_schema_refuses_a_convoy_gap_and_repeat_out_of_range_and_an_unknown_class():
+    jsonschema = pytest.importorskip("jsonschema")
+    doc = tomllib.loads((ROOT / "examples" / "paper-example-2.toml").read_text(encoding="utf-8"))
+    del doc["vehicle"]
+    doc["vehicles"] = [{"preset": "paper-half-car"}, {"preset": "paper-half-car", "gap": 10.0}]
+    assert _valid(jsonschema, doc)
+    doc["vehicles"][1] = {"preset": "paper-half-car", "gap": -1e9, "repeat": 1000}
+    assert not _valid(jsonschema, doc)
+    doc["vehicles"][1] = {"preset": "paper-half-car", "gap": 10.0}
+    doc["surface"]["classes"] = ["good", "excellent"]
+    assert not _valid(jsonschema, doc)
+
+
+def _valid(jsonschema, doc) -> bool:
+    try:
+        jsonschema.validate(doc, json_schema())
+    except jsonschema.ValidationError:
+        return False
+    return True

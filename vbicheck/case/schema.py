@@ -340,10 +340,17 @@ def json_schema() -> dict:
     # a vehicle table may name a library preset instead of giving every key
     from ..vehicles.library import preset_json_schema
 
-    by_preset = preset_json_schema()
+    defs = schema["$defs"]
     props = schema["properties"]
-    props["vehicle"]["anyOf"].insert(1, by_preset)
+    by_model = props["vehicle"]["anyOf"][0]
+    props["vehicle"]["anyOf"].insert(
+        1, preset_json_schema(defs, by_model["discriminator"]["mapping"]))
     members = props["vehicles"]["anyOf"][0]
-    members["items"] = {"anyOf": [members["items"], by_preset]}
+    members["items"] = {"anyOf": [members["items"], preset_json_schema(
+        defs, members["items"]["discriminator"]["mapping"])]}
     schema["oneOf"] = [{"required": ["vehicle"]}, {"required": ["vehicles"]}]
+    # the class names are a fixed set (provision ids are not: --codes-dir adds to them)
+    for branch in defs["SurfaceModel"]["properties"]["classes"]["anyOf"]:
+        if branch.get("type") == "array":
+            branch["items"] = {"type": "string", "enum": list(known_classes())}
     return schema

@@ -133,13 +133,31 @@ def preset(name: str, where: str = "vehicle.preset") -> Preset:
     return known[name]
 
 
-def preset_json_schema() -> dict:
-    """JSON Schema of a vehicle table that names a library preset (its other keys override
-    the preset's and are checked once it is filled in)."""
-    return {"type": "object", "required": ["preset"],
-            "properties": {"preset": {"type": "string", "enum": list(presets()),
-                                      "description": "Library vehicle (`vbicheck vehicles "
-                                                     "list`)"}}}
+def preset_json_schema(defs: dict, mapping: dict[str, str]) -> dict:
+    """JSON Schema of a vehicle table that names a library preset: one branch per preset,
+    whose other keys are those of the preset's model (``mapping``: model -> the ``$ref``
+    of its table in ``defs``, the case schema's ``$defs``), each optional (they override
+    the preset's, nested tables key by key) and checked as that model checks them; no
+    other key. (The loader checks the filled-in table again.)"""
+    branches = []
+    for pid, p in presets().items():
+        model = defs[mapping[p.model].rsplit("/", 1)[-1]]
+        props = {k: _optional(v, defs) for k, v in model["properties"].items()}
+        props["preset"] = {"const": pid, "description": "Library vehicle (`vbicheck "
+                                                        "vehicles list`)"}
+        branches.append({"type": "object", "required": ["preset"], "properties": props,
+                         "additionalProperties": False})
+    return {"anyOf": branches}
+
+
+def _optional(prop: dict, defs: dict) -> dict:
+    """``prop`` with a nested table's required keys made optional (a preset's nested
+    table is overridden key by key)."""
+    ref = prop.get("$ref")
+    if ref is None:
+        return prop
+    table = defs[ref.rsplit("/", 1)[-1]]
+    return {k: v for k, v in table.items() if k != "required"}
 
 
 def expand(table: Any, where: str = "vehicle") -> Any:
