@@ -134,19 +134,26 @@ def preset(name: str, where: str = "vehicle.preset") -> Preset:
 
 
 def preset_json_schema(defs: dict, mapping: dict[str, str]) -> dict:
-    """JSON Schema of a vehicle table that names a library preset: one branch per preset,
-    whose other keys are those of the preset's model (``mapping``: model -> the ``$ref``
-    of its table in ``defs``, the case schema's ``$defs``), each optional (they override
-    the preset's, nested tables key by key) and checked as that model checks them; no
-    other key. (The loader checks the filled-in table again.)"""
-    branches = []
+    """JSON Schema of a vehicle table that names a library preset: one branch per model,
+    whose other keys are that model's (``mapping``: model -> the ``$ref`` of its table in
+    ``defs``, the case schema's ``$defs``, to which a ``...Overrides`` table is added),
+    each optional (they override the preset's, nested tables key by key) and checked as
+    that model checks them; no other key. (The loader checks the filled-in table again.)"""
+    by_model: dict[str, list[str]] = {}
     for pid, p in presets().items():
-        model = defs[mapping[p.model].rsplit("/", 1)[-1]]
-        props = {k: _optional(v, defs) for k, v in model["properties"].items()}
-        props["preset"] = {"const": pid, "description": "Library vehicle (`vbicheck "
-                                                        "vehicles list`)"}
-        branches.append({"type": "object", "required": ["preset"], "properties": props,
-                         "additionalProperties": False})
+        by_model.setdefault(p.model, []).append(pid)
+    branches = []
+    for model, ids in by_model.items():
+        name = mapping[model].rsplit("/", 1)[-1]
+        table = defs[name]
+        over = f"{name}Overrides"
+        defs[over] = {"type": "object", "additionalProperties": False,
+                      "properties": {k: _optional(v, defs) for k, v in
+                                     table["properties"].items()}}
+        branches.append({"$ref": f"#/$defs/{over}", "required": ["preset"],
+                         "properties": {"preset": {
+                             "enum": ids, "description": "Library vehicle (`vbicheck "
+                                                         "vehicles list`)"}}})
     return {"anyOf": branches}
 
 
