@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from . import output
+from . import output, params
 
 
 def _speed_text(result, v: float) -> str:
@@ -277,19 +277,19 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         monte_carlo: Annotated[
             int, typer.Option("--monte-carlo", min=10, max=100000, help="Ensemble size N.")
         ] = 400,
-        seed: Annotated[int, typer.Option(help="Seed of the random phases (reported).")] = 12345,
+        seed: Annotated[int, params.seed_option("Seed of the random phases (reported).")
+                        ] = 12345,
         speed: Annotated[
             float | None,
             typer.Option(
-                min=0.01,
-                max=150.0,
+                parser=params.Finite("m/s", 0.01, 150.0), metavar="FLOAT",
                 help="Speed to verify [m/s], 0.01 to 150 (default: the case's highest).",
             ),
         ] = None,
         speed_kmh: Annotated[
             float | None,
             typer.Option(
-                "--speed-kmh", min=0.036, max=540.0,
+                "--speed-kmh", parser=params.Finite("km/h", 0.036, 540.0), metavar="FLOAT",
                 help="Speed to verify [km/h] (instead of --speed).",
             ),
         ] = None,

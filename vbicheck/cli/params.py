@@ -87,3 +87,60 @@ class Grid:
             import typer
 
             raise typer.BadParameter(str(exc)) from None
+
+
+#: Seeds every ``--seed`` option accepts: numpy's generators take any whole number >= 0;
+#: the top is 2**32 - 1 so that the seed reported in JSON stays exact for every reader.
+SEED_MIN = 0
+SEED_MAX = 2**32 - 1
+
+
+def seed_option(help_text: str):
+    """A ``--seed`` option: a whole number from :data:`SEED_MIN` to :data:`SEED_MAX`; any
+    other value is a usage error naming ``--seed`` and the range (exit status 2)."""
+    import typer
+
+    return typer.Option("--seed", parser=_seed, metavar="INTEGER",
+                        help=f"{help_text} A whole number from {SEED_MIN} to {SEED_MAX}.")
+
+
+def _seed(value: str | int) -> int:
+    import typer
+
+    try:
+        number = int(str(value).strip())
+    except ValueError:
+        number = None
+    if number is None or not SEED_MIN <= number <= SEED_MAX:
+        raise typer.BadParameter(
+            f"{str(value)[:40]!r}: must be a whole number from {SEED_MIN} to {SEED_MAX}")
+    return number
+
+
+class Finite:
+    """A Typer parameter type: one finite number in ``[lower, upper]`` [``unit``].
+
+    A non-finite value (``nan``, ``inf``) is refused as such (a range check alone says
+    ``nan`` is too large)."""
+
+    def __init__(self, unit: str, lower: float, upper: float) -> None:
+        self.unit, self.lower, self.upper = unit, lower, upper
+        self.__name__ = "float"  # Typer names the type after the parser
+
+    def __call__(self, value: str | float) -> float:
+        import typer
+
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            raise typer.BadParameter(
+                f"{value!r} is not a number; give a finite number from {self.lower:g} to "
+                f"{self.upper:g} [{self.unit}]") from None
+        if not math.isfinite(number):
+            raise typer.BadParameter(
+                f"{value!r}: must be a finite number from {self.lower:g} to "
+                f"{self.upper:g} [{self.unit}]")
+        if not self.lower <= number <= self.upper:
+            raise typer.BadParameter(
+                f"{number:g}: must be from {self.lower:g} to {self.upper:g} [{self.unit}]")
+        return number
