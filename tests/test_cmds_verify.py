@@ -75,3 +75,46 @@ def test_a_speed_out_of_range_names_the_range(small):
     line = _one_error_line(runner.invoke(app, ["verify", str(small), "--speed", "151"]),
                            "--speed")
     assert "0.01 to 150 [m/s]" in line
+
+
+def test_an_ensemble_that_would_run_too_long_is_refused_before_it_runs(examples_dir):
+    # three spans, a half car: 15779 RK4 steps of 24 states per sample; 100000 samples are
+    # estimated above the 30 min of a case (measured ~10 ms a sample, estimated ~20 ms)
+    case = examples_dir / "continuous" / "three-span-half-car.toml"
+    res = runner.invoke(app, ["verify", str(case), "--monte-carlo", "100000"])
+    line = _one_error_line(res, "--monte-carlo 100000")
+    assert "min of computing" in line and "at most 30 min" in line
+    largest = int(line.split("at most ")[-1].split(" samples")[0])
+    assert 10 <= largest < 100000
+
+
+def test_the_largest_ensemble_named_is_the_last_one_allowed(examples_dir):
+    from vbicheck.case import load_case
+    from vbicheck.case.cost import check_ensemble_cost, ensemble_cost
+    from vbicheck.errors import InputError
+    from vbicheck.limits import MAX_ESTIMATED_SECONDS
+
+    case = load_case(examples_dir / "continuous" / "three-span-half-car.toml")
+    cost = ensemble_cost(case)
+    largest = cost.largest_ensemble()
+    assert cost.seconds(largest) <= MAX_ESTIMATED_SECONDS < cost.seconds(largest + 1)
+    check_ensemble_cost(case, largest)
+    with pytest.raises(InputError, match=f"at most {largest} samples"):
+        check_ensemble_cost(case, largest + 1)
+
+
+def test_the_ensemble_count_follows_the_core(small):
+    # the estimate counts the steps of the grid the core integrates (its reported step h
+    # divides the run-in and the span into exactly that many steps)
+    from vbicheck.case import load_case
+    from vbicheck.case.cost import ensemble_cost
+    from vbicheck.core.montecarlo import RUN_IN_DECAY, slowest_vehicle_decay
+    from vbicheck.verification import verify_case
+
+    case = load_case(small)
+    cost = ensemble_cost(case)
+    report = verify_case(case, n_samples=10, seed=1)
+    v, h = report["speed"], report["rk4_time_step"]
+    run_in = RUN_IN_DECAY / slowest_vehicle_decay(case.vehicle) * v
+    assert cost.steps == round((case.bridge.length + run_in) / v / h)
+    assert cost.states == 8 and cost.axles == 1 and cost.frequency_points > 0

@@ -288,3 +288,114 @@ def check_cost(case: Case, *, max_seconds: float = MAX_ESTIMATED_SECONDS,
     raise CaseFileError(case.source, one_line(
         f"{where}: {value}: {size} would take {need} (at most {duration_text(max_seconds)} "
         f"and {max_memory / 1e9:.3g} GB); {fix}"))
+
+
+# ---------------------------------------------------------------------------
+# The Monte Carlo ensemble of ``vbicheck verify``
+# ---------------------------------------------------------------------------
+
+#: Seconds of the ensemble per RK4 step, whatever the ensemble size (the Python loop and
+#: the block's matrices), and per step x sample: a constant (the RK4 stages' element-wise
+#: work), per axle x frequency node (the profile synthesis at the step's two stage
+#: positions: 2 axles x nodes) and per state^2 (the four stages' products: 4 states^2).
+#: Calibrated on three cases (``verify`` of a sprung mass on a 40 m span, the paper's
+#: Example 2, examples/continuous/three-span-half-car.toml: 8 to 24 states, 1790 to 15779
+#: steps, 208 to 232 nodes; N = 10 and 250, one core of the shared 2-core runner). Measured
+#: 6.4e-5 to 8.9e-5 s per step and 3.6e-7 to 6.6e-7 s per step x sample; the constants
+#: below overestimate every one of them 1.7 to 2.1 times (wall times of the same run vary
+#: with the other jobs on the runner). Printed against measurement by hand, never asserted
+#: in a timed test.
+ENSEMBLE_SECONDS_PER_STEP = 1.5e-4
+ENSEMBLE_SECONDS_PER_STEP_SAMPLE = 5.0e-7
+ENSEMBLE_SECONDS_PER_NODE = 3.0e-10
+ENSEMBLE_SECONDS_PER_STATE2 = 2.0e-10
+
+
+@dataclass(frozen=True)
+class EnsembleCost:
+    """Size and estimated run time of a Monte Carlo ensemble (``vbicheck verify``).
+
+    Attributes
+    ----------
+    steps : int
+        RK4 steps of every sample's crossing (run-in included).
+    frequency_points : int
+        Cosines of every sample's profile.
+    axles : int
+        Profiles synthesised per stage (one per axle).
+    states : int
+        Size of the coupled state vector.
+    """
+
+    steps: int
+    frequency_points: int
+    axles: int
+    states: int
+
+    def seconds(self, n_samples: int) -> float:
+        """Estimated run time of ``n_samples`` samples on one core. [s]"""
+        per_sample = (ENSEMBLE_SECONDS_PER_STEP_SAMPLE
+                      + ENSEMBLE_SECONDS_PER_NODE * 2 * self.axles * self.frequency_points
+                      + ENSEMBLE_SECONDS_PER_STATE2 * 4 * self.states**2)
+        return float(self.steps * (ENSEMBLE_SECONDS_PER_STEP + n_samples * per_sample))
+
+    def largest_ensemble(self, max_seconds: float = MAX_ESTIMATED_SECONDS) -> int:
+        """Largest ensemble whose estimate is within ``max_seconds`` (0 if none). [-]"""
+        per_sample = self.seconds(1) - self.seconds(0)
+        room = max_seconds - self.seconds(0)
+        if not (per_sample > 0 and room > 0):
+            return 0
+        return int(room // per_sample)
+
+
+def ensemble_cost(case: Case, speed: float | None = None) -> EnsembleCost:
+    """Steps, nodes, axles and states of the ensemble :func:`vbicheck.verify_case` runs at
+    ``speed`` (default the case's highest), counted with the rules of
+    :func:`vbicheck.core.montecarlo.model_ensemble` (its step resolves the highest
+    frequency in play; its run-in lets the slowest vehicle mode decay); nothing is
+    integrated (two small eigenvalue problems)."""
+    from ..core.montecarlo import RK4_PHASE, RUN_IN_DECAY, slowest_vehicle_decay
+    from ..core.settings import analysis_grid
+
+    v = float(speed if speed is not None else max(case.speeds))
+    model = Model(case.bridge, case.vehicle, case.roughness, case.settings)
+    with np.errstate(all="ignore"):
+        res = model.resolve([v])
+        system = coupled.build_system(model.bridge, model.vehicle, v, res.modes,
+                                      model.effects)
+        omega, _ = analysis_grid(res, model.vehicle, case.settings.axle_roughness)
+        w_max = v * float(omega.max()) if omega.size else 0.0
+        for x in (-1.0 - model.vehicle.length, model.bridge.length / 2):
+            a = coupled.state_matrices(system, np.array([x]))[0][0]
+            w_max = max(w_max, float(np.abs(np.linalg.eigvals(a)).max()))
+        h = min(RK4_PHASE / w_max, res.time_step) if w_max > 0 else res.time_step
+        if case.settings.start == "rest":
+            run_in = case.settings.approach_length
+        else:
+            run_in = RUN_IN_DECAY / slowest_vehicle_decay(model.vehicle) * v
+        bound = (model.bridge.length + run_in) / v / h
+    steps = int(math.ceil(bound)) if math.isfinite(bound) and bound < HUGE else HUGE
+    return EnsembleCost(steps=steps, frequency_points=int(omega.size),
+                        axles=int(system.n_axles), states=int(system.n_state))
+
+
+def check_ensemble_cost(case: Case, n_samples: int, speed: float | None = None, *,
+                        option: str = "--monte-carlo",
+                        max_seconds: float = MAX_ESTIMATED_SECONDS) -> EnsembleCost:
+    """Refuse an ensemble estimated to run longer than :data:`MAX_ESTIMATED_SECONDS` (the
+    limit of a case): ``InputError`` naming ``option``, the estimate and the largest
+    ensemble allowed."""
+    from ..errors import InputError
+
+    cost = ensemble_cost(case, speed)
+    seconds = cost.seconds(n_samples)
+    if seconds <= max_seconds:  # False for nan
+        return cost
+    largest = cost.largest_ensemble(max_seconds)
+    allowed = (f"at most {largest} samples fit in {duration_text(max_seconds)}"
+               if largest >= 1 else "not even one sample fits in "
+               f"{duration_text(max_seconds)}; use a faster speed or a smaller case")
+    raise InputError(one_line(
+        f"{option} {n_samples}: about {duration_text(seconds)} of computing "
+        f"({cost.steps} RK4 steps x {cost.states} states x {cost.frequency_points} "
+        f"frequency points per sample; at most {duration_text(max_seconds)}); {allowed}"))

@@ -314,7 +314,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
             speed = speed_kmh / 3.6
         output.check_outputs(inputs=output.input_files(case), json=json_out)
         c = output.load_case_file(case)
-        output.check_ensemble_cost(c, monte_carlo, seed, speed)
+        from ..case.cost import check_ensemble_cost
+
+        check_ensemble_cost(c, monte_carlo, speed)  # before anything is integrated
         with output.progress_bar(quiet, "Monte Carlo") as update:
             report = verify_case(
                 c,
