@@ -118,3 +118,16 @@ def test_the_ensemble_count_follows_the_core(small):
     run_in = RUN_IN_DECAY / slowest_vehicle_decay(case.vehicle) * v
     assert cost.steps == round((case.bridge.length + run_in) / v / h)
     assert cost.states == 8 and cost.axles == 1 and cost.frequency_points > 0
+
+
+def test_the_band_header_names_the_standard_errors_of_the_json(small):
+    res = runner.invoke(app, ["verify", str(small), "--monte-carlo", "10", "--seed", "3",
+                              "--json", str(small.with_name("v.json"))])
+    data = json.loads(small.with_name("v.json").read_text(encoding="utf-8"))
+    z = data["standard_errors"]
+    assert z > 3.0  # many points: the Bonferroni quantile, not 3
+    header = next(ln for ln in res.stdout.splitlines() if ln.startswith("quantity"))
+    assert f"band ({z:.2f} SE)" in header and "3 SE" not in header
+    band = data["points"][0]["band"]
+    assert band == pytest.approx(z * data["relative_standard_error"])
+    assert f"±{band:.4f}" in res.stdout

@@ -342,7 +342,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                         "spectral sigma",
                         "ensemble sigma",
                         "ratio",
-                        "3 SE band",
+                        # the band is z standard errors of the ensemble sigma, z as in
+                        # the JSON's standard_errors (3 or more, see verification.py)
+                        f"band ({report['standard_errors']:.2f} SE)",
                         "agree",
                     ],
                     [
