@@ -38,6 +38,9 @@ class Submission:
     problem: str = ""
 
 
+#: The problem of a folder argument holding no ``*.toml`` case files.
+EMPTY_FOLDER = "a folder with no *.toml case files; nothing in it was reviewed"
+
 _UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
 _RESERVED = {"con", "prn", "aux", "nul", *(f"com{i}" for i in range(1, 10)),
              *(f"lpt{i}" for i in range(1, 10))}
@@ -112,7 +115,8 @@ def collect_submissions(paths: Iterable[str | Path], *,
     (recursively, sorted, hidden folders skipped, symlinks not followed out of the
     folder unless ``follow_symlinks``). A path that does not exist is kept (it becomes
     an invalid submission), and so is every entry that is not a regular file (with its
-    ``problem``); a folder without case files is an error."""
+    ``problem``); so is a folder without case files (its ``problem`` says so), unless no
+    argument holds any submission at all: then there is nothing to review, an error."""
     found: list[tuple[Path, str, str]] = []  # (path, name relative to the argument, problem)
     given = list(paths)
     if not given:
@@ -121,12 +125,17 @@ def collect_submissions(paths: Iterable[str | Path], *,
         p = Path(arg)
         if p.is_dir():
             files = _found_in(p, follow_symlinks)
-            if not files:
-                raise InputError(f"{display_path(arg)}: no *.toml case files in this folder")
+            if not files:  # one invalid entry: it never stops the other arguments
+                found.append((p, p.as_posix(), EMPTY_FOLDER))
             for f in files:
                 found.append((f, f.relative_to(p).as_posix(), _problem(f, p, follow_symlinks)))
         else:
             found.append((p, p.name, _problem(p, None, True)))
+    if all(problem == EMPTY_FOLDER for _, _, problem in found):
+        names = ", ".join(display_path(str(a)) for a in given[:3])
+        more = f" and {len(given) - 3} more" if len(given) > 3 else ""
+        where = "this folder" if len(given) == 1 else "any of these folders"
+        raise InputError(f"{names}{more}: no *.toml case files in {where}; nothing to review")
     subs: list[Submission] = []
     seen: set[Path] = set()
     stems: set[str] = set()
