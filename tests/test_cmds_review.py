@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import csv
 import json
+import os
+import shutil
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -57,3 +59,54 @@ def test_only_empty_folders_is_still_nothing_to_review(tmp_path):
     assert "no *.toml case files" in res.stderr and res.stdout == ""
     with pytest.raises(InputError, match="nothing to review"):
         collect_submissions([tmp_path / "a"])
+
+
+@pytest.fixture()
+def folder_with_links(tmp_path):
+    """A submitted folder: one passing case, a symlink to a folder outside it holding a
+    failing case, a symlink back into itself, and (in a test) a hidden case file."""
+    outside = tmp_path / "outside-folder"
+    outside.mkdir()
+    shutil.copy(FAILING, outside / "fails.toml")
+    root = tmp_path / "subs"
+    (root / "deep").mkdir(parents=True)
+    shutil.copy(GOOD, root / "deep" / "ok.toml")
+    os.symlink(outside, root / "outside")
+    os.symlink(root, root / "deep" / "loop")  # leads back in: its files are found anyway
+    return root
+
+
+def test_a_folder_symlink_leading_out_is_an_invalid_entry_not_skipped(tmp_path,
+                                                                      folder_with_links):
+    res, data, cases, rows = _review(tmp_path, folder_with_links)
+    assert res.exit_code == 1, res.output  # was 0: "1 submission(s): 1 passed"
+    by_name = {s["submission"].split("subs/")[-1]: s for s in data["submissions"]}
+    assert set(by_name) == {"deep/ok.toml", "outside"}  # the loop back in is no entry
+    assert by_name["deep/ok.toml"]["verdict"] == "pass"
+    link = by_name["outside"]
+    assert link["verdict"] == "invalid"
+    assert "symlink to a folder outside the submitted folder" in link["message"]
+    assert "--follow-symlinks" in link["message"]
+    assert sum(c.find("error") is not None for c in cases) == 1
+    assert sorted(r["verdict"] for r in rows) == ["invalid", "pass"]
+
+
+def test_following_symlinks_reviews_the_folder_behind_the_link(tmp_path, folder_with_links):
+    res = runner.invoke(app, ["review", str(folder_with_links), "--follow-symlinks", "-q"])
+    assert res.exit_code == 1, res.output
+    assert "outside/fails.toml  FAIL" in res.stdout and "INVALID" not in res.stdout
+    assert "2 submission(s): 1 passed, 1 failed" in res.stdout
+
+
+def test_a_hidden_case_file_is_reviewed_like_the_others(tmp_path, folder_with_links):
+    shutil.copy(FAILING, folder_with_links / ".hidden.toml")
+    subs = collect_submissions([folder_with_links], follow_symlinks=True)
+    assert [s.name.split("subs/")[-1] for s in subs] == [".hidden.toml", "deep/ok.toml",
+                                                         "outside/fails.toml"]
+    res = runner.invoke(app, ["review", str(folder_with_links / "deep"),
+                              str(folder_with_links / ".hidden.toml"), "-q"])
+    assert res.exit_code == 1 and ".hidden.toml  FAIL" in res.stdout
+    (folder_with_links / "outside").unlink()
+    res = runner.invoke(app, ["review", str(folder_with_links), "-q"])
+    assert res.exit_code == 1, res.output  # a failing hidden case never leaves exit 0
+    assert "subs/.hidden.toml  FAIL" in res.stdout

@@ -75,6 +75,10 @@ def _problem(path: Path, root: Path | None, follow_symlinks: bool) -> str:
         except (OSError, RuntimeError):
             return "a dangling symlink (or a symlink loop); not read"
         st = target.stat()
+        if stat.S_ISDIR(st.st_mode) and root is not None and not follow_symlinks:
+            # only a folder symlink leading out is an entry (see _found_in)
+            return ("a symlink to a folder outside the submitted folder; not followed (use "
+                    "--follow-symlinks to review the case files in it)")
         if not stat.S_ISREG(st.st_mode):
             return f"a symlink to {kind_of(st.st_mode)}, not a case file; not read"
         if root is not None and not follow_symlinks:
@@ -87,8 +91,21 @@ def _problem(path: Path, root: Path | None, follow_symlinks: bool) -> str:
     return ""
 
 
+def _leads_out(link: Path, root: Path) -> bool:
+    """Whether the symlink ``link`` to a folder leads out of ``root``."""
+    try:
+        target, base = link.resolve(strict=True), root.resolve()
+    except (OSError, RuntimeError):
+        return True
+    return target != base and base not in target.parents
+
+
 def _found_in(folder: Path, follow_symlinks: bool) -> list[Path]:
-    """``*.toml`` entries under ``folder`` (any type), sorted, hidden folders skipped."""
+    """``*.toml`` entries under ``folder`` (any type, hidden names too), sorted, hidden
+    folders skipped; without ``follow_symlinks`` a symlink to a folder outside ``folder``
+    is an entry too (reported, never walked): nothing under it is dropped unseen. A
+    symlink to a folder inside ``folder`` is not an entry: its case files are found
+    where they are."""
     out = []
     visited: set[str] = set()
     for top, dirs, files in os.walk(folder, followlinks=follow_symlinks):
@@ -100,23 +117,29 @@ def _found_in(folder: Path, follow_symlinks: bool) -> list[Path]:
                 continue
             visited.add(real)
         dirs[:] = sorted(d for d in dirs if not d.startswith("."))
-        # without following, a symlink to a folder is an entry (reported), not a folder
-        names = list(files) + ([] if follow_symlinks else
-                               [d for d in dirs if (top_path / d).is_symlink()])
-        for name in names:
-            if name.lower().endswith(".toml") and not name.startswith("."):
+        for name in files:
+            if name.lower().endswith(".toml"):
                 out.append(top_path / name)
+        # without following, a symlink to a folder is an entry (reported), not a folder:
+        # one named *.toml, or one leading out of the folder (its case files are not read)
+        for name in [] if follow_symlinks else dirs:
+            link = top_path / name
+            if link.is_symlink() and (name.lower().endswith(".toml")
+                                      or _leads_out(link, folder)):
+                out.append(link)
     return sorted(out, key=lambda p: p.relative_to(folder).as_posix())
 
 
 def collect_submissions(paths: Iterable[str | Path], *,
                         follow_symlinks: bool = False) -> list[Submission]:
     """The case files named by ``paths``: files as given, folders searched for ``*.toml``
-    (recursively, sorted, hidden folders skipped, symlinks not followed out of the
-    folder unless ``follow_symlinks``). A path that does not exist is kept (it becomes
-    an invalid submission), and so is every entry that is not a regular file (with its
-    ``problem``); so is a folder without case files (its ``problem`` says so), unless no
-    argument holds any submission at all: then there is nothing to review, an error."""
+    (recursively, sorted, hidden ``.*.toml`` files reviewed like the others, hidden
+    folders skipped, symlinks not followed out of the folder unless ``follow_symlinks``:
+    such a symlink, to a file or a folder, is an invalid entry). A path that does not
+    exist is kept (it becomes an invalid submission), and so is every entry that is not
+    a regular file (with its ``problem``); so is a folder without case files (its
+    ``problem`` says so), unless no argument holds any submission at all: then there is
+    nothing to review, an error."""
     found: list[tuple[Path, str, str]] = []  # (path, name relative to the argument, problem)
     given = list(paths)
     if not given:
