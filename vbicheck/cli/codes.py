@@ -262,6 +262,7 @@ def daf(
                                "reason": a.reason, "covers": a.covers, "note": a.note}, "-")
         else:
             typer.echo(number(a.value))
+            _warn_unconfirmed(p, a.status)
         _warn_superseded(p)
         return
     if len(given["span"]) > 1 and need == "span":
@@ -280,7 +281,16 @@ def daf(
                            "variable": var}, "-")
     else:
         typer.echo(number(value))
+        _warn_unconfirmed(p, p.status_at(p.variable_value(**kw)))
     _warn_superseded(p)
+
+
+def _warn_unconfirmed(p, status: str) -> None:
+    """One stderr line when the value printed is not confirmed in the code text (the
+    bare number on stdout does not say so; --json gives it as ``status``)."""
+    if status != "confirmed":
+        output.info(f"warning: {p.id}: the value is {status}, not confirmed in the code "
+                    "text: verify against the code text before signing")
 
 
 def _warn_superseded(p) -> None:
