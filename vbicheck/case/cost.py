@@ -298,15 +298,16 @@ def check_cost(case: Case, *, max_seconds: float = MAX_ESTIMATED_SECONDS,
 #: the block's matrices), and per step x sample: a constant (the RK4 stages' element-wise
 #: work), per axle x frequency node (the profile synthesis at the step's two stage
 #: positions: 2 axles x nodes) and per state^2 (the four stages' products: 4 states^2).
-#: Calibrated on three cases (``verify`` of a sprung mass on a 40 m span, the paper's
-#: Example 2, examples/continuous/three-span-half-car.toml: 8 to 24 states, 1790 to 15779
-#: steps, 208 to 232 nodes; N = 10 and 250, one core of the shared 2-core runner). Measured
-#: 6.4e-5 to 8.9e-5 s per step and 3.6e-7 to 6.6e-7 s per step x sample; the constants
-#: below overestimate every one of them 1.7 to 2.1 times (wall times of the same run vary
-#: with the other jobs on the runner). Printed against measurement by hand, never asserted
-#: in a timed test.
-ENSEMBLE_SECONDS_PER_STEP = 1.5e-4
-ENSEMBLE_SECONDS_PER_STEP_SAMPLE = 5.0e-7
+#: Calibrated on five cases (``verify`` of a sprung mass on a 40 m span,
+#: examples/example-1-defaults.toml, example-2-defaults.toml, paper-example-2.toml and
+#: continuous/three-span-half-car.toml: 8 to 24 states, 1790 to 15779 steps, 208 to 232
+#: nodes; N = 10 and 250, one core of the shared 2-core runner). Measured 6.4e-5 to 9.9e-5
+#: s per step and 3.6e-7 to 7.7e-7 s per step x sample (the same sizes, Example 2 in two
+#: settings, differed 1.6 times: the other jobs on the runner); the constants below
+#: overestimate every measurement 1.7 to 2.8 times. Printed against measurement by hand,
+#: never asserted in a timed test.
+ENSEMBLE_SECONDS_PER_STEP = 2.0e-4
+ENSEMBLE_SECONDS_PER_STEP_SAMPLE = 8.0e-7
 ENSEMBLE_SECONDS_PER_NODE = 3.0e-10
 ENSEMBLE_SECONDS_PER_STATE2 = 2.0e-10
 
