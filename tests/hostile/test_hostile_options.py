@@ -9,8 +9,9 @@ import time
 from hostile_helpers import EXAMPLE2, GOOD, one_error_line, vbicheck
 
 
-def test_a_bad_source_date_epoch_is_named_not_blamed_on_the_vehicle():
-    res = vbicheck("run", GOOD, SOURCE_DATE_EPOCH="abc")
+def test_a_bad_source_date_epoch_is_named_not_blamed_on_the_vehicle(tmp_path):
+    # refused where it would date a report (without one it is ignored: tests/test_cmds_*)
+    res = vbicheck("run", GOOD, "--html", tmp_path / "r.html", SOURCE_DATE_EPOCH="abc")
     line = one_error_line(res)
     assert line.startswith("error: SOURCE_DATE_EPOCH: 'abc'") and "vehicle" not in line
 
@@ -38,12 +39,13 @@ def test_verify_speed_is_capped_before_computing():
 
 
 def test_verify_monte_carlo_has_a_cost_guard():
-    """N = 100000 on Example 2 would run for hours: refused after a 40-sample pilot."""
+    """N = 100000 on Example 2 is estimated above the 30 min of a case (measured ~19 min on
+    a quiet core, estimated 33): refused before any sample, naming the largest N."""
     t0 = time.monotonic()
     line = one_error_line(vbicheck("verify", EXAMPLE2, "--monte-carlo", "100000",
                                    timeout=300))
-    assert "--monte-carlo 100000" in line and "smaller N" in line
-    assert time.monotonic() - t0 < 120
+    assert "--monte-carlo 100000" in line and "samples fit in 30 min" in line
+    assert time.monotonic() - t0 < 60
 
 
 def test_csv_dash_means_standard_output(tmp_path):
