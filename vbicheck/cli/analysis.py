@@ -308,8 +308,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
 
         Exit status 0 when every compared sigma agrees with the ensemble's within z
         standard errors (z = 3, or more when many points are compared: a 1 % chance of a
-        false alarm over all of them), 1 when one does not, 3 when nothing could be
-        compared.
+        false alarm over all of them), 1 when one does not, 2 on bad input (an ensemble
+        estimated to run longer than 30 min included, refused before it runs), 3 when
+        nothing could be compared.
         """
         from ..verification import verify_case
 
