@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from . import output
+from . import output, params
 
 
 def _speed_text(result, v: float) -> str:
@@ -15,6 +15,12 @@ def _speed_text(result, v: float) -> str:
     if getattr(result.case, "speeds_in_kmh", False):
         return f"{v:g} ({v * 3.6:.4g} km/h)"
     return f"{v:g}"
+
+
+def _title_line(text: str) -> str:
+    """A case title as one console line: newlines, CR and other whitespace runs folded to
+    one space, so that a title cannot print a line of its own (a ``verdict: pass``)."""
+    return " ".join(str(text).split())
 
 
 def _summary_table(result) -> str:
@@ -175,7 +181,7 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         if report is not None or html is not None:
             output.write_reports(result, pdf=report, html=html, date=date)
         if "-" not in (json_out, csv):
-            output.echo(f"{c.title or case.name}")
+            output.echo(_title_line(c.title or case.name))
             typer.echo(_summary_table(result))
             if result.checks:
                 typer.echo("")
@@ -217,7 +223,7 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
             if json_out == "-":
                 return
         b, v = props["bridge"], props["vehicle"]
-        output.echo(c.title or str(case))
+        output.echo(_title_line(c.title or str(case)))
         typer.echo(f"bridge: {b['description']}, modes {b['modes']}")
         typer.echo("supports at " + ", ".join(f"{x:g}" for x in b["supports"]) + " m")
         typer.echo(
@@ -277,19 +283,19 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         monte_carlo: Annotated[
             int, typer.Option("--monte-carlo", min=10, max=100000, help="Ensemble size N.")
         ] = 400,
-        seed: Annotated[int, typer.Option(help="Seed of the random phases (reported).")] = 12345,
+        seed: Annotated[int, params.seed_option("Seed of the random phases (reported).")
+                        ] = 12345,
         speed: Annotated[
             float | None,
             typer.Option(
-                min=0.01,
-                max=150.0,
+                parser=params.Finite("m/s", 0.01, 150.0), metavar="FLOAT",
                 help="Speed to verify [m/s], 0.01 to 150 (default: the case's highest).",
             ),
         ] = None,
         speed_kmh: Annotated[
             float | None,
             typer.Option(
-                "--speed-kmh", min=0.036, max=540.0,
+                "--speed-kmh", parser=params.Finite("km/h", 0.036, 540.0), metavar="FLOAT",
                 help="Speed to verify [km/h] (instead of --speed).",
             ),
         ] = None,
@@ -302,8 +308,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
 
         Exit status 0 when every compared sigma agrees with the ensemble's within z
         standard errors (z = 3, or more when many points are compared: a 1 % chance of a
-        false alarm over all of them), 1 when one does not, 3 when nothing could be
-        compared.
+        false alarm over all of them), 1 when one does not, 2 on bad input (an ensemble
+        estimated to run longer than 30 min included, refused before it runs), 3 when
+        nothing could be compared.
         """
         from ..verification import verify_case
 
@@ -314,7 +321,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
             speed = speed_kmh / 3.6
         output.check_outputs(inputs=output.input_files(case), json=json_out)
         c = output.load_case_file(case)
-        output.check_ensemble_cost(c, monte_carlo, seed, speed)
+        from ..case.cost import check_ensemble_cost
+
+        check_ensemble_cost(c, monte_carlo, speed)  # before anything is integrated
         with output.progress_bar(quiet, "Monte Carlo") as update:
             report = verify_case(
                 c,
@@ -340,7 +349,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                         "spectral sigma",
                         "ensemble sigma",
                         "ratio",
-                        "3 SE band",
+                        # the band is z standard errors of the ensemble sigma, z as in
+                        # the JSON's standard_errors (3 or more, see verification.py)
+                        f"band ({report['standard_errors']:.2f} SE)",
                         "agree",
                     ],
                     [
