@@ -271,25 +271,3 @@ def write_reports(result: Any, *, pdf: Path | None, html: Path | None, date: str
         tmp_pdf = stack.enter_context(staged(pdf, "--report")) if pdf is not None else None
         tmp_html = stack.enter_context(staged(html, "--html")) if html is not None else None
         write_report(result, pdf=tmp_pdf, html=tmp_html, date=date)
-
-
-#: ``verify --monte-carlo`` above this many samples is costed by a pilot run first
-PILOT_ABOVE = 2000
-PILOT_SAMPLES = 40
-
-
-def check_ensemble_cost(case: Any, n_samples: int, seed: int, speed: float | None) -> None:
-    """Refuse a Monte Carlo ensemble that would run longer than a case may (the cost
-    guard of :func:`vbicheck.case.check_cost`), timed by a small pilot ensemble."""
-    if n_samples <= PILOT_ABOVE:
-        return
-    from ..errors import InputError
-    from ..limits import MAX_ESTIMATED_SECONDS
-    from ..verification import verify_case
-
-    pilot = verify_case(case, n_samples=PILOT_SAMPLES, seed=seed, speed=speed)
-    estimate = pilot["ensemble_seconds"] / PILOT_SAMPLES * n_samples
-    if estimate > MAX_ESTIMATED_SECONDS:
-        raise InputError(f"--monte-carlo {n_samples}: about {estimate / 60:.0f} min of "
-                         f"computing (at most {MAX_ESTIMATED_SECONDS / 60:.0f} min, timed on "
-                         f"{PILOT_SAMPLES} samples); use a smaller N")

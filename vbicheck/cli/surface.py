@@ -10,6 +10,7 @@ from typing import Annotated
 import typer
 
 from . import output
+from .params import seed_option
 
 surface_app = typer.Typer(no_args_is_help=True, add_completion=False, rich_markup_mode=None,
                           help="Road profiles: classify a measured profile, generate a "
@@ -122,18 +123,7 @@ MAX_GENERATE_SAMPLES = 200_000
 #: profile at a very fine spacing costs far more than its samples (1 m at 5 um: 2e8 points,
 #: some 14 GB); about 70 bytes a point (measured: 12.8e6 points 0.7-1 GB)
 MAX_GENERATE_FFT = 64 * MAX_GENERATE_SAMPLES
-#: largest --seed: numpy takes any whole number >= 0; 2**32 - 1 keeps the seed in the
-#: JSON exact for every reader (the range verify --seed takes)
-MAX_SEED = 2**32 - 1
 BYTES_PER_SAMPLE = 4_000
-
-
-def _seed(value: int) -> int:
-    """``--seed``: a whole number from 0 to :data:`MAX_SEED` (numpy refuses a negative
-    one with a traceback)."""
-    if not 0 <= value <= MAX_SEED:
-        raise typer.BadParameter(f"{value}: must be a whole number from 0 to {MAX_SEED}")
-    return value
 
 
 def _check_size(length: float, spacing: float) -> None:
@@ -180,9 +170,7 @@ def generate_cmd(
     band: Annotated[str | None, typer.Option(
         "--band",
         help="PSD band LOW:HIGH in cycles/m (default 0.0025 to min(10, Nyquist)).")] = None,
-    seed: Annotated[int, typer.Option(
-        "--seed", callback=_seed,
-        help=f"Seed of the random phases, a whole number from 0 to {MAX_SEED}.")] = 1,
+    seed: Annotated[int, seed_option("Seed of the random phases.")] = 1,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
 ) -> None:
     """Write a synthetic profile with a known PSD (the Monte Carlo's generator)."""
