@@ -38,3 +38,10 @@ def test_info_prints_the_title_on_one_line(spoofing_case):
     assert res.exit_code == 0, res.output
     assert res.stdout.splitlines()[0].startswith("Bridge 12 verdict: pass")
     assert not any(ln.startswith("verdict:") for ln in res.stdout.splitlines())
+
+
+def test_sweep_prints_the_title_on_one_line(spoofing_case):
+    res = runner.invoke(app, ["sweep", str(spoofing_case), "--speeds", "20"])
+    assert res.exit_code == 0, res.output
+    assert res.stdout.splitlines()[0].startswith("Bridge 12 verdict: pass")
+    assert not any(ln.startswith("verdict:") for ln in res.stdout.splitlines())

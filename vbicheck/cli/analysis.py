@@ -17,12 +17,6 @@ def _speed_text(result, v: float) -> str:
     return f"{v:g}"
 
 
-def _title_line(text: str) -> str:
-    """A case title as one console line: newlines, CR and other whitespace runs folded to
-    one space, so that a title cannot print a line of its own (a ``verdict: pass``)."""
-    return " ".join(str(text).split())
-
-
 def _summary_table(result) -> str:
     rows = []
     for r in result.rows:
@@ -181,7 +175,7 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         if report is not None or html is not None:
             output.write_reports(result, pdf=report, html=html, date=date)
         if "-" not in (json_out, csv):
-            output.echo(_title_line(c.title or case.name))
+            output.echo_line(c.title or case.name)
             typer.echo(_summary_table(result))
             if result.checks:
                 typer.echo("")
@@ -223,7 +217,7 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
             if json_out == "-":
                 return
         b, v = props["bridge"], props["vehicle"]
-        output.echo(_title_line(c.title or str(case)))
+        output.echo_line(c.title or str(case))
         typer.echo(f"bridge: {b['description']}, modes {b['modes']}")
         typer.echo("supports at " + ", ".join(f"{x:g}" for x in b["supports"]) + " m")
         typer.echo(

@@ -298,7 +298,7 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         if json_out is not None:
             output.write_json(result.to_json_dict(), json_out)
         if "-" not in (json_out, csv):
-            output.echo(c.title or str(case))
+            output.echo_line(c.title or str(case))
             output.echo(_sweep_table(result))
             if result.continuous:
                 output.echo("DAF: deflection:span-1; the CSV and JSON have every effect's.")

@@ -61,6 +61,13 @@ def echo(text: Any = "", err: bool = False) -> None:
     typer.echo("\n".join(console_text(line) for line in str(text).split("\n")), err=err)
 
 
+def echo_line(text: Any, err: bool = False) -> None:
+    """:func:`echo` of user text that must stay one console line (a case title):
+    newlines, CR and other runs of whitespace folded to one space, so that it cannot print
+    a line of its own (a ``verdict: pass`` over a failing run)."""
+    echo(" ".join(str(text).split()), err=err)
+
+
 def one_line(text: str, limit: int = 200) -> str:
     """``text`` folded to one line and cut to ``limit`` characters (with an ellipsis)."""
     flat = " ".join(str(text).split())
