@@ -410,3 +410,15 @@ def test_template_bytecode_cache_reuses_checks_and_never_fails(tmp_path, monkeyp
     assert render._bytecode_cache() is None
     monkeypatch.delenv(render.CACHE_SWITCH)
     assert isinstance(render._bytecode_cache(), jinja2.BytecodeCache)
+
+
+def test_the_bytecode_cache_is_keyed_by_the_compile_options(monkeypatch):
+    # Jinja keys its cache by a template's name and source only: a template compiled
+    # without `finalize` (the control-character filter) was reused after it was added
+    from vbicheck.report import render
+
+    tag = render._options_tag()
+    assert render._bytecode_cache().pattern == f"__vbicheck_{tag}_%s.cache"
+    options = render._options()
+    monkeypatch.setattr(render, "_options", lambda: {**options, "finalize": None})
+    assert render._options_tag() != tag

@@ -158,3 +158,19 @@ def test_a_figure_that_cannot_be_parsed_is_an_error_not_a_gap():
     with pytest.raises(RenderError, match="figure-1.svg was not drawn"):
         render_pdf(f'<html><body><img src="{url}"></body></html>', fetcher=f,
                    date="2024-05-31")
+
+
+def test_escape_sequences_and_control_characters_of_case_text_are_not_in_the_html():
+    # a title's ESC bytes (a terminal colour, an OSC title) were kept in the HTML report
+    # while the console and the PDF dropped them (found by a user test)
+    from vbicheck.report import build_report_context
+    from vbicheck.report.render import render_html
+    from vbicheck.workflow import run_case
+
+    text = CASE.replace(f"title = '''{HOSTILE_TITLE}'''",
+                        'title = "Bridge \\u001b[31mred\\u001b[0m \\u001b]0;owned\\u0007 7\\u0001"')
+    case = parse_case(text, source="cases/esc.toml")
+    assert "\x1b" in case.title
+    html = render_html(build_report_context(run_case(case), date="2024-05-31"))
+    assert "\x1b" not in html and "\x07" not in html and "\x01" not in html
+    assert "<title>Design check – Bridge red  7</title>" in html and "owned" not in html

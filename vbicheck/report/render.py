@@ -108,7 +108,7 @@ def _bytecode_cache() -> jinja2.BytecodeCache | None:
     if os.environ.get(CACHE_SWITCH, "1").strip() == "0":
         return None
     try:
-        return _QuietBytecodeCache()
+        return _QuietBytecodeCache(pattern=f"__vbicheck_{_options_tag()}_%s.cache")
     except (OSError, RuntimeError):
         return None
 
@@ -120,14 +120,37 @@ def environment() -> jinja2.Environment:
         _ENV = jinja2.Environment(
             loader=jinja2.FileSystemLoader(str(templates_dir())),
             bytecode_cache=_bytecode_cache(),
-            autoescape=True,
-            undefined=jinja2.StrictUndefined,
-            trim_blocks=True,
-            lstrip_blocks=True,
-            keep_trailing_newline=True,
             auto_reload=False,
+            **_options(),
         )
     return _ENV
+
+
+def _options() -> dict[str, Any]:
+    """The options the templates are compiled with."""
+    return {"autoescape": True, "undefined": jinja2.StrictUndefined, "trim_blocks": True,
+            "lstrip_blocks": True, "keep_trailing_newline": True, "finalize": _printable}
+
+
+def _options_tag() -> str:
+    """A short fingerprint of :func:`_options` for the bytecode cache's file names: Jinja
+    keys its cache by the template's name and source only, so a template compiled with
+    other options (before ``finalize`` was added) would otherwise be reused."""
+    import hashlib
+
+    text = repr(sorted((k, getattr(v, "__qualname__", v)) for k, v in _options().items()))
+    return hashlib.sha256(text.encode()).hexdigest()[:12]
+
+
+def _printable(value: Any) -> Any:
+    """Every text a template prints without escape sequences and control characters (a
+    case title's ESC bytes were kept in the HTML; the PDF and the console drop them);
+    vbicheck's own markup (the stylesheet, the figures) is passed as it is."""
+    if isinstance(value, str) and not isinstance(value, Markup):
+        from ..safeio import console_text
+
+        return console_text(value)
+    return value
 
 
 def stylesheet() -> Markup:
