@@ -130,3 +130,22 @@ def test_profile_slope_error_says_the_case_file_way(tmp_path):
     assert msg.startswith("surface.profiles[0]: p.csv: elevation column 1 has an RMS slope")
     assert "unit option" not in msg.replace("has no unit option", "")
     assert "'elevation [mm]'" in msg
+
+
+@pytest.mark.parametrize("key", ["profiles", "psd"])
+def test_a_file_over_the_size_cap_is_refused_before_it_is_hashed(tmp_path, monkeypatch, key):
+    # the file's SHA-256 (reported with the result) was taken with read_bytes() before
+    # the capped reader ran: a huge file was read whole into memory first
+    from vbicheck.profiles import io, surfaces
+
+    monkeypatch.setattr(io, "MAX_FILE_BYTES", 16)
+
+    def never(path):
+        raise AssertionError(f"hashed {path} before reading it")
+
+    monkeypatch.setattr(surfaces, "_sha", never)
+    (tmp_path / "big.csv").write_text("distance [m],elevation [mm]\n" + "0,0\n" * 50,
+                                      encoding="utf-8")
+    value = '["big.csv"]' if key == "profiles" else '"big.csv"'
+    msg = _error(_write_case(tmp_path, f"{key} = {value}"))
+    assert "big.csv" in msg and "16" in msg, msg

@@ -89,7 +89,9 @@ def _read(key: str, reader, path: Path):
 
 
 def _sha(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
+    """SHA-256 of a file the reader has accepted (so within its size cap), streamed."""
+    with path.open("rb") as f:
+        return hashlib.file_digest(f, "sha256").hexdigest()
 
 
 def file_surfaces(
@@ -123,8 +125,8 @@ def file_surfaces(
     records: list[dict] = []
     for i, name in enumerate(profiles or []):
         path = _resolve(name, base, f"profiles[{i}]")
+        prof = _read(f"surface.profiles[{i}]", read_profile, path)  # capped in size
         files.append(SurfaceFile(name, "profile", _sha(path)))
-        prof = _read(f"surface.profiles[{i}]", read_profile, path)
         result = classify(prof, fit_band, segment=100.0)
         record = {"name": name, **result.to_dict()}
         records.append(record)
@@ -139,8 +141,8 @@ def file_surfaces(
             surfaces.append((f"{tag} psd", ch.fit.sd_omega0, tab))
     if psd is not None:
         path = _resolve(psd, base, "psd")
-        files.append(SurfaceFile(psd, "psd", _sha(path)))
         omega, g = _read("surface.psd", read_psd_table, path)
+        files.append(SurfaceFile(psd, "psd", _sha(path)))
         scale = float(np.exp(np.interp(0.0, np.log(omega), np.log(g))))
         if not (omega[0] <= 1.0 <= omega[-1]):  # 1 rad/m outside: log-log end slopes
             scale = float(Tabulated.from_psd(omega, g, 1.0, psd).shape(np.array([1.0]))[0])
