@@ -185,10 +185,12 @@ def review(paths: Iterable[str | Path | Submission], *, codes_dirs: Iterable[str
         load_provisions(dirs)
     if reports_dir is not None:
         check_writable_folder(reports_dir, "reports folder")
-    if date is not None:  # a bad date fails before anything is computed
+    if date is not None or reports_dir is not None:
+        # a bad --date or SOURCE_DATE_EPOCH fails before anything is computed, and every
+        # report carries the same date
         from ..report.render import resolve_date
 
-        resolve_date(date)
+        date = resolve_date(date)
     opts = ReviewOptions(codes_dirs=dirs, reports_dir=None if reports_dir is None
                          else str(reports_dir), date=date)
     t0 = time.perf_counter()

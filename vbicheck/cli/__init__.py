@@ -34,50 +34,22 @@ from ..errors import VbiCheckError  # noqa: E402
 _UsageError = typer.BadParameter.__mro__[1]
 
 
-#: The options with which a command writes a dated report (PDF or HTML), by command.
-_REPORT_OPTIONS = {"run": ("report", "html"), "validate": ("report", "html"),
-                   "review": ("reports",)}
-
-
-def _check_environment(writes_dated_report: bool = False) -> None:
-    """``SOURCE_DATE_EPOCH``: refused when it is not a whole number and it would date a
-    report (a report written without ``--date``); otherwise it changes nothing vbicheck
-    computes, and an invalid value is removed from this process's environment, because
-    libraries would fail on it deep inside an import (numpy's f2py reads it with
-    ``int()`` when scipy loads it; matplotlib, for a figure's metadata)."""
-    from ..errors import InputError
-
+def _check_environment() -> None:
+    """``SOURCE_DATE_EPOCH`` that is not a whole number changes nothing vbicheck computes
+    but would fail deep inside a library import (numpy's f2py reads it with ``int()``
+    when scipy loads it; matplotlib, for a figure's metadata): it is moved aside, to
+    :data:`vbicheck.report.render.INVALID_EPOCH` (child processes inherit it), and
+    :func:`~vbicheck.report.render.resolve_date` refuses it where it would date a report
+    (one written without ``--date``), before anything is computed."""
     epoch = os.environ.get("SOURCE_DATE_EPOCH")
     if epoch is None or not epoch.strip():
         return
     try:
         int(epoch.strip())
-        return
     except ValueError:
-        pass
-    if writes_dated_report:
-        raise InputError(f"SOURCE_DATE_EPOCH: {epoch!r} is not a whole number of seconds "
-                         "since 1970-01-01 UTC; unset it or use --date YYYY-MM-DD")
-    del os.environ["SOURCE_DATE_EPOCH"]
+        from ..report.render import INVALID_EPOCH
 
-
-def _writes_dated_report(group, ctx) -> bool:
-    """Whether the command line of ``ctx`` writes a report dated by the environment: a
-    report option of :data:`_REPORT_OPTIONS` given and no ``--date`` (parsed without
-    callbacks; a bad command line is reported by the command itself)."""
-    try:
-        # the command's name: click < 8.2 ``protected_args``, Typer's click ``_protected_args``
-        first = getattr(ctx, "_protected_args", None) or getattr(ctx, "protected_args", None)
-        args = [*(first or []), *ctx.args]
-        name, cmd, rest = group.resolve_command(ctx, args)
-        if name not in _REPORT_OPTIONS or cmd is None:
-            return False
-        with cmd.make_context(name, list(rest), parent=ctx, resilient_parsing=True) as sub:
-            params = sub.params
-    except Exception:  # noqa: BLE001 - any parse problem is the command's to report
-        return False
-    return params.get("date") is None and any(params.get(o) is not None
-                                              for o in _REPORT_OPTIONS[name])
+        os.environ[INVALID_EPOCH] = os.environ.pop("SOURCE_DATE_EPOCH")
 
 
 class _Group(TyperGroup):
@@ -85,7 +57,7 @@ class _Group(TyperGroup):
 
     def invoke(self, ctx):  # type: ignore[override]
         try:
-            _check_environment(_writes_dated_report(self, ctx))
+            _check_environment()
             return super().invoke(ctx)
         except VbiCheckError as exc:
             from ..safeio import console_text

@@ -43,6 +43,10 @@ STYLESHEET = "report.css"
 SCHEME = "vbicheck-resource"
 
 _DATE = re.compile(r"^\d{4}-\d{2}-\d{2}$")
+#: where the command line keeps a ``SOURCE_DATE_EPOCH`` that is not a whole number (it
+#: is taken out of the environment: libraries fail on it), so that a report it would
+#: date is refused (:func:`resolve_date`) while nothing else depends on it
+INVALID_EPOCH = "VBICHECK_INVALID_SOURCE_DATE_EPOCH"
 
 
 # ---------------------------------------------------------------------------
@@ -64,7 +68,7 @@ def resolve_date(date: str | None = None, environ: Mapping[str, str] | None = No
         except ValueError:
             raise InputError(f"--date: {date!r} is not a date; use YYYY-MM-DD, "
                              "for example 2024-05-31") from None
-    epoch = env.get("SOURCE_DATE_EPOCH")
+    epoch = env.get("SOURCE_DATE_EPOCH") or env.get(INVALID_EPOCH)
     if epoch is not None and epoch.strip():
         try:
             seconds = int(epoch.strip())
