@@ -355,7 +355,7 @@ def ensemble_cost(case: Case, speed: float | None = None) -> EnsembleCost:
     :func:`vbicheck.core.montecarlo.model_ensemble` (its step resolves the highest
     frequency in play; its run-in lets the slowest vehicle mode decay); nothing is
     integrated (two small eigenvalue problems)."""
-    from ..core.montecarlo import RK4_PHASE, RUN_IN_DECAY, slowest_vehicle_decay
+    from ..core.montecarlo import ensemble_step
     from ..core.settings import analysis_grid
 
     v = float(speed if speed is not None else max(case.speeds))
@@ -365,15 +365,7 @@ def ensemble_cost(case: Case, speed: float | None = None) -> EnsembleCost:
         system = coupled.build_system(model.bridge, model.vehicle, v, res.modes,
                                       model.effects)
         omega, _ = analysis_grid(res, model.vehicle, case.settings.axle_roughness)
-        w_max = v * float(omega.max()) if omega.size else 0.0
-        for x in (-1.0 - model.vehicle.length, model.bridge.length / 2):
-            a = coupled.state_matrices(system, np.array([x]))[0][0]
-            w_max = max(w_max, float(np.abs(np.linalg.eigvals(a)).max()))
-        h = min(RK4_PHASE / w_max, res.time_step) if w_max > 0 else res.time_step
-        if case.settings.start == "rest":
-            run_in = case.settings.approach_length
-        else:
-            run_in = RUN_IN_DECAY / slowest_vehicle_decay(model.vehicle) * v
+        h, run_in = ensemble_step(model, system, res, omega)
         bound = (model.bridge.length + run_in) / v / h
     steps = int(math.ceil(bound)) if math.isfinite(bound) and bound < HUGE else HUGE
     return EnsembleCost(steps=steps, frequency_points=int(omega.size),

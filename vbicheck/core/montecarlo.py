@@ -91,6 +91,24 @@ def ensemble(
     )
 
 
+def ensemble_step(model: Model, system: coupled.System, resolution: Resolution,
+                  omega: np.ndarray) -> tuple[float, float]:
+    """The RK4 step [s] of :func:`model_ensemble` (it resolves the highest frequency in
+    play: the approach and mid-span systems' eigenvalues and the fastest roughness
+    frequency ``omega`` [rad/m] seen at the system's speed, at most the resolution's step)
+    and its run-in before the start [m] (the approach at a rest start; else long enough
+    for the slowest vehicle mode to decay)."""
+    v = system.speed
+    w_max = v * float(omega.max()) if omega.size else 0.0
+    for x in (-1.0 - model.vehicle.length, model.bridge.length / 2):
+        a = coupled.state_matrices(system, np.array([x]))[0][0]
+        w_max = max(w_max, float(np.abs(np.linalg.eigvals(a)).max()))
+    h = min(RK4_PHASE / w_max, resolution.time_step) if w_max > 0 else resolution.time_step
+    if model.settings.start == "rest":
+        return h, model.settings.approach_length
+    return h, RUN_IN_DECAY / slowest_vehicle_decay(model.vehicle) * v
+
+
 def model_ensemble(
     model: Model,
     speed: float,
@@ -133,19 +151,7 @@ def model_ensemble(
     omega, weights = analysis_grid(resolution, vehicle, settings.axle_roughness)
     amp = np.sqrt(2.0 * roughness.shape(omega) * weights)
 
-    A0 = coupled.state_matrices(system, np.array([-1.0 - vehicle.length]))[0][0]
-    A_mid = coupled.state_matrices(system, np.array([bridge.length / 2]))[0][0]
-    lam0 = np.linalg.eigvals(A0)
-    w_max = max(
-        float(np.abs(lam0).max()),
-        float(np.abs(np.linalg.eigvals(A_mid)).max()),
-        v * float(omega.max()),
-    )
-    h_target = min(RK4_PHASE / w_max, resolution.time_step)
-    if settings.start == "rest":
-        run_in = settings.approach_length
-    else:
-        run_in = RUN_IN_DECAY / slowest_vehicle_decay(vehicle) * v
+    h_target, run_in = ensemble_step(model, system, resolution, omega)
     positions = np.asarray(positions, dtype=float).ravel()
     if positions.size == 0 or not np.all(np.isfinite(positions)):
         raise PhysicsError(f"positions: {positions.tolist()!r} must be one or more finite "
