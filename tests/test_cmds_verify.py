@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 
 import pytest
+from casetext import sprung_mass_case
 from typer.testing import CliRunner
 
 from vbicheck.cli import app
@@ -14,23 +15,8 @@ from vbicheck.cli.params import SEED_MAX, SEED_MIN
 runner = CliRunner()
 
 #: a simply supported span and a sprung mass at one speed: a 10-sample verify takes ~1 s
-SMALL = """title = "small"
-[bridge]
-span = 40.0
-mass_per_length = 12000.0
-flexural_rigidity = 1.275e11
-[vehicle]
-model = "sprung-mass"
-mass = 40000.0
-stiffness = 1.42e7
-damping = 4.8e4
-[surface]
-classes = ["very-good"]
-[analysis]
-speeds = [25.0]
-[check]
-codes = ["sia160"]
-"""
+SMALL = sprung_mass_case(title="small", surface='classes = ["very-good"]',
+                         codes='["sia160"]')
 
 
 @pytest.fixture()

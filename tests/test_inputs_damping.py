@@ -6,33 +6,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from casetext import sprung_mass_case
 
 from vbicheck.case import parse_case
 from vbicheck.core.settings import resolve
 from vbicheck.errors import CaseFileError
 
-BASE = """title = "base"
-[bridge]
-span = 40.0
-mass_per_length = 12000.0
-flexural_rigidity = 1.275e11
-{bridge}
-[vehicle]
-model = "sprung-mass"
-mass = 40000.0
-stiffness = 1.42e7
-damping = 4.8e4
-[surface]
-classes = ["good"]
-[analysis]
-speeds = [25.0]
-[check]
-codes = ["aashto-lrfd"]
-"""
-
 
 def _case(bridge: str):
-    return parse_case(BASE.format(bridge=bridge), "dr.toml", codes_dirs=None)
+    return parse_case(sprung_mass_case(bridge=bridge), "dr.toml", codes_dirs=None)
 
 
 def _modes(case) -> int:

@@ -11,35 +11,18 @@ import warnings
 
 import numpy as np
 import pytest
+from casetext import sprung_mass_case
 
 from vbicheck.case import parse_case
 from vbicheck.errors import CaseFileError, InputError
 from vbicheck.profiles.io import read_csv
 
-BASE = """title = "base"
-[bridge]
-span = 40.0
-mass_per_length = 12000.0
-flexural_rigidity = 1.275e11
-[vehicle]
-model = "sprung-mass"
-mass = 40000.0
-stiffness = 1.42e7
-damping = 4.8e4
-[surface]
-{surface}
-[analysis]
-speeds = [25.0]
-{analysis}
-[check]
-codes = ["aashto-lrfd"]
-"""
 SECRET = "root:*:20228:0:99999:7:::"
 
 
 def _write_case(tmp_path, surface: str, analysis: str = ""):
     case = tmp_path / "case.toml"
-    case.write_text(BASE.format(surface=surface, analysis=analysis), encoding="utf-8")
+    case.write_text(sprung_mass_case(surface=surface, analysis=analysis), encoding="utf-8")
     return case
 
 
