@@ -29,14 +29,20 @@ def test_a_list_of_one_is_the_scalar():
     assert np.array_equal(listed.bridge.damping_ratios(5), np.full(5, 0.02))
 
 
-def test_a_list_of_n_fixes_n_modes_like_modes_n():
-    case = _case("damping_ratio = [0.02, 0.03]")
-    # the same path as [bridge] modes = 2: the workflow then runs no mode-truncation
-    # companion and the report says the number of modes comes from the case file
+def test_a_list_of_n_needs_modes_n_said_in_the_case_file():
+    # n ratios fixed n modes without a word and left the truncation unestimated: on
+    # Example 2 two measured ratios gave 2 modes and a pass where 5 modes fail (found by
+    # a user test); the case file now has to say modes = n
+    with pytest.raises(CaseFileError) as err:
+        _case("damping_ratio = [0.02, 0.03]")
+    assert str(err.value).endswith(
+        "bridge.damping_ratio: 2 values fix the number of modes at 2, whose truncation is "
+        "then not estimated: give modes = 2 too, or a single ratio for every mode")
+    # with modes = 2: the workflow runs no mode-truncation companion and the report says
+    # the number of modes comes from the case file
+    case = _case("damping_ratio = [0.02, 0.03]\nmodes = 2")
     assert case.bridge.modes == 2 and _modes(case) == 2
     assert tuple(case.bridge.damping_ratios(2)) == (0.02, 0.03)
-    same = _case("damping_ratio = [0.02, 0.03]\nmodes = 2")
-    assert same.bridge.modes == 2
     with pytest.raises(CaseFileError, match="damping_ratio: 2 values: give one ratio per "
                                             "mode"):
         _case("damping_ratio = [0.02, 0.03]\nmodes = 3")
@@ -58,7 +64,7 @@ def test_report_says_modes_from_the_case_file_for_a_list_of_n():
 
     from vbicheck.report.method import resolution_text
 
-    case = _case("damping_ratio = [0.02, 0.03]")
+    case = _case("damping_ratio = [0.02, 0.03]\nmodes = 2")
     res = resolve(case.bridge, case.vehicle, case.roughness, np.asarray(case.speeds),
                   case.settings)
     text = resolution_text(SimpleNamespace(resolution=res, case=case))

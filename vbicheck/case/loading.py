@@ -144,14 +144,13 @@ def _damping_and_modes(ratio: float | list[float],
     """The bridge's damping ratio(s) and number of modes from ``[bridge] damping_ratio``
     and ``modes``: a list of one value is that value for every mode, like the scalar
     (the modes still chosen from the physics unless given); a list of n >= 2, one ratio
-    per mode, fixes the number of modes at n exactly as ``modes = n`` does (the schema
-    refuses a different ``modes``), so the mode truncation is part of the model and is
-    reported as such, not estimated."""
+    per mode, comes with ``modes = n`` (the schema refuses it otherwise), so the mode
+    truncation is part of the model, said in the case file and not estimated."""
     if not isinstance(ratio, list):
         return ratio, modes
     if len(ratio) == 1:
         return float(ratio[0]), modes
-    return tuple(ratio), len(ratio) if modes is None else modes
+    return tuple(ratio), modes
 
 
 def to_case(model: CaseModel, doc: dict, source: str, sha: str) -> Case:

@@ -89,6 +89,15 @@ class BridgeModel(Strict):
                 and len(self.damping_ratio) != self.modes:
             raise ValueError(f"damping_ratio: {len(self.damping_ratio)} values: give one ratio "
                              f"per mode (modes = {self.modes}) or a single ratio")
+        if isinstance(self.damping_ratio, list) and len(self.damping_ratio) > 1 \
+                and self.modes is None:
+            # n ratios fix n modes and leave the mode truncation unestimated: that changed
+            # verdicts (two measured ratios on Example 2: 2 modes, a pass where 5 fail)
+            # without a word; it is said in the case file instead
+            n = len(self.damping_ratio)
+            raise ValueError(f"damping_ratio: {n} values fix the number of modes at {n}, "
+                             "whose truncation is then not estimated: give modes = "
+                             f"{n} too, or a single ratio for every mode")
         return self
 
 
