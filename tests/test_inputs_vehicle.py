@@ -16,6 +16,7 @@ from vbicheck.case import parse_case
 from vbicheck.case.vehicle_guards import (
     MIN_GROSS_MASS,
     TYRE_DEFLECTION_RANGE,
+    allowed_cg,
     cg_range,
     parts,
 )
@@ -218,6 +219,10 @@ def test_the_printed_cg_range_is_where_the_loads_change_sign(model, prefix):
         assert re.match(r"vehicle(\.tractor|\.trailer)?\.cg_distance: ", msg), msg
         if model == "rigid-truck":
             assert msg.startswith("vehicle.cg_distance: ")
+    # inside the range the body's centre of gravity may take (the loads' range cut to the
+    # body's end supports, allowed_cg: a tractor's loads stay positive far ahead of its
+    # steer axle, carried by the trailer's kingpin load) every load is positive
+    lo, hi = allowed_cg(c, part)
     for x in (0.9 * lo + 0.1 * hi, 0.1 * lo + 0.9 * hi):
         v = parse_case(_with_cg(model, prefix, x), "ok.toml", codes_dirs=None).vehicle
         assert np.all(vm.static_axle_loads(v) > 0)

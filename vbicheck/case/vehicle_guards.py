@@ -65,6 +65,35 @@ MIN_GROSS_MASS = 100.0
 #: paper's half car: 5.4 m), a mass in tonnes over an N/m tyre micrometres.
 TYRE_DEFLECTION_RANGE = (1e-3, 0.5)
 
+#: Plausible static deflection of a sprung mass's one spring, m g / stiffness [m]. The
+#: sprung mass stands on the road on that spring (tyre and suspension in series), so its
+#: static deflection is g / omega^2 of its bounce: real body bounce lies at 1-4 Hz
+#: (Gillespie, Ch. 5), i.e. 15-250 mm; the template 27.6 mm (3 Hz), the library's VBI-2D
+#: mass 35.4 mm. 1 mm (15.8 Hz) to 0.5 m (0.70 Hz, twice the deflection of the softest
+#: 1 Hz car suspension, 14 times the library's) holds them; a stiffness in kN/m gives
+#: metres (the template: 27.6 m), a mass in t over an N/m spring micrometres.
+SPRUNG_DEFLECTION_RANGE = (1e-3, 0.5)
+
+#: Least distance between neighbouring axles of one body [m]: the half-car schema's least
+#: ``axle_spacing`` and the sweep's ``MIN_AXLE_SPACING`` (0.1 m). Real tandem and tridem
+#: axles are 1.2-1.4 m apart (the library's closest 1.1 m, the VBI-2D trailer tridem),
+#: over ten times more; axles a few centimetres apart are positions typed in the wrong
+#: unit or spacings typed as positions.
+MIN_AXLE_GAP = 0.1
+
+#: Plausible pitch radius of gyration sqrt(pitch_inertia / body_mass) of a body, relative
+#: to its length L (half car: axle_spacing; rigid truck and tractor: front to last axle;
+#: trailer: kingpin to last axle). A uniform beam over its axles has 0.29 L; the shipped
+#: vehicles lie between 0.071 L (the VBI-2D tractor-semitrailer's trailer, cantero-2a3)
+#: and 1.0 L (the paper's idealised half car, 144 000 kg m^2 over 36 t and 2 m); real
+#: ones about 0.3-0.4 L (docs/vehicles.md). An inertia in t m^2 divides the radius by 31.6
+#: (the paper's: 0.032 L, the rigid-truck template's 0.012 L), a body mass in t with the
+#: inertia in kg m^2 multiplies it by 31.6 (the paper's 31.6 L, the template's 11.5 L).
+#: 0.04 L is 7.5-10 times below real vehicles, 2 L twice the paper's idealised body and
+#: 5 times a real one. The bounds are relative, so a sweep's scaled half car (pitch
+#: inertia times (S / S0)^2) keeps its ratio.
+GYRATION_RANGE = (0.04, 2.0)
+
 
 @dataclass(frozen=True)
 class Part:
@@ -127,6 +156,10 @@ def check_vehicle(case: Case) -> None:
         _check_gross_mass(case, part)
     for part in ps:
         _check_ranges(case, part)
+    for part in ps:
+        _check_axle_gaps(case, part)
+        _check_sprung_deflection(case, part)
+        _check_gyration(case, part)
     with np.errstate(all="ignore"):
         loads = vm.static_axle_loads(v)
     _check_axle_loads(case, ps, loads)
@@ -174,9 +207,101 @@ def _check_gross_mass(case: Case, part: Part) -> None:
         "kg, not t, stiffnesses in N/m, dampings in N s/m and the pitch inertia in kg m^2"))
 
 
+def _check_axle_gaps(case: Case, part: Part) -> None:
+    """Neighbouring axles of one body at least :data:`MIN_AXLE_GAP` apart."""
+    pos = part.params.get("axle_positions")
+    if not isinstance(pos, list | tuple):
+        return
+    for i in range(1, len(pos)):
+        gap = float(pos[i]) - float(pos[i - 1])
+        if 0 < gap < MIN_AXLE_GAP:  # not increasing: the core's message
+            raise CaseFileError(case.source, one_line(
+                f"{part.where}.axle_positions[{i}]: {show(pos[i])}: {_length(gap)} behind "
+                f"axle_positions[{i - 1}] = {show(pos[i - 1])}, closer than any road "
+                f"vehicle's axles (at least {MIN_AXLE_GAP:g} m apart; real tandem axles "
+                "1.2-1.4 m); give the positions in m behind the front axle, not the "
+                "spacings"))
+
+
+def _check_sprung_deflection(case: Case, part: Part) -> None:
+    """A sprung mass's static deflection m g / k within :data:`SPRUNG_DEFLECTION_RANGE`."""
+    p = part.params
+    if part.model != "sprung-mass" or not {"mass", "stiffness"} <= set(p):
+        return
+    m, k = float(p["mass"]), float(p["stiffness"])
+    if not (m > 0 and k > 0):
+        return
+    d = m * vm.GRAVITY / k
+    lo, hi = SPRUNG_DEFLECTION_RANGE
+    if lo <= d <= hi:
+        return
+    hint = ("give the stiffness in N/m, not kN/m" if d > hi else
+            "give the mass in kg, not t, and the stiffness in N/m")
+    f = np.sqrt(k / m) / (2 * np.pi)
+    raise CaseFileError(case.source, one_line(
+        f"{part.where}.stiffness: {show(k)}: under the mass of {m:.4g} kg the spring "
+        f"deflects {_length(d)} ({f:.3g} Hz), outside {lo * 1e3:g} mm..{hi * 1e2:g} cm "
+        f"(about 15.8..0.7 Hz) of a vehicle standing on its tyres and suspension (real "
+        f"ones 15-250 mm); {hint}"))
+
+
+def body_length(part: Part) -> float | None:
+    """The length the body's pitch inertia is judged against [m]: a half car's
+    ``axle_spacing``, a rigid truck's or tractor's front to last axle, a trailer's
+    kingpin to last axle; None for a body without pitch."""
+    p = part.params
+    if "pitch_inertia" not in p:
+        return None
+    if "axle_spacing" in p:
+        return float(p["axle_spacing"])
+    pos = p.get("axle_positions")
+    if not isinstance(pos, list | tuple) or not pos:
+        return None
+    front = float(p["fifth_wheel"]) if part.model == "trailer" else float(pos[0])
+    return float(pos[-1]) - front
+
+
+def _check_gyration(case: Case, part: Part) -> None:
+    """Radius of gyration sqrt(I / m) within :data:`GYRATION_RANGE` of the body length;
+    too large with a body lighter than its axles blames ``body_mass`` (in t)."""
+    p, length = part.params, body_length(part)
+    if length is None or not length > 0:
+        return
+    mass, inertia = float(p.get("body_mass", 0.0)), float(p["pitch_inertia"])
+    if not (mass > 0 and inertia > 0):
+        return
+    r = float(np.sqrt(inertia / mass))
+    lo, hi = GYRATION_RANGE
+    if lo * length <= r <= hi * length:
+        return
+    axles = float(np.sum(p.get("axle_masses", 0.0)))
+    what = {"half-car": "axle_spacing", "trailer": "kingpin to last axle"}.get(
+        part.model, "front to last axle")
+    band = (f"radius of gyration sqrt(pitch_inertia / body_mass) = {_length(r)}, "
+            f"{r / length:.3g} times the body's length of {length:.4g} m ({what}), outside "
+            f"{lo:g}..{hi:g} times it (real vehicles about 0.3-0.4)")
+    if r > hi * length and mass < axles:
+        raise CaseFileError(case.source, one_line(
+            f"{part.where}.body_mass: {show(mass)}: lighter than its axles "
+            f"({axles:.4g} kg) with pitch_inertia {show(inertia)} kg m^2: {band}; give the "
+            "body mass in kg, not t"))
+    hint = ("give it in kg m^2, not t m^2" if r < lo * length else
+            "give it in kg m^2 about the body's centre of mass")
+    raise CaseFileError(case.source, one_line(
+        f"{part.where}.pitch_inertia: {show(inertia)}: with body_mass {show(mass)} kg the "
+        f"{band}; {hint}"))
+
+
+def cg_key(part: Part) -> str | None:
+    """The key placing the part's centre of gravity: ``cg_distance`` [m] (trucks),
+    ``cg_position`` [-] (a half car's fraction of its axle spacing) or None."""
+    return next((k for k in ("cg_distance", "cg_position") if k in part.params), None)
+
+
 def _rebuild(case: Case, part: Part, cg: float) -> np.ndarray | None:
-    """The part's axle loads [N] with its ``cg_distance`` moved to ``cg`` [m] (None for a
-    model without one), by rebuilding the member with the core factories."""
+    """The part's axle loads [N] with its centre of gravity (:func:`cg_key`) moved to
+    ``cg``, by rebuilding the member with the core factories (None for a model without
+    one)."""
     v = case.vehicle
     members = v.members if v.model == "convoy" else (v,)
     first = 0
@@ -188,6 +313,8 @@ def _rebuild(case: Case, part: Part, cg: float) -> np.ndarray | None:
         p = member.parameters
         if member.model == "rigid-truck":
             built = trucks.rigid_truck(**{**p, "cg_distance": cg})
+        elif member.model == "half-car":
+            built = vm.half_car(**{**p, "cg_position": cg})
         elif member.model == "tractor-semitrailer":
             tractor, trailer = dict(p["tractor"]), dict(p["trailer"])
             (tractor if part.model == "tractor" else trailer)["cg_distance"] = cg
@@ -199,14 +326,15 @@ def _rebuild(case: Case, part: Part, cg: float) -> np.ndarray | None:
 
 
 def cg_range(case: Case, part: Part) -> tuple[float, float] | None:
-    """The open interval of ``cg_distance`` [m] over which every axle of the member
-    carries a positive static load, the rest as given; None for a model without
-    ``cg_distance``. The axle loads are linear in the centre of gravity's position (a
-    rigid body's weight moved along it, every other load fixed), so two rebuilds give
-    them exactly."""
-    if "cg_distance" not in part.params:
+    """The open interval of the centre of gravity (:func:`cg_key`) over which every axle
+    of the member carries a positive static load, the rest as given; None for a model
+    without one. The axle loads are linear in the centre of gravity's position (a rigid
+    body's weight moved along it, every other load fixed), so two rebuilds give them
+    exactly (a half car's at its ends 0 and 1, the only positions it can be built at)."""
+    key = cg_key(part)
+    if key is None:
         return None
-    x0 = float(part.params["cg_distance"])
+    x0 = 0.0 if key == "cg_position" else float(part.params[key])
     with np.errstate(all="ignore"):
         p0, p1 = _rebuild(case, part, x0), _rebuild(case, part, x0 + 1.0)
     if p0 is None or p1 is None:
@@ -222,28 +350,67 @@ def cg_range(case: Case, part: Part) -> tuple[float, float] | None:
     return lo, hi
 
 
+def supports(part: Part) -> tuple[float, float]:
+    """The body's end supports, in the units of its :func:`cg_key`: a half car 0 and 1
+    (of axle_spacing), a rigid truck or tractor its first and last axle, a trailer its
+    kingpin and last axle [m]."""
+    p = part.params
+    if cg_key(part) == "cg_position":
+        return 0.0, 1.0
+    pos = [float(x) for x in p["axle_positions"]]
+    return (float(p["fifth_wheel"]) if part.model == "trailer" else pos[0]), pos[-1]
+
+
+def allowed_cg(case: Case, part: Part) -> tuple[float, float] | None:
+    """Where the centre of gravity may lie: strictly inside both :func:`cg_range` (every
+    axle load positive) and the body's end supports (:func:`supports`). A centre of
+    gravity at or beyond an end support leaves the far suspension carrying nothing of the
+    body or pulling it down, in tension, which no vehicle standing on springs does (only
+    the axle's own weight would keep that tyre loaded: the VBI-2D two-axle truck's loads
+    stay positive from -0.43 to 5.43 m, its axles are at 0 and 5 m)."""
+    interval = cg_range(case, part)
+    if interval is None:
+        return None
+    front, rear = supports(part)
+    return max(interval[0], front), min(interval[1], rear)
+
+
+def _frame(part: Part) -> str:
+    if cg_key(part) == "cg_position":
+        return "(fractions of axle_spacing behind the front axle)"
+    return "m behind " + ("its front end" if part.model == "trailer" else "the front axle")
+
+
 def _check_axle_loads(case: Case, ps: list[Part], loads: np.ndarray) -> None:
-    """Every static axle load > 0; else blame the first ``cg_distance`` outside the range
-    that keeps them so (a trailer's centre of gravity loads the tractor's axles too)."""
-    if np.all(loads > 0):
-        return
+    """The centre of gravity of each body within :func:`allowed_cg`, and every static
+    axle load > 0; else blame the first centre of gravity outside its range (a trailer's
+    centre of gravity loads the tractor's axles too)."""
     labels = case.vehicle.labels
     for part in ps:
-        interval = cg_range(case, part)
+        interval = allowed_cg(case, part)
         if interval is None:
             continue
         lo, hi = interval
-        x = float(part.params["cg_distance"])
+        key = cg_key(part)
+        x = float(part.params[key])
         if lo < x < hi or not lo < hi:
             continue
         member = [j for q in ps if _member_of(q) == _member_of(part) for j in q.axles]
         j = member[int(np.argmin(loads[member]))]
-        frame = "its front end" if part.model == "trailer" else "the front axle"
+        front, rear = supports(part)
+        if loads[j] <= 0:
+            why = (f"axle '{labels[j]}' carries {loads[j] / 1e3:.4g} kN, a negative static "
+                   "axle load")
+        else:
+            why = (f"the centre of gravity lies at or beyond an end of the body's supports "
+                   f"({front:.4g} and {rear:.4g}), where a suspension carries nothing of "
+                   "the body or holds it down in tension")
         raise CaseFileError(case.source, one_line(
-            f"{part.where}.cg_distance: {show(x)}: axle '{labels[j]}' carries "
-            f"{loads[j] / 1e3:.4g} kN, a negative static axle load; the centre of gravity "
-            f"must lie strictly between {lo:.4g} and {hi:.4g} m behind {frame} so that "
-            "every axle carries a positive load"))
+            f"{part.where}.{key}: {show(x)}: {why}; the centre of gravity must lie strictly "
+            f"between {lo:.4g} and {hi:.4g} {_frame(part)} so that every axle carries a "
+            "positive load"))
+    if np.all(loads > 0):
+        return
     j = int(np.argmin(loads))
     where = next((p.where for p in ps if j in p.axles), "vehicle")
     raise CaseFileError(case.source, one_line(
@@ -262,32 +429,36 @@ def _member_of(part: Part) -> str:
 
 def _check_unloaded_axle(case: Case, ps: list[Part], part: Part, j: int,
                          loads: np.ndarray) -> None:
-    """An axle carrying under a tenth of its vehicle's mean axle load, with a centre of
-    gravity that can move it: blame ``cg_distance`` (near an end of its range), not the
-    tyre."""
+    """A tyre deflecting too little on an axle that carries under a tenth of its
+    vehicle's mean axle load, or whose tyre would deflect enough under that mean load
+    (the stiffness is plausible, the load is not: the paper's half car with
+    ``cg_position = 0.97`` leaves 30 kN on its front axle, 0.84 mm on its 3.6e7 N/m tyre,
+    5.45 mm under the mean), with a centre of gravity that can move it: blame
+    ``cg_distance`` or ``cg_position`` (near an end of its range), not the tyre."""
     member = [i for q in ps if _member_of(q) == _member_of(part) for i in q.axles]
     mean = float(np.mean(loads[member]))
-    if not loads[j] < 0.1 * mean:
+    kt = float(case.vehicle.tyre_stiffness[j])
+    if not (loads[j] < 0.1 * mean or mean / kt >= TYRE_DEFLECTION_RANGE[0]):
         return
     best = None  # the centre of gravity nearest an end of its range, relative to its width
     for q in ps:
-        interval = cg_range(case, q) if _member_of(q) == _member_of(part) else None
-        if interval is None or not np.all(np.isfinite(interval)):
+        interval = allowed_cg(case, q) if _member_of(q) == _member_of(part) else None
+        if interval is None or not np.all(np.isfinite(interval)) or not interval[0] < interval[1]:
             continue
         lo, hi = interval
-        x = float(q.params["cg_distance"])
+        x = float(q.params[cg_key(q)])
         gap = min(abs(x - lo), abs(hi - x)) / (hi - lo)
         if best is None or gap < best[0]:
             best = (gap, q, lo, hi)
     if best is None:
         return
     _, q, lo, hi = best
-    frame = "its front end" if q.model == "trailer" else "the front axle"
+    key = cg_key(q)
     raise CaseFileError(case.source, one_line(
-        f"{q.where}.cg_distance: {show(q.params['cg_distance'])}: axle "
+        f"{q.where}.{key}: {show(q.params[key])}: axle "
         f"'{case.vehicle.labels[j]}' carries only {loads[j] / 1e3:.4g} kN (the mean "
         f"axle {mean / 1e3:.4g} kN): the centre of gravity is near an end of "
-        f"{lo:.4g}..{hi:.4g} m behind {frame}, the range that keeps every axle loaded; "
+        f"{lo:.4g}..{hi:.4g} {_frame(q)}, the range that keeps every axle loaded; "
         "give its real position"))
 
 
