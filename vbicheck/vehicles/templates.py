@@ -70,6 +70,9 @@ tyre_stiffness = [1.75e6, 3.5e6, 3.5e6]          # N/m
 tyre_damping = [0.0, 0.0, 0.0]                   # N s/m
 # groups = [1, 2]              # axles per suspension unit: [1, 2] makes the tandem a
 # group_inertia = [200.0]      # walking beam on one suspension, its pitch inertia in kg m^2
+#                              # The beam's pitch is damped by its tyres only: with these two
+#                              # lines also set tyre_damping = [1.0e4, 1.0e4, 1.0e4] (N s/m)
+#                              # above, or [analysis] start = "rest"
 ''',
     'tractor-semitrailer': '''\
 [vehicle]                      # tractor-semitrailer: two bouncing and pitching bodies pinned
