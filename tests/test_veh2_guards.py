@@ -260,3 +260,16 @@ def test_undamped_library_sprung_mass_says_start_rest(tmp_path):
     assert 'start = "rest"' in " ".join(proc.stdout.split())
     readme = (ROOT / "vehicles" / "README.md").read_text(encoding="utf-8")
     assert "vbi2d-sprung-mass-5750" in readme and 'start = "rest"' in readme
+
+
+def test_walking_beam_inertia_in_t_m2_is_refused_naming_group_inertia():
+    """A walking beam's pitch inertia 1000 times too small gave a 612 Hz beam pitch,
+    blamed on the tyre stiffness; the shipped groups have 0.11-0.22 of sum m e^2."""
+    truck = registry.template("rigid-truck").replace("# groups =", "groups =").replace(
+        "# group_inertia = [200.0]", "group_inertia = [0.2]")
+    msg = _error(_case(truck))
+    assert msg.startswith("vehicle.group_inertia[0]: 0.2: 0.000215 times"), msg
+    tri = '[vehicle]\npreset = "cantero-2a3-g113"\n[vehicle.trailer]\ngroup_inertia = [0.2]\n'
+    assert _error(_case(tri)).startswith("vehicle.trailer.group_inertia[0]: 0.2: ")
+    for preset in ("cantero-2a3-g113", "veqmon2d-3a3"):
+        _ok(_case(f'[vehicle]\npreset = "{preset}"\n'))

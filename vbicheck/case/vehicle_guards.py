@@ -94,6 +94,14 @@ MIN_AXLE_GAP = 0.1
 #: inertia times (S / S0)^2) keeps its ratio.
 GYRATION_RANGE = (0.04, 2.0)
 
+#: Plausible walking-beam ``group_inertia`` relative to its axle masses at their distances
+#: from the pivot, ``sum m_j e_j^2`` (the default when none is given) [-]. The shipped
+#: groups have 0.11 (cantero-2a3-g113's tridem, 200 kg m^2 over 1815), 0.13-0.14
+#: (veqmon2d-3a3) and 0.22 (the rigid-truck template's suggestion, 200 over 930); an
+#: inertia in t m^2 is a thousandth of it. 0.01 is eleven times below the least; 100
+#: leaves room for a heavy beam of its own.
+GROUP_INERTIA_RANGE = (0.01, 100.0)
+
 
 @dataclass(frozen=True)
 class Part:
@@ -160,6 +168,7 @@ def check_vehicle(case: Case) -> None:
         _check_axle_gaps(case, part)
         _check_sprung_deflection(case, part)
         _check_gyration(case, part)
+        _check_group_inertia(case, part)
     with np.errstate(all="ignore"):
         loads = vm.static_axle_loads(v)
     _check_axle_loads(case, ps, loads)
@@ -290,6 +299,33 @@ def _check_gyration(case: Case, part: Part) -> None:
     raise CaseFileError(case.source, one_line(
         f"{part.where}.pitch_inertia: {show(inertia)}: with body_mass {show(mass)} kg the "
         f"{band}; {hint}"))
+
+
+def _check_group_inertia(case: Case, part: Part) -> None:
+    """Each walking beam's ``group_inertia`` within :data:`GROUP_INERTIA_RANGE` of its
+    axle masses' ``sum m_j e_j^2`` about the pivot (the middle of its axles)."""
+    p = part.params
+    if not isinstance(p.get("group_inertia"), list | tuple) or "groups" not in p:
+        return
+    lo, hi = GROUP_INERTIA_RANGE
+    pos, masses = np.asarray(p["axle_positions"], float), np.asarray(p["axle_masses"], float)
+    first, k = 0, 0
+    for n in p["groups"]:
+        idx = list(range(first, first + int(n)))
+        first += int(n)
+        if n < 2:
+            continue
+        inertia = float(p["group_inertia"][k])
+        x = pos[idx]
+        ref = float(np.sum(masses[idx] * (x - x.mean()) ** 2))
+        if inertia > 0 and ref > 0 and not lo <= inertia / ref <= hi:
+            raise CaseFileError(case.source, one_line(
+                f"{part.where}.group_inertia[{k}]: {show(inertia)}: {inertia / ref:.3g} "
+                f"times the walking beam's axle masses at their distances from its pivot "
+                f"(sum m e^2 = {ref:.4g} kg m^2, axle_positions[{idx[0]}..{idx[-1]}]), "
+                f"outside {lo:g}..{hi:g} times it (the library's 0.11-0.22); give it in kg m^2, "
+                "not t m^2, or leave it out for sum m e^2"))
+        k += 1
 
 
 def cg_key(part: Part) -> str | None:
