@@ -85,13 +85,14 @@ MIN_AXLE_GAP = 0.1
 #: to its length L (half car: axle_spacing; rigid truck and tractor: front to last axle;
 #: trailer: kingpin to last axle). A uniform beam over its axles has 0.29 L; the shipped
 #: vehicles lie between 0.071 L (the VBI-2D tractor-semitrailer's trailer, cantero-2a3)
-#: and 1.0 L (the paper's idealised half car, 144 000 kg m^2 over 36 t and 2 m); real
-#: ones about 0.3-0.4 L (docs/vehicles.md). An inertia in t m^2 divides the radius by 31.6
-#: (the paper's: 0.032 L, the rigid-truck template's 0.012 L), a body mass in t with the
-#: inertia in kg m^2 multiplies it by 31.6 (the paper's 31.6 L, the template's 11.5 L).
-#: 0.04 L is 7.5-10 times below real vehicles, 2 L twice the paper's idealised body and
-#: 5 times a real one. The bounds are relative, so a sweep's scaled half car (pitch
-#: inertia times (S / S0)^2) keeps its ratio.
+#: and 1.0 L (the paper's idealised half car, 144 000 kg m^2 over 36 t and 2 m). An
+#: inertia in t m^2 divides the radius by 31.6 (the paper's: 0.032 L, the rigid-truck
+#: template's 0.012 L), a body mass in t with the inertia in kg m^2 multiplies it by 31.6
+#: (the paper's 31.6 L, the template's 11.5 L). 0.04 L is 1.8 times below the lowest
+#: shipped body and 7 times below a uniform beam, 2 L twice the paper's idealised body.
+#: (No published survey of real bodies' radii was read: the band rests on the shipped,
+#: published vehicles and on the unit slips it must catch.) The bounds are relative, so
+#: a sweep's scaled half car (pitch inertia times (S / S0)^2) keeps its ratio.
 GYRATION_RANGE = (0.04, 2.0)
 
 #: Plausible walking-beam ``group_inertia`` relative to its axle masses at their distances
@@ -288,7 +289,7 @@ def _check_gyration(case: Case, part: Part) -> None:
         part.model, "front to last axle")
     band = (f"radius of gyration sqrt(pitch_inertia / body_mass) = {_length(r)}, "
             f"{r / length:.3g} times the body's length of {length:.4g} m ({what}), outside "
-            f"{lo:g}..{hi:g} times it (real vehicles about 0.3-0.4)")
+            f"{lo:g}..{hi:g} times it (a uniform beam 0.29)")
     if r > hi * length and mass < axles:
         raise CaseFileError(case.source, one_line(
             f"{part.where}.body_mass: {show(mass)}: lighter than its axles "
