@@ -59,6 +59,7 @@ class SweepPoint:
     n_spans: int = 1
     sections: tuple[float | None, ...] = ()
     section_labels: tuple[str, ...] = ()
+    where: str = ""
 
 
 @dataclass(frozen=True, eq=False)
@@ -76,7 +77,9 @@ class SweepResult:
     per load effect (a section's under the case's name), static_deflection [m].
 
     ``spans`` are the swept longest spans [m], ``span_counts`` the numbers of spans,
-    ``warnings`` the sections dropped where their span does not exist.
+    ``warnings`` the sections dropped where their span does not exist,
+    ``lift_off_warnings`` one per row with lift-off (outside the model's validity: a
+    wheel leaves the surface), naming its grid point; the JSON's ``warnings`` hold both.
     """
 
     case: Case
@@ -87,6 +90,22 @@ class SweepResult:
     seconds: float = 0.0
     span_counts: tuple[int, ...] = ()
     warnings: tuple[str, ...] = ()
+    lift_off_warnings: tuple[str, ...] = ()
+
+    def lift_off_summary(self) -> str | None:
+        """One line summarising the rows with lift-off (None when there are none): how many,
+        on which surfaces and at which speeds; they are outside the model's validity."""
+        f = self.frame
+        lifted = f[f["lift_off"].astype(bool)] if "lift_off" in f.columns else f.iloc[:0]
+        if lifted.empty:
+            return None
+        surfaces = ", ".join(repr(str(s)) for s in dict.fromkeys(lifted["surface"]))
+        lo, hi = float(lifted["speed"].min()), float(lifted["speed"].max())
+        speeds = f"{lo:g} m/s" if lo == hi else f"{lo:g}-{hi:g} m/s"
+        return (f"lift-off (invalid) in {len(lifted)} of {len(f)} rows (on {surfaces}, at "
+                f"{speeds}): a wheel would leave the surface and the linear model no longer "
+                "holds there; marked in the table, hollow in the figures, each listed in "
+                "the JSON's warnings")
 
     @property
     def base_span(self) -> float:
@@ -126,7 +145,7 @@ class SweepResult:
             "axle_spacings": list(self.axle_spacings),
             "case_spans": list(self.case.bridge.spans),
             "sections": list(self.case.settings.sections),
-            "warnings": list(self.warnings),
+            "warnings": list(self.warnings) + list(self.lift_off_warnings),
             "results": rows,
         }
 
@@ -263,7 +282,9 @@ def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | Non
                 total_seconds += est.seconds
                 points.append(SweepPoint(case=pc, span=span, axle_spacing=s, speed=v,
                                          n_spans=count, sections=where,
-                                         section_labels=labels))
+                                         section_labels=labels,
+                                         where=shape + (f", axle spacing {s:g} m"
+                                                        if case.vehicle.n_axles > 1 else "")))
     if total_seconds > MAX_SWEEP_SECONDS:
         raise InputError(f"sweep: {n} grid points would take about "
                          f"{total_seconds / 3600:.1f} h of computing (at most "
@@ -314,7 +335,14 @@ def _sweep_task(point: SweepPoint) -> dict[str, Any]:
         out.update({_case_name(k, names): v for k, v in rec.items() if k != "speed"})
         out["static_deflection"] = result.statics.deflection
         records.append(out)
-    return {"records": records, "vehicle_frequencies": list(result.vehicle_frequencies)}
+    # the run's own lift-off warnings (one per row outside the model's validity)
+    lifted = [f"{point.where}: {w}" for w in result.warnings if w.startswith(LIFT_OFF_PREFIX)]
+    return {"records": records, "vehicle_frequencies": list(result.vehicle_frequencies),
+            "lift_off": lifted}
+
+
+#: how :func:`vbicheck.workflow.run_case` begins the warning of a row with lift-off
+LIFT_OFF_PREFIX = "lift-off:"
 
 
 def _case_name(column: str, names: dict[str, str]) -> str:
@@ -372,7 +400,8 @@ def sweep(case: Case, speeds: Sequence[float], spans: Sequence[float] | None = N
     counts = tuple(dict.fromkeys(p.n_spans for p in points))
     return SweepResult(case=case, speeds=tuple(float(v) for v in speeds), spans=sp,
                        axle_spacings=ax, frame=frame, seconds=time.perf_counter() - t0,
-                       span_counts=counts, warnings=dropped_sections(case, points))
+                       span_counts=counts, warnings=dropped_sections(case, points),
+                       lift_off_warnings=tuple(w for o in outs for w in o.get("lift_off", ())))
 
 
 def check_figure_options(case: Case, fmt: str = "svg", surface: str | None = None) -> None:
@@ -419,8 +448,9 @@ def sweep_figures(result: SweepResult, surface: str | None = None) -> dict[str, 
       class (a line per count would be one point).
 
     Each figure holds the other grid variables at the case's values (else the first
-    swept). DLC is the front axle's (as in the paper); DAF is ``daf``, the mid-span
-    deflection of span 1.
+    swept). Points of rows with lift-off (outside the model's validity) are hollow, as
+    in the run report's figures, and the legend says so. DLC is the front axle's (as in
+    the paper); DAF is ``daf``, the mid-span deflection of span 1.
     """
     from ..report.figures import sweep_figure
 
@@ -443,7 +473,8 @@ def sweep_figures(result: SweepResult, surface: str | None = None) -> dict[str, 
         for metric, column, ylabel in (("DAF", "daf", daf_label), ("DLC", "dlc_1", dlc_label)):
             out[f"{metric.lower()}-by-{stem}"] = sweep_figure(
                 frame, x, column, group, xlabel=xlabel, ylabel=ylabel,
-                title=title.format(metric=metric), integer_x=x == "n_spans")
+                title=title.format(metric=metric), integer_x=x == "n_spans",
+                invalid="lift_off")
 
     pair("surface", base, "surface", f"{{metric}} for different surface conditions ({where})")
     if len(result.spans) > 1:

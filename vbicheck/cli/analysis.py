@@ -29,7 +29,7 @@ def _summary_table(result) -> str:
                 " ".join(f"{d:.3f}" for d in r.dlc),
                 f"{r.max_rms_deflection * 1e3:.2f}",
                 f"{r.error.get('daf', float('nan')):.1e}" if r.error else "-",
-                "lift-off (invalid)" if r.lift_off else "valid",
+                output.validity(r.lift_off),
             ]
         )
     speed_head = "speed m/s (km/h)" if getattr(result.case, "speeds_in_kmh", False) else "speed m/s"

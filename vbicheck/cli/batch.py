@@ -45,7 +45,8 @@ def _review_table(result) -> str:
 
 def _sweep_table(result) -> str:
     """One row per grid point (number of spans x span x axle spacing x speed), one DAF
-    column per surface; a continuous sweep shows the number of spans and every length."""
+    column per surface and the validity (the surfaces with lift-off, as ``run`` marks
+    them); a continuous sweep shows the number of spans and every length."""
     from ..batch.sweeping import lengths_text
 
     f = result.frame
@@ -53,16 +54,20 @@ def _sweep_table(result) -> str:
     multi_axle = result.case.vehicle.n_axles > 1
     shape = ["spans", "span lengths m"] if result.continuous else ["span m"]
     headers = shape + (["S m"] if multi_axle else []) + ["f1 Hz", "speed m/s"] + \
-        [f"DAF {s}" for s in surfaces]
+        [f"DAF {s}" for s in surfaces] + ["validity"]
     rows = []
     for (count, span, spacing, speed), g in f.groupby(["n_spans", "span", "axle_spacing",
                                                        "speed"], sort=False):
         by = dict(zip(g["surface"], g["daf"], strict=True))
+        lifted = [str(s) for s, lift in zip(g["surface"], g["lift_off"], strict=True) if lift]
         lengths = lengths_text(g["spans"].iloc[0])
         rows.append(([f"{count:d}", lengths] if result.continuous else [f"{span:g}"])
                     + ([f"{spacing:g}"] if multi_axle else [])
                     + [f"{g['f1'].iloc[0]:.2f}", f"{speed:g}"]
-                    + [f"{by[s]:.3f}" for s in surfaces])
+                    + [f"{by[s]:.3f}" for s in surfaces]
+                    # a row with lift-off is outside the model's validity: say on which surfaces
+                    + [f"{output.validity(True)}: {', '.join(lifted)}" if lifted
+                       else output.validity(False)])
     return output.table(headers, rows, text_columns=(1,) if result.continuous else ())
 
 
@@ -304,7 +309,10 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                 output.echo("DAF: deflection:span-1; the CSV and JSON have every effect's.")
         for w in result.warnings:
             output.info(f"warning: {w}", quiet)
+        lifted = result.lift_off_summary()
+        if lifted:
+            output.info(f"warning: {lifted}", quiet)
         output.info(f"{_sweep_size(result)} in {result.seconds:.1f} s", quiet)
-        for p in [csv, *written]:
+        for p in [csv, json_out, *written]:  # every file written
             if p is not None and str(p) != "-":
                 output.info(f"wrote {p}", quiet)

@@ -91,6 +91,16 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[Any]],
     return "\n".join(lines)
 
 
+#: the validity column's word for a row with lift-off (outside the model's validity)
+LIFT_OFF = "lift-off (invalid)"
+
+
+def validity(lift_off: bool) -> str:
+    """A result row's validity for the console tables of ``run`` and ``sweep``:
+    :data:`LIFT_OFF` or ``valid``."""
+    return LIFT_OFF if lift_off else "valid"
+
+
 def _numeric(s: str) -> bool:
     try:
         float(s.rstrip("%"))

@@ -139,8 +139,28 @@ def _side_legend(fig: Figure, handles: Sequence[Any], labels: Sequence[str], rig
 # ---------------------------------------------------------------------------
 
 
+#: the legend entry of the hollow markers: result rows outside the model's validity
+LIFT_OFF_LEGEND = "hollow: lift-off (invalid)"
+
+
+def hollow_points(ax: Any, xs: Any, ys: Any, *, colour: str, marker: str) -> None:
+    """Draw the points of rows with lift-off (outside the model's validity) hollow: shown,
+    never presented as valid (the run report's and the sweep's figures)."""
+    ax.plot(xs, ys, linestyle="none", marker=marker, color=colour, markerfacecolor="white",
+            markeredgewidth=1.1)
+
+
+def lift_off_handle() -> Any:
+    """The legend handle that says hollow markers are lift-off rows (:data:`LIFT_OFF_LEGEND`)."""
+    from matplotlib.lines import Line2D
+
+    return Line2D([], [], color="#444444", marker="o", markerfacecolor="white",
+                  linestyle="none", label=LIFT_OFF_LEGEND)
+
+
 def sweep_figure(frame: pd.DataFrame, x: str, y: str, group: str, *, xlabel: str, ylabel: str,
-                 title: str = "", integer_x: bool = False) -> Figure:
+                 title: str = "", integer_x: bool = False,
+                 invalid: str | None = None) -> Figure:
     """One line per value of ``group``: ``y`` against ``x`` (the paper's Fig. 11).
 
     Parameters
@@ -157,6 +177,9 @@ def sweep_figure(frame: pd.DataFrame, x: str, y: str, group: str, *, xlabel: str
         Optional title above the axes.
     integer_x : bool
         Ticks only at whole numbers of ``x`` (a count, such as the number of spans).
+    invalid : str, optional
+        Boolean column marking rows outside the model's validity (``lift_off``): their
+        points are drawn hollow and the legend says so (:data:`LIFT_OFF_LEGEND`).
 
     Returns
     -------
@@ -164,7 +187,7 @@ def sweep_figure(frame: pd.DataFrame, x: str, y: str, group: str, *, xlabel: str
         Not attached to ``pyplot``; write it with :func:`save_figure`. Non-finite
         ``y`` values leave gaps.
     """
-    for col in (x, y, group):
+    for col in (x, y, group) + ((invalid,) if invalid else ()):
         if col not in frame.columns:
             raise InputError(f"sweep_figure: no column {col!r} in the table; "
                              f"columns are {', '.join(map(str, frame.columns))}")
@@ -174,24 +197,35 @@ def sweep_figure(frame: pd.DataFrame, x: str, y: str, group: str, *, xlabel: str
         fig = _new_figure()
         ax = fig.add_subplot()
         groups = list(dict.fromkeys(frame[group].tolist()))
+        any_lift = False
         for k, g in enumerate(groups):
             sub = frame[frame[group] == g].sort_values(x, kind="mergesort")
             xs = np.asarray(sub[x], dtype=float)
             ys = np.asarray(sub[y], dtype=float)
-            ax.plot(xs, ys, color=PALETTE[k % len(PALETTE)], marker=MARKERS[k % len(MARKERS)],
+            lift = (np.asarray(sub[invalid], dtype=bool) if invalid
+                    else np.zeros(len(xs), dtype=bool))
+            colour, marker = PALETTE[k % len(PALETTE)], MARKERS[k % len(MARKERS)]
+            ax.plot(xs, ys, color=colour, marker=marker,
+                    markevery=[int(i) for i in np.flatnonzero(~lift)] if lift.any() else None,
                     linestyle=LINESTYLES[(k // len(PALETTE)) % len(LINESTYLES)], label=str(g))
+            if lift.any():
+                any_lift = True
+                hollow_points(ax, xs[lift], ys[lift], colour=colour, marker=marker)
         ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)
         if integer_x:
             ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         if title:
             ax.set_title(title)
-        labels = [str(g) for g in groups]
-        show = len(groups) > 1 or labels[0] != ""
+        labels = [str(g) for g in groups] + ([LIFT_OFF_LEGEND] if any_lift else [])
+        show = len(labels) > 1 or labels[0] != ""
         right = _frame(fig, legend=labels if show else None, legend_title=str(group),
                        titles=bool(title))
         if show:
             handles, texts = ax.get_legend_handles_labels()
+            if any_lift:
+                handles.append(lift_off_handle())
+                texts.append(LIFT_OFF_LEGEND)
             _side_legend(fig, handles, texts, right, str(group))
     return fig
 

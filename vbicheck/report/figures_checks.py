@@ -18,7 +18,17 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from .figures import LINESTYLES, MARKERS, PALETTE, REPORT_SIZE, _frame, _new_figure, _style
+from .figures import (
+    LINESTYLES,
+    MARKERS,
+    PALETTE,
+    REPORT_SIZE,
+    _frame,
+    _new_figure,
+    _style,
+    hollow_points,
+    lift_off_handle,
+)
 from .records import speeds_in_kmh
 from .verdict_context import compared_effect, effect_daf, effect_label
 
@@ -164,8 +174,7 @@ def fig_daf_speed(result: CaseResult, names: dict[str, str] | None = None) -> Fi
             ax.plot(xs[~lift], ys[~lift], linestyle="none", marker=marker, color=colour)
             if lift.any():
                 any_lift = True
-                ax.plot(xs[lift], ys[lift], linestyle="none", marker=marker, color=colour,
-                        markerfacecolor="white", markeredgewidth=1.1)
+                hollow_points(ax, xs[lift], ys[lift], colour=colour, marker=marker)
             handles.append(Line2D([], [], color=colour, marker=marker, label=name))
         allowances = _allowances_by_code(result, effect)
         speeds = sorted({float(r.speed) for r in result.rows})
@@ -191,8 +200,7 @@ def fig_daf_speed(result: CaseResult, names: dict[str, str] | None = None) -> Fi
         label_right(ax, [(f"{n} {a[-1]:.2f}", float(a[-1]), colours[k % len(colours)])
                          for k, (n, a) in enumerate(lines)])
         if any_lift:
-            handles.append(Line2D([], [], color="#444444", marker="o", markerfacecolor="white",
-                                  linestyle="none", label="hollow: lift-off (invalid)"))
+            handles.append(lift_off_handle())
         fig.legend(handles=handles, loc="lower center", ncols=min(len(handles), 6),
                    bbox_to_anchor=(0.5, 0.01), bbox_transform=fig.transFigure,
                    borderaxespad=0.0, title="surface class", title_fontsize=7.0)
