@@ -102,3 +102,29 @@ def test_sweep_figures_draw_lift_off_points_hollow_and_say_so(swept):
     assert LIFT_OFF_LEGEND not in [t.get_text() for t in
                                    figs["daf-by-frequency-ratio"].legends[0].get_texts()]
 
+
+
+def test_a_review_without_provisions_never_governs_with_a_lift_off_row(case_file, tmp_path):
+    from vbicheck.batch import review
+    from vbicheck.batch.submissions import collect_submissions
+    from vbicheck.cli.batch import _review_table
+
+    result = review(collect_submissions([case_file]))
+    o = result.outcomes[0]
+    # 'poor' (lift-off) has the largest DAF; 'good' at 35 m/s (valid) governs
+    assert o.governing is None and o.max_daf > 3.0
+    assert o.max_valid_daf == pytest.approx(1.808, abs=5e-4) and o.max_valid_daf < o.max_daf
+    assert o.to_dict()["governing_daf"] == o.max_valid_daf
+    assert result.summary_rows()[0]["governing_daf"] == o.max_valid_daf
+    assert f"{o.max_valid_daf:.3f}" in _review_table(result).splitlines()[2]
+    # only lift-off rows: no governing DAF at all
+    only_poor = tmp_path / "poor.toml"
+    only_poor.write_text(case_file.read_text().replace('["good", "poor"]', '["poor"]'))
+    out = review(collect_submissions([only_poor]))
+    o = out.outcomes[0]
+    assert o.governing_daf is None and o.to_dict()["governing_daf"] is None
+    assert out.summary_rows()[0]["governing_daf"] is None
+    assert "none valid" in _review_table(out).splitlines()[2]
+    res = runner.invoke(app, ["review", str(only_poor), "--summary", "-"])
+    assert res.exit_code == 1, res.output
+    assert res.stdout.splitlines()[1].split(",")[3] == ""  # governing_daf empty in the CSV

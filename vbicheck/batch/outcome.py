@@ -83,7 +83,10 @@ class Outcome:
     governing : GoverningCheck or None
         The check with the smallest margin.
     max_daf : float or None
-        The largest DAF computed (of the effect checked). [-]
+        The largest DAF computed (of the effect checked), rows with lift-off included. [-]
+    max_valid_daf : float or None
+        The largest DAF of the rows inside the model's validity (no lift-off); None when
+        no row is valid. [-]
     exceeded : tuple of GoverningCheck
         Every exceeded check.
     reasons : tuple of str
@@ -99,6 +102,7 @@ class Outcome:
     case_sha256: str = ""
     governing: GoverningCheck | None = None
     max_daf: float | None = None
+    max_valid_daf: float | None = None
     n_checks: int = 0
     exceeded: tuple[GoverningCheck, ...] = ()
     reasons: tuple[str, ...] = ()
@@ -122,6 +126,12 @@ class Outcome:
     def passed(self) -> bool:
         return self.verdict == Verdict.PASS
 
+    @property
+    def governing_daf(self) -> float | None:
+        """The governing check's DAF; without one, the largest DAF of the valid rows (a
+        row with lift-off never governs); None when no row is valid. [-]"""
+        return self.governing.daf if self.governing else self.max_valid_daf
+
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready (no timings, so that every way of running gives the same)."""
         return {
@@ -129,7 +139,7 @@ class Outcome:
             "title": self.title,
             "verdict": self.verdict, "message": self.message,
             "case_sha256": self.case_sha256 or None,
-            "governing_daf": self.governing.daf if self.governing else self.max_daf,
+            "governing_daf": self.governing_daf,
             "governing": self.governing.to_dict() if self.governing else None,
             "max_daf": self.max_daf, "checks": self.n_checks,
             "exceeded": [c.to_dict() for c in self.exceeded],
@@ -201,7 +211,7 @@ class ReviewResult:
             reviewed = o.status != ERROR
             rows.append({
                 "submission": o.name, "title": o.title, "verdict": str(o.verdict),
-                "governing_daf": g.daf if g else o.max_daf,
+                "governing_daf": o.governing_daf,
                 "governing_check": g.code if g else None,
                 "governing_effect": g.effect if g else None,
                 "governing_speed": g.speed if g else None,

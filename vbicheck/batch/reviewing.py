@@ -68,6 +68,8 @@ def outcome_of(sub: Submission, result: CaseResult) -> Outcome:
     effect = result.case.check.effect
     dafs = [r.daf_moment if effect == "moment" else
             (max(r.daf, r.daf_moment) if effect == "both" else r.daf) for r in result.rows]
+    # a row with lift-off is outside the model's validity: never the governing DAF
+    valid = [d for d, r in zip(dafs, result.rows, strict=True) if not r.lift_off]
     governing = GoverningCheck.from_check(gov) if gov is not None else None
     status = str(result.verdict)
     if status == Verdict.PASS and (gov is None or incomplete_reasons(result)):
@@ -85,7 +87,8 @@ def outcome_of(sub: Submission, result: CaseResult) -> Outcome:
         message = ""
     return Outcome(submission=sub, status=status, message=message, title=result.case.title,
                    case_sha256=result.case.sha256, governing=governing,
-                   max_daf=float(max(dafs)) if dafs else None, n_checks=len(checks),
+                   max_daf=float(max(dafs)) if dafs else None,
+                   max_valid_daf=float(max(valid)) if valid else None, n_checks=len(checks),
                    exceeded=exceeded, reasons=tuple(reasons), warnings=tuple(result.warnings))
 
 

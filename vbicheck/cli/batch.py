@@ -34,9 +34,10 @@ def _review_table(result) -> str:
     rows = []
     for o in result.outcomes:
         g = o.governing
-        daf = g.daf if g else o.max_daf
-        rows.append([o.name, o.verdict.upper() if o.verdict != "pass" else "pass",
-                     "-" if daf is None else f"{daf:.3f}",
+        daf = o.governing_daf  # from valid rows only (never a lift-off row's)
+        shown = ("none valid" if o.max_daf is not None else "-") if daf is None \
+            else f"{daf:.3f}"
+        rows.append([o.name, o.verdict.upper() if o.verdict != "pass" else "pass", shown,
                      f"{g.code} @ {g.speed:g} m/s, {g.surface}" if g else "-",
                      "-" if g is None else f"{g.margin:+.3f}"])
     return output.table(["submission", "verdict", "governing DAF", "governing check",
