@@ -209,8 +209,12 @@ def _write_error(label: str, path: PathLike, exc: OSError) -> InputError:
 
 def check_writable_folder(folder: PathLike, label: str = "") -> Path:
     """Create ``folder`` if needed and make sure a file can be created in it (one
-    :class:`InputError` line otherwise), before anything is computed."""
+    :class:`InputError` line otherwise, naming ``label``: an existing file is refused as
+    such), before anything is computed."""
     d = Path(folder)
+    if d.exists() and not d.is_dir():
+        raise InputError(f"{label} {display_path(folder)}: is a file, not a folder; give a "
+                         "folder name".lstrip())
     try:
         d.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=".vbicheck-probe-", dir=d)

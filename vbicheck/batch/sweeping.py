@@ -270,6 +270,9 @@ def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | Non
             shape = f"{count} span{'s' if count > 1 else ''} of {span:g} m"
         else:
             shape = f"longest span {span:g} m" if count > 1 else f"span {span:g} m"
+        if spans != (case.bridge.span,) or span_counts:
+            _check_point_frequency(bridge, count, span, bool(span_counts),
+                                   spans != (case.bridge.span,))
         for s in spacings:
             base = dataclasses.replace(case, bridge=bridge, vehicle=vehicles[s], speeds=speeds,
                                        settings=settings, check=no_checks,
@@ -290,6 +293,29 @@ def sweep_grid(case: Case, speeds: Sequence[float], spans: Sequence[float] | Non
                          f"{total_seconds / 3600:.1f} h of computing (at most "
                          f"{MAX_SWEEP_SECONDS / 3600:.0f} h); use a coarser grid")
     return points
+
+
+def _check_point_frequency(bridge: ModalBridge, count: int, span: float,
+                           counted: bool, spanned: bool) -> None:
+    """Refuse a grid point whose bridge (the case's EI and mass per length on the swept
+    span) has a fundamental frequency no real bridge has, naming the grid value at fault
+    (``--spans``, else ``--span-counts``), not the case's EI (which is plausible on the
+    case's own bridge)."""
+    import numpy as np
+
+    from ..core import bridge as bm
+    from ..limits import BRIDGE_FREQUENCY_RANGE
+
+    with np.errstate(all="ignore"):
+        f1 = float(bm.natural_frequencies(bridge, 1)[0]) / (2 * np.pi)
+    lo, hi = BRIDGE_FREQUENCY_RANGE
+    if not lo <= f1 <= hi:
+        where = f"{count} span(s) of {span:g} m" if counted else f"a longest span of {span:g} m"
+        option = f"--spans {span:g}" if spanned else f"--span-counts {count}"
+        raise InputError(f"{option}: the grid point's bridge ({where}, the case's EI "
+                         f"and mass per length) has a fundamental frequency of {f1:.3g} Hz, "
+                         f"outside {lo:g}..{hi:g} Hz of real bridges; give spans whose "
+                         "frequency is in that range")
 
 
 def dropped_sections(case: Case, points: Sequence[SweepPoint]) -> tuple[str, ...]:

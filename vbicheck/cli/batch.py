@@ -195,7 +195,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         output.one_stdout(summary=summary, json=json_out, junit=junit)
         subs = collect_submissions(paths, follow_symlinks=follow_symlinks)
         inputs = _review_inputs(subs, dirs)
-        output.check_outputs(inputs=inputs, junit=junit, summary=summary, json=json_out)
+        output.check_outputs(inputs=inputs, folders={"--reports": reports}, junit=junit,
+                             summary=summary, json=json_out)
         if reports is not None:  # every report file is an output too
             from ..safeio import check_distinct
 
@@ -286,7 +287,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         if span_counts and any(k != int(k) for k in span_counts):
             raise typer.BadParameter("give whole numbers of spans", param_hint="--span-counts")
         output.one_stdout(csv=csv, json=json_out)
-        output.check_outputs(inputs=output.input_files(case), csv=csv, json=json_out)
+        output.check_outputs(inputs=output.input_files(case), folders={"--figures": figures},
+                             csv=csv, json=json_out)
         c = output.load_case_file(case, codes_dirs=None)  # the sweep checks no provisions
         check_figure_options(c, fmt, figure_surface)
         with output.progress_bar(quiet, "sweeping") as bar:

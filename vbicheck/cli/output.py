@@ -133,12 +133,17 @@ def show_progress(quiet: bool) -> bool:
 NOT_TO_STDOUT = {"report": "a PDF report", "html": "an HTML report", "plot": "a figure"}
 
 
-def check_outputs(inputs: dict[str, Any] | None = None, **paths: Path | str | None) -> None:
+def check_outputs(inputs: dict[str, Any] | None = None,
+                  folders: dict[str, Path | str | None] | None = None,
+                  **paths: Path | str | None) -> None:
     """Every output file can be written (its folder exists, it is not a folder), none is
     an input or another output of the command, at most one goes to standard output (``-``)
-    and none of :data:`NOT_TO_STDOUT` does; checked before computing.
+    and none of :data:`NOT_TO_STDOUT` does; every output folder (``--reports``,
+    ``--figures``) is not ``-`` (never standard output), not a file, and can be written
+    into (created if needed); checked before computing.
 
     ``paths``: option name (``json``, ``csv``...) -> path, ``None`` or ``-``;
+    ``folders``: option (``--figures``) -> folder or ``None``;
     ``inputs``: label -> the files the command reads.
     """
     from ..errors import InputError
@@ -161,6 +166,13 @@ def check_outputs(inputs: dict[str, Any] | None = None, **paths: Path | str | No
         if not (Path(p).exists() and not Path(p).is_file()):  # a device is written as it is
             check_writable_folder(folder, f"{flag} {display_path(p)}: the folder")
     check_distinct({f"--{k.replace('_', '-')}": v for k, v in paths.items()}, inputs or {})
+    for flag, d in (folders or {}).items():
+        if d is None:
+            continue
+        if str(d) == "-":
+            raise InputError(f"{flag} -: this option names a folder to write files into, "
+                             "never standard output; give a folder name")
+        check_writable_folder(d, flag)
 
 
 def one_stdout(**targets: Path | str | None) -> None:
