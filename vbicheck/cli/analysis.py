@@ -275,7 +275,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
     def verify(
         case: Annotated[Path, typer.Argument(help="Case file (TOML).")],
         monte_carlo: Annotated[
-            int, typer.Option("--monte-carlo", min=10, max=100000, help="Ensemble size N.")
+            int, typer.Option("--monte-carlo", parser=params.Count(10, 100000),
+                              metavar="INTEGER", help="Ensemble size N, 10 to 100000.")
         ] = 400,
         seed: Annotated[int, params.seed_option("Seed of the random phases (reported).")
                         ] = 12345,

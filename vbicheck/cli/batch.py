@@ -23,7 +23,7 @@ from ..batch.limits import (
     MIN_AXLE_SPACING,
 )
 from . import output
-from .params import Grid
+from .params import Count, Grid
 
 _WORKERS_HELP = "Local worker processes (1 = in this process)."
 _SCHEDULER_HELP = ("Run on a Dask distributed scheduler at this address (tcp://host:8786); "
@@ -118,8 +118,9 @@ Reports = Annotated[Path | None, typer.Option(
                       "into this folder, named from the submission.")]
 JsonOut = Annotated[str | None, typer.Option(
     "--json", help="Write the results as JSON to FILE, or - for stdout (then no table).")]
-Workers = Annotated[int, typer.Option("--workers", "-j", min=1, max=MAX_WORKERS,
-                                      help=_WORKERS_HELP)]
+Workers = Annotated[int, typer.Option("--workers", "-j", parser=Count(1, MAX_WORKERS),
+                                      metavar="INTEGER",
+                                      help=f"{_WORKERS_HELP} 1 to {MAX_WORKERS}.")]
 Scheduler = Annotated[str | None, typer.Option("--scheduler", help=_SCHEDULER_HELP)]
 CodesDir = Annotated[list[Path] | None, typer.Option(
     "--codes-dir", help="Extra folder of provision files.")]

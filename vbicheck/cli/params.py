@@ -144,3 +144,28 @@ class Finite:
             raise typer.BadParameter(
                 f"{number:g}: must be from {self.lower:g} to {self.upper:g} [{self.unit}]")
         return number
+
+
+class Count:
+    """A Typer parameter type (``typer.Option(parser=Count(1, 64), metavar="INTEGER")``):
+    one whole number in ``[lower, upper]``; any other value is a usage error naming the
+    option, the value and the range (exit status 2), as :func:`seed_option`'s."""
+
+    def __init__(self, lower: int, upper: int) -> None:
+        self.lower, self.upper = int(lower), int(upper)
+        self.__name__ = "integer"  # Typer names the type after the parser
+
+    def __call__(self, value: str | int) -> int:
+        import typer
+
+        if isinstance(value, int) and not isinstance(value, bool):
+            number: int | None = value
+        else:
+            try:
+                number = int(str(value).strip())
+            except ValueError:
+                number = None
+        if number is None or not self.lower <= number <= self.upper:
+            raise typer.BadParameter(f"{str(value)[:40]!r}: must be a whole number from "
+                                     f"{self.lower} to {self.upper}")
+        return number
