@@ -296,10 +296,12 @@ def test_span_count_is_a_dimension_of_the_table_rows_and_json(count_sweep):
     # the printed table: one row per (number of spans, speed), with its own DAF
     lines = _sweep_table(r).splitlines()
     assert lines[0].split() == ["spans", "span", "lengths", "m", "S", "m", "f1", "Hz", "speed",
-                                "m/s", "DAF", "good"]
+                                "m/s", "DAF", "good", "validity"]
     rows = [ln.split() for ln in lines[2:]]
     assert len(rows) == 4
     for row, (_, rec) in zip(rows, f.iterrows(), strict=True):
+        assert row[-1] == "valid" and not rec["lift_off"]
+        row = row[:-1]
         assert int(row[0]) == rec["n_spans"] and float(row[-2]) == rec["speed"]
         assert float(row[-1]) == pytest.approx(rec["daf"], abs=5e-4)  # printed to 3 decimals
         assert " ".join(row[1:-4]) == " + ".join(["35"] * rec["n_spans"])
