@@ -138,7 +138,7 @@ def test_write_errors_are_one_line_with_exit_2(tmp_path):
     res = vbicheck("review", folder, "--json", ro / "r.json")
     assert "--json" in one_error_line(res) and res.stdout == ""  # refused before reviewing
     res = vbicheck("review", folder, "--reports", ro / "reports")
-    assert "reports folder" in one_error_line(res) and res.stdout == ""  # before reviewing
+    assert "--reports" in one_error_line(res) and res.stdout == ""  # before reviewing
 
 
 def test_check_distinct_names_both_files(tmp_path):
