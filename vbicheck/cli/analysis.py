@@ -29,7 +29,7 @@ def _summary_table(result) -> str:
                 " ".join(f"{d:.3f}" for d in r.dlc),
                 f"{r.max_rms_deflection * 1e3:.2f}",
                 f"{r.error.get('daf', float('nan')):.1e}" if r.error else "-",
-                "lift-off (invalid)" if r.lift_off else "valid",
+                output.validity(r.lift_off),
             ]
         )
     speed_head = "speed m/s (km/h)" if getattr(result.case, "speeds_in_kmh", False) else "speed m/s"
@@ -275,7 +275,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
     def verify(
         case: Annotated[Path, typer.Argument(help="Case file (TOML).")],
         monte_carlo: Annotated[
-            int, typer.Option("--monte-carlo", min=10, max=100000, help="Ensemble size N.")
+            int, typer.Option("--monte-carlo", parser=params.Count(10, 100000),
+                              metavar="INTEGER", help="Ensemble size N, 10 to 100000.")
         ] = 400,
         seed: Annotated[int, params.seed_option("Seed of the random phases (reported).")
                         ] = 12345,

@@ -23,7 +23,7 @@ from ..batch.limits import (
     MIN_AXLE_SPACING,
 )
 from . import output
-from .params import Grid
+from .params import Count, Grid
 
 _WORKERS_HELP = "Local worker processes (1 = in this process)."
 _SCHEDULER_HELP = ("Run on a Dask distributed scheduler at this address (tcp://host:8786); "
@@ -34,9 +34,10 @@ def _review_table(result) -> str:
     rows = []
     for o in result.outcomes:
         g = o.governing
-        daf = g.daf if g else o.max_daf
-        rows.append([o.name, o.verdict.upper() if o.verdict != "pass" else "pass",
-                     "-" if daf is None else f"{daf:.3f}",
+        daf = o.governing_daf  # from valid rows only (never a lift-off row's)
+        shown = ("none valid" if o.max_daf is not None else "-") if daf is None \
+            else f"{daf:.3f}"
+        rows.append([o.name, o.verdict.upper() if o.verdict != "pass" else "pass", shown,
                      f"{g.code} @ {g.speed:g} m/s, {g.surface}" if g else "-",
                      "-" if g is None else f"{g.margin:+.3f}"])
     return output.table(["submission", "verdict", "governing DAF", "governing check",
@@ -45,7 +46,8 @@ def _review_table(result) -> str:
 
 def _sweep_table(result) -> str:
     """One row per grid point (number of spans x span x axle spacing x speed), one DAF
-    column per surface; a continuous sweep shows the number of spans and every length."""
+    column per surface and the validity (the surfaces with lift-off, as ``run`` marks
+    them); a continuous sweep shows the number of spans and every length."""
     from ..batch.sweeping import lengths_text
 
     f = result.frame
@@ -53,16 +55,20 @@ def _sweep_table(result) -> str:
     multi_axle = result.case.vehicle.n_axles > 1
     shape = ["spans", "span lengths m"] if result.continuous else ["span m"]
     headers = shape + (["S m"] if multi_axle else []) + ["f1 Hz", "speed m/s"] + \
-        [f"DAF {s}" for s in surfaces]
+        [f"DAF {s}" for s in surfaces] + ["validity"]
     rows = []
     for (count, span, spacing, speed), g in f.groupby(["n_spans", "span", "axle_spacing",
                                                        "speed"], sort=False):
         by = dict(zip(g["surface"], g["daf"], strict=True))
+        lifted = [str(s) for s, lift in zip(g["surface"], g["lift_off"], strict=True) if lift]
         lengths = lengths_text(g["spans"].iloc[0])
         rows.append(([f"{count:d}", lengths] if result.continuous else [f"{span:g}"])
                     + ([f"{spacing:g}"] if multi_axle else [])
                     + [f"{g['f1'].iloc[0]:.2f}", f"{speed:g}"]
-                    + [f"{by[s]:.3f}" for s in surfaces])
+                    + [f"{by[s]:.3f}" for s in surfaces]
+                    # a row with lift-off is outside the model's validity: say on which surfaces
+                    + [f"{output.validity(True)}: {', '.join(lifted)}" if lifted
+                       else output.validity(False)])
     return output.table(headers, rows, text_columns=(1,) if result.continuous else ())
 
 
@@ -112,8 +118,9 @@ Reports = Annotated[Path | None, typer.Option(
                       "into this folder, named from the submission.")]
 JsonOut = Annotated[str | None, typer.Option(
     "--json", help="Write the results as JSON to FILE, or - for stdout (then no table).")]
-Workers = Annotated[int, typer.Option("--workers", "-j", min=1, max=MAX_WORKERS,
-                                      help=_WORKERS_HELP)]
+Workers = Annotated[int, typer.Option("--workers", "-j", parser=Count(1, MAX_WORKERS),
+                                      metavar="INTEGER",
+                                      help=f"{_WORKERS_HELP} 1 to {MAX_WORKERS}.")]
 Scheduler = Annotated[str | None, typer.Option("--scheduler", help=_SCHEDULER_HELP)]
 CodesDir = Annotated[list[Path] | None, typer.Option(
     "--codes-dir", help="Extra folder of provision files.")]
@@ -189,7 +196,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         output.one_stdout(summary=summary, json=json_out, junit=junit)
         subs = collect_submissions(paths, follow_symlinks=follow_symlinks)
         inputs = _review_inputs(subs, dirs)
-        output.check_outputs(inputs=inputs, junit=junit, summary=summary, json=json_out)
+        output.check_outputs(inputs=inputs, folders={"--reports": reports}, junit=junit,
+                             summary=summary, json=json_out)
         if reports is not None:  # every report file is an output too
             from ..safeio import check_distinct
 
@@ -280,7 +288,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         if span_counts and any(k != int(k) for k in span_counts):
             raise typer.BadParameter("give whole numbers of spans", param_hint="--span-counts")
         output.one_stdout(csv=csv, json=json_out)
-        output.check_outputs(inputs=output.input_files(case), csv=csv, json=json_out)
+        output.check_outputs(inputs=output.input_files(case), folders={"--figures": figures},
+                             csv=csv, json=json_out)
         c = output.load_case_file(case, codes_dirs=None)  # the sweep checks no provisions
         check_figure_options(c, fmt, figure_surface)
         with output.progress_bar(quiet, "sweeping") as bar:
@@ -304,7 +313,10 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                 output.echo("DAF: deflection:span-1; the CSV and JSON have every effect's.")
         for w in result.warnings:
             output.info(f"warning: {w}", quiet)
+        lifted = result.lift_off_summary()
+        if lifted:
+            output.info(f"warning: {lifted}", quiet)
         output.info(f"{_sweep_size(result)} in {result.seconds:.1f} s", quiet)
-        for p in [csv, *written]:
+        for p in [csv, json_out, *written]:  # every file written
             if p is not None and str(p) != "-":
                 output.info(f"wrote {p}", quiet)
