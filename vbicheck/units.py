@@ -13,7 +13,8 @@ import re
 UNITS: dict[str, str] = {
     "span": "m", "spans": "m", "mass_per_length": "kg/m", "flexural_rigidity": "N m^2",
     "mass": "kg", "body_mass": "kg", "axle_mass": "kg", "axle_masses": "kg",
-    "pitch_inertia": "kg m^2", "axle_spacing": "m",
+    "pitch_inertia": "kg m^2", "group_inertia": "kg m^2", "axle_spacing": "m",
+    "cg_distance": "m", "axle_positions": "m", "fifth_wheel": "m", "gap": "m",
     "stiffness": "N/m", "suspension_stiffness": "N/m", "tyre_stiffness": "N/m",
     "damping": "N s/m", "suspension_damping": "N s/m", "tyre_damping": "N s/m",
     "roughness_coefficients": "m^3", "band": "rad/m", "speeds": "m/s", "speeds_kmh": "km/h",

@@ -23,6 +23,7 @@ from typing import Any
 from markupsafe import Markup
 
 from .. import __version__
+from ..units import key_of, typeset, unit_of
 from .bridge_context import effect_context, has_effect_section, spans_of
 from .labels import (
     AXLE_ROUGHNESS_TEXT,
@@ -80,6 +81,131 @@ def _input_row(doc: Mapping[str, Any], key: str, value: Any, *, note: str = "") 
             "source": "case file" if given else "default", "note": note}
 
 
+#: Per-axle keys: a list of them is labelled "front to rear" (never "front, rear").
+_PER_AXLE = frozenset({"axle_positions", "suspension_stiffness", "suspension_damping",
+                       "tyre_stiffness", "tyre_damping", "axle_masses", "groups",
+                       "group_inertia"})
+
+
+def _vehicle_label(key: str, value: Any) -> tuple[str, str]:
+    """Label and unit of a vehicle key at any depth (``vehicles[1].trailer.body_mass``):
+    the label of its last part, the unit from the one unit table (:mod:`vbicheck.units`);
+    a number without a unit is dimensionless (``–``)."""
+    name = key_of(key)
+    label, unit = CASE_KEYS.get(f"vehicle.{name}", (name.replace("_", " "), ""))
+    unit = unit or typeset(unit_of(name))
+    numbers = value if isinstance(value, list | tuple) else [value]
+    if not unit and numbers and all(isinstance(v, int | float) and not isinstance(v, bool)
+                                    for v in numbers):
+        unit = "–"
+    if name in _PER_AXLE and isinstance(value, list | tuple) and len(value) > 1:
+        label = label.split(" (")[0].split(",")[0] + ", front to rear"
+    return label, unit
+
+
+def _preset_of(table: Mapping[str, Any]) -> Any:
+    """The library vehicle a vehicle table names (``preset = "ID"``), or None."""
+    pid = table.get("preset")
+    if not isinstance(pid, str):
+        return None
+    try:
+        from ..vehicles.library import presets
+    except ImportError:  # pragma: no cover
+        return None
+    return presets().get(pid)
+
+
+def _preset_note(p: Any) -> str:
+    """What a checker needs to trace a library vehicle: its name, source and mark."""
+    src = p.data.source
+    return (f"library vehicle “{p.data.name}”; source: {src.citation}; values from: "
+            f"{src.values_from}; {src.status} [{src.mark}]")
+
+
+def _table_rows(prefix: str, given: Mapping[str, Any], values: Mapping[str, Any],
+                preset: Any, from_preset: Mapping[str, Any], part: str = ""
+                ) -> list[dict[str, str]]:
+    """One row per key of a vehicle table, nested tables (``tractor``, ``trailer``) key by
+    key: "case file" for what the case file gave, "from preset ID" for what it took from
+    the library vehicle it names (the value the preset has), "default" otherwise."""
+    rows = []
+    for name, value in values.items():
+        key = f"{prefix}.{name}"
+        sub = given.get(name) if isinstance(given, Mapping) else None
+        lib = from_preset.get(name) if isinstance(from_preset, Mapping) else None
+        if isinstance(value, Mapping):
+            rows += _table_rows(key, sub if isinstance(sub, Mapping) else {}, value, preset,
+                                lib if isinstance(lib, Mapping) else {}, f"{name}: ")
+            continue
+        label, unit = _vehicle_label(key, value)
+        if sub is None:
+            source = "default"
+        elif preset is not None and lib is not None and lib == sub:
+            source = f"from preset {preset.id}"
+        else:
+            source = "case file"
+        rows.append({"key": key, "label": part + label, "value": _value_text(value),
+                     "unit": unit, "source": source, "note": ""})
+    return rows
+
+
+def _member_rows(prefix: str, table: Mapping[str, Any], model: str,
+                 params: Mapping[str, Any]) -> list[dict[str, str]]:
+    """The rows of one vehicle table: its preset (id, source, mark), model and keys."""
+    p = _preset_of(table)
+    lib = p.table if p is not None else {}
+    rows = []
+    if p is not None:
+        rows.append({"key": f"{prefix}.preset", "label": "library vehicle (preset)",
+                     "value": p.id, "unit": "", "source": "case file",
+                     "note": _preset_note(p)})
+    rows += _table_rows(prefix, table, {"model": model}, p, lib)
+    rows += _table_rows(prefix, table, {k: v for k, v in params.items() if k != "model"},
+                        p, lib)
+    return rows
+
+
+def _preset_ids(doc: Mapping[str, Any]) -> list[str]:
+    """The library-vehicle ids the case file names, in order (``[vehicle]`` or each
+    ``[[vehicles]]`` member)."""
+    tables = [doc.get("vehicle")] + list(doc.get("vehicles") or []) \
+        if isinstance(doc.get("vehicles") or [], list) else [doc.get("vehicle")]
+    ids = [t.get("preset") for t in tables if isinstance(t, Mapping)]
+    return list(dict.fromkeys(i for i in ids if isinstance(i, str)))
+
+
+def _vehicle_rows(doc: Mapping[str, Any], vehicle: Any) -> list[dict[str, str]]:
+    """The Vehicle inputs, keyed as the case file names them: ``vehicle.…`` for one vehicle,
+    ``vehicles[i].…`` (with ``gap`` and ``repeat``) per member of a convoy."""
+    params = getattr(vehicle, "parameters", {}) or {}
+    members = doc.get("vehicles")
+    if vehicle.model != "convoy" or not isinstance(members, list):
+        table = doc.get("vehicle") if isinstance(doc.get("vehicle"), Mapping) else {}
+        return _member_rows("vehicle", table, vehicle.model, params)
+    resolved = list(params.get("vehicles") or [])
+    rows = [{"key": "vehicles", "label": "convoy members in the case file",
+             "value": str(len(members)), "unit": "–", "source": "case file",
+             "note": f"{len(resolved)} vehicles after repeat, front first"}]
+    first = 0
+    for i, m in enumerate(members):
+        m = m if isinstance(m, Mapping) else {}
+        member = resolved[first] if first < len(resolved) else {}
+        model = str(m.get("model", member.get("model", "")))
+        prefix = f"vehicles[{i}]"
+        rows += _member_rows(prefix, m, model, member)
+        repeat = m.get("repeat", 1)
+        if m.get("gap") is not None:
+            rows.append({"key": f"{prefix}.gap", "label": "clear gap to the vehicle ahead",
+                         "value": _value_text(m["gap"]), "unit": typeset(unit_of("gap")),
+                         "source": "case file", "note": "rear axle ahead to front axle"})
+        rows.append({"key": f"{prefix}.repeat", "label": "copies of this vehicle",
+                     "value": _value_text(repeat), "unit": "–",
+                     "source": "case file" if "repeat" in m else "default",
+                     "note": "each gap behind the one ahead" if repeat != 1 else ""})
+        first += repeat if isinstance(repeat, int) else 1
+    return rows
+
+
 def _bridge_line(result: Any) -> str:
     """The bridge in one line: supports and spans, f1 and the static deflection (of each
     span of a continuous bridge, as its effect is named)."""
@@ -116,10 +242,7 @@ def _inputs(result: Any, props: Mapping[str, Any]) -> list[dict[str, Any]]:
         _input_row(doc, "bridge.modes", res.modes,
                    note="" if b.modes is not None else "chosen from the frequencies in play"),
     ]
-    vehicle_rows = [_input_row(doc, "vehicle.model", c.vehicle.model)]
-    params = getattr(c.vehicle, "parameters", {}) or {}
-    for name, value in params.items():
-        vehicle_rows.append(_input_row(doc, f"vehicle.{name}", value))
+    vehicle_rows = _vehicle_rows(doc, c.vehicle)
     surface_rows = []
     for s in c.surfaces:
         surface_rows.append({"key": "surface", "label": f"surface “{s.label}”: Sd(Ω₀)",
@@ -404,7 +527,9 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
     verdict = verdict_context(result, provisions, kmh=kmh)
     checks = check_rows(result, provisions, kmh=kmh)
     bridge_line = _bridge_line(result)
-    vehicle_line = (f"{c.vehicle.model}, {n_axles} axle{'s' if n_axles != 1 else ''}, "
+    pids = _preset_ids(c.document if isinstance(c.document, Mapping) else {})
+    model = f"{c.vehicle.model} (preset {', '.join(pids)})" if pids else c.vehicle.model
+    vehicle_line = (f"{model}, {n_axles} axle{'s' if n_axles != 1 else ''}, "
                     f"{fixed(sum(loads), 1, scale=1e-3)} kN")
     if pv.get("frequencies_hz"):
         vehicle_line += ", modes " + ", ".join(fixed(f, 2) for f in pv["frequencies_hz"]) + " Hz"
