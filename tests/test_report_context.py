@@ -188,10 +188,11 @@ def test_governing_line_per_code_among_valid_rows_only(ctx, example2_result):
         assert any("not deflection" in n["text"] for n in s["notes"])
     assert any(n["kind"] == "warning" and "local effects" in n["text"]
                for n in lines["as5100.2"]["notes"])
-    # no value of Example 2's provisions was checked in the code text: each is flagged
-    for s in lines.values():
-        assert s["verify"] and s["verify_reason"].endswith(
-            "verify against the code text before signing")
+    # a value not confirmed is flagged "verify before signing" (codes/README.md: the one
+    # rule, vbicheck.provisions.needs_verification); a confirmed one is not
+    assert not lines["aashto-lrfd"]["verify"] and lines["aashto-lrfd"]["verify_reason"] == ""
+    assert lines["as5100.2"]["verify"] and lines["as5100.2"]["verify_reason"].endswith(
+        "verify against the code text before signing")
     assert ctx["verdict"] == example2_result.verdict == "fail"
     assert ctx["verdict_line"].startswith("FAIL")
     lift = next(e for e in ctx["excluded"] if "lifts off" in e["reason"])

@@ -179,8 +179,12 @@ def test_every_check_has_its_cell_with_margin_verdict_and_cited_allowance(dom, e
     titles = [t.text() for t in dom.iter("span", "citation")]
     for ch in example2_result.checks:
         assert ch.citation in titles
-    for tr in entries.values():
-        assert "verify against the code text before signing" in next(tr.iter("td", "src")).text()
+    from vbicheck.provisions import get_provision, needs_verification
+
+    for code, tr in entries.items():  # flagged exactly when the value is not confirmed
+        flagged = "verify against the code text before signing" in next(
+            tr.iter("td", "src")).text()
+        assert flagged is needs_verification(get_provision(code).status), code
 
 
 def test_every_figure_has_a_caption_and_inline_svg(dom):

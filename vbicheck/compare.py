@@ -36,7 +36,14 @@ from pathlib import Path
 from typing import Any
 
 from .errors import InputError, ProvisionError
-from .provisions import Allowance, Provision, evaluate, load_provisions, unknown_id_message
+from .provisions import (
+    Allowance,
+    Provision,
+    evaluate,
+    load_provisions,
+    needs_verification,
+    unknown_id_message,
+)
 from .quantities import BridgeQuantities
 from .verdicts import CheckVerdict, Verdict
 
@@ -146,7 +153,7 @@ def provision_warnings(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
         if p.superseded_by:
             out.append(f"{p.id} ({p.edition}) is superseded by {p.superseded_by}: check that "
                        "the superseded edition is the one the design is to be checked against")
-        if p.status != "confirmed":
+        if needs_verification(p.status):
             out.append(f"{p.id}: the value is {p.status}, not confirmed in the code text: "
                        "verify against the code text before signing")
     return out

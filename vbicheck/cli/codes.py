@@ -66,6 +66,8 @@ def value_table(p) -> list[dict[str, Any]]:
 
 
 def _show_text(p) -> str:
+    from ..provisions import needs_verification
+
     a = p.applies_to
     lines = [f"{p.id}: {p.code} ({p.edition})",
              f"citation:     {p.citation}"]
@@ -99,7 +101,7 @@ def _show_text(p) -> str:
     for r in p.status_ranges:
         lines.append(f"              {r.min:g} < {p.variable.symbol} < {r.max:g} "
                      f"{p.variable.unit}: {r.status} ({r.note})")
-    if p.status != "confirmed":
+    if needs_verification(p.status):
         lines.append("              verify against the code text before signing")
     lines.append(f"source:       {p.source.transcribed_from}")
     if p.source.confidence:
@@ -288,7 +290,9 @@ def daf(
 def _warn_unconfirmed(p, status: str) -> None:
     """One stderr line when the value printed is not confirmed in the code text (the
     bare number on stdout does not say so; --json gives it as ``status``)."""
-    if status != "confirmed":
+    from ..provisions import needs_verification
+
+    if needs_verification(status):
         output.info(f"warning: {p.id}: the value is {status}, not confirmed in the code "
                     "text: verify against the code text before signing")
 

@@ -39,6 +39,7 @@ from .model import (
     QUANTITY_KINDS,
     SCOPES,
     STATUSES,
+    VERIFY_TEXT,
     AppliesTo,
     PerEffect,
     Provision,
@@ -47,14 +48,16 @@ from .model import (
     StatusRange,
     ValidRange,
     Variable,
+    needs_verification,
     weakest,
 )
 from .rules import FORMS, Rule
 
 __all__ = [
     "DAF_SANITY", "FORMAT_VERSION", "FORMS", "MAX_FILE_BYTES", "QUANTITY_KINDS", "SCOPES",
-    "STATUSES", "VARIABLES", "Allowance", "AppliesTo", "BridgeQuantities", "EffectName",
-    "PerEffect", "Provision", "Quantity", "Rule", "Source", "StatusRange", "ValidRange",
-    "Variable", "allowance_curve", "evaluate", "get_provision", "load_file",
-    "load_provisions", "parse_effect", "read_capped", "unknown_id_message", "weakest",
+    "STATUSES", "VARIABLES", "VERIFY_TEXT", "Allowance", "AppliesTo", "BridgeQuantities",
+    "EffectName", "PerEffect", "Provision", "Quantity", "Rule", "Source", "StatusRange",
+    "ValidRange", "Variable", "allowance_curve", "evaluate", "get_provision", "load_file",
+    "load_provisions", "needs_verification", "parse_effect", "read_capped",
+    "unknown_id_message", "weakest",
 ]

@@ -34,6 +34,20 @@ SCOPES = ("global", "local")
 Status = Literal["confirmed", "secondary source", "unconfirmed"]
 
 
+#: Statuses whose value a reader need not verify against the code text before signing.
+SIGNABLE_STATUSES = frozenset({"confirmed", "code text", "confirmed in the code text"})
+
+#: What a reader must do with a value that is not confirmed.
+VERIFY_TEXT = "verify against the code text before signing"
+
+
+def needs_verification(status: str | None) -> bool:
+    """True when a value of this status must be verified against the code text before a
+    report is signed: every value that is not ``confirmed`` (codes/README.md, "Status and
+    confidence marks"). The one rule of the console warnings and of the report."""
+    return (status or "").strip().lower() not in SIGNABLE_STATUSES
+
+
 def weakest(*statuses: str) -> str:
     """The weakest of the statuses (unconfirmed < secondary source < confirmed)."""
     return max(statuses, key=STATUSES.index)

@@ -6,8 +6,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-#: Statuses that mean the value was checked against the code text itself.
-CODE_TEXT_STATUSES = frozenset({"code text", "confirmed in the code text"})
+from ..provisions.model import SIGNABLE_STATUSES, needs_verification
+
+#: Statuses a reader need not verify before signing (the provisions' one rule).
+CODE_TEXT_STATUSES = SIGNABLE_STATUSES
 
 
 @dataclass(frozen=True)
@@ -75,9 +77,10 @@ class ProvisionInfo:
 
     @property
     def needs_verification(self) -> bool:
-        """True unless the value was checked against the code text itself."""
-        return not (self.checked_in_code_text
-                    or (self.status or "").strip().lower() in CODE_TEXT_STATUSES)
+        """True when the value must be verified against the code text before signing:
+        :func:`vbicheck.provisions.needs_verification` of its status (every value not
+        ``confirmed``), unless it was checked in the code text itself."""
+        return not self.checked_in_code_text and needs_verification(self.status)
 
     @property
     def short_citation(self) -> str:

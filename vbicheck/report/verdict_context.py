@@ -18,6 +18,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from ..compare import governing, incomplete_reasons, overall_verdict
+from ..provisions import VERIFY_TEXT
 from ..verdicts import CheckVerdict, Verdict
 from .numbers import NA, fixed, general, is_finite, speed_label
 from .records import ProvisionInfo
@@ -25,7 +26,7 @@ from .records import ProvisionInfo
 _EFFECT_NAME = re.compile(r"\b(?:deflection|moment|shear|reaction):[A-Za-z0-9=.\-]*[A-Za-z0-9]")
 
 #: Flag beside every value not checked against the code text.
-VERIFY = "verify against the code text before signing"
+VERIFY = VERIFY_TEXT  # the provisions' one rule and wording (needs_verification)
 
 _KIND_WORDS = {"bending moment": "moment", "moments": "moment", "shear force": "shear",
                "shears": "shear", "reactions": "reaction", "deflections": "deflection"}
@@ -131,7 +132,8 @@ def verify_reason(info: ProvisionInfo | None) -> str:
     if info is None:
         return f"provenance of the value unknown: {VERIFY}"
     if info.needs_verification:
-        return f"value {info.status or 'of unknown status'}, not checked in the code text: {VERIFY}"
+        return (f"value {info.status or 'of unknown status'}, not confirmed in the code text: "
+                f"{VERIFY}")
     return ""
 
 
