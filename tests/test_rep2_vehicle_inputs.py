@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import html
+import re
 
 import pytest
 
@@ -150,7 +151,8 @@ def convoy_html(example2_result, tmp_path_factory):
     result = dataclasses.replace(example2_result, case=case)
     ctx = build_context(result, case_properties(case),
                         environment=ReportEnvironment(date="2024-05-31"))
-    return ctx, html.unescape(render_html(ctx))
+    text = re.sub(r'<span class="kp">|</span>', "", render_html(ctx))  # key parts joined
+    return ctx, html.unescape(text)
 
 
 def test_convoy_html_names_presets_and_member_keys(convoy_html):

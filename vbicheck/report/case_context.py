@@ -118,8 +118,7 @@ def _preset_of(table: Mapping[str, Any]) -> Any:
 def _preset_note(p: Any) -> str:
     """What a checker needs to trace a library vehicle: its name, source and mark."""
     src = p.data.source
-    return (f"library vehicle “{p.data.name}”; source: {src.citation}; values from: "
-            f"{src.values_from}; {src.status} [{src.mark}]")
+    return f"library vehicle “{p.data.name}”; source: {src.citation}; {src.status} [{src.mark}]"
 
 
 def _table_rows(prefix: str, given: Mapping[str, Any], values: Mapping[str, Any],
