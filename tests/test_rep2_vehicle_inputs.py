@@ -163,3 +163,14 @@ def test_convoy_html_names_presets_and_member_keys(convoy_html):
     assert "vehicle.vehicles" not in page and "{'" not in page
     p = presets()["cantero-2a3"]
     assert f"[{p.data.source.mark}]" in page and p.data.source.citation in page
+
+
+def test_audit_trail_lists_each_library_vehicle(convoy_html):
+    ctx, page = convoy_html
+    ids = [v["id"] for v in ctx["audit"]["library_vehicles"]]
+    assert ids == ["vbi2d-e01-2axle", "cantero-2a3"]
+    for pid in ids:
+        src = presets()[pid].data.source
+        v = next(v for v in ctx["audit"]["library_vehicles"] if v["id"] == pid)
+        assert (v["status"], v["mark"], v["citation"]) == (src.status, src.mark, src.citation)
+    assert page.count('class="library-vehicle"') == 2

@@ -173,6 +173,19 @@ def _preset_ids(doc: Mapping[str, Any]) -> list[str]:
     return list(dict.fromkeys(i for i in ids if isinstance(i, str)))
 
 
+def _library_vehicles(doc: Mapping[str, Any]) -> list[dict[str, str]]:
+    """The library vehicles the case names, for the audit trail: id, name, citation,
+    status and mark."""
+    out = []
+    for pid in _preset_ids(doc):
+        p = _preset_of({"preset": pid})
+        if p is not None:
+            src = p.data.source
+            out.append({"id": p.id, "name": p.data.name, "citation": src.citation,
+                        "status": src.status, "mark": src.mark})
+    return out
+
+
 def _vehicle_rows(doc: Mapping[str, Any], vehicle: Any) -> list[dict[str, str]]:
     """The Vehicle inputs, keyed as the case file names them: ``vehicle.…`` for one vehicle,
     ``vehicles[i].…`` (with ``gap`` and ``repeat``) per member of a convoy."""
@@ -482,6 +495,8 @@ def _audit(result: Any, provisions: Sequence[ProvisionInfo],
         "case_file": PurePath(c.source).name if c.source else NA,
         "sha256": c.sha256,
         "surface_files": [f.name for f in getattr(c, "surface_files", ()) or ()],
+        "library_vehicles": _library_vehicles(
+            c.document if isinstance(c.document, Mapping) else {}),
         "seed": str(seed) if seed is not None else
         "none (the spectral method uses no random numbers)",
         "provisions": provision_rows(c.check.codes, provisions),
