@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from casetext import refusal, set_key, vehicle_case
 
 from vbicheck.case import parse_case
 from vbicheck.case.vehicle_guards import (
@@ -21,47 +22,14 @@ from vbicheck.case.vehicle_guards import (
     parts,
 )
 from vbicheck.core import vehicle as vm
-from vbicheck.errors import CaseFileError
 from vbicheck.vehicles import registry
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER2 = (ROOT / "examples" / "paper-example-2.toml").read_text(encoding="utf-8")
-HEAD = """
-title = "test"
-[bridge]
-span = 40.0
-mass_per_length = 12000.0
-flexural_rigidity = 1.275e11
-damping_ratio = 0.02
-"""
-TAIL = """
-[surface]
-classes = ["good"]
-[analysis]
-speeds = [25.0]
-start = "rest"
-[check]
-codes = ["sia160"]
-"""
 
 
-def _error(text: str) -> str:
-    with pytest.raises(CaseFileError) as info:
-        parse_case(text, "sub.toml", codes_dirs=None)
-    msg = str(info.value)
-    assert "\n" not in msg and msg.startswith("sub.toml: ")
-    return msg.removeprefix("sub.toml: ")
 
 
-def _sub(text: str, key: str, value: str, count: int = 1) -> str:
-    out, n = re.subn(rf"(?m)^{re.escape(key)}\s*=\s*[^#\n]*", f"{key} = {value}", text,
-                     count=count)
-    assert n == count, key
-    return out
-
-
-def _case(vehicle: str) -> str:
-    return HEAD + vehicle + TAIL
 
 
 def _template(model: str) -> str:
@@ -74,8 +42,8 @@ def _template(model: str) -> str:
 
 
 def test_paper_half_car_with_tyres_in_kn_per_m_is_refused_naming_the_tyre():
-    text = _sub(PAPER2, "tyre_stiffness", "[3.6e4, 3.6e4]")
-    msg = _error(text)
+    text = set_key(PAPER2, "tyre_stiffness", "[3.6e4, 3.6e4]")
+    msg = refusal(text)
     # static load 196.2 kN over 3.6e4 N/m: 5.45 m, beyond the 0.5 m limit
     assert msg.startswith("vehicle.tyre_stiffness[0]: 36000: ")
     assert "5.45 m" in msg and "kN/m" in msg
@@ -87,8 +55,8 @@ def test_paper_half_car_entirely_in_tonnes_and_kn_is_refused_by_its_mass():
                        ("axle_masses", "[2.0, 2.0]"), ("suspension_stiffness", "[9e3, 9e3]"),
                        ("suspension_damping", "[72.0, 72.0]"),
                        ("tyre_stiffness", "[3.6e4, 3.6e4]"), ("tyre_damping", "[72.0, 72.0]")]:
-        text = _sub(text, key, value)
-    msg = _error(text)
+        text = set_key(text, key, value)
+    msg = refusal(text)
     assert msg.startswith("vehicle.body_mass: 36: the vehicle weighs 40 kg")
     assert f"at least {MIN_GROSS_MASS:g} kg" in msg
 
@@ -126,15 +94,15 @@ def test_the_paper_vehicles_and_every_shipped_vehicle_pass():
     ("tractor-semitrailer", "axle_masses", "[0.7, 1.1]", "vehicle.tractor.axle_masses[0]: 0.7"),
 ])
 def test_every_model_goes_through_the_check(model, key, value, start):
-    text = _sub(_case(_template(model)), key, value)
-    assert _error(text).startswith(start)
+    text = set_key(vehicle_case(_template(model)), key, value)
+    assert refusal(text).startswith(start)
 
 
 def test_trailer_tyres_in_kn_name_the_trailer():
-    text = _case(_template("tractor-semitrailer"))
+    text = vehicle_case(_template("tractor-semitrailer"))
     head, tail = text.split("[vehicle.trailer]")
-    tail = _sub(tail, "tyre_stiffness", "[3.5e4, 3.5e4, 3.5e4]")
-    msg = _error(head + "[vehicle.trailer]" + tail)
+    tail = set_key(tail, "tyre_stiffness", "[3.5e4, 3.5e4, 3.5e4]")
+    msg = refusal(head + "[vehicle.trailer]" + tail)
     assert msg.startswith("vehicle.trailer.tyre_stiffness[0]: 35000: under its static axle")
 
 
@@ -142,14 +110,14 @@ def test_convoy_member_and_preset_go_through_the_check():
     convoy = ('[[vehicles]]\npreset = "paper-half-car"\n[[vehicles]]\npreset = "cantero-2a3"\n'
               'gap = 12.0\n[[vehicles]]\npreset = "paper-half-car"\ngap = 10.0\n'
               "tyre_stiffness = [3.6e4, 3.6e4]\n")
-    assert _error(_case(convoy)).startswith("vehicles[2].tyre_stiffness[0]: 36000: ")
+    assert refusal(vehicle_case(convoy)).startswith("vehicles[2].tyre_stiffness[0]: 36000: ")
     repeated = ('[[vehicles]]\npreset = "paper-half-car"\n[[vehicles]]\npreset = "cantero-2a3"\n'
                 'repeat = 2\ngap = 10.0\n[[vehicles]]\npreset = "cantero-2a3"\ngap = 10.0\n'
                 '[vehicles.trailer]\ncg_distance = 30.0\n')
     # members 1, 2 are table 1 repeated; member 3 is table 2
-    assert _error(_case(repeated)).startswith("vehicles[2].trailer.cg_distance: 30: ")
+    assert refusal(vehicle_case(repeated)).startswith("vehicles[2].trailer.cg_distance: 30: ")
     preset = '[vehicle]\npreset = "paper-quarter-car"\ntyre_stiffness = 7.2e4\n'
-    assert _error(_case(preset)).startswith("vehicle.tyre_stiffness: 72000: ")
+    assert refusal(vehicle_case(preset)).startswith("vehicle.tyre_stiffness: 72000: ")
 
 
 # ---------------------------------------------------------------------------
@@ -158,25 +126,25 @@ def test_convoy_member_and_preset_go_through_the_check():
 
 
 def test_tyres_in_kn_per_m_blame_the_tyres_not_the_suspension():
-    msg = _error(_sub(PAPER2, "tyre_stiffness", "[3.6e3, 3.6e3]"))
+    msg = refusal(set_key(PAPER2, "tyre_stiffness", "[3.6e3, 3.6e3]"))
     assert msg.startswith("vehicle.tyre_stiffness[0]: 3600: below 10000 N/m"), msg
 
 
 def test_axle_masses_in_tonnes_blame_the_axle_masses_not_the_tyres():
-    msg = _error(_sub(PAPER2, "axle_masses", "[2.0, 2.0]"))
+    msg = refusal(set_key(PAPER2, "axle_masses", "[2.0, 2.0]"))
     assert msg.startswith("vehicle.axle_masses[0]: 2: lighter than any road vehicle's axle")
 
 
 def test_walking_beam_with_undamped_tyres_blames_the_tyre_damping():
     truck = _template("rigid-truck").replace("# groups =", "groups =").replace(
         "# group_inertia =", "group_inertia =")
-    text = _case(truck).replace('start = "rest"', 'start = "stationary"')
-    msg = _error(text)
+    text = vehicle_case(truck).replace('start = "rest"', 'start = "stationary"')
+    msg = refusal(text)
     assert msg.startswith("vehicle.tyre_damping: [0, 0, 0]: a vehicle mode is damped"), msg
     # with damped tyres but no suspension dampers the suspension is blamed
-    text = _sub(_sub(text, "tyre_damping", "[1e3, 1e3, 1e3]"), "suspension_damping",
+    text = set_key(set_key(text, "tyre_damping", "[1e3, 1e3, 1e3]"), "suspension_damping",
                 "[0.0, 0.0, 0.0]")
-    assert _error(text).startswith("vehicle.suspension_damping: [0, 0, 0]: ")
+    assert refusal(text).startswith("vehicle.suspension_damping: [0, 0, 0]: ")
 
 
 # ---------------------------------------------------------------------------
@@ -187,17 +155,17 @@ def test_walking_beam_with_undamped_tyres_blames_the_tyre_damping():
 @pytest.mark.parametrize(("cg", "axle", "load"), [(20.0, "front", "-545.2"),
                                                    (-1.0, "axle 3", "-71.08")])
 def test_rigid_truck_cg_outside_its_axles_is_refused_with_the_range(cg, axle, load):
-    msg = _error(_sub(_case(_template("rigid-truck")), "cg_distance", str(cg)))
+    msg = refusal(set_key(vehicle_case(_template("rigid-truck")), "cg_distance", str(cg)))
     assert msg.startswith(f"vehicle.cg_distance: {cg:g}: axle '{axle}' carries {load} kN")
     assert "strictly between 1.186 and 5.124 m behind the front axle" in msg
 
 
 def _with_cg(model: str, prefix: str, x: float) -> str:
-    text = _case(_template(model))
+    text = vehicle_case(_template(model))
     if prefix == "vehicle.trailer":
         head, tail = text.split("[vehicle.trailer]")
-        return head + "[vehicle.trailer]" + _sub(tail, "cg_distance", repr(float(x)))
-    return _sub(text, "cg_distance", repr(float(x)))
+        return head + "[vehicle.trailer]" + set_key(tail, "cg_distance", repr(float(x)))
+    return set_key(text, "cg_distance", repr(float(x)))
 
 
 @pytest.mark.parametrize(("model", "prefix"), [("rigid-truck", "vehicle"),
@@ -206,7 +174,7 @@ def _with_cg(model: str, prefix: str, x: float) -> str:
 def test_the_printed_cg_range_is_where_the_loads_change_sign(model, prefix):
     """The loads are linear in the centre of gravity: just inside the printed range every
     axle load is positive, just outside it one is negative (1 mm either side)."""
-    c = parse_case(_case(_template(model)), "ok.toml", codes_dirs=None)
+    c = parse_case(vehicle_case(_template(model)), "ok.toml", codes_dirs=None)
     part = next(p for p in parts(c) if p.where == prefix)
     lo, hi = cg_range(c, part)
     assert lo < float(part.params["cg_distance"]) < hi
@@ -215,7 +183,7 @@ def test_the_printed_cg_range_is_where_the_loads_change_sign(model, prefix):
         # centre of gravity too (not on the tyre); a tractor's and its trailer's centres
         # of gravity load the same axles, so at an end of one's range the other is at an
         # end of its own too and either may be named
-        msg = _error(_with_cg(model, prefix, x))
+        msg = refusal(_with_cg(model, prefix, x))
         assert re.match(r"vehicle(\.tractor|\.trailer)?\.cg_distance: ", msg), msg
         if model == "rigid-truck":
             assert msg.startswith("vehicle.cg_distance: ")
@@ -229,18 +197,18 @@ def test_the_printed_cg_range_is_where_the_loads_change_sign(model, prefix):
 
 
 def test_tractor_semitrailer_cg_blames_the_body_whose_cg_is_out():
-    text = _case(_template("tractor-semitrailer"))
+    text = vehicle_case(_template("tractor-semitrailer"))
     head, tail = text.split("[vehicle.trailer]")
-    msg = _error(head + "[vehicle.trailer]" + _sub(tail, "cg_distance", "30.0"))
+    msg = refusal(head + "[vehicle.trailer]" + set_key(tail, "cg_distance", "30.0"))
     assert msg.startswith("vehicle.trailer.cg_distance: 30: axle 'drive' carries -592.7 kN")
     assert "behind its front end" in msg
-    msg = _error(_sub(head, "cg_distance", "10.0") + "[vehicle.trailer]" + tail)
+    msg = refusal(set_key(head, "cg_distance", "10.0") + "[vehicle.trailer]" + tail)
     assert msg.startswith("vehicle.tractor.cg_distance: 10: axle 'steer' carries -84.86 kN")
 
 
 def test_cli_exit_2_one_line(tmp_path):
     case = tmp_path / "tyres.toml"
-    case.write_text(_sub(PAPER2, "tyre_stiffness", "[3.6e4, 3.6e4]"), encoding="utf-8")
+    case.write_text(set_key(PAPER2, "tyre_stiffness", "[3.6e4, 3.6e4]"), encoding="utf-8")
     proc = subprocess.run([sys.executable, "-c", "from vbicheck.cli import main; main()",
                            "run", str(case)], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from casetext import VEHICLE_TAIL, refusal, set_key, vehicle_case
 
 from vbicheck.case import parse_case, read_case
 from vbicheck.case.vehicle_guards import (
@@ -28,52 +29,20 @@ from vbicheck.vehicles import registry
 
 ROOT = Path(__file__).resolve().parents[1]
 EX2 = (ROOT / "examples" / "example-2-defaults.toml").read_text(encoding="utf-8")
-HEAD = """
-title = "test"
-[bridge]
-span = 40.0
-mass_per_length = 12000.0
-flexural_rigidity = 1.275e11
-damping_ratio = 0.02
-"""
-TAIL = """
-[surface]
-classes = ["good"]
-[analysis]
-speeds = [25.0]
-start = "rest"
-[check]
-codes = ["sia160"]
-"""
-
-
-def _error(text: str) -> str:
-    with pytest.raises(CaseFileError) as info:
-        parse_case(text, "sub.toml", codes_dirs=None)
-    msg = str(info.value)
-    assert "\n" not in msg and msg.startswith("sub.toml: ")
-    return msg.removeprefix("sub.toml: ")
 
 
 def _ok(text: str):
     return parse_case(text, "ok.toml", codes_dirs=None)
 
 
-def _sub(text: str, key: str, value: str, count: int = 1) -> str:
-    out, n = re.subn(rf"(?m)^{re.escape(key)}\s*=\s*[^#\n]*", f"{key} = {value}", text,
-                     count=count)
-    assert n == count, key
-    return out
 
 
-def _case(vehicle: str, tail: str = TAIL) -> str:
-    return HEAD + vehicle + "\n" + tail
 
 
 def _shipped() -> dict:
     """Every template, library vehicle and example, loaded."""
-    out = {m: _ok(_case(registry.template(m))) for m in registry.VEHICLE_MODELS}
-    out |= {p.stem: _ok(_case(f'[vehicle]\npreset = "{p.stem}"\n'))
+    out = {m: _ok(vehicle_case(registry.template(m))) for m in registry.VEHICLE_MODELS}
+    out |= {p.stem: _ok(vehicle_case(f'[vehicle]\npreset = "{p.stem}"\n'))
             for p in sorted((ROOT / "vehicles").glob("*.toml"))}
     out |= {p.name: read_case(p) for p in sorted((ROOT / "examples").rglob("*.toml"))}
     return out
@@ -103,9 +72,9 @@ def test_shipped_radii_of_gyration_are_those_the_limits_were_set_on():
 
 def test_paper_half_car_inertia_in_t_m2_is_refused_not_passed(tmp_path):
     """The tester's case: pitch mode 57 Hz, inside the frequency band; it passed."""
-    text = _sub(_sub(_sub(EX2, "pitch_inertia", "144.0"), "speeds", "[15.0]"),
+    text = set_key(set_key(set_key(EX2, "pitch_inertia", "144.0"), "speeds", "[15.0]"),
                 "classes", '["smooth", "very-good"]')
-    msg = _error(text)
+    msg = refusal(text)
     # sqrt(144 / 36000) = 0.0632 m over axle_spacing 2 m: 0.0316 < 0.04
     assert msg.startswith("vehicle.pitch_inertia: 144: with body_mass 36000 kg"), msg
     assert "0.0316 times the body's length of 2 m" in msg and "not t m^2" in msg
@@ -119,32 +88,32 @@ def test_paper_half_car_inertia_in_t_m2_is_refused_not_passed(tmp_path):
 
 
 def test_rigid_truck_inertia_in_t_m2_or_body_in_t_is_refused():
-    truck = _case(registry.template("rigid-truck"))
-    msg = _error(_sub(truck, "pitch_inertia", "80.0"))
+    truck = vehicle_case(registry.template("rigid-truck"))
+    msg = refusal(set_key(truck, "pitch_inertia", "80.0"))
     assert msg.startswith("vehicle.pitch_inertia: 80: "), msg  # 0.0632 m over 5.5 m
     # 20 (t) with 80 000 kg m^2: 63 m, 11.5 times 5.5 m; the body lighter than its axles
-    msg = _error(_sub(truck, "body_mass", "20.0"))
+    msg = refusal(set_key(truck, "body_mass", "20.0"))
     assert msg.startswith("vehicle.body_mass: 20: lighter than its axles (2900 kg)"), msg
     assert "63.2 m, 11.5 times" in msg and "not t" in msg
     # the paper's half car with its body in t (gross 4036 kg passes the gross-mass check)
-    msg = _error(_sub(EX2, "body_mass", "36.0"))
+    msg = refusal(set_key(EX2, "body_mass", "36.0"))
     assert msg.startswith("vehicle.body_mass: 36: lighter than its axles"), msg
 
 
 def test_every_body_with_a_pitch_inertia_is_checked():
-    ts = _case(registry.template("tractor-semitrailer"))
+    ts = vehicle_case(registry.template("tractor-semitrailer"))
     head, tail = ts.split("[vehicle.trailer]")
-    msg = _error(head + "[vehicle.trailer]" + _sub(tail, "pitch_inertia", "16.302"))
+    msg = refusal(head + "[vehicle.trailer]" + set_key(tail, "pitch_inertia", "16.302"))
     assert msg.startswith("vehicle.trailer.pitch_inertia: 16.3"), msg
     assert "(kingpin to last axle)" in msg
-    msg = _error(_sub(head, "pitch_inertia", "4.604") + "[vehicle.trailer]" + tail)
+    msg = refusal(set_key(head, "pitch_inertia", "4.604") + "[vehicle.trailer]" + tail)
     assert msg.startswith("vehicle.tractor.pitch_inertia: 4.604: "), msg
     convoy = ('[[vehicles]]\npreset = "paper-half-car"\n[[vehicles]]\npreset = "cantero-2a3"\n'
               'gap = 12.0\n[[vehicles]]\npreset = "paper-half-car"\ngap = 10.0\n'
               "pitch_inertia = 144.0\n")
-    assert _error(_case(convoy)).startswith("vehicles[2].pitch_inertia: 144: ")
+    assert refusal(vehicle_case(convoy)).startswith("vehicles[2].pitch_inertia: 144: ")
     # a pitch inertia far too large for its body (r = 20 m over 2 m) blames the inertia
-    assert _error(_sub(EX2, "pitch_inertia", "1.44e7")).startswith(
+    assert refusal(set_key(EX2, "pitch_inertia", "1.44e7")).startswith(
         "vehicle.pitch_inertia: 1.44e+07: ")
 
 
@@ -159,9 +128,9 @@ def test_every_body_with_a_pitch_inertia_is_checked():
     (5750.0, 1.0e9, "0.0564 mm"),  # 66 Hz: accepted before
 ])
 def test_sprung_mass_on_an_absurd_spring_is_refused(mass, stiffness, shown):
-    text = _case(f'[vehicle]\nmodel = "sprung-mass"\nmass = {mass}\nstiffness = {stiffness}\n'
-                 "damping = 4.8e4\n")
-    msg = _error(text)
+    text = vehicle_case(f'[vehicle]\nmodel = "sprung-mass"\nmass = {mass}\n'
+                        f"stiffness = {stiffness}\ndamping = 4.8e4\n")
+    msg = refusal(text)
     assert msg.startswith(f"vehicle.stiffness: {stiffness:g}: under the mass of"), msg
     assert f"deflects {shown}" in msg
 
@@ -170,8 +139,8 @@ def test_shipped_sprung_masses_pass_the_deflection_band():
     """The template (40 t on 1.42e7 N/m: 27.6 mm) and the library's (5750 kg on
     1.595e6 N/m: 35.4 mm) inside 1 mm..0.5 m."""
     lo, hi = SPRUNG_DEFLECTION_RANGE
-    for text in (_case(registry.template("sprung-mass")),
-                 _case('[vehicle]\npreset = "vbi2d-sprung-mass-5750"\n')):
+    for text in (vehicle_case(registry.template("sprung-mass")),
+                 vehicle_case('[vehicle]\npreset = "vbi2d-sprung-mass-5750"\n')):
         p = _ok(text).vehicle.parameters
         assert lo < p["mass"] * vm.GRAVITY / p["stiffness"] < hi
 
@@ -183,7 +152,7 @@ def test_shipped_sprung_masses_pass_the_deflection_band():
 
 def test_axles_a_centimetre_apart_are_refused():
     """The tester's 4-axle 32 t truck with axles 1 cm apart got a verdict (fail, exit 1)."""
-    truck = _case(registry.template("rigid-truck"))
+    truck = vehicle_case(registry.template("rigid-truck"))
     for key, value in [("body_mass", "28000.0"), ("pitch_inertia", "1.0"),
                        ("cg_distance", "0.015"),
                        ("axle_positions", "[0.0, 0.01, 0.02, 0.03]"),
@@ -192,12 +161,13 @@ def test_axles_a_centimetre_apart_are_refused():
                        ("suspension_damping", "[2e4, 2e4, 2e4, 2e4]"),
                        ("tyre_stiffness", "[3.5e6, 3.5e6, 3.5e6, 3.5e6]"),
                        ("tyre_damping", "[0.0, 0.0, 0.0, 0.0]")]:
-        truck = _sub(truck, key, value)
-    msg = _error(truck)
+        truck = set_key(truck, key, value)
+    msg = refusal(truck)
     assert msg.startswith("vehicle.axle_positions[1]: 0.01: 10 mm behind"), msg
     assert f"at least {MIN_AXLE_GAP:g} m apart" in msg
     # a spacing just above the minimum is not refused for its spacing
-    ok = _sub(_case(registry.template("rigid-truck")), "axle_positions", "[0.0, 4.2, 4.31]")
+    ok = set_key(vehicle_case(registry.template("rigid-truck")), "axle_positions",
+                 "[0.0, 4.2, 4.31]")
     try:
         _ok(ok)
     except CaseFileError as exc:
@@ -211,7 +181,7 @@ def test_axles_a_centimetre_apart_are_refused():
 
 @pytest.mark.parametrize("cg", ["1.0", "0.97", "0.0", "0.03"])
 def test_half_car_cg_near_an_axle_blames_cg_position(cg):
-    msg = _error(_case(f'[vehicle]\npreset = "paper-half-car"\ncg_position = {cg}\n'))
+    msg = refusal(vehicle_case(f'[vehicle]\npreset = "paper-half-car"\ncg_position = {cg}\n'))
     assert msg.startswith(f"vehicle.cg_position: {float(cg):g}: "), msg
     assert "0 and 1" in msg or "0..1" in msg
     assert "(fractions of axle_spacing behind the front axle)" in msg
@@ -223,10 +193,10 @@ def test_two_axle_cg_range_is_cut_to_the_axles():
     an axle hangs on the far suspension in tension: the range printed is 0..5 m."""
     base = '[vehicle]\npreset = "vbi2d-e01-2axle"\n'
     for x in ("5.2", "-0.2", "6.0", "5.0"):
-        msg = _error(_case(base + f"cg_distance = {x}\n"))
+        msg = refusal(vehicle_case(base + f"cg_distance = {x}\n"))
         assert msg.startswith(f"vehicle.cg_distance: {float(x):g}: "), msg
         assert "strictly between 0 and 5 m behind the front axle" in msg
-    v = _ok(_case(base + "cg_distance = 4.0\n")).vehicle
+    v = _ok(vehicle_case(base + "cg_distance = 4.0\n")).vehicle
     assert np.all(vm.static_axle_loads(v) > 0)
 
 
@@ -242,17 +212,18 @@ def test_rigid_truck_template_walking_beam_suggestion_runs_as_its_comment_says()
     text = template.replace("# groups =", "groups =").replace(
         "# group_inertia =", "group_inertia =")
     text = re.sub(r"(?m)^tyre_damping\s*=\s*[^#\n]*", said.group(1) + " ", text)
-    case = _ok(_case(text, TAIL.replace('start = "rest"', "")))  # default start: stationary
+    # the default start: stationary
+    case = _ok(vehicle_case(text, VEHICLE_TAIL.replace('start = "rest"', "")))
     assert case.settings.start == "stationary"
     assert case.vehicle.parameters["groups"] == [1, 2]
 
 
 def test_undamped_library_sprung_mass_says_start_rest(tmp_path):
-    text = _case('[vehicle]\npreset = "vbi2d-sprung-mass-5750"\n',
-                 TAIL.replace('start = "rest"', ""))
-    msg = _error(text)
+    text = vehicle_case('[vehicle]\npreset = "vbi2d-sprung-mass-5750"\n',
+                 VEHICLE_TAIL.replace('start = "rest"', ""))
+    msg = refusal(text)
     assert msg.startswith("vehicle.damping: 0: ") and 'start = "rest"' in msg
-    assert _ok(_case('[vehicle]\npreset = "vbi2d-sprung-mass-5750"\n'))  # with rest
+    assert _ok(vehicle_case('[vehicle]\npreset = "vbi2d-sprung-mass-5750"\n'))  # with rest
     proc = subprocess.run([sys.executable, "-c", "from vbicheck.cli import main; main()",
                            "vehicles", "show", "vbi2d-sprung-mass-5750"],
                           capture_output=True, text=True, timeout=120)
@@ -267,9 +238,9 @@ def test_walking_beam_inertia_in_t_m2_is_refused_naming_group_inertia():
     blamed on the tyre stiffness; the shipped groups have 0.11-0.22 of sum m e^2."""
     truck = registry.template("rigid-truck").replace("# groups =", "groups =").replace(
         "# group_inertia = [200.0]", "group_inertia = [0.2]")
-    msg = _error(_case(truck))
+    msg = refusal(vehicle_case(truck))
     assert msg.startswith("vehicle.group_inertia[0]: 0.2: 0.000215 times"), msg
     tri = '[vehicle]\npreset = "cantero-2a3-g113"\n[vehicle.trailer]\ngroup_inertia = [0.2]\n'
-    assert _error(_case(tri)).startswith("vehicle.trailer.group_inertia[0]: 0.2: ")
+    assert refusal(vehicle_case(tri)).startswith("vehicle.trailer.group_inertia[0]: 0.2: ")
     for preset in ("cantero-2a3-g113", "veqmon2d-3a3"):
-        _ok(_case(f'[vehicle]\npreset = "{preset}"\n'))
+        _ok(vehicle_case(f'[vehicle]\npreset = "{preset}"\n'))
