@@ -101,6 +101,22 @@ def test_info(examples_dir):
     assert [round(f * 6.2832) for f in data["vehicle"]["frequencies_hz"]] == [10, 20, 150, 150]
     text = runner.invoke(app, ["info", str(examples_dir / "paper-example-2.toml")])
     assert "static deflection 4.088 mm" in text.stdout and "(mid-span)" in text.stdout
+    _starts_with_the_provenance(data, examples_dir / "paper-example-2.toml")
+
+
+def _starts_with_the_provenance(data, case_path):
+    # every JSON of a case starts as run's does: version, the case's SHA-256, its title
+    # (info and verify had none of them: found by a user test)
+    import hashlib
+    import tomllib
+
+    from vbicheck import __version__
+
+    raw = case_path.read_bytes()
+    assert list(data)[:3] == ["vbicheck_version", "case_sha256", "title"]
+    assert data["vbicheck_version"] == __version__
+    assert data["case_sha256"] == hashlib.sha256(raw).hexdigest()
+    assert data["title"] == tomllib.loads(raw.decode())["title"]
 
 
 def test_verify_exit_0_and_reports_the_seed(examples_dir):
@@ -129,6 +145,7 @@ def test_verify_exit_0_and_reports_the_seed(examples_dir):
     assert {"deflection:span-1", "force:axle-1", "acceleration:body"} <= outputs
     assert len(data["points"]) == 4 * len(outputs)
     assert all(p["spectral"] > 0 and p["agree"] for p in data["points"])
+    _starts_with_the_provenance(data, examples_dir / "example-1-defaults.toml")
 
 
 def test_python_api_dataframes(example2_result):

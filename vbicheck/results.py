@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import __version__
+from .case.objects import provenance
 from .core.amplification import Amplification, EffectResult, Statics
 from .core.crossing import Crossing
 from .core.settings import Resolution
@@ -29,6 +29,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from .case import Case
     from .compare import Check
+
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -233,9 +234,7 @@ class CaseResult:
         """The JSON results of the public interface (section 3), plus the settings used."""
         c = self.case
         return {
-            "vbicheck_version": __version__,
-            "case_sha256": c.sha256,
-            "title": c.title,
+            **provenance(c),
             "bridge": {
                 "span": c.bridge.span,
                 "spans": list(self.spans),

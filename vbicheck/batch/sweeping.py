@@ -19,8 +19,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .. import __version__
 from ..case import Case, CheckSpec, check_cost, check_plausible
+from ..case.objects import provenance
 from ..core import vehicle as vm
 from ..core.bridge import ModalBridge
 from ..core.bridge.effects import section_label
@@ -139,8 +139,7 @@ class SweepResult:
             if "sections" in r:
                 r["sections"] = _numbers(r["sections"])
         return {
-            "vbicheck_version": __version__, "case_sha256": self.case.sha256,
-            "title": self.case.title, "speeds": list(self.speeds), "spans": list(self.spans),
+            **provenance(self.case), "speeds": list(self.speeds), "spans": list(self.spans),
             "span_counts": list(self.span_counts or (self.case.bridge.n_spans,)),
             "axle_spacings": list(self.axle_spacings),
             "case_spans": list(self.case.bridge.spans),

@@ -105,3 +105,11 @@ class Case:
             if s.spectrum not in out:
                 out.append(s.spectrum)
         return out or [None]
+
+
+def provenance(case: Case) -> dict[str, Any]:
+    """What every JSON of a case starts with: the vbicheck version, the SHA-256 of the
+    case (and of the files it names) and its title."""
+    from .. import __version__
+
+    return {"vbicheck_version": __version__, "case_sha256": case.sha256, "title": case.title}

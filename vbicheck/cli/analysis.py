@@ -213,7 +213,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         c = output.load_case_file(case)
         props = case_properties(c)
         if json_out is not None:
-            output.write_json(props, json_out)
+            from ..case.objects import provenance
+
+            output.write_json({**provenance(c), **props}, json_out)
             if json_out == "-":
                 return
         b, v = props["bridge"], props["vehicle"]
@@ -328,7 +330,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                 progress=(lambda done, total: update("ensemble", done, total)) if update else None,
             )
         if json_out is not None:
-            output.write_json(report.to_dict(), json_out)
+            from ..case.objects import provenance
+
+            output.write_json({**provenance(c), **report.to_dict()}, json_out)
         if json_out != "-":
             typer.echo(
                 f"Monte Carlo check at {report['speed']:g} m/s, N = {report['n_samples']}, "
