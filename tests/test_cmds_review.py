@@ -110,3 +110,22 @@ def test_a_hidden_case_file_is_reviewed_like_the_others(tmp_path, folder_with_li
     res = runner.invoke(app, ["review", str(folder_with_links), "-q"])
     assert res.exit_code == 1, res.output  # a failing hidden case never leaves exit 0
     assert "subs/.hidden.toml  FAIL" in res.stdout
+
+
+def test_a_hidden_folder_with_case_files_is_named_not_passed_over(tmp_path):
+    # hidden folders are not searched (documented: .git, .venv), but one holding case
+    # files was passed over without a word (found by a user test)
+    good = Path(__file__).resolve().parent / "cases" / "good" / "bridge-b-quarter-car.toml"
+    (tmp_path / "subs" / ".drafts").mkdir(parents=True)
+    (tmp_path / "subs" / ".git").mkdir()
+    shutil.copy(good, tmp_path / "subs" / "a.toml")
+    shutil.copy(good, tmp_path / "subs" / ".drafts" / "b.toml")
+    (tmp_path / "subs" / ".git" / "config").write_text("x", encoding="utf-8")
+    res = CliRunner().invoke(app, ["review", str(tmp_path / "subs")])
+    assert res.exit_code == 0, res.output
+    assert "1 submission(s): 1 passed" in res.stdout
+    warned = [ln for ln in res.stderr.splitlines() if "hidden folders" in ln]
+    assert len(warned) == 1 and ".drafts (1)" in warned[0] and ".git" not in warned[0]
+    # named, the hidden folder is reviewed
+    res = CliRunner().invoke(app, ["review", str(tmp_path / "subs" / ".drafts")])
+    assert "1 submission(s): 1 passed" in res.stdout

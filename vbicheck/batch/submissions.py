@@ -100,12 +100,14 @@ def _leads_out(link: Path, root: Path) -> bool:
     return target != base and base not in target.parents
 
 
-def _found_in(folder: Path, follow_symlinks: bool) -> list[Path]:
+def _found_in(folder: Path, follow_symlinks: bool,
+              hidden: list[tuple[str, int]] | None = None) -> list[Path]:
     """``*.toml`` entries under ``folder`` (any type, hidden names too), sorted, hidden
     folders skipped; without ``follow_symlinks`` a symlink to a folder outside ``folder``
     is an entry too (reported, never walked): nothing under it is dropped unseen. A
     symlink to a folder inside ``folder`` is not an entry: its case files are found
-    where they are."""
+    where they are. ``hidden`` receives each hidden folder not searched that holds
+    ``*.toml`` files at its top, with their count (so that none is passed over silently)."""
     out = []
     visited: set[str] = set()
     for top, dirs, files in os.walk(folder, followlinks=follow_symlinks):
@@ -116,6 +118,11 @@ def _found_in(folder: Path, follow_symlinks: bool) -> list[Path]:
                 dirs[:] = []
                 continue
             visited.add(real)
+        if hidden is not None:
+            for d in sorted(d for d in dirs if d.startswith(".")):
+                n = _toml_count(top_path / d)
+                if n:
+                    hidden.append((display_path((top_path / d).as_posix()), n))
         dirs[:] = sorted(d for d in dirs if not d.startswith("."))
         for name in files:
             if name.lower().endswith(".toml"):
@@ -130,8 +137,18 @@ def _found_in(folder: Path, follow_symlinks: bool) -> list[Path]:
     return sorted(out, key=lambda p: p.relative_to(folder).as_posix())
 
 
+def _toml_count(folder: Path) -> int:
+    """``*.toml`` entries at the top of ``folder`` (0 when it cannot be listed)."""
+    try:
+        with os.scandir(folder) as entries:
+            return sum(1 for e in entries if e.name.lower().endswith(".toml"))
+    except OSError:
+        return 0
+
+
 def collect_submissions(paths: Iterable[str | Path], *,
-                        follow_symlinks: bool = False) -> list[Submission]:
+                        follow_symlinks: bool = False,
+                        hidden: list[tuple[str, int]] | None = None) -> list[Submission]:
     """The case files named by ``paths``: files as given, folders searched for ``*.toml``
     (recursively, sorted, hidden ``.*.toml`` files reviewed like the others, hidden
     folders skipped, symlinks not followed out of the folder unless ``follow_symlinks``:
@@ -139,7 +156,7 @@ def collect_submissions(paths: Iterable[str | Path], *,
     exist is kept (it becomes an invalid submission), and so is every entry that is not
     a regular file (with its ``problem``); so is a folder without case files (its
     ``problem`` says so), unless no argument holds any submission at all: then there is
-    nothing to review, an error."""
+    nothing to review, an error. ``hidden``: see :func:`_found_in`."""
     found: list[tuple[Path, str, str]] = []  # (path, name relative to the argument, problem)
     given = list(paths)
     if not given:
@@ -147,7 +164,7 @@ def collect_submissions(paths: Iterable[str | Path], *,
     for arg in given:
         p = Path(arg)
         if p.is_dir():
-            files = _found_in(p, follow_symlinks)
+            files = _found_in(p, follow_symlinks, hidden)
             if not files:  # one invalid entry: it never stops the other arguments
                 found.append((p, p.as_posix(), EMPTY_FOLDER))
             for f in files:

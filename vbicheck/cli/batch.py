@@ -194,7 +194,14 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
 
         dirs = tuple(codes_dir or ())
         output.one_stdout(summary=summary, json=json_out, junit=junit)
-        subs = collect_submissions(paths, follow_symlinks=follow_symlinks)
+        hidden: list[tuple[str, int]] = []
+        subs = collect_submissions(paths, follow_symlinks=follow_symlinks, hidden=hidden)
+        if hidden:  # documented, and said: a hidden folder is never passed over silently
+            listing = ", ".join(f"{name} ({n})" for name, n in hidden[:5])
+            more = f" and {len(hidden) - 5} more" if len(hidden) > 5 else ""
+            output.info(f"warning: hidden folders are not searched: {listing}{more} hold "
+                        "*.toml files that are not reviewed; name a folder to review it",
+                        quiet)
         inputs = _review_inputs(subs, dirs)
         output.check_outputs(inputs=inputs, folders={"--reports": reports}, junit=junit,
                              summary=summary, json=json_out)
