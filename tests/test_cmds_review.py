@@ -129,3 +129,19 @@ def test_a_hidden_folder_with_case_files_is_named_not_passed_over(tmp_path):
     # named, the hidden folder is reviewed
     res = CliRunner().invoke(app, ["review", str(tmp_path / "subs" / ".drafts")])
     assert "1 submission(s): 1 passed" in res.stdout
+
+
+def test_hidden_case_files_deeper_down_are_counted_and_an_inside_link_is_no_entry(tmp_path):
+    # a review of this commit's first version: .old/deep/b.toml counted 0 (only a hidden
+    # folder's top was listed), and a symlink named link.toml to a folder inside the
+    # submitted folder was an invalid entry "leading outside"
+    good = Path(__file__).resolve().parent / "cases" / "good" / "bridge-b-quarter-car.toml"
+    (tmp_path / "s" / ".old" / "deep").mkdir(parents=True)
+    (tmp_path / "s" / "real").mkdir()
+    shutil.copy(good, tmp_path / "s" / "real" / "a.toml")
+    shutil.copy(good, tmp_path / "s" / ".old" / "deep" / "b.toml")
+    os.symlink(tmp_path / "s" / "real", tmp_path / "s" / "link.toml")
+    hidden: list = []
+    subs = collect_submissions([tmp_path / "s"], hidden=hidden)
+    assert [(s.name.rsplit("/", 2)[-2:], s.problem) for s in subs] == [(["real", "a.toml"], "")]
+    assert [(name.rsplit("/", 1)[-1], n) for name, n in hidden] == [(".old", 1)]

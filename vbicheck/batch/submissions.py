@@ -107,7 +107,8 @@ def _found_in(folder: Path, follow_symlinks: bool,
     is an entry too (reported, never walked): nothing under it is dropped unseen. A
     symlink to a folder inside ``folder`` is not an entry: its case files are found
     where they are. ``hidden`` receives each hidden folder not searched that holds
-    ``*.toml`` files at its top, with their count (so that none is passed over silently)."""
+    ``*.toml`` files (at any depth), with their count (so that none is passed over
+    silently)."""
     out = []
     visited: set[str] = set()
     for top, dirs, files in os.walk(folder, followlinks=follow_symlinks):
@@ -127,23 +128,21 @@ def _found_in(folder: Path, follow_symlinks: bool,
         for name in files:
             if name.lower().endswith(".toml"):
                 out.append(top_path / name)
-        # without following, a symlink to a folder is an entry (reported), not a folder:
-        # one named *.toml, or one leading out of the folder (its case files are not read)
+        # without following, a symlink to a folder leading out of the folder is an entry
+        # (reported; its case files are not read); one leading inside is not (its case
+        # files are found where they are), whatever its name
         for name in [] if follow_symlinks else dirs:
             link = top_path / name
-            if link.is_symlink() and (name.lower().endswith(".toml")
-                                      or _leads_out(link, folder)):
+            if link.is_symlink() and _leads_out(link, folder):
                 out.append(link)
     return sorted(out, key=lambda p: p.relative_to(folder).as_posix())
 
 
 def _toml_count(folder: Path) -> int:
-    """``*.toml`` entries at the top of ``folder`` (0 when it cannot be listed)."""
-    try:
-        with os.scandir(folder) as entries:
-            return sum(1 for e in entries if e.name.lower().endswith(".toml"))
-    except OSError:
-        return 0
+    """``*.toml`` entries anywhere under ``folder`` (symlinks not followed; what cannot be
+    listed counts 0)."""
+    return sum(1 for _, _, files in os.walk(folder) for f in files
+               if f.lower().endswith(".toml"))
 
 
 def collect_submissions(paths: Iterable[str | Path], *,
