@@ -244,3 +244,20 @@ def test_walking_beam_inertia_in_t_m2_is_refused_naming_group_inertia():
     assert refusal(vehicle_case(tri)).startswith("vehicle.trailer.group_inertia[0]: 0.2: ")
     for preset in ("cantero-2a3-g113", "veqmon2d-3a3"):
         _ok(vehicle_case(f'[vehicle]\npreset = "{preset}"\n'))
+
+
+def test_a_convoy_can_lead_with_a_repeated_member():
+    # the lead member with repeat > 1 could not be written: without gap "required key is
+    # missing", with it "the lead vehicle has no vehicle ahead" (found by a review)
+    lead = '[[vehicles]]\npreset = "vbi2d-e01-2axle"\nrepeat = 2\n'
+    assert "vehicles[0].gap: required key is missing" in refusal(vehicle_case(lead))
+    case = _ok(vehicle_case(lead + "gap = 15.0\n"))
+    assert case.vehicle.n_axles == 4
+    positions = case.vehicle.axle_offsets
+    one = _ok(vehicle_case('[vehicle]\npreset = "vbi2d-e01-2axle"\n')).vehicle
+    # the second copy's front axle 15 m behind the first copy's rear axle
+    assert positions[2] - positions[1] == pytest.approx(15.0)
+    assert positions[1] - positions[0] == pytest.approx(one.axle_offsets[1] - one.axle_offsets[0])
+    # a gap on a lead member that is not repeated is still refused
+    assert "the lead vehicle has no vehicle ahead" in refusal(
+        vehicle_case('[[vehicles]]\npreset = "vbi2d-e01-2axle"\ngap = 15.0\n'))

@@ -78,13 +78,16 @@ def build_convoy(members: list[Any]) -> Vehicle:
     vehicles: list[Vehicle] = []
     gaps: list[float] = []
     for i, m in enumerate(members):
-        if i == 0 and m.gap is not None:
+        if i == 0 and m.gap is not None and m.repeat == 1:
             raise InputError(f"vehicles[0].gap: {m.gap:g}: the lead vehicle has no vehicle "
-                             "ahead; give gap from the second vehicle on [m]")
+                             "ahead; give gap from the second vehicle on, or with repeat > 1 "
+                             "for the distance between its copies [m]")
         if m.gap is None and (i > 0 or m.repeat > 1):
+            between = (f" (with repeat = {m.repeat}, between the lead vehicle's copies)"
+                       if i == 0 else "")
             raise InputError(f"vehicles[{i}].gap: required key is missing: the clear distance "
                              "from the rear axle of the vehicle ahead to this one's front "
-                             "axle [m]")
+                             f"axle [m]{between}")
         v = build_vehicle(m)
         for _ in range(m.repeat):
             if vehicles:
