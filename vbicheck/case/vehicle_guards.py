@@ -58,27 +58,26 @@ KEY_RANGES: dict[str, tuple[float, float, str]] = {
 #: show the slip.
 MIN_GROSS_MASS = 100.0
 
-#: Plausible static tyre deflection, static axle load / tyre stiffness [m]. Real tyres
-#: deflect about 1-5 cm under their rated load (a truck tyre of 1e6 N/m under 25 kN:
-#: 2.5 cm; the library's vehicles 7-50 mm; the paper's idealised axles 5.45 mm); 1 mm to
-#: 0.5 m is ten times wider on either side. A tyre stiffness in kN/m gives metres (the
+#: Plausible static tyre deflection, static axle load / tyre stiffness [m]. The library's
+#: vehicles deflect 7-50 mm, the paper's idealised axles 5.45 mm (a truck tyre of 1e6 N/m
+#: under 25 kN would give 2.5 cm; no tyre survey was read here); 1 mm to 0.5 m is five
+#: times below and ten times above them. A tyre stiffness in kN/m gives metres (the
 #: paper's half car: 5.4 m), a mass in tonnes over an N/m tyre micrometres.
 TYRE_DEFLECTION_RANGE = (1e-3, 0.5)
 
 #: Plausible static deflection of a sprung mass's one spring, m g / stiffness [m]. The
 #: sprung mass stands on the road on that spring (tyre and suspension in series), so its
-#: static deflection is g / omega^2 of its bounce: real body bounce lies at 1-4 Hz
-#: (Gillespie, Ch. 5), i.e. 15-250 mm; the template 27.6 mm (3 Hz), the library's VBI-2D
-#: mass 35.4 mm. 1 mm (15.8 Hz) to 0.5 m (0.70 Hz, twice the deflection of the softest
-#: 1 Hz car suspension, 14 times the library's) holds them; a stiffness in kN/m gives
+#: static deflection is g / omega^2 of its bounce: the template 27.6 mm (3 Hz), the
+#: library's VBI-2D mass 35.4 mm (body bounce of road vehicles is commonly quoted at
+#: 1-4 Hz, 15-250 mm; not read here in a source). 1 mm (15.8 Hz) to 0.5 m (0.70 Hz, 14
+#: times the library's) holds them; a stiffness in kN/m gives
 #: metres (the template: 27.6 m), a mass in t over an N/m spring micrometres.
 SPRUNG_DEFLECTION_RANGE = (1e-3, 0.5)
 
 #: Least distance between neighbouring axles of one body [m]: the half-car schema's least
-#: ``axle_spacing`` and the sweep's ``MIN_AXLE_SPACING`` (0.1 m). Real tandem and tridem
-#: axles are 1.2-1.4 m apart (the library's closest 1.1 m, the VBI-2D trailer tridem),
-#: over ten times more; axles a few centimetres apart are positions typed in the wrong
-#: unit or spacings typed as positions.
+#: ``axle_spacing`` and the sweep's ``MIN_AXLE_SPACING`` (0.1 m). The library's closest
+#: axles are 1.1 m apart (the VBI-2D trailer tridem), eleven times more; axles a few
+#: centimetres apart are positions typed in the wrong unit or spacings typed as positions.
 MIN_AXLE_GAP = 0.1
 
 #: Plausible pitch radius of gyration sqrt(pitch_inertia / body_mass) of a body, relative
@@ -228,8 +227,8 @@ def _check_axle_gaps(case: Case, part: Part) -> None:
             raise CaseFileError(case.source, one_line(
                 f"{part.where}.axle_positions[{i}]: {show(pos[i])}: {_length(gap)} behind "
                 f"axle_positions[{i - 1}] = {show(pos[i - 1])}, closer than any road "
-                f"vehicle's axles (at least {MIN_AXLE_GAP:g} m apart; real tandem axles "
-                "1.2-1.4 m); give the positions in m behind the front axle, not the "
+                f"vehicle's axles (at least {MIN_AXLE_GAP:g} m apart; the library's closest "
+                "1.1 m); give the positions in m behind the front axle, not the "
                 "spacings"))
 
 
@@ -247,12 +246,14 @@ def _check_sprung_deflection(case: Case, part: Part) -> None:
         return
     hint = ("give the stiffness in N/m, not kN/m" if d > hi else
             "give the mass in kg, not t, and the stiffness in N/m")
-    f = np.sqrt(k / m) / (2 * np.pi)
+    def hz(deflection: float) -> float:  # the bounce of a mass on a spring deflected so
+        return float(np.sqrt(vm.GRAVITY / deflection) / (2 * np.pi))
+
     raise CaseFileError(case.source, one_line(
         f"{part.where}.stiffness: {show(k)}: under the mass of {m:.4g} kg the spring "
-        f"deflects {_length(d)} ({f:.3g} Hz), outside {lo * 1e3:g} mm..{hi * 1e2:g} cm "
-        f"(about 15.8..0.7 Hz) of a vehicle standing on its tyres and suspension (real "
-        f"ones 15-250 mm); {hint}"))
+        f"deflects {_length(d)} ({hz(d):.3g} Hz), outside {lo * 1e3:g} mm..{hi * 1e2:g} cm "
+        f"(about {hz(lo):.3g}..{hz(hi):.2g} Hz) of a vehicle standing on its tyres and "
+        f"suspension (the library's 35.4 mm); {hint}"))
 
 
 def body_length(part: Part) -> float | None:
