@@ -61,6 +61,8 @@ def test_table_and_exit_0_when_every_case_agrees(stub):
     assert row.rstrip().endswith("pass")
     assert "documented deviation: 5.1: DLC poor: DLC increments" in r.output
     assert "PASS: all 4 validation cases agree" in r.output
+    # the Monte Carlo ensembles' source (size and seed) is on the console, once each
+    assert r.output.count("Monte Carlo: source of sigma of deflection") == 1
 
 
 def test_exit_1_when_a_case_fails(stub):

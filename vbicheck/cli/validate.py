@@ -86,6 +86,9 @@ def register(app: typer.Typer) -> None:
             summary = build_validation_context(
                 items, environment=ReportEnvironment(date=""), quick=quick)["verdict_line"]
             typer.echo(f"\n{summary}")
+            # the ensembles' size and seed, as the JSON and the report give them
+            for source in dict.fromkeys(i.source for i in items if i.group == "Monte Carlo"):
+                typer.echo(f"Monte Carlo: {source}")
             for r in rows:
                 if r["status"] == "documented deviation" and r["note"]:
                     typer.echo(f"documented deviation: {r['name']}: {r['note']}")
