@@ -11,6 +11,7 @@ lifts off at 20 and 35 m/s (the contact force minus 1 sigma drops to about -20 a
 from __future__ import annotations
 
 import json
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
@@ -117,6 +118,13 @@ def test_a_review_without_provisions_never_governs_with_a_lift_off_row(case_file
     assert o.to_dict()["governing_daf"] == o.max_valid_daf
     assert result.summary_rows()[0]["governing_daf"] == o.max_valid_daf
     assert f"{o.max_valid_daf:.3f}" in _review_table(result).splitlines()[2]
+    # the JUnit file gives the same governing DAF beside the largest of every row
+    from vbicheck.junit import junit_xml
+
+    props = {p.get("name"): p.get("value")
+             for p in ET.fromstring(junit_xml(result)).iter("property")}
+    assert props["governing_daf"] == f"{o.max_valid_daf:.4f}"
+    assert props["max_daf"] == f"{o.max_daf:.4f}"
     # only lift-off rows: no governing DAF at all
     only_poor = tmp_path / "poor.toml"
     only_poor.write_text(case_file.read_text().replace('["good", "poor"]', '["poor"]'))

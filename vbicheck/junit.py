@@ -38,6 +38,10 @@ def _testcase(o: Outcome, with_time: bool) -> ET.Element:
         values.update(governing_check=o.governing.code, governing_daf=f"{o.governing.daf:.4f}",
                       governing_margin=f"{o.governing.margin:+.4f}")
     elif o.max_daf is not None:
+        # the governing DAF as the JSON, CSV and table give it (valid rows only: a row with
+        # lift-off never governs), beside the largest of every row
+        if o.governing_daf is not None:
+            values["governing_daf"] = f"{o.governing_daf:.4f}"
         values["max_daf"] = f"{o.max_daf:.4f}"
     for k, v in values.items():
         if v:
