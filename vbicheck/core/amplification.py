@@ -74,26 +74,50 @@ def statics(model, vehicle=None) -> Statics:
     )
 
 
-def peak(
-    values: np.ndarray, mask: np.ndarray | None = None, jumps: np.ndarray | None = None
-) -> tuple[float, int]:
-    """Maximum of a sampled history, refined by a parabola; returns (value, index).
+def peaks(
+    values: np.ndarray, mask: np.ndarray | None = None, jumps: np.ndarray | None = None,
+    jump_rows: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Maximum of each row of sampled histories ``values`` (rows, samples), refined by a
+    parabola through the largest sample and its neighbours; returns (values, indices),
+    one per row.
 
-    ``jumps``: sample indices where the history may jump (no parabola across them).
+    ``mask`` (same shape): samples that count. ``jumps``: sample indices where a history
+    may jump (no parabola across them), for the rows ``jump_rows`` (boolean, one per row;
+    None: every row).
     """
     v = np.asarray(values, dtype=float)
     if mask is not None:
         v = np.where(mask, v, -np.inf)
-    k = int(np.argmax(v))
-    best = float(v[k])
-    smooth = jumps is None or not np.any(np.abs(np.asarray(jumps) - k) <= 1)
-    if smooth and 0 < k < v.size - 1 and np.isfinite(v[k - 1]) and np.isfinite(v[k + 1]):
-        a, b, c = v[k - 1], v[k], v[k + 1]
-        denom = a - 2 * b + c
-        if denom < 0:
-            # vertex of the parabola through (-1, a), (0, b), (1, c)
-            best = float(b - (a - c) ** 2 / (8.0 * denom))
+    rows, n = v.shape
+    k = np.argmax(v, axis=1)
+    r = np.arange(rows)
+    b = v[r, k]
+    a = v[r, np.maximum(k - 1, 0)]
+    c = v[r, np.minimum(k + 1, n - 1)]
+    smooth = (k > 0) & (k < n - 1) & np.isfinite(a) & np.isfinite(c)
+    if jumps is not None and np.size(jumps):
+        near = np.any(np.abs(np.asarray(jumps)[None, :] - k[:, None]) <= 1, axis=1)
+        smooth &= ~(near if jump_rows is None else near & np.asarray(jump_rows, dtype=bool))
+    denom = a - 2 * b + c
+    ok = smooth & (denom < 0)
+    best = b.copy()
+    # vertex of the parabola through (-1, a), (0, b), (1, c)
+    best[ok] = b[ok] - (a[ok] - c[ok]) ** 2 / (8.0 * denom[ok])
     return best, k
+
+
+def peak(
+    values: np.ndarray, mask: np.ndarray | None = None, jumps: np.ndarray | None = None
+) -> tuple[float, int]:
+    """Maximum of a sampled history, refined by a parabola; returns (value, index)
+    (:func:`peaks` of one row).
+
+    ``jumps``: sample indices where the history may jump (no parabola across them).
+    """
+    best, k = peaks(np.asarray(values, dtype=float)[None, :],
+                    None if mask is None else np.asarray(mask)[None, :], jumps)
+    return float(best[0]), int(k[0])
 
 
 @dataclass(frozen=True)
@@ -213,30 +237,30 @@ def amplification(
         DAF, DLC and maxima of the crossing.
     """
     kappa = peak_factor
-    effects: dict[str, EffectResult] = {}
-    k_d = 0
-    for name, static in ref.effects.items():
-        det = np.abs(crossing.history(name))
-        sig = crossing.sigma(name, coefficient)
-        # shears and reactions jump as an axle passes a support
-        jumps = crossing.events if name.startswith(("shear:", "reaction:")) else None
-        rms, k = peak(sig, jumps=jumps)
-        if name == DEFLECTION:
-            k_d = k
-        effects[name] = EffectResult(
-            daf=float(peak(det + kappa * sig, jumps=jumps)[0] / static),
-            static=float(static),
-            max_deterministic=peak(det, jumps=jumps)[0],
-            max_rms=rms,
-        )
-    dlc, rms_p, min_p = [], [], []
-    for j in range(crossing.n_axles):
-        on = crossing.on_span[j]
-        name = axle_force_name(j)
-        det, sig = crossing.history(name), crossing.sigma(name, coefficient)
-        dlc.append(peak(det + kappa * sig, on)[0] / ref.axle_loads[j])
-        rms_p.append(peak(sig, on)[0])
-        min_p.append(-peak(-(det - kappa * sig), on)[0])
+    # every effect at once (rows of the crossing's histories), then every axle
+    names = list(ref.effects)
+    rows = [crossing.row(name) for name in names]
+    det = np.abs(crossing.deterministic[rows])
+    sig = np.sqrt(np.clip(crossing.variance[rows], 0.0, None) * coefficient)
+    # shears and reactions jump as an axle passes a support
+    jumpy = np.array([name.startswith(("shear:", "reaction:")) for name in names], dtype=bool)
+    jumps = crossing.events if np.any(jumpy) else None
+    rms, k_rms = peaks(sig, jumps=jumps, jump_rows=jumpy)
+    top = peaks(det + kappa * sig, jumps=jumps, jump_rows=jumpy)[0]
+    top_det = peaks(det, jumps=jumps, jump_rows=jumpy)[0]
+    effects: dict[str, EffectResult] = {
+        name: EffectResult(daf=float(top[i] / static), static=float(static),
+                           max_deterministic=float(top_det[i]), max_rms=float(rms[i]))
+        for i, (name, static) in enumerate(ref.effects.items())
+    }
+    k_d = int(k_rms[names.index(DEFLECTION)])
+    axles = [crossing.row(axle_force_name(j)) for j in range(crossing.n_axles)]
+    p_det = crossing.deterministic[axles]
+    p_sig = np.sqrt(np.clip(crossing.variance[axles], 0.0, None) * coefficient)
+    on = crossing.on_span
+    dlc = peaks(p_det + kappa * p_sig, on)[0] / np.asarray(ref.axle_loads)
+    rms_p = [float(x) for x in peaks(p_sig, on)[0]]
+    min_p = [float(-x) for x in peaks(-(p_det - kappa * p_sig), on)[0]]
     d, m = effects[DEFLECTION], effects[MOMENT]
     return Amplification(
         daf=d.daf,
