@@ -225,3 +225,58 @@ def test_a_continuous_bridge_where_the_hogging_moment_governs(three_span):
     ranked = sorted(dafs, key=dafs.get, reverse=True)
     assert ranked[0] == "moment:support-2", dafs
     assert dafs[ranked[0]] > 1.01 * dafs[ranked[1]]
+
+
+SHORT_END_SPAN = """
+[bridge]
+spans = [10.0, 60.0]
+mass_per_length = 12000.0
+flexural_rigidity = 1.275e11
+[vehicle]
+preset = "paper-half-car"
+[surface]
+classes = ["smooth"]
+[analysis]
+speeds = [2.0]
+sections = [5.0]
+"""
+
+
+def test_a_short_end_span_crawl_gives_dafs_of_one_in_each_effects_sense():
+    """A crawl over a smooth deck is quasi-static: every DAF is 1 (an exploratory tester's
+    case). Mid-span of the 10 m end span sags at most 739.4 kN m under the two 196.2 kN
+    axles but hogs 1939 kN m (M_B / 2, M_B = 3879 kN m with both axles on the 60 m span):
+    the DAF of ``moment:span-1`` (sagging) once took the hogging extreme, 1939 / 739.4 =
+    2.623, and failed every code; the same point as a section is hogging (its larger static
+    extreme) with its own DAF of 1."""
+    from vbicheck.case import parse_case
+    from vbicheck.workflow import run_case
+
+    res = run_case(parse_case(SHORT_END_SPAN, "short-end-span"))
+    effects = res.rows[0].effects
+    # the crawl's dynamic increment and the sampling of a kinked influence line's peak:
+    # observed within 7e-4 of 1
+    for name, e in effects.items():
+        assert e.daf == pytest.approx(1.0, abs=2e-3), name
+    sag, hog = effects["moment:span-1"], effects["moment:x=5"]
+    assert sag.static == pytest.approx(739.39e3, rel=1e-4)
+    assert hog.static == pytest.approx(1939.4e3, rel=1e-4)
+    assert sag.max_deterministic == pytest.approx(sag.static, rel=2e-3)
+    # the end support's uplift (M_B / 10 = 388 kN) is not its downward reaction (350 kN)
+    assert effects["reaction:support-1"].max_deterministic == pytest.approx(350.47e3, rel=2e-3)
+    # the opposite senses that are the larger are named: the support's uplift; not span 1's
+    # hogging, which the section at its mid-span computes
+    assert res.statics.opposite["reaction:support-1"] == pytest.approx(387.89e3, rel=1e-4)
+    assert res.statics.opposite["moment:span-1"] == pytest.approx(1939.4e3, rel=1e-4)
+    named = [w.split(":")[0] + ":" + w.split(":")[1] for w in res.warnings if "extreme" in w]
+    assert named == ["shear:support-1", "reaction:support-1"]
+    no_section = parse_case(SHORT_END_SPAN.replace("sections = [5.0]\n", ""), "no-section")
+    from vbicheck.workflow import case_model, opposite_sense_warnings
+
+    model = case_model(no_section)
+    text = opposite_sense_warnings(model, model.statics())
+    assert any(w.startswith("moment:span-1: its hogging extreme") and
+               "add 5 to analysis.sections" in w for w in text), text
+    # a simple span: no opposite sense exceeds
+    simple = parse_case(SHORT_END_SPAN.replace("spans = [10.0, 60.0]", "span = 30.0"), "simple")
+    assert case_model(simple).statics().opposite == {}

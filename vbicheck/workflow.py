@@ -223,6 +223,7 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
                     f"{kappa:g} sigma drops to {min(a.min_contact_force) / 1e3:.1f} kN; a wheel "
                     "would leave the surface and the linear model no longer holds"
                 )
+    warnings.extend(opposite_sense_warnings(model, ref))
     f_bridge = tuple(float(w / TWO_PI) for w in case.bridge.frequencies(res.modes))
     f_vehicle = tuple(float(w / TWO_PI) for w in vm.natural_frequencies(case.vehicle))
     from .compare import overall_verdict, provision_warnings, run_checks
@@ -271,6 +272,32 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
         codes_dirs=tuple(Path(d) for d in codes_dirs),
         loaded_parts=dict(parts),
     )
+
+
+#: the raw sign convention's sense of each kind, and its opposite
+_SENSES = {"deflection": ("downward", "upward"), "moment": ("sagging", "hogging"),
+           "shear": ("upward", "downward"), "reaction": ("upward", "downward")}
+
+
+def opposite_sense_warnings(model: Model, ref) -> list[str]:
+    """One warning per effect whose opposite sense has the larger static extreme
+    (``ref.opposite``): its DAF is that of its own sense, the other is not checked unless
+    a section computes it."""
+    out = []
+    # a user section's effects take the sense of their larger extreme
+    sections = {(e.kind, round(e.x, 9)) for e in model.effects if ":x=" in e.name}
+    for e in model.effects:
+        if e.name not in ref.opposite or (e.kind, round(e.x, 9)) in sections:
+            continue
+        own, other = _SENSES[e.kind][::1 if (e.sense or 1.0) > 0 else -1]
+        remedy = (f"add {e.x:g} to analysis.sections to compute the {other} sense there"
+                  if e.kind in ("deflection", "moment") else
+                  f"the {other} sense at a support is not computed")
+        out.append(f"{e.name}: its {other} extreme under the static axle loads "
+                   f"({ref.opposite[e.name]:.4g} {e.unit}) exceeds its {own} one "
+                   f"({ref.effects[e.name]:.4g} {e.unit}), the sense its DAF and checks take; "
+                   + remedy)
+    return out
 
 
 #: smallest reported DAF error, relative to the DAF: the companion run can agree with

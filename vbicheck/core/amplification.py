@@ -2,11 +2,15 @@
 
 For each effect ``e`` (deflection, moment, shear or reaction at a section, see
 :mod:`.bridge.effects`):
-``DAF_e = max_t (|deterministic_e| + kappa * sigma_e) / static_e`` with ``static_e``
-the maximum over vehicle positions of the same effect, in its design sense (a
-hogging moment as hogging), under the static axle loads, from the exact influence
-line. ``daf`` and ``daf_moment`` are those of ``deflection:span-1`` and
-``moment:span-1`` (the paper's mid-span deflection and moment on a simple span).
+``DAF_e = max_t (deterministic_e + kappa * sigma_e) / static_e`` with the
+deterministic history and ``static_e`` (the maximum over vehicle positions under the
+static axle loads, from the exact influence line) both in the effect's design sense (a
+hogging moment as hogging): the paper's ``|deterministic|`` for its mid-span
+deflection, whose history has one sign, and never the opposite sense's extreme of an
+effect whose history changes sign (a short end span's mid-span moment hogs under loads
+on the next span; that sense is the effect of a user section there). ``daf`` and
+``daf_moment`` are those of ``deflection:span-1`` and ``moment:span-1`` (the paper's
+mid-span deflection and moment on a simple span).
 ``DLC_j = max_t (P_j + kappa * sigma_Pj) / P_st,j`` over the time axle j is on the
 bridge. ``sigma`` scales with ``sqrt(Sd)``, so a
 :class:`~vbicheck.core.crossing.Crossing` computed once per speed serves every
@@ -46,6 +50,11 @@ class Statics:
         Effect name -> maximum static value in its design sense (m, N m or N).
     units : dict
         Effect name -> SI unit.
+    opposite : dict
+        Effect name -> maximum static value in the opposite sense (a sagging moment's
+        hogging extreme), for the effects of a continuous bridge whose opposite sense is
+        the larger (none else; a simple span's effects have one sign under downward
+        loads). [m, N m or N]
     """
 
     axle_loads: tuple[float, ...]
@@ -53,6 +62,7 @@ class Statics:
     moment: float
     effects: dict[str, float] = field(default_factory=dict)
     units: dict[str, str] = field(default_factory=dict)
+    opposite: dict[str, float] = field(default_factory=dict)
 
 
 def statics(model, vehicle=None) -> Statics:
@@ -65,12 +75,19 @@ def statics(model, vehicle=None) -> Statics:
     loads = vm.static_axle_loads(model.vehicle)
     offsets = model.vehicle.axle_offsets
     values = {e.name: static_effect(model.bridge, e, loads, offsets) for e in model.effects}
+    opposite = {}
+    if model.bridge.n_spans > 1:
+        for e in model.effects:
+            other = static_effect(model.bridge, e.oriented(-(e.sense or 1.0)), loads, offsets)
+            if other > values[e.name] * (1.0 + 1e-9):
+                opposite[e.name] = float(other)
     return Statics(
         axle_loads=tuple(float(p) for p in loads),
         deflection=values[DEFLECTION],
         moment=values[MOMENT],
         effects=values,
         units={e.name: e.unit for e in model.effects},
+        opposite=opposite,
     )
 
 
@@ -127,11 +144,11 @@ class EffectResult:
     Attributes
     ----------
     daf : float
-        ``max_t (|deterministic| + kappa sigma) / static``. [-]
+        ``max_t (deterministic + kappa sigma) / static``, in the effect's sense. [-]
     static : float
         Static reference (maximum over positions, in the effect's sense). [m, N m or N]
     max_deterministic : float
-        Maximum of the deterministic magnitude. [same unit]
+        Maximum of the deterministic history in the effect's sense. [same unit]
     max_rms : float
         Maximum RMS (sigma) of the random part. [same unit]
     error : float or None
@@ -240,7 +257,10 @@ def amplification(
     # every effect at once (rows of the crossing's histories), then every axle
     names = list(ref.effects)
     rows = [crossing.row(name) for name in names]
-    det = np.abs(crossing.deterministic[rows])
+    # in the effect's design sense (the histories' sign convention, e.g. a support's
+    # hogging moment positive), as its static reference: never the opposite sense's
+    # extreme, which a short end span's mid-span moment reaches under loads on the next span
+    det = crossing.deterministic[rows]
     sig = np.sqrt(np.clip(crossing.variance[rows], 0.0, None) * coefficient)
     # shears and reactions jump as an axle passes a support
     jumpy = np.array([name.startswith(("shear:", "reaction:")) for name in names], dtype=bool)

@@ -25,7 +25,7 @@ class AnalysisSettings:
     Attributes
     ----------
     peak_factor : float
-        DAF uses ``|deterministic| + peak_factor * sigma``. [-]
+        DAF uses ``deterministic + peak_factor * sigma`` (in each effect's sense). [-]
     axle_roughness : str
         "same-track" (the rear axle sees the front axle's profile delayed by
         its offset) or "independent" (statistically independent profiles, the paper).

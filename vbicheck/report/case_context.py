@@ -316,8 +316,9 @@ def _settings(result: Any, props: Mapping[str, Any]) -> list[dict[str, str]]:
          "meaning": START_TEXT.get(st.start, st.start).format(
              approach=general(st.approach_length, 4))},
         {"name": "peak factor κ", "value": general(st.peak_factor, 3),
-         "meaning": f"DAF = max over time of (|deterministic| + {general(st.peak_factor, 3)}·σ) "
-                    "/ static; σ is the standard deviation of the random part"},
+         "meaning": f"DAF = max over time of (deterministic + {general(st.peak_factor, 3)}·σ) "
+                    "/ static, both in the effect's sense; σ is the standard deviation of the "
+                    "random part"},
         {"name": "class values", "value": c.class_value,
          "meaning": CLASS_VALUE_TEXT.get(c.class_value, c.class_value)},
         {"name": "band", "value": f"{general(lo, 4)} – {general(hi, 4)} rad/m",

@@ -117,8 +117,9 @@ FIGURE_TEXT: dict[str, tuple[str, str]] = {
         "are the supports."),
     "effect_daf_speed": (
         "DAF of every load effect against speed",
-        "DAF = max(|deterministic| + {kappa}·σ) / static of every computed load effect, one "
-        "panel per kind, on the roughest surface class without lift-off ({valid_surface})."),
+        "DAF = max(deterministic + {kappa}·σ) / static (in the effect's sense) of every "
+        "computed load effect, one panel per kind, on the roughest surface class without "
+        "lift-off ({valid_surface})."),
     "deterministic_deflection": (
         "Deterministic mid-span deflection along the crossing",
         "Mid-span deflection due to the vehicle weight alone (smooth surface), divided by the "
@@ -141,7 +142,7 @@ FIGURE_TEXT: dict[str, tuple[str, str]] = {
     "daf_speed": (
         "DAF against speed per surface class",
         "DAF of the effect with the least margin ({effect}) = "
-        "max(|deterministic| + {kappa}·σ) / static against vehicle speed, "
+        "max(deterministic + {kappa}·σ) / static against vehicle speed, "
         "one line per surface class (compare the paper's Fig. 11), with the allowance of every "
         "checked provision at this bridge (grey and black lines, named at the right). Hollow "
         "markers are results with lift-off, outside the model's validity: shown, never "
