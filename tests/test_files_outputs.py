@@ -93,6 +93,31 @@ def test_review_never_writes_over_a_profile_a_submission_names(deck, monkeypatch
     assert (deck / "deck.csv").read_bytes() == before
 
 
+@pytest.mark.parametrize("entry", ["link-out", "dangling", "fifo"])
+def test_review_never_writes_through_an_entry_it_refuses_to_read(deck, tmp_path, monkeypatch,
+                                                                 entry):
+    """A symlink leading out of the folder, a dangling one and a FIFO are invalid entries
+    (never read): an output named as one of them would replace a file outside the folder
+    through the link, or hang on the FIFO (an exploratory tester's case)."""
+    import os
+
+    monkeypatch.chdir(deck.parent)
+    (deck / "m2.toml").unlink()
+    outside = tmp_path / "outside.toml"
+    outside.write_text("title = 'someone else's case'\n", encoding="utf-8")
+    name = deck / "b.toml"
+    if entry == "link-out":
+        name.symlink_to(outside)
+    elif entry == "dangling":
+        name.symlink_to(tmp_path / "nowhere.toml")
+    else:
+        os.mkfifo(name)
+    res = runner.invoke(app, ["review", "mp", "--summary", "mp/b.toml"])
+    _refused(res, "--summary mp/b.toml", "a submission mp/b.toml")
+    assert outside.read_text(encoding="utf-8") == "title = 'someone else's case'\n"
+    assert not (tmp_path / "nowhere.toml").exists()
+
+
 def test_classify_never_writes_over_its_profile(deck, monkeypatch):
     monkeypatch.chdir(deck)
     before = (deck / "deck.csv").read_bytes()

@@ -184,8 +184,8 @@ def check_distinct(outputs: Mapping[str, PathLike | None],
     for label, p in outputs.items():
         if p is None or str(p) == "-":
             continue
-        if Path(p).exists() and not Path(p).is_file() and not Path(p).is_dir():
-            continue  # /dev/null twice is harmless
+        if Path(p).is_char_device() or Path(p).is_block_device():
+            continue  # /dev/null twice is harmless (a FIFO is compared: it may be an input)
         name, ident = _key(p)
         other = seen.get(name) or (idents.get(ident) if ident is not None else None)
         if other is not None:

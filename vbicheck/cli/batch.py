@@ -82,9 +82,10 @@ def _sweep_size(result) -> str:
 
 def _review_inputs(subs, dirs) -> dict[str, list]:
     """The files a review reads: the provision files, the submissions and the profiles
-    and PSD tables they name."""
+    and PSD tables they name; and the entries it refuses to read (a symlink leading out,
+    a dangling one, a FIFO), which an output must not replace or write through either."""
     inputs = output.input_files(None, dirs)
-    inputs["a submission"] = [s.path for s in subs if not s.problem]
+    inputs["a submission"] = [s.path for s in subs]
     for s in subs:
         if not s.problem:
             for label, files in output.case_inputs(s.path).items():
