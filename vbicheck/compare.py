@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -209,7 +209,7 @@ def _invalid_reason(row: Any) -> str:
 def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float | None = None,
                n_axles: int | None = None, quantities: BridgeQuantities | None = None,
                provision_ids: Iterable[str], effect: str = "deflection",
-               codes_dirs: Iterable[str | Path] = ()) -> list[Check]:
+               codes_dirs: Iterable[str | Path] = (), under_counted: str = "") -> list[Check]:
     """One check per provision x result row x compared effect, provision-major.
 
     Parameters
@@ -235,6 +235,10 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
         or "both".
     codes_dirs : iterable of str or Path
         Extra folders of provision files.
+    under_counted : str
+        Why the DAFs of ``rows`` are only lower bounds (the analysis leaves out part of the
+        roughness's random part, :func:`vbicheck.workflow.under_counted`), or "": then a
+        check the DAF covers is not decided (incomplete, this reason); one it exceeds is.
 
     Returns
     -------
@@ -261,8 +265,12 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
                 if name not in allowances:
                     allowances[name] = evaluate(p, quantities, name)
                 daf, error = computed[name]
-                checks.append(_check(p, allowances[name], row, name, daf, error, invalid,
-                                     _error_parts(row, name)))
+                c = _check(p, allowances[name], row, name, daf, error, invalid,
+                           _error_parts(row, name))
+                if under_counted and c.verdict == CheckVerdict.COVERED:
+                    c = replace(c, verdict=CheckVerdict.INCOMPLETE,
+                                reason=under_counted)
+                checks.append(c)
     return checks
 
 

@@ -172,8 +172,11 @@ def refinement_decides(checks) -> bool:
     from .compare import governing
     from .verdicts import CheckVerdict
 
-    return any(g.verdict != CheckVerdict.EXCEEDED
-               and any(c.verdict == CheckVerdict.INCOMPLETE for c in g.excluded)
+    def undecided(c) -> bool:  # by its margin (a finer analysis could decide it)
+        return (c.verdict == CheckVerdict.INCOMPLETE and c.error is not None
+                and c.margin is not None and abs(c.margin) <= c.error)
+
+    return any(g.verdict != CheckVerdict.EXCEEDED and any(undecided(c) for c in g.excluded)
                for g in governing(checks).values())
 
 
@@ -245,12 +248,14 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
         spans=case.bridge.spans, n_axles=case.vehicle.n_axles,
         loaded_lengths={name: p.length for name, p in parts.items() if p.length > 0},
         axles_on_lines={name: p.axles for name, p in parts.items() if p.axles})
+    low = under_counted(case, f_bridge[0], f_vehicle)
     checks = run_checks(
         rows,
         quantities=quantities,
         provision_ids=case.check.codes,
         effect=case.check.effect,
         codes_dirs=codes_dirs,
+        under_counted=low,
     )
     t2 = time.perf_counter()
     return CaseResult(
@@ -272,6 +277,42 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
         codes_dirs=tuple(Path(d) for d in codes_dirs),
         loaded_parts=dict(parts),
     )
+
+
+#: the peak factor of the paper's DAF (mean + 1 sigma): below it the random part of the
+#: roughness is under-counted and a covered check is not decided
+MIN_PEAK_FACTOR = 1.0
+#: the default band of spatial frequencies [rad/m] (ISO 8608's, case-file default)
+DEFAULT_BAND = (0.06, 18.0)
+
+
+def under_counted(case: Case, f1_hz: float, vehicle_hz: Sequence[float]) -> str:
+    """Why the DAFs of ``case`` are only lower bounds, or "": a peak factor below
+    :data:`MIN_PEAK_FACTOR`, or a ``surface.band`` that leaves out the spatial frequency
+    ``2 pi f / v`` (inside :data:`DEFAULT_BAND`) at which a vehicle mode or the bridge's
+    fundamental (``f1_hz``, ``vehicle_hz`` [Hz]) is excited at one of the case's speeds
+    [m/s]: that part of the roughness never enters sigma. A covered check is then not
+    decided (an exceeded one is: more roughness only raises the DAF)."""
+    kappa = case.settings.peak_factor
+    rough = case.vehicle.n_dof > 0 and any(s.coefficient > 0 for s in case.surfaces)
+    if not rough:
+        return ""  # no random part to count (a moving force, a smooth deck)
+    if kappa < MIN_PEAK_FACTOR:
+        return (f"analysis.peak_factor {kappa:g} is below {MIN_PEAK_FACTOR:g} (the paper's "
+                "DAF, mean + 1 sigma): the roughness's random part is under-counted, so a "
+                "DAF below the allowance does not show that it is covered")
+    lo, hi = case.roughness.band
+    named = [(f, "the bridge's fundamental") for f in (f1_hz,)] + [
+        (f, f"the vehicle's mode {i + 1}") for i, f in enumerate(vehicle_hz)]
+    for f, what in named:
+        for v in case.speeds:
+            omega = 2.0 * np.pi * f / v
+            if DEFAULT_BAND[0] <= omega <= DEFAULT_BAND[1] and not lo <= omega <= hi:
+                return (f"surface.band [{lo:g}, {hi:g}] rad/m leaves out {omega:.3g} rad/m, "
+                        f"where {what} ({f:.3g} Hz) is excited at {v:g} m/s: that part of "
+                        "the roughness never enters the DAF, so a DAF below the allowance "
+                        "does not show that it is covered")
+    return ""
 
 
 #: the raw sign convention's sense of each kind, and its opposite
