@@ -403,3 +403,26 @@ def test_csa_s6_takes_the_axles_on_the_influence_line_unconfirmed() -> None:
     # the paper's deflection, which csa-s6 does not cover: the vehicle's axles as before
     assert evaluate(p, q, "deflection:span-1").value == 1.25
     assert evaluate(p, q, "moment:span-2").verdict == "not applicable"
+
+
+def test_a_hogging_section_moment_takes_the_negative_moment_rule():
+    """A section moment computed hogging (its larger static extreme, 1 cm from support 2
+    of 25 + 35 + 25 m) is a negative moment: AASHTO Standard takes the mean of the adjacent
+    spans (30 m), as for the moment over support 2, not span 2's 35 m of a positive moment;
+    JTG D60 takes f2, not f1. An exploratory tester's case: the section failed where the
+    support moment, with the same DAF, did not. A sagging section keeps its span's rule."""
+    spans = (25.0, 35.0, 25.0)
+    q = BridgeQuantities(frequencies=(4.0, 9.9, 12.0), spans=spans, n_axles=2,
+                         hogging_sections=frozenset({"moment:x=25.01"}))
+    std, jtg = get_provision("aashto-standard"), get_provision("jtg-d60")
+    at_support = evaluate(std, q, "moment:support-2")
+    hog = evaluate(std, q, "moment:x=25.01")
+    assert hog.value == at_support.value == pytest.approx(1 + 50 / (30 / FT + 125))
+    assert "hogging, as the moment over support 2" in hog.basis
+    sag = evaluate(std, q, "moment:x=42.5")
+    assert sag.value == pytest.approx(1 + 50 / (35 / FT + 125))
+    assert evaluate(jtg, q, "moment:x=25.01").value == evaluate(jtg, q, "moment:support-2").value
+    assert evaluate(jtg, q, "moment:x=42.5").value == evaluate(jtg, q, "moment:span-2").value
+    # the same section taken sagging (not in hogging_sections) is span 2's positive moment
+    q_sag = BridgeQuantities(frequencies=(4.0, 9.9, 12.0), spans=spans, n_axles=2)
+    assert evaluate(std, q_sag, "moment:x=25.01").value == pytest.approx(sag.value)

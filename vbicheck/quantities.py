@@ -182,6 +182,10 @@ class BridgeQuantities:
         Per effect name, the most axles of the vehicle that fit at once on the loaded
         part of the effect's influence line [-] (``take = "axles-on-influence-line"``);
         empty when not given.
+    hogging_sections : frozenset of str
+        The user sections' moments (``moment:x=...``) computed in the hogging sense (their
+        larger static extreme): a provision takes them by its negative-moment rule, that of
+        the nearest interior support's moment.
     """
 
     frequencies: tuple[float, ...] = ()
@@ -190,6 +194,7 @@ class BridgeQuantities:
     n_axles: int | None = None
     joint_distance: float | None = None
     axles_on_lines: Mapping[str, int] = field(default_factory=dict)
+    hogging_sections: frozenset[str] = frozenset()
 
     def __post_init__(self) -> None:
         freqs = tuple(_positive("bridge frequency", f, "Hz") for f in self.frequencies)

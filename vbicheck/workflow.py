@@ -247,7 +247,9 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
         frequencies=f_bridge if case.bridge.n_spans > 1 else f_bridge[:1],
         spans=case.bridge.spans, n_axles=case.vehicle.n_axles,
         loaded_lengths={name: p.length for name, p in parts.items() if p.length > 0},
-        axles_on_lines={name: p.axles for name, p in parts.items() if p.axles})
+        axles_on_lines={name: p.axles for name, p in parts.items() if p.axles},
+        hogging_sections=frozenset(e.name for e in model.effects if e.kind == "moment"
+                                   and ":x=" in e.name and e.sense < 0))
     low = under_counted(case, f_bridge[0], f_vehicle)
     checks = run_checks(
         rows,

@@ -70,6 +70,20 @@ def _rule_for(p: Provision, eff: EffectName, q: BridgeQuantities) -> PerEffect |
     return next((r for r in p.per_effect if r.matches(eff.kind, eff.place, end)), None)
 
 
+def _rule_effect(eff: EffectName, q: BridgeQuantities) -> tuple[EffectName, str]:
+    """The effect whose per-effect rule and span ``eff`` takes, and how (text): a section
+    moment computed hogging (``q.hogging_sections``) is a negative moment, taken as the
+    moment over the nearest interior support (AASHTO Standard 3.8.2.2: the mean of the
+    adjacent spans for negative moment; JTG D60 4.3.2: f2 for hogging moment); any other
+    effect is itself."""
+    if str(eff) not in q.hogging_sections or len(q.spans) < 2:
+        return eff, ""
+    supports = [sum(q.spans[:k]) for k in range(1, len(q.spans))]
+    k = min(range(len(supports)), key=lambda i: abs(supports[i] - (eff.x or 0.0)))
+    return (EffectName("moment", "support", index=k + 2),
+            f"hogging, as the moment over support {k + 2}")
+
+
 def _span_of(q: BridgeQuantities, eff: EffectName, take: str) -> tuple[float, str]:
     """The length [m] a span-based provision uses for ``eff``, and how it was taken."""
     if not q.spans:
@@ -186,9 +200,13 @@ def evaluate(provision: Provision, quantities: BridgeQuantities, effect: str) ->
                          "factor to compare", p.status, "", covers, note)
     if p.variable.name == "none":
         return Allowance(p.daf(), None, "", p.status, "", covers, note)
-    rule = _rule_for(p, eff, q)
+    as_eff, sense = _rule_effect(eff, q)
+    rule = _rule_for(p, as_eff, q)
     try:
-        si, how = _variable(p, q, eff, rule)
+        # the analysis's quantities (loaded length, axles on the line) of the effect itself
+        si, how = _variable(p, q, eff if rule is not None and rule.take in FROM_ANALYSIS
+                            else as_eff, rule)
+        how = "; ".join(t for t in (sense, how) if t)
     except NotApplicableError as exc:
         # a per-effect rule that rules the effect out carries its own status (an
         # unconfirmed "not evaluated here" is not a confirmed fact of the provision)
