@@ -38,6 +38,9 @@ EXPECTED = {
     "erd-bad-line2.erd": "line 2 must be a comma list",
     "erd-wrong-unit.erd": "unit 'furlong'",
     "erd-short-row.erd": "data row 4 has 1 values, not 2",
+    # a comma list of scale factors (a tester's file gave a traceback and exit 1)
+    "erd-scalfact-list.erd": "scale factors are not supported",
+    "erd-scalfact-text.erd": "SCALFACT 'abc': the scale factors must be numbers",
 }
 
 

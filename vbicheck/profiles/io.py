@@ -258,8 +258,16 @@ def read_erd(path: str | Path) -> Profile:
             keys[parts[0].upper().rstrip(":")] = parts[1:]
     if end is None:
         raise InputError(f"{src}: no END line closes the ERD header")
-    if any(k.startswith("SCALFACT") for k in keys) and any(
-            float(v) != 1.0 for v in keys.get("SCALFACT", ["1"])):
+    # scale factors, one per channel, separated by blanks or commas ("1.0,0.5")
+    scale = [t for k, vals in keys.items() if k.startswith("SCALFACT")
+             for v in vals for t in v.split(",") if t.strip()]
+    try:
+        factors = [float(t) for t in scale]
+    except ValueError:
+        raise InputError(f"{src}: SCALFACT"
+                         + (f" {' '.join(scale)!r}" if _quoting() else "")
+                         + ": the scale factors must be numbers, one per channel") from None
+    if any(f != 1.0 for f in factors):
         raise InputError(f"{src}: SCALFACT keyword: scale factors are not supported; "
                          "export the profile in engineering units")
     units = keys.get("UNITSNAM")
