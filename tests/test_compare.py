@@ -253,3 +253,20 @@ def test_a_covered_check_without_an_error_estimate_never_passes() -> None:
     rows = [FullRow(25.0, "good", 2.0, 2.0, error={})]
     (c,) = run_checks(rows, provision_ids=["aashto-lrfd"], effect="deflection", **BRIDGE)
     assert overall_verdict([c], ["aashto-lrfd"]) == "fail"
+
+
+def test_a_chosen_effect_that_leaves_covered_effects_unchecked_is_named():
+    """``check.effect = "moment"`` with SIA 160 (moment, shear, reaction) compares the
+    moments only: a pass says nothing of the shears (an exploratory tester's case, where
+    the shear at a support exceeded 1.695 with 1.712), so a warning names them."""
+    from vbicheck.compare import provision_warnings
+
+    def left(effect):
+        return [w for w in provision_warnings(["sia160"], effect=effect) if "unchecked" in w]
+
+    assert left("moment") == ["sia160 covers moment, shear, reaction; check.effect = 'moment' "
+                              "leaves its shear, reaction unchecked (effect = 'auto' checks "
+                              "every effect a provision covers)"]
+    assert "leaves its moment, shear, reaction unchecked" in left("deflection")[0]
+    assert "leaves its shear, reaction unchecked" in left("both")[0]
+    assert left("auto") == []

@@ -144,12 +144,25 @@ def resolve_provisions(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
     return out
 
 
-def provision_warnings(provision_ids: Iterable[str], codes_dirs: Iterable[str | Path] = ()
-                       ) -> list[str]:
+def _compared_kinds(p: Provision, effect: str) -> tuple[str, ...]:
+    """The load-effect kinds ``check.effect`` compares with provision ``p``."""
+    if effect == "auto":
+        return covered_kinds(p)
+    return ("deflection", "moment") if effect == "both" else (effect,)
+
+
+def provision_warnings(provision_ids: Iterable[str], codes_dirs: Iterable[str | Path] = (),
+                       effect: str = "auto") -> list[str]:
     """Warnings a reader must see about the requested provisions themselves: superseded
-    editions, and values not confirmed in the code text ("verify before signing")."""
+    editions, values not confirmed in the code text ("verify before signing"), and
+    effects a provision covers that ``effect`` (``check.effect``) leaves unchecked."""
     out = []
     for p in resolve_provisions(provision_ids, codes_dirs):
+        left = [k for k in covered_kinds(p) if k not in _compared_kinds(p, effect)]
+        if left:
+            out.append(f"{p.id} covers {', '.join(covered_kinds(p))}; check.effect = "
+                       f"{effect!r} leaves its {', '.join(left)} unchecked (effect = 'auto' "
+                       "checks every effect a provision covers)")
         if p.superseded_by:
             out.append(f"{p.id} ({p.edition}) is superseded by {p.superseded_by}: check that "
                        "the superseded edition is the one the design is to be checked against")
@@ -190,12 +203,7 @@ def covered_kinds(p: Provision) -> tuple[str, ...]:
 
 
 def _selected(p: Provision, effect: str, computed: Sequence[str]) -> list[str]:
-    if effect == "auto":
-        kinds = covered_kinds(p)
-    elif effect == "both":
-        kinds = ("deflection", "moment")
-    else:
-        kinds = (effect,)
+    kinds = _compared_kinds(p, effect)
     return [name for name in computed if effect_kind(name) in kinds]
 
 

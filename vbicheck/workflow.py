@@ -231,7 +231,7 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
     f_vehicle = tuple(float(w / TWO_PI) for w in vm.natural_frequencies(case.vehicle))
     from .compare import overall_verdict, provision_warnings, run_checks
 
-    warnings.extend(provision_warnings(case.check.codes, codes_dirs))
+    warnings.extend(provision_warnings(case.check.codes, codes_dirs, case.check.effect))
     warnings.extend(speed_warnings(case))
     if refinements:
         warnings.append(
