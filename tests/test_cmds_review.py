@@ -145,3 +145,19 @@ def test_hidden_case_files_deeper_down_are_counted_and_an_inside_link_is_no_entr
     subs = collect_submissions([tmp_path / "s"], hidden=hidden)
     assert [(s.name.rsplit("/", 2)[-2:], s.problem) for s in subs] == [(["real", "a.toml"], "")]
     assert [(name.rsplit("/", 1)[-1], n) for name, n in hidden] == [(".old", 1)]
+
+
+def test_a_file_symlink_inside_the_folder_is_an_entry_of_its_own_name(tmp_path):
+    """alice/bridge.toml -> ../bob/bridge.toml: both names are reviewed (dropping one by
+    the resolved path dropped bob's file from every output, an exploratory tester's case);
+    the same file given twice (its folder and itself) is still one submission."""
+    good = Path(__file__).resolve().parent / "cases" / "good" / "bridge-b-quarter-car.toml"
+    (tmp_path / "s" / "alice").mkdir(parents=True)
+    (tmp_path / "s" / "bob").mkdir()
+    shutil.copy(good, tmp_path / "s" / "bob" / "bridge.toml")
+    os.symlink("../bob/bridge.toml", tmp_path / "s" / "alice" / "bridge.toml")
+    subs = collect_submissions([tmp_path / "s", tmp_path / "s" / "bob" / "bridge.toml"])
+    assert [s.name.rsplit("/s/", 1)[-1] for s in subs] == ["alice/bridge.toml",
+                                                            "bob/bridge.toml"]
+    assert [s.problem for s in subs] == ["", ""]
+    assert len({s.report_stem for s in subs}) == 2

@@ -179,10 +179,10 @@ def collect_submissions(paths: Iterable[str | Path], *,
     seen: set[Path] = set()
     stems: set[str] = set()
     for path, rel, problem in found:
-        try:
-            key = path.resolve()
-        except (OSError, RuntimeError):
-            key = Path(os.path.abspath(path))
+        # the same entry given twice (a folder and a file in it) is one submission; a
+        # symlink in the folder to another of its files is an entry of its own name
+        # (reviewed under that name: dropping one of the two dropped a submitter's file)
+        key = Path(os.path.normpath(os.path.abspath(path)))
         if key in seen and not problem:
             continue
         seen.add(key)
