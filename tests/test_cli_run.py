@@ -219,3 +219,14 @@ def test_console_shows_an_undecided_checks_reason_whole(examples_dir):
     assert lines[0].rstrip().endswith(
         "refine the analysis (bridge.modes, analysis.time_step, analysis.frequency_points))")
     assert "…" not in lines[0]
+
+
+def test_a_bad_date_is_refused_without_a_report_too(examples_dir):
+    """--date given is input like any other: 2024-02-30 is refused (exit 2, one line)
+    before computing, not accepted because no report would print it."""
+    r = runner.invoke(app, ["run", str(examples_dir / "example-2-defaults.toml"),
+                            "--date", "2024-02-30", "--json", "-"])
+    assert r.exit_code == 2, r.output
+    assert r.stderr.strip() == ("error: --date: '2024-02-30' is not a date; use YYYY-MM-DD, "
+                                "for example 2024-05-31")
+    assert r.stdout == ""

@@ -158,7 +158,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         output.one_stdout(json=json_out, csv=csv)
         output.check_outputs(inputs=output.input_files(case, dirs), report=report, html=html,
                              json=json_out, csv=csv)
-        if report is not None or html is not None:  # a bad date fails before computing
+        # a bad --date (given, even without a report) or, for a report, a bad
+        # SOURCE_DATE_EPOCH fails before computing
+        if date is not None or report is not None or html is not None:
             from ..report.render import resolve_date
 
             resolve_date(date)
