@@ -310,9 +310,17 @@ def test_a_fit_needs_three_lines_and_a_spectrum_without_zeros():
         pr.fit_power_law(spec, (LINES[50] + 1e-4, LINES[51] - 1e-4))
     g = spec.gd.copy()
     g[40] = 0.0  # a kept line (j = 38 from the band's first)
-    with pytest.raises(InputError, match=r"^profile: the PSD is zero somewhere in the band "
-                       r"\(a flat or constant profile has no roughness to fit\)$"):
+    with pytest.raises(InputError, match=r"^profile: the PSD is zero somewhere in the band, "
+                       r"or round-off everywhere \(below 1e-20 m\^3\): a flat, constant or "
+                       r"evenly inclined profile has no roughness to fit$"):
         pr.fit_power_law(pr.Spectrum(LINES, g, 10.0, 200.0, 9), BAND)
+    # round-off everywhere (an evenly inclined profile gave 2e-34 m^3 and was classified);
+    # a spectrum a few decades above the floor (still far below any road) is fitted
+    with pytest.raises(InputError, match=r"round-off everywhere"):
+        pr.fit_power_law(pr.Spectrum(LINES, spec.gd * (0.9e-20 / spec.gd.max()), 10.0,
+                                     200.0, 9), BAND)
+    pr.fit_power_law(pr.Spectrum(LINES, spec.gd * (1e-16 / spec.gd.max()), 10.0, 200.0, 9),
+                     BAND)
 
 
 # --------------------------------------------------------------------------- iri.py

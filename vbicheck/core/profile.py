@@ -308,6 +308,12 @@ def _twelfth_octaves(n: np.ndarray, lo: float, hi: float):
     return which, counts, np.flatnonzero(counts)
 
 
+#: a PSD below this everywhere in the band is round-off, no roughness [m^3]: a profile
+#: read to 0.1 mm holds about 1e-10 m^3 of quantisation alone, the smoothest ISO class
+#: 1e-6 (a 2 % grade with no roughness gave 2e-34)
+ROUND_OFF_PSD = 1e-20
+
+
 def fit_power_law(
     spec: Spectrum, band: tuple[float, float] = ISO_BAND, waviness: float | None = None
 ) -> Fit:
@@ -338,9 +344,10 @@ def fit_power_law(
             f"band: [{lo:g}, {hi:g}] cycles/m holds {idx.size} spectral lines; widen it"
         )
     n, g = spec.frequency[idx], spec.gd[idx]
-    if np.any(g <= 0):
-        raise InputError("profile: the PSD is zero somewhere in the band (a flat or constant "
-                         "profile has no roughness to fit)")
+    if np.any(g <= 0) or g.max() < ROUND_OFF_PSD:
+        raise InputError("profile: the PSD is zero somewhere in the band, or round-off "
+                         f"everywhere (below {ROUND_OFF_PSD:g} m^3): a flat, constant or "
+                         "evenly inclined profile has no roughness to fit")
     which, counts, used = _twelfth_octaves(n, lo, hi)
     m = counts[used].astype(float)
     gb = np.bincount(which, weights=g)[used] / m
