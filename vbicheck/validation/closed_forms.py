@@ -137,8 +137,9 @@ def closed_form_items() -> list[ValidationItem]:
             "Frýba Ch. 1: (96/pi^4)(pi/2) = 1.5481, reached as the force leaves",
             96 / np.pi**4 * np.pi / 2,
             moving_force_daf(paper_bridge, 1.0),
-            5e-4,
-            note="tolerance: peak sampling and the frozen-step error (observed 1e-5)",
+            5e-5,
+            note="tolerance: peak sampling and the frozen-step error (observed 1e-5); the "
+                 "test suite's (tests/validation/test_closed_forms.py)",
         )
     )
     for alpha in (0.1, 0.25, 0.5, 0.62):
@@ -149,7 +150,7 @@ def closed_form_items() -> list[ValidationItem]:
                 "Frýba Ch. 1 modal series (399 terms, maximised over the crossing)",
                 moving_force_daf_series(alpha),
                 moving_force_daf(paper_bridge, alpha),
-                5e-4,
+                5e-5,
             )
         )
     return items

@@ -15,8 +15,9 @@ PAPER_CLASSES = {
     "average": 8.0e-6,
     "poor": 32.0e-6,
 }
-#: method-notes Section 3: the paper prints two or three digits and read
-#: several values off its own figures: +-3 % or +-0.02, whichever is larger.
+#: method-notes Section 3: the paper prints two or three digits and read several values
+#: off its own figures: +-3 %, or half a unit of the last printed digit when larger
+#: (:func:`paper_tolerance`).
 PAPER_RELATIVE = 0.03
 #: the earlier absolute floor of the paper band (kept for callers; no longer used)
 PAPER_ABSOLUTE = 0.02
@@ -102,7 +103,8 @@ def _paper_item(name, source, reference, value, unit="", documented=None) -> Val
         tol,
         "absolute",
         unit,
-        note=f"+-{tol:.3g} (3 % or 0.02, whichever is larger)",
+        note=f"+-{tol:.3g} (3 % or half a unit of the last printed digit, whichever is "
+             "larger)",
         documented=documented,
     )
 
