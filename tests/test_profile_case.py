@@ -119,3 +119,18 @@ def test_each_wheel_path_of_an_erd_file_is_a_surface(tmp_path):
     assert right_fit.coefficient == pytest.approx(4 * left_fit.coefficient, rel=1e-5)
     assert len(case.spectrum_shapes()) == 3  # the power law and two measured shapes
     assert [c["channel"] for c in case.profiles[0]["channels"]] == ["left", "right"]
+
+
+def test_a_psd_table_narrower_than_the_band_is_refused_when_the_case_is_read(tmp_path):
+    """Refused while the case file is read (its name in front, nothing computed), not when
+    the analysis starts (the line lacked the case file's name)."""
+    from vbicheck.errors import VbiCheckError
+
+    om = np.geomspace(0.1, 5.0, 9)
+    (tmp_path / "short.csv").write_text("frequency [rad/m],psd [m^3]\n" + "".join(
+        f"{float(a)!r},{float(3e-6 * a**-2.0)!r}\n" for a in om))
+    with pytest.raises(VbiCheckError) as exc:
+        _case(tmp_path, 'psd = "short.csv"', name="narrow.toml")
+    text = str(exc.value)
+    assert text.startswith(f"{tmp_path / 'narrow.toml'}: surface.band: [0.06, 18] rad/m is "
+                           "not inside the PSD table short.csv ([0.1, 5] rad/m)"), text

@@ -49,6 +49,8 @@ class Vocabulary:
         Key -> what the value means, added to range errors (the usual slip is a percentage).
     upper_hints : mapping of str to str
         Key -> likely slip when the upper bound is exceeded (``"is it in mm?"``).
+    lower_hints : mapping of str to str
+        Key -> why the lower bound is there, added only when a value is below it.
     pair_fields : tuple of str
         Keys that hold one value per axle of a two-axle model.
     refused_tags : mapping of str to str
@@ -64,6 +66,7 @@ class Vocabulary:
     units: Mapping[str, str] = field(default_factory=lambda: dict(UNITS))
     hints: Mapping[str, str] = field(default_factory=dict)
     upper_hints: Mapping[str, str] = field(default_factory=dict)
+    lower_hints: Mapping[str, str] = field(default_factory=dict)
     pair_fields: tuple[str, ...] = ()
     refused_tags: Mapping[str, str] = field(default_factory=dict)
     not_here: Mapping[str, str] = field(default_factory=dict)
@@ -152,10 +155,11 @@ def _allowed_bare(err: dict, where: str, vocab: Vocabulary) -> str:  # noqa: C90
     value = err.get("input")
     key = key_of(where)
     unit = f" [{vocab.units[key]}]" if vocab.units.get(key) else ""
+    low = f" ({vocab.lower_hints[key]})" if key in vocab.lower_hints else ""
     if kind == "greater_than":
-        return f"must be > {_number(ctx.get('gt'))}{unit}"
+        return f"must be > {_number(ctx.get('gt'))}{unit}{low}"
     if kind == "greater_than_equal":
-        return f"must be >= {_number(ctx.get('ge'))}{unit}"
+        return f"must be >= {_number(ctx.get('ge'))}{unit}{low}"
     if kind == "less_than":
         return f"must be < {_number(ctx.get('lt'))}{unit}"
     if kind == "less_than_equal":

@@ -40,6 +40,9 @@ HINTS = {
     "cg_position": "a fraction of axle_spacing behind the front axle, e.g. 0.5",
     "peak_factor": "sigmas added to the deterministic peak, the paper uses 1",
     "waviness": "the PSD exponent w, usually 2",
+}
+#: Why a lower bound is there, added only below it.
+LOWER_HINTS = {
     "frequency_points": "fewer leave the error estimate nothing coarser to compare with; "
                         "leave it out for the default",
 }
@@ -326,6 +329,7 @@ class CaseModel(Strict):
 CASE_VOCABULARY = Vocabulary(
     root=CaseModel, tags=VEHICLE_SCHEMAS, tag_noun="vehicle model", hints=HINTS,
     upper_hints={"span": "is it in mm?", "axle_spacing": "is it in mm?"},
+    lower_hints=LOWER_HINTS,
     pair_fields=PAIR_FIELDS,
 )
 

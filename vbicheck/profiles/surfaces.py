@@ -147,6 +147,7 @@ def file_surfaces(
         if not (omega[0] <= 1.0 <= omega[-1]):  # 1 rad/m outside: log-log end slopes
             scale = float(Tabulated.from_psd(omega, g, 1.0, psd).shape(np.array([1.0]))[0])
         tab = Tabulated.from_psd(omega, g, scale, psd)
+        tab.check_band(band)  # while the case is read: its name in front, before computing
         surfaces.append((f"{psd} psd", scale, tab))
     return FileSurfaces(tuple(surfaces), tuple(files), tuple(records))
 
