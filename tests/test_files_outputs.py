@@ -118,6 +118,19 @@ def test_review_never_writes_through_an_entry_it_refuses_to_read(deck, tmp_path,
     assert not (tmp_path / "nowhere.toml").exists()
 
 
+def test_an_output_file_that_is_the_reports_folder_is_refused_before_anything(deck,
+                                                                               monkeypatch):
+    """--json r/x with --reports r/x: refused (one line, exit 2) before the folder is made
+    or anything computed; it failed only when the JSON was written, after the review."""
+    monkeypatch.chdir(deck.parent)
+    (deck / "m2.toml").unlink()
+    res = runner.invoke(app, ["review", "mp", "--reports", "out", "--json", "out"])
+    assert res.exit_code == 2, res.output
+    assert res.stderr.strip() == ("error: --json out: is the folder --reports writes into; "
+                                  "give a file name")
+    assert not (deck.parent / "out").exists()
+
+
 def test_classify_never_writes_over_its_profile(deck, monkeypatch):
     monkeypatch.chdir(deck)
     before = (deck / "deck.csv").read_bytes()

@@ -166,6 +166,14 @@ def check_outputs(inputs: dict[str, Any] | None = None,
         if not (Path(p).exists() and not Path(p).is_file()):  # a device is written as it is
             check_writable_folder(folder, f"{flag} {display_path(p)}: the folder")
     check_distinct({f"--{k.replace('_', '-')}": v for k, v in paths.items()}, inputs or {})
+    # an output file that is an output folder (created below) would fail only when written,
+    # after the work
+    named = {os.path.realpath(d): flag for flag, d in (folders or {}).items()
+             if d is not None and str(d) != "-"}
+    for option, p in paths.items():
+        if p is not None and str(p) != "-" and os.path.realpath(p) in named:
+            raise InputError(f"--{option.replace('_', '-')} {display_path(p)}: is the folder "
+                             f"{named[os.path.realpath(p)]} writes into; give a file name")
     for flag, d in (folders or {}).items():
         if d is None:
             continue
