@@ -161,3 +161,23 @@ def test_a_file_symlink_inside_the_folder_is_an_entry_of_its_own_name(tmp_path):
                                                             "bob/bridge.toml"]
     assert [s.problem for s in subs] == ["", ""]
     assert len({s.report_stem for s in subs}) == 2
+
+
+def test_every_file_written_is_named_and_an_incomplete_junit_body_says_what_is_missing(
+        tmp_path):
+    import xml.etree.ElementTree as ET
+
+    case = tmp_path / "noerr.toml"
+    case.write_text(Path(GOOD).read_text(encoding="utf-8").replace(
+        "[analysis]\n", "[analysis]\nerror_estimate = false\n"), encoding="utf-8")
+    res = runner.invoke(app, ["review", str(case), "--json", str(tmp_path / "r.json"),
+                              "--junit", str(tmp_path / "r.xml")])
+    assert res.exit_code == 1, res.output
+    for name in ("r.json", "r.xml"):  # the JSON was written without a word
+        assert f"wrote {tmp_path / name}" in res.stderr
+    (failure,) = ET.parse(tmp_path / "r.xml").getroot().iter("failure")
+    assert failure.get("type") == "incomplete"
+    # the checks were covered, only their error estimate is missing: not "no valid comparison"
+    assert failure.text.startswith("not passed: not every requested comparison with a code "
+                                   "allowance was made and decided:\n  ")
+    assert "without a numerical-error estimate" in failure.text

@@ -55,7 +55,8 @@ def _testcase(o: Outcome, with_time: bool) -> ET.Element:
     elif o.status == Verdict.INCOMPLETE:
         el = ET.SubElement(tc, "failure", {"message": xml_text(o.message),
                                            "type": "incomplete"})
-        el.text = xml_text("not passed: no valid comparison with a code allowance for\n"
+        el.text = xml_text("not passed: not every requested comparison with a code allowance "
+                           "was made and decided:\n"
                            + "".join(f"  {r}\n" for r in o.reasons))
     elif o.status == ERROR:
         el = ET.SubElement(tc, "error", {"message": xml_text(o.message),

@@ -243,7 +243,7 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         where = f"on {scheduler}" if scheduler else f"with {workers} worker(s)"
         output.info(f"reviewed {len(result.outcomes)} submission(s) in {result.seconds:.1f} s "
                     f"{where} ({result.throughput:.0f} per minute)", quiet)
-        for p in (junit, summary):
+        for p in (junit, summary, json_out):  # every file written
             if p is not None and str(p) != "-":
                 output.info(f"wrote {p}", quiet)
         unwritten = [o for o in result.outcomes
