@@ -181,3 +181,26 @@ def test_every_file_written_is_named_and_an_incomplete_junit_body_says_what_is_m
     assert failure.text.startswith("not passed: not every requested comparison with a code "
                                    "allowance was made and decided:\n  ")
     assert "without a numerical-error estimate" in failure.text
+
+
+def test_a_stopped_review_leaves_no_half_written_report(tmp_path, monkeypatch):
+    """SIGTERM to the process group killed workers inside a report: their temporary
+    ``.<name>.<random>.part`` files stayed in --reports (an exploratory tester's case). The
+    review removes them when it is stopped; other files in the folder stay."""
+    import vbicheck.batch.reviewing as rv
+
+    (tmp_path / "s").mkdir()
+    shutil.copy(GOOD, tmp_path / "s" / "a.toml")
+    out = tmp_path / "reports"
+    out.mkdir()
+    keep = [out / "a.html", out / "other.pdf", out / ".other.pdf.x1.part"]
+
+    def stopped(*args, **kwargs):
+        for p in (out / ".a.html.k3j2.part", out / ".a.pdf.9x8y.part", *keep):
+            p.write_text("")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(rv, "run_many", stopped)
+    with pytest.raises(KeyboardInterrupt):
+        rv.review([tmp_path / "s"], reports_dir=out)
+    assert sorted(p.name for p in out.iterdir()) == sorted(p.name for p in keep)

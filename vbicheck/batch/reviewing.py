@@ -4,6 +4,7 @@ stops the others (:func:`review`)."""
 from __future__ import annotations
 
 import dataclasses
+import glob
 import time
 import traceback
 from collections.abc import Iterable, Sequence
@@ -161,6 +162,18 @@ def _lost(task: tuple[Submission, ReviewOptions], reason: str) -> Outcome:
                            "(too large for the memory available?)")
 
 
+def _remove_partial_reports(folder: Path, subs: Sequence[Submission]) -> None:
+    """Remove the temporary files of reports a stopped worker was writing into ``folder``
+    (``safeio.staged``'s ``.<name>.<random>.part``), for the submissions ``subs``."""
+    for s in subs:
+        for ext in ("html", "pdf"):
+            for tmp in folder.glob(f".{glob.escape(f'{s.report_stem}.{ext}'[:40])}.*.part"):
+                try:
+                    tmp.unlink()
+                except OSError:  # pragma: no cover - nothing more can be done
+                    pass
+
+
 def review(paths: Iterable[str | Path | Submission], *, codes_dirs: Iterable[str | Path] = (),
            reports_dir: str | Path | None = None, date: str | None = None, workers: int = 1,
            scheduler: str | None = None, progress: Progress | None = None,
@@ -197,8 +210,14 @@ def review(paths: Iterable[str | Path | Submission], *, codes_dirs: Iterable[str
     opts = ReviewOptions(codes_dirs=dirs, reports_dir=None if reports_dir is None
                          else str(reports_dir), date=date)
     t0 = time.perf_counter()
-    outcomes = run_many(_review_task, [(s, opts) for s in subs], workers=workers,
-                        scheduler=scheduler, progress=progress, stage="review", on_lost=_lost)
+    try:
+        outcomes = run_many(_review_task, [(s, opts) for s in subs], workers=workers,
+                            scheduler=scheduler, progress=progress, stage="review",
+                            on_lost=_lost)
+    except BaseException:  # interrupted, terminated: no half-written report is left behind
+        if reports_dir is not None:
+            _remove_partial_reports(Path(reports_dir), subs)
+        raise
     return ReviewResult(outcomes=tuple(outcomes), workers=workers, scheduler=scheduler,
                         seconds=time.perf_counter() - t0)
 

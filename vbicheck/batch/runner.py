@@ -116,9 +116,19 @@ def warm_up() -> None:
     from ..case import load_case  # noqa: F401
 
 
+def _exit_on_sigterm(signum: int, frame: Any) -> None:
+    # the parent's own SIGTERM often follows the process group's: let the unwinding finish
+    # (the parent kills a worker that does not leave within its grace)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    raise SystemExit(128 + signum)
+
+
 def _worker_main(conn: Any, fn: Callable[[Any], Any]) -> None:
     """A worker: items in, results out, until the pipe closes or ``None`` arrives."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C: the parent stops us
+    # stopped by the parent (SIGTERM): unwind, so that a report half written is removed
+    # (safeio.staged) rather than left as a .part file
+    signal.signal(signal.SIGTERM, _exit_on_sigterm)
     # the workers already share the cores: no child process of their own per analysis
     from ..forking import ANALYSIS_SWITCH, die_with_parent
 
