@@ -41,9 +41,12 @@ def _estimate(case):
 
 
 @pytest.mark.parametrize("size", [(3, 35.0, 64), (5, 25.0, 183), (3, 30.0, 96, "independent")])
-def test_memory_estimate_within_2x_of_measured_peak(size):
+def test_memory_estimate_within_2x_of_measured_peak(size, monkeypatch):
     """Estimate / measured was 1.26, 1.32 and 1.19 when the guard was calibrated; the bounds
-    1 and 2 are the requirement (never below what is used, at most twice it)."""
+    1 and 2 are the requirement (never below what is used, at most twice it). In this
+    process alone (tracemalloc sees no forked child: with one, the peak here depends on how
+    the crossings fell between the two, and on a loaded machine it was 2.4x below)."""
+    monkeypatch.setenv("VBICHECK_ANALYSIS_FORK", "0")
     case = _case(*size)
     est = _estimate(case)
     tracemalloc.start()

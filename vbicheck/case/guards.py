@@ -231,9 +231,18 @@ def check_codes(case: Case, codes_dirs: Iterable[str | Path] = ()) -> None:
     """Every id in ``[check].codes`` names a provision (shipped or in ``codes_dirs``)."""
     if not case.check.codes:
         return
-    from ..provisions import load_provisions
+    dirs = tuple(codes_dirs)
+    if dirs:
+        from ..provisions import load_provisions
 
-    known = load_provisions(tuple(codes_dirs))  # a broken provision file: ProvisionError
+        known = load_provisions(dirs)  # a broken provision file: ProvisionError
+    else:
+        # the shipped files only: their ids are their file names (the loader enforces it,
+        # tests/test_provisions_loading.py reads them all), so a command that checks no
+        # provision (info) does not pay for validating every provision file
+        from ..resources import codes_dir
+
+        known = sorted(p.stem for p in codes_dir().rglob("*.toml"))
     for i, pid in enumerate(case.check.codes):
         if pid not in known:
             hint = ""
