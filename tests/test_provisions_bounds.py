@@ -167,6 +167,10 @@ def test_irc6_steel_and_aashto_standard_caps() -> None:
     steel = get_provision("irc6-steel")
     assert steel.daf(span=1.0) == 1.545    # capped (uncapped: 1 + 9/14.5 = 1.621)
     assert steel.daf(span=10.0) == 1 + 9 / 23.5
+    # L clamped to 45 m above it (the notes' [C2] clamp; it kept falling: 1.1224 at 60 m)
+    assert steel.daf(span=45.0) == pytest.approx(1 + 9 / 58.5, rel=1e-15)
+    assert steel.daf(span=60.0) == pytest.approx(1 + 9 / 58.5, rel=1e-15)
+    assert steel.daf(span=500.0) == steel.daf(span=60.0)
     std = get_provision("aashto-standard")
     # 50/(L + 125) = 0.30 at L = 41.67 ft = 12.70 m
     L_cap = (50 / 0.30 - 125) * FT

@@ -426,3 +426,15 @@ def test_a_hogging_section_moment_takes_the_negative_moment_rule():
     # the same section taken sagging (not in hogging_sections) is span 2's positive moment
     q_sag = BridgeQuantities(frequencies=(4.0, 9.9, 12.0), spans=spans, n_axles=2)
     assert evaluate(std, q_sag, "moment:x=25.01").value == pytest.approx(sag.value)
+
+
+def test_aashto_standard_takes_no_length_for_a_shear_inside_a_span():
+    """Art. 3.8.2.2: for shear, L runs from the section to the far reaction (code-effects
+    notes, [C1]); a shear at mid-span or at a section is not evaluated (the file's own rule
+    for sections), not taken with the whole span (1.2238 at 30 m, where L would be 15 m)."""
+    q = BridgeQuantities(frequencies=(3.0,), spans=(30.0,), n_axles=2)
+    std = get_provision("aashto-standard")
+    for name in ("shear:span-1", "shear:x=15"):
+        a = evaluate(std, q, name)
+        assert a.value is None and a.verdict == "not applicable", name
+    assert evaluate(std, q, "shear:support-1").value == pytest.approx(1 + 50 / (30 / FT + 125))
