@@ -54,6 +54,9 @@ def test_daf_json() -> None:
 def test_daf_included() -> None:
     r = run("daf", "en1991-2-lm1")
     assert r.exit_code == 0 and r.stdout == "included\n"
+    # "included" is the code's statement too: an unconfirmed one is flagged as run does
+    assert "warning: en1991-2-lm1: the value is secondary source" in r.stderr
+    assert "verify against the code text before signing" in run("daf", "sia261").stderr
     d = json.loads(run("daf", "en1991-2-lm2", "--json").stdout)
     assert d["daf"] is None and d["verdict"] == "included"
 

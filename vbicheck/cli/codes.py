@@ -247,6 +247,7 @@ def daf(
         else:
             typer.echo("included")
             output.info(f"{p.id}: {reason}")
+            _warn_unconfirmed(p, p.status)  # "included" is a statement of the code too
         _warn_superseded(p)
         return
     if effect is not None:
