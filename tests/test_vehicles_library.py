@@ -123,6 +123,10 @@ def test_vehicles_list_and_show():
     assert out.exit_code == 0, out.output
     rows = json.loads(out.stdout)
     assert {r["id"] for r in rows} == set(library.presets())
+    # the mass from the static loads without their round-off (5750 kg read 5.7 t)
+    assert {r["id"]: r["total_mass"] for r in rows}["vbi2d-sprung-mass-5750"] == 5750.0
+    listing = _cli("vehicles", "list").stdout
+    assert " 5.8 " in next(ln for ln in listing.splitlines() if "sprung-mass-5750" in ln)
     show = _cli("vehicles", "show", "veqmon2d-3a3")
     assert show.exit_code == 0
     assert "SoftwareX 19 (2022)" in show.stdout and "secondary source [C1]" in show.stdout

@@ -29,7 +29,9 @@ def describe(pid: str) -> dict[str, Any]:
     d = p.data
     return {
         "id": d.id, "name": d.name, "model": v.model, "description": d.description,
-        "axles": v.n_axles, "total_mass": float(loads.sum() / vm.GRAVITY),
+        # the static loads' sum over g, rid of its round-off (5749.999999999999 for 5750 kg
+        # printed 5.7 t)
+        "axles": v.n_axles, "total_mass": round(float(loads.sum() / vm.GRAVITY), 6),
         "axle_labels": list(v.labels), "axle_positions": list(v.axle_offsets),
         "static_axle_loads": loads.tolist(),
         "frequencies_hz": registry.natural_frequencies_hz(v).tolist(),
