@@ -270,3 +270,36 @@ def test_a_chosen_effect_that_leaves_covered_effects_unchecked_is_named():
     assert "leaves its moment, shear, reaction unchecked" in left("deflection")[0]
     assert "leaves its shear, reaction unchecked" in left("both")[0]
     assert left("auto") == []
+
+
+def test_an_effect_without_an_allowance_beside_covered_ones_is_not_a_pass():
+    """AASHTO Standard gives no length for the shear or reaction at an interior support
+    (its file: not evaluated). Every other effect covered used to make the provision and
+    the case pass, the interior supports never compared and never named (an exploratory
+    tester's case: 60 such checks missing from the verdict). Now the provision and the
+    case are incomplete, the checks listed; an exceedance elsewhere still fails."""
+    from types import SimpleNamespace
+
+    from vbicheck.compare import governing, incomplete_reasons, overall_verdict, run_checks
+    from vbicheck.quantities import BridgeQuantities
+
+    names = ["moment:span-1", "moment:span-2", "moment:support-2", "shear:support-1",
+             "shear:support-2", "reaction:support-2"]
+
+    def row(daf):
+        effects = {n: SimpleNamespace(daf=daf, error=0.0) for n in names}
+        return SimpleNamespace(speed=25.0, surface="good", effects=effects, lift_off=False)
+
+    q = BridgeQuantities(frequencies=(4.0, 5.0), spans=(30.0, 30.0), n_axles=2)
+    checks = run_checks([row(1.05)], quantities=q, provision_ids=["aashto-standard"],
+                        effect="auto")
+    na = [c for c in checks if c.verdict == "not applicable"]
+    assert {c.effect for c in na} == {"shear:support-2", "reaction:support-2"}
+    g = governing(checks)["aashto-standard"]
+    assert g.check is not None and g.verdict == "incomplete"
+    assert overall_verdict(checks, ["aashto-standard"]) == "incomplete"
+    assert any(r.startswith("2 check(s) not applicable: aashto-standard for shear:support-2")
+               for r in incomplete_reasons(checks, ["aashto-standard"]))
+    failing = run_checks([row(1.5)], quantities=q, provision_ids=["aashto-standard"],
+                         effect="auto")
+    assert overall_verdict(failing, ["aashto-standard"]) == "fail"

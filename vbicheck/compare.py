@@ -23,8 +23,9 @@ smaller than the numerical error estimate of the DAF: the comparison does not de
 
 Overall verdict (:func:`overall_verdict`): ``fail`` when a valid row exceeds an allowance;
 otherwise ``incomplete`` when nothing was requested, when a requested provision has no valid
-comparison at all, when any check is invalid or incomplete, or when a covered check has no
-numerical-error estimate (``analysis.error_estimate = false``); otherwise ``pass``.
+comparison at all, when any check is invalid, incomplete or not applicable (an effect the
+provision covers, for which it gives no allowance on this bridge), or when a covered check has
+no numerical-error estimate (``analysis.error_estimate = false``); otherwise ``pass``.
 """
 
 from __future__ import annotations
@@ -341,7 +342,8 @@ class Governing:
     check : Check or None
         The valid, decided check with the smallest margin; None when there is none.
     excluded : tuple of Check
-        Checks not eligible to govern (invalid or incomplete rows), in order.
+        Checks not eligible to govern (invalid or incomplete rows; beside a governing check
+        also those not applicable), in order.
     reason : str
         Why nothing governs (not applicable, included, only invalid rows ...).
     """
@@ -354,12 +356,14 @@ class Governing:
     @property
     def verdict(self) -> str:
         """The provision's verdict: "exceeded" when a valid check exceeds it; otherwise
-        "incomplete" when some of its checks were excluded (invalid or undecided rows);
-        otherwise the governing check's verdict, or the reason's state when nothing governs."""
+        "incomplete" when some of its checks were excluded (invalid or undecided rows, or
+        effects it gives no allowance for beside ones it does); otherwise the governing
+        check's verdict, or the reason's state when nothing governs."""
         if self.check is not None and self.check.verdict == CheckVerdict.EXCEEDED:
             return str(CheckVerdict.EXCEEDED)
-        if any(c.verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE)
-               for c in self.excluded):
+        if self.check is not None and self.excluded or any(
+                c.verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE)
+                for c in self.excluded):
             return str(CheckVerdict.INCOMPLETE)
         if self.check is not None:
             return str(self.check.verdict)
@@ -384,6 +388,10 @@ def governing(checks: Iterable[Check]) -> dict[str, Governing]:
                                                             CheckVerdict.INCOMPLETE))
         if eligible:
             best = min(eligible, key=lambda c: (c.margin, -c.speed))
+            # effects it covers but gives no allowance for on this bridge (an interior
+            # support's shear without a rule for its length) were not compared either
+            excluded = tuple(c for c in group if c.verdict in (
+                CheckVerdict.INVALID, CheckVerdict.INCOMPLETE, CheckVerdict.NOT_APPLICABLE))
             out[code] = Governing(code, best, excluded)
         else:
             first = group[0]
@@ -411,7 +419,9 @@ def incomplete_reasons(checks: Sequence[Check], requested: Sequence[str]) -> lis
         reasons.append(f"{len(blind)} covered check(s) without a numerical-error estimate "
                        "(analysis.error_estimate = false): how close the DAF is to the "
                        "allowance within the analysis' accuracy is unknown")
-    for verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE):
+    # an effect the provision covers whose allowance it does not give for this bridge (an
+    # interior support's shear without a rule for its length): not compared, so not passed
+    for verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE, CheckVerdict.NOT_APPLICABLE):
         # rows of provisions that were otherwise compared (the others are named above)
         bad = [c for c in checks if c.verdict == verdict and c.code in decided]
         if bad:

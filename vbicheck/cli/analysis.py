@@ -65,7 +65,7 @@ def _governing_table(result) -> str:
             continue
         note = c.note or c.reason
         if g.excluded:
-            excluded = f"{len(g.excluded)} invalid or undecided check(s) excluded"
+            excluded = f"{len(g.excluded)} invalid, undecided or not applicable check(s) excluded"
             note = f"{note}; {excluded}" if note else excluded
         rows.append([code, c.effect, _speed_text(result, c.speed), c.surface,
                      f"{c.allowance:.3f}", f"{c.daf:.3f}", f"{c.margin:+.3f}", g.verdict,

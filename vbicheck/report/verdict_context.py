@@ -188,11 +188,15 @@ def _excluded_rows(chosen: Mapping[str, Any], kmh: bool) -> list[dict[str, Any]]
     by_reason: dict[str, dict[tuple[float, str, str], None]] = {}
     for g in chosen.values():
         for c in g.excluded:
-            if c.verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE):
+            if c.verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE,
+                             CheckVerdict.NOT_APPLICABLE):
                 undecided = c.verdict == CheckVerdict.INCOMPLETE
                 key = "margin within the numerical error estimate (undecided)" \
                     if undecided else c.reason
-                effect = effect_label(c.effect) if undecided and c.effect else ""
+                if c.verdict == CheckVerdict.NOT_APPLICABLE:
+                    key = f"not applicable: {c.code}: {c.reason}"
+                named = undecided or c.verdict == CheckVerdict.NOT_APPLICABLE
+                effect = effect_label(c.effect) if named and c.effect else ""
                 by_reason.setdefault(key, {})[(float(c.speed), str(c.surface), effect)] = None
     out = []
     for reason, keys in by_reason.items():
