@@ -303,3 +303,33 @@ def test_an_effect_without_an_allowance_beside_covered_ones_is_not_a_pass():
     failing = run_checks([row(1.5)], quantities=q, provision_ids=["aashto-standard"],
                          effect="auto")
     assert overall_verdict(failing, ["aashto-standard"]) == "fail"
+
+
+def test_an_allowance_resting_on_a_weaker_rule_is_flagged_for_verification():
+    """JTG D60 (confirmed) takes f2 for a hogging moment by a per-effect rule from a
+    secondary source: on a continuous bridge its checks carry that status, and a warning
+    says to verify them (the console, the JSON and the report said nothing; an exploratory
+    tester's case). SIA 160's 4-5 Hz range is unconfirmed, its own status secondary source."""
+    from types import SimpleNamespace
+
+    from vbicheck.compare import check_status_warnings, run_checks
+    from vbicheck.quantities import BridgeQuantities
+
+    def row(names):
+        return SimpleNamespace(speed=25.0, surface="good", lift_off=False,
+                               effects={n: SimpleNamespace(daf=1.05, error=0.0) for n in names})
+
+    two = BridgeQuantities(frequencies=(4.0, 5.0), spans=(30.0, 30.0), n_axles=2)
+    checks = run_checks([row(["moment:support-2"])], quantities=two,
+                        provision_ids=["jtg-d60"], effect="auto")
+    (w,) = check_status_warnings(checks, ["jtg-d60"])
+    assert w.startswith("jtg-d60: the allowance of moment:support-2 is secondary source (")
+    assert w.endswith("verify against the code text before signing")
+    one = BridgeQuantities(frequencies=(3.2,), spans=(40.0,), n_axles=2)
+    plain = run_checks([row(["moment:span-1"])], quantities=one, provision_ids=["jtg-d60"],
+                       effect="auto")
+    assert check_status_warnings(plain, ["jtg-d60"]) == []
+    sia = run_checks([row(["moment:span-1"])], quantities=BridgeQuantities(
+        frequencies=(4.5,), spans=(40.0,), n_axles=2), provision_ids=["sia160"], effect="auto")
+    (w,) = check_status_warnings(sia, ["sia160"])
+    assert w.startswith("sia160: the allowance of moment:span-1 is unconfirmed")

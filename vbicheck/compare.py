@@ -44,6 +44,7 @@ from .provisions import (
     load_provisions,
     needs_verification,
     unknown_id_message,
+    weakest,
 )
 from .quantities import BridgeQuantities
 from .verdicts import CheckVerdict, Verdict
@@ -142,6 +143,34 @@ def resolve_provisions(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
         if pid not in known:
             raise ProvisionError("check.codes: " + unknown_id_message(pid, known))
         out.append(known[pid])
+    return out
+
+
+def check_status_warnings(checks: Iterable[Check], provision_ids: Iterable[str],
+                          codes_dirs: Iterable[str | Path] = ()) -> list[str]:
+    """One "verify before signing" warning per provision whose compared checks rest on a
+    weaker status than its own (a per-effect rule recalled or from a secondary source, a
+    range of the rule marked unconfirmed): :func:`provision_warnings` names the provision's
+    own status only."""
+    by_code: dict[str, list[Check]] = {}
+    for c in checks:
+        if c.allowance is not None:
+            by_code.setdefault(c.code, []).append(c)
+    statuses = {p.id: p.status for p in resolve_provisions(provision_ids, codes_dirs)}
+    out = []
+    for code, group in by_code.items():
+        own = statuses.get(code, group[0].status)
+        weaker = [c for c in group if c.status != own and needs_verification(c.status)
+                  and weakest(c.status, own) == c.status]
+        if not weaker:
+            continue
+        worst = weakest(*(c.status for c in weaker))
+        effects = list(dict.fromkeys(c.effect for c in weaker if c.status == worst))
+        first = next(c for c in weaker if c.status == worst)
+        why = f" ({first.reason})" if first.reason else ""
+        out.append(f"{code}: the allowance of {', '.join(effects[:3])}"
+                   + (f" and {len(effects) - 3} more" if len(effects) > 3 else "")
+                   + f" is {worst}{why}: verify against the code text before signing")
     return out
 
 

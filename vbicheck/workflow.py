@@ -263,6 +263,9 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
         codes_dirs=codes_dirs,
         under_counted=low,
     )
+    from .compare import check_status_warnings
+
+    warnings.extend(check_status_warnings(checks, case.check.codes, codes_dirs))
     t2 = time.perf_counter()
     return CaseResult(
         case=case,

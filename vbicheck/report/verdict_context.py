@@ -18,7 +18,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from ..compare import governing, incomplete_reasons, overall_verdict
-from ..provisions import VERIFY_TEXT
+from ..provisions import VERIFY_TEXT, needs_verification, weakest
 from ..verdicts import CheckVerdict, Verdict
 from .numbers import NA, fixed, general, is_finite, speed_label
 from .records import ProvisionInfo
@@ -176,9 +176,21 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
         "reasons": reasons,
         "notes": provision_notes(info, [getattr(c, "note", "") or "" for c in checks]),
         "status": (getattr(gov or checks[0], "status", "") or (info.status if info else "")),
-        "verify": bool(verify_reason(info)),
-        "verify_reason": verify_reason(info),
+        "verify": bool(verify_reason(info) or _weaker_checks(judged, info)),
+        "verify_reason": verify_reason(info) or _weaker_checks(judged, info),
     }
+
+
+def _weaker_checks(judged: Sequence[Any], info: ProvisionInfo | None) -> str:
+    """Why the compared checks of a provision confirmed itself must be verified: their
+    allowance rests on a weaker status (a per-effect rule, an unconfirmed range); ""
+    otherwise (as :func:`vbicheck.compare.check_status_warnings`)."""
+    weak = [c for c in judged if needs_verification(getattr(c, "status", ""))]
+    if not weak:
+        return ""
+    status = weakest(*(c.status for c in weak))
+    return (f"the allowance of {len(weak)} of {len(judged)} compared checks is {status} "
+            f"(per-effect rule or range of the rule), not confirmed in the code text: {VERIFY}")
 
 
 def _excluded_rows(chosen: Mapping[str, Any], kmh: bool) -> list[dict[str, Any]]:
