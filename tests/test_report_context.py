@@ -60,7 +60,13 @@ def test_fixed_scale_and_sign():
     assert fixed(196200.0, 2, scale=1e-3) == "196.20"  # N -> kN
     assert fixed(0.0941, 3, sign=True) == "+0.094"
     assert fixed(-1.2494, 3, sign=True) == "-1.249"
-    assert fixed(-0.0002, 3, sign=True) == "+0.000"
+    # a margin that rounds to zero keeps its sign and shows its first digit: -0.0003 of an
+    # exceeded check read "+0.000" (an exploratory tester's case); a true zero is "+0.000"
+    assert fixed(-0.0002, 3, sign=True) == "-0.0002"
+    assert fixed(-0.000316, 3, sign=True) == "-0.0003"
+    assert fixed(3e-5, 3, sign=True) == "+0.00003"
+    assert fixed(-1e-9, 3, sign=True) == "-0.000"
+    assert fixed(0.0, 3, sign=True) == fixed(-0.0, 3, sign=True) == "+0.000"
 
 
 def test_sci_uses_unicode_powers_of_ten():
