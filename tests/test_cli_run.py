@@ -143,7 +143,10 @@ def test_verify_exit_0_and_reports_the_seed(examples_dir):
     # positive spectral sigma (all([]) would be True too)
     outputs = {p["output"] for p in data["points"]}
     assert {"deflection:span-1", "force:axle-1", "acceleration:body"} <= outputs
-    assert len(data["points"]) == 4 * len(outputs)
+    # (a support's shear and reaction are not compared where the axle stands on the far
+    # support, where they jump: tests/test_pinning.py)
+    jumpy = {o for o in outputs if o.startswith(("shear:", "reaction:"))}
+    assert len(data["points"]) == 4 * len(outputs) - len(jumpy)
     assert all(p["spectral"] > 0 and p["agree"] for p in data["points"])
     _starts_with_the_provenance(data, examples_dir / "example-1-defaults.toml")
 

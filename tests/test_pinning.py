@@ -195,8 +195,14 @@ def test_verify_exit_0_when_it_agrees_and_every_output_is_compared():
     model = case_model(load_case(ROOT / "examples" / "example-1-defaults.toml"))
     names = set(model.crossing(35.0, model.resolve([35.0]), False).outputs)
     assert {"deflection:span-1", "force:axle-1", "acceleration:body"} <= names
-    assert len(data["points"]) == 4 * len(names)
+    # ...except a support's shear and reaction where the axle stands on the far support
+    # (x = L, the last position): they jump there, and the two methods may take either side
+    # (the sprung mass gave 0.64 of the spectral sigma, an exploratory tester's case)
+    jumpy = {n for n in names if n.startswith(("shear:", "reaction:"))}
+    assert jumpy and len(data["points"]) == 4 * len(names) - len(jumpy)
     assert {p["output"] for p in data["points"]} == names
+    last = max(p["position"] for p in data["points"])
+    assert not {p["output"] for p in data["points"] if p["position"] == last} & jumpy
     assert all(p["spectral"] > 0 and p["agree"] for p in data["points"])
 
 

@@ -224,9 +224,19 @@ def compare_with_ensemble(
     t2 = time.perf_counter()
     sd = max((s.coefficient for s in case.surfaces), default=0.0) or 2e-6
     n_spans = case.bridge.n_spans
+    # a support's shear and reaction jump as an axle passes a support: where an axle stands
+    # on one the two methods may take either side of the jump (the sprung mass at the far
+    # support: 0.64 of the spectral sigma), so those outputs are not compared there
+    from .core.crossing import event_positions
+
+    events = event_positions(model.bridge, model.vehicle)
+    tol = 1e-9 * max(case.bridge.length, 1.0)
     pairs = []
     for k, x in enumerate(mc.positions):
+        on_support = bool(np.any(np.abs(events - x) <= tol))
         for name in cr.outputs:
+            if on_support and name.startswith(("shear:", "reaction:")):
+                continue
             spectral = float(np.sqrt(max(np.interp(x, cr.front, cr.variance_of(name)), 0.0) * sd))
             ens = float(mc.sigma_of(name)[k] * np.sqrt(sd))
             if spectral == 0.0 and ens == 0.0:

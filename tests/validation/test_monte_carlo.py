@@ -52,7 +52,17 @@ def _assert_every_output_compared(rep, case, positions):
     model = case_model(case)
     names = set(model.crossing(rep["speed"], model.resolve([rep["speed"]]), False).outputs)
     assert {"deflection:span-1", "moment:span-1", "acceleration:body"} <= names
-    assert len(rep["points"]) == positions * len(names)
+    # except a support's shear and reaction where an axle stands on a support (they jump
+    # there; the last position, the front axle on the far support)
+    from vbicheck.core.crossing import event_positions
+
+    events = event_positions(model.bridge, model.vehicle)
+    at = sorted({p["position"] for p in rep["points"]})
+    assert len(at) == positions
+    on_support = sum(bool(min(abs(events - x)) < 1e-6) for x in at)
+    jumpy = {n for n in names if n.startswith(("shear:", "reaction:"))}
+    assert on_support == 1  # the front axle on the far support at fraction 1
+    assert len(rep["points"]) == positions * len(names) - on_support * len(jumpy)
     assert {p["output"] for p in rep["points"]} == names
     assert all(p["spectral"] > 0 and p["ensemble"] > 0 for p in rep["points"])
 

@@ -24,6 +24,7 @@ from markupsafe import Markup
 
 from .. import __version__
 from ..units import key_of, typeset, unit_of
+from ..verdicts import CheckVerdict
 from .bridge_context import effect_context, has_effect_section, spans_of
 from .labels import (
     AXLE_ROUGHNESS_TEXT,
@@ -38,7 +39,7 @@ from .labels import (
     START_TEXT,
 )
 from .method import error_estimate_text, method_context
-from .numbers import NA, error_text, fixed, general, sci, speed_text
+from .numbers import NA, error_text, fixed, general, sci, speed_label, speed_text
 from .project import document_control
 from .records import FigureInput, ProvisionInfo, ReportEnvironment, speeds_in_kmh
 from .surface_context import surface_context
@@ -415,13 +416,32 @@ def _results(result: Any, *, kmh: bool = False) -> dict[str, Any]:
             "min_contact_force": [fixed(p, 1, scale=1e-3) for p in r.min_contact_force],
             "lift_off": bool(r.lift_off),
         })
-    best = max(result.rows, key=lambda r: r.daf) if result.rows else None
+    # the largest DAF compared with an allowance in a valid row, with its effect; without
+    # checks the largest mid-span deflection DAF of the valid rows (a lift-off row's DAF,
+    # or one of an effect not compared, is never the case's "largest DAF")
+    compared = [c for c in result.checks if c.allowance is not None
+                and c.verdict not in (CheckVerdict.INVALID,)]
+    valid = [r for r in result.rows if not r.lift_off]
+    if compared:
+        top = max(compared, key=lambda c: c.daf)
+        max_daf, max_at = top.daf, (top.speed, top.surface, effect_label(str(top.effect)))
+    elif valid:
+        top_row = max(valid, key=lambda r: r.daf)
+        max_daf, max_at = top_row.daf, (top_row.speed, top_row.surface,
+                                        effect_label("deflection:span-1"))
+    else:
+        max_daf, max_at = None, None
     return {
         "n_axles": n_axles,
         "axle_numbers": [str(j + 1) for j in range(n_axles)],
+        # more than three axles: their DLCs and forces in one cell each (nine columns of
+        # them broke every header into letters)
+        "axles_in_one": n_axles > 3,
+        "span_note": " span 1" if continuous else "",
         "rows": rows,
-        "max_daf": fixed(best.daf, 3) if best else NA,
-        "max_daf_at": f"{general(best.speed, 4)} m/s, {best.surface}" if best else NA,
+        "max_daf": fixed(max_daf, 3) if max_at else NA,
+        "max_daf_at": (f"{speed_label(max_at[0], kmh)}, {max_at[1]}, {max_at[2]}"
+                       if max_at else NA),
         "kmh": kmh,
         "position_head": "at x [m]" if continuous else "at x/L",
         "position_note": ("the front-axle position x from the left end" if continuous
