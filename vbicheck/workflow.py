@@ -230,7 +230,8 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
     if case.settings.error_estimate and case.bridge.modes is not None and res.modes > 1:
         warnings.append(f"bridge.modes = {case.bridge.modes} fixes the number of modes: their "
                         "truncation is part of the model, so the error estimate has no "
-                        "mode-truncation part (leave bridge.modes out to have it measured)")
+                        "mode-truncation part measured alone (only the coarse companion's "
+                        "two modes fewer; leave bridge.modes out to have it measured)")
     f_bridge = tuple(float(w / TWO_PI) for w in case.bridge.frequencies(res.modes))
     f_vehicle = tuple(float(w / TWO_PI) for w in vm.natural_frequencies(case.vehicle))
     from .compare import overall_verdict, provision_warnings, run_checks
