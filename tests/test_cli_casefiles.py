@@ -42,10 +42,20 @@ def test_init_template_runs(tmp_path):
     assert "verdict: fail" in res.stdout
 
 
-def test_init_to_stdout_and_no_overwrite(tmp_path):
+def test_init_to_stdout_and_no_overwrite(tmp_path, monkeypatch):
     res = runner.invoke(app, ["init", "--vehicle", "quarter-car"])
     assert res.exit_code == 0
     assert tomllib.loads(res.stdout)["vehicle"]["model"] == "quarter-car"
+    # "-o -" is standard output, as for schema (it wrote a file named "-")
+    monkeypatch.chdir(tmp_path)
+    dash = runner.invoke(app, ["init", "--vehicle", "quarter-car", "-o", "-"])
+    assert dash.exit_code == 0 and dash.stdout == res.stdout and not (tmp_path / "-").exists()
+    # the sprung mass's damping comment is what its numbers give: 4.8e4 / (2 sqrt(k m))
+    sprung = tomllib.loads(runner.invoke(app, ["init", "--vehicle", "sprung-mass"]).stdout)
+    v = sprung["vehicle"]
+    assert 0.03 < v["damping"] / (2 * (v["stiffness"] * v["mass"]) ** 0.5) < 0.035
+    assert "about 3 % of critical" in runner.invoke(app, ["init", "--vehicle",
+                                                          "sprung-mass"]).stdout
     target = tmp_path / "case.toml"
     target.write_text("mine", encoding="utf-8")
     res = runner.invoke(app, ["init", "-o", str(target)])

@@ -438,3 +438,13 @@ def test_aashto_standard_takes_no_length_for_a_shear_inside_a_span():
         a = evaluate(std, q, name)
         assert a.value is None and a.verdict == "not applicable", name
     assert evaluate(std, q, "shear:support-1").value == pytest.approx(1 + 50 / (30 / FT + 125))
+
+
+@pytest.mark.parametrize("spans, name", [((30.0,), "moment:support-2"),
+                                         ((30.0,), "moment:support-1"),
+                                         ((30.0, 40.0), "moment:support-3")])
+def test_a_moment_over_a_support_must_be_over_an_interior_one(spans, name):
+    # codes daf jtg-d60 --span 30 --effect moment:support-2 answered 1.272 for a simple span
+    q = BridgeQuantities(frequencies=(3.2, 5.1), spans=spans, n_axles=2)
+    with pytest.raises(InputError, match="a moment over a support is over an interior one"):
+        evaluate(get_provision("jtg-d60"), q, name)

@@ -261,6 +261,10 @@ class BridgeQuantities:
             raise InputError(f"load effect {effect}: the bridge has {n} span(s)")
         if effect.place == "support" and not (1 <= (effect.index or 0) <= n + 1):
             raise InputError(f"load effect {effect}: supports are numbered 1..{n + 1}")
+        if effect.hogging and not 2 <= (effect.index or 0) <= n:
+            raise InputError(f"load effect {effect}: a moment over a support is over an "
+                             "interior one" + (f" (2..{n})" if n > 1 else
+                                               "; a simply supported bridge has none"))
         if effect.place == "x" and n and not (0 <= (effect.x or 0.0) <= self.supports[-1]):
             raise InputError(f"load effect {effect}: x must lie on the bridge "
                              f"(0..{self.supports[-1]:g} m)")

@@ -60,7 +60,7 @@ Vehicle = Annotated[str, typer.Option(
                       "tractor-semitrailer (a library vehicle: preset = \"ID\", see "
                       "`vbicheck vehicles list`).")]
 TemplateOut = Annotated[Path | None, typer.Option(
-    "--output", "-o", help="Write the template here (default: stdout).")]
+    "--output", "-o", help="Write the template here (default, or -: stdout).")]
 Force = Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")]
 SchemaOut = Annotated[Path | None, typer.Option(
     "--output", "-o", help="Write the schema here (default: stdout).")]
@@ -105,7 +105,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Write a commented template case file that loads and runs as it is."""
         text = template(vehicle)
-        if output_file is None:
+        if output_file is None or str(output_file) == "-":  # as schema: - is standard output
             typer.echo(text, nl=False)
             return
         _refuse_existing(output_file, force)

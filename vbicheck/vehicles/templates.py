@@ -30,7 +30,7 @@ TEMPLATES = {
 model = "sprung-mass"
 mass = 40000.0                 # kg (392 kN)
 stiffness = 1.42e7             # N/m (about 3 Hz)
-damping = 4.8e4                # N s/m (about 10 % of critical)
+damping = 4.8e4                # N s/m (about 3 % of critical: c / (2 sqrt(k m)))
 ''',
     'quarter-car': '''\
 [vehicle]                      # quarter car, 2 DOF: body on a suspension, axle on a tyre
