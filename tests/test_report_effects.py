@@ -160,3 +160,15 @@ def test_simply_supported_crossing_figures_keep_x_over_l(example2_result):
     assert "x / L [-]" in figs["rms_deflection"]
     assert "axle position / L [-]" in figs["axle_forces"]
     assert not re.search(r">S1</text>", figs["deterministic_deflection"])
+
+
+def test_axle_force_panels_fit_four_rows():
+    """Two columns up to eight axles (as before), more beyond: a convoy of nine axles ran a
+    fifth row over the page footer (an exploratory tester's report)."""
+    from vbicheck.report.figures_crossing import axle_grid
+
+    assert [axle_grid(n) for n in (1, 2, 3, 5, 8)] == [(1, 1), (1, 2), (2, 2), (3, 2), (4, 2)]
+    for n in range(1, 41):
+        rows, cols = axle_grid(n)
+        assert rows <= 4 and rows * cols >= n and (rows - 1) * cols < n, n
+    assert axle_grid(9) == (3, 3)

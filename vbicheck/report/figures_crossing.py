@@ -156,10 +156,18 @@ def _axle_title(j: int, n: int, load: float) -> str:
     return f"axle {j + 1}{where}, {load / 1e3:.0f} kN"
 
 
+def axle_grid(n_axles: int) -> tuple[int, int]:
+    """(rows, columns) of the axle-force panels: two columns up to eight axles, more beyond
+    so that at most four rows fit the page (a nine-axle convoy's fifth row ran over the
+    footer)."""
+    cols = min(n_axles, max(2, math.ceil(n_axles / 4)))
+    return math.ceil(n_axles / cols), cols
+
+
 def fig_axle_forces(result: CaseResult) -> Figure:
     """Axle forces / static load along the crossing at the highest speed: the deterministic
     force and the bounds deterministic ± peak_factor·σ for every rough surface; one panel
-    per axle (two columns, up to four rows for an 8-axle truck), each with its title,
+    per axle (two columns up to 8 axles, more beyond: at most four rows), each with its title,
     tick labels and the zero line below which a wheel loses contact."""
     scale, supports = _along(result)
     length = supports_of(result)[-1]
@@ -170,8 +178,7 @@ def fig_axle_forces(result: CaseResult) -> Figure:
     offsets = result.case.vehicle.axle_offsets
     with _style():
         na = cr.n_axles
-        cols = min(na, 2)
-        rows = math.ceil(na / cols)
+        rows, cols = axle_grid(na)
         fig = _new_figure((REPORT_SIZE[0], (2.3 if rows == 1 else 1.95) * rows + 0.35))
         axes = fig.subplots(rows, cols, squeeze=False, sharey=True)
         for j in range(na):
@@ -217,6 +224,6 @@ def fig_axle_forces(result: CaseResult) -> Figure:
                                                     if lab not in first]
         labels = [labels[i] for i in order]
         right = _frame(fig, legend=labels, titles=True)
-        fig.subplots_adjust(wspace=0.14)
+        fig.subplots_adjust(wspace=0.14 if cols <= 2 else 0.3)  # room for three titles
         _side_legend(fig, [handles[i] for i in order], labels, right, center=True)
     return fig
