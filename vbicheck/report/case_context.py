@@ -366,7 +366,15 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     axles = [{"axle": str(j + 1), "offset": fixed(d, 2), "load": fixed(p, 2, scale=1e-3)}
              for j, (d, p) in enumerate(zip(offsets, loads, strict=False))]
     ratio = props.get("frequency_ratio", None)
+    # which vehicle mode the ratio takes (the highest whose energy is mostly in the bodies:
+    # the body bounce of the paper's half car, a pitch or a trailer mode of a truck)
+    body = ""
+    if ratio is not None and freqs and vehicle_modes:
+        fb = ratio * freqs[0]
+        m = min(vehicle_modes, key=lambda d: abs(float(d["f"]) - fb))
+        body = f"mode {m['mode']}, {m['f']} Hz" + (f": {m['dominant']}" if m["dominant"] else "")
     return {
+        "body_mode": body,
         "bridge_modes": bridge_modes,
         "vehicle_modes": vehicle_modes,
         "axles": axles,
