@@ -172,3 +172,37 @@ def test_axle_force_panels_fit_four_rows():
         rows, cols = axle_grid(n)
         assert rows <= 4 and rows * cols >= n and (rows - 1) * cols < n, n
     assert axle_grid(9) == (3, 3)
+
+
+def test_the_allowance_figure_marks_the_allowance_the_checks_use(continuous_result):
+    """On a continuous bridge a provision's allowance for the compared effect can differ from
+    its curve's value at f1 (JTG D60 takes f2 for a hogging moment, AASHTO Standard a
+    length per effect: an exploratory tester read 1.29 and 1.21 off the figure where the
+    checks used 1.389 and 1.224). A bar of the provision's colour marks the allowance used
+    wherever it differs; the hogging moment over support 2 has two such bars."""
+    import numpy as np
+
+    from vbicheck.report import _provisions
+    from vbicheck.report import figures_checks as fc
+
+    r = continuous_result
+    curves = _provisions(r)[1]
+    f1 = r.bridge_frequencies[0]
+    for effect in ("moment:span-2", "moment:support-2"):
+        used = {c.code: c.allowance for c in r.checks if c.effect == effect}
+        expected = sorted(
+            used[c.code] for c in curves if c.code in used
+            and not abs(used[c.code] - float(np.interp(f1, c.frequencies, c.values))) <= 1e-6)
+        original = fc.compared_effect
+        fc.compared_effect = lambda _r, e=effect: e
+        try:
+            fig = fc.fig_code_allowances(r, curves)
+        finally:
+            fc.compared_effect = original
+        bars = sorted(float(ln.get_ydata()[0]) for ln in fig.axes[0].get_lines()
+                      if ln.get_marker() == "_")
+        assert bars == pytest.approx(expected, abs=1e-12), effect
+        named = "allowance used" in [t.get_text() for t in fig.legends[0].get_texts()]
+        assert named == bool(bars)
+        if effect == "moment:support-2":
+            assert len(bars) == 2  # JTG D60 (f2) and AASHTO Standard (mean of the spans)

@@ -236,6 +236,25 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
                         markerfacecolor="white" if lift else "#222222", markersize=5.0,
                         zorder=5)[0]
             marks.append((h, f"{name} {daf:.2f}" + (" (lift-off)" if lift else "")))
+        # the allowance each provision's checks of this effect use, where it is not the
+        # curve's value at f1 (a per-effect rule: JTG D60's f2 for a hogging moment, a
+        # length-based rule on a continuous bridge): a bar of the provision's colour
+        used = {c.code: c.allowance for c in result.checks
+                if c.effect == effect and c.allowance is not None}
+        bars = []
+        for k, c in enumerate(curves):
+            a = used.get(c.code)
+            at_f1 = float(np.interp(f1, f, np.asarray(c.values, dtype=float)))
+            if a is not None and not (np.isfinite(at_f1) and abs(a - at_f1) <= 1e-6):
+                bars.append(ax.plot([f1], [a], linestyle="none", marker="_", markersize=16,
+                                    markeredgewidth=2.2, color=PALETTE[k % len(PALETTE)],
+                                    zorder=4)[0])
+        if bars:  # one grey legend entry for the bars of every colour
+            from matplotlib.lines import Line2D
+
+            handles = handles + [Line2D([], [], linestyle="none", marker="_", markersize=16,
+                                        markeredgewidth=2.2, color="#555555",
+                                        label="allowance used")]
         ax.axvline(f1, color="#999999", linewidth=0.7, linestyle=":")
         ax.set_xlim(f[0], f[-1])
         ax.set_xlabel("bridge fundamental frequency f1 [Hz]")
