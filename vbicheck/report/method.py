@@ -123,7 +123,12 @@ def method_context(result: Any) -> dict[str, Any]:
     spans = tuple(getattr(result, "spans", None) or ())
     n_spans = len(spans) if spans else 1
     res = resolution_text(result)
+    v = c.vehicle
     return {
+        # the case's own vehicle (it named the sprung mass, quarter car and half car whatever
+        # the case held, a tractor-semitrailer or a convoy too)
+        "vehicle": (f"{v.model.replace('-', ' ')}, {v.n_dof} degree{'s' if v.n_dof != 1 else ''}"
+                    f" of freedom and {v.n_axles} axle{'s' if v.n_axles != 1 else ''}"),
         "peak_factor": general(st.peak_factor, 3),
         "band": f"{general(c.roughness.band[0], 4)}–{general(c.roughness.band[1], 4)}",
         "waviness": general(c.roughness.waviness, 3),
