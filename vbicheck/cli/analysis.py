@@ -208,7 +208,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
             str | None, typer.Option("--json", help="Write JSON to FILE or -.")
         ] = None,
     ) -> None:
-        """Bridge frequencies, static deflection, vehicle modes and static axle loads."""
+        """Bridge frequencies, the static value of every load effect, vehicle modes and
+        static axle loads (no analysis)."""
         from ..properties import case_properties
 
         output.check_outputs(inputs=output.input_files(case), json=json_out)
@@ -301,7 +302,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         json_out: Annotated[
             str | None, typer.Option("--json", help="Write JSON to FILE or -.")
         ] = None,
-        quiet: Annotated[bool, typer.Option("--quiet", "-q")] = False,
+        quiet: Annotated[bool, typer.Option("--quiet", "-q",
+                                            help="No progress or diagnostics.")] = False,
     ) -> None:
         """Spectral sigma against a seeded Monte Carlo time-domain ensemble.
 
