@@ -251,3 +251,14 @@ def test_narrow_segment_refused_through_the_cli(tmp_path: Path) -> None:
     err = one_line_error(run("daf", "spike", "--frequency", "3.2001", "--codes-dir",
                              str(tmp_path)))
     assert "spike.toml: rule.segments[1]: gives DAF 1000" in err
+
+
+@pytest.mark.parametrize("args, message", [
+    (["aashto-lrfd", "--axles", "-4"], "error: --axles -4: must be a whole number >= 1"),
+    (["aashto-lrfd", "--distance", "-3"], "error: --distance -3: must be a finite number >= 0"),
+    (["irc6-rc", "--span", "25000"], "error: --span 25000: must be <= 5000 [m] (is it in mm?)"),
+])
+def test_every_value_given_is_checked_used_or_not(args, message):
+    # an option the provision does not use was taken silently (--axles -4 gave 1.33)
+    r = run("daf", *args)
+    assert one_line_error(r).startswith(message), r.stderr

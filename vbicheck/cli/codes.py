@@ -224,15 +224,26 @@ def daf(
     p = get_provision(provision_id, _dirs(codes_dir))
     given: dict[str, Any] = {"frequency": list(frequency or []), "span": list(span or []),
                              "axles": axles, "joint_distance": distance}
+    from ..limits import MAX_SPAN
+
+    # every value given is checked, whether or not this provision uses it
     for name, val in given.items():
         spec = VARIABLES[name]
         for v in val if isinstance(val, list) else [val]:
-            if v is None or isinstance(v, int):
+            if v is None:
                 continue
-            if not math.isfinite(v) or (name in ("frequency", "span") and v <= 0):
-                raise InputError(f"{spec.option} {v}: must be a finite number"
-                                 + (" > 0" if name in ("frequency", "span") else "")
+            if name == "axles":
+                if v < 1:
+                    raise InputError(f"{spec.option} {v}: must be a whole number >= 1")
+                continue
+            if not math.isfinite(v) or (name in ("frequency", "span") and v <= 0) or (
+                    name == "joint_distance" and v < 0):
+                raise InputError(f"{spec.option} {v:g}: must be a finite number"
+                                 + (" > 0" if name in ("frequency", "span") else " >= 0")
                                  + f" [{spec.si_unit}]")
+            if name == "span" and v > MAX_SPAN:
+                raise InputError(f"{spec.option} {v:g}: must be <= {MAX_SPAN:g} [m] (is it "
+                                 "in mm?)")
     need = p.variable.name
     if need != "none" and not p.included and given[need] in (None, []):
         spec = VARIABLES[need]
