@@ -217,3 +217,29 @@ def test_method_text_without_an_error_estimate(example2_result, props):
     result = dataclasses.replace(example2_result, coarse_resolution=None)
     ctx, _ = _html(result, props)
     assert "No numerical-error estimate was made" in ctx["method"]["accuracy"]
+
+
+def test_a_provision_with_an_allowance_per_effect_gives_their_range_and_flags_weaker_ones():
+    """Three allowances (one per effect, by per-effect rules) were printed '1.242 / 1.208 /
+    1.224' with no effect to each, overflowing into the provenance column; a per-effect
+    rule of weaker status than its provision carried no verify flag there."""
+    from vbicheck.report.verdict_context import check_groups
+
+    def row(effect, allowance, status):
+        return {"code": "aashto-standard", "citation": "AASHTO Std", "status": status,
+                "basis": "", "allowance": allowance, "reason": "", "excluded": False,
+                "effect": effect}
+
+    from vbicheck.provisions import get_provision
+    from vbicheck.report import _provision_info
+
+    # jtg-d60 is confirmed itself: only a weaker check flags it
+    info = [_provision_info("aashto-standard", get_provision("jtg-d60"), ())]
+    assert not info[0].needs_verification
+    rows = [row("moment:span-1", "1.242", "confirmed"),
+            row("moment:support-2", "1.224", "secondary source"),
+            row("moment:span-2", "1.208", "confirmed")]
+    (g,) = check_groups(rows, info)
+    assert g["allowance"] == "1.208–1.242" and g["by_effect"] and g["verify"]
+    (one,) = check_groups(rows[:1], info)
+    assert one["allowance"] == "1.242" and not one["by_effect"] and not one["verify"]

@@ -329,7 +329,16 @@ def check_groups(checks: Sequence[Mapping[str, Any]],
         if c["reason"] and c["reason"] not in g["reasons"] and not c["excluded"]:
             g["reasons"].append(c["reason"])
     for g in groups.values():
-        g["allowance"] = " / ".join(g["allowances"]) if g["allowances"] else NA
+        # several allowances (one per effect, by its per-effect rule): their range here, the
+        # one of each check in its cell ("1.242 / 1.208 / 1.224" said not which was which)
+        values = sorted(g["allowances"], key=float)
+        g["by_effect"] = len(values) > 1
+        # an allowance that rests on a weaker status than its provision's (a per-effect
+        # rule) is flagged as page 1 flags it
+        g["verify"] = g["verify"] or any(needs_verification(r["status"]) for r in g["rows"]
+                                         if r["allowance"] != NA)
+        g["allowance"] = (f"{values[0]}–{values[-1]}" if g["by_effect"] else
+                          values[0] if values else NA)
     return list(groups.values())
 
 
