@@ -69,8 +69,8 @@ def top_of_sum(top1, at1, c1, top2, at2, c2) -> float:
     return top1 + top2 - c1 * c2 * (at1 - at2) ** 2 / (c1 + c2)
 
 
-# (deterministic hump, sigma hump) per effect: (top, at, curvature), in the effect's unit.
-# The deflection is negative (downward), so only |E_det| gives the parabola.
+# (deterministic hump, sigma hump) per effect: (top, at, curvature), in the effect's unit and
+# design sense (downward deflection positive, as the crossing stores it).
 DEFL_DET, DEFL_SIG = (2.0e-3, 14.3, 2.0e-6), (2.0e-4, 16.6, 2.0e-7)
 MOM_DET, MOM_SIG = (1.2e6, 18.2, 900.0), (9.0e4, 12.7, 50.0)
 REAC_DET, REAC_SIG = (1.1e5, 22.3, 60.0), (6.0e3, 25.4, 5.0)  # 2.3 and 5.4 from EVENT
@@ -112,7 +112,7 @@ def axle_histories(dip: float = 0.0):
 def crossing(dip: float = 0.0, events=(EVENT,)) -> Crossing:
     det_ax, sig_ax = axle_histories(dip)
     rows = {
-        DEFLECTION: (-hump(*DEFL_DET), hump(*DEFL_SIG)),
+        DEFLECTION: (hump(*DEFL_DET), hump(*DEFL_SIG)),
         MOMENT: (hump(*MOM_DET), hump(*MOM_SIG)),
         "shear:support-1": (shear_det(), SHEAR_SIG),
         "reaction:support-2": (hump(*REAC_DET), hump(*REAC_SIG)),
@@ -156,7 +156,7 @@ def test_daf_of_every_effect_is_eq25_of_the_closed_form_histories():
     for name, det, sig in ((DEFLECTION, DEFL_DET, DEFL_SIG), (MOMENT, MOM_DET, MOM_SIG),
                            ("reaction:support-2", REAC_DET, REAC_SIG)):
         e = a.effects[name]
-        # max_t (|E_det| + kappa sigma) / E_st: the vertex of the sum of two parabolas
+        # max_t (E_det + kappa sigma) / E_st: the vertex of the sum of two parabolas
         expected = top_of_sum(*det, *scaled(sig, KAPPA)) / STATIC[name]
         assert e.daf == pytest.approx(expected, rel=RTOL), name
         assert e.static == STATIC[name]
@@ -356,3 +356,19 @@ def test_lift_off_edge_a_contact_force_of_exactly_zero_keeps_contact():
         assert a.min_contact_force == (extra,), extra
         assert a.lift_off is lifts, extra
         assert a.dlc == pytest.approx(((8.0e4 + extra + 8.0e4) / 8.0e4,), rel=RTOL)
+
+
+def test_an_opposite_sense_excursion_is_not_the_effects_peak():
+    """The history is in the effect's design sense: a larger excursion of the other sign (a
+    short end span's mid-span moment hogging under loads on the next span) is not its DAF,
+    which |E_det| made it (DAF 2.6 for a crawl)."""
+    cr = crossing()
+    row = cr.outputs.index(MOMENT)
+    det = cr.deterministic.copy()
+    det[row] = det[row] - 3.0 * MOM_DET[0] * np.exp(-((IDX - 30.0) / 2.0) ** 2)
+    assert -det[row].min() > det[row].max()  # the other sign is the larger
+    swung = amplification(dataclasses.replace(cr, deterministic=det), reference(), SD, KAPPA)
+    plain = amplification(cr, reference(), SD, KAPPA)
+    # the hogging dip lies far from the sagging hump (at 18.2): the DAF is the hump's
+    assert swung.effects[MOMENT].daf == pytest.approx(plain.effects[MOMENT].daf, rel=1e-3)
+    assert swung.effects[MOMENT].max_deterministic == pytest.approx(MOM_DET[0], rel=1e-3)
