@@ -93,7 +93,7 @@ def test_review_never_writes_over_a_profile_a_submission_names(deck, monkeypatch
     assert (deck / "deck.csv").read_bytes() == before
 
 
-@pytest.mark.parametrize("entry", ["link-out", "dangling", "fifo"])
+@pytest.mark.parametrize("entry", ["link-out", "dangling", "fifo", "link-to-device"])
 def test_review_never_writes_through_an_entry_it_refuses_to_read(deck, tmp_path, monkeypatch,
                                                                  entry):
     """A symlink leading out of the folder, a dangling one and a FIFO are invalid entries
@@ -110,6 +110,8 @@ def test_review_never_writes_through_an_entry_it_refuses_to_read(deck, tmp_path,
         name.symlink_to(outside)
     elif entry == "dangling":
         name.symlink_to(tmp_path / "nowhere.toml")
+    elif entry == "link-to-device":  # a device is written as it is, but not through this
+        name.symlink_to("/dev/null")
     else:
         os.mkfifo(name)
     res = runner.invoke(app, ["review", "mp", "--summary", "mp/b.toml"])

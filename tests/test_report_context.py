@@ -65,7 +65,9 @@ def test_fixed_scale_and_sign():
     assert fixed(-0.0002, 3, sign=True) == "-0.0002"
     assert fixed(-0.000316, 3, sign=True) == "-0.0003"
     assert fixed(3e-5, 3, sign=True) == "+0.00003"
-    assert fixed(-1e-9, 3, sign=True) == "-0.000"
+    # within the comparison's tolerance of zero a margin is a cover: "+0.000"
+    assert fixed(-1e-9, 3, sign=True) == "+0.000"
+    assert fixed(-4e-7, 3, sign=True) == "-0.0000004"
     assert fixed(0.0, 3, sign=True) == fixed(-0.0, 3, sign=True) == "+0.000"
 
 

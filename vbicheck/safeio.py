@@ -184,10 +184,11 @@ def check_distinct(outputs: Mapping[str, PathLike | None],
     for label, p in outputs.items():
         if p is None or str(p) == "-":
             continue
-        if Path(p).is_char_device() or Path(p).is_block_device():
-            continue  # /dev/null twice is harmless (a FIFO is compared: it may be an input)
         name, ident = _key(p)
         other = seen.get(name) or (idents.get(ident) if ident is not None else None)
+        special = Path(p).exists() and not Path(p).is_file() and not Path(p).is_dir()
+        if special and (other is None or other[1] != "an input"):
+            continue  # /dev/null or /dev/stdout twice is harmless; an input never is
         if other is not None:
             raise InputError(f"{label} {display_path(p)}: is the same file as "
                              f"{display_path(other[0])} ({other[1]} of this command); "

@@ -169,12 +169,12 @@ def refinement_decides(checks) -> bool:
     come out, so they are left undecided (and listed so) rather than refined at about 3x
     the cost per level (the three-span example: 2 s instead of 12 s for the same
     verdicts)."""
-    from .compare import governing
+    from .compare import TOLERANCE, governing
     from .verdicts import CheckVerdict
 
     def undecided(c) -> bool:  # by its margin (a finer analysis could decide it)
         return (c.verdict == CheckVerdict.INCOMPLETE and c.error is not None
-                and c.margin is not None and abs(c.margin) <= c.error)
+                and c.error > TOLERANCE and c.margin is not None and abs(c.margin) <= c.error)
 
     return any(g.verdict != CheckVerdict.EXCEEDED and any(undecided(c) for c in g.excluded)
                for g in governing(checks).values())

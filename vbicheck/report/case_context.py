@@ -372,7 +372,8 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     if ratio is not None and freqs and vehicle_modes:
         fb = ratio * freqs[0]
         m = min(vehicle_modes, key=lambda d: abs(float(d["f"]) - fb))
-        body = f"mode {m['mode']}, {m['f']} Hz" + (f": {m['dominant']}" if m["dominant"] else "")
+        body = f"mode {m['mode']}, {m['f']} Hz" + (f": {m['dominant']}"
+                                                    if m["dominant"] not in ("", NA) else "")
     return {
         "body_mode": body,
         "bridge_modes": bridge_modes,

@@ -29,20 +29,24 @@ def fixed(x: Any, decimals: int = 3, *, scale: float = 1.0, sign: bool = False) 
     """``x * scale`` with a fixed number of decimals; the dash for None/NaN.
 
     Rounding is half-to-even on the binary value (Python's format), and a
-    negative zero prints as zero. With ``sign`` (a margin) a value that is not zero but
-    rounds to it keeps its sign, with up to three more decimals to show its first digit
-    (-0.0003, not +0.000: the sign says covered or exceeded).
+    negative zero prints as zero. With ``sign`` (a margin) a value that rounds to zero but
+    lies beyond :data:`SIGN_TOLERANCE` keeps its sign, with the decimals that show its first
+    digit (-0.0003, not +0.000: the sign says covered or exceeded).
     """
     if not is_finite(x):
         return NA
     v = float(x) * scale
     text = f"{v:+.{decimals}f}" if sign else f"{v:.{decimals}f}"
     if float(text) == 0.0:
-        if sign and v != 0.0:
-            return next((t for t in (f"{v:+.{d}f}" for d in range(decimals + 1, decimals + 4))
-                         if float(t) != 0.0), text)
+        if sign and abs(v) > SIGN_TOLERANCE:
+            return next(t for t in (f"{v:+.{d}f}" for d in range(decimals + 1, 10))
+                        if float(t) != 0.0)
         text = f"{0.0:+.{decimals}f}" if sign else f"{0.0:.{decimals}f}"  # no "-0.000"
     return text
+
+
+#: a margin within this of zero is a cover (vbicheck.compare.TOLERANCE) and prints +0.000
+SIGN_TOLERANCE = 1e-9
 
 
 def sci(x: Any, digits: int = 2) -> str:

@@ -153,6 +153,7 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
     effects = list(dict.fromkeys(str(c.effect) for c in checks))
     effect = str(gov.effect) if gov is not None else (effects[0] if effects else "")
     judged = [c for c in checks if c.compared]
+    valued = [c for c in checks if getattr(c, "allowance", None) is not None]
     n_exceeded = sum(c.verdict == CheckVerdict.EXCEEDED for c in judged)
     verdict = str(g.verdict) or NA
     return {
@@ -176,20 +177,20 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
         "reasons": reasons,
         "notes": provision_notes(info, [getattr(c, "note", "") or "" for c in checks]),
         "status": (getattr(gov or checks[0], "status", "") or (info.status if info else "")),
-        "verify": bool(verify_reason(info) or _weaker_checks(judged, info)),
-        "verify_reason": verify_reason(info) or _weaker_checks(judged, info),
+        "verify": bool(verify_reason(info) or _weaker_checks(valued, info)),
+        "verify_reason": verify_reason(info) or _weaker_checks(valued, info),
     }
 
 
-def _weaker_checks(judged: Sequence[Any], info: ProvisionInfo | None) -> str:
-    """Why the compared checks of a provision confirmed itself must be verified: their
-    allowance rests on a weaker status (a per-effect rule, an unconfirmed range); ""
-    otherwise (as :func:`vbicheck.compare.check_status_warnings`)."""
-    weak = [c for c in judged if needs_verification(getattr(c, "status", ""))]
+def _weaker_checks(valued: Sequence[Any], info: ProvisionInfo | None) -> str:
+    """Why the checks of a provision confirmed itself must be verified: their allowance
+    rests on a weaker status (a per-effect rule, an unconfirmed range); "" otherwise (the
+    checks with an allowance, as :func:`vbicheck.compare.check_status_warnings`)."""
+    weak = [c for c in valued if needs_verification(getattr(c, "status", ""))]
     if not weak:
         return ""
     status = weakest(*(c.status for c in weak))
-    return (f"the allowance of {len(weak)} of {len(judged)} compared checks is {status} "
+    return (f"the allowance of {len(weak)} of {len(valued)} checks is {status} "
             f"(per-effect rule or range of the rule), not confirmed in the code text: {VERIFY}")
 
 
@@ -202,12 +203,15 @@ def _excluded_rows(chosen: Mapping[str, Any], kmh: bool) -> list[dict[str, Any]]
         for c in g.excluded:
             if c.verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE,
                              CheckVerdict.NOT_APPLICABLE):
-                undecided = c.verdict == CheckVerdict.INCOMPLETE
+                # undecided by its margin (a cover by an under-counted DAF is incomplete too,
+                # with its own reason)
+                undecided = (c.verdict == CheckVerdict.INCOMPLETE and c.error is not None
+                             and c.margin is not None and abs(c.margin) <= c.error)
                 key = "margin within the numerical error estimate (undecided)" \
                     if undecided else c.reason
                 if c.verdict == CheckVerdict.NOT_APPLICABLE:
                     key = f"not applicable: {c.code}: {c.reason}"
-                named = undecided or c.verdict == CheckVerdict.NOT_APPLICABLE
+                named = undecided or c.verdict != CheckVerdict.INVALID
                 effect = effect_label(c.effect) if named and c.effect else ""
                 by_reason.setdefault(key, {})[(float(c.speed), str(c.surface), effect)] = None
     out = []
