@@ -175,6 +175,8 @@ def describe_exit(exitcode: int | None) -> str:
             name = f"signal {-exitcode}"
         hint = " (as the out-of-memory killer does)" if name == "SIGKILL" else ""
         return f"the worker process was killed by {name}{hint}"
+    if exitcode == 128 + signal.SIGTERM:  # it unwinds on SIGTERM (_exit_on_sigterm)
+        return "the worker process was stopped by SIGTERM"
     return f"the worker process exited with status {exitcode}"
 
 
