@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
@@ -233,3 +234,68 @@ def test_a_bad_date_is_refused_without_a_report_too(examples_dir):
     assert r.stderr.strip() == ("error: --date: '2024-02-30' is not a date; use YYYY-MM-DD, "
                                 "for example 2024-05-31")
     assert r.stdout == ""
+
+
+def test_a_crossing_of_a_speed_or_surface_not_run_is_a_key_error(example2_result):
+    """history_frame / crossing_for took the nearest speed (60 meant as km/h gave the 35 m/s
+    crossing) and a misspelt surface raised a bare StopIteration (a tester's finding)."""
+    r = example2_result
+    with pytest.raises(KeyError, match=r"no crossing at 60\.0 m/s; the case's speeds are 15, "
+                                        r"25, 35 m/s"):
+        r.history_frame(60.0, "good")
+    with pytest.raises(KeyError, match=r"no surface 'Good'; the case's are smooth"):
+        r.history_frame(35.0, "Good")
+    assert r.crossing_for(35.0, "good") is r.crossings[35.0]
+
+
+def test_check_defaults_in_code_are_the_case_files():
+    from vbicheck.case import parse_case
+    from vbicheck.case.objects import CheckSpec
+
+    text = (Path(__file__).resolve().parents[1] / "tests" / "cases" / "good"
+            / "bridge-b-quarter-car.toml").read_text(encoding="utf-8")
+    head, _, _ = text.partition("[check]")
+    assert CheckSpec() == parse_case(head, "no-check.toml").check
+    assert CheckSpec().codes == ("aashto-lrfd", "as5100.2-2017-m1600", "sia160")
+
+
+_TWO_THREADS = """
+import json, threading, time
+from threadpoolctl import threadpool_info
+import numpy
+from vbicheck.case import load_case
+from vbicheck.workflow import run_case
+count = lambda: [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
+before = count()
+case = load_case({case!r})
+after = []
+for delay in (0.0, 0.05, 0.1, 0.02):  # the second starts inside the first's analysis
+    threads = [threading.Thread(target=run_case, args=(case,)) for _ in range(2)]
+    threads[0].start()
+    time.sleep(delay)
+    threads[1].start()
+    for t in threads:
+        t.join()
+    after.append(count())
+print(json.dumps([before, after]))
+"""
+
+
+def test_analyses_in_two_threads_leave_the_blas_as_they_found_it():
+    """Each thread's process-wide BLAS limit, restored in an interleaved order, left OpenBLAS
+    at one thread for the whole process (a tester's finding): only the main thread limits.
+    In a fresh interpreter that does not import the CLI (which asks for one BLAS thread)."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")}
+    env["VBICHECK_ANALYSIS_FORK"] = "0"
+    case = str(Path(__file__).resolve().parents[1] / "examples" / "example-1-defaults.toml")
+    out = subprocess.run([sys.executable, "-c", _TWO_THREADS.format(case=case)], env=env,
+                         capture_output=True, text=True, timeout=300, check=True).stdout
+    before, after = json.loads(out)
+    if not before or max(before) < 2:
+        pytest.skip(f"one BLAS thread here to begin with ({out.strip()})")
+    assert after == [before] * 4, out  # (before the fix: stuck at 1 from the second on)

@@ -164,10 +164,19 @@ class CaseResult:
     loaded_parts: dict[str, Any] = field(default_factory=dict)
 
     def crossing_for(self, speed: float, surface: str | None = None) -> Crossing:
-        """The crossing nearest ``speed`` [m/s] whose random part belongs to ``surface``
-        (its own spectrum shape if it has one, else the case's power law)."""
+        """The crossing at ``speed`` [m/s], one of the case's speeds, whose random part
+        belongs to ``surface`` (its own spectrum shape if it has one, else the case's power
+        law). A speed or surface the case does not have is a :class:`KeyError` (as
+        :meth:`row`; the nearest speed was returned without a word)."""
+        labels = [s.label for s in self.case.surfaces]
+        if surface is not None and surface not in labels:
+            raise KeyError(f"no surface {surface!r}; the case's are {', '.join(labels)}")
         table = self.spectrum_crossings.get(surface, self.crossings) if surface else self.crossings
-        return table[min(table, key=lambda v: abs(v - speed))]
+        for v in table:
+            if np.isclose(v, speed):
+                return table[v]
+        raise KeyError(f"no crossing at {speed!r} m/s; the case's speeds are "
+                       f"{', '.join(f'{v:g}' for v in table)} m/s")
 
     @property
     def spans(self) -> tuple[float, ...]:
@@ -320,7 +329,7 @@ class CaseResult:
         surface, the RMS (sigma) of each output. Columns in SI units."""
         import pandas as pd
 
-        cr = self.crossing_for(speed, surface)
+        cr = self.crossing_for(speed, surface)  # a KeyError for a speed or surface not run
         sd = 0.0
         if surface is not None:
             sd = next(s.coefficient for s in self.case.surfaces if s.label == surface)

@@ -140,6 +140,9 @@ def run_case(
     (its companion for the error estimate is then the run before) up to
     ``max_refinements`` times; a check still undecided stays ``incomplete``.
     """
+    if not isinstance(case, Case):  # a path, as the CLI takes it
+        raise TypeError(f"run_case takes a Case (vbicheck.load_case(path)), not "
+                        f"{type(case).__name__} {case!r}")
     t0 = time.perf_counter()
     model = case_model(case)
     res = model.resolve(case.speeds)

@@ -4,7 +4,7 @@ The format is the public contract of the interface specification, section 1.
 Every problem becomes one :class:`~vbicheck.errors.CaseFileError` line naming
 the file, the field, the value and what is allowed::
 
-    cases/a.toml: vehicle.tyre_stiffness[1]: -3.6e+07: must be > 0 [N/m]
+    cases/a.toml: vehicle.tyre_stiffness[1]: -3.6e+07: must be >= 1 [N/m]
 
 A case is validated completely before anything is computed: the schema
 (types, signs, finiteness, list lengths, known names), the cross-field rules

@@ -28,10 +28,11 @@ class SurfaceCase:
 
 @dataclass(frozen=True)
 class CheckSpec:
-    """Which provisions to check against and which DAF they compare."""
+    """Which provisions to check against and which DAF they compare; the defaults are a
+    case file's without a ``[check]`` table (the schema takes them from here)."""
 
-    codes: tuple[str, ...] = ("aashto-lrfd", "as5100.2", "sia160")
-    effect: str = "deflection"
+    codes: tuple[str, ...] = ("aashto-lrfd", "as5100.2-2017-m1600", "sia160")
+    effect: str = "auto"
 
 
 @dataclass(frozen=True)

@@ -32,6 +32,7 @@ from ..limits import (
 )
 from .fields import NonNegativeFloat, PositiveFloat, Ratio, Strict, no_duplicates
 from .messages import Vocabulary, show
+from .objects import CheckSpec
 from .vehicle_schema import PAIR_FIELDS, VEHICLE_SCHEMAS, ConvoyMember, VehicleModel
 
 #: What a value means, added when it is out of range (the usual slip is a percentage).
@@ -231,14 +232,15 @@ class AnalysisModel(Strict):
 
 class CheckModel(Strict):
     codes: Annotated[list[str], Field(max_length=MAX_CODES)] = Field(
-        ["aashto-lrfd", "as5100.2-2017-m1600", "sia160"],
+        list(CheckSpec.codes),
         description="Provision ids (`vbicheck codes list`); an empty list checks nothing and "
                     "the verdict is incomplete")
     effect: Literal["auto", "deflection", "moment", "both"] = Field(
-        "auto", description="Which DAF each provision is compared with: \"auto\" the effects "
-                            "the provision covers (bending moment, shear, reactions for most "
-                            "codes); \"deflection\" the paper's comparison; \"moment\"; "
-                            "\"both\" deflection and moment")
+        CheckSpec.effect,
+        description="Which DAF each provision is compared with: \"auto\" the effects "
+                    "the provision covers (bending moment, shear, reactions for most "
+                    "codes); \"deflection\" the paper's comparison; \"moment\"; "
+                    "\"both\" deflection and moment")
 
     @field_validator("codes")
     @classmethod

@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -53,6 +54,13 @@ def one_blas_thread() -> Iterator[None]:
     threads on two cores), and batch work runs one analysis per core anyway.
     """
     global _BLAS
+    # threadpoolctl's limit is process-wide, and OpenBLAS did not take it back when the
+    # limits of analyses in several threads were restored (it stayed at one thread for the
+    # whole process): only the main thread limits; an analysis in another thread (a
+    # program embedding vbicheck) runs with the BLAS as it finds it
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
     if _BLAS is None:
         from threadpoolctl import ThreadpoolController
 
