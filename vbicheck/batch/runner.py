@@ -116,19 +116,12 @@ def warm_up() -> None:
     from ..case import load_case  # noqa: F401
 
 
-def _exit_on_sigterm(signum: int, frame: Any) -> None:
-    # the parent's own SIGTERM often follows the process group's: let the unwinding finish
-    # (the parent kills a worker that does not leave within its grace)
-    signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    raise SystemExit(128 + signum)
-
-
 def _worker_main(conn: Any, fn: Callable[[Any], Any]) -> None:
     """A worker: items in, results out, until the pipe closes or ``None`` arrives."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C: the parent stops us
-    # stopped by the parent (SIGTERM): unwind, so that a report half written is removed
-    # (safeio.staged) rather than left as a .part file
-    signal.signal(signal.SIGTERM, _exit_on_sigterm)
+    # stopped by SIGTERM a worker ends at once (unwinding from a signal raised inside
+    # logging's lock release printed tracebacks); the parent removes the temporary files of
+    # the reports it was writing (reviewing._remove_partial_reports)
     # the workers already share the cores: no child process of their own per analysis
     from ..forking import ANALYSIS_SWITCH, die_with_parent
 
@@ -175,7 +168,7 @@ def describe_exit(exitcode: int | None) -> str:
             name = f"signal {-exitcode}"
         hint = " (as the out-of-memory killer does)" if name == "SIGKILL" else ""
         return f"the worker process was killed by {name}{hint}"
-    if exitcode == 128 + signal.SIGTERM:  # it unwinds on SIGTERM (_exit_on_sigterm)
+    if exitcode == 128 + signal.SIGTERM:  # a worker that turned SIGTERM into an exit status
         return "the worker process was stopped by SIGTERM"
     return f"the worker process exited with status {exitcode}"
 
