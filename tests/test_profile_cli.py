@@ -41,6 +41,8 @@ EXPECTED = {
     # a comma list of scale factors (a tester's file gave a traceback and exit 1)
     "erd-scalfact-list.erd": "scale factors are not supported",
     "erd-scalfact-text.erd": "SCALFACT 'abc': the scale factors must be numbers",
+    # a 2 % grade and nothing else: no roughness (it was classified ISO A), named by its file
+    "inclined.csv": "inclined.csv: the PSD is zero somewhere in the band, or round-off",
 }
 
 

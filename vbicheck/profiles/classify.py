@@ -22,6 +22,7 @@ from ..core.profile import (
     fit_power_law,
     iso_class,
 )
+from ..errors import InputError
 
 #: confidence level of the reported intervals [-]
 LEVEL = 0.95
@@ -115,7 +116,15 @@ def classify(
     out = []
     for name, z in zip(profile.channels, profile.elevation, strict=True):
         spec = estimate_psd(z, profile.spacing, band)
-        fit = fit_power_law(spec, band)
+        try:
+            fit = fit_power_law(spec, band)
+        except InputError as exc:  # "profile: ..." names the file it is about
+            text = str(exc)
+            if profile.source and text.startswith("profile: "):
+                where = profile.source if len(profile.channels) == 1 else \
+                    f"{profile.source} ({name})"
+                raise InputError(f"{where}: {text.removeprefix('profile: ')}") from None
+            raise
         seg = segment if segment is not None and segment < profile.length else None
         r = iri_mod.iri(z, profile.spacing, seg, profile.start, moving_average)
         out.append(
