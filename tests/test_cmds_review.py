@@ -204,14 +204,3 @@ def test_a_stopped_review_leaves_no_half_written_report(tmp_path, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         rv.review([tmp_path / "s"], reports_dir=out)
     assert sorted(p.name for p in out.iterdir()) == sorted(p.name for p in keep)
-
-
-def test_a_worker_stopped_by_sigterm_is_described_so():
-    # workers unwind on SIGTERM and exit 128 + 15; "exited with status 143" said nothing
-    import signal
-
-    from vbicheck.batch.runner import describe_exit
-
-    assert describe_exit(128 + signal.SIGTERM) == "the worker process was stopped by SIGTERM"
-    assert describe_exit(-signal.SIGKILL).startswith("the worker process was killed by SIGKILL")
-    assert describe_exit(1) == "the worker process exited with status 1"

@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+from casetext import VEHICLE_HEAD
 from typer.testing import CliRunner
 
 from vbicheck.batch import sweep_grid
@@ -17,15 +18,7 @@ from vbicheck.vehicles import registry
 from vbicheck.workflow import run_case
 
 runner = CliRunner()
-HEAD = """
-title = "test"
-[bridge]
-span = 40.0
-mass_per_length = 12000.0
-flexural_rigidity = 1.275e11
-damping_ratio = 0.02
-modes = 3
-"""
+HEAD = VEHICLE_HEAD + "modes = 3\n"  # the shared bridge with its modes fixed
 TAIL = """
 [surface]
 classes = ["good", "poor"]

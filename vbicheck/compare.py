@@ -122,6 +122,14 @@ class Check:
         """True for a valid, decided comparison (covered or exceeded)."""
         return self.verdict in COMPARED
 
+    @property
+    def undecided(self) -> bool:
+        """True when the margin lies within the DAF's numerical error estimate (a finer
+        analysis could decide it); an under-counted cover is incomplete, not undecided."""
+        return (self.verdict == CheckVerdict.INCOMPLETE and self.error is not None
+                and self.error > TOLERANCE and self.margin is not None
+                and abs(self.margin) <= self.error)
+
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: code, citation, allowance, speed, surface, daf, verdict and the rest."""
         d = asdict(self)
@@ -388,14 +396,13 @@ class Governing:
         "incomplete" when some of its checks were excluded (invalid or undecided rows, or
         effects it gives no allowance for beside ones it does); otherwise the governing
         check's verdict, or the reason's state when nothing governs."""
-        if self.check is not None and self.check.verdict == CheckVerdict.EXCEEDED:
-            return str(CheckVerdict.EXCEEDED)
-        if self.check is not None and self.excluded or any(
-                c.verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE)
-                for c in self.excluded):
-            return str(CheckVerdict.INCOMPLETE)
         if self.check is not None:
-            return str(self.check.verdict)
+            if self.check.verdict == CheckVerdict.EXCEEDED:
+                return str(CheckVerdict.EXCEEDED)
+            return str(CheckVerdict.INCOMPLETE if self.excluded else self.check.verdict)
+        if any(c.verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE)
+               for c in self.excluded):
+            return str(CheckVerdict.INCOMPLETE)
         return str(self.excluded[0].verdict) if self.excluded else ""
 
 

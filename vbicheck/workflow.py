@@ -15,6 +15,7 @@ from .core import vehicle as vm
 from .core.amplification import Amplification, amplification
 from .core.crossing import Crossing
 from .core.model import Model
+from .core.surface import Roughness
 from .limits import MAX_FREQUENCY_POINTS, MAX_MODES
 from .results import CaseResult, ResultRow
 
@@ -172,14 +173,10 @@ def refinement_decides(checks) -> bool:
     come out, so they are left undecided (and listed so) rather than refined at about 3x
     the cost per level (the three-span example: 2 s instead of 12 s for the same
     verdicts)."""
-    from .compare import TOLERANCE, governing
+    from .compare import governing
     from .verdicts import CheckVerdict
 
-    def undecided(c) -> bool:  # by its margin (a finer analysis could decide it)
-        return (c.verdict == CheckVerdict.INCOMPLETE and c.error is not None
-                and c.error > TOLERANCE and c.margin is not None and abs(c.margin) <= c.error)
-
-    return any(g.verdict != CheckVerdict.EXCEEDED and any(undecided(c) for c in g.excluded)
+    return any(g.verdict != CheckVerdict.EXCEEDED and any(c.undecided for c in g.excluded)
                for g in governing(checks).values())
 
 
@@ -296,7 +293,7 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
 #: roughness is under-counted and a covered check is not decided
 MIN_PEAK_FACTOR = 1.0
 #: the default band of spatial frequencies [rad/m] (ISO 8608's, case-file default)
-DEFAULT_BAND = (0.06, 18.0)
+DEFAULT_BAND = Roughness.band
 
 
 def under_counted(case: Case, f1_hz: float, vehicle_hz: Sequence[float]) -> str:

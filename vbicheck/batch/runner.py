@@ -168,8 +168,6 @@ def describe_exit(exitcode: int | None) -> str:
             name = f"signal {-exitcode}"
         hint = " (as the out-of-memory killer does)" if name == "SIGKILL" else ""
         return f"the worker process was killed by {name}{hint}"
-    if exitcode == 128 + signal.SIGTERM:  # a worker that turned SIGTERM into an exit status
-        return "the worker process was stopped by SIGTERM"
     return f"the worker process exited with status {exitcode}"
 
 

@@ -15,7 +15,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from ..core.surface import known_classes
+from ..core.surface import Roughness, known_classes
 from ..limits import (
     BAND_RANGE,
     FEWEST_FREQUENCY_POINTS,
@@ -114,7 +114,7 @@ class SurfaceModel(Strict):
     band: Annotated[list[Annotated[float, Field(ge=BAND_RANGE[0], le=BAND_RANGE[1],
                                                  allow_inf_nan=False)]],
                     Field(min_length=2, max_length=2)] = Field(
-        [0.06, 18.0], description="[low, high] spatial-frequency band [rad/m]")
+        list(Roughness.band), description="[low, high] spatial-frequency band [rad/m]")
     waviness: Annotated[float, Field(gt=0, lt=10, allow_inf_nan=False)] = 2.0
     profiles: Annotated[list[Annotated[str, Field(min_length=1)]],
                         Field(max_length=MAX_SURFACES // 2)] | None = Field(

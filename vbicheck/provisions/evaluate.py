@@ -78,7 +78,7 @@ def _rule_effect(eff: EffectName, q: BridgeQuantities) -> tuple[EffectName, str]
     effect is itself."""
     if str(eff) not in q.hogging_sections or len(q.spans) < 2:
         return eff, ""
-    supports = [sum(q.spans[:k]) for k in range(1, len(q.spans))]
+    supports = q.supports[1:-1]  # the interior ones
     k = min(range(len(supports)), key=lambda i: abs(supports[i] - (eff.x or 0.0)))
     return (EffectName("moment", "support", index=k + 2),
             f"hogging, as the moment over support {k + 2}")

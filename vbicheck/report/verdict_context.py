@@ -196,30 +196,27 @@ def _weaker_checks(valued: Sequence[Any], info: ProvisionInfo | None) -> str:
 
 def _excluded_rows(chosen: Mapping[str, Any], kmh: bool) -> list[dict[str, Any]]:
     """The checks left out of the governing choice, grouped by reason: ``rows`` (speed and
-    class, text; an undecided check also names its effect, which may be one of several of
-    the same row), ``reason``, ``n`` (rows)."""
-    by_reason: dict[str, dict[tuple[float, str, str], None]] = {}
+    class, text; an undecided or under-counted check also names its effect, which may be
+    one of several of the same row; a check not applicable is one of its effect, whatever
+    the row: it depends on the effect alone), ``reason``, ``n`` (entries)."""
+    by_reason: dict[str, dict[str, None]] = {}
     for g in chosen.values():
-        for c in g.excluded:
-            if c.verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE,
-                             CheckVerdict.NOT_APPLICABLE):
-                # undecided by its margin (a cover by an under-counted DAF is incomplete too,
-                # with its own reason)
-                undecided = (c.verdict == CheckVerdict.INCOMPLETE and c.error is not None
-                             and c.margin is not None and abs(c.margin) <= c.error)
-                key = "margin within the numerical error estimate (undecided)" \
-                    if undecided else c.reason
-                if c.verdict == CheckVerdict.NOT_APPLICABLE:
-                    key = f"not applicable: {c.code}: {c.reason}"
-                named = undecided or c.verdict != CheckVerdict.INVALID
-                effect = effect_label(c.effect) if named and c.effect else ""
-                by_reason.setdefault(key, {})[(float(c.speed), str(c.surface), effect)] = None
-    out = []
-    for reason, keys in by_reason.items():
-        rows = [f"{speed_label(v, kmh)} {surface}" + (f" ({effect})" if effect else "")
-                for v, surface, effect in keys]
-        out.append({"reason": reason, "rows": ", ".join(rows), "n": len(rows)})
-    return out
+        for c in g.excluded:  # invalid, incomplete or not applicable
+            effect = effect_label(c.effect) if c.effect else ""
+            where = f"{speed_label(float(c.speed), kmh)} {c.surface}"
+            if c.verdict == CheckVerdict.NOT_APPLICABLE:
+                key, entry = f"not applicable at every speed and class: {c.code}: " \
+                    f"{c.reason}", effect
+            elif c.undecided:
+                key = "margin within the numerical error estimate (undecided)"
+                entry = f"{where} ({effect})" if effect else where
+            elif c.verdict == CheckVerdict.INVALID:
+                key, entry = c.reason, where
+            else:  # a cover by a DAF that leaves out part of the roughness: its own reason
+                key, entry = c.reason, f"{where} ({effect})" if effect else where
+            by_reason.setdefault(key, {})[entry] = None
+    return [{"reason": reason, "rows": ", ".join(entries), "n": len(entries)}
+            for reason, entries in by_reason.items()]
 
 
 def _headline(verdict: str, lines: Sequence[Mapping[str, Any]], why: Sequence[str]) -> str:
