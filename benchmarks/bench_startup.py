@@ -11,10 +11,11 @@ against the targets of issue 13: 0.25 s for ``--help``, ``codes list|show|daf``,
 Each command first runs once untimed with bytecode writing allowed (an installed package
 has its ``.pyc`` files; a checkout under ``PYTHONDONTWRITEBYTECODE=1`` would otherwise
 compile every vbicheck module in every timed run). The floors follow: an empty
-interpreter, ``import typer``, typer plus one pydantic ``TypeAdapter`` (typer >= 0.2x
-coerces every parameter of the invoked command through one, so every command but
-``--help`` pays for pydantic), and ``import numpy`` (what ``info`` and ``run`` cannot do
-without).
+interpreter, ``import typer``, typer plus pydantic's ``BaseModel`` (what ``codes``, whose
+provisions are pydantic models, and ``info`` and ``run``, whose case and vehicle models are,
+stand on; ``--help``, ``schema`` and ``init`` import no pydantic since typer is held below
+0.29, which coerces every parameter through a pydantic ``TypeAdapter``), and
+``import numpy`` (what ``info`` and ``run`` cannot do without).
 """
 
 from __future__ import annotations
@@ -77,7 +78,7 @@ def time_command(args: list[str], repeat: int) -> tuple[float, float]:
 FLOORS = (
     ("python -c pass", "pass"),
     ("import typer", "import typer"),
-    ("typer + a TypeAdapter", "import typer\nfrom pydantic import TypeAdapter\nTypeAdapter(str)"),
+    ("typer + pydantic BaseModel", "import typer\nfrom pydantic import BaseModel"),
     ("import numpy", "import numpy"),
 )
 
@@ -100,13 +101,13 @@ def report(repeat: int) -> list[tuple[str, float, float, float]]:
     for label, args, target in COMMANDS:
         wall, cpu = time_command(args, repeat)
         mark = "ok" if min(wall, cpu) <= target else "over"
-        print(f"  vbicheck {label:<11} {wall:6.3f} s wall  {cpu:6.3f} s CPU   "
+        print(f"  vbicheck {label:<20} {wall:6.3f} s wall  {cpu:6.3f} s CPU   "
               f"(target <= {target:.2f} s: {mark})")
         rows.append((label, wall, cpu, target))
     print("floors (the same, median of the same count):")
     for label, code in FLOORS:
         wall, cpu = time_code(code, repeat)
-        print(f"  {label:<22} {wall:6.3f} s wall  {cpu:6.3f} s CPU")
+        print(f"  {label:<29} {wall:6.3f} s wall  {cpu:6.3f} s CPU")
     print(f"  (machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
     return rows
 
