@@ -200,6 +200,27 @@ def test_reports_named_safely_from_the_submission(tmp_path):
     assert names <= {"bridge-c-poor-deck.html", "bridge-c-poor-deck.pdf"}
 
 
+def test_an_earlier_report_does_not_stand_for_a_submission_now_invalid(tmp_path):
+    """A report of an earlier review under a submission's names is removed when the
+    submission is reviewed again, whatever comes out (here: the file is now malformed, so
+    no report is written); another report file in the folder is named in a warning (and
+    in the JSON's notes), not removed."""
+    rep = tmp_path / "rep"
+    rep.mkdir()
+    sub = tmp_path / "bridge.toml"
+    shutil.copy(CASES / "malformed" / "unknown-code.toml", sub)
+    for name in ("bridge.html", "bridge.pdf", "other.pdf"):
+        (rep / name).write_text("yesterday's report: PASS", encoding="utf-8")
+    res = runner.invoke(app, ["review", str(sub), "--reports", str(rep), "--date",
+                              "2026-01-01", "--json", str(tmp_path / "r.json")])
+    assert res.exit_code == 1, res.output
+    assert sorted(p.name for p in rep.iterdir()) == ["other.pdf"]
+    assert "also holds 1 report file(s) this review did not write" in res.stderr
+    assert "other.pdf" in res.stderr
+    notes = json.loads((tmp_path / "r.json").read_text(encoding="utf-8"))["notes"]
+    assert len(notes) == 1 and "other.pdf" in notes[0]
+
+
 def test_safe_stems_and_collection(tmp_path):
     assert safe_stem("north/Bridge A (rev 2).toml") == "north-Bridge-A-rev-2"
     assert safe_stem("../../etc/passwd") == "etc-passwd"

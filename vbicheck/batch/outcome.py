@@ -150,17 +150,10 @@ class Outcome:
 
 
 @dataclass(frozen=True)
-class ReviewOptions:
-    """What every submission of a review shares."""
-
-    codes_dirs: tuple[str, ...] = ()
-    reports_dir: str | None = None
-    date: str | None = None
-
-
-@dataclass(frozen=True)
 class ReviewResult:
-    """Every outcome of a review, in the order the submissions were given."""
+    """Every outcome of a review, in the order the submissions were given; ``notes``: what
+    the review says of the run as a whole (a reports folder holding reports it did not
+    write)."""
 
     outcomes: tuple[Outcome, ...]
     workers: int = 1
@@ -200,6 +193,7 @@ class ReviewResult:
             "total": len(self.outcomes), "passed": self.count(Verdict.PASS),
             "failed": self.count(Verdict.FAIL), "incomplete": self.count(Verdict.INCOMPLETE),
             "invalid": self.count(INVALID), "verdict": str(self.verdict),
+            "notes": list(self.notes),
         }
 
     def summary_rows(self) -> list[dict[str, Any]]:

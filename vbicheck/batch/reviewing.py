@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import dataclasses
 import glob
+import os
+import stat
 import time
 import traceback
 from collections.abc import Iterable, Sequence
@@ -14,7 +16,7 @@ from typing import TYPE_CHECKING
 
 from ..case import parse_case
 from ..errors import CaseFileError, RenderError, VbiCheckError
-from ..safeio import check_writable_folder, staged
+from ..safeio import check_writable_folder, display_path, staged
 from ..verdicts import CheckVerdict, Verdict
 from .outcome import ERROR, GoverningCheck, Outcome, ReviewResult
 from .runner import Progress, check_workers, run_many
@@ -102,9 +104,7 @@ def _write_reports(result: CaseResult, sub: Submission, opts: ReviewOptions
     """Write the HTML (and PDF) report, each through a temporary file and a rename."""
     from ..report import write_report
 
-    folder = Path(opts.reports_dir or ".")
-    html = folder / f"{sub.report_stem}.html"
-    pdf = folder / f"{sub.report_stem}.pdf"
+    html, pdf = _report_paths(Path(opts.reports_dir or "."), sub)
     try:
         with staged(html, "report") as tmp_html, staged(pdf, "report") as tmp_pdf:
             write_report(result, pdf=tmp_pdf, html=tmp_html, date=opts.date)
@@ -114,6 +114,47 @@ def _write_reports(result: CaseResult, sub: Submission, opts: ReviewOptions
     with staged(html, "report") as tmp_html:
         write_report(result, html=tmp_html, date=opts.date)
     return (str(html),), (note,)
+
+
+def _report_paths(folder: Path, sub: Submission) -> tuple[Path, Path]:
+    """The HTML and PDF report files of ``sub`` in ``folder``."""
+    return folder / f"{sub.report_stem}.html", folder / f"{sub.report_stem}.pdf"
+
+
+def _remove_earlier_reports(sub: Submission, opts: ReviewOptions) -> tuple[str, ...]:
+    """Remove the reports an earlier review wrote under this submission's names: one that
+    is not written again (the case is now invalid, or its PDF fails) must not stand in the
+    folder as this review's. Files and symlinks only (a folder of that name is left, and
+    writing the report then fails). Returns the warnings of files that could not be
+    removed (as reports not written: ``review`` then exits 2 naming them)."""
+    notes = []
+    for path in _report_paths(Path(opts.reports_dir or "."), sub):
+        try:
+            if not stat.S_ISDIR(path.lstat().st_mode):
+                path.unlink()
+        except FileNotFoundError:
+            pass
+        except OSError as exc:
+            notes.append(f"{REPORT_NOT_WRITTEN}: {display_path(path)}: the earlier report "
+                         f"could not be removed ({exc.strerror or exc})")
+    return tuple(notes)
+
+
+def _others_in(folder: Path, subs: Sequence[Submission]) -> tuple[str, ...]:
+    """A note naming the report-like files (``*.html``, ``*.pdf``) in ``folder`` that are
+    no submission's of this review (left by an earlier review of other submissions?)."""
+    ours = {p.name for s in subs for p in _report_paths(folder, s)}
+    try:
+        others = sorted(e.name for e in os.scandir(folder)
+                        if e.name.endswith((".html", ".pdf")) and e.name not in ours
+                        and not e.name.startswith("."))
+    except OSError:  # pragma: no cover - the folder was checked writable before
+        return ()
+    if not others:
+        return ()
+    more = f" and {len(others) - 5} more" if len(others) > 5 else ""
+    return (f"{display_path(folder)} also holds {len(others)} report file(s) this review "
+            f"did not write (of an earlier review?): {', '.join(others[:5])}{more}",)
 
 
 def _error(sub: Submission, exc: VbiCheckError) -> Outcome:
@@ -129,6 +170,7 @@ def review_one(sub: Submission, opts: ReviewOptions = ReviewOptions()) -> Outcom
     from ..workflow import run_case
 
     t0 = time.perf_counter()
+    stale = () if opts.reports_dir is None else _remove_earlier_reports(sub, opts)
     try:
         raw = read_submission(sub)
         case = parse_case(raw, sub.name, codes_dirs=opts.codes_dirs)
@@ -147,7 +189,8 @@ def review_one(sub: Submission, opts: ReviewOptions = ReviewOptions()) -> Outcom
                       message=f"{sub.name}: internal error ({type(exc).__name__}: "
                               f"{' '.join(str(exc).split())[:200]}); please report it",
                       error_type=type(exc).__name__, traceback=traceback.format_exc())
-    return dataclasses.replace(out, seconds=time.perf_counter() - t0)
+    return dataclasses.replace(out, seconds=time.perf_counter() - t0,
+                               warnings=out.warnings + stale)
 
 
 def _review_task(task: tuple[Submission, ReviewOptions]) -> Outcome:
@@ -219,7 +262,8 @@ def review(paths: Iterable[str | Path | Submission], *, codes_dirs: Iterable[str
             _remove_partial_reports(Path(reports_dir), subs)
         raise
     return ReviewResult(outcomes=tuple(outcomes), workers=workers, scheduler=scheduler,
-                        seconds=time.perf_counter() - t0)
+                        seconds=time.perf_counter() - t0,
+                        notes=() if reports_dir is None else _others_in(Path(reports_dir), subs))
 
 
 __all__ = ["REPORT_NOT_WRITTEN", "ReviewOptions", "incomplete_reasons", "outcome_of", "review",

@@ -254,6 +254,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                              f"written ({first})")
         if reports is not None:
             output.info(f"wrote the reports into {reports}", quiet)
+        for note in result.notes:
+            output.info(f"warning: {note}", quiet)
         raise typer.Exit(result.exit_code)
 
     @app.command()
