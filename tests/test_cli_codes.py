@@ -51,6 +51,30 @@ def test_daf_json() -> None:
     assert d["variable"] == {"name": "frequency", "symbol": "f0", "unit": "Hz", "value": 3.2}
 
 
+def test_daf_json_has_the_same_keys_in_every_form() -> None:
+    """A pipeline reads one shape: a number with and without --effect, and "included"."""
+    forms = [("sia160", "--frequency", "3.2"),
+             ("sia160", "--frequency", "3.2", "--effect", "moment:span-1"),
+             ("aashto-standard", "--span", "30", "--effect", "shear:support-1"),
+             ("aashto-lrfd",), ("en1991-2-lm1",), ("en1991-2-lm1", "--effect", "shear:span-1")]
+    docs = [json.loads(run("daf", *f, "--json").stdout) for f in forms]
+    assert all(d.keys() == docs[0].keys() for d in docs)
+    plain, per_effect, ft, constant, included, included_effect = docs
+    assert plain["effect"] is None and plain["covers"] is None
+    assert plain["basis"] == per_effect["basis"] == "f0 = 3.2 Hz"
+    assert per_effect["effect"] == "moment:span-1" and per_effect["covers"] is True
+    assert per_effect["variable"] == plain["variable"] and per_effect["value"] == 1.8
+    # the code's own value at the variable as taken: L in ft, the increment 50/(L + 125)
+    assert ft["variable"]["unit"] == "ft" and ft["basis"] == "L = 98.43 ft (30 m)"
+    assert ft["value"] == pytest.approx(50 / (30 / 0.3048 + 125), rel=1e-12)
+    assert ft["daf"] == pytest.approx(1 + ft["value"], rel=1e-12)
+    assert constant["variable"] is None and constant["value"] == 33.0
+    assert constant["unit"] == "%" and constant["daf"] == 1.33
+    for d in (included, included_effect):
+        assert d["verdict"] == "included" and d["daf"] is None and d["value"] is None
+    assert included_effect["effect"] == "shear:span-1"
+
+
 def test_daf_included() -> None:
     r = run("daf", "en1991-2-lm1")
     assert r.exit_code == 0 and r.stdout == "included\n"

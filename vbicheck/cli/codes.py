@@ -219,6 +219,7 @@ def daf(
     """
     from ..errors import InputError, NotApplicableError
     from ..provisions import evaluate, get_provision
+    from ..provisions.evaluate import basis_text
     from ..quantities import VARIABLES, BridgeQuantities
 
     p = get_provision(provision_id, _dirs(codes_dir))
@@ -253,8 +254,8 @@ def daf(
         reason = (f"dynamic amplification is included in {p.applies_to.load_model}; "
                   "there is no separate factor")
         if json_out:
-            output.write_json({"id": p.id, "citation": p.citation, "status": p.status,
-                               "daf": None, "verdict": "included", "reason": reason}, "-")
+            output.write_json(_daf_record(p, effect, status=p.status, verdict="included",
+                                          reason=reason), "-")
         else:
             typer.echo("included")
             output.info(f"{p.id}: {reason}")
@@ -271,9 +272,9 @@ def daf(
         if a.note:
             output.info(f"note: {a.note}")
         if json_out:
-            output.write_json({"id": p.id, "citation": p.citation, "effect": effect,
-                               "status": a.status, "daf": a.value, "basis": a.basis,
-                               "reason": a.reason, "covers": a.covers, "note": a.note}, "-")
+            output.write_json(_daf_record(p, effect, status=a.status, daf=a.value, x=a.x,
+                                          basis=a.basis, reason=a.reason, covers=a.covers,
+                                          note=a.note), "-")
         else:
             typer.echo(number(a.value))
             _warn_unconfirmed(p, a.status)
@@ -287,16 +288,32 @@ def daf(
     value = p.daf(**kw)
     if json_out:
         x = p.variable_value(**kw)
-        var = None if x is None else {"name": need, "symbol": p.variable.symbol,
-                                      "unit": p.variable.unit, "value": x}
-        output.write_json({"id": p.id, "citation": p.citation, "status": p.status_at(x),
-                           "quantity": p.quantity.kind, "symbol": p.quantity.symbol,
-                           "unit": p.quantity.unit, "value": p.value(x), "daf": value,
-                           "variable": var}, "-")
+        output.write_json(_daf_record(
+            p, None, status=p.status_at(x), daf=value, x=x,
+            basis="" if x is None else basis_text(p, x * p.variable.si_scale)), "-")
     else:
         typer.echo(number(value))
         _warn_unconfirmed(p, p.status_at(p.variable_value(**kw)))
     _warn_superseded(p)
+
+
+def _daf_record(p, effect: str | None, *, status: str, daf: float | None = None,
+                x: float | None = None, verdict: str | None = None, basis: str = "",
+                reason: str = "", covers: bool | None = None, note: str = "") -> dict:
+    """The ``codes daf --json`` object: the same keys with and without ``--effect`` and for
+    a provision that includes the amplification (``null`` where there is nothing).
+
+    ``daf`` [-]; ``x``: the variable in the provision's unit; ``value``: the code's own
+    quantity there (increment or factor in its unit); ``covers``: whether the provision
+    covers the effect's kind (``null`` without ``--effect``).
+    """
+    var = None if x is None else {"name": p.variable.name, "symbol": p.variable.symbol,
+                                  "unit": p.variable.unit, "value": x}
+    value = None if daf is None else p.value(x)
+    return {"id": p.id, "citation": p.citation, "effect": effect, "status": status,
+            "verdict": verdict, "quantity": p.quantity.kind, "symbol": p.quantity.symbol,
+            "unit": p.quantity.unit, "value": value, "daf": daf, "variable": var,
+            "basis": basis, "covers": covers, "note": note, "reason": reason}
 
 
 def _warn_unconfirmed(p, status: str) -> None:

@@ -50,6 +50,9 @@ class Allowance:
     note : str
         What a reader must know about applying it to this effect: an effect the
         provision does not cover, a local-effect provision on a global effect.
+    x : float or None
+        The provision's variable as taken for this effect, in the provision's unit
+        (None for a provision without a variable, or when none could be taken).
     """
 
     value: float | None
@@ -59,6 +62,18 @@ class Allowance:
     basis: str
     covers: bool = True
     note: str = ""
+    x: float | None = None
+
+
+def basis_text(p: Provision, si: float) -> str:
+    """``"f0 = 3.2 Hz"``, ``"L = 98.43 ft (30 m)"``: the variable of ``p`` at ``si`` (its
+    value in SI: Hz, m, axles), in the provision's unit."""
+    x = si / p.variable.si_scale
+    unit = "" if p.variable.unit == "axles" else f" {p.variable.unit}"
+    text = f"{p.variable.symbol} = {x:.4g}{unit}"
+    if p.variable.name == "span" and p.variable.unit != "m":
+        text += f" ({si:g} m)"
+    return text
 
 
 def _ordinal(n: int) -> str:
@@ -213,10 +228,7 @@ def evaluate(provision: Provision, quantities: BridgeQuantities, effect: str) ->
         status = p.status if rule is None else weakest(p.status, rule.status)
         return Allowance(None, "not applicable", str(exc), status, "", covers, note)
     x = si / p.variable.si_scale
-    unit = "" if p.variable.unit == "axles" else f" {p.variable.unit}"
-    basis = f"{p.variable.symbol} = {x:.4g}{unit}"
-    if p.variable.name == "span" and p.variable.unit != "m":
-        basis += f" ({si:g} m)"
+    basis = basis_text(p, si)
     if how:
         basis += f", {how}"
     status = p.status_at(x)
@@ -235,8 +247,8 @@ def evaluate(provision: Provision, quantities: BridgeQuantities, effect: str) ->
         text = str(exc)
         if text.startswith(f"{p.id}: "):
             text = text[len(p.id) + 2:]
-        return Allowance(None, "not applicable", text, status, basis, covers, note)
-    return Allowance(value, None, reason, status, basis, covers, note)
+        return Allowance(None, "not applicable", text, status, basis, covers, note, x)
+    return Allowance(value, None, reason, status, basis, covers, note, x)
 
 
 def allowance_curve(provision: Provision, frequencies_hz: Sequence[float] | np.ndarray, *,
@@ -261,4 +273,4 @@ def allowance_curve(provision: Provision, frequencies_hz: Sequence[float] | np.n
     return out
 
 
-__all__ = ["Allowance", "allowance_curve", "evaluate"]
+__all__ = ["Allowance", "allowance_curve", "basis_text", "evaluate"]
