@@ -75,6 +75,24 @@ def test_daf_json_has_the_same_keys_in_every_form() -> None:
     assert included_effect["effect"] == "shear:span-1"
 
 
+def test_daf_of_a_section_moment_on_continuous_spans_says_the_sense_is_unknown() -> None:
+    """Without an analysis the sense of moment:x=... is not known: the sagging value is
+    printed and the hogging one (the negative-moment rule) named, on stderr and in the
+    JSON's note; where the sense changes nothing (one span, a constant) nothing is said."""
+    spans = ["--span", "25", "--span", "35", "--span", "25"]
+    r = run("daf", "aashto-standard", *spans, "--effect", "moment:x=25")
+    assert r.exit_code == 0, r.output
+    assert r.stdout == f"{1 + 50 / (25 / 0.3048 + 125):.6g}\n"  # span 1, sagging
+    hogging = f"{1 + 50 / (30 / 0.3048 + 125):.6g}"  # the mean of the adjacent spans
+    assert "sense is not known" in r.stderr and f"it is {hogging}" in r.stderr
+    d = json.loads(run("daf", "aashto-standard", *spans, "--effect", "moment:x=25",
+                       "--json").stdout)
+    assert "as a hogging moment" in d["note"] and hogging in d["note"]
+    for args in (("aashto-lrfd", *spans), ("aashto-standard", "--span", "25")):
+        r = run("daf", *args, "--effect", "moment:x=12")
+        assert r.exit_code == 0 and "sense" not in r.stderr, r.output
+
+
 def test_daf_included() -> None:
     r = run("daf", "en1991-2-lm1")
     assert r.exit_code == 0 and r.stdout == "included\n"

@@ -271,10 +271,14 @@ def daf(
             raise NotApplicableError(f"{p.id}: {effect}: {a.verdict}: {a.reason}")
         if a.note:
             output.info(f"note: {a.note}")
+        sense = _sense_unknown(p, q, effect, a.value)
+        if sense:
+            output.info(f"warning: {sense}")
         if json_out:
-            output.write_json(_daf_record(p, effect, status=a.status, daf=a.value, x=a.x,
-                                          basis=a.basis, reason=a.reason, covers=a.covers,
-                                          note=a.note), "-")
+            output.write_json(_daf_record(
+                p, effect, status=a.status, daf=a.value, x=a.x, basis=a.basis,
+                reason=a.reason, covers=a.covers,
+                note="; ".join(t for t in (a.note, sense) if t)), "-")
         else:
             typer.echo(number(a.value))
             _warn_unconfirmed(p, a.status)
@@ -295,6 +299,29 @@ def daf(
         typer.echo(number(value))
         _warn_unconfirmed(p, p.status_at(p.variable_value(**kw)))
     _warn_superseded(p)
+
+
+def _sense_unknown(p, q, effect: str, value: float) -> str:
+    """Why the value of a section's moment on a continuous bridge may not be the one: a
+    hogging moment takes the provision's negative-moment rule (that of the moment over
+    the nearest interior support), and without an analysis the sense is not known. "" when
+    the sense does not change the value (or the effect is no section's moment)."""
+    import dataclasses
+
+    from ..provisions import evaluate
+    from ..quantities import parse_effect
+
+    eff = parse_effect(effect)
+    if eff.kind != "moment" or eff.place != "x" or len(q.spans) < 2:
+        return ""
+    hog = evaluate(p, dataclasses.replace(q, hogging_sections=frozenset({str(eff)})), effect)
+    if hog.value == value:
+        return ""
+    other = (number(hog.value) if hog.value is not None
+             else f"{hog.verdict} ({hog.reason})")
+    return (f"{p.id}: {effect}: the value is the sagging moment's; without an analysis the "
+            f"section's sense is not known, and as a hogging moment ({hog.basis}) it is "
+            f"{other} (`vbicheck run` takes the sense it computes)")
 
 
 def _daf_record(p, effect: str | None, *, status: str, daf: float | None = None,
