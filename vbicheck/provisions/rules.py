@@ -27,7 +27,7 @@ Text = Annotated[str, Strict()]
 class Interval(BaseModel):
     """An interval of x with open or closed ends (the ends may be infinite)."""
 
-    model_config = ConfigDict(frozen=True, defer_build=True)
+    model_config = ConfigDict(frozen=True)
     lo: float
     hi: float
     lo_closed: bool = True
@@ -42,7 +42,7 @@ class Interval(BaseModel):
 class _Rule(BaseModel):
     """Common part: an optional ``cap`` (upper bound) and ``floor`` (lower bound)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, defer_build=True)
+    model_config = ConfigDict(extra="forbid", frozen=True)
     cap: Finite | None = None
     floor: Finite | None = None
 

@@ -20,7 +20,7 @@ class Strict(BaseModel):
     or booleans as numbers, no floats as counts; TOML integers are accepted where a real
     number is expected)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, defer_build=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
 
 # Physical values within bounds no road vehicle leaves (they keep the numerics finite; a
