@@ -72,7 +72,22 @@ def test_daf_json_has_the_same_keys_in_every_form() -> None:
     assert constant["unit"] == "%" and constant["daf"] == 1.33
     for d in (included, included_effect):
         assert d["verdict"] == "included" and d["daf"] is None and d["value"] is None
-    assert included_effect["effect"] == "shear:span-1"
+    assert included_effect["effect"] == "shear:span-1" and included_effect["covers"] is True
+    assert included["covers"] is None
+    # the effect of an included provision is checked as any other's
+    err = one_line_error(run("daf", "en1991-2-lm1", "--effect", "bogus:xx"))
+    assert "unknown kind 'bogus'" in err
+
+
+def test_daf_per_effect_rule_status_without_spans() -> None:
+    """Without --span the bridge may be continuous: a per-effect rule's own status applies
+    (JTG D60's f2 for the support moment, a secondary source), as on several spans; with
+    one span the provision's status does."""
+    args = ("daf", "jtg-d60", "--frequency", "4.506", "--frequency", "7.04", "--json")
+    d = json.loads(run(*args, "--effect", "moment:support-2").stdout)
+    assert d["status"] == "secondary source" and "per-effect rule" in d["reason"]
+    d = json.loads(run(*args, "--span", "30", "--effect", "moment:span-1").stdout)
+    assert d["status"] == "confirmed"
 
 
 def test_daf_of_a_section_moment_on_continuous_spans_says_the_sense_is_unknown() -> None:

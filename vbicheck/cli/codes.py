@@ -250,25 +250,36 @@ def daf(
         spec = VARIABLES[need]
         raise InputError(f"{p.id} depends on the {p.variable.description} "
                          f"{p.variable.symbol}: give {spec.option} ({spec.si_unit})")
+    q = None if effect is None else BridgeQuantities(
+        frequencies=tuple(given["frequency"]), spans=tuple(given["span"]), n_axles=axles,
+        joint_distance=distance, axles_on_lines={} if axles is None else {effect: axles})
     if p.included:
         reason = (f"dynamic amplification is included in {p.applies_to.load_model}; "
                   "there is no separate factor")
+        # the effect is checked (and whether the provision covers it said) all the same
+        a = None if q is None else evaluate(p, q, str(effect))
+        if a is not None and a.note:
+            output.info(f"note: {a.note}")
         if json_out:
             output.write_json(_daf_record(p, effect, status=p.status, verdict="included",
-                                          reason=reason), "-")
+                                          reason=reason, covers=None if a is None else a.covers,
+                                          note=a.note if a else ""), "-")
         else:
             typer.echo("included")
             output.info(f"{p.id}: {reason}")
             _warn_unconfirmed(p, p.status)  # "included" is a statement of the code too
         _warn_superseded(p)
         return
-    if effect is not None:
-        q = BridgeQuantities(frequencies=tuple(given["frequency"]), spans=tuple(given["span"]),
-                             n_axles=axles, joint_distance=distance,
-                             axles_on_lines={} if axles is None else {effect: axles})
+    if q is not None:
+        effect = str(effect)
         a = evaluate(p, q, effect)
         if a.value is None:
-            raise NotApplicableError(f"{p.id}: {effect}: {a.verdict}: {a.reason}")
+            hint = ""
+            if a.reason.endswith("which is not given") and p.variable.name != "none":
+                hint = f" (give it with {VARIABLES[p.variable.name].option}" + (
+                    ", once per mode, the fundamental first)" if p.variable.name ==
+                    "frequency" else ")")
+            raise NotApplicableError(f"{p.id}: {effect}: {a.verdict}: {a.reason}{hint}")
         if a.note:
             output.info(f"note: {a.note}")
         sense = _sense_unknown(p, q, effect, a.value)

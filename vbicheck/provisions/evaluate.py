@@ -235,7 +235,9 @@ def evaluate(provision: Provision, quantities: BridgeQuantities, effect: str) ->
     reason = ""
     if status != p.status:
         reason = next((r.note for r in p.status_ranges if r.contains(x)), "")
-    own = len(q.spans) > 1 or (rule is not None and rule.take in FROM_ANALYSIS)
+    # a single span takes the provision's own status; more spans, or spans not given
+    # (`codes daf` without --span: the rule may be one for a continuous bridge), the rule's
+    own = len(q.spans) != 1 or (rule is not None and rule.take in FROM_ANALYSIS)
     if rule is not None and own and weakest(status, rule.status) != status:
         status = weakest(status, rule.status)
         reason = "; ".join(t for t in (reason, f"per-effect rule {rule.status}: "
