@@ -149,3 +149,30 @@ def test_the_hogging_moment_governs_a_provision_end_to_end(tmp_path):
     assert gov["check"]["effect"] == "moment:support-2" and gov["check"]["verdict"] == "covered"
     assert gov["check"]["daf"] == pytest.approx(dafs["moment:support-2"], rel=1e-12)
     assert gov["check"]["margin"] == pytest.approx(1.33 - dafs["moment:support-2"], rel=1e-9)
+
+
+def test_the_json_lists_the_checks_not_compared_beside_a_governing_one(tmp_path):
+    """AASHTO Standard gives no length for the shear and reaction at an interior support:
+    those checks are not applicable beside compared ones. The report and the console
+    counted them as excluded; the JSON's `governing[].excluded` left them out (a tester's
+    finding): now the three agree."""
+    text = EXAMPLE.read_text(encoding="utf-8")
+    for old, new in (("spans = [25.0, 35.0, 25.0]", "spans = [30.0, 30.0]"),
+                     ('classes = ["smooth", "very-good", "good", "average", "poor"]',
+                      'classes = ["good"]'),
+                     ("speeds = [15.0, 25.0, 35.0]", "speeds = [20.0]"),
+                     ("sections = [12.5, 42.5]", "sections = []")):
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / "two-span.toml"
+    path.write_text(text, encoding="utf-8")
+    out = tmp_path / "r.json"
+    res = CliRunner().invoke(app, ["run", str(path), "--json", str(out), "--quiet"])
+    assert res.exit_code in (1, 3), res.output
+    data = json.loads(out.read_text(encoding="utf-8"))
+    (gov,) = [x for x in data["governing"] if x["code"] == "aashto-standard"]
+    na = [c for c in data["checks"]
+          if c["code"] == "aashto-standard" and c["verdict"] == "not applicable"]
+    assert gov["check"] is not None and len(na) == 2  # shear and reaction at support 2
+    assert sorted(e["effect"] for e in gov["excluded"]) == sorted(c["effect"] for c in na)
+    assert {e["verdict"] for e in gov["excluded"]} == {"not applicable"}
