@@ -8,6 +8,7 @@ daf_moment); the paper's own numbers are checked through the real workflow in
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -333,3 +334,37 @@ def test_an_allowance_resting_on_a_weaker_rule_is_flagged_for_verification():
         frequencies=(4.5,), spans=(40.0,), n_axles=2), provision_ids=["sia160"], effect="auto")
     (w,) = check_status_warnings(sia, ["sia160"])
     assert w.startswith("sia160: the allowance of moment:span-1 is unconfirmed")
+
+
+def test_a_provision_that_includes_the_amplification_lists_no_row_as_left_out(tmp_path):
+    """SIA 261 includes the amplification in its load model: nothing is compared, so no
+    effect is named as compared (the console's table, the report's page 1) and no row is
+    listed as left out (the JSON's `excluded`, the report's box: they listed its first
+    check, a tester's finding)."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from vbicheck.cli import app
+
+    src = Path(__file__).resolve().parent / "cases" / "good" / "bridge-a-very-good-surface.toml"
+    text = src.read_text(encoding="utf-8")
+    head, sep, tail = text.partition("[check]")
+    tail = re.sub(r"codes = \[[^\]]*\]", 'codes = ["aashto-lrfd", "sia261"]', tail, count=1)
+    path = tmp_path / "case.toml"
+    path.write_text(head + sep + tail, encoding="utf-8")
+    out = tmp_path / "r.json"
+    res = CliRunner().invoke(app, ["run", str(path), "--json", str(out)])
+    assert res.exit_code == 3, res.output  # a provision with no comparison: incomplete
+    (gov,) = [g for g in json.loads(out.read_text(encoding="utf-8"))["governing"]
+              if g["code"] == "sia261"]
+    assert gov["verdict"] == "included" and gov["check"] is None and gov["excluded"] == []
+    (line,) = [ln for ln in res.stdout.splitlines() if ln.startswith("sia261 ")]
+    assert line.split()[1] == "-", line
+
+    from vbicheck.case import load_case
+    from vbicheck.compare import governing
+    from vbicheck.workflow import run_case
+
+    g = governing(run_case(load_case(path)).checks)["sia261"]
+    assert g.verdict == "included" and g.not_compared == ()

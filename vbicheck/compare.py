@@ -405,6 +405,17 @@ class Governing:
             return str(CheckVerdict.INCOMPLETE)
         return str(self.excluded[0].verdict) if self.excluded else ""
 
+    @property
+    def not_compared(self) -> tuple[Check, ...]:
+        """The checks a reader is told were left out: beside a governing check every one
+        excluded; without one the invalid or incomplete rows only (a provision that
+        includes the amplification, or applies to none of the effects, keeps its first
+        check in ``excluded`` for its verdict: no row of it was left out)."""
+        if self.check is not None:
+            return self.excluded
+        return tuple(c for c in self.excluded
+                     if c.verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE))
+
 
 def governing(checks: Iterable[Check]) -> dict[str, Governing]:
     """The governing check per provision (in the order provisions appear).

@@ -225,12 +225,9 @@ class CaseResult:
                 "verdict": g.verdict,
                 "check": g.check.to_dict() if g.check is not None else None,
                 "reason": g.reason,
-                # beside a governing check, every check not compared (as the report and
-                # the console count them); without one, the invalid or undecided rows
                 "excluded": [{"speed": c.speed, "surface": c.surface, "effect": c.effect,
                               "verdict": str(c.verdict), "reason": c.reason}
-                             for c in g.excluded if g.check is not None
-                             or c.verdict in ("invalid", "incomplete")],
+                             for c in g.not_compared],
             })
         return out
 

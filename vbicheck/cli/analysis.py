@@ -58,9 +58,8 @@ def _governing_table(result) -> str:
     rows = []
     for code, g in governing(result.checks).items():
         c = g.check
-        if c is None:
-            first = g.excluded[0]
-            rows.append([code, first.effect, "-", "-", "-", "-", "-", g.verdict,
+        if c is None:  # nothing compared: no effect governs
+            rows.append([code, "-", "-", "-", "-", "-", "-", g.verdict,
                          output.one_line(g.reason, 90)])
             continue
         note = c.note or c.reason

@@ -161,7 +161,7 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
         "name": info.name if info else g.code,
         "citation": info.code_citation if info else (checks[0].citation or g.code),
         "title": checks[0].citation or (info.citation if info else g.code),
-        "effect": effect_label(effect) if effect else NA,
+        "effect": effect_label(effect) if effect and gov is not None else NA,
         "effect_name": effect,
         "effects": [effect_label(e) for e in effects],
         "covers": covers_text(info),
@@ -201,7 +201,7 @@ def _excluded_rows(chosen: Mapping[str, Any], kmh: bool) -> list[dict[str, Any]]
     the row: it depends on the effect alone), ``reason``, ``n`` (entries)."""
     by_reason: dict[str, dict[str, None]] = {}
     for g in chosen.values():
-        for c in g.excluded:  # invalid, incomplete or not applicable
+        for c in g.not_compared:  # invalid, incomplete or not applicable
             effect = effect_label(c.effect) if c.effect else ""
             where = f"{speed_label(float(c.speed), kmh)} {c.surface}"
             if c.verdict == CheckVerdict.NOT_APPLICABLE:
