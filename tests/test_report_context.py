@@ -333,3 +333,16 @@ def test_library_versions_match_the_package_metadata():
             assert versions[name] == metadata.version(name), name
         except metadata.PackageNotFoundError:
             assert versions[name] == "not installed"
+
+
+def test_page_one_lists_at_most_six_entries_per_reason():
+    """A long list of excluded rows pushed the sign-off onto a page of its own (a tester's
+    report of a two-span bridge, four provisions): page 1 names five and counts the rest;
+    Section 5 lists every check."""
+    from vbicheck.report.verdict_context import _listing
+
+    assert _listing(["a", "b"]) == "a, b"
+    six = [str(i) for i in range(6)]
+    assert _listing(six) == "0, 1, 2, 3, 4, 5"
+    assert _listing([*six, "6", "7"]) == ("0, 1, 2, 3, 4 and 3 more (Section 5 lists every "
+                                          "check)")

@@ -215,8 +215,21 @@ def _excluded_rows(chosen: Mapping[str, Any], kmh: bool) -> list[dict[str, Any]]
             else:  # a cover by a DAF that leaves out part of the roughness: its own reason
                 key, entry = c.reason, f"{where} ({effect})" if effect else where
             by_reason.setdefault(key, {})[entry] = None
-    return [{"reason": reason, "rows": ", ".join(entries), "n": len(entries)}
+    return [{"reason": reason, "rows": _listing(list(entries)), "n": len(entries)}
             for reason, entries in by_reason.items()]
+
+
+#: entries of one reason listed on page 1 at most (the checks section lists every check)
+_LISTED = 6
+
+
+def _listing(entries: list[str]) -> str:
+    """``a, b, c`` and, beyond :data:`_LISTED` entries, how many more (a long list would push
+    the sign-off onto a page of its own)."""
+    if len(entries) <= _LISTED:
+        return ", ".join(entries)
+    return (", ".join(entries[:_LISTED - 1])
+            + f" and {len(entries) - _LISTED + 1} more (Section 5 lists every check)")
 
 
 def _headline(verdict: str, lines: Sequence[Mapping[str, Any]], why: Sequence[str]) -> str:
