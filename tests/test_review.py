@@ -247,6 +247,17 @@ def test_missing_file_is_an_invalid_submission_not_a_crash(tmp_path):
     assert "gone.toml: no such file" in res.stdout
 
 
+def test_nothing_but_missing_paths_is_a_usage_error(tmp_path):
+    """A mistyped path with nothing else to review is a usage error (exit 2), not a failed
+    review (exit 1: a pipeline would report failed submissions; a tester's finding)."""
+    (tmp_path / "empty").mkdir()
+    for args in ([str(tmp_path / "submisions")],
+                 [str(tmp_path / "empty"), str(tmp_path / "gone.toml")]):
+        res = runner.invoke(app, ["review", *args])
+        assert res.exit_code == 2, res.output
+        assert "nothing to review" in res.stderr and "no such file" in res.stderr
+
+
 def test_usage_errors_exit_2(tmp_path):
     (tmp_path / "empty").mkdir()
     res = runner.invoke(app, ["review", str(tmp_path / "empty")])
@@ -361,3 +372,13 @@ def test_outcome_follows_an_incomplete_overall_verdict(mixed):
                                                                       codes=())))
     o = outcome_of(sub, no_codes)
     assert o.status == Verdict.INCOMPLETE and "nothing was compared" in o.message
+
+
+def test_the_largest_daf_is_over_every_effect_checked():
+    """Bridge B's governing check is a support's shear (1.269) above both mid-span DAFs
+    (1.257): `max_daf`, "the largest DAF", was taken over the mid-span DAFs only and came
+    out below the governing DAF (a tester's finding)."""
+    res = review([CASES / "good" / "bridge-b-quarter-car.toml"])
+    (o,) = res.outcomes
+    assert o.governing is not None and o.governing.effect.startswith("shear")
+    assert o.max_daf >= o.governing_daf == o.governing.daf

@@ -83,10 +83,11 @@ class Outcome:
     governing : GoverningCheck or None
         The check with the smallest margin.
     max_daf : float or None
-        The largest DAF computed (of the effect checked), rows with lift-off included. [-]
+        The largest DAF computed (of every effect checked; of every effect when none was),
+        rows with lift-off included. [-]
     max_valid_daf : float or None
-        The largest DAF of the rows inside the model's validity (no lift-off); None when
-        no row is valid. [-]
+        The same over the rows inside the model's validity (no lift-off); None when no row
+        is valid. [-]
     exceeded : tuple of GoverningCheck
         Every exceeded check.
     reasons : tuple of str

@@ -68,9 +68,11 @@ def outcome_of(sub: Submission, result: CaseResult) -> Outcome:
     gov = _governing(checks)
     exceeded = tuple(GoverningCheck.from_check(c) for c in checks
                      if c.verdict == CheckVerdict.EXCEEDED)
-    effect = result.case.check.effect
-    dafs = [r.daf_moment if effect == "moment" else
-            (max(r.daf, r.daf_moment) if effect == "both" else r.daf) for r in result.rows]
+    # every effect checked (every effect when nothing was): a support's shear may exceed the
+    # mid-span DAFs (the governing DAF was above "the largest", a tester's finding)
+    checked = {c.effect for c in checks}
+    dafs = [max((e.daf for name, e in r.effects.items() if not checked or name in checked),
+                default=r.daf) for r in result.rows]
     # a row with lift-off is outside the model's validity: never the governing DAF
     valid = [d for d, r in zip(dafs, result.rows, strict=True) if not r.lift_off]
     governing = GoverningCheck.from_check(gov) if gov is not None else None

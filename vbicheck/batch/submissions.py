@@ -154,8 +154,9 @@ def collect_submissions(paths: Iterable[str | Path], *,
     such a symlink, to a file or a folder, is an invalid entry). A path that does not
     exist is kept (it becomes an invalid submission), and so is every entry that is not
     a regular file (with its ``problem``); so is a folder without case files (its
-    ``problem`` says so), unless no argument holds any submission at all: then there is
-    nothing to review, an error. ``hidden``: see :func:`_found_in`."""
+    ``problem`` says so), unless no argument holds any submission at all (every one
+    missing or a folder without case files): then there is nothing to review, an error.
+    ``hidden``: see :func:`_found_in`."""
     found: list[tuple[Path, str, str]] = []  # (path, name relative to the argument, problem)
     given = list(paths)
     if not given:
@@ -170,9 +171,16 @@ def collect_submissions(paths: Iterable[str | Path], *,
                 found.append((f, f.relative_to(p).as_posix(), _problem(f, p, follow_symlinks)))
         else:
             found.append((p, p.name, _problem(p, None, True)))
-    if all(problem == EMPTY_FOLDER for _, _, problem in found):
+    missing = [str(a) for a in given if not os.path.lexists(a)]
+    if all(problem == EMPTY_FOLDER or not os.path.lexists(path) for path, _, problem in found):
+        # nothing at all to review (a mistyped path is a usage error, not a failed review)
         names = ", ".join(display_path(str(a)) for a in given[:3])
         more = f" and {len(given) - 3} more" if len(given) > 3 else ""
+        if missing:
+            raise InputError(f"{names}{more}: no such file or folder"
+                             + ("" if len(missing) == len(given) else
+                                ", or a folder with no *.toml case files")
+                             + "; nothing to review")
         where = "this folder" if len(given) == 1 else "any of these folders"
         raise InputError(f"{names}{more}: no *.toml case files in {where}; nothing to review")
     subs: list[Submission] = []
