@@ -382,3 +382,41 @@ def test_the_largest_daf_is_over_every_effect_checked():
     (o,) = res.outcomes
     assert o.governing is not None and o.governing.effect.startswith("shear")
     assert o.max_daf >= o.governing_daf == o.governing.daf
+
+
+def test_console_lines_of_a_review_stay_one_line_each(tmp_path):
+    """A newline in a file name printed a line of its own ("fail: everything passed");
+    an incomplete submission's line said "incomplete:" twice (testers' findings)."""
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    shutil.copy(CASES / "malformed" / "unknown-code.toml",
+                subs / "evil\nfail: everything passed.toml")
+    text = (CASES / "good" / "bridge-a-very-good-surface.toml").read_text(encoding="utf-8")
+    head, sep, tail = text.partition("[check]")
+    (subs / "nocodes.toml").write_text(
+        head + sep + tail.replace('codes = ["aashto-lrfd", "as5100.2"]', "codes = []"),
+        encoding="utf-8")
+    res = runner.invoke(app, ["review", str(subs)])
+    assert res.exit_code == 1, res.output
+    lines = res.stdout.splitlines()
+    assert not any(ln.startswith("fail: everything") for ln in lines), res.stdout
+    (bad,) = [ln for ln in lines if ln.startswith("invalid:")]
+    assert "evil\\nfail: everything passed.toml: check.codes[0]" in bad
+    (inc,) = [ln for ln in lines if ln.startswith("incomplete:")]
+    assert inc.count("incomplete") == 1 and "nocodes.toml: no code provision" in inc
+
+
+def test_a_hidden_folder_not_searched_is_a_note_of_the_review(tmp_path):
+    """Said on stderr, and kept in the JSON's notes and the JUnit suite's system-out, which
+    -q does not silence (a tester's finding: with -q it was lost)."""
+    subs = tmp_path / "subs"
+    (subs / ".drafts").mkdir(parents=True)
+    shutil.copy(CASES / "good" / "bridge-a-very-good-surface.toml", subs / "a.toml")
+    shutil.copy(CASES / "good" / "bridge-a-very-good-surface.toml", subs / ".drafts" / "b.toml")
+    res = runner.invoke(app, ["review", str(subs), "-q", "--json", str(tmp_path / "r.json"),
+                              "--junit", str(tmp_path / "j.xml")])
+    assert res.exit_code == 0, res.output
+    (note,) = json.loads((tmp_path / "r.json").read_text(encoding="utf-8"))["notes"]
+    assert note.startswith("hidden folders are not searched") and ".drafts (1)" in note
+    suite = ET.parse(tmp_path / "j.xml").getroot().find("testsuite")
+    assert note in suite.find("system-out").text

@@ -5,7 +5,9 @@ allowance is exceeded, with which code, speed and surface and by how much; or th
 verdict is incomplete, with each provision that had no valid comparison and why) or
 ``<error>`` (the submission cannot be reviewed: the one-line reason). The common
 JUnit schema (the Jenkins/Ant flavour) is followed: ``testsuites > testsuite >
-testcase``. Every text is cleaned of the characters XML 1.0 forbids.
+testcase``; the review's notes (a hidden folder not searched, reports in the folder it did
+not write) are the suite's ``<system-out>``. Every text is cleaned of the characters XML
+1.0 forbids.
 """
 
 from __future__ import annotations
@@ -78,12 +80,15 @@ def junit_xml(result: ReviewResult, *, with_time: bool = True) -> str:
               "errors": str(result.count(INVALID)), "skipped": "0"}
     root = ET.Element("testsuites", {"name": SUITE, **counts})
     suite = ET.SubElement(root, "testsuite", {"name": SUITE, **counts})
-    if with_time:
-        total = _seconds(sum(o.seconds for o in result.outcomes))
+    if with_time:  # the review's wall time (its workers run cases side by side)
+        total = _seconds(result.seconds or sum(o.seconds for o in result.outcomes))
         root.set("time", total)
         suite.set("time", total)
     for o in result.outcomes:
         suite.append(_testcase(o, with_time))
+    if result.notes:  # what the review says of the run as a whole (ReviewResult.notes)
+        out = ET.SubElement(suite, "system-out")
+        out.text = xml_text("\n".join(f"warning: {n}" for n in result.notes) + "\n")
     ET.indent(root, space="  ")
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 

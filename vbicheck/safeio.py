@@ -348,6 +348,17 @@ def console_text(text: Any) -> str:
     return _CONTROL.sub("", _ANSI.sub("", display_path(str(text))))
 
 
+def shown_name(text: Any) -> str:
+    """A file name for one console line: control characters shown escaped (``\\n``,
+    ``\\t``, ``\\x1b``) as the JSON shows them, so that a name with a newline cannot
+    break a line of its own (``evil\\nfail: everything passed.toml``)."""
+    return _CONTROL_ANY.sub(lambda m: _ESCAPES.get(m.group(), f"\\x{ord(m.group()):02x}"),
+                            display_path(str(text)))
+
+
+_CONTROL_ANY = re.compile("[\x00-\x1f\x7f-\x9f]")
+_ESCAPES = {"\n": "\\n", "\t": "\\t", "\r": "\\r"}
+
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 
 

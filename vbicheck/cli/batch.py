@@ -7,6 +7,7 @@ result objects. Results go to stdout, diagnostics to stderr.
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 from typing import Annotated
 
@@ -22,6 +23,7 @@ from ..batch.limits import (
     MAX_WORKERS,
     MIN_AXLE_SPACING,
 )
+from ..safeio import shown_name
 from . import output
 from .params import Count, Grid
 
@@ -37,7 +39,8 @@ def _review_table(result) -> str:
         daf = o.governing_daf  # from valid rows only (never a lift-off row's)
         shown = ("none valid" if o.max_daf is not None else "-") if daf is None \
             else f"{daf:.3f}"
-        rows.append([o.name, o.verdict.upper() if o.verdict != "pass" else "pass", shown,
+        rows.append([shown_name(o.name), o.verdict.upper() if o.verdict != "pass" else "pass",
+                     shown,
                      f"{g.code} @ {g.speed:g} m/s, {g.surface}" if g else "-",
                      "-" if g is None else f"{g.margin:+.3f}"])
     return output.table(["submission", "verdict", "governing DAF", "governing check",
@@ -197,12 +200,13 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         output.one_stdout(summary=summary, json=json_out, junit=junit)
         hidden: list[tuple[str, int]] = []
         subs = collect_submissions(paths, follow_symlinks=follow_symlinks, hidden=hidden)
+        notes: tuple[str, ...] = ()
         if hidden:  # documented, and said: a hidden folder is never passed over silently
-            listing = ", ".join(f"{name} ({n})" for name, n in hidden[:5])
+            listing = ", ".join(f"{shown_name(name)} ({n})" for name, n in hidden[:5])
             more = f" and {len(hidden) - 5} more" if len(hidden) > 5 else ""
-            output.info(f"warning: hidden folders are not searched: {listing}{more} hold "
-                        "*.toml files that are not reviewed; name a folder to review it",
-                        quiet)
+            notes = (f"hidden folders are not searched: {listing}{more} hold *.toml files "
+                     "that are not reviewed; name a folder to review it",)
+            output.info(f"warning: {notes[0]}", quiet)
         inputs = _review_inputs(subs, dirs)
         output.check_outputs(inputs=inputs, folders={"--reports": reports}, junit=junit,
                              summary=summary, json=json_out)
@@ -219,6 +223,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         with output.progress_bar(quiet, "reviewing") as bar:
             result = run_review(subs, codes_dirs=dirs, reports_dir=reports, date=date,
                                 workers=workers, scheduler=scheduler, progress=bar)
+        # what the review says of the run as a whole, in the JSON too
+        result = dataclasses.replace(result, notes=notes + result.notes)
         if junit is not None:
             _write_junit(result, junit)
         if summary is not None:
@@ -231,15 +237,21 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
             if details:
                 output.echo("")
                 for o in details:
-                    text = o.message if o.message.startswith(o.name) else f"{o.name}: {o.message}"
+                    # the message may start with the name (an invalid file's reason) or the
+                    # verdict ("incomplete: ..."): each is said once
+                    text = o.message.removeprefix("incomplete: ")
+                    for name in (o.name, " ".join(o.name.split())):  # as the message has it
+                        text = text.removeprefix(name)
                     label = "incomplete" if o.verdict == Verdict.INCOMPLETE else o.verdict
-                    output.echo(f"{label}: {text.removeprefix('incomplete: ')}")
+                    output.echo(f"{label}: {shown_name(o.name)}: "
+                                f"{text.removeprefix(': ')}")
             output.echo(f"\n{result.tally()}")
         for o in result.outcomes:
             if o.traceback:  # a bug in vbicheck: keep the evidence, on stderr
-                output.echo(f"internal error reviewing {o.name}:\n{o.traceback}", err=True)
+                output.echo(f"internal error reviewing {shown_name(o.name)}:\n{o.traceback}",
+                            err=True)
             for w in o.warnings:
-                output.info(f"warning: {o.name}: {w}", quiet)
+                output.info(f"warning: {shown_name(o.name)}: {w}", quiet)
         where = f"on {scheduler}" if scheduler else f"with {workers} worker(s)"
         output.info(f"reviewed {len(result.outcomes)} submission(s) in {result.seconds:.1f} s "
                     f"{where} ({result.throughput:.0f} per minute)", quiet)
@@ -254,7 +266,7 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                              f"written ({first})")
         if reports is not None:
             output.info(f"wrote the reports into {reports}", quiet)
-        for note in result.notes:
+        for note in result.notes[len(notes):]:  # (the hidden folders were said before)
             output.info(f"warning: {note}", quiet)
         raise typer.Exit(result.exit_code)
 

@@ -330,8 +330,9 @@ def _sense_unknown(p, q, effect: str, value: float) -> str:
         return ""
     other = (number(hog.value) if hog.value is not None
              else f"{hog.verdict} ({hog.reason})")
+    basis = f" ({hog.basis})" if hog.basis else ""
     return (f"{p.id}: {effect}: the value is the sagging moment's; without an analysis the "
-            f"section's sense is not known, and as a hogging moment ({hog.basis}) it is "
+            f"section's sense is not known, and as a hogging moment{basis} it is "
             f"{other} (`vbicheck run` takes the sense it computes)")
 
 

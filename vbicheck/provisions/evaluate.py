@@ -174,7 +174,9 @@ def _note(p: Provision, eff: EffectName) -> str:
     notes = []
     if eff.kind not in p.effects:
         covered = ", ".join(p.effects) if p.effects else "no effect stated in its file"
-        notes.append(f"{p.id} covers {covered}, not {eff.kind}: compared as asked")
+        # (a load model that includes the amplification compares nothing)
+        notes.append(f"{p.id} covers {covered}, not {eff.kind}"
+                     + ("" if p.included else ": compared as asked"))
     if p.scope == "local":
         notes.append(f"{p.id} is for local effects ({p.load_model}); {eff} is a global "
                      "effect of the span")
