@@ -197,7 +197,8 @@ def test_reports_named_safely_from_the_submission(tmp_path):
     html = tmp_path / "rep" / "bridge-c-poor-deck.html"
     assert html.exists() and "<html" in html.read_text(encoding="utf-8").lower()
     names = {p.name for p in (tmp_path / "rep").iterdir()}
-    assert names <= {"bridge-c-poor-deck.html", "bridge-c-poor-deck.pdf"}
+    assert names <= {"bridge-c-poor-deck.html", "bridge-c-poor-deck.pdf",
+                     ".vbicheck-reports.json"}  # (the folder's record of whose reports)
 
 
 def test_an_earlier_report_does_not_stand_for_a_submission_now_invalid(tmp_path):
@@ -214,7 +215,7 @@ def test_an_earlier_report_does_not_stand_for_a_submission_now_invalid(tmp_path)
     res = runner.invoke(app, ["review", str(sub), "--reports", str(rep), "--date",
                               "2026-01-01", "--json", str(tmp_path / "r.json")])
     assert res.exit_code == 1, res.output
-    assert sorted(p.name for p in rep.iterdir()) == ["other.pdf"]
+    assert sorted(p.name for p in rep.iterdir()) == [".vbicheck-reports.json", "other.pdf"]
     assert "also holds 1 report file(s) this review did not write" in res.stderr
     assert "other.pdf" in res.stderr
     notes = json.loads((tmp_path / "r.json").read_text(encoding="utf-8"))["notes"]
@@ -420,3 +421,40 @@ def test_a_hidden_folder_not_searched_is_a_note_of_the_review(tmp_path):
     assert note.startswith("hidden folders are not searched") and ".drafts (1)" in note
     suite = ET.parse(tmp_path / "j.xml").getroot().find("testsuite")
     assert note in suite.find("system-out").text
+
+
+def test_a_report_renamed_by_another_submission_does_not_stand(tmp_path, monkeypatch):
+    """Two names making one report name: the second's reports take "-2". When the first
+    goes and the second is now invalid, its earlier pass report (under "-2") stood in the
+    folder (a tester's finding). The folder's record of whose reports it holds
+    (``.vbicheck-reports.json``) lets the next review remove them."""
+    monkeypatch.chdir(tmp_path)
+    subs = Path("s")
+    subs.mkdir()
+    shutil.copy(CASES / "failing" / "bridge c (poor deck).toml", subs)
+    shutil.copy(CASES / "good" / "bridge-a-very-good-surface.toml",
+                subs / "bridge-c-poor-deck.toml")
+    assert runner.invoke(app, ["review", "s", "--reports", "rep", "-q"]).exit_code == 1
+    assert sorted(p.name for p in Path("rep").glob("*.html")) == [
+        "bridge-c-poor-deck-2.html", "bridge-c-poor-deck.html"]
+    record = json.loads(Path("rep", ".vbicheck-reports.json").read_text(encoding="utf-8"))
+    assert record["reports"]["bridge-c-poor-deck-2"] == "s/bridge-c-poor-deck.toml"
+    (subs / "bridge c (poor deck).toml").unlink()
+    with open(subs / "bridge-c-poor-deck.toml", "a", encoding="utf-8") as f:
+        f.write("x = = [\n")
+    res = runner.invoke(app, ["review", "s", "--reports", "rep"])
+    assert res.exit_code == 1, res.output
+    assert [p.name for p in Path("rep").iterdir() if not p.name.startswith(".")] == []
+
+
+def test_a_tampered_record_removes_nothing_outside_the_folder(tmp_path):
+    """The record's names are report stems: a path in it is ignored."""
+    rep = tmp_path / "rep"
+    rep.mkdir()
+    victim = tmp_path / "keep.html"
+    victim.write_text("x", encoding="utf-8")
+    (rep / ".vbicheck-reports.json").write_text(json.dumps(
+        {"reports": {"../keep": str(CASES / "good" / "bridge-a-very-good-surface.toml")}}),
+        encoding="utf-8")
+    review([CASES / "good" / "bridge-a-very-good-surface.toml"], reports_dir=rep)
+    assert victim.exists()

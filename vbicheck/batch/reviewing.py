@@ -16,11 +16,11 @@ from typing import TYPE_CHECKING
 
 from ..case import parse_case
 from ..errors import CaseFileError, RenderError, VbiCheckError
-from ..safeio import check_writable_folder, display_path, staged
+from ..safeio import check_writable_folder, display_path, staged, write_atomic
 from ..verdicts import CheckVerdict, Verdict
 from .outcome import ERROR, GoverningCheck, Outcome, ReviewResult
 from .runner import Progress, check_workers, run_many
-from .submissions import Submission, collect_submissions, read_submission
+from .submissions import Submission, collect_submissions, read_submission, safe_stem
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..compare import Check
@@ -142,6 +142,58 @@ def _remove_earlier_reports(sub: Submission, opts: ReviewOptions) -> tuple[str, 
     return tuple(notes)
 
 
+#: the reports folder's record of whose reports it holds (report stem -> submission name)
+MANIFEST = ".vbicheck-reports.json"
+
+
+def _manifest(folder: Path) -> dict[str, str]:
+    """The stems an earlier review wrote into ``folder`` and their submissions' names
+    ({} when there is no record, or an unreadable one)."""
+    import json
+
+    try:
+        data = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    reports = data.get("reports") if isinstance(data, dict) else None
+    return {k: v for k, v in reports.items() if isinstance(k, str) and isinstance(v, str)
+            and k == safe_stem(k)} if isinstance(reports, dict) else {}  # no path in it
+
+
+def _remove_renamed_reports(folder: Path, subs: Sequence[Submission]) -> None:
+    """Remove the reports an earlier review wrote for these submissions under another
+    name (a report name takes ``-2`` when another submission's name makes the same one, so
+    it changes when that one comes or goes): a report of an earlier review never stands
+    for a submission reviewed now (its own names are removed by each worker)."""
+    names = {s.name: s.report_stem for s in subs}
+    for stem, name in _manifest(folder).items():
+        if names.get(name, stem) != stem:
+            for ext in ("html", "pdf"):
+                path = folder / f"{stem}.{ext}"
+                try:
+                    if not stat.S_ISDIR(path.lstat().st_mode):
+                        path.unlink()
+                except OSError:
+                    pass
+
+
+def _record_reports(folder: Path, subs: Sequence[Submission],
+                    outcomes: Sequence[Outcome]) -> None:
+    """Record whose reports ``folder`` holds: this review's, and those of an earlier
+    review's submissions that are not in this one (still there, named in the note)."""
+    import json
+
+    reviewed = {s.name for s in subs}
+    record = {stem: name for stem, name in _manifest(folder).items() if name not in reviewed
+              and any((folder / f"{stem}.{ext}").exists() for ext in ("html", "pdf"))}
+    record.update({o.submission.report_stem: o.name for o in outcomes if o.reports})
+    try:
+        write_atomic(folder / MANIFEST, json.dumps({"reports": dict(sorted(record.items()))},
+                                                   indent=1) + "\n", "reports folder")
+    except VbiCheckError:  # the record only helps the next review; the reports are written
+        pass
+
+
 def _others_in(folder: Path, subs: Sequence[Submission]) -> tuple[str, ...]:
     """A note naming the report-like files (``*.html``, ``*.pdf``) in ``folder`` that are
     no submission's of this review (left by an earlier review of other submissions?)."""
@@ -154,9 +206,12 @@ def _others_in(folder: Path, subs: Sequence[Submission]) -> tuple[str, ...]:
         return ()
     if not others:
         return ()
+    known = _manifest(folder)
+    shown = [f"{n} ({known[n.rsplit('.', 1)[0]]})" if n.rsplit(".", 1)[0] in known else n
+             for n in others[:5]]
     more = f" and {len(others) - 5} more" if len(others) > 5 else ""
     return (f"{display_path(folder)} also holds {len(others)} report file(s) this review "
-            f"did not write (of an earlier review?): {', '.join(others[:5])}{more}",)
+            f"did not write (of an earlier review?): {', '.join(shown)}{more}",)
 
 
 def _error(sub: Submission, exc: VbiCheckError) -> Outcome:
@@ -255,6 +310,8 @@ def review(paths: Iterable[str | Path | Submission], *, codes_dirs: Iterable[str
     opts = ReviewOptions(codes_dirs=dirs, reports_dir=None if reports_dir is None
                          else str(reports_dir), date=date)
     t0 = time.perf_counter()
+    if reports_dir is not None:
+        _remove_renamed_reports(Path(reports_dir), subs)
     try:
         outcomes = run_many(_review_task, [(s, opts) for s in subs], workers=workers,
                             scheduler=scheduler, progress=progress, stage="review",
@@ -263,9 +320,12 @@ def review(paths: Iterable[str | Path | Submission], *, codes_dirs: Iterable[str
         if reports_dir is not None:
             _remove_partial_reports(Path(reports_dir), subs)
         raise
+    notes: tuple[str, ...] = ()
+    if reports_dir is not None:
+        notes = _others_in(Path(reports_dir), subs)
+        _record_reports(Path(reports_dir), subs, outcomes)
     return ReviewResult(outcomes=tuple(outcomes), workers=workers, scheduler=scheduler,
-                        seconds=time.perf_counter() - t0,
-                        notes=() if reports_dir is None else _others_in(Path(reports_dir), subs))
+                        seconds=time.perf_counter() - t0, notes=notes)
 
 
 __all__ = ["REPORT_NOT_WRITTEN", "ReviewOptions", "incomplete_reasons", "outcome_of", "review",
