@@ -458,3 +458,19 @@ def test_a_tampered_record_removes_nothing_outside_the_folder(tmp_path):
         encoding="utf-8")
     review([CASES / "good" / "bridge-a-very-good-surface.toml"], reports_dir=rep)
     assert victim.exists()
+
+
+def test_the_governing_check_has_the_keys_of_runs_checks():
+    """docs/interface.md: `governing` and `exceeded[]` "as in run's checks[]"; they lacked
+    status, basis, error and the notes (a pipeline could not see a secondary source)."""
+    from vbicheck.case import load_case
+    from vbicheck.workflow import run_case
+
+    path = CASES / "good" / "bridge-b-quarter-car.toml"
+    (o,) = review([path]).outcomes
+    gov = o.to_dict()["governing"]
+    check = next(c.to_dict() for c in run_case(load_case(path)).checks
+                 if (c.code, c.effect, c.speed, c.surface) ==
+                 (gov["code"], gov["effect"], gov["speed"], gov["surface"]))
+    assert list(gov) == list(check) and gov == pytest.approx(check)
+    assert gov["status"] == "secondary source"

@@ -35,7 +35,9 @@ SUMMARY_COLUMNS = (
 
 @dataclass(frozen=True)
 class GoverningCheck:
-    """The check with the smallest margin (allowance - DAF) of a submission."""
+    """A compared check of a submission (the governing one, or an exceeded one), with the
+    keys of ``run``'s ``checks[]``: its status (a secondary-source allowance must be
+    verified), basis, numerical error [-] and notes."""
 
     code: str
     citation: str
@@ -46,12 +48,20 @@ class GoverningCheck:
     allowance: float
     margin: float
     verdict: str
+    status: str = ""
+    edition: str = ""
+    basis: str = ""
+    reason: str = ""
+    error: float | None = None
+    note: str = ""
 
     @classmethod
     def from_check(cls, c: Check) -> GoverningCheck:
         return cls(code=c.code, citation=c.citation, effect=c.effect, speed=float(c.speed),
                    surface=c.surface, daf=float(c.daf), allowance=float(c.allowance),
-                   margin=float(c.margin), verdict=c.verdict)
+                   margin=float(c.margin), verdict=str(c.verdict), status=c.status,
+                   edition=c.edition, basis=c.basis, reason=c.reason,
+                   error=None if c.error is None else float(c.error), note=c.note)
 
     def describe(self) -> str:
         """One line, e.g. ``aashto-lrfd exceeded at 35 m/s (126 km/h) on 'good': DAF 1.414 >
@@ -66,7 +76,11 @@ class GoverningCheck:
                 f"{self.allowance:.3f}, margin {self.margin:.3f}")
 
     def to_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        """The keys of ``run``'s ``checks[]``, in its order."""
+        d = dataclasses.asdict(self)
+        return {k: d[k] for k in ("code", "citation", "allowance", "speed", "surface", "daf",
+                                  "verdict", "margin", "effect", "status", "edition",
+                                  "basis", "reason", "error", "note")}
 
 
 @dataclass(frozen=True)
