@@ -41,7 +41,13 @@ from .labels import (
 from .method import error_estimate_text, method_context
 from .numbers import NA, error_text, fixed, general, sci, speed_label, speed_text
 from .project import document_control
-from .records import FigureInput, ProvisionInfo, ReportEnvironment, speeds_in_kmh
+from .records import (
+    FigureInput,
+    ProvisionInfo,
+    ReportEnvironment,
+    roughest_valid_surface,
+    speeds_in_kmh,
+)
 from .surface_context import surface_context
 from .verdict_context import (
     check_groups,
@@ -493,7 +499,7 @@ def _figures(result: Any, figures: Sequence[FigureInput]) -> list[dict[str, Any]
         "modes": str(min(result.resolution.modes, MAX_SHAPES)),
         "more": f" of {result.resolution.modes}" if result.resolution.modes > MAX_SHAPES
         else "",
-        "valid_surface": _roughest_label(result),
+        "valid_surface": roughest_valid_surface(result) or NA,
         "length": general(sum(spans_of(result)), 4),
         "n_supports": str(len(spans_of(result)) + 1),
     }
@@ -506,13 +512,6 @@ def _figures(result: Any, figures: Sequence[FigureInput]) -> list[dict[str, Any]
                     "title": title, "caption": caption.format(**values),
                     "svg": Markup(fig.svg), "src": None})
     return out
-
-
-def _roughest_label(result: Any) -> str:
-    lifted = {r.surface for r in result.rows if getattr(r, "lift_off", False)}
-    order = sorted(result.case.surfaces, key=lambda s: -s.coefficient)
-    return next((s.label for s in order if s.label not in lifted),
-                order[0].label if order else NA)
 
 
 def _audit(result: Any, provisions: Sequence[ProvisionInfo],

@@ -18,7 +18,7 @@ from .bridge_context import effect_names, effect_position, spans_of, supports_of
 from .figures import LINESTYLES, MARKERS, PALETTE, REPORT_SIZE, _frame, _new_figure, _style
 from .labels import MAX_SHAPES
 from .numbers import general
-from .records import speeds_in_kmh
+from .records import roughest_valid_surface, speeds_in_kmh
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..results import CaseResult
@@ -124,23 +124,13 @@ def fig_mode_shapes(result: CaseResult) -> Figure | None:
     return fig
 
 
-def _roughest_valid(result: CaseResult) -> str:
-    """The roughest surface class without lift-off at any speed (else the roughest)."""
-    order = sorted(result.case.surfaces, key=lambda s: -s.coefficient)
-    lifted = {r.surface for r in result.rows if r.lift_off}
-    for s in order:
-        if s.label not in lifted:
-            return s.label
-    return order[0].label
-
-
 def fig_effect_daf_speed(result: CaseResult) -> Figure | None:
     """DAF of every effect against speed on the roughest class without lift-off: one panel
     per effect kind, one line per effect."""
     names = effect_names(result)
     if not names:
         return None
-    surface = _roughest_valid(result)
+    surface = roughest_valid_surface(result)
     rows = sorted((r for r in result.rows if r.surface == surface), key=lambda r: r.speed)
     kinds = [k for k in _KINDS if any(n.startswith(k + ":") for n in names)]
     kmh = speeds_in_kmh(result.case)
@@ -173,10 +163,8 @@ def fig_effect_daf_speed(result: CaseResult) -> Figure | None:
                 ax.xaxis.set_tick_params(labelbottom=True)
         for j in range(len(kinds), nrows * cols):
             axes[j // cols][j % cols].set_visible(False)
-        _frame(fig, titles=True)
-        fig.text(0.99, 0.005, f"surface class: {surface}", ha="right", va="bottom",
-                 fontsize=6.8, color="#555555")
-        fig.subplots_adjust(wspace=0.22)
+        _frame(fig, titles=True)  # (the caption names the surface class: a label in the
+        fig.subplots_adjust(wspace=0.22)  # corner ran into the x-axis label, a tester saw)
     return fig
 
 

@@ -135,6 +135,15 @@ def speeds_in_kmh(case: Any) -> bool:
     return isinstance(analysis, Mapping) and analysis.get("speeds_kmh") is not None
 
 
+def roughest_valid_surface(result: Any) -> str | None:
+    """The label of the roughest surface class without lift-off at any speed (else the
+    roughest; None without surfaces): the class the figure of every effect's DAF draws and
+    its caption names."""
+    order = sorted(result.case.surfaces, key=lambda s: -s.coefficient)
+    lifted = {r.surface for r in result.rows if getattr(r, "lift_off", False)}
+    return next((s.label for s in order if s.label not in lifted),
+                order[0].label if order else None)
+
+
 __all__ = ["CODE_TEXT_STATUSES", "FigureInput", "ProvisionCurve", "ProvisionInfo",
-           "ReportEnvironment",
-           "speeds_in_kmh"]
+           "ReportEnvironment", "roughest_valid_surface", "speeds_in_kmh"]
