@@ -108,14 +108,16 @@ def _legend_width(labels: Sequence[str], title: str = "") -> float:
 
 
 def _frame(fig: Figure, *, legend: Sequence[str] | None = None, legend_title: str = "",
-           titles: bool = False, xlabel_rows: int = 1) -> float:
-    """Set the figure margins in inches (room for tick labels, axis labels, panel titles and
-    a legend column on the right); returns the right edge of the axes (figure fraction)."""
+           titles: bool = False, xlabel_rows: int = 1, top_axis: bool = False) -> float:
+    """Set the figure margins in inches (room for tick labels, axis labels, panel titles, a
+    labelled axis along the top (``top_axis``) and a legend column on the right); returns
+    the right edge of the axes (figure fraction)."""
     w, h = fig.get_size_inches()
     right_in = 0.12 + (_legend_width(legend, legend_title) if legend is not None else 0.0)
     rows = max(1, len({ax.get_subplotspec().rowspan.start for ax in fig.axes
                        if ax.get_subplotspec() is not None}))
-    top_in = 0.30 if titles else 0.12
+    # a top axis's tick labels and label need 0.45 in (0.30 cut its label at the edge)
+    top_in = 0.48 if top_axis else 0.30 if titles else 0.12
     bottom_in = 0.20 + 0.22 * xlabel_rows
     gap_in = (0.28 if titles else 0.08) + 0.22  # panel title and the tick labels below
     axes_in = (h - top_in - bottom_in - (rows - 1) * gap_in) / rows

@@ -195,7 +195,7 @@ def fig_daf_speed(result: CaseResult, names: dict[str, str] | None = None) -> Fi
             top = ax.secondary_xaxis("top", functions=(lambda v: v * 3.6, lambda k: k / 3.6))
             top.set_xlabel("speed [km/h]")
         labels = [f"allowance, {n}" for n, _ in lines]
-        _frame(fig, legend=_right_margin(labels + surfaces), titles=kmh,
+        _frame(fig, legend=_right_margin(labels + surfaces), top_axis=kmh,
                xlabel_rows=1 + (1 if (handles or any_lift) else 0))
         label_right(ax, [(f"{n} {a[-1]:.2f}", float(a[-1]), colours[k % len(colours)])
                          for k, (n, a) in enumerate(lines)])
