@@ -19,3 +19,24 @@ def test_fixed_modes_say_that_the_estimate_has_no_truncation_part():
     assert not any(w.startswith("bridge.modes") for w in free.warnings)
     assert fixed.rows[0].error["modes"]["daf"] == 0.0
     assert free.rows[0].error["modes"]["daf"] > 0.0
+
+
+def test_speeds_that_look_given_in_the_other_unit_are_warned():
+    """m/s values given as km/h ran at walking pace with no word (a tester's finding), as
+    km/h values given as m/s are warned; plausible speeds in either unit are not."""
+    from pathlib import Path
+
+    from vbicheck.workflow import speed_warnings
+
+    text = (Path(__file__).resolve().parent / "cases" / "good"
+            / "bridge-a-very-good-surface.toml").read_text(encoding="utf-8")
+    assert "speeds_kmh = [60.0, 90.0]" in text
+
+    def warned(line: str) -> list[str]:
+        return speed_warnings(parse_case(text.replace("speeds_kmh = [60.0, 90.0]", line), "c"))
+
+    (w,) = warned("speeds_kmh = [16.7, 22.2, 27.8]")
+    assert w.startswith("analysis.speeds_kmh: every speed is below 40 km/h") and "m/s?" in w
+    (w,) = warned("speeds = [60.0, 90.0]")
+    assert w.startswith("analysis.speeds: 90 m/s (324 km/h)") and "km/h?" in w
+    assert warned("speeds_kmh = [60.0, 90.0]") == warned("speeds = [16.7, 25.0]") == []

@@ -110,10 +110,22 @@ def analyse(
 PLAUSIBLE_SPEED = 40.0
 
 
+#: below this speed [km/h] in every value, speeds given in km/h are more likely m/s values
+PLAUSIBLE_KMH = 40.0
+
+
 def speed_warnings(case: Case) -> list[str]:
-    """A plausibility warning for speeds above :data:`PLAUSIBLE_SPEED` given in m/s."""
+    """A plausibility warning for speeds above :data:`PLAUSIBLE_SPEED` given in m/s, and
+    for speeds given in km/h that are all below :data:`PLAUSIBLE_KMH` (m/s values)."""
+    if case.speeds_in_kmh:
+        top = max(case.speeds, default=0.0) * 3.6
+        if not case.speeds or top >= PLAUSIBLE_KMH:
+            return []
+        return [f"analysis.speeds_kmh: every speed is below {PLAUSIBLE_KMH:g} km/h (the "
+                f"fastest {top:.3g} km/h = {top / 3.6:.3g} m/s): did you mean m/s? then "
+                "give speeds"]
     fast = [v for v in case.speeds if v > PLAUSIBLE_SPEED]
-    if not fast or case.speeds_in_kmh:
+    if not fast:
         return []
     return [f"analysis.speeds: {max(fast):g} m/s ({max(fast) * 3.6:.0f} km/h) is above "
             f"{PLAUSIBLE_SPEED:g} m/s ({PLAUSIBLE_SPEED * 3.6:.0f} km/h) for highway traffic: "
