@@ -346,3 +346,18 @@ def test_page_one_lists_at_most_six_entries_per_reason():
     assert _listing(six) == "0, 1, 2, 3, 4, 5"
     assert _listing([*six, "6", "7"]) == ("0, 1, 2, 3, 4 and 3 more (Section 5 lists every "
                                           "check)")
+
+
+def test_warnings_about_provisions_stay_on_page_one(example2_result, props):
+    """Section 3's box is about the analysis: a provision's superseded edition, a value or
+    a per-effect allowance to verify are said beside its verdict on page 1 (the box was
+    titled "validity warnings" and held provenance warnings; a tester's finding)."""
+    warnings = ("jtg-d60: the allowance of moment:support-2 is secondary source: verify "
+                "against the code text before signing",
+                "aashto-lrfd: the value is unconfirmed, not confirmed in the code text",
+                "lift-off: at 35 m/s on 'poor' the contact force drops below zero")
+    case = dataclasses.replace(example2_result.case, check=dataclasses.replace(
+        example2_result.case.check, codes=("aashto-lrfd", "jtg-d60")))
+    result = dataclasses.replace(example2_result, case=case, warnings=warnings)
+    ctx = build_context(result, props, environment=ENV)
+    assert ctx["results"]["warnings"] == [warnings[2]]

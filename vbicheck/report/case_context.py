@@ -393,12 +393,13 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     }
 
 
-def _validity_warnings(result: Any) -> list[str]:
+def _analysis_warnings(result: Any) -> list[str]:
     """The result's warnings without those about the provisions themselves (superseded
-    editions, values to verify): page 1 shows those beside each provision's verdict."""
+    editions, values and per-effect allowances to verify): page 1 shows those beside each
+    provision's verdict."""
     codes = tuple(result.case.check.codes)
-    return [w for w in result.warnings
-            if not any(w.startswith((f"{c} (", f"{c}: the value")) for c in codes)]
+    return [w for w in result.warnings if not any(
+        w.startswith((f"{c} (", f"{c}: the value", f"{c}: the allowance")) for c in codes)]
 
 
 def _results(result: Any, *, kmh: bool = False) -> dict[str, Any]:
@@ -462,7 +463,7 @@ def _results(result: Any, *, kmh: bool = False) -> dict[str, Any]:
         "position_note": ("the front-axle position x from the left end" if continuous
                           else "the front-axle position divided by the span L"),
         "error_estimated": result.coarse_resolution is not None,
-        "warnings": _validity_warnings(result),
+        "warnings": _analysis_warnings(result),
     }
 
 
@@ -601,7 +602,7 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
             "peak_factor": general(c.settings.peak_factor, 3),
             "max_daf": results["max_daf"],
             "max_daf_at": results["max_daf_at"],
-            "n_warnings": len(_validity_warnings(result)),
+            "n_warnings": len(_analysis_warnings(result)),
         },
         "inputs": _inputs(result, properties),
         "settings": _settings(result, properties),
