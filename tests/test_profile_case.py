@@ -3,6 +3,7 @@ spectrum shape, the case hash over the referenced files."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -134,3 +135,25 @@ def test_a_psd_table_narrower_than_the_band_is_refused_when_the_case_is_read(tmp
     text = str(exc.value)
     assert text.startswith(f"{tmp_path / 'narrow.toml'}: surface.band: [0.06, 18] rad/m is "
                            "not inside the PSD table short.csv ([0.1, 5] rad/m)"), text
+
+
+def test_a_profile_too_short_for_the_fit_band_names_that_band(tmp_path):
+    """The 90.91 m wavelength is the fit band's (ISO 8608's 0.011 cycles/m, or
+    surface.profile_band), not surface.band's: the message names it and the case key
+    (a tester's finding)."""
+    from vbicheck.case import load_case
+    from vbicheck.errors import InputError
+
+    rows = "\n".join(f"{0.1 * i:.1f},{0.001 * ((i * 7) % 5):.4f}" for i in range(610))
+    (tmp_path / "short.csv").write_text("distance [m],elevation [m]\n" + rows + "\n",
+                                        encoding="utf-8")
+    src = (ROOT / "examples" / "measured-profile" / "measured-profile.toml").read_text(
+        encoding="utf-8")
+    case = tmp_path / "case.toml"
+    case.write_text(re.sub(r'profiles = \[[^\]]*\]', 'profiles = ["short.csv"]', src),
+                    encoding="utf-8")
+    with pytest.raises(InputError) as err:
+        load_case(case)
+    text = str(err.value)
+    assert "surface.profiles[0]: " in text and "of the fit band (ISO 8608's" in text, text
+    assert "surface.band" not in text.replace("surface.profile_band", "")

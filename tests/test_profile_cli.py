@@ -26,7 +26,7 @@ EXPECTED = {
     "nan-elevation.csv": "row 19, column 'elevation [mm]' is 'NaN'",
     "empty-cell.csv": "row 35, column 'elevation [mm]' is empty",
     "text-not-numbers.csv": "'one point three', not a number",
-    "too-short-for-band.csv": "too short for the band's lowest wavelength 90.91 m",
+    "too-short-for-band.csv": "too short for the lowest wavelength 90.91 m of the band (ISO",
     "unknown-elevation-unit.csv": "unit 'inches'",
     "unknown-distance-unit.csv": "unit 'yd'",
     "mm-without-unit.csv": "are the elevations in mm?",

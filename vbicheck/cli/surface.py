@@ -102,7 +102,8 @@ def classify_cmd(
         raise InputError(f"--segment: {segment!r} must be a length > 0 m")
     output.check_outputs(inputs={"the profile": [file]}, json=json_out, plot=plot)
     prof = read_profile(file, distance_unit, elevation_unit)
-    result = classify(prof, _band(band, ISO_BAND), segment, not no_moving_average)
+    result = classify(prof, _band(band, ISO_BAND), segment, not no_moving_average,
+                      band_name="--band" if band else "the band (ISO 8608's, or --band)")
     if plot is not None:
         from ..report.profile_figures import write_psd_plot
 

@@ -136,7 +136,8 @@ class Spectrum:
         return self.gd / (2.0 * np.pi)
 
 
-def check_band(band: tuple[float, float], spacing: float, length: float, source: str) -> None:
+def check_band(band: tuple[float, float], spacing: float, length: float, source: str,
+               name: str = "band") -> None:
     """Raise unless the profile resolves ``band``: its highest frequency below Nyquist
     ``1/(2 spacing)`` and its length at least :data:`WAVELENGTHS_PER_SEGMENT` of the
     longest wavelength ``1/band[0]`` [m].
@@ -151,22 +152,26 @@ def check_band(band: tuple[float, float], spacing: float, length: float, source:
         Profile length. [m]
     source : str
         File name, for messages.
+    name : str
+        The band as the user gave it (``surface.profile_band``, ``--band``), for messages.
     """
     lo, hi = band
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
-        raise InputError(f"band: [{lo!r}, {hi!r}] cycles/m must be [low, high] with 0 < low < high")
+        raise InputError(f"{name}: [{lo!r}, {hi!r}] cycles/m must be [low, high] with "
+                         "0 < low < high")
     nyq = 0.5 / spacing
     if hi > nyq * (1 + 1e-9):
         raise InputError(
-            f"band: {hi:g} cycles/m is above the Nyquist frequency {nyq:g} cycles/m of the "
-            f"{spacing:g} m sample interval of {source}; lower the band's upper end"
+            f"{name}: {hi:g} cycles/m is above the Nyquist frequency {nyq:g} cycles/m of the "
+            f"{spacing:g} m sample interval of {source}; lower its upper end"
         )
     need = WAVELENGTHS_PER_SEGMENT / lo
     if length < need * (1 - 1e-9):
         raise InputError(
-            f"{source}: profile is {length:g} m long, too short for the band's lowest "
-            f"wavelength {1 / lo:.4g} m (needs at least {need:.4g} m, {WAVELENGTHS_PER_SEGMENT:g} "
-            "wavelengths); raise the band's lower end or measure a longer profile"
+            f"{source}: profile is {length:g} m long, too short for the lowest wavelength "
+            f"{1 / lo:.4g} m of {name} (needs at least {need:.4g} m, "
+            f"{WAVELENGTHS_PER_SEGMENT:g} wavelengths); raise its lower end or measure a "
+            "longer profile"
         )
 
 

@@ -110,9 +110,11 @@ def classify(
     band: tuple[float, float] = ISO_BAND,
     segment: float | None = 100.0,
     moving_average: bool = True,
+    band_name: str = "band",
 ) -> Classification:
-    """Classify every channel of ``profile`` over ``band`` [cycles/m]; IRI per ``segment`` [m]."""
-    check_band(band, profile.spacing, profile.length, profile.source)
+    """Classify every channel of ``profile`` over ``band`` [cycles/m]; IRI per ``segment`` [m].
+    ``band_name``: the band as the user gave it, for messages."""
+    check_band(band, profile.spacing, profile.length, profile.source, band_name)
     out = []
     for name, z in zip(profile.channels, profile.elevation, strict=True):
         spec = estimate_psd(z, profile.spacing, band)

@@ -127,7 +127,13 @@ def file_surfaces(
         path = _resolve(name, base, f"profiles[{i}]")
         prof = _read(f"surface.profiles[{i}]", read_profile, path)  # capped in size
         files.append(SurfaceFile(name, "profile", _sha(path)))
-        result = classify(prof, fit_band, segment=100.0)
+        band_name = ("surface.profile_band" if profile_band is not None else
+                     "the fit band (ISO 8608's 0.011 to 2.83 cycles/m unless "
+                     "surface.profile_band is given)")
+        try:
+            result = classify(prof, fit_band, segment=100.0, band_name=band_name)
+        except InputError as exc:  # named by its case key, as the reader's messages are
+            raise InputError(f"surface.profiles[{i}]: {exc}") from None
         record = {"name": name, **result.to_dict()}
         records.append(record)
         for ch, rec in zip(result.channels, record["channels"], strict=True):
