@@ -227,6 +227,9 @@ def test_safe_stems_and_collection(tmp_path):
     assert safe_stem("../../etc/passwd") == "etc-passwd"
     assert safe_stem("CON.toml") == "_CON"
     assert safe_stem("???.toml") == "submission"
+    # letters of any script stay (they were all "submission", "submission-2", ...), NFC
+    assert safe_stem("brücke ü 桥 – test.toml") == "brücke-ü-桥-test"
+    assert safe_stem("a\u0308.toml") == "\u00e4" and safe_stem("x\u202ey.toml") == "x-y"
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()
     for d in ("a", "b"):

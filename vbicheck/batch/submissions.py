@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 import re
 import stat
+import unicodedata
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,17 +42,22 @@ class Submission:
 #: The problem of a folder argument holding no ``*.toml`` case files.
 EMPTY_FOLDER = "a folder with no *.toml case files; nothing in it was reviewed"
 
-_UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
+# letters and digits of any script stay (a name in Chinese or with umlauts keeps its
+# meaning: "桥.toml" was "submission", the next "submission-2")
+_UNSAFE = re.compile(r"[^\w.-]+")
 _RESERVED = {"con", "prn", "aux", "nul", *(f"com{i}" for i in range(1, 10)),
              *(f"lpt{i}" for i in range(1, 10))}
 
 
 def safe_stem(name: str, limit: int = 80) -> str:
-    """A file-name stem made from a submission name: letters, digits, ``.``, ``_``, ``-``.
+    """A file-name stem made from a submission name: letters and digits (of any script,
+    NFC-normalised), ``.``, ``_``, ``-``.
 
-    ``"north/Bridge A (rev 2).toml"`` -> ``"north-Bridge-A-rev-2"``.
+    ``"north/Bridge A (rev 2).toml"`` -> ``"north-Bridge-A-rev-2"``, ``"brücke 桥.toml"`` ->
+    ``"brücke-桥"``.
     """
-    text = re.sub(r"\.toml$", "", name.replace("\\", "/"), flags=re.I)
+    text = unicodedata.normalize("NFC", name)
+    text = re.sub(r"\.toml$", "", text.replace("\\", "/"), flags=re.I)
     text = _UNSAFE.sub("-", text.replace("/", "-")).strip("-.")
     text = re.sub(r"-{2,}", "-", text)[:limit].strip("-.")
     if not text:
