@@ -74,7 +74,8 @@ def test_device_and_symlink_to_a_device_are_refused(tmp_path):
 def test_byte_cap_is_hard_and_ignores_st_size(tmp_path):
     big = tmp_path / "big.toml"
     big.write_bytes(b"#" * (MAX_FILE_BYTES + 1))
-    with pytest.raises(CaseFileError, match=f"more than {MAX_FILE_BYTES} bytes: far larger "
+    # the message gives the file's size (a tester read "more than 1000000 bytes" for 97 MB)
+    with pytest.raises(CaseFileError, match=f": {MAX_FILE_BYTES + 1} bytes: far larger "
                                             "than a case file"):
         load_case(big)
     exact = tmp_path / "exact.bin"

@@ -136,9 +136,10 @@ def read_capped(path: str | Path, cap: int, what: str = "file") -> bytes:
         raise UnreadableFileError(name, f"cannot be read ({exc.strerror or exc})") from None
     finally:
         os.close(fd)
-    if size > cap:
-        raise UnreadableFileError(name, f"more than {cap} bytes: far larger than a {what} (at "
-                                        f"most {cap} bytes); is this the right file?")
+    if size > cap:  # (only the cap and one byte more were read: the size as stat gave it)
+        shown = f"{st.st_size} bytes" if st.st_size > cap else f"more than {cap} bytes"
+        raise UnreadableFileError(name, f"{shown}: far larger than a {what} (at most {cap} "
+                                        "bytes); is this the right file?")
     return b"".join(chunks)
 
 
