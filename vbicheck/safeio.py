@@ -137,9 +137,9 @@ def read_capped(path: str | Path, cap: int, what: str = "file") -> bytes:
     finally:
         os.close(fd)
     if size > cap:  # (only the cap and one byte more were read: the size as stat gave it)
-        shown = f"{st.st_size} bytes" if st.st_size > cap else f"more than {cap} bytes"
-        raise UnreadableFileError(name, f"{shown}: far larger than a {what} (at most {cap} "
-                                        "bytes); is this the right file?")
+        size_of = f"{st.st_size} bytes, " if st.st_size > cap else ""
+        raise UnreadableFileError(name, f"{size_of}more than {cap} bytes: far larger than a "
+                                        f"{what}; is this the right file?")
     return b"".join(chunks)
 
 
