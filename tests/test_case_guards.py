@@ -75,8 +75,8 @@ def test_byte_cap_is_hard_and_ignores_st_size(tmp_path):
     big = tmp_path / "big.toml"
     big.write_bytes(b"#" * (MAX_FILE_BYTES + 1))
     # the message gives the file's size (a tester read "more than 1000000 bytes" for 97 MB)
-    with pytest.raises(CaseFileError, match=f": {MAX_FILE_BYTES + 1} bytes: far larger "
-                                            "than a case file"):
+    with pytest.raises(CaseFileError, match=f": {MAX_FILE_BYTES + 1} bytes, more than "
+                                            f"{MAX_FILE_BYTES} bytes: far larger than a case"):
         load_case(big)
     exact = tmp_path / "exact.bin"
     exact.write_bytes(b"x" * 1000)
