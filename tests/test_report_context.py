@@ -361,3 +361,15 @@ def test_warnings_about_provisions_stay_on_page_one(example2_result, props):
     result = dataclasses.replace(example2_result, case=case, warnings=warnings)
     ctx = build_context(result, props, environment=ENV)
     assert ctx["results"]["warnings"] == [warnings[2]]
+
+
+def test_span_one_is_named_as_the_others_on_a_continuous_bridge():
+    """On two spans "mid-span bending moment" (span 1) stood beside "sagging moment,
+    mid-span span 2" (a tester's finding): span 1 is named as the others there."""
+    from vbicheck.report.verdict_context import effect_label
+
+    assert effect_label("moment:span-1") == "mid-span bending moment"
+    assert effect_label("moment:span-1", 2) == "sagging moment, mid-span span 1"
+    assert effect_label("deflection:span-1", 3) == "deflection, mid-span span 1"
+    assert effect_label("moment:span-2", 2) == "sagging moment, mid-span span 2"
+    assert effect_label("shear:support-1", 2) == "shear at support 1"

@@ -116,7 +116,7 @@ def effect_tables(result: Any, *, kmh: bool = False,
             rows.append({"speed": speed_label(v, kmh), "cells": line})
         static = statics.get(name)
         out.append({
-            "name": name, "label": effect_label(name), "unit": unit,
+            "name": name, "label": effect_label(name, len(spans_of(result))), "unit": unit,
             "static": f"{general(static * scale, 4)} {unit}" if static is not None else NA,
             "rows": rows, "surfaces": surfaces,
             "max_valid": f"{best[0]:.3f} ({best[1]})" if best else NA,

@@ -438,13 +438,15 @@ def _results(result: Any, *, kmh: bool = False) -> dict[str, Any]:
     compared = [c for c in result.checks if c.allowance is not None
                 and c.verdict not in (CheckVerdict.INVALID,)]
     valid = [r for r in result.rows if not r.lift_off]
+    n_spans = len(spans_of(result))
     if compared:
         top = max(compared, key=lambda c: c.daf)
-        max_daf, max_at = top.daf, (top.speed, top.surface, effect_label(str(top.effect)))
+        max_daf, max_at = top.daf, (top.speed, top.surface,
+                                    effect_label(str(top.effect), n_spans))
     elif valid:
         top_row = max(valid, key=lambda r: r.daf)
         max_daf, max_at = top_row.daf, (top_row.speed, top_row.surface,
-                                        effect_label("deflection:span-1"))
+                                        effect_label("deflection:span-1", n_spans))
     else:
         max_daf, max_at = None, None
     return {
@@ -495,7 +497,7 @@ def _figures(result: Any, figures: Sequence[FigureInput]) -> list[dict[str, Any]
         "kappa": general(c.settings.peak_factor, 3),
         "surface": roughest,
         "f1": fixed(result.bridge_frequencies[0], 2),
-        "effect": effect_label(compared_effect(result)),
+        "effect": effect_label(compared_effect(result), len(spans_of(result))),
         "spans": " + ".join(general(x, 4) for x in spans_of(result)) + " m",
         "modes": str(min(result.resolution.modes, MAX_SHAPES)),
         "more": f" of {result.resolution.modes}" if result.resolution.modes > MAX_SHAPES

@@ -18,6 +18,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
+from .bridge_context import spans_of
 from .figures import (
     LINESTYLES,
     MARKERS,
@@ -190,7 +191,7 @@ def fig_daf_speed(result: CaseResult, names: dict[str, str] | None = None) -> Fi
         draw_curves(ax, x, lines, colours, linewidth=1.1)
         ax.set_xlim(x[0], x[-1])
         ax.set_xlabel("speed [m/s]")
-        ax.set_ylabel(f"DAF, {effect_label(effect)} [-]")
+        ax.set_ylabel(f"DAF, {effect_label(effect, len(spans_of(result)))} [-]")
         if kmh:
             top = ax.secondary_xaxis("top", functions=(lambda v: v * 3.6, lambda k: k / 3.6))
             top.set_xlabel("speed [km/h]")

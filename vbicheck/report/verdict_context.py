@@ -20,6 +20,7 @@ from typing import Any
 from ..compare import governing, incomplete_reasons, overall_verdict
 from ..provisions import VERIFY_TEXT, needs_verification, weakest
 from ..verdicts import CheckVerdict, Verdict
+from .bridge_context import spans_of
 from .numbers import NA, fixed, general, is_finite, speed_label
 from .records import ProvisionInfo
 
@@ -38,17 +39,17 @@ def effect_kind(name: str) -> str:
     return _KIND_WORDS.get(kind, kind)
 
 
-def effect_label(name: str) -> str:
-    """A load effect as a reader names it.
+def effect_label(name: str, spans: int = 1) -> str:
+    """A load effect as a reader names it, on a bridge of ``spans`` spans.
 
-    ``deflection`` / ``deflection:span-1`` -> ``mid-span deflection`` (``…, span 1``
-    when the bridge has several), ``moment:support-2`` -> ``hogging moment over support 2``,
-    ``shear:support-1`` -> ``shear at support 1``, ``moment:x=12.5`` -> ``moment at
-    x = 12.5 m``.
+    ``deflection`` / ``deflection:span-1`` -> ``mid-span deflection`` (``deflection,
+    mid-span span 1`` when the bridge has several, as the other spans),
+    ``moment:support-2`` -> ``hogging moment over support 2``, ``shear:support-1`` ->
+    ``shear at support 1``, ``moment:x=12.5`` -> ``moment at x = 12.5 m``.
     """
     kind, _, place = str(name).partition(":")
     word = {"moment": "bending moment"}.get(kind, kind)
-    if not place or place == "span-1":
+    if not place or (place == "span-1" and spans <= 1):
         return f"mid-span {word}" if kind in ("deflection", "moment") else word
     if place.startswith("span-"):
         what = "sagging moment" if kind == "moment" else word
@@ -143,7 +144,7 @@ def _margin(check: Any) -> float | None:
 
 
 def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
-                    kmh: bool) -> dict[str, Any]:
+                    kmh: bool, spans: int = 1) -> dict[str, Any]:
     gov = g.check
     excluded = {id(c) for c in g.excluded}
     reasons = sorted({c.reason for c in checks if id(c) not in excluded and not c.compared
@@ -161,9 +162,9 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
         "name": info.name if info else g.code,
         "citation": info.code_citation if info else (checks[0].citation or g.code),
         "title": checks[0].citation or (info.citation if info else g.code),
-        "effect": effect_label(effect) if effect and gov is not None else NA,
+        "effect": effect_label(effect, spans) if effect and gov is not None else NA,
         "effect_name": effect,
-        "effects": [effect_label(e) for e in effects],
+        "effects": [effect_label(e, spans) for e in effects],
         "covers": covers_text(info),
         "verdict": verdict,
         "verdict_class": verdict.replace(" ", "-"),
@@ -194,7 +195,8 @@ def _weaker_checks(valued: Sequence[Any], info: ProvisionInfo | None) -> str:
             f"(per-effect rule or range of the rule), not confirmed in the code text: {VERIFY}")
 
 
-def _excluded_rows(chosen: Mapping[str, Any], kmh: bool) -> list[dict[str, Any]]:
+def _excluded_rows(chosen: Mapping[str, Any], kmh: bool, spans: int = 1
+                   ) -> list[dict[str, Any]]:
     """The checks left out of the governing choice, grouped by reason: ``rows`` (speed and
     class, text; an undecided or under-counted check also names its effect, which may be
     one of several of the same row; a check not applicable is one of its effect, whatever
@@ -202,7 +204,7 @@ def _excluded_rows(chosen: Mapping[str, Any], kmh: bool) -> list[dict[str, Any]]
     by_reason: dict[str, dict[str, None]] = {}
     for g in chosen.values():
         for c in g.not_compared:  # invalid, incomplete or not applicable
-            effect = effect_label(c.effect) if c.effect else ""
+            effect = effect_label(c.effect, spans) if c.effect else ""
             where = f"{speed_label(float(c.speed), kmh)} {c.surface}"
             if c.verdict == CheckVerdict.NOT_APPLICABLE:
                 key, entry = f"not applicable at every speed and class: {c.code}: " \
@@ -268,7 +270,8 @@ def verdict_context(result: Any, provisions: Sequence[ProvisionInfo], *,
     by_code: dict[str, list[Any]] = {}
     for c in checks:
         by_code.setdefault(c.code, []).append(c)
-    lines = [_governing_line(g, by_code[code], lookup.get(code), kmh)
+    spans = len(spans_of(result))
+    lines = [_governing_line(g, by_code[code], lookup.get(code), kmh, spans)
              for code, g in chosen.items()]
     requested = list(result.case.check.codes)
     verdict = _stricter(str(result.verdict), str(overall_verdict(checks, requested)))
@@ -278,7 +281,7 @@ def verdict_context(result: Any, provisions: Sequence[ProvisionInfo], *,
         "verdict_line": _headline(verdict, lines, why),
         "incomplete_reasons": why,
         "governing": lines,
-        "excluded": _excluded_rows(chosen, kmh),
+        "excluded": _excluded_rows(chosen, kmh, spans),
         "verify": VERIFY,
         "n_verify": sum(ln["verify"] for ln in lines),
     }
@@ -288,6 +291,7 @@ def check_rows(result: Any, provisions: Sequence[ProvisionInfo], *,
                kmh: bool = False) -> list[dict[str, Any]]:
     """Every check as text, with its citation and whether its row was excluded."""
     lookup = {p.id: p for p in provisions}
+    spans = len(spans_of(result))
     out = []
     for ch in result.checks:
         info = lookup.get(ch.code)
@@ -302,7 +306,7 @@ def check_rows(result: Any, provisions: Sequence[ProvisionInfo], *,
             else full,
             "basis": getattr(ch, "basis", "") or "",
             "status": status,
-            "effect": effect_label(ch.effect),
+            "effect": effect_label(ch.effect, spans),
             "speed": general(ch.speed, 4),
             "speed_kmh": fixed(ch.speed * 3.6, 0) if kmh else "",
             "surface": ch.surface,
