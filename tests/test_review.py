@@ -240,6 +240,10 @@ def test_safe_stems_and_collection(tmp_path):
                                 tmp_path / "a", tmp_path / "missing.toml"])
     assert [s.report_stem for s in subs] == ["x", "x-2", "missing"]  # duplicates once
     assert [s.report_stem for s in collect_submissions([tmp_path])] == ["a-x", "b-x"]
+    # the same folder again through a symlink is one folder (it was reviewed twice)
+    (tmp_path / "alias").symlink_to(tmp_path / "a", target_is_directory=True)
+    assert [s.name for s in collect_submissions([tmp_path / "a", tmp_path / "alias"])] == [
+        (tmp_path / "a" / "x.toml").as_posix()]
     (tmp_path / "empty").mkdir()
     with pytest.raises(InputError, match="no \\*.toml case files"):
         collect_submissions([tmp_path / "empty"])

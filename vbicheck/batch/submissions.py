@@ -167,9 +167,14 @@ def collect_submissions(paths: Iterable[str | Path], *,
     given = list(paths)
     if not given:
         raise InputError("review: no submissions given; name case files or folders of them")
+    folders: set[Path] = set()
     for arg in given:
         p = Path(arg)
         if p.is_dir():
+            real = p.resolve()
+            if real in folders:  # the same folder again (through a symlink, ./, ..): once
+                continue
+            folders.add(real)
             files = _found_in(p, follow_symlinks, hidden)
             if not files:  # one invalid entry: it never stops the other arguments
                 found.append((p, p.as_posix(), EMPTY_FOLDER))
