@@ -153,6 +153,9 @@ def test_classify_refuses_one_file_for_two_outputs(deck, monkeypatch):
     (["run", "measured-profile.toml", "--report", "-"], "--report", "a PDF report"),
     (["run", "measured-profile.toml", "--html", "-"], "--html", "an HTML report"),
     (["surface", "classify", "deck.csv", "--plot", "-"], "--plot", "a figure"),
+    # with another output on "-" too, the reason is still this one (it was "only one")
+    (["run", "measured-profile.toml", "--json", "-", "--report", "-"], "--report",
+     "a PDF report"),
 ])
 def test_a_report_or_figure_is_not_written_to_a_file_named_dash(deck, monkeypatch, args,
                                                                   option, what):

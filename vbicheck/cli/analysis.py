@@ -154,7 +154,6 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                 param_hint="--report")
 
         dirs = tuple(codes_dir or ())
-        output.one_stdout(json=json_out, csv=csv)
         output.check_outputs(inputs=output.input_files(case, dirs), report=report, html=html,
                              json=json_out, csv=csv)
         # a bad --date (given, even without a report) or, for a report, a bad

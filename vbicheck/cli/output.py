@@ -149,12 +149,13 @@ def check_outputs(inputs: dict[str, Any] | None = None,
     from ..errors import InputError
     from ..safeio import check_distinct, check_writable_folder, display_path
 
-    one_stdout(**paths)
+    for option, p in paths.items():  # (said first: with another "-" it was "only one")
+        if p is not None and str(p) == "-" and option in NOT_TO_STDOUT:
+            raise InputError(f"--{option.replace('_', '-')} -: {NOT_TO_STDOUT[option]} is not "
+                             "written to standard output; give a file name")
+    one_stdout(**{k: v for k, v in paths.items() if k not in NOT_TO_STDOUT})
     for option, p in paths.items():
         flag = f"--{option.replace('_', '-')}"
-        if p is not None and str(p) == "-" and option in NOT_TO_STDOUT:
-            raise InputError(f"{flag} -: {NOT_TO_STDOUT[option]} is not written to standard "
-                             "output; give a file name")
         if p is None or str(p) == "-":
             continue
         folder = Path(p).parent
