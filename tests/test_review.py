@@ -7,7 +7,9 @@ good and failing ones analyses in well under a second).
 from __future__ import annotations
 
 import json
+import os
 import shutil
+import stat
 import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -230,6 +232,10 @@ def test_safe_stems_and_collection(tmp_path):
     # letters of any script stay (they were all "submission", "submission-2", ...), NFC
     assert safe_stem("brücke ü 桥 – test.toml") == "brücke-ü-桥-test"
     assert safe_stem("a\u0308.toml") == "\u00e4" and safe_stem("x\u202ey.toml") == "x-y"
+    assert safe_stem("हिन्दी.toml") == "हिन्दी"  # the vowel signs are marks, kept
+    assert safe_stem("com¹.toml") == "_com¹"  # Windows reserves COM¹ too
+    long = safe_stem("d/" + "\U00020000" * 45 + "/" + "\U00020000" * 45 + ".toml")
+    assert len(long.encode("utf-8")) <= 200  # a file name has 255 bytes, not characters
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()
     for d in ("a", "b"):
@@ -481,3 +487,26 @@ def test_the_governing_check_has_the_keys_of_runs_checks():
                  (gov["code"], gov["effect"], gov["speed"], gov["surface"]))
     assert list(gov) == list(check) and gov == pytest.approx(check)
     assert gov["status"] == "secondary source"
+
+
+def test_another_reviews_report_in_the_same_folder_is_not_removed(tmp_path, monkeypatch):
+    """Two reviews into one folder make the same report name from two folders' a.toml:
+    the second, now invalid, removed the first's report without a word (a reviewer's
+    finding). The folder's record says whose it is: kept while that submission exists.
+    A record that is no regular file (a FIFO hung the review) is no record."""
+    monkeypatch.chdir(tmp_path)
+    for d in ("north", "south"):
+        Path(d).mkdir()
+    shutil.copy(CASES / "good" / "bridge-a-very-good-surface.toml", "north/a.toml")
+    shutil.copy(CASES / "malformed" / "unknown-code.toml", "south/a.toml")
+    assert runner.invoke(app, ["review", "north", "--reports", "out", "-q"]).exit_code == 0
+    res = runner.invoke(app, ["review", "south", "--reports", "out"])
+    assert res.exit_code == 1, res.output
+    assert sorted(p.name for p in Path("out").glob("a.*")) == ["a.html", "a.pdf"]
+    record = json.loads(Path("out", ".vbicheck-reports.json").read_text(encoding="utf-8"))
+    assert record["reports"] == {"a": "north/a.toml"}
+    Path("out", ".vbicheck-reports.json").unlink()
+    os.mkfifo(Path("out", ".vbicheck-reports.json"))
+    res = runner.invoke(app, ["review", "north", "--reports", "out", "-q"])
+    assert res.exit_code == 0, res.output  # read as no record, and not written into
+    assert stat.S_ISFIFO(Path("out", ".vbicheck-reports.json").lstat().st_mode)

@@ -16,7 +16,14 @@ from typing import TYPE_CHECKING
 
 from ..case import parse_case
 from ..errors import CaseFileError, RenderError, VbiCheckError
-from ..safeio import check_writable_folder, display_path, staged, write_atomic
+from ..safeio import (
+    UnreadableFileError,
+    check_writable_folder,
+    display_path,
+    read_capped,
+    staged,
+    write_atomic,
+)
 from ..verdicts import CheckVerdict, Verdict
 from .outcome import ERROR, GoverningCheck, Outcome, ReviewResult
 from .runner import Progress, check_workers, run_many
@@ -37,6 +44,8 @@ class ReviewOptions:
     codes_dirs: tuple[str, ...] = ()
     reports_dir: str | None = None
     date: str | None = None
+    #: the reports folder's record (report stem, submission name) as the review began
+    owners: tuple[tuple[str, str], ...] = ()
 
 
 def _governing(checks: Sequence[Check]) -> Check | None:
@@ -118,83 +127,104 @@ def _write_reports(result: CaseResult, sub: Submission, opts: ReviewOptions
     return (str(html),), (note,)
 
 
-def _report_paths(folder: Path, sub: Submission) -> tuple[Path, Path]:
-    """The HTML and PDF report files of ``sub`` in ``folder``."""
-    return folder / f"{sub.report_stem}.html", folder / f"{sub.report_stem}.pdf"
+def _report_paths(folder: Path, sub: Submission | str) -> tuple[Path, Path]:
+    """The HTML and PDF report files of ``sub`` (or of a report stem) in ``folder``."""
+    stem = sub if isinstance(sub, str) else sub.report_stem
+    return folder / f"{stem}.html", folder / f"{stem}.pdf"
+
+
+def _unlink_report(path: Path) -> str:
+    """Remove a report file (or a symlink in its place; a folder of that name is left, and
+    writing the report then fails): "" when done or absent, else why it was not."""
+    try:
+        if not stat.S_ISDIR(path.lstat().st_mode):
+            path.unlink()
+    except FileNotFoundError:
+        pass
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    return ""
 
 
 def _remove_earlier_reports(sub: Submission, opts: ReviewOptions) -> tuple[str, ...]:
     """Remove the reports an earlier review wrote under this submission's names: one that
     is not written again (the case is now invalid, or its PDF fails) must not stand in the
-    folder as this review's. Files and symlinks only (a folder of that name is left, and
-    writing the report then fails). Returns the warnings of files that could not be
-    removed (as reports not written: ``review`` then exits 2 naming them)."""
+    folder as this review's. A report the folder's record gives to another submission that
+    still exists (of another review into the same folder) is not this one's to remove.
+    Returns the warnings of files that could not be removed (as reports not written:
+    ``review`` then exits 2)."""
+    owner = dict(opts.owners).get(sub.report_stem)
+    if owner is not None and owner != sub.name and os.path.lexists(owner):
+        return ()
     notes = []
     for path in _report_paths(Path(opts.reports_dir or "."), sub):
-        try:
-            if not stat.S_ISDIR(path.lstat().st_mode):
-                path.unlink()
-        except FileNotFoundError:
-            pass
-        except OSError as exc:
+        why = _unlink_report(path)
+        if why:
             notes.append(f"{REPORT_NOT_WRITTEN}: {display_path(path)}: the earlier report "
-                         f"could not be removed ({exc.strerror or exc})")
+                         f"could not be removed ({why})")
     return tuple(notes)
 
 
 #: the reports folder's record of whose reports it holds (report stem -> submission name)
 MANIFEST = ".vbicheck-reports.json"
+#: the largest record read [bytes] (a stem and a name per report)
+MAX_MANIFEST_BYTES = 4 * 1024 * 1024
 
 
 def _manifest(folder: Path) -> dict[str, str]:
     """The stems an earlier review wrote into ``folder`` and their submissions' names
-    ({} when there is no record, or an unreadable one)."""
+    ({} when there is no record, or one that is not a small regular file of JSON)."""
     import json
 
     try:
-        data = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        data = json.loads(read_capped(folder / MANIFEST, MAX_MANIFEST_BYTES,
+                                      "reports record").decode("utf-8"))
+    except (UnreadableFileError, OSError, ValueError):
         return {}
     reports = data.get("reports") if isinstance(data, dict) else None
     return {k: v for k, v in reports.items() if isinstance(k, str) and isinstance(v, str)
             and k == safe_stem(k)} if isinstance(reports, dict) else {}  # no path in it
 
 
-def _remove_renamed_reports(folder: Path, subs: Sequence[Submission]) -> None:
+def _remove_renamed_reports(folder: Path, subs: Sequence[Submission],
+                            record: dict[str, str]) -> None:
     """Remove the reports an earlier review wrote for these submissions under another
     name (a report name takes ``-2`` when another submission's name makes the same one, so
     it changes when that one comes or goes): a report of an earlier review never stands
     for a submission reviewed now (its own names are removed by each worker)."""
     names = {s.name: s.report_stem for s in subs}
-    for stem, name in _manifest(folder).items():
+    for stem, name in record.items():
         if names.get(name, stem) != stem:
-            for ext in ("html", "pdf"):
-                path = folder / f"{stem}.{ext}"
-                try:
-                    if not stat.S_ISDIR(path.lstat().st_mode):
-                        path.unlink()
-                except OSError:
-                    pass
+            for path in _report_paths(folder, stem):
+                _unlink_report(path)
 
 
-def _record_reports(folder: Path, subs: Sequence[Submission],
-                    outcomes: Sequence[Outcome]) -> None:
+def _record_reports(folder: Path, subs: Sequence[Submission], outcomes: Sequence[Outcome],
+                    record: dict[str, str]) -> None:
     """Record whose reports ``folder`` holds: this review's, and those of an earlier
     review's submissions that are not in this one (still there, named in the note)."""
     import json
 
     reviewed = {s.name for s in subs}
-    record = {stem: name for stem, name in _manifest(folder).items() if name not in reviewed
-              and any((folder / f"{stem}.{ext}").exists() for ext in ("html", "pdf"))}
-    record.update({o.submission.report_stem: o.name for o in outcomes if o.reports})
+    kept = {stem: name for stem, name in record.items() if name not in reviewed
+            and any(p.exists() for p in _report_paths(folder, stem))}
+    kept.update({o.submission.report_stem: o.name for o in outcomes if o.reports})
     try:
-        write_atomic(folder / MANIFEST, json.dumps({"reports": dict(sorted(record.items()))},
+        if not stat.S_ISREG((folder / MANIFEST).lstat().st_mode):
+            return  # not written into a FIFO, a device or through a symlink: no record
+    except FileNotFoundError:
+        pass
+    except OSError:  # pragma: no cover - the folder was checked writable before
+        return
+    try:
+        write_atomic(folder / MANIFEST, json.dumps({"reports": dict(sorted(kept.items()))},
                                                    indent=1) + "\n", "reports folder")
     except VbiCheckError:  # the record only helps the next review; the reports are written
         pass
 
 
-def _others_in(folder: Path, subs: Sequence[Submission]) -> tuple[str, ...]:
+def _others_in(folder: Path, subs: Sequence[Submission], known: dict[str, str]
+               ) -> tuple[str, ...]:
     """A note naming the report-like files (``*.html``, ``*.pdf``) in ``folder`` that are
     no submission's of this review (left by an earlier review of other submissions?)."""
     ours = {p.name for s in subs for p in _report_paths(folder, s)}
@@ -206,7 +236,6 @@ def _others_in(folder: Path, subs: Sequence[Submission]) -> tuple[str, ...]:
         return ()
     if not others:
         return ()
-    known = _manifest(folder)
     shown = [f"{n} ({known[n.rsplit('.', 1)[0]]})" if n.rsplit(".", 1)[0] in known else n
              for n in others[:5]]
     more = f" and {len(others) - 5} more" if len(others) > 5 else ""
@@ -307,11 +336,12 @@ def review(paths: Iterable[str | Path | Submission], *, codes_dirs: Iterable[str
         from ..report.render import resolve_date
 
         date = resolve_date(date)
+    record = {} if reports_dir is None else _manifest(Path(reports_dir))
     opts = ReviewOptions(codes_dirs=dirs, reports_dir=None if reports_dir is None
-                         else str(reports_dir), date=date)
+                         else str(reports_dir), date=date, owners=tuple(record.items()))
     t0 = time.perf_counter()
     if reports_dir is not None:
-        _remove_renamed_reports(Path(reports_dir), subs)
+        _remove_renamed_reports(Path(reports_dir), subs, record)
     try:
         outcomes = run_many(_review_task, [(s, opts) for s in subs], workers=workers,
                             scheduler=scheduler, progress=progress, stage="review",
@@ -322,8 +352,8 @@ def review(paths: Iterable[str | Path | Submission], *, codes_dirs: Iterable[str
         raise
     notes: tuple[str, ...] = ()
     if reports_dir is not None:
-        notes = _others_in(Path(reports_dir), subs)
-        _record_reports(Path(reports_dir), subs, outcomes)
+        notes = _others_in(Path(reports_dir), subs, record)
+        _record_reports(Path(reports_dir), subs, outcomes, record)
     return ReviewResult(outcomes=tuple(outcomes), workers=workers, scheduler=scheduler,
                         seconds=time.perf_counter() - t0, notes=notes)
 

@@ -42,24 +42,35 @@ class Submission:
 #: The problem of a folder argument holding no ``*.toml`` case files.
 EMPTY_FOLDER = "a folder with no *.toml case files; nothing in it was reviewed"
 
-# letters and digits of any script stay (a name in Chinese or with umlauts keeps its
-# meaning: "桥.toml" was "submission", the next "submission-2")
-_UNSAFE = re.compile(r"[^\w.-]+")
-_RESERVED = {"con", "prn", "aux", "nul", *(f"com{i}" for i in range(1, 10)),
-             *(f"lpt{i}" for i in range(1, 10))}
+_RESERVED = {"con", "prn", "aux", "nul", *(f"com{i}" for i in (*range(1, 10), *"¹²³")),
+             *(f"lpt{i}" for i in (*range(1, 10), *"¹²³"))}
+#: the longest stem [bytes of UTF-8]: a file name may have 255, and the stem takes "-k",
+#: ".html" and a temporary name's ".<random>.part" beside it
+_MAX_STEM_BYTES = 200
+
+
+def _kept(c: str) -> bool:
+    """Letters, marks (a Devanagari vowel sign) and digits of any script, ``.``, ``_``,
+    ``-`` (a name in Chinese or with umlauts keeps its meaning: "桥.toml" was
+    "submission", the next "submission-2")."""
+    return c in "._-" or unicodedata.category(c)[0] in "LMN"
 
 
 def safe_stem(name: str, limit: int = 80) -> str:
-    """A file-name stem made from a submission name: letters and digits (of any script,
-    NFC-normalised), ``.``, ``_``, ``-``.
+    """A file-name stem made from a submission name: letters, marks and digits of any
+    script (NFC-normalised), ``.``, ``_``, ``-``; at most ``limit`` characters and 200
+    bytes of UTF-8.
 
     ``"north/Bridge A (rev 2).toml"`` -> ``"north-Bridge-A-rev-2"``, ``"brücke 桥.toml"`` ->
     ``"brücke-桥"``.
     """
     text = unicodedata.normalize("NFC", name)
     text = re.sub(r"\.toml$", "", text.replace("\\", "/"), flags=re.I)
-    text = _UNSAFE.sub("-", text.replace("/", "-")).strip("-.")
-    text = re.sub(r"-{2,}", "-", text)[:limit].strip("-.")
+    text = "".join(c if _kept(c) else "-" for c in text.replace("/", "-")).strip("-.")
+    text = re.sub(r"-{2,}", "-", text)[:limit]
+    while len(text.encode("utf-8")) > _MAX_STEM_BYTES:
+        text = text[:-1]
+    text = text.strip("-.")
     if not text:
         text = "submission"
     if text.split(".")[0].lower() in _RESERVED:

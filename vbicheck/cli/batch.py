@@ -186,9 +186,10 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         the others.
 
         Exit status 0 when every submission passes, 1 when any fails, is incomplete
-        (no valid comparison with a code allowance) or is invalid, 2 on bad usage (no
-        case files, a broken --codes-dir, no scheduler, an output that cannot be
-        written), 130/143 when interrupted or terminated.
+        (no valid comparison with a code allowance) or is invalid, 2 on bad usage (nothing
+        to review: no case files, or only paths that do not exist; a broken --codes-dir,
+        no scheduler, an output that cannot be written), 130/143 when interrupted or
+        terminated.
         """
         from ..batch import collect_submissions
         from ..batch import review as run_review
@@ -241,10 +242,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                     # verdict ("incomplete: ..."): each is said once
                     text = o.message.removeprefix("incomplete: ")
                     for name in (o.name, " ".join(o.name.split())):  # as the message has it
-                        text = text.removeprefix(name)
+                        text = text.removeprefix(f"{name}: ")
                     label = "incomplete" if o.verdict == Verdict.INCOMPLETE else o.verdict
-                    output.echo(f"{label}: {shown_name(o.name)}: "
-                                f"{text.removeprefix(': ')}")
+                    output.echo(f"{label}: {shown_name(o.name)}: {text}")
             output.echo(f"\n{result.tally()}")
         for o in result.outcomes:
             if o.traceback:  # a bug in vbicheck: keep the evidence, on stderr
