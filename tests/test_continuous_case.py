@@ -176,3 +176,21 @@ def test_the_json_lists_the_checks_not_compared_beside_a_governing_one(tmp_path)
     assert gov["check"] is not None and len(na) == 2  # shear and reaction at support 2
     assert sorted(e["effect"] for e in gov["excluded"]) == sorted(c["effect"] for c in na)
     assert {e["verdict"] for e in gov["excluded"]} == {"not applicable"}
+
+
+def test_info_names_the_hogging_sections(tmp_path):
+    """A section 1 m from support 2 has its moment's larger static extreme hogging: a
+    provision takes it by its negative-moment rule. `info` said nothing of it (a tester's
+    finding); it names it, and its JSON lists it."""
+    text = EXAMPLE.read_text(encoding="utf-8").replace("sections = [12.5, 42.5]",
+                                                       "sections = [12.5, 24.0, 42.5]")
+    path = tmp_path / "c.toml"
+    path.write_text(text, encoding="utf-8")
+    res = CliRunner().invoke(app, ["info", str(path)])
+    assert res.exit_code == 0, res.output
+    (line,) = [ln for ln in res.stdout.splitlines() if ln.startswith("hogging")]
+    assert line.endswith(": moment:x=24")
+    out = tmp_path / "i.json"
+    assert CliRunner().invoke(app, ["info", str(path), "--json", str(out)]).exit_code == 0
+    assert json.loads(out.read_text(encoding="utf-8"))["bridge"]["hogging_sections"] == [
+        "moment:x=24"]

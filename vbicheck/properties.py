@@ -33,9 +33,10 @@ def frequency_ratio(bridge: bm.Bridge, vehicle: vm.Vehicle) -> float:
 
 def case_properties(case: Case) -> dict:
     """Bridge frequencies [Hz], damping, spans and supports [m], the static value of every
-    load effect (m, N m or N; mid-span of span 1 as ``static_midspan_*``), vehicle
-    frequencies [Hz] and mode shapes, static axle loads [N], frequency ratio [-]."""
-    from .workflow import case_model
+    load effect (m, N m or N; mid-span of span 1 as ``static_midspan_*``) and the sections
+    whose moment is hogging, vehicle frequencies [Hz] and mode shapes, static axle loads
+    [N], frequency ratio [-]."""
+    from .workflow import case_model, hogging_sections
 
     model = case_model(case)
     res = model.resolve(case.speeds)
@@ -57,6 +58,9 @@ def case_properties(case: Case) -> dict:
             "static_midspan_moment": ref.moment,
             "effects": dict(ref.effects),
             "effect_units": dict(ref.units),
+            # a section whose moment's larger static extreme is hogging: a provision takes
+            # it by its negative-moment rule (BridgeQuantities.hogging_sections)
+            "hogging_sections": sorted(hogging_sections(model)),
         },
         "vehicle": {
             "model": case.vehicle.model,

@@ -23,6 +23,13 @@ TWO_PI = 2.0 * np.pi
 Progress = Callable[[str, int, int], None]
 
 
+def hogging_sections(model: Model) -> frozenset[str]:
+    """The user sections (``moment:x=...``) whose moment's larger static extreme is hogging:
+    a provision takes them by its negative-moment rule (``BridgeQuantities``)."""
+    return frozenset(e.name for e in model.effects
+                     if e.kind == "moment" and ":x=" in e.name and e.sense < 0)
+
+
 def case_model(case: Case, spectrum=None) -> Model:
     """The frozen :class:`~vbicheck.core.model.Model` of a case (bridge, vehicle,
     roughness spectrum shape and analysis settings); ``spectrum`` a tabulated shape
@@ -265,8 +272,7 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
         spans=case.bridge.spans, n_axles=case.vehicle.n_axles,
         loaded_lengths={name: p.length for name, p in parts.items() if p.length > 0},
         axles_on_lines={name: p.axles for name, p in parts.items() if p.axles},
-        hogging_sections=frozenset(e.name for e in model.effects if e.kind == "moment"
-                                   and ":x=" in e.name and e.sense < 0))
+        hogging_sections=hogging_sections(model))
     low = under_counted(case, f_bridge[0], f_vehicle)
     checks = run_checks(
         rows,

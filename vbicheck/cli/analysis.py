@@ -250,6 +250,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                 ],
             )
         )
+        if b["hogging_sections"]:  # the sense a provision takes their allowance in
+            typer.echo("hogging (the larger static extreme; a provision takes the negative-"
+                       f"moment rule): {', '.join(b['hogging_sections'])}")
         typer.echo(f"\nvehicle: {v['model']}, {len(v['static_axle_loads'])} axle(s)")
         typer.echo(
             output.table(
