@@ -36,8 +36,10 @@ from .verdict_context import compared_effect, effect_daf, effect_label
 if TYPE_CHECKING:  # pragma: no cover
     from ..results import CaseResult
 
-#: Colours of the allowance lines in the DAF-against-speed figure (apart from the surfaces').
-ALLOWANCE_COLOURS = ("#000000", "#6b6b6b", "#8c510a", "#01665e", "#762a83", "#b2182b")
+#: Colours of the provisions' allowances, the same in the DAF-against-speed figure (apart
+#: from the surfaces' colours there) and the allowances figure (the third was a brown a
+#: reader took for the second surface's orange)
+ALLOWANCE_COLOURS = ("#000000", "#6b6b6b", "#762a83", "#01665e", "#8c510a", "#b2182b")
 #: Two curves closer than this fraction of the y range are drawn as one, interleaved.
 COINCIDENT = 0.012
 #: Length of one dash of an interleaved pattern. [pt]
@@ -224,7 +226,7 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
         ax = fig.add_subplot()
         f = np.asarray(curves[0].frequencies, dtype=float) if curves else np.array([f1])
         lines = [(c.label, np.asarray(c.values, dtype=float)) for c in curves]
-        handles = draw_curves(ax, f, lines, PALETTE)
+        handles = draw_curves(ax, f, lines, ALLOWANCE_COLOURS)
         surfaces = list(dict.fromkeys(r.surface for r in result.rows))
         marks = []
         for k, name in enumerate(surfaces):
@@ -248,7 +250,8 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
             at_f1 = float(np.interp(f1, f, np.asarray(c.values, dtype=float)))
             if a is not None and not (np.isfinite(at_f1) and abs(a - at_f1) <= 1e-6):
                 bars.append(ax.plot([f1], [a], linestyle="none", marker="_", markersize=16,
-                                    markeredgewidth=2.2, color=PALETTE[k % len(PALETTE)],
+                                    markeredgewidth=2.2,
+                                    color=ALLOWANCE_COLOURS[k % len(ALLOWANCE_COLOURS)],
                                     zorder=4)[0])
         if bars:  # one grey legend entry for the bars of every colour
             from matplotlib.lines import Line2D
@@ -271,7 +274,8 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
         for k, (label, a) in enumerate(lines):
             finite = np.flatnonzero(np.isfinite(a))
             if finite.size:
-                ends.append((label, float(a[finite[-1]]), PALETTE[k % len(PALETTE)]))
+                ends.append((label, float(a[finite[-1]]),
+                             ALLOWANCE_COLOURS[k % len(ALLOWANCE_COLOURS)]))
         label_right(ax, ends)
         ax.annotate(f"this bridge, f1 = {f1:.2f} Hz", xy=(f1, 1.0),
                     xycoords=("data", "axes fraction"), xytext=(3, -3),

@@ -144,7 +144,8 @@ FIGURE_TEXT: dict[str, tuple[str, str]] = {
         "DAF of the effect with the least margin ({effect}) = "
         "max(deterministic + {kappa}·σ) / static against vehicle speed, "
         "one line per surface class (compare the paper's Fig. 11), with the allowance of every "
-        "checked provision at this bridge (grey and black lines, named at the right). Hollow "
+        "checked provision at this bridge (one colour per provision, as in the allowances "
+        "figure; named at the right). Hollow "
         "markers are results with lift-off, outside the model's validity: shown, never "
         "governing."),
     "code_allowances": (
