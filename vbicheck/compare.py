@@ -431,16 +431,15 @@ def governing(checks: Iterable[Check]) -> dict[str, Governing]:
     out: dict[str, Governing] = {}
     for code, group in by_code.items():
         eligible = [c for c in group if c.compared]
-        excluded = tuple(c for c in group if c.verdict in (CheckVerdict.INVALID,
-                                                            CheckVerdict.INCOMPLETE))
         if eligible:
             best = min(eligible, key=lambda c: (c.margin, -c.speed))
             # effects it covers but gives no allowance for on this bridge (an interior
             # support's shear without a rule for its length) were not compared either
-            excluded = tuple(c for c in group if c.verdict in (
-                CheckVerdict.INVALID, CheckVerdict.INCOMPLETE, CheckVerdict.NOT_APPLICABLE))
-            out[code] = Governing(code, best, excluded)
+            out[code] = Governing(code, best, tuple(c for c in group if c.verdict in (
+                CheckVerdict.INVALID, CheckVerdict.INCOMPLETE, CheckVerdict.NOT_APPLICABLE)))
         else:
+            excluded = tuple(c for c in group if c.verdict in (CheckVerdict.INVALID,
+                                                                CheckVerdict.INCOMPLETE))
             first = group[0]
             reason = first.reason if not excluded else (
                 f"no valid comparison, {len(excluded)} of {len(group)} checks "

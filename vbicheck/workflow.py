@@ -27,7 +27,7 @@ def hogging_sections(model: Model) -> frozenset[str]:
     """The user sections (``moment:x=...``) whose moment's larger static extreme is hogging:
     a provision takes them by its negative-moment rule (``BridgeQuantities``)."""
     return frozenset(e.name for e in model.effects
-                     if e.kind == "moment" and ":x=" in e.name and e.sense < 0)
+                     if e.kind == "moment" and e.is_section and e.sense < 0)
 
 
 def case_model(case: Case, spectrum=None) -> Model:
@@ -354,7 +354,7 @@ def opposite_sense_warnings(model: Model, ref) -> list[str]:
     a section computes it."""
     out = []
     # a user section's effects take the sense of their larger extreme
-    sections = {(e.kind, round(e.x, 9)) for e in model.effects if ":x=" in e.name}
+    sections = {(e.kind, round(e.x, 9)) for e in model.effects if e.is_section}
     for e in model.effects:
         if e.name not in ref.opposite or (e.kind, round(e.x, 9)) in sections:
             continue

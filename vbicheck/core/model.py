@@ -86,10 +86,14 @@ class Model:
         return grids[resolution]
 
     def statics(self):
-        """Static axle loads and the static reference of every effect."""
-        from .amplification import statics
+        """Static axle loads and the static reference of every effect (computed once per
+        model: each refinement level and the checks use the same; do not mutate it)."""
+        cached = self.__dict__.get("_statics")
+        if cached is None:
+            from .amplification import statics
 
-        return statics(self)
+            cached = self.__dict__["_statics"] = statics(self)
+        return cached
 
     def crossing(self, speed: float, resolution, random: bool = True, subset: int = 0):
         """One :class:`~vbicheck.core.crossing.Crossing` at ``speed`` [m/s] (``subset``:

@@ -64,6 +64,11 @@ class Effect:
     sense: float = 1.0
 
     @property
+    def is_section(self) -> bool:
+        """True for a user section's effect (``moment:x=12.5``, ``[analysis] sections``)."""
+        return ":x=" in self.name
+
+    @property
     def unit(self) -> str:
         """SI unit of the effect."""
         return UNITS[self.kind]
