@@ -55,3 +55,15 @@ def test_without_a_random_part_the_peak_factor_counts_nothing():
     assert str(res.verdict) == "pass"
     # the default band and kappa 1: decided as before
     assert str(_run(surface='classes = ["good"]').verdict) == "fail"
+
+
+def test_a_band_that_leaves_out_a_higher_bridge_mode_covers_nothing():
+    """A band that keeps f1's excitation but leaves out mode 2's: the support shear's DAF
+    fell from 1.294 to 1.282 (ten times its error estimate) and stayed covered (a
+    reviewer's finding). Mode 2 of the 40 m span, 4 x 3.20 = 12.8 Hz, is excited at
+    2 pi 12.8 / 25 m/s = 3.22 rad/m, outside [0.06, 0.9]."""
+    res = _run(surface='classes = ["very-good"]\nband = [0.06, 0.9]')
+    reason = next(c.reason for c in res.checks if c.reason)
+    assert reason.startswith("surface.band [0.06, 0.9] rad/m leaves out")
+    assert "the bridge's mode 2" in reason
+    assert CheckVerdict.COVERED not in {c.verdict for c in res.checks}

@@ -273,7 +273,7 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
         loaded_lengths={name: p.length for name, p in parts.items() if p.length > 0},
         axles_on_lines={name: p.axles for name, p in parts.items() if p.axles},
         hogging_sections=hogging_sections(model))
-    low = under_counted(case, f_bridge[0], f_vehicle)
+    low = under_counted(case, f_bridge, f_vehicle)
     checks = run_checks(
         rows,
         quantities=quantities,
@@ -314,13 +314,14 @@ MIN_PEAK_FACTOR = 1.0
 DEFAULT_BAND = Roughness.band
 
 
-def under_counted(case: Case, f1_hz: float, vehicle_hz: Sequence[float]) -> str:
+def under_counted(case: Case, bridge_hz: Sequence[float], vehicle_hz: Sequence[float]) -> str:
     """Why the DAFs of ``case`` are only lower bounds, or "": a peak factor below
     :data:`MIN_PEAK_FACTOR`, or a ``surface.band`` that leaves out the spatial frequency
-    ``2 pi f / v`` (inside :data:`DEFAULT_BAND`) at which a vehicle mode or the bridge's
-    fundamental (``f1_hz``, ``vehicle_hz`` [Hz]) is excited at one of the case's speeds
-    [m/s]: that part of the roughness never enters sigma. A covered check is then not
-    decided (an exceeded one is: more roughness only raises the DAF)."""
+    ``2 pi f / v`` (inside :data:`DEFAULT_BAND`) at which a vehicle mode or an analysed
+    bridge mode (``bridge_hz``, ``vehicle_hz`` [Hz]; a support's shear and a hogging
+    moment's f2 rest on the higher ones) is excited at one of the case's speeds [m/s]: that
+    part of the roughness never enters sigma. A covered check is then not decided (an
+    exceeded one is: more roughness only raises the DAF)."""
     kappa = case.settings.peak_factor
     rough = case.vehicle.n_dof > 0 and any(s.coefficient > 0 for s in case.surfaces)
     if not rough:
@@ -330,7 +331,8 @@ def under_counted(case: Case, f1_hz: float, vehicle_hz: Sequence[float]) -> str:
                 "DAF, mean + 1 sigma): the roughness's random part is under-counted, so a "
                 "DAF below the allowance does not show that it is covered")
     lo, hi = case.roughness.band
-    named = [(f, "the bridge's fundamental") for f in (f1_hz,)] + [
+    named = [(f, "the bridge's fundamental" if i == 0 else f"the bridge's mode {i + 1}")
+             for i, f in enumerate(bridge_hz)] + [
         (f, f"the vehicle's mode {i + 1}") for i, f in enumerate(vehicle_hz)]
     for f, what in named:
         for v in case.speeds:
