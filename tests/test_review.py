@@ -451,7 +451,8 @@ def test_a_report_renamed_by_another_submission_does_not_stand(tmp_path, monkeyp
     assert sorted(p.name for p in Path("rep").glob("*.html")) == [
         "bridge-c-poor-deck-2.html", "bridge-c-poor-deck.html"]
     record = json.loads(Path("rep", ".vbicheck-reports.json").read_text(encoding="utf-8"))
-    assert record["reports"]["bridge-c-poor-deck-2"] == "s/bridge-c-poor-deck.toml"
+    assert record["reports"]["bridge-c-poor-deck-2"] == os.path.abspath(
+        "s/bridge-c-poor-deck.toml")
     (subs / "bridge c (poor deck).toml").unlink()
     with open(subs / "bridge-c-poor-deck.toml", "a", encoding="utf-8") as f:
         f.write("x = = [\n")
@@ -504,9 +505,30 @@ def test_another_reviews_report_in_the_same_folder_is_not_removed(tmp_path, monk
     assert res.exit_code == 1, res.output
     assert sorted(p.name for p in Path("out").glob("a.*")) == ["a.html", "a.pdf"]
     record = json.loads(Path("out", ".vbicheck-reports.json").read_text(encoding="utf-8"))
-    assert record["reports"] == {"a": "north/a.toml"}
+    assert record["reports"] == {"a": os.path.abspath("north/a.toml")}
+    # the same review again, the path typed otherwise: the same submission (its own
+    # report is replaced, nothing else is touched)
+    assert runner.invoke(app, ["review", str(Path("north").resolve()), "--reports", "out",
+                               "-q"]).exit_code == 0
+    record = json.loads(Path("out", ".vbicheck-reports.json").read_text(encoding="utf-8"))
+    assert record["reports"] == {"a": os.path.abspath("north/a.toml")}
     Path("out", ".vbicheck-reports.json").unlink()
     os.mkfifo(Path("out", ".vbicheck-reports.json"))
     res = runner.invoke(app, ["review", "north", "--reports", "out", "-q"])
     assert res.exit_code == 0, res.output  # read as no record, and not written into
     assert stat.S_ISFIFO(Path("out", ".vbicheck-reports.json").lstat().st_mode)
+
+
+def test_the_record_knows_a_submission_however_its_path_is_typed(tmp_path, monkeypatch):
+    """Reviewed as `A`, then (now invalid) as its absolute path: the record named it as
+    typed, took the second for another submission and kept its earlier pass report (a
+    reviewer's finding). The record holds absolute paths."""
+    monkeypatch.chdir(tmp_path)
+    Path("A").mkdir()
+    shutil.copy(CASES / "good" / "bridge-a-very-good-surface.toml", "A/a b.toml")
+    assert runner.invoke(app, ["review", "A", "--reports", "R", "-q"]).exit_code == 0
+    assert Path("R", "a-b.html").exists()
+    shutil.copy(CASES / "malformed" / "unknown-code.toml", "A/a b.toml")
+    res = runner.invoke(app, ["review", str(tmp_path / "A"), "--reports", "R", "-q"])
+    assert res.exit_code == 1, res.output
+    assert not Path("R", "a-b.html").exists() and not Path("R", "a-b.pdf").exists()

@@ -61,6 +61,12 @@ COMPARED = (CheckVerdict.COVERED, CheckVerdict.EXCEEDED)
 # and far above round-off.
 TOLERANCE = 1e-9
 
+#: the keys of a check in the JSON (``run``'s ``checks[]``, ``review``'s governing and
+#: exceeded checks), in order
+CHECK_KEYS = ("code", "citation", "allowance", "speed", "surface", "daf", "verdict",
+              "margin", "effect", "status", "edition", "basis", "reason", "error", "note")
+
+
 @dataclass(frozen=True)
 class Check:
     """One provision against one computed DAF.
@@ -134,9 +140,7 @@ class Check:
         """JSON-ready: code, citation, allowance, speed, surface, daf, verdict and the rest."""
         d = asdict(self)
         d["verdict"] = str(self.verdict)
-        order = ("code", "citation", "allowance", "speed", "surface", "daf", "verdict",
-                 "margin", "effect", "status", "edition", "basis", "reason", "error", "note")
-        return {k: d[k] for k in order}
+        return {k: d[k] for k in CHECK_KEYS}
 
 
 def resolve_provisions(provision_ids: Iterable[str], codes_dirs: Iterable[str | Path] = ()

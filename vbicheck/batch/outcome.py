@@ -78,9 +78,9 @@ class GoverningCheck:
     def to_dict(self) -> dict[str, Any]:
         """The keys of ``run``'s ``checks[]``, in its order."""
         d = dataclasses.asdict(self)
-        return {k: d[k] for k in ("code", "citation", "allowance", "speed", "surface", "daf",
-                                  "verdict", "margin", "effect", "status", "edition",
-                                  "basis", "reason", "error", "note")}
+        from ..compare import CHECK_KEYS
+
+        return {k: d[k] for k in CHECK_KEYS}
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,7 @@ from ..safeio import (
     check_writable_folder,
     display_path,
     read_capped,
+    shown_name,
     staged,
     write_atomic,
 )
@@ -154,7 +155,7 @@ def _remove_earlier_reports(sub: Submission, opts: ReviewOptions) -> tuple[str, 
     Returns the warnings of files that could not be removed (as reports not written:
     ``review`` then exits 2)."""
     owner = dict(opts.owners).get(sub.report_stem)
-    if owner is not None and owner != sub.name and os.path.lexists(owner):
+    if owner is not None and owner != _key(sub) and os.path.lexists(owner):
         return ()
     notes = []
     for path in _report_paths(Path(opts.reports_dir or "."), sub):
@@ -165,14 +166,21 @@ def _remove_earlier_reports(sub: Submission, opts: ReviewOptions) -> tuple[str, 
     return tuple(notes)
 
 
-#: the reports folder's record of whose reports it holds (report stem -> submission name)
+#: the reports folder's record of whose reports it holds (report stem -> the submission's
+#: absolute path, :func:`_key`)
 MANIFEST = ".vbicheck-reports.json"
 #: the largest record read [bytes] (a stem and a name per report)
 MAX_MANIFEST_BYTES = 4 * 1024 * 1024
 
 
+def _key(sub: Submission) -> str:
+    """A submission as the reports record names it: its absolute path (the same however
+    the path was typed and from whatever folder; a symlink is its own entry)."""
+    return os.path.abspath(sub.path)
+
+
 def _manifest(folder: Path) -> dict[str, str]:
-    """The stems an earlier review wrote into ``folder`` and their submissions' names
+    """The stems an earlier review wrote into ``folder`` and their submissions' paths
     ({} when there is no record, or one that is not a small regular file of JSON)."""
     import json
 
@@ -192,9 +200,9 @@ def _remove_renamed_reports(folder: Path, subs: Sequence[Submission],
     name (a report name takes ``-2`` when another submission's name makes the same one, so
     it changes when that one comes or goes): a report of an earlier review never stands
     for a submission reviewed now (its own names are removed by each worker)."""
-    names = {s.name: s.report_stem for s in subs}
-    for stem, name in record.items():
-        if names.get(name, stem) != stem:
+    stems = {_key(s): s.report_stem for s in subs}
+    for stem, key in record.items():
+        if stems.get(key, stem) != stem:
             for path in _report_paths(folder, stem):
                 _unlink_report(path)
 
@@ -205,10 +213,11 @@ def _record_reports(folder: Path, subs: Sequence[Submission], outcomes: Sequence
     review's submissions that are not in this one (still there, named in the note)."""
     import json
 
-    reviewed = {s.name for s in subs}
-    kept = {stem: name for stem, name in record.items() if name not in reviewed
+    reviewed = {_key(s) for s in subs}
+    kept = {stem: key for stem, key in record.items() if key not in reviewed
             and any(p.exists() for p in _report_paths(folder, stem))}
-    kept.update({o.submission.report_stem: o.name for o in outcomes if o.reports})
+    kept.update({o.submission.report_stem: _key(o.submission) for o in outcomes
+                 if o.reports})
     try:
         if not stat.S_ISREG((folder / MANIFEST).lstat().st_mode):
             return  # not written into a FIFO, a device or through a symlink: no record
@@ -236,8 +245,9 @@ def _others_in(folder: Path, subs: Sequence[Submission], known: dict[str, str]
         return ()
     if not others:
         return ()
-    shown = [f"{n} ({known[n.rsplit('.', 1)[0]]})" if n.rsplit(".", 1)[0] in known else n
-             for n in others[:5]]
+    # (names from the folder and the record: shown escaped, one console line)
+    shown = [shown_name(f"{n} ({known[n.rsplit('.', 1)[0]]})" if n.rsplit(".", 1)[0] in known
+                        else n) for n in others[:5]]
     more = f" and {len(others) - 5} more" if len(others) > 5 else ""
     return (f"{display_path(folder)} also holds {len(others)} report file(s) this review "
             f"did not write (of an earlier review?): {', '.join(shown)}{more}",)

@@ -119,9 +119,8 @@ def warm_up() -> None:
 def _worker_main(conn: Any, fn: Callable[[Any], Any]) -> None:
     """A worker: items in, results out, until the pipe closes or ``None`` arrives."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C: the parent stops us
-    # stopped by SIGTERM a worker ends at once (unwinding from a signal raised inside
-    # logging's lock release printed tracebacks); the parent removes the temporary files of
-    # the reports it was writing (reviewing._remove_partial_reports)
+    # no SIGTERM handler on purpose: a worker ends at once (unwinding from the signal inside
+    # logging printed tracebacks); the parent removes its reports' temporary files
     # the workers already share the cores: no child process of their own per analysis
     from ..forking import ANALYSIS_SWITCH, die_with_parent
 

@@ -225,7 +225,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
             result = run_review(subs, codes_dirs=dirs, reports_dir=reports, date=date,
                                 workers=workers, scheduler=scheduler, progress=bar)
         # what the review says of the run as a whole, in the JSON too
-        result = dataclasses.replace(result, notes=notes + result.notes)
+        said_after = result.notes  # the review's own (said at the end; hidden folders were)
+        result = dataclasses.replace(result, notes=notes + said_after)
         if junit is not None:
             _write_junit(result, junit)
         if summary is not None:
@@ -266,7 +267,7 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                              f"written ({first})")
         if reports is not None:
             output.info(f"wrote the reports into {reports}", quiet)
-        for note in result.notes[len(notes):]:  # (the hidden folders were said before)
+        for note in said_after:
             output.info(f"warning: {note}", quiet)
         raise typer.Exit(result.exit_code)
 
