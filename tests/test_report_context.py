@@ -369,7 +369,7 @@ def test_span_one_is_named_as_the_others_on_a_continuous_bridge():
     from vbicheck.report.verdict_context import effect_label
 
     assert effect_label("moment:span-1") == "mid-span bending moment"
-    assert effect_label("moment:span-1", 2) == "sagging moment, mid-span span 1"
-    assert effect_label("deflection:span-1", 3) == "deflection, mid-span span 1"
-    assert effect_label("moment:span-2", 2) == "sagging moment, mid-span span 2"
+    assert effect_label("moment:span-1", 2) == "sagging moment at mid-span of span 1"
+    assert effect_label("deflection:span-1", 3) == "deflection at mid-span of span 1"
+    assert effect_label("moment:span-2", 2) == "sagging moment at mid-span of span 2"
     assert effect_label("shear:support-1", 2) == "shear at support 1"

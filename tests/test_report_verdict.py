@@ -23,7 +23,7 @@ def test_effect_labels():
     assert effect_label("deflection") == "mid-span deflection"
     assert effect_label("moment:support-2") == "hogging moment over support 2"
     assert effect_label("moment:span-1") == "mid-span bending moment"
-    assert effect_label("moment:span-2") == "sagging moment, mid-span span 2"
+    assert effect_label("moment:span-2") == "sagging moment at mid-span of span 2"
     assert effect_label("shear:support-1") == "shear at support 1"
     assert effect_label("deflection:x=12.5") == "deflection at x = 12.5 m"
 

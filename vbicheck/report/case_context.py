@@ -436,7 +436,7 @@ def _results(result: Any, *, kmh: bool = False) -> dict[str, Any]:
     # checks the largest mid-span deflection DAF of the valid rows (a lift-off row's DAF,
     # or one of an effect not compared, is never the case's "largest DAF")
     compared = [c for c in result.checks if c.allowance is not None
-                and c.verdict not in (CheckVerdict.INVALID,)]
+                and c.verdict != CheckVerdict.INVALID]
     valid = [r for r in result.rows if not r.lift_off]
     n_spans = len(spans_of(result))
     if compared:
@@ -604,7 +604,7 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
             "peak_factor": general(c.settings.peak_factor, 3),
             "max_daf": results["max_daf"],
             "max_daf_at": results["max_daf_at"],
-            "n_warnings": len(_analysis_warnings(result)),
+            "n_warnings": len(results["warnings"]),
         },
         "inputs": _inputs(result, properties),
         "settings": _settings(result, properties),

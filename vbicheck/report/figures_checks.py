@@ -254,8 +254,6 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
                                     color=ALLOWANCE_COLOURS[k % len(ALLOWANCE_COLOURS)],
                                     zorder=4)[0])
         if bars:  # one grey legend entry for the bars of every colour
-            from matplotlib.lines import Line2D
-
             handles = handles + [Line2D([], [], linestyle="none", marker="_", markersize=16,
                                         markeredgewidth=2.2, color="#555555",
                                         label="allowance used")]

@@ -12,6 +12,8 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
+from ..compare import TOLERANCE
+
 NA = "–"  # shown where a value does not exist (en dash)
 
 _SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
@@ -45,8 +47,8 @@ def fixed(x: Any, decimals: int = 3, *, scale: float = 1.0, sign: bool = False) 
     return text
 
 
-#: a margin within this of zero is a cover (vbicheck.compare.TOLERANCE) and prints +0.000
-SIGN_TOLERANCE = 1e-9
+#: a margin within this of zero is a cover and prints +0.000 (the comparison's tolerance)
+SIGN_TOLERANCE = TOLERANCE
 
 
 def sci(x: Any, digits: int = 2) -> str:

@@ -42,8 +42,8 @@ def effect_kind(name: str) -> str:
 def effect_label(name: str, spans: int = 1) -> str:
     """A load effect as a reader names it, on a bridge of ``spans`` spans.
 
-    ``deflection`` / ``deflection:span-1`` -> ``mid-span deflection`` (``deflection,
-    mid-span span 1`` when the bridge has several, as the other spans),
+    ``deflection`` / ``deflection:span-1`` -> ``mid-span deflection`` (``deflection at
+    mid-span of span 1`` when the bridge has several, as the other spans),
     ``moment:support-2`` -> ``hogging moment over support 2``, ``shear:support-1`` ->
     ``shear at support 1``, ``moment:x=12.5`` -> ``moment at x = 12.5 m``.
     """
@@ -53,7 +53,7 @@ def effect_label(name: str, spans: int = 1) -> str:
         return f"mid-span {word}" if kind in ("deflection", "moment") else word
     if place.startswith("span-"):
         what = "sagging moment" if kind == "moment" else word
-        return f"{what}, mid-span {place.replace('-', ' ')}"
+        return f"{what} at mid-span of {place.replace('-', ' ')}"
     if place.startswith("support-"):
         where = place.replace("-", " ")
         if kind == "moment":
@@ -152,18 +152,17 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
     if gov is None and g.reason and g.reason not in reasons:
         reasons.insert(0, g.reason)
     effects = list(dict.fromkeys(str(c.effect) for c in checks))
-    effect = str(gov.effect) if gov is not None else (effects[0] if effects else "")
     judged = [c for c in checks if c.compared]
     valued = [c for c in checks if getattr(c, "allowance", None) is not None]
     n_exceeded = sum(c.verdict == CheckVerdict.EXCEEDED for c in judged)
     verdict = str(g.verdict) or NA
+    why_verify = verify_reason(info) or _weaker_checks(valued)
     return {
         "code": g.code,
         "name": info.name if info else g.code,
         "citation": info.code_citation if info else (checks[0].citation or g.code),
         "title": checks[0].citation or (info.citation if info else g.code),
-        "effect": effect_label(effect, spans) if effect and gov is not None else NA,
-        "effect_name": effect,
+        "effect": effect_label(str(gov.effect), spans) if gov is not None else NA,
         "effects": [effect_label(e, spans) for e in effects],
         "covers": covers_text(info),
         "verdict": verdict,
@@ -178,12 +177,12 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
         "reasons": reasons,
         "notes": provision_notes(info, [getattr(c, "note", "") or "" for c in checks]),
         "status": (getattr(gov or checks[0], "status", "") or (info.status if info else "")),
-        "verify": bool(verify_reason(info) or _weaker_checks(valued, info)),
-        "verify_reason": verify_reason(info) or _weaker_checks(valued, info),
+        "verify": bool(why_verify),
+        "verify_reason": why_verify,
     }
 
 
-def _weaker_checks(valued: Sequence[Any], info: ProvisionInfo | None) -> str:
+def _weaker_checks(valued: Sequence[Any]) -> str:
     """Why the checks of a provision confirmed itself must be verified: their allowance
     rests on a weaker status (a per-effect rule, an unconfirmed range); "" otherwise (the
     checks with an allowance, as :func:`vbicheck.compare.check_status_warnings`)."""
@@ -338,7 +337,8 @@ def check_groups(checks: Sequence[Mapping[str, Any]],
                 "code": c["code"], "citation": c["citation"],
                 "name": info.name if info else c["code"],
                 "code_citation": info.code_citation if info else c["citation"],
-                "status": c["status"], "source": info.source if info else "",
+                "status": info.status if info else c["status"],
+                "source": info.source if info else "",
                 "verify": bool(verify_reason(info)),
                 "basis": c["basis"], "allowances": [], "reasons": [], "rows": []}
         g["rows"].append(c)
@@ -353,10 +353,14 @@ def check_groups(checks: Sequence[Mapping[str, Any]],
         g["by_effect"] = len(values) > 1
         # an allowance that rests on a weaker status than its provision's (a per-effect
         # rule) is flagged as page 1 flags it
-        g["verify"] = g["verify"] or any(needs_verification(r["status"]) for r in g["rows"]
-                                         if r["allowance"] != NA)
+        rated = [r["status"] for r in g["rows"] if r["allowance"] != NA and r["status"]]
+        g["verify"] = g["verify"] or any(needs_verification(st) for st in rated)
+        low = weakest(*rated) if rated else ""
+        g["weakest"] = low if low and low != g["status"] and needs_verification(low) else ""
         g["allowance"] = (f"{values[0]}–{values[-1]}" if g["by_effect"] else
                           values[0] if values else NA)
+        if g["by_effect"]:  # one basis per effect: each check's is its own (JSON, page 1)
+            g["basis"] = ""
     return list(groups.values())
 
 
