@@ -63,6 +63,7 @@ def test_daf_json_has_the_same_keys_in_every_form() -> None:
     assert plain["effect"] is None and plain["covers"] is None
     assert plain["basis"] == per_effect["basis"] == "f0 = 3.2 Hz"
     assert per_effect["effect"] == "moment:span-1" and per_effect["covers"] is True
+    # SIA 160's curve is 1.8 from 2 to 4 Hz (the paper, Section 6; codes/sia160/1989)
     assert per_effect["variable"] == plain["variable"] and per_effect["value"] == 1.8
     # the code's own value at the variable as taken: L in ft, the increment 50/(L + 125)
     assert ft["variable"]["unit"] == "ft" and ft["basis"] == "L = 98.43 ft (30 m)"

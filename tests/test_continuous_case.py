@@ -168,7 +168,7 @@ def test_the_json_lists_the_checks_not_compared_beside_a_governing_one(tmp_path)
     path.write_text(text, encoding="utf-8")
     out = tmp_path / "r.json"
     res = CliRunner().invoke(app, ["run", str(path), "--json", str(out), "--quiet"])
-    assert res.exit_code in (1, 3), res.output
+    assert res.exit_code == 1, res.output  # 2 x 30 m on good at 20 m/s: fails
     data = json.loads(out.read_text(encoding="utf-8"))
     (gov,) = [x for x in data["governing"] if x["code"] == "aashto-standard"]
     na = [c for c in data["checks"]

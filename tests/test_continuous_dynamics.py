@@ -255,9 +255,9 @@ def test_a_short_end_span_crawl_gives_dafs_of_one_in_each_effects_sense():
     res = run_case(parse_case(SHORT_END_SPAN, "short-end-span"))
     effects = res.rows[0].effects
     # the crawl's dynamic increment and the sampling of a kinked influence line's peak:
-    # observed within 7e-4 of 1
+    # observed within 7.2e-4 of 1 (1e-3 leaves that a third more; the defect gave 2.623)
     for name, e in effects.items():
-        assert e.daf == pytest.approx(1.0, abs=2e-3), name
+        assert e.daf == pytest.approx(1.0, abs=1e-3), name
     sag, hog = effects["moment:span-1"], effects["moment:x=5"]
     assert sag.static == pytest.approx(739.39e3, rel=1e-4)
     assert hog.static == pytest.approx(1939.4e3, rel=1e-4)

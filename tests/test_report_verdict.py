@@ -226,7 +226,7 @@ def test_a_provision_with_an_allowance_per_effect_gives_their_range_and_flags_we
     from vbicheck.report.verdict_context import check_groups
 
     def row(effect, allowance, status):
-        return {"code": "aashto-standard", "citation": "AASHTO Std", "status": status,
+        return {"code": "jtg-d60", "citation": "JTG D60", "status": status,
                 "basis": "", "allowance": allowance, "reason": "", "excluded": False,
                 "effect": effect}
 
@@ -234,7 +234,7 @@ def test_a_provision_with_an_allowance_per_effect_gives_their_range_and_flags_we
     from vbicheck.report import _provision_info
 
     # jtg-d60 is confirmed itself: only a weaker check flags it
-    info = [_provision_info("aashto-standard", get_provision("jtg-d60"), ())]
+    info = [_provision_info("jtg-d60", get_provision("jtg-d60"), ())]
     assert not info[0].needs_verification
     rows = [row("moment:span-1", "1.242", "confirmed"),
             row("moment:support-2", "1.224", "secondary source"),
