@@ -368,3 +368,23 @@ def test_a_provision_that_includes_the_amplification_lists_no_row_as_left_out(tm
 
     g = governing(run_case(load_case(path)).checks)["sia261"]
     assert g.verdict == "included" and g.not_compared == ()
+
+
+def test_a_local_effect_provision_is_not_compared_with_a_global_effect_under_auto() -> None:
+    # AS 5100.2 (2004)'s 0.4 is for W80 wheel and A160 axle loads (local effects,
+    # code-provisions.md section 4; the M1600 moving load's global effects take 0.3): with
+    # effect = "auto" the tool chooses the effects, and it must not choose the span's
+    # moment for it: a "covered" there (DAF 1.08 < 1.4) would be a pass the code never gave
+    rows = [Row(15.0, "very-good", 1.10, 1.08)]
+    (c,) = run_checks(rows, provision_ids=["as5100.2"], effect="auto", **BRIDGE)
+    assert (c.effect, c.verdict, c.allowance) == ("moment:span-1", "not applicable", None)
+    assert "for local effects (W80 wheel load and A160 axle load)" in c.reason
+    assert "use as5100.2-m1600 for the global effects" in c.reason  # same code and edition
+    assert overall_verdict([c]) == "incomplete"
+    # the global-effect provision of the same edition is compared
+    (g,) = run_checks(rows, provision_ids=["as5100.2-m1600"], effect="auto", **BRIDGE)
+    assert (g.verdict, g.allowance) == ("covered", pytest.approx(1.3))
+    # an explicit effect compares it as asked, with the note beside it
+    (m,) = run_checks(rows, provision_ids=["as5100.2"], effect="moment", **BRIDGE)
+    assert (m.verdict, m.allowance) == ("covered", pytest.approx(1.4))
+    assert "is for local effects" in m.note

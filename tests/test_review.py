@@ -380,7 +380,7 @@ def test_outcome_follows_an_incomplete_overall_verdict(mixed):
     nothing = dataclasses.replace(good, checks=[], verdict=Verdict.PASS)
     o = outcome_of(sub, nothing)
     assert o.status == Verdict.INCOMPLETE
-    assert o.message.startswith("incomplete: as5100.2: ") and "sia160: " in o.message
+    assert o.message.startswith("incomplete: as5100.2-2017-m1600: ") and "sia160: " in o.message
     no_codes = run_case(dataclasses.replace(load_case(mixed / "a-pass.toml"),
                                             check=dataclasses.replace(good.case.check,
                                                                       codes=())))
@@ -408,7 +408,7 @@ def test_console_lines_of_a_review_stay_one_line_each(tmp_path):
     text = (CASES / "good" / "bridge-a-very-good-surface.toml").read_text(encoding="utf-8")
     head, sep, tail = text.partition("[check]")
     (subs / "nocodes.toml").write_text(
-        head + sep + tail.replace('codes = ["aashto-lrfd", "as5100.2"]', "codes = []"),
+        head + sep + tail.replace('codes = ["aashto-lrfd", "as5100.2-2017-m1600"]', "codes = []"),
         encoding="utf-8")
     res = runner.invoke(app, ["review", str(subs)])
     assert res.exit_code == 1, res.output
@@ -487,7 +487,7 @@ def test_the_governing_check_has_the_keys_of_runs_checks():
                  if (c.code, c.effect, c.speed, c.surface) ==
                  (gov["code"], gov["effect"], gov["speed"], gov["surface"]))
     assert list(gov) == list(check) and gov == pytest.approx(check)
-    assert gov["status"] == "secondary source"
+    assert gov["status"] == "unconfirmed"  # as5100.2-2017-m1600 governs
 
 
 def test_another_reviews_report_in_the_same_folder_is_not_removed(tmp_path, monkeypatch):

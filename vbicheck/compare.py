@@ -8,7 +8,8 @@ Which effects a provision is compared with (``effect`` of the case's ``[check]``
 
 ``"auto"`` (default)
     the effects the provision covers (its ``effects`` data: bending moment for most codes),
-    among the effects the analysis computed;
+    among the effects the analysis computed; a local-effect provision (``scope = "local"``:
+    deck, joints, a wheel) is not applicable to these global effects of the span;
 ``"deflection"``, ``"moment"``, ``"both"``
     every computed effect of that kind, whatever the provision covers (``"deflection"``
     reproduces the paper's comparison); a check whose effect the provision does not cover
@@ -314,6 +315,9 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
             for name in _selected(p, effect, list(computed)):
                 if name not in allowances:
                     allowances[name] = evaluate(p, quantities, name)
+                    if effect == "auto" and p.scope == "local":
+                        allowances[name] = _local_on_global(p, allowances[name], name,
+                                                            codes_dirs)
                 daf, error = computed[name]
                 c = _check(p, allowances[name], row, name, daf, error, invalid,
                            _error_parts(row, name))
@@ -322,6 +326,26 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
                                 reason=under_counted)
                 checks.append(c)
     return checks
+
+
+def _local_on_global(p: Provision, allowance: Allowance, name: str,
+                     codes_dirs: Iterable[str | Path]) -> Allowance:
+    """The allowance of local-effect provision ``p`` (deck, wheel, joint) for the global
+    effect ``name`` of the span under ``effect = "auto"``: not applicable, naming the
+    global-effect provisions of the same code and edition. An explicit ``check.effect``
+    compares it as asked, with the note."""
+    if allowance.value is None:
+        return allowance
+    known = load_provisions(codes_dirs)
+    others = [q.id for q in known.values() if q.code == p.code and q.edition == p.edition
+              and q.scope == "global" and not q.included]
+    use = (f"use {', '.join(others)} for the global effects" if others
+           else "no global-effect provision of the same edition is bundled")
+    return replace(allowance, value=None, verdict="not applicable", x=None,
+                   reason=f"for local effects ({p.load_model}), and {name} is a "
+                          f"global effect of the span: effect = 'auto' compares a provision "
+                          f"only with the effects it applies to; {use}, or set check.effect "
+                          "to compare it as asked")
 
 
 def _error_parts(row: Any, name: str) -> tuple[float | None, float | None]:
