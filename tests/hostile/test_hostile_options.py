@@ -56,3 +56,14 @@ def test_csv_dash_means_standard_output(tmp_path):
     assert "verdict" not in res.stdout  # machine output only
     line = one_error_line(vbicheck("run", GOOD, "--csv", "-", "--json", "-"))
     assert "only one output" in line
+
+
+def test_an_option_the_case_file_sets_names_its_key_not_a_far_guess():
+    # `run --speed 20` was answered "(Possible options: --prepared-by)", click's close match
+    line = one_error_line(vbicheck("run", GOOD, "--speed", "20"))
+    assert "analysis.speeds" in line and "vbicheck sweep" in line
+    assert "--prepared-by" not in line and line.endswith(" run --help`)")
+    assert "check.codes" in one_error_line(vbicheck("run", GOOD, "--codes", "x"))
+    # a command that has the option under a close name keeps click's guess
+    line = one_error_line(vbicheck("sweep", GOOD, "--speed", "20"))
+    assert "Possible options: --speeds" in line and "analysis.speeds" not in line

@@ -74,7 +74,7 @@ class _Group(TyperGroup):
         except _UsageError as exc:
             ctx = getattr(exc, "ctx", None)
             hint = f" (see `{ctx.command_path} --help`)" if ctx is not None else ""
-            message = " ".join(exc.format_message().split())
+            message = " ".join((_case_setting(exc) or exc.format_message()).split())
             typer.echo(f"error: {message}{hint}", err=True)
             sys.exit(2)
         except typer.Abort as exc:
@@ -87,6 +87,39 @@ class _Group(TyperGroup):
             typer.echo("error: interrupted", err=True)
             sys.exit(130)
         sys.exit(rv if isinstance(rv, int) else 0)
+
+
+#: options users try on a command that has none for them, and where the setting lives
+#: (click's close-match guess for ``run --speed`` was ``--prepared-by``)
+_SPEEDS = "the case file's analysis.speeds (m/s) or analysis.speeds_kmh sets the speeds"
+_SWEEP = " (`vbicheck sweep CASE --speeds ... --spans ...` varies speeds and spans)"
+CASE_SETTINGS = {
+    "speed": _SPEEDS + _SWEEP, "speeds": _SPEEDS + _SWEEP, "speeds-kmh": _SPEEDS + _SWEEP,
+    "span": "the case file's bridge.span (m) sets it" + _SWEEP,
+    "spans": "the case file's bridge.span (m) sets it" + _SWEEP,
+    "modes": "the case file's bridge.modes sets it",
+    "code": "the case file's check.codes sets them", "codes": "the case file's check.codes "
+    "sets them (`vbicheck codes daf ID` evaluates one provision)",
+    "effect": "the case file's check.effect sets it",
+    "class": "the case file's surface.classes sets them",
+    "classes": "the case file's surface.classes sets them",
+    "seed": "only `vbicheck verify` takes a seed (the spectral analysis has no randomness)",
+}
+
+
+def _case_setting(exc: Exception) -> str:
+    """For an unknown option that the case file sets: the message naming its key, in place
+    of click's close-match guess; "" otherwise, or when click's guess is the same word
+    (``sweep --speed``: ``--speeds``)."""
+    name = getattr(exc, "option_name", None)
+    if not isinstance(name, str) or not name.startswith("--"):
+        return ""
+    tail = CASE_SETTINGS.get(name[2:].lower())
+    stem = name[2:].lower().rstrip("s")
+    if tail is None or any(o.lstrip("-").lower().rstrip("s") == stem
+                           for o in getattr(exc, "possibilities", None) or ()):
+        return ""
+    return f"No such option: {name}: {tail}"
 
 
 app = typer.Typer(
