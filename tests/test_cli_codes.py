@@ -314,7 +314,11 @@ def test_narrow_segment_refused_through_the_cli(tmp_path: Path) -> None:
 @pytest.mark.parametrize("args, message", [
     (["aashto-lrfd", "--axles", "-4"], "error: --axles -4: must be a whole number >= 1"),
     (["aashto-lrfd", "--distance", "-3"], "error: --distance -3: must be a finite number >= 0"),
-    (["irc6-rc", "--span", "25000"], "error: --span 25000: must be <= 5000 [m] (is it in mm?)"),
+    (["irc6-rc", "--span", "25000"],
+     "error: --span 25000: must be 1 to 5000 [m], as in a case file (is it in mm?)"),
+    # a case file refuses a span below 1 m (bridge.span); `codes daf` gave 1.22 at 1 cm
+    (["aashto-standard", "--span", "0.01"],
+     "error: --span 0.01: must be 1 to 5000 [m], as in a case file (is it in km?)"),
 ])
 def test_every_value_given_is_checked_used_or_not(args, message):
     # an option the provision does not use was taken silently (--axles -4 gave 1.33)

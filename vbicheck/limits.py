@@ -19,6 +19,8 @@ MAX_SPEED = 150.0
 MIN_SPEED = 0.01
 #: Longest span [m] (catches lengths typed in mm).
 MAX_SPAN = 5000.0
+#: Shortest span [m] (catches lengths typed in km; a case file and `codes daf --span` alike).
+MIN_SPAN = 1.0
 #: Most spans of a continuous bridge (``[bridge] spans``) and user sections
 #: (``[analysis] sections``) in one case.
 MAX_SPANS = 20

@@ -28,6 +28,7 @@ from ..limits import (
     MAX_SPEED,
     MAX_SPEEDS,
     MAX_SURFACES,
+    MIN_SPAN,
     MIN_SPEED,
 )
 from .fields import NonNegativeFloat, PositiveFloat, Ratio, Strict, no_duplicates
@@ -49,7 +50,7 @@ LOWER_HINTS = {
 }
 
 
-SpanLength = Annotated[float, Field(ge=1.0, le=MAX_SPAN, allow_inf_nan=False)]
+SpanLength = Annotated[float, Field(ge=MIN_SPAN, le=MAX_SPAN, allow_inf_nan=False)]
 MassPerLength = Annotated[float, Field(ge=1.0, le=1e6, allow_inf_nan=False)]
 
 

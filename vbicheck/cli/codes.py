@@ -225,7 +225,7 @@ def daf(
     p = get_provision(provision_id, _dirs(codes_dir))
     given: dict[str, Any] = {"frequency": list(frequency or []), "span": list(span or []),
                              "axles": axles, "joint_distance": distance}
-    from ..limits import MAX_SPAN
+    from ..limits import MAX_SPAN, MIN_SPAN
 
     # every value given is checked, whether or not this provision uses it
     for name, val in given.items():
@@ -242,9 +242,9 @@ def daf(
                 raise InputError(f"{spec.option} {v:g}: must be a finite number"
                                  + (" > 0" if name in ("frequency", "span") else " >= 0")
                                  + f" [{spec.si_unit}]")
-            if name == "span" and v > MAX_SPAN:
-                raise InputError(f"{spec.option} {v:g}: must be <= {MAX_SPAN:g} [m] (is it "
-                                 "in mm?)")
+            if name == "span" and not MIN_SPAN <= v <= MAX_SPAN:
+                raise InputError(f"{spec.option} {v:g}: must be {MIN_SPAN:g} to {MAX_SPAN:g} "
+                                 f"[m], as in a case file (is it in {'mm' if v > 1 else 'km'}?)")
     need = p.variable.name
     if need != "none" and not p.included and given[need] in (None, []):
         spec = VARIABLES[need]
