@@ -211,6 +211,36 @@ def test_frequency_ratio_uses_the_body_bounce_mode(examples_dir):
     assert case_properties(case)["bounce_frequency_hz"] == pytest.approx(3.18, abs=0.01)
     short = dataclasses.replace(case, bridge=dataclasses.replace(case.bridge, span=20.0))
     assert case_properties(short)["frequency_ratio"] == pytest.approx(0.25, abs=0.01)
+    # the mode it takes is named by index (it was found again from the frequencies rounded
+    # for print), and each mode's dominant DOF is the one with most of its kinetic energy
+    v = case_properties(case)["vehicle"]
+    k = v["body_mode"]
+    assert v["frequencies_hz"][k - 1] == pytest.approx(3.18, abs=0.01)
+    assert v["dominant_dofs"][k - 1].startswith("body")
+
+
+def test_the_dominant_dof_of_a_mode_is_by_energy_not_by_amplitude():
+    # a mode's amplitudes mix metres (heave) and radians (pitch), and a light axle moves
+    # far for little energy: by amplitude the five-axle truck's body mode was "tractor
+    # pitch"; by kinetic energy phi_i (M phi)_i, whose shares sum to 1, it is the trailer's
+    import numpy as np
+
+    from vbicheck.case import parse_case
+    from vbicheck.core import vehicle as vm
+    from vbicheck.properties import vehicle_modes
+
+    text = ('[bridge]\nspan = 30.0\nmass_per_length = 12000.0\nflexural_rigidity = 1e11\n'
+            '[vehicle]\npreset = "cantero-2a3"\n[surface]\nclasses = ["good"]\n')
+    truck = parse_case(text, "truck").vehicle
+    w, shapes = vm.mode_shapes(truck)
+    m = np.asarray(truck.mass)
+    share = shapes * (m @ shapes) / np.einsum("ik,ij,jk->k", shapes, m, shapes)
+    np.testing.assert_allclose(share.sum(axis=0), 1.0, rtol=1e-12)
+    names = vehicle_modes(truck)["dominant_dofs"]
+    assert names == [truck.dof_names[i] for i in share.argmax(axis=0)]
+    k = vehicle_modes(truck)["body_mode"]
+    assert "trailer" in names[k - 1] and names[k - 1] != truck.dof_names[
+        int(np.abs(shapes[:, k - 1]).argmax())]
 
 
 def test_console_shows_an_undecided_checks_reason_whole(examples_dir):

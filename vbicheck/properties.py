@@ -31,6 +31,30 @@ def frequency_ratio(bridge: bm.Bridge, vehicle: vm.Vehicle) -> float:
     return bounce_frequency_hz(vehicle) / (float(bm.natural_frequencies(bridge, 1)[0]) / TWO_PI)
 
 
+def vehicle_modes(vehicle: vm.Vehicle) -> dict:
+    """Model, degrees of freedom, natural frequencies [Hz] and mode shapes (one row per
+    mode, in the frequencies' order), axle offsets [m] and labels of the vehicle;
+    ``body_mode``: the 1-based mode the frequency ratio takes
+    (:func:`vbicheck.core.vehicle.body_mode`), or None; ``dominant_dofs``: per mode, the
+    DOF holding the largest share of its kinetic energy."""
+    wv, shapes = vm.mode_shapes(vehicle)
+    k = vm.body_mode(vehicle)
+    # each mode's DOF with the largest share of its kinetic energy (by amplitude, a light
+    # axle outweighed the body of a body mode)
+    energy = shapes * (np.asarray(vehicle.mass, dtype=float) @ shapes) if wv.size else shapes
+    return {
+        "model": vehicle.model,
+        "dof_names": list(vehicle.dof_names),
+        "frequencies_hz": (wv / TWO_PI).tolist(),
+        "mode_shapes": shapes.T.tolist(),
+        "axle_offsets": list(vehicle.axle_offsets),
+        "axle_labels": list(vehicle.labels),
+        "body_mode": None if k is None else k + 1,
+        "dominant_dofs": [vehicle.dof_names[int(i)] for i in np.argmax(energy, axis=0)]
+        if wv.size else [],
+    }
+
+
 def case_properties(case: Case) -> dict:
     """Bridge frequencies [Hz], damping, spans and supports [m], the static value of every
     load effect (m, N m or N; mid-span of span 1 as ``static_midspan_*``) and the sections
@@ -42,8 +66,6 @@ def case_properties(case: Case) -> dict:
     res = model.resolve(case.speeds)
     ref = model.statics()
     fb = bm.natural_frequencies(case.bridge, res.modes) / TWO_PI
-    wv, shapes = vm.mode_shapes(case.vehicle)
-    fv = wv / TWO_PI
     bounce = bounce_frequency_hz(case.vehicle)
     return {
         "bridge": {
@@ -62,16 +84,9 @@ def case_properties(case: Case) -> dict:
             # it by its negative-moment rule (BridgeQuantities.hogging_sections)
             "hogging_sections": sorted(hogging_sections(model)),
         },
-        "vehicle": {
-            "model": case.vehicle.model,
-            "dof_names": list(case.vehicle.dof_names),
-            "frequencies_hz": fv.tolist(),
-            "mode_shapes": shapes.T.tolist(),
-            "static_axle_loads": list(ref.axle_loads),
-            "axle_offsets": list(case.vehicle.axle_offsets),
-            "axle_labels": list(case.vehicle.labels),
-            "total_weight": float(sum(ref.axle_loads)),
-        },
+        "vehicle": {**vehicle_modes(case.vehicle),
+                    "static_axle_loads": list(ref.axle_loads),
+                    "total_weight": float(sum(ref.axle_loads))},
         "bounce_frequency_hz": bounce,
         "frequency_ratio": frequency_ratio(case.bridge, case.vehicle),
         "resolution": res.to_dict(),

@@ -427,27 +427,35 @@ def modal_damping(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     return w[order], np.clip(-lam.real[order] / w[order], 0.0, 1.0)
 
 
-def bounce_frequency(vehicle: Vehicle) -> float:
-    """Body-bounce frequency on a rigid road: the highest mode whose kinetic
-    energy lies mostly (> 50 %) in the body DOFs rather than the axles. It is
-    the numerator of the paper's vehicle-to-bridge frequency ratio (Section
-    5.2: 20 rad/s = 3.18 Hz for Example 2's half car). [rad/s]"""
+def body_mode(vehicle: Vehicle) -> int | None:
+    """Index (in :func:`mode_shapes` order) of the body-bounce mode on a rigid road: the
+    highest mode whose kinetic energy lies mostly (> 50 %) in the body DOFs rather than
+    the axles (a sprung mass: its one mode); None without modes (a moving force) or when
+    no mode is mostly in the bodies."""
     w, shapes = mode_shapes(vehicle)
     if w.size == 0:
-        return 0.0
+        return None
     touched = np.any(contact_matrix(vehicle) != 0.0, axis=0)
     body = [i for i in range(vehicle.n_dof) if not touched[i]]
     if not body:  # a sprung mass: its one DOF is the body
-        return float(w.max())
+        return int(np.argmax(w))
     m = np.asarray(vehicle.mass)
-    best = 0.0
+    best: int | None = None
     for k in range(w.size):
         phi = shapes[:, k]
         total = float(phi @ m @ phi)
         share = float(phi[body] @ m[np.ix_(body, body)] @ phi[body]) / total if total else 0.0
-        if share > 0.5:
-            best = max(best, float(w[k]))
+        if share > 0.5 and (best is None or w[k] > w[best]):
+            best = k
     return best
+
+
+def bounce_frequency(vehicle: Vehicle) -> float:
+    """Body-bounce frequency on a rigid road, the frequency of :func:`body_mode` (0 when
+    there is none). It is the numerator of the paper's vehicle-to-bridge frequency ratio
+    (Section 5.2: 20 rad/s = 3.18 Hz for Example 2's half car). [rad/s]"""
+    k = body_mode(vehicle)
+    return 0.0 if k is None else float(mode_shapes(vehicle)[0][k])
 
 
 def convoy(vehicles: Sequence[Vehicle], gaps: Sequence[float]) -> Vehicle:

@@ -177,18 +177,14 @@ def report_properties(result: CaseResult) -> dict[str, Any]:
     :func:`vbicheck.properties.case_properties`, without recomputing the static references
     the result already holds."""
     from ..core import bridge as bm
-    from ..core import vehicle as vm
+    from ..properties import vehicle_modes
 
     c = result.case
-    wv, shapes = vm.mode_shapes(c.vehicle)
     return {
         "bridge": {"frequencies_hz": list(result.bridge_frequencies),
                    "damping_ratios": bm.damping_ratios(c.bridge,
                                                        result.resolution.modes).tolist()},
-        "vehicle": {"model": c.vehicle.model, "dof_names": list(c.vehicle.dof_names),
-                    "frequencies_hz": (np.asarray(wv) / (2.0 * np.pi)).tolist(),
-                    "mode_shapes": np.asarray(shapes).T.tolist(),
-                    "axle_offsets": list(c.vehicle.axle_offsets)},
+        "vehicle": vehicle_modes(c.vehicle),
         "frequency_ratio": result.frequency_ratio,
     }
 

@@ -360,9 +360,12 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     shapes = pv.get("mode_shapes") or []
     names = pv.get("dof_names") or []
     vehicle_modes = []
+    by_energy = pv.get("dominant_dofs") or []
     for i, f in enumerate(vf):
         dominant = NA
-        if i < len(shapes) and names:
+        if i < len(by_energy):
+            dominant = str(by_energy[i])
+        elif i < len(shapes) and names:
             shape = [abs(float(a)) for a in shapes[i]]
             dominant = str(names[max(range(len(shape)), key=shape.__getitem__)])
         vehicle_modes.append({"mode": str(i + 1), "f": fixed(f, 3),
@@ -375,9 +378,9 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     # which vehicle mode the ratio takes (the highest whose energy is mostly in the bodies:
     # the body bounce of the paper's half car, a pitch or a trailer mode of a truck)
     body = ""
-    if ratio is not None and freqs and vehicle_modes:
-        fb = ratio * freqs[0]
-        m = min(vehicle_modes, key=lambda d: abs(float(d["f"]) - fb))
+    k = pv.get("body_mode")
+    if ratio is not None and isinstance(k, int) and 1 <= k <= len(vehicle_modes):
+        m = vehicle_modes[k - 1]
         body = f"mode {m['mode']}, {m['f']} Hz" + (f": {m['dominant']}"
                                                     if m["dominant"] not in ("", NA) else "")
     return {
