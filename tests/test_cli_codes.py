@@ -324,3 +324,18 @@ def test_every_value_given_is_checked_used_or_not(args, message):
     # an option the provision does not use was taken silently (--axles -4 gave 1.33)
     r = run("daf", *args)
     assert one_line_error(r).startswith(message), r.stderr
+
+
+def test_a_local_effect_provision_says_so_and_names_the_global_one() -> None:
+    # `codes daf as5100.2` printed 1.4 with no word that it is the W80 wheel / A160 axle
+    # value (local effects): the M1600 moving load's global effects take 1.3
+    # (code-provisions.md section 4)
+    r = run("daf", "as5100.2")
+    assert r.exit_code == 0 and r.stdout == "1.4\n"
+    assert ("note: as5100.2 is for local effects (W80 wheel load and A160 axle load); use "
+            "as5100.2-m1600 for the global effects") in r.stderr
+    d = json.loads(run("daf", "as5100.2", "--json").stdout)
+    assert "use as5100.2-m1600 for the global effects" in d["note"]
+    r = run("daf", "as5100.2", "--effect", "moment:span-1", "--span", "30")
+    assert "moment:span-1 is a global effect of the span; use as5100.2-m1600" in r.stderr
+    assert "note:" not in run("daf", "as5100.2-m1600").stderr  # a global one: no note

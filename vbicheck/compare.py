@@ -42,6 +42,7 @@ from .provisions import (
     Allowance,
     Provision,
     evaluate,
+    global_use,
     load_provisions,
     needs_verification,
     unknown_id_message,
@@ -336,16 +337,12 @@ def _local_on_global(p: Provision, allowance: Allowance, name: str,
     compares it as asked, with the note."""
     if allowance.value is None:
         return allowance
-    known = load_provisions(codes_dirs)
-    others = [q.id for q in known.values() if q.code == p.code and q.edition == p.edition
-              and q.scope == "global" and not q.included]
-    use = (f"use {', '.join(others)} for the global effects" if others
-           else "no global-effect provision of the same edition is bundled")
+    use = global_use(p, codes_dirs)
     return replace(allowance, value=None, verdict="not applicable", x=None,
-                   reason=f"for local effects ({p.load_model}), and {name} is a "
-                          f"global effect of the span: effect = 'auto' compares a provision "
-                          f"only with the effects it applies to; {use}, or set check.effect "
-                          "to compare it as asked")
+                   reason=f"for local effects ({p.load_model}), and {name} is a global "
+                          "effect of the span: effect = 'auto' compares a provision only "
+                          f"with the effects it applies to; {use}, or set check.effect to "
+                          "compare it as asked")
 
 
 def _error_parts(row: Any, name: str) -> tuple[float | None, float | None]:

@@ -225,26 +225,7 @@ def daf(
     p = get_provision(provision_id, _dirs(codes_dir))
     given: dict[str, Any] = {"frequency": list(frequency or []), "span": list(span or []),
                              "axles": axles, "joint_distance": distance}
-    from ..limits import MAX_SPAN, MIN_SPAN
-
-    # every value given is checked, whether or not this provision uses it
-    for name, val in given.items():
-        spec = VARIABLES[name]
-        for v in val if isinstance(val, list) else [val]:
-            if v is None:
-                continue
-            if name == "axles":
-                if v < 1:
-                    raise InputError(f"{spec.option} {v}: must be a whole number >= 1")
-                continue
-            if not math.isfinite(v) or (name in ("frequency", "span") and v <= 0) or (
-                    name == "joint_distance" and v < 0):
-                raise InputError(f"{spec.option} {v:g}: must be a finite number"
-                                 + (" > 0" if name in ("frequency", "span") else " >= 0")
-                                 + f" [{spec.si_unit}]")
-            if name == "span" and not MIN_SPAN <= v <= MAX_SPAN:
-                raise InputError(f"{spec.option} {v:g}: must be {MIN_SPAN:g} to {MAX_SPAN:g} "
-                                 f"[m], as in a case file (is it in {'mm' if v > 1 else 'km'}?)")
+    _check_given(given)
     need = p.variable.name
     if need != "none" and not p.included and given[need] in (None, []):
         spec = VARIABLES[need]
@@ -280,8 +261,9 @@ def daf(
                     ", once per mode, the fundamental first)" if p.variable.name ==
                     "frequency" else ")")
             raise NotApplicableError(f"{p.id}: {effect}: {a.verdict}: {a.reason}{hint}")
-        if a.note:
-            output.info(f"note: {a.note}")
+        note = _with_global_use(p, a.note, _dirs(codes_dir))
+        if note:
+            output.info(f"note: {note}")
         sense = _sense_unknown(p, q, effect, a.value)
         if sense:
             output.info(f"warning: {sense}")
@@ -289,7 +271,7 @@ def daf(
             output.write_json(_daf_record(
                 p, effect, status=a.status, daf=a.value, x=a.x, basis=a.basis,
                 reason=a.reason, covers=a.covers,
-                note="; ".join(t for t in (a.note, sense) if t)), "-")
+                note="; ".join(t for t in (note, sense) if t)), "-")
         else:
             typer.echo(number(a.value))
             _warn_unconfirmed(p, a.status)
@@ -301,15 +283,56 @@ def daf(
     kw = {"frequency": (given["frequency"] or [None])[0], "span": (given["span"] or [None])[0],
           "n_axles": axles, "joint_distance": distance}
     value = p.daf(**kw)
+    note = _with_global_use(p, "", _dirs(codes_dir))
     if json_out:
         x = p.variable_value(**kw)
         output.write_json(_daf_record(
-            p, None, status=p.status_at(x), daf=value, x=x,
+            p, None, status=p.status_at(x), daf=value, x=x, note=note,
             basis="" if x is None else basis_text(p, x * p.variable.si_scale)), "-")
     else:
         typer.echo(number(value))
+        if note:
+            output.info(f"note: {note}")
         _warn_unconfirmed(p, p.status_at(p.variable_value(**kw)))
     _warn_superseded(p)
+
+
+def _check_given(given: dict[str, Any]) -> None:
+    """Every value given to ``codes daf`` checked, whether or not the provision uses it:
+    one line naming the option, the value and what is allowed."""
+    from ..errors import InputError
+    from ..limits import MAX_SPAN, MIN_SPAN
+    from ..quantities import VARIABLES
+
+    for name, val in given.items():
+        spec = VARIABLES[name]
+        for v in val if isinstance(val, list) else [val]:
+            if v is None:
+                continue
+            if name == "axles":
+                if v < 1:
+                    raise InputError(f"{spec.option} {v}: must be a whole number >= 1")
+                continue
+            if not math.isfinite(v) or (name in ("frequency", "span") and v <= 0) or (
+                    name == "joint_distance" and v < 0):
+                raise InputError(f"{spec.option} {v:g}: must be a finite number"
+                                 + (" > 0" if name in ("frequency", "span") else " >= 0")
+                                 + f" [{spec.si_unit}]")
+            if name == "span" and not MIN_SPAN <= v <= MAX_SPAN:
+                raise InputError(f"{spec.option} {v:g}: must be {MIN_SPAN:g} to {MAX_SPAN:g} "
+                                 f"[m], as in a case file (is it in {'mm' if v > 1 else 'km'}?)")
+
+
+def _with_global_use(p, note: str, dirs) -> str:
+    """``note`` (the allowance's, or "") with, for a local-effect provision, what it is for
+    and which provisions of its edition serve a span's global effects (`vbicheck run`
+    does not compare it with them under check.effect = 'auto')."""
+    if p.scope != "local":
+        return note
+    from ..provisions import global_use
+
+    head = note or f"{p.id} is for local effects ({p.load_model})"
+    return f"{head}; {global_use(p, dirs)}"
 
 
 def _sense_unknown(p, q, effect: str, value: float) -> str:

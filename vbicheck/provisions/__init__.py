@@ -29,6 +29,7 @@ from .loading import (
     DAF_SANITY,
     MAX_FILE_BYTES,
     get_provision,
+    global_use,
     load_file,
     load_provisions,
     read_capped,
@@ -58,6 +59,6 @@ __all__ = [
     "STATUSES", "VARIABLES", "VERIFY_TEXT", "Allowance", "AppliesTo", "BridgeQuantities",
     "EffectName", "PerEffect", "Provision", "Quantity", "Rule", "Source", "StatusRange",
     "ValidRange", "Variable", "allowance_curve", "evaluate", "get_provision", "load_file",
-    "load_provisions", "needs_verification", "parse_effect", "read_capped",
+    "load_provisions", "global_use", "needs_verification", "parse_effect", "read_capped",
     "unknown_id_message", "weakest",
 ]
