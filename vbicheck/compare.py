@@ -317,8 +317,7 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
                 if name not in allowances:
                     allowances[name] = evaluate(p, quantities, name)
                     if effect == "auto" and p.scope == "local":
-                        allowances[name] = _local_on_global(p, allowances[name], name,
-                                                            codes_dirs)
+                        allowances[name] = _local_on_global(p, allowances[name], codes_dirs)
                 daf, error = computed[name]
                 c = _check(p, allowances[name], row, name, daf, error, invalid,
                            _error_parts(row, name))
@@ -329,20 +328,21 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
     return checks
 
 
-def _local_on_global(p: Provision, allowance: Allowance, name: str,
+def _local_on_global(p: Provision, allowance: Allowance,
                      codes_dirs: Iterable[str | Path]) -> Allowance:
-    """The allowance of local-effect provision ``p`` (deck, wheel, joint) for the global
-    effect ``name`` of the span under ``effect = "auto"``: not applicable, naming the
-    global-effect provisions of the same code and edition. An explicit ``check.effect``
-    compares it as asked, with the note."""
+    """The allowance of local-effect provision ``p`` (deck, wheel, joint) for a global
+    effect of the span under ``effect = "auto"``: not applicable, naming the global-effect
+    provisions of the same code and edition (one reason for every effect, so that a
+    report lists it once). An explicit ``check.effect`` compares it as asked, with the
+    note."""
     if allowance.value is None:
         return allowance
     use = global_use(p, codes_dirs)
     return replace(allowance, value=None, verdict="not applicable", x=None,
-                   reason=f"for local effects ({p.load_model}), and {name} is a global "
-                          "effect of the span: effect = 'auto' compares a provision only "
-                          f"with the effects it applies to; {use}, or set check.effect to "
-                          "compare it as asked")
+                   reason=f"for local effects ({p.load_model}), not for the global "
+                          "effects of a span that vbicheck computes: effect = 'auto' compares "
+                          f"a provision only with the effects it applies to; {use}, or set "
+                          "check.effect to compare it as asked")
 
 
 def _error_parts(row: Any, name: str) -> tuple[float | None, float | None]:
