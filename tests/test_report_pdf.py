@@ -213,3 +213,67 @@ def test_weasyprint_load_retries_with_the_real_library_search(monkeypatch):
     monkeypatch.setattr(builtins, "__import__", fake_import)
     assert render._load_weasyprint() is module
     assert calls == ["weasyprint", "weasyprint"]
+
+
+# --- page 1: the verdict and the sign-off together, never a lone sign-off -----------------
+
+
+def _page_texts(data: bytes) -> list[str]:
+    reader = pypdf.PdfReader(io.BytesIO(data))
+    return [" ".join(page.extract_text().split()) for page in reader.pages]
+
+
+@pytest.fixture(scope="module")
+def crowded(example2_result):
+    """Example 2's report context with a page 1 too full for its excluded checks and the
+    sign-off (the excluded list five times over: a case with many excluded reasons, such as
+    two 30 m spans under four provisions, filled page 1 so). No figures: page 1 has none."""
+    from vbicheck.report import _context, _provisions
+    from vbicheck.report.render import pdf_html
+
+    infos, _ = _provisions(example2_result)
+    context = _context(example2_result, "2024-05-31", infos, [])
+    many = [{**e, "reason": f"{e['reason']} ({k})"} for k in range(5) for e in context["excluded"]]
+    crowded = {**context, "excluded": many}
+    return crowded, pdf_html(crowded)
+
+
+def test_a_full_page_1_keeps_the_sign_off_with_the_verdict(crowded):
+    from vbicheck.report.render import excluded_after_signoff, pdf_html, render_pdf
+
+    context, (html, fetcher) = crowded
+    first = _page_texts(render_pdf(html, fetcher=fetcher, date="2024-05-31").data)
+    # the setting: laid out as written, the sign-off was pushed off page 1
+    assert "Sign-off" not in first[0] and "Sign-off" in first[1]
+    other = excluded_after_signoff(context)
+    out = render_pdf(html, fetcher=fetcher, date="2024-05-31",
+                     relayout=lambda: pdf_html(other)[0])
+    pages = _page_texts(out.data)
+    assert out.pages == len(pages)
+    # page 1: the verdict table, the governing note pointing on, the sign-off
+    assert "1. Verdict per provision" in pages[0] and "Sign-off" in pages[0]
+    assert "Approved" in pages[0] and "listed after the sign-off" in pages[0]
+    assert "Excluded from the governing choice" not in pages[0]
+    # page 2: the excluded checks, whole, and nothing of them lost; Section 2 after them
+    assert "Excluded from the governing choice" in pages[1] and "Sign-off" not in pages[1]
+    for e in context["excluded"]:
+        assert " ".join(e["reason"].split()) in pages[1]
+    assert "2. Inputs and assumptions" in pages[2]
+
+
+def test_a_page_1_that_holds_everything_keeps_its_order(pdf):
+    # Example 2: the excluded checks, then the governing note, then the sign-off, on page 1
+    _, data = pdf
+    page = _page_texts(data)[0]
+    assert page.index("Excluded from the governing choice") < page.index("Sign-off")
+    assert "listed after the sign-off" not in page and "Approved" in page
+
+
+def test_only_a_page_1_with_excluded_checks_can_be_arranged_otherwise(crowded):
+    from vbicheck.report.render import excluded_after_signoff
+
+    context, _ = crowded
+    assert excluded_after_signoff({**context, "excluded": []}) is None
+    assert excluded_after_signoff({**context, "governing": []}) is None
+    assert excluded_after_signoff(context)["layout"]["excluded_after_signoff"] is True
+    assert context["layout"]["excluded_after_signoff"] is False
