@@ -336,6 +336,30 @@ def test_an_allowance_resting_on_a_weaker_rule_is_flagged_for_verification():
     assert w.startswith("sia160: the allowance of moment:span-1 is unconfirmed")
 
 
+def test_the_one_rule_of_a_weaker_status_per_provision():
+    """weaker_status_checks: per provision, its checks with an allowance on a status that
+    needs verification and is weaker than the provision's own (the console warnings, page 1
+    and Section 5 of the report all read it; they had three versions of the rule)."""
+    from types import SimpleNamespace
+
+    from vbicheck.compare import weaker_status_checks
+
+    def ck(code, status, allowance=1.2):
+        return SimpleNamespace(code=code, status=status, allowance=allowance)
+
+    a1, a2, a3 = ck("a", "secondary source"), ck("a", "unconfirmed"), ck("a", "confirmed")
+    no_allowance = ck("a", "unconfirmed", None)
+    b1, b2 = ck("b", "unconfirmed"), ck("b", "secondary source")
+    c1, c2 = ck("c", "secondary source"), ck("c", "unconfirmed")
+    statuses = {"a": "confirmed", "b": "secondary source"}
+    out = weaker_status_checks([a1, b1, no_allowance, a2, a3, b2, c1, c2], statuses)
+    assert list(out) == ["a", "b", "c"]
+    assert out["a"] == [a1, a2]  # in order; without an allowance a check rests on no status
+    assert out["b"] == [b1]  # as strong as its own, or stronger: not weaker
+    assert out["c"] == [c2]  # not in statuses: its first check's status is its own
+    assert weaker_status_checks([a3, b2, no_allowance], statuses) == {}
+
+
 def test_a_provision_that_includes_the_amplification_lists_no_row_as_left_out(tmp_path):
     """SIA 261 includes the amplification in its load model: nothing is compared, so no
     effect is named as compared (the console's table, the report's page 1) and no row is

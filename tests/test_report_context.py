@@ -351,16 +351,78 @@ def test_page_one_lists_at_most_six_entries_per_reason():
 def test_warnings_about_provisions_stay_on_page_one(example2_result, props):
     """Section 3's box is about the analysis: a provision's superseded edition, a value or
     a per-effect allowance to verify are said beside its verdict on page 1 (the box was
-    titled "validity warnings" and held provenance warnings; a tester's finding)."""
-    warnings = ("jtg-d60: the allowance of moment:support-2 is secondary source: verify "
-                "against the code text before signing",
-                "aashto-lrfd: the value is unconfirmed, not confirmed in the code text",
-                "lift-off: at 35 m/s on 'poor' the contact force drops below zero")
+    titled "validity warnings" and held provenance warnings; a tester's finding). They are
+    told apart by what made them (the provisions and the checks), not by how they read:
+    the warnings are those vbicheck makes, a per-effect allowance from a secondary source
+    among them (jtg-d60's f2 for a hogging moment on two spans, as in test_compare)."""
+    from types import SimpleNamespace
+
+    from vbicheck.compare import check_status_warnings, provision_warnings, run_checks
+    from vbicheck.quantities import BridgeQuantities
+
+    row = SimpleNamespace(speed=25.0, surface="good", lift_off=False, effects={
+        "moment:support-2": SimpleNamespace(daf=1.05, error=0.0)})
+    jtg = run_checks([row], quantities=BridgeQuantities(frequencies=(4.0, 5.0),
+                                                        spans=(30.0, 30.0), n_axles=2),
+                     provision_ids=["jtg-d60"], effect="auto")
+    codes = ("aashto-lrfd", "jtg-d60", "sia160")
+    checks = (*example2_result.checks, *jtg)
+    (weaker,) = check_status_warnings(checks, codes)
+    assert weaker.startswith("jtg-d60: the allowance of moment:support-2 is secondary source")
+    about = provision_warnings(codes, effect="deflection")  # superseded, to verify, unchecked
+    unchecked = [w for w in about if "unchecked" in w]
+    assert len(unchecked) == 3 and len(about) > 3
+    lift = "lift-off: at 35 m/s on 'poor' the contact force drops below zero"
     case = dataclasses.replace(example2_result.case, check=dataclasses.replace(
-        example2_result.case.check, codes=("aashto-lrfd", "jtg-d60")))
-    result = dataclasses.replace(example2_result, case=case, warnings=warnings)
+        example2_result.case.check, codes=codes))
+    result = dataclasses.replace(example2_result, case=case, checks=checks,
+                                 warnings=(lift, *about, weaker))
     ctx = build_context(result, props, environment=ENV)
-    assert ctx["results"]["warnings"] == [warnings[2]]
+    # the effects the chosen check.effect leaves unchecked are about the analysis: they stay
+    assert ctx["results"]["warnings"] == [lift, *unchecked]
+    # a warning that reads like a provision's but is none of vbicheck's stays as well
+    odd = "sia160: the value read from a note"
+    result = dataclasses.replace(result, warnings=(odd, *result.warnings))
+    assert build_context(result, props, environment=ENV)["results"]["warnings"][0] == odd
+
+
+def test_page_one_section_five_and_the_console_flag_weaker_checks_by_one_rule(example2_result,
+                                                                             props):
+    """Which checks rest on a weaker status than their provision's own: one rule
+    (compare.weaker_status_checks) for the console warning, page 1's verify flag and
+    Section 5's "some allowances" (three copies of it had drifted apart)."""
+    from types import SimpleNamespace
+
+    from vbicheck.compare import check_status_warnings, run_checks
+    from vbicheck.provisions import get_provision
+    from vbicheck.quantities import BridgeQuantities
+    from vbicheck.report import _provision_info
+
+    # on two spans jtg-d60's allowance of a hogging moment rests on a per-effect rule from
+    # a secondary source, that of a reaction on its own (confirmed) rule
+    rows = [SimpleNamespace(speed=25.0, surface=s, lift_off=False, effects={
+        "moment:support-2": SimpleNamespace(daf=1.05, error=0.0),
+        "reaction:support-1": SimpleNamespace(daf=1.05, error=0.0)}) for s in ("good", "poor")]
+    jtg = run_checks(rows, quantities=BridgeQuantities(frequencies=(4.0, 5.0),
+                                                       spans=(30.0, 30.0), n_axles=2),
+                     provision_ids=["jtg-d60"], effect="auto")
+    codes = ("aashto-lrfd", "jtg-d60")
+    checks = (*[c for c in example2_result.checks if c.code == "aashto-lrfd"], *jtg)
+    case = dataclasses.replace(example2_result.case, check=dataclasses.replace(
+        example2_result.case.check, codes=codes))
+    result = dataclasses.replace(example2_result, case=case, checks=checks)
+    infos = [_provision_info(pid, get_provision(pid)) for pid in codes]
+    ctx = build_context(result, props, environment=ENV, provisions=infos)
+    line = {g["code"]: g for g in ctx["governing"]}
+    group = {g["code"]: g for g in ctx["check_groups"]}
+    (warning,) = check_status_warnings(checks, codes)
+    assert warning.startswith("jtg-d60: the allowance of moment:support-2 is secondary source")
+    assert [c.status for c in jtg] == ["secondary source", "confirmed"] * 2
+    assert line["jtg-d60"]["verify_reason"].startswith(
+        "the allowance of 2 of 4 checks is secondary source")
+    assert group["jtg-d60"]["verify"] and group["jtg-d60"]["weakest"] == "secondary source"
+    assert not line["aashto-lrfd"]["verify"] and not group["aashto-lrfd"]["verify"]
+    assert group["aashto-lrfd"]["weakest"] == ""
 
 
 def test_span_one_is_named_as_the_others_on_a_continuous_bridge():

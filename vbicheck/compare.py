@@ -158,24 +158,52 @@ def resolve_provisions(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
     return out
 
 
-def check_status_warnings(checks: Iterable[Check], provision_ids: Iterable[str],
-                          codes_dirs: Iterable[str | Path] = ()) -> list[str]:
-    """One "verify before signing" warning per provision whose compared checks rest on a
-    weaker status than its own (a per-effect rule recalled or from a secondary source, a
-    range of the rule marked unconfirmed): :func:`provision_warnings` names the provision's
-    own status only."""
-    by_code: dict[str, list[Check]] = {}
+def weaker_status_checks(checks: Iterable[Any], statuses: dict[str, str]
+                         ) -> dict[str, list[Any]]:
+    """The one rule of "which compared checks rest on a weaker confirmation status than
+    their provision's own" (a per-effect rule recalled or from a secondary source, a range
+    of the rule marked unconfirmed).
+
+    Parameters
+    ----------
+    checks : iterable of Check
+        The checks, or objects alike with ``code``, ``status`` and ``allowance`` (None: the
+        check has no allowance, and rests on no status).
+    statuses : dict of str to str
+        Each provision's own status by id; a provision not in it takes the status of its
+        first check with an allowance.
+
+    Returns
+    -------
+    dict of str to list
+        Per provision (in the order of its first check with an allowance), its checks with
+        an allowance whose status needs verification and is weaker than the provision's
+        own, in order; a provision without such checks is left out. The console warnings
+        (:func:`check_status_warnings`), page 1's verify flag and Section 5 of the report
+        all read this.
+    """
+    by_code: dict[str, list[Any]] = {}
     for c in checks:
         if c.allowance is not None:
             by_code.setdefault(c.code, []).append(c)
-    statuses = {p.id: p.status for p in resolve_provisions(provision_ids, codes_dirs)}
-    out = []
+    out: dict[str, list[Any]] = {}
     for code, group in by_code.items():
         own = statuses.get(code, group[0].status)
         weaker = [c for c in group if c.status != own and needs_verification(c.status)
                   and weakest(c.status, own) == c.status]
-        if not weaker:
-            continue
+        if weaker:
+            out[code] = weaker
+    return out
+
+
+def check_status_warnings(checks: Iterable[Check], provision_ids: Iterable[str],
+                          codes_dirs: Iterable[str | Path] = ()) -> list[str]:
+    """One "verify before signing" warning per provision whose compared checks rest on a
+    weaker status than its own (:func:`weaker_status_checks`): :func:`provision_warnings`
+    names the provision's own status only."""
+    statuses = {p.id: p.status for p in resolve_provisions(provision_ids, codes_dirs)}
+    out = []
+    for code, weaker in weaker_status_checks(checks, statuses).items():
         worst = weakest(*(c.status for c in weaker))
         effects = list(dict.fromkeys(c.effect for c in weaker if c.status == worst))
         first = next(c for c in weaker if c.status == worst)

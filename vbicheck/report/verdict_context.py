@@ -15,10 +15,11 @@ from __future__ import annotations
 
 import re
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
-from ..compare import governing, incomplete_reasons, overall_verdict
-from ..provisions import VERIFY_TEXT, needs_verification, weakest
+from ..compare import governing, incomplete_reasons, overall_verdict, weaker_status_checks
+from ..provisions import VERIFY_TEXT, weakest
 from ..verdicts import CheckVerdict, Verdict
 from .bridge_context import spans_of
 from .numbers import NA, fixed, general, is_finite, speed_label
@@ -144,7 +145,9 @@ def _margin(check: Any) -> float | None:
 
 
 def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
-                    kmh: bool, spans: int = 1) -> dict[str, Any]:
+                    kmh: bool, spans: int = 1, weaker: Sequence[Any] = ()) -> dict[str, Any]:
+    """One provision's line on page 1; ``weaker``: its checks that rest on a weaker status
+    than its own (:func:`vbicheck.compare.weaker_status_checks`)."""
     gov = g.check
     excluded = {id(c) for c in g.excluded}
     reasons = sorted({c.reason for c in checks if id(c) not in excluded and not c.compared
@@ -156,7 +159,7 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
     valued = [c for c in checks if getattr(c, "allowance", None) is not None]
     n_exceeded = sum(c.verdict == CheckVerdict.EXCEEDED for c in judged)
     verdict = str(g.verdict) or NA
-    why_verify = verify_reason(info) or _weaker_checks(valued)
+    why_verify = verify_reason(info) or _weaker_checks(weaker, len(valued))
     return {
         "code": g.code,
         "name": info.name if info else g.code,
@@ -182,16 +185,21 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
     }
 
 
-def _weaker_checks(valued: Sequence[Any]) -> str:
-    """Why the checks of a provision confirmed itself must be verified: their allowance
-    rests on a weaker status (a per-effect rule, an unconfirmed range); "" otherwise (the
-    checks with an allowance, as :func:`vbicheck.compare.check_status_warnings`)."""
-    weak = [c for c in valued if needs_verification(getattr(c, "status", ""))]
+def _weaker_checks(weak: Sequence[Any], n_valued: int) -> str:
+    """Why the checks of a provision confirmed itself must be verified: ``weak`` of its
+    ``n_valued`` checks with an allowance rest on a weaker status (a per-effect rule, an
+    unconfirmed range: :func:`vbicheck.compare.weaker_status_checks`); "" when none does."""
     if not weak:
         return ""
     status = weakest(*(c.status for c in weak))
-    return (f"the allowance of {len(weak)} of {len(valued)} checks is {status} "
+    return (f"the allowance of {len(weak)} of {n_valued} checks is {status} "
             f"(per-effect rule or range of the rule), not confirmed in the code text: {VERIFY}")
+
+
+def _own_statuses(provisions: Sequence[ProvisionInfo]) -> dict[str, str]:
+    """Each provision's own status by id, for :func:`vbicheck.compare.weaker_status_checks`
+    (a provision that could not be loaded has none: its first check's stands in)."""
+    return {p.id: p.status for p in provisions if p.status}
 
 
 def _excluded_rows(chosen: Mapping[str, Any], kmh: bool, spans: int = 1
@@ -270,7 +278,9 @@ def verdict_context(result: Any, provisions: Sequence[ProvisionInfo], *,
     for c in checks:
         by_code.setdefault(c.code, []).append(c)
     spans = len(spans_of(result))
-    lines = [_governing_line(g, by_code[code], lookup.get(code), kmh, spans)
+    weaker = weaker_status_checks(checks, _own_statuses(provisions))
+    lines = [_governing_line(g, by_code[code], lookup.get(code), kmh, spans,
+                             weaker.get(code, ()))
              for code, g in chosen.items()]
     requested = list(result.case.check.codes)
     verdict = _stricter(str(result.verdict), str(overall_verdict(checks, requested)))
@@ -322,6 +332,15 @@ def check_rows(result: Any, provisions: Sequence[ProvisionInfo], *,
     return out
 
 
+@dataclass(frozen=True)
+class _Rated:
+    """A check row of the report as :func:`vbicheck.compare.weaker_status_checks` reads it."""
+
+    code: str
+    status: str
+    allowance: str | None
+
+
 def check_groups(checks: Sequence[Mapping[str, Any]],
                  provisions: Sequence[ProvisionInfo]) -> list[dict[str, Any]]:
     """One entry per provision for the checks section: citation first (code, edition, clause,
@@ -346,17 +365,19 @@ def check_groups(checks: Sequence[Mapping[str, Any]],
             g["allowances"].append(c["allowance"])
         if c["reason"] and c["reason"] not in g["reasons"] and not c["excluded"]:
             g["reasons"].append(c["reason"])
-    for g in groups.values():
+    # an allowance that rests on a weaker status than its provision's (a per-effect rule)
+    # is flagged as page 1 flags it (one rule: vbicheck.compare.weaker_status_checks)
+    weaker = weaker_status_checks(
+        (_Rated(c["code"], c["status"], c["allowance"] if c["allowance"] != NA else None)
+         for c in checks if c["status"]), _own_statuses(provisions))
+    for code, g in groups.items():
         # several allowances (one per effect, by its per-effect rule): their range here, the
         # one of each check in its cell ("1.242 / 1.208 / 1.224" said not which was which)
         values = sorted(g["allowances"], key=float)
         g["by_effect"] = len(values) > 1
-        # an allowance that rests on a weaker status than its provision's (a per-effect
-        # rule) is flagged as page 1 flags it
-        rated = [r["status"] for r in g["rows"] if r["allowance"] != NA and r["status"]]
-        g["verify"] = g["verify"] or any(needs_verification(st) for st in rated)
-        low = weakest(*rated) if rated else ""
-        g["weakest"] = low if low and low != g["status"] and needs_verification(low) else ""
+        weak = weaker.get(code, ())
+        g["verify"] = g["verify"] or bool(weak)
+        g["weakest"] = weakest(*(c.status for c in weak)) if weak else ""
         g["allowance"] = (f"{values[0]}–{values[-1]}" if g["by_effect"] else
                           values[0] if values else NA)
         if g["by_effect"]:  # one basis per effect: each check's is its own (JSON, page 1)
