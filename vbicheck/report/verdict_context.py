@@ -202,6 +202,10 @@ def _own_statuses(provisions: Sequence[ProvisionInfo]) -> dict[str, str]:
     return {p.id: p.status for p in provisions if p.status}
 
 
+#: the reason page 1 gives a check whose margin lies within the DAF's error estimate
+UNDECIDED = "margin within the numerical error estimate (undecided)"
+
+
 def _excluded_rows(chosen: Mapping[str, Any], kmh: bool, spans: int = 1
                    ) -> list[dict[str, Any]]:
     """The checks left out of the governing choice, grouped by reason: ``rows`` (speed and
@@ -216,13 +220,11 @@ def _excluded_rows(chosen: Mapping[str, Any], kmh: bool, spans: int = 1
             if c.verdict == CheckVerdict.NOT_APPLICABLE:
                 key, entry = f"not applicable at every speed and class: {c.code}: " \
                     f"{c.reason}", effect
-            elif c.undecided:
-                key = "margin within the numerical error estimate (undecided)"
-                entry = f"{where} ({effect})" if effect else where
-            elif c.verdict == CheckVerdict.INVALID:
-                key, entry = c.reason, where
-            else:  # a cover by a DAF that leaves out part of the roughness: its own reason
-                key, entry = c.reason, f"{where} ({effect})" if effect else where
+            else:  # undecided, invalid, or a cover by a DAF that leaves out part of the
+                # roughness (its own reason); an invalid row is so for every effect of it
+                key = UNDECIDED if c.undecided else c.reason
+                named = effect and c.verdict != CheckVerdict.INVALID
+                entry = f"{where} ({effect})" if named else where
             by_reason.setdefault(key, {})[entry] = None
     return [{"reason": reason, "rows": _listing(list(entries)), "n": len(entries)}
             for reason, entries in by_reason.items()]
