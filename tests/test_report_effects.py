@@ -181,6 +181,7 @@ def test_the_allowance_figure_marks_the_allowance_the_checks_use(continuous_resu
     checks used 1.389 and 1.224). A bar of the provision's colour marks the allowance used
     wherever it differs; the hogging moment over support 2 has two such bars."""
     import numpy as np
+    from matplotlib.lines import Line2D
 
     from vbicheck.report import _provisions
     from vbicheck.report import figures_checks as fc
@@ -204,5 +205,10 @@ def test_the_allowance_figure_marks_the_allowance_the_checks_use(continuous_resu
         assert bars == pytest.approx(expected, abs=1e-12), effect
         named = "allowance used" in [t.get_text() for t in fig.legends[0].get_texts()]
         assert named == bool(bars)
+        # its legend entry shows the bars in their provisions' colours (it was one grey bar)
+        drawn = [ln.get_color() for ln in fig.axes[0].get_lines() if ln.get_marker() == "_"]
+        shown = [ln.get_color() for ln in fig.legends[0].findobj(Line2D)
+                 if ln.get_marker() == "_"]
+        assert shown == drawn and len(set(drawn)) == len(drawn)
         if effect == "moment:support-2":
             assert len(bars) == 2  # JTG D60 (f2) and AASHTO Standard (mean of the spans)

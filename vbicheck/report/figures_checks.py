@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.legend_handler import HandlerTuple
 from matplotlib.lines import Line2D
 
 from .bridge_context import spans_of
@@ -44,6 +45,9 @@ ALLOWANCE_COLOURS = ("#000000", "#6b6b6b", "#762a83", "#01665e", "#8c510a", "#b2
 COINCIDENT = 0.012
 #: Length of one dash of an interleaved pattern. [pt]
 DASH = 4.0
+#: Width of the bar of an allowance used at f1 (its legend entry shares it among the bars
+#: drawn, one of each colour). [pt]
+BAR_SIZE = 16.0
 _LABEL_PT = 6.8
 
 
@@ -249,14 +253,18 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
             a = used.get(c.code)
             at_f1 = float(np.interp(f1, f, np.asarray(c.values, dtype=float)))
             if a is not None and not (np.isfinite(at_f1) and abs(a - at_f1) <= 1e-6):
-                bars.append(ax.plot([f1], [a], linestyle="none", marker="_", markersize=16,
+                bars.append(ax.plot([f1], [a], linestyle="none", marker="_",
+                                    markersize=BAR_SIZE,
                                     markeredgewidth=2.2,
                                     color=ALLOWANCE_COLOURS[k % len(ALLOWANCE_COLOURS)],
                                     zorder=4)[0])
-        if bars:  # one grey legend entry for the bars of every colour
-            handles = handles + [Line2D([], [], linestyle="none", marker="_", markersize=16,
-                                        markeredgewidth=2.2, color="#555555",
-                                        label="allowance used")]
+        labels = [h.get_label() for h in handles]
+        if bars:  # one legend entry: the bars drawn, each in its provision's colour
+            size = BAR_SIZE if len(bars) == 1 else 0.8 * BAR_SIZE / len(bars)  # gaps between
+            handles = handles + [tuple(
+                Line2D([], [], linestyle="none", marker="_", markersize=size,
+                       markeredgewidth=2.2, color=b.get_color()) for b in bars)]
+            labels.append("allowance used")
         ax.axvline(f1, color="#999999", linewidth=0.7, linestyle=":")
         ax.set_xlim(f[0], f[-1])
         ax.set_xlabel("bridge fundamental frequency f1 [Hz]")
@@ -280,9 +288,10 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
                     textcoords="offset points", fontsize=6.5, color="#555555", ha="left",
                     va="top")
         fig.legend(handles=handles + [h for h, _ in marks],
-                   labels=[h.get_label() for h in handles] + [t for _, t in marks],
+                   labels=labels + [t for _, t in marks],
                    loc="lower center", ncols=ncols, bbox_to_anchor=(0.5, 0.01),
-                   bbox_transform=fig.transFigure, borderaxespad=0.0)
+                   bbox_transform=fig.transFigure, borderaxespad=0.0,
+                   handler_map={tuple: HandlerTuple(ndivide=None, pad=0.0)})
     return fig
 
 
