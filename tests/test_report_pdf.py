@@ -277,3 +277,21 @@ def test_only_a_page_1_with_excluded_checks_can_be_arranged_otherwise(crowded):
     assert excluded_after_signoff({**context, "governing": []}) is None
     assert excluded_after_signoff(context)["layout"]["excluded_after_signoff"] is True
     assert context["layout"]["excluded_after_signoff"] is False
+
+
+def test_a_sign_off_that_cannot_stay_on_page_1_takes_the_last_provision_with_it(crowded):
+    """No excluded checks to move, and more provisions than page 1 holds with the sign-off
+    (five lines of Example 2's three): the last provision's line, its notes and the governing
+    note go to page 2 with the sign-off (it stood alone there)."""
+    from vbicheck.report.render import pdf_html, render_pdf
+
+    context, _ = crowded
+    lines = (context["governing"] * 2)[:5]
+    html, fetcher = pdf_html({**context, "governing": lines, "excluded": []})
+    pages = _page_texts(render_pdf(html, fetcher=fetcher, date="2024-05-31").data)
+    (where,) = [k for k, p in enumerate(pages) if "Sign-off" in p]
+    assert where == 1  # the setting: page 1 cannot hold it
+    before = pages[1][:pages[1].index("Sign-off")]
+    assert "provision (code, edition, clause, table)" in before  # the table goes on
+    assert lines[-1]["citation"].split(",")[0] in before and "Governing:" in before
+    assert lines[-1]["citation"].split(",")[0] in pages[0]  # the others stay on page 1
