@@ -239,44 +239,33 @@ def crowded(example2_result):
 
 
 def test_a_full_page_1_keeps_the_sign_off_with_the_verdict(crowded):
-    from vbicheck.report.render import excluded_after_signoff, pdf_html, render_pdf
+    # the excluded checks follow the sign-off on every report: placed before it, a page 1
+    # full of them (two 30 m spans under four provisions) left the sign-off alone on page 2
+    from vbicheck.report.render import render_pdf
 
     context, (html, fetcher) = crowded
-    first = _page_texts(render_pdf(html, fetcher=fetcher, date="2024-05-31").data)
-    # the setting: laid out as written, the sign-off was pushed off page 1
-    assert "Sign-off" not in first[0] and "Sign-off" in first[1]
-    other = excluded_after_signoff(context)
-    out = render_pdf(html, fetcher=fetcher, date="2024-05-31",
-                     relayout=lambda: pdf_html(other)[0])
+    out = render_pdf(html, fetcher=fetcher, date="2024-05-31")
     pages = _page_texts(out.data)
     assert out.pages == len(pages)
     # page 1: the verdict table, the governing note pointing on, the sign-off
     assert "1. Verdict per provision" in pages[0] and "Sign-off" in pages[0]
     assert "Approved" in pages[0] and "listed after the sign-off" in pages[0]
-    assert "Excluded from the governing choice" not in pages[0]
-    # page 2: the excluded checks, whole, and nothing of them lost; Section 2 after them
-    assert "Excluded from the governing choice" in pages[1] and "Sign-off" not in pages[1]
+    # the excluded checks follow (here on page 2, as one block), nothing of them is lost;
+    # then Section 2
+    head = "Excluded from the governing choice"
+    assert head not in pages[0][:pages[0].index("Approved")] and head in pages[1]
+    rest = " ".join(pages[:2])
     for e in context["excluded"]:
-        assert " ".join(e["reason"].split()) in pages[1]
-    assert "2. Inputs and assumptions" in pages[2]
+        assert " ".join(e["reason"].split()) in rest
+    assert "Sign-off" not in pages[1] and "2. Inputs and assumptions" in pages[2]
 
 
-def test_a_page_1_that_holds_everything_keeps_its_order(pdf):
-    # Example 2: the excluded checks, then the governing note, then the sign-off, on page 1
+def test_a_page_1_that_holds_everything_has_the_same_order(pdf):
+    # Example 2: the governing note, the sign-off, then the excluded checks, on page 1
     _, data = pdf
     page = _page_texts(data)[0]
-    assert page.index("Excluded from the governing choice") < page.index("Sign-off")
-    assert "listed after the sign-off" not in page and "Approved" in page
-
-
-def test_only_a_page_1_with_excluded_checks_can_be_arranged_otherwise(crowded):
-    from vbicheck.report.render import excluded_after_signoff
-
-    context, _ = crowded
-    assert excluded_after_signoff({**context, "excluded": []}) is None
-    assert excluded_after_signoff({**context, "governing": []}) is None
-    assert excluded_after_signoff(context)["layout"]["excluded_after_signoff"] is True
-    assert context["layout"]["excluded_after_signoff"] is False
+    assert page.index("Sign-off") < page.index("Excluded from the governing choice")
+    assert "listed after the sign-off" in page and "Approved" in page
 
 
 def test_a_sign_off_that_cannot_stay_on_page_1_takes_the_last_provision_with_it(crowded):

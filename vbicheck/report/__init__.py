@@ -19,7 +19,6 @@ import sys
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
-from functools import partial
 from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -235,26 +234,12 @@ def write_report(result: CaseResult, *, pdf: str | Path | None = None,
         return _write_report(result, pdf=pdf, html=html, date=date)
 
 
-def _pdf_text(context: dict[str, Any], svg: Any) -> str:
-    """The PDF's HTML of ``context`` (its figures' URLs are those of the first fetcher's)."""
-    from .render import pdf_html
-
-    return pdf_html(context, svg=svg)[0]
-
-
 def _write_report(result: CaseResult, *, pdf: str | Path | None = None,
                   html: str | Path | None = None, date: str | None = None) -> ReportFiles:
     """:func:`write_report` with the collector paused."""
     from .context import figure_keys
     from .parallel import FigureJob
-    from .render import (
-        excluded_after_signoff,
-        pdf_html,
-        render_html,
-        render_pdf,
-        resolve_date,
-        write_bytes,
-    )
+    from .render import pdf_html, render_html, render_pdf, resolve_date, write_bytes
 
     if pdf is None and html is None:
         return ReportFiles(pdf=None, html=None, pages=None)
@@ -269,9 +254,7 @@ def _write_report(result: CaseResult, *, pdf: str | Path | None = None,
             keys = figure_keys(result, has_curves=bool(curves))
             outline = _context(result, day, infos, [(k, "") for k in keys])
             text, fetcher = pdf_html(outline, svg=job.svg)
-            other = excluded_after_signoff(outline)  # when page 1 cannot hold the sign-off
-            relayout = None if other is None else partial(_pdf_text, other, job.svg)
-            out = render_pdf(text, fetcher=fetcher, date=day, relayout=relayout)
+            out = render_pdf(text, fetcher=fetcher, date=day)
         finally:
             job.close()
         pdf_path = write_bytes(pdf, out.data)

@@ -633,8 +633,5 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
         "surface": surface_context(result),
         "method": method_context(result),
         "audit": _audit(result, provisions, environment, verdict["verdict"]),
-        # page 1's arrangement: the PDF puts the excluded checks after the sign-off when
-        # page 1 cannot hold them before it (:func:`.render.excluded_after_signoff`)
-        "layout": {"excluded_after_signoff": False},
     }
 

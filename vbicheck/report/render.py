@@ -341,16 +341,12 @@ def _source_date(date: str | None) -> Iterator[None]:
 
 
 def render_pdf(html: str, *, fetcher: RestrictedFetcher | None = None,
-               date: str | None = None,
-               relayout: Callable[[], str] | None = None) -> PdfResult:
+               date: str | None = None) -> PdfResult:
     """Render self-contained report HTML to PDF bytes with the restricted fetcher.
 
     ``date`` (``YYYY-MM-DD``) pins every timestamp inside the PDF (see
     :func:`_source_date`). WeasyPrint's own warnings (a refused resource, an
-    unsupported CSS property) are collected instead of printed. ``relayout``: when page 1
-    of ``html`` does not hold the sign-off, a function giving the HTML to render instead
-    (page 1 arranged otherwise, :func:`excluded_after_signoff`; served by the same
-    fetcher); a report whose page 1 holds it is laid out once.
+    unsupported CSS property) are collected instead of printed.
     """
     weasyprint = _load_weasyprint()
     fetcher = fetcher if fetcher is not None else RestrictedFetcher()
@@ -363,9 +359,6 @@ def render_pdf(html: str, *, fetcher: RestrictedFetcher | None = None,
         with _source_date(date):
             document = weasyprint.HTML(string=html, base_url=f"{SCHEME}:report.html",
                                        url_fetcher=fetcher).render()
-            if relayout is not None and not _holds_signoff(document):
-                document = weasyprint.HTML(string=relayout(), base_url=f"{SCHEME}:report.html",
-                                           url_fetcher=fetcher).render()
             data = document.write_pdf()
     except RenderError:
         raise
@@ -385,24 +378,6 @@ def render_pdf(html: str, *, fetcher: RestrictedFetcher | None = None,
                           f"was not drawn{': ' + detail[:160] if detail else ''}")
     return PdfResult(data=data, pages=len(document.pages), refused=tuple(fetcher.refused),
                      warnings=tuple(handler.messages))
-
-
-#: the id of the sign-off's table in the report template (page 1 must hold it)
-SIGNOFF_ID = "sign-off"
-
-
-def excluded_after_signoff(context: Mapping[str, Any]) -> dict[str, Any] | None:
-    """``context`` with page 1 arranged the other way: the checks excluded from the governing
-    choice after the sign-off (one block; the governing note says where), for a report
-    whose page 1 cannot hold them before it (the sign-off then stood alone on page 2). None
-    when page 1 has no such block to move."""
-    if not (context["governing"] and context["excluded"]):
-        return None
-    return {**context, "layout": {**context["layout"], "excluded_after_signoff": True}}
-
-
-def _holds_signoff(document: Any) -> bool:
-    return bool(document.pages) and SIGNOFF_ID in document.pages[0].anchors
 
 
 def _encoded(svg: Callable[[str], str], key: str) -> bytes:
