@@ -332,10 +332,26 @@ def test_a_local_effect_provision_says_so_and_names_the_global_one() -> None:
     # (code-provisions.md section 4)
     r = run("daf", "as5100.2")
     assert r.exit_code == 0 and r.stdout == "1.4\n"
-    assert ("note: as5100.2 is for local effects (W80 wheel load and A160 axle load); use "
-            "as5100.2-m1600 for the global effects") in r.stderr
+    assert ("note: as5100.2 is for local effects (load model W80 wheel load and A160 axle "
+            "load); use as5100.2-m1600 for the global effects") in r.stderr
     d = json.loads(run("daf", "as5100.2", "--json").stdout)
     assert "use as5100.2-m1600 for the global effects" in d["note"]
     r = run("daf", "as5100.2", "--effect", "moment:span-1", "--span", "30")
     assert "moment:span-1 is a global effect of the span; use as5100.2-m1600" in r.stderr
     assert "note:" not in run("daf", "as5100.2-m1600").stderr  # a global one: no note
+    # an included one says so too, and names a global model that includes the amplification
+    r = run("daf", "en1991-2-lm2")
+    assert r.stdout == "included\n" and "use en1991-2-lm1 (its load model includes" in r.stderr
+    # the load effect, where the file gives more than the code's generic wording
+    assert "(force effects on deck joints; load model HL-93" in run(
+        "daf", "aashto-lrfd-joints").stderr
+
+
+def test_json_keeps_the_warnings_on_stderr():
+    # `codes daf sia160 --frequency 4.5 --json` left out the "verify" warning it prints
+    # without --json (4-5 Hz is an unconfirmed part of the curve; a tester's finding)
+    text, js = run("daf", "sia160", "--frequency", "4.5"), run(
+        "daf", "sia160", "--frequency", "4.5", "--json")
+    assert "verify against the code text" in text.stderr
+    assert js.stderr == text.stderr and json.loads(js.stdout)["status"] == "unconfirmed"
+

@@ -60,7 +60,8 @@ def test_verdicts_allowances_margins_and_citations() -> None:
     # paper Section 6: average surface (max DAF 1.85) exceeds AS 5100.2's 1.4
     c = by(checks, "as5100.2", "average")
     assert (c.allowance, c.verdict) == (pytest.approx(1.4), "exceeded")
-    assert by(checks, "as5100.2", "very-good").verdict == "covered"
+    # covered by a local-effect allowance (W80/A160): shown, not passed
+    assert by(checks, "as5100.2", "very-good").verdict == "incomplete"
     assert overall_verdict(checks) == "fail"
 
 
@@ -146,6 +147,10 @@ def test_to_dict_has_the_interface_keys_and_is_json() -> None:
 def test_overall_verdict() -> None:
     assert overall_verdict([]) == "incomplete"  # nothing requested, nothing compared
     checks = run_checks([Row(25.0, "good", 1.2, 1.2)], provision_ids=list(DEFAULTS), **BRIDGE)
+    # as5100.2's 1.4 (W80/A160, local effects) covers the deflection but cannot pass it
+    assert overall_verdict(checks) == "incomplete"
+    globals_only = ["aashto-lrfd", "as5100.2-m1600", "sia160"]
+    checks = run_checks([Row(25.0, "good", 1.2, 1.2)], provision_ids=globals_only, **BRIDGE)
     assert overall_verdict(checks) == "pass"
 
 
@@ -402,13 +407,21 @@ def test_a_local_effect_provision_is_not_compared_with_a_global_effect_under_aut
     rows = [Row(15.0, "very-good", 1.10, 1.08)]
     (c,) = run_checks(rows, provision_ids=["as5100.2"], effect="auto", **BRIDGE)
     assert (c.effect, c.verdict, c.allowance) == ("moment:span-1", "not applicable", None)
-    assert "for local effects (W80 wheel load and A160 axle load)" in c.reason
+    assert "for local effects (load model W80 wheel load and A160 axle load)" in c.reason
     assert "use as5100.2-m1600 for the global effects" in c.reason  # same code and edition
     assert overall_verdict([c]) == "incomplete"
     # the global-effect provision of the same edition is compared
     (g,) = run_checks(rows, provision_ids=["as5100.2-m1600"], effect="auto", **BRIDGE)
     assert (g.verdict, g.allowance) == ("covered", pytest.approx(1.3))
-    # an explicit effect compares it as asked, with the note beside it
+    # an explicit effect compares it as asked, with the note beside it, but an allowance
+    # for another element never passes this one: covered becomes incomplete (a tester had
+    # PASS, exit 0, for the AASHTO deck-joint 1.75 on the mid-span moment); exceeded stays
     (m,) = run_checks(rows, provision_ids=["as5100.2"], effect="moment", **BRIDGE)
-    assert (m.verdict, m.allowance) == ("covered", pytest.approx(1.4))
-    assert "is for local effects" in m.note
+    assert (m.verdict, m.allowance) == ("incomplete", pytest.approx(1.4))
+    assert m.margin == pytest.approx(1.4 - 1.08) and "is for local effects" in m.note
+    assert "cannot pass this one; use as5100.2-m1600 for the global effects" in m.reason
+    assert overall_verdict([m]) == "incomplete"
+    high = [Row(35.0, "poor", 2.3, 2.2)]
+    (x,) = run_checks(high, provision_ids=["aashto-lrfd-joints"], effect="moment", **BRIDGE)
+    assert x.verdict == "exceeded" and overall_verdict([x]) == "fail"
+    assert "force effects on deck joints; load model HL-93" in x.note  # not the model alone

@@ -119,7 +119,8 @@ def test_excluded_rows_are_listed_with_their_reason(example2_result, props):
     box = next(dom.iter("div", "excluded"))
     items = [i.text().replace(" :", ":") for i in box.iter("li", "excluded-reason")]
     assert "15 m/s poor, 25 m/s poor, 35 m/s poor: a wheel lifts off" in " ".join(items)
-    undecided = [c for c in example2_result.checks if c.verdict == "incomplete"]
+    undecided = [c for c in example2_result.checks if c.verdict == "incomplete"
+                 and c.reason.startswith("the margin")]
     for c in undecided:  # a margin within the error estimate: listed, never governing
         assert any(i.startswith(f"{c.speed:g} m/s {c.surface}") and "undecided" in i
                    for i in items)

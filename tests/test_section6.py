@@ -83,14 +83,17 @@ def test_as5100_2_on_the_good_surface_is_exceeded_at_35_m_s_unlike_the_paper(run
     # Section 5.1 DAF for good at 35 m/s is 1.40, equal to the allowance in two digits.
     # vbicheck gives 1.414 (1 % above, inside the 3 % band of that paper row), so the
     # check is exceeded at 35 m/s and covered at 15 and 25 m/s: the deviation from the
-    # paper's text is documented in tests/validation/README.md (Section 6).
+    # paper's text is documented in tests/validation/README.md (Section 6). The paper's
+    # 1.4 is AS 5100.2's W80 wheel / A160 axle value (local effects): covering the span's
+    # deflection, it shows its margin but passes nothing (incomplete, not covered).
     _, data = run_result
     verdicts = {}
     for v in (15.0, 25.0, 35.0):
         c = check(data, "as5100.2", v, "good")
         assert c["allowance"] == pytest.approx(1.4, abs=1e-12)
         verdicts[v] = c["verdict"]
-    assert verdicts == {15.0: "covered", 25.0: "covered", 35.0: "exceeded"}
+    assert verdicts == {15.0: "incomplete", 25.0: "incomplete", 35.0: "exceeded"}
+    assert check(data, "as5100.2", 15.0, "good")["margin"] > 0  # it covers, as the paper says
     c = check(data, "as5100.2", 35.0, "good")
     # pinned within 2e-3 (twice the 0.1 % accuracy target of a DAF)
     assert c["daf"] == pytest.approx(1.4143, rel=2e-3)

@@ -13,7 +13,8 @@ Which effects a provision is compared with (``effect`` of the case's ``[check]``
 ``"deflection"``, ``"moment"``, ``"both"``
     every computed effect of that kind, whatever the provision covers (``"deflection"``
     reproduces the paper's comparison); a check whose effect the provision does not cover
-    carries a note.
+    carries a note; a local-effect provision's allowance that covers the DAF does not pass
+    it (incomplete: it is for another element), one it falls below is exceeded.
 
 Check verdicts (:class:`~vbicheck.verdicts.CheckVerdict`): ``covered`` (DAF <= allowance),
 ``exceeded``, ``not applicable`` (the bridge lies outside the provision's valid range, or a
@@ -230,7 +231,9 @@ def provision_warnings(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
     effects a provision covers that ``effect`` (``check.effect``) leaves unchecked."""
     out = []
     for p in resolve_provisions(provision_ids, codes_dirs):
-        left = [k for k in covered_kinds(p) if k not in _compared_kinds(p, effect)]
+        # (nothing of an included or local-effect provision is decided under any effect)
+        left = [k for k in covered_kinds(p) if k not in _compared_kinds(p, effect)
+                and p.scope == "global" and not p.included]
         if left:
             out.append(f"{p.id} covers {', '.join(covered_kinds(p))}; check.effect = "
                        f"{effect!r} leaves its {', '.join(left)} unchecked (effect = 'auto' "
@@ -349,9 +352,9 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
                 daf, error = computed[name]
                 c = _check(p, allowances[name], row, name, daf, error, invalid,
                            _error_parts(row, name))
-                if under_counted and c.verdict == CheckVerdict.COVERED:
+                if c.verdict == CheckVerdict.COVERED and (under_counted or p.scope == "local"):
                     c = replace(c, verdict=CheckVerdict.INCOMPLETE,
-                                reason=under_counted)
+                                reason=under_counted or _local_not_passed(p, effect, codes_dirs))
                 checks.append(c)
     return checks
 
@@ -359,18 +362,23 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
 def _local_on_global(p: Provision, allowance: Allowance,
                      codes_dirs: Iterable[str | Path]) -> Allowance:
     """The allowance of local-effect provision ``p`` (deck, wheel, joint) for a global
-    effect of the span under ``effect = "auto"``: not applicable, naming the global-effect
-    provisions of the same code and edition (one reason for every effect, so that a
-    report lists it once). An explicit ``check.effect`` compares it as asked, with the
-    note."""
-    if allowance.value is None:
-        return allowance
-    use = global_use(p, codes_dirs)
+    effect of the span under ``effect = "auto"``: not applicable, for that reason before any
+    other, naming the global-effect provisions of the same code and edition (one reason for
+    every effect, so that a report lists it once)."""
     return replace(allowance, value=None, verdict="not applicable", x=None,
-                   reason=f"for local effects ({p.load_model}), not for the global "
+                   reason=f"for local effects ({p.local_effects}), not for the global "
                           "effects of a span that vbicheck computes: effect = 'auto' compares "
-                          f"a provision only with the effects it applies to; {use}, or set "
-                          "check.effect to compare it as asked")
+                          "a provision only with the effects it applies to; "
+                          f"{global_use(p, codes_dirs)}")
+
+
+def _local_not_passed(p: Provision, effect: str, codes_dirs: Iterable[str | Path]) -> str:
+    """Why a local-effect provision's allowance that covers a global effect's DAF, compared
+    because ``check.effect`` asked, does not pass it (the check is incomplete; one it
+    exceeds is decided)."""
+    return (f"for local effects ({p.local_effects}): compared with a global effect of the "
+            f"span as check.effect = {effect!r} asks, its margin is shown, but an allowance for "
+            f"another element cannot pass this one; {global_use(p, codes_dirs)}")
 
 
 def _error_parts(row: Any, name: str) -> tuple[float | None, float | None]:

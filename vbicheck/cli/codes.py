@@ -239,16 +239,17 @@ def daf(
                   "there is no separate factor")
         # the effect is checked (and whether the provision covers it said) all the same
         a = None if q is None else evaluate(p, q, str(effect))
-        if a is not None and a.note:
-            output.info(f"note: {a.note}")
+        note = _with_global_use(p, a.note if a else "", _dirs(codes_dir))
+        if note:
+            output.info(f"note: {note}")
         if json_out:
             output.write_json(_daf_record(p, effect, status=p.status, verdict="included",
                                           reason=reason, covers=None if a is None else a.covers,
-                                          note=a.note if a else ""), "-")
+                                          note=note), "-")
         else:
             typer.echo("included")
             output.info(f"{p.id}: {reason}")
-            _warn_unconfirmed(p, p.status)  # "included" is a statement of the code too
+        _warn_unconfirmed(p, p.status)  # "included" is a statement of the code too
         _warn_superseded(p)
         return
     if q is not None:
@@ -274,7 +275,7 @@ def daf(
                 note="; ".join(t for t in (note, sense) if t)), "-")
         else:
             typer.echo(number(a.value))
-            _warn_unconfirmed(p, a.status)
+        _warn_unconfirmed(p, a.status)
         _warn_superseded(p)
         return
     if len(given["span"]) > 1 and need == "span":
@@ -291,9 +292,9 @@ def daf(
             basis="" if x is None else basis_text(p, x * p.variable.si_scale)), "-")
     else:
         typer.echo(number(value))
-        if note:
-            output.info(f"note: {note}")
-        _warn_unconfirmed(p, p.status_at(p.variable_value(**kw)))
+    if note:
+        output.info(f"note: {note}")
+    _warn_unconfirmed(p, p.status_at(p.variable_value(**kw)))
     _warn_superseded(p)
 
 
@@ -331,7 +332,7 @@ def _with_global_use(p, note: str, dirs) -> str:
         return note
     from ..provisions import global_use
 
-    head = note or f"{p.id} is for local effects ({p.load_model})"
+    head = note or f"{p.id} is for local effects ({p.local_effects})"
     return f"{head}; {global_use(p, dirs)}"
 
 

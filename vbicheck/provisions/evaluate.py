@@ -165,7 +165,7 @@ def _variable(p: Provision, q: BridgeQuantities, eff: EffectName,
         if q.joint_distance is None:
             raise NotApplicableError(
                 f"needs the distance {p.variable.symbol} of the section from an expansion "
-                "joint, which the case does not give (the check is at mid-span)")
+                "joint, which the case does not give")
         return q.joint_distance, ""
     raise AssertionError(name)  # pragma: no cover - the loader allows no other variable
 
@@ -178,7 +178,7 @@ def _note(p: Provision, eff: EffectName) -> str:
         notes.append(f"{p.id} covers {covered}, not {eff.kind}"
                      + ("" if p.included else ": compared as asked"))
     if p.scope == "local":
-        notes.append(f"{p.id} is for local effects ({p.load_model}); {eff} is a global "
+        notes.append(f"{p.id} is for local effects ({p.local_effects}); {eff} is a global "
                      "effect of the span")
     return "; ".join(notes)
 

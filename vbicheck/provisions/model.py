@@ -326,6 +326,16 @@ class Provision:
         """The load model the value is meant for."""
         return self.applies_to.load_model
 
+    @property
+    def local_effects(self) -> str:
+        """What a local-effect provision is for, in a note: its load effect (left out where
+        the file gives only the code's generic "action under consideration") and its load
+        model, e.g. "force effects on deck joints; load model HL-93 design truck or design
+        tandem"."""
+        effect = self.applies_to.load_effect
+        model = f"load model {self.load_model}"
+        return model if not effect or effect.startswith("action under") else f"{effect}; {model}"
+
     def covers(self, effect_name: str) -> bool:
         """True when the provision covers the effect ``<kind>:<place>`` (or a bare kind)."""
         from ..quantities import parse_effect
