@@ -12,7 +12,7 @@ import numpy as np
 
 from .case import Case
 from .core import vehicle as vm
-from .core.amplification import Amplification, amplification
+from .core.amplification import Amplification, Histories
 from .core.crossing import Crossing
 from .core.model import Model
 from .core.surface import Roughness
@@ -211,29 +211,14 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
     warnings: list[str] = []
     kappa = case.settings.peak_factor
     for v in case.speeds:
+        # each crossing of this speed prepared once for every class
+        at_speed = {sp: _speed_histories(run, v, ref) for sp, run in runs.items()}
         for s in case.surfaces:
-            run = runs[s.spectrum]
-            a = amplification(run.base[v], ref, s.coefficient, kappa)
+            h = at_speed[s.spectrum]
+            a = h.base.amplification(s.coefficient, kappa)
             err: dict = {}
-            if run.coarse is not None:
-                b = amplification(run.coarse[v], ref, s.coefficient, kappa)
-                cr = run.base[v]
-                sub = amplification(dataclasses.replace(cr, variance=cr.variance_subset)
-                                    if cr.variance_subset is not None else cr,
-                                    ref, s.coefficient, kappa)
-                m = _subset_part(sub, run.modes, v, ref, s.coefficient, kappa)
-                t = _subset_part(sub, run.step, v, ref, s.coefficient, kappa)
-                a = _with_errors(a, b, m, t)
-                # the row's mid-span pair is span 1's deflection and moment effects
-                defl, mom = a.effects["deflection:span-1"], a.effects["moment:span-1"]
-                err = {
-                    "daf": defl.error, "daf_moment": mom.error,
-                    "dlc": [abs(x - y) for x, y in zip(a.dlc, b.dlc, strict=True)],
-                    "modes": {"daf": defl.error_modes or 0.0,
-                              "daf_moment": mom.error_modes or 0.0},
-                    "step": {"daf": defl.error_step or 0.0,
-                             "daf_moment": mom.error_step or 0.0},
-                }
+            if h.coarse is not None:
+                a, err = _with_errors(a, h, s.coefficient, kappa)
             rows.append(
                 ResultRow.from_amplification(
                     a, speed=v, surface=s.label, roughness_coefficient=s.coefficient, error=err
@@ -391,24 +376,70 @@ def daf_error(value: float, coarse: float, modes: float = 0.0, step: float = 0.0
     return max(abs(value - coarse) + modes + step, ERROR_FLOOR * abs(value))
 
 
-def _subset_part(sub: Amplification, companion: dict | None, speed: float, ref,
-                 coefficient: float, kappa: float) -> dict:
-    """Per effect, |DAF of the run on its panel subset (``sub``) - DAF of the ``companion``
-    run at ``speed`` on the same subset| (one source of error measured alone), or {}. [-]"""
+@dataclasses.dataclass(frozen=True)
+class _SpeedHistories:
+    """The :class:`~vbicheck.core.amplification.Histories` of one speed's crossings of one
+    spectrum shape, each prepared once for every class: the analysis and, with the error
+    estimate, its coarse companion, its panel subset and the mode-truncation and time-step
+    companions (None when not run)."""
+
+    base: Histories
+    coarse: Histories | None = None
+    subset: Histories | None = None
+    modes: Histories | None = None
+    step: Histories | None = None
+
+
+def _speed_histories(run: Runs, speed: float, ref) -> _SpeedHistories:
+    """The histories of ``run``'s crossings at ``speed`` (:class:`_SpeedHistories`)."""
+    cr = run.base[speed]
+    base = Histories(cr, ref)
+    if run.coarse is None:
+        return _SpeedHistories(base)
+    # without a random part (no vehicle DOFs, no rough surface) the subset's variance is
+    # the analysis's (zeros): the same histories, whose DAFs are then computed once
+    same = cr.variance_subset is None or np.array_equal(cr.variance_subset, cr.variance)
+    subset = base if same else Histories(dataclasses.replace(cr, variance=cr.variance_subset),
+                                         ref)
+
+    def of(companion: dict | None) -> Histories | None:
+        return None if companion is None else Histories(companion[speed], ref)
+
+    return _SpeedHistories(base, of(run.coarse), subset, of(run.modes), of(run.step))
+
+
+def _subset_part(sub: dict, companion: Histories | None, coefficient: float,
+                 kappa: float) -> dict:
+    """Per effect, |DAF of the run on its panel subset (``sub``: name -> DAF) - DAF of the
+    ``companion`` run on the same subset| (one source of error measured alone), or {}. [-]"""
     if companion is None:
         return {}
-    other = amplification(companion[speed], ref, coefficient, kappa)
-    return {name: abs(e.daf - other.effects[name].daf) for name, e in sub.effects.items()}
+    other = companion.dafs(coefficient, kappa)
+    return {name: abs(daf - other[name]) for name, daf in sub.items()}
 
 
-def _with_errors(a: Amplification, coarse: Amplification, modes: dict,
-                 step: dict) -> Amplification:
-    """``a`` with each effect's DAF error estimated from the companion runs."""
+def _with_errors(a: Amplification, h: _SpeedHistories, coefficient: float,
+                 kappa: float) -> tuple[Amplification, dict]:
+    """``a`` with each effect's DAF error estimated from the companion runs of ``h`` (their
+    DAFs, and the coarse companion's DLC: nothing else of them is needed), and the row's
+    error record."""
+    coarse = h.coarse.dafs(coefficient, kappa)
+    sub = h.subset.dafs(coefficient, kappa)
+    modes = _subset_part(sub, h.modes, coefficient, kappa)
+    step = _subset_part(sub, h.step, coefficient, kappa)
     effects = {
         name: dataclasses.replace(
-            e, error=daf_error(e.daf, coarse.effects[name].daf, modes.get(name, 0.0),
-                               step.get(name, 0.0)),
+            e, error=daf_error(e.daf, coarse[name], modes.get(name, 0.0), step.get(name, 0.0)),
             error_modes=modes.get(name), error_step=step.get(name))
         for name, e in a.effects.items()
     }
-    return dataclasses.replace(a, effects=effects)
+    a = dataclasses.replace(a, effects=effects)
+    # the row's mid-span pair is span 1's deflection and moment effects
+    defl, mom = a.effects["deflection:span-1"], a.effects["moment:span-1"]
+    dlc = h.coarse.dlc(coefficient, kappa)
+    return a, {
+        "daf": defl.error, "daf_moment": mom.error,
+        "dlc": [abs(x - y) for x, y in zip(a.dlc, dlc, strict=True)],
+        "modes": {"daf": defl.error_modes or 0.0, "daf_moment": mom.error_modes or 0.0},
+        "step": {"daf": defl.error_step or 0.0, "daf_moment": mom.error_step or 0.0},
+    }

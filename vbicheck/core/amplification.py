@@ -14,7 +14,9 @@ mid-span deflection and moment on a simple span).
 ``DLC_j = max_t (P_j + kappa * sigma_Pj) / P_st,j`` over the time axle j is on the
 bridge. ``sigma`` scales with ``sqrt(Sd)``, so a
 :class:`~vbicheck.core.crossing.Crossing` computed once per speed serves every
-class and peak factor.
+class and peak factor; a :class:`Histories` prepares it once for all of them (what does
+not depend on Sd) and gives the DAFs alone where no more is needed (the companion runs
+of the error estimate).
 
 Maxima of sampled histories are refined by a parabola through the largest
 sample and its neighbours.
@@ -24,6 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -232,10 +235,132 @@ class Amplification:
     effects: Mapping[str, EffectResult] = field(default_factory=dict)
 
 
+def _clipped(variance: np.ndarray) -> np.ndarray:
+    """``variance`` (a copy, changed in place) clipped at 0 (round-off can make it negative)."""
+    return np.clip(variance, 0.0, None, out=variance)
+
+
+def _sigma(variance: np.ndarray, coefficient: float) -> np.ndarray:
+    """RMS ``sqrt(variance * coefficient)``, in one new array."""
+    out = variance * coefficient
+    return np.sqrt(out, out=out)
+
+
+class Histories:
+    """What the amplification of one crossing takes that does not depend on the roughness
+    coefficient: the rows of every effect and axle, the variance per unit Sd clipped at 0,
+    the maximum deterministic values; one per crossing serves every class and peak factor
+    (:meth:`amplification`, and :meth:`dafs` and :meth:`dlc` alone for the companion runs
+    of the error estimate, which need no more).
+
+    Parameters
+    ----------
+    crossing : Crossing
+        Histories of one crossing (random part per unit Sd).
+    ref : Statics
+        Static reference values of the bridge and vehicle.
+    """
+
+    def __init__(self, crossing: Crossing, ref: Statics):
+        self.crossing, self.ref = crossing, ref
+        self.names = list(ref.effects)
+        rows = [crossing.row(name) for name in self.names]
+        # in the effect's design sense (the histories' sign convention, e.g. a support's
+        # hogging moment positive), as its static reference: never the opposite sense's
+        # extreme, which a short end span's mid-span moment reaches under loads on the
+        # next span
+        self.det = crossing.deterministic[rows]
+        self.var = _clipped(crossing.variance[rows])  # [unit^2 / m^3]
+        self.static = np.array(list(ref.effects.values()), dtype=float)
+        # shears and reactions jump as an axle passes a support
+        jumpy = np.array([name.startswith(("shear:", "reaction:")) for name in self.names],
+                         dtype=bool)
+        self.jumps = {"jumps": crossing.events if np.any(jumpy) else None, "jump_rows": jumpy}
+        axles = [crossing.row(axle_force_name(j)) for j in range(crossing.n_axles)]
+        self.p_det = crossing.deterministic[axles]
+        self.p_var = _clipped(crossing.variance[axles])  # [N^2 / m^3]
+        self._dafs: dict[tuple[float, float], np.ndarray] = {}
+
+    def _daf_values(self, coefficient: float, kappa: float,
+                    sig: np.ndarray | None = None) -> np.ndarray:
+        """DAF of every effect (``names`` order), kept per (coefficient, kappa); ``sig``:
+        the effects' RMS histories when computed already. [-]"""
+        key = (float(coefficient), float(kappa))
+        if key not in self._dafs:
+            # det + kappa sig, in one buffer (large histories: a new array per operation
+            # costs more than the arithmetic)
+            if sig is None:
+                top = _sigma(self.var, coefficient)
+                top *= kappa
+            else:
+                top = kappa * sig
+            top += self.det
+            self._dafs[key] = peaks(top, **self.jumps)[0] / self.static
+        return self._dafs[key]
+
+    def dafs(self, coefficient: float, peak_factor: float) -> dict[str, float]:
+        """Effect name -> DAF for roughness coefficient ``Sd(Omega0)`` [m^3] and peak
+        factor kappa [-]: :attr:`EffectResult.daf` of :meth:`amplification`. [-]"""
+        values = self._daf_values(coefficient, peak_factor)
+        return {name: float(x) for name, x in zip(self.names, values, strict=True)}
+
+    def dlc(self, coefficient: float, peak_factor: float,
+            p_sig: np.ndarray | None = None) -> tuple[float, ...]:
+        """DLC of every axle, front first (:attr:`Amplification.dlc`), for roughness
+        coefficient ``Sd(Omega0)`` [m^3] and peak factor kappa [-]; ``p_sig``: the axles'
+        RMS histories when computed already. [-]"""
+        if p_sig is None:
+            p_sig = _sigma(self.p_var, coefficient)
+        top = peaks(self.p_det + peak_factor * p_sig, self.crossing.on_span)[0]
+        return tuple(float(x) for x in top / np.asarray(self.ref.axle_loads))
+
+    @cached_property
+    def max_deterministic(self) -> np.ndarray:
+        """Maximum deterministic value of every effect (``names`` order), in its sense."""
+        return peaks(self.det, **self.jumps)[0]
+
+    def amplification(self, coefficient: float, peak_factor: float) -> Amplification:
+        """Amplification for roughness coefficient ``Sd(Omega0)`` [m^3] and peak factor
+        kappa [-] (:func:`amplification`)."""
+        crossing, kappa = self.crossing, peak_factor
+        sig = _sigma(self.var, coefficient)
+        rms, k_rms = peaks(sig, **self.jumps)
+        top = self._daf_values(coefficient, kappa, sig)
+        effects: dict[str, EffectResult] = {
+            name: EffectResult(daf=float(top[i]), static=float(self.static[i]),
+                               max_deterministic=float(self.max_deterministic[i]),
+                               max_rms=float(rms[i]))
+            for i, name in enumerate(self.names)
+        }
+        k_d = int(k_rms[self.names.index(DEFLECTION)])
+        p_sig = _sigma(self.p_var, coefficient)
+        on = crossing.on_span
+        rms_p = [float(x) for x in peaks(p_sig, on)[0]]
+        min_p = [float(-x) for x in peaks(-(self.p_det - kappa * p_sig), on)[0]]
+        d, m = effects[DEFLECTION], effects[MOMENT]
+        return Amplification(
+            daf=d.daf,
+            daf_moment=m.daf,
+            dlc=self.dlc(coefficient, kappa, p_sig),
+            max_deterministic_deflection=d.max_deterministic,
+            max_deterministic_moment=m.max_deterministic,
+            max_rms_deflection=d.max_rms,
+            max_rms_moment=m.max_rms,
+            max_rms_axle_force=tuple(rms_p),
+            max_rms_body_acceleration=peak(crossing.sigma(BODY_ACCELERATION, coefficient))[0],
+            position_of_max_rms_deflection=float(crossing.front[k_d]),
+            min_contact_force=tuple(min_p),
+            lift_off=bool(min(min_p) < 0.0),
+            effects=effects,
+        )
+
+
 def amplification(
     crossing: Crossing, ref: Statics, coefficient: float, peak_factor: float
 ) -> Amplification:
-    """Amplification of ``crossing`` for roughness coefficient ``Sd(Omega0)``.
+    """Amplification of ``crossing`` for roughness coefficient ``Sd(Omega0)``
+    (:meth:`Histories.amplification`; a :class:`Histories` serves every class of one
+    crossing).
 
     Parameters
     ----------
@@ -253,47 +378,4 @@ def amplification(
     Amplification
         DAF, DLC and maxima of the crossing.
     """
-    kappa = peak_factor
-    # every effect at once (rows of the crossing's histories), then every axle
-    names = list(ref.effects)
-    rows = [crossing.row(name) for name in names]
-    # in the effect's design sense (the histories' sign convention, e.g. a support's
-    # hogging moment positive), as its static reference: never the opposite sense's
-    # extreme, which a short end span's mid-span moment reaches under loads on the next span
-    det = crossing.deterministic[rows]
-    sig = np.sqrt(np.clip(crossing.variance[rows], 0.0, None) * coefficient)
-    # shears and reactions jump as an axle passes a support
-    jumpy = np.array([name.startswith(("shear:", "reaction:")) for name in names], dtype=bool)
-    jumps = crossing.events if np.any(jumpy) else None
-    rms, k_rms = peaks(sig, jumps=jumps, jump_rows=jumpy)
-    top = peaks(det + kappa * sig, jumps=jumps, jump_rows=jumpy)[0]
-    top_det = peaks(det, jumps=jumps, jump_rows=jumpy)[0]
-    effects: dict[str, EffectResult] = {
-        name: EffectResult(daf=float(top[i] / static), static=float(static),
-                           max_deterministic=float(top_det[i]), max_rms=float(rms[i]))
-        for i, (name, static) in enumerate(ref.effects.items())
-    }
-    k_d = int(k_rms[names.index(DEFLECTION)])
-    axles = [crossing.row(axle_force_name(j)) for j in range(crossing.n_axles)]
-    p_det = crossing.deterministic[axles]
-    p_sig = np.sqrt(np.clip(crossing.variance[axles], 0.0, None) * coefficient)
-    on = crossing.on_span
-    dlc = peaks(p_det + kappa * p_sig, on)[0] / np.asarray(ref.axle_loads)
-    rms_p = [float(x) for x in peaks(p_sig, on)[0]]
-    min_p = [float(-x) for x in peaks(-(p_det - kappa * p_sig), on)[0]]
-    d, m = effects[DEFLECTION], effects[MOMENT]
-    return Amplification(
-        daf=d.daf,
-        daf_moment=m.daf,
-        dlc=tuple(float(x) for x in dlc),
-        max_deterministic_deflection=d.max_deterministic,
-        max_deterministic_moment=m.max_deterministic,
-        max_rms_deflection=d.max_rms,
-        max_rms_moment=m.max_rms,
-        max_rms_axle_force=tuple(rms_p),
-        max_rms_body_acceleration=peak(crossing.sigma(BODY_ACCELERATION, coefficient))[0],
-        position_of_max_rms_deflection=float(crossing.front[k_d]),
-        min_contact_force=tuple(min_p),
-        lift_off=bool(min(min_p) < 0.0),
-        effects=effects,
-    )
+    return Histories(crossing, ref).amplification(coefficient, peak_factor)
