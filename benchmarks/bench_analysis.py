@@ -6,7 +6,8 @@ Prints: analysis time for one speed with all five surface classes and for
 three speeds (including the coarse companion run of the error estimate), the
 arithmetic lower bound of that analysis (the matrix products it cannot avoid,
 counted from its step, state and frequency counts, at the rate this machine's
-numpy reaches for those shapes) and the ratio, the whole-process time of
+numpy reaches for those shapes) and the ratio, the CPU time of the post-processing (every
+class's amplification, the companions' DAFs, the checks), the whole-process time of
 ``vbicheck run examples/example-2-defaults.toml --json -`` and the start-up time
 of the light commands (benchmarks/bench_startup.py),
 peak memory, the Monte Carlo ensemble that reaches the same accuracy
@@ -125,6 +126,25 @@ def lower_bound(case) -> tuple[float, float, str]:
     return flops, flops / rate, text
 
 
+def postprocess_cpu(case, repeat: int) -> float:
+    """Best CPU time [s] of the post-processing of ``case``'s computed crossings: every
+    class's amplification, the companions' DAFs, the checks (``workflow._assemble``; the
+    static reference computed before, as ``run_case`` computes it once)."""
+    from vbicheck.workflow import _assemble, spectra
+
+    model = case_model(case)
+    res = model.resolve(case.speeds)
+    runs = {sp: analyse(case, resolution=res, spectrum=sp) for sp in spectra(case)}
+    model.statics()
+    coarse = res.coarsened() if case.settings.error_estimate else None
+    best = float("inf")
+    for _ in range(repeat):
+        c0 = time.process_time()
+        _assemble(case, model, res, coarse, runs, (), time.perf_counter(), refinements=0)
+        best = min(best, time.process_time() - c0)
+    return best
+
+
 def process_time_of_run(repeat: int) -> tuple[float, float]:
     """Median wall-clock and CPU time [s] of the whole ``vbicheck run CASE --json -`` process."""
     from bench_startup import time_command
@@ -150,6 +170,8 @@ def continuous_benchmark(repeat: int) -> None:
     wall, cpu, child = best_cpu_of(lambda: run_case(case), repeat)
     print(f"run_case (analysis, amplification, checks) : {wall:.3f} s wall; "
           f"{cpu_text(cpu, child)}")
+    print(f"post-processing (amplification, checks)     : "
+          f"{postprocess_cpu(case, repeat) * 1e3:.1f} ms CPU")
 
 
 def main() -> None:
@@ -190,6 +212,8 @@ def main() -> None:
     flops, bound, text = lower_bound(case)
     print(f"analysis alone (three speeds + error-estimate runs): {wall:.3f} s wall; "
           f"{cpu_text(cpu, child)}")
+    print(f"post-processing (every class's amplification, the companions' DAFs, checks): "
+          f"{postprocess_cpu(case, args.repeat) * 1e3:.1f} ms CPU")
     print(f"arithmetic lower bound: {text} = {bound * 1e3:.1f} ms; analysis CPU (both "
           f"processes) / bound = {(cpu + child) / bound:.1f}   (target <= 5)")
     print(f"(machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")

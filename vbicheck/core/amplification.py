@@ -251,14 +251,8 @@ class Histories:
     coefficient: the rows of every effect and axle, the variance per unit Sd clipped at 0,
     the maximum deterministic values; one per crossing serves every class and peak factor
     (:meth:`amplification`, and :meth:`dafs` and :meth:`dlc` alone for the companion runs
-    of the error estimate, which need no more).
-
-    Parameters
-    ----------
-    crossing : Crossing
-        Histories of one crossing (random part per unit Sd).
-    ref : Statics
-        Static reference values of the bridge and vehicle.
+    of the error estimate, which need no more). ``crossing`` and ``ref`` as in
+    :func:`amplification`.
     """
 
     def __init__(self, crossing: Crossing, ref: Statics):
