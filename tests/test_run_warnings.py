@@ -38,5 +38,22 @@ def test_speeds_that_look_given_in_the_other_unit_are_warned():
     (w,) = warned("speeds_kmh = [16.7, 22.2, 27.8]")
     assert w.startswith("analysis.speeds_kmh: every speed is below 40 km/h") and "m/s?" in w
     (w,) = warned("speeds = [60.0, 90.0]")
-    assert w.startswith("analysis.speeds: 90 m/s (324 km/h)") and "km/h?" in w
+    # every implausible speed is named (only the fastest was; a tester's finding)
+    assert w.startswith("analysis.speeds: 60, 90 m/s (216, 324 km/h) are above") and "km/h?" in w
+    (w,) = warned("speeds = [20.0, 90.0]")
+    assert w.startswith("analysis.speeds: 90 m/s (324 km/h) is above")
     assert warned("speeds_kmh = [60.0, 90.0]") == warned("speeds = [16.7, 25.0]") == []
+
+
+def test_a_case_in_km_h_gets_its_warnings_in_km_h_too():
+    """speeds_kmh = [120]: the tables showed '33.3333 (120 km/h)' and the lift-off warning
+    'at 33.3333 m/s' only (a tester's finding)."""
+    from vbicheck.units import speed_text
+
+    assert speed_text(120 / 3.6, True) == "33.33 m/s (120 km/h)"
+    assert speed_text(25.0, False) == "25 m/s"
+    text = sprung_mass_case(surface='classes = ["poor"]').replace("speeds = [25.0]",
+                                                                   "speeds_kmh = [120.0]")
+    lifted = [w for w in run_case(parse_case(text, "kmh")).warnings if w.startswith("lift-off")]
+    assert lifted and lifted[0].startswith("lift-off: at 33.33 m/s (120 km/h) on 'poor'")
+

@@ -43,3 +43,10 @@ def typeset(unit: str) -> str:
     for a, b in _TYPESET:
         unit = unit.replace(a, b)
     return unit
+
+
+def speed_text(v: float, kmh: bool) -> str:
+    """A speed [m/s] as messages print it: ``"25 m/s"``, or with km/h beside it for a case
+    that gave ``speeds_kmh`` (``kmh``): ``"33.33 m/s (120 km/h)"``."""
+    return f"{v:.4g} m/s ({v * 3.6:.4g} km/h)" if kmh else f"{v:g} m/s"
+

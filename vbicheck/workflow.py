@@ -18,6 +18,7 @@ from .core.model import Model
 from .core.surface import Roughness
 from .limits import MAX_FREQUENCY_POINTS, MAX_MODES
 from .results import CaseResult, ResultRow
+from .units import speed_text
 
 TWO_PI = 2.0 * np.pi
 Progress = Callable[[str, int, int], None]
@@ -134,7 +135,10 @@ def speed_warnings(case: Case) -> list[str]:
     fast = [v for v in case.speeds if v > PLAUSIBLE_SPEED]
     if not fast:
         return []
-    return [f"analysis.speeds: {max(fast):g} m/s ({max(fast) * 3.6:.0f} km/h) is above "
+    values = ", ".join(f"{v:g}" for v in fast)
+    kmh = ", ".join(f"{v * 3.6:.0f}" for v in fast)
+    verb = "is" if len(fast) == 1 else "are"
+    return [f"analysis.speeds: {values} m/s ({kmh} km/h) {verb} above "
             f"{PLAUSIBLE_SPEED:g} m/s ({PLAUSIBLE_SPEED * 3.6:.0f} km/h) for highway traffic: "
             "did you mean km/h? then give speeds_kmh"]
 
@@ -226,9 +230,10 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
             )
             if a.lift_off:
                 warnings.append(
-                    f"lift-off: at {v:g} m/s on '{s.label}' the contact force minus "
-                    f"{kappa:g} sigma drops to {min(a.min_contact_force) / 1e3:.1f} kN; a wheel "
-                    "would leave the surface and the linear model no longer holds"
+                    f"lift-off: at {speed_text(v, case.speeds_in_kmh)} on '{s.label}' the "
+                    f"contact force minus {kappa:g} sigma drops to "
+                    f"{min(a.min_contact_force) / 1e3:.1f} kN; a wheel would leave the surface "
+                    "and the linear model no longer holds"
                 )
     warnings.extend(opposite_sense_warnings(model, ref))
     if case.settings.error_estimate and case.bridge.modes is not None and res.modes > 1:

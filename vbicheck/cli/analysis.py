@@ -13,7 +13,7 @@ from . import output, params
 def _speed_text(result, v: float) -> str:
     """A speed in m/s, with km/h beside it when the case gave ``speeds_kmh``."""
     if getattr(result.case, "speeds_in_kmh", False):
-        return f"{v:g} ({v * 3.6:.4g} km/h)"
+        return f"{v:.4g} ({v * 3.6:.4g} km/h)"
     return f"{v:g}"
 
 
