@@ -304,7 +304,8 @@ def test_an_effect_without_an_allowance_beside_covered_ones_is_not_a_pass():
     g = governing(checks)["aashto-standard"]
     assert g.check is not None and g.verdict == "incomplete"
     assert overall_verdict(checks, ["aashto-standard"]) == "incomplete"
-    assert any(r.startswith("2 check(s) not applicable: aashto-standard for shear:support-2")
+    assert any(r.startswith("2 check(s) not applicable (1 provision(s): aashto-standard), "
+                            "for example aashto-standard for shear:support-2")
                for r in incomplete_reasons(checks, ["aashto-standard"]))
     failing = run_checks([row(1.5)], quantities=q, provision_ids=["aashto-standard"],
                          effect="auto")

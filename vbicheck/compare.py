@@ -532,7 +532,12 @@ def incomplete_reasons(checks: Sequence[Check], requested: Sequence[str]) -> lis
         # rows of provisions that were otherwise compared (the others are named above)
         bad = [c for c in checks if c.verdict == verdict and c.code in decided]
         if bad:
-            reasons.append(f"{len(bad)} check(s) {verdict}: {bad[0].code} for "
+            # one named, as an example when there are more (a count beside one check read
+            # as if all were that one's)
+            codes = list(dict.fromkeys(c.code for c in bad))
+            which = (": " if len(bad) == 1 else
+                     f" ({len(codes)} provision(s): {', '.join(codes)}), for example ")
+            reasons.append(f"{len(bad)} check(s) {verdict}{which}{bad[0].code} for "
                            f"{bad[0].effect} at {bad[0].speed:g} m/s on '{bad[0].surface}' "
                            f"({bad[0].reason})")
     return reasons
