@@ -317,6 +317,9 @@ def test_narrow_segment_refused_through_the_cli(tmp_path: Path) -> None:
     (["irc6-rc", "--span", "25000"],
      "error: --span 25000: must be 1 to 5000 [m], as in a case file (is it in mm?)"),
     # a case file refuses a span below 1 m (bridge.span); `codes daf` gave 1.22 at 1 cm
+    # the order was refused as "bridge frequencies [5.0, 2.0]", naming no option
+    (["jtg-d60", "--frequency", "5", "--frequency", "2"],
+     "error: --frequency 5 2: must be given in increasing order, the fundamental first"),
     (["aashto-standard", "--span", "0.01"],
      "error: --span 0.01: must be 1 to 5000 [m], as in a case file (is it in km?)"),
 ])

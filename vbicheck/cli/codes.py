@@ -305,6 +305,10 @@ def _check_given(given: dict[str, Any]) -> None:
     from ..limits import MAX_SPAN, MIN_SPAN
     from ..quantities import VARIABLES
 
+    f = given["frequency"]
+    if any(b < a for a, b in zip(f, f[1:], strict=False)):
+        raise InputError(f"--frequency {' '.join(f'{x:g}' for x in f)}: must be given in "
+                         "increasing order, the fundamental first [Hz]")
     for name, val in given.items():
         spec = VARIABLES[name]
         for v in val if isinstance(val, list) else [val]:
