@@ -426,3 +426,13 @@ def test_the_bytecode_cache_is_keyed_by_the_compile_options(monkeypatch):
     options = render._options()
     monkeypatch.setattr(render, "_options", lambda: {**options, "finalize": None})
     assert render._options_tag() != tag
+
+
+def test_a_unit_with_a_slash_stays_on_one_line_in_a_caption():
+    # a line may break after a slash: Figure 3's caption broke "22.22 m/" from "s)" (a
+    # tester's finding); the text is escaped first, so markup in it stays text
+    from vbicheck.report.render import units_nowrap
+
+    out = str(units_nowrap("at <b>22.22 m/s</b>, band 0.06-18 rad/m, force / static"))
+    assert out == ('at &lt;b&gt;<span class="nowrap">22.22 m/s</span>&lt;/b&gt;, band '
+                   '0.06-<span class="nowrap">18 rad/m</span>, force / static')

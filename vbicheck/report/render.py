@@ -117,6 +117,18 @@ def _bytecode_cache() -> jinja2.BytecodeCache | None:
         return None
 
 
+#: a unit written with a slash, with the number before it: "22.22 m/s", "rad/m"
+_SLASHED_UNIT = re.compile(r"(?:\d[\d.]*\s)?[A-Za-z]+(?:/[A-Za-z]+)+")
+
+
+def units_nowrap(text: Any) -> Markup:
+    """``text`` escaped, each unit written with a slash (with its number) kept on one line:
+    a line may break after a slash, and a caption broke "22.22 m/" from "s)"."""
+    escaped = str(Markup.escape(text))
+    return Markup(_SLASHED_UNIT.sub(lambda m: f'<span class="nowrap">{m.group(0)}</span>',
+                                    escaped))
+
+
 def environment() -> jinja2.Environment:
     """The strict Jinja environment over the packaged templates (cached)."""
     global _ENV
@@ -127,6 +139,7 @@ def environment() -> jinja2.Environment:
             auto_reload=False,
             **_options(),
         )
+        _ENV.filters["units_nowrap"] = units_nowrap
     return _ENV
 
 
