@@ -396,9 +396,11 @@ def test_template_bytecode_cache_reuses_checks_and_never_fails(tmp_path, monkeyp
     from vbicheck.resources import templates_dir
 
     def env(cache):
-        return jinja2.Environment(loader=jinja2.FileSystemLoader(str(templates_dir())),
-                                  bytecode_cache=cache, autoescape=True,
-                                  undefined=jinja2.StrictUndefined)
+        e = jinja2.Environment(loader=jinja2.FileSystemLoader(str(templates_dir())),
+                               bytecode_cache=cache, autoescape=True,
+                               undefined=jinja2.StrictUndefined)
+        e.filters.update(render.FILTERS)
+        return e
 
     cache = render._QuietBytecodeCache(str(tmp_path))
     env(cache).get_template("macros.html.j2")

@@ -129,6 +129,10 @@ def units_nowrap(text: Any) -> Markup:
                                     escaped))
 
 
+#: the templates' own filters
+FILTERS: dict[str, Callable[[Any], Any]] = {"units_nowrap": units_nowrap}
+
+
 def environment() -> jinja2.Environment:
     """The strict Jinja environment over the packaged templates (cached)."""
     global _ENV
@@ -139,7 +143,7 @@ def environment() -> jinja2.Environment:
             auto_reload=False,
             **_options(),
         )
-        _ENV.filters["units_nowrap"] = units_nowrap
+        _ENV.filters.update(FILTERS)
     return _ENV
 
 
