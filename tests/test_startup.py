@@ -172,3 +172,26 @@ def test_review_with_summary_imports_no_heavy_library(tmp_path):
     assert (tmp_path / "s.csv").read_text(encoding="utf-8").startswith("submission")
     heavy = sorted(set(HEAVY) & modules)
     assert not heavy, f"vbicheck review imported {', '.join(heavy)}"
+
+
+def test_a_command_line_builds_only_the_command_it_invokes():
+    """typer builds every command's parameters (25-30 ms of each start): ``main`` hands it
+    an app holding only the command invoked. Every command is found so, keeps its help
+    text, and without a command or with an unknown one the whole app answers."""
+    import typer.main
+    from typer.testing import CliRunner
+
+    from vbicheck.cli import app, app_for
+
+    names = [c.name or typer.main.get_command_name(c.callback.__name__)
+             for c in app.registered_commands] + [g.name for g in app.registered_groups]
+    assert {"run", "review", "info", "init", "schema", "codes", "vehicles"} <= set(names)
+    runner = CliRunner()
+    for name in names:
+        one = app_for([name, "--help"])
+        assert one is not app
+        assert list(typer.main.get_command(one).commands) == [name]
+        full = runner.invoke(app, [name, "--help"])
+        assert full.exit_code == 0 and runner.invoke(one, [name, "--help"]).stdout == full.stdout
+    for args in ([], ["--help"], ["--version"], ["rn"], ["-x", "run"]):
+        assert app_for(args) is app

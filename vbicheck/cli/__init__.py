@@ -13,6 +13,7 @@ import io
 import os
 import signal
 import sys
+from collections.abc import Sequence
 
 # The analysis multiplies many small matrices: a multi-threaded BLAS only adds
 # overhead, and with several worker processes it oversubscribes the cores
@@ -122,12 +123,16 @@ def _case_setting(exc: Exception) -> str:
     return f"No such option: {name}: {tail}"
 
 
-app = typer.Typer(
-    cls=_Group, no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False,
-    rich_markup_mode=None,  # help texts carry units in [brackets]: no markup, no emoji codes
-    help="Check whether design-code dynamic allowances cover the dynamic amplification of "
-         "traffic on a bridge (evolutionary spectral vehicle-bridge interaction).",
-)
+def _new_app() -> typer.Typer:
+    return typer.Typer(
+        cls=_Group, no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False,
+        rich_markup_mode=None,  # help texts carry units in [brackets]: no markup, no emoji codes
+        help="Check whether design-code dynamic allowances cover the dynamic amplification "
+             "of traffic on a bridge (evolutionary spectral vehicle-bridge interaction).",
+    )
+
+
+app = _new_app()
 
 
 
@@ -210,13 +215,32 @@ def _on_sigterm(signum, frame) -> None:  # noqa: ARG001
     raise Terminated(128 + signal.SIGTERM)
 
 
+def app_for(args: Sequence[str]) -> typer.Typer:
+    """The app with only the command that ``args`` (the command line after the program
+    name) invokes: typer builds the parameters of every command it holds, 25-30 ms of each
+    start (a tenth of ``codes list``). Without a command first (``--help``, ``--version``,
+    nothing) or with one it does not know, the whole app (its help and its "No such
+    command" list every command)."""
+    name = args[0] if args and not args[0].startswith("-") else None
+    commands = [c for c in app.registered_commands
+                if (c.name or typer.main.get_command_name(c.callback.__name__)) == name]
+    groups = [g for g in app.registered_groups if g.name == name]
+    if name is None or not (commands or groups):
+        return app
+    one = _new_app()
+    one.registered_callback = app.registered_callback
+    one.registered_commands = commands
+    one.registered_groups = groups
+    return one
+
+
 def main() -> None:
     """Console-script entry point."""
     for name in ("stdout", "stderr"):
         _quiet_on_closed_pipe(name)
     signal.signal(signal.SIGTERM, _on_sigterm)
     try:
-        code = app(standalone_mode=True)
+        code = app_for(sys.argv[1:])(standalone_mode=True)
     except Terminated:
         typer.echo("error: terminated", err=True)
         code = 128 + signal.SIGTERM
