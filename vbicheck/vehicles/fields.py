@@ -20,7 +20,9 @@ class Strict(BaseModel):
     or booleans as numbers, no floats as counts; TOML integers are accepted where a real
     number is expected)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
+    # a validator is built when a model first validates: a case uses one vehicle model of
+    # the library's five (`vbicheck info` 25-35 ms faster in an interleaved A/B run)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, defer_build=True)
 
 
 # Physical values within bounds no road vehicle leaves (they keep the numerics finite; a
