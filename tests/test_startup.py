@@ -32,9 +32,12 @@ CONTINUOUS = str(ROOT / "examples" / "continuous" / "three-span-half-car.toml")
 _PROBE = """
 import atexit, json, os, sys
 def _report():
-    tops = sorted({m.split('.')[0] for m in sys.modules} | {m for m in sys.modules
-                                                          if m.startswith('vbicheck.')
-                                                          or m == 'numpy.ma'})
+    # packages imported (a submodule's package is imported before it; the stand-in for
+    # pydantic's plugin loader, put in sys.modules, imports no pydantic)
+    tops = sorted({m for m in sys.modules if '.' not in m} | {m for m in sys.modules
+                                                            if m.startswith('vbicheck.')
+                                                            or m in ('numpy.ma',
+                                                                     'importlib.metadata')})
     with open(os.environ['VBICHECK_MODULES_OUT'], 'w') as f:
         json.dump(tops, f)
 atexit.register(_report)
@@ -75,6 +78,9 @@ def test_command_imports_no_heavy_library(args, tmp_path):
     assert "vbicheck" in modules  # the probe saw the command run
     heavy = sorted(set(HEAVY) & modules)
     assert not heavy, f"vbicheck {' '.join(args)} imported {', '.join(heavy)}"
+    # pydantic's plugin loader imports it (about 20 ms) to find no plugins, which vbicheck
+    # disables (cli._NoPydanticPlugins stands for the loader)
+    assert "importlib.metadata" not in modules
 
 
 @pytest.mark.parametrize("args", [["info", EXAMPLE], ["run", EXAMPLE, "--json", "-"],

@@ -9,10 +9,12 @@ ends the output quietly and the command keeps its own exit status; SIGINT exits
 
 from __future__ import annotations
 
+import importlib
 import io
 import os
 import signal
 import sys
+import types
 from collections.abc import Sequence
 
 # The analysis multiplies many small matrices: a multi-threaded BLAS only adds
@@ -25,6 +27,27 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 # it builds its first validator (some 20 ms here); vbicheck uses none. Set the variable
 # to an empty value to have pydantic load them all the same.
 os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
+
+
+class _NoPydanticPlugins(types.ModuleType):
+    """Stands for ``pydantic.plugin._loader`` while the plugins are disabled: that module
+    imports ``importlib.metadata`` (with ``email``, ``zipfile``, ``csv``: about 20 ms) only
+    to return no plugins then. ``get_plugins`` gives what the real one gives when they are
+    disabled; any other name loads the real module (a pydantic that asks for more gets it)."""
+
+    def get_plugins(self):
+        return ()
+
+    def __getattr__(self, name: str):
+        if name.startswith("__"):  # the import system asks for __path__, __spec__, ...
+            raise AttributeError(name)
+        del sys.modules[self.__name__]
+        return getattr(importlib.import_module(self.__name__), name)
+
+
+if (os.environ.get("PYDANTIC_DISABLE_PLUGINS") in ("__all__", "1", "true")
+        and "pydantic.plugin._loader" not in sys.modules):
+    sys.modules["pydantic.plugin._loader"] = _NoPydanticPlugins("pydantic.plugin._loader")
 
 import typer  # noqa: E402
 from typer.core import TyperGroup  # noqa: E402
