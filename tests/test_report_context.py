@@ -435,3 +435,17 @@ def test_span_one_is_named_as_the_others_on_a_continuous_bridge():
     assert effect_label("deflection:span-1", 3) == "deflection at mid-span of span 1"
     assert effect_label("moment:span-2", 2) == "sagging moment at mid-span of span 2"
     assert effect_label("shear:support-1", 2) == "shear at support 1"
+
+
+def test_a_provision_is_named_with_its_edition_as_a_reader_names_it():
+    # IRC 6's file gives "edition not stated in the sources": the banner read "IRC 6
+    # edition not stated in the sources, ..." as one phrase (a tester's finding)
+    from vbicheck.report.records import ProvisionInfo
+
+    def name(edition: str) -> str:
+        return ProvisionInfo(id="x", code="CODE", edition=edition).name
+
+    assert name("9th ed. (2020)") == "CODE 9th ed. (2020)"
+    assert name("2004") == "CODE (2004)"
+    assert name("edition not stated in the sources") == "CODE (edition not stated in the sources)"
+    assert name("") == "CODE" and ProvisionInfo(id="x").name == "x"

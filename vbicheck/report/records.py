@@ -59,12 +59,15 @@ class ProvisionInfo:
     @property
     def name(self) -> str:
         """Code and edition as a reader names them: ``AASHTO LRFD 9th ed. (2020)``,
-        ``AS 5100.2 (2004)``; the id when the code is not known."""
+        ``AS 5100.2 (2004)``, ``IRC 6 (edition not stated in the sources)``; the id when the
+        code is not known."""
         if not self.code:
             return self.id
         if not self.edition:
             return self.code
-        if self.edition.replace(" ", "").isdigit():
+        # a year, or a note standing for one ("edition not stated in the sources"), in
+        # parentheses: "IRC 6 edition not stated ..." read as one phrase in a banner
+        if self.edition.replace(" ", "").isdigit() or self.edition.startswith("edition "):
             return f"{self.code} ({self.edition})"
         return f"{self.code} {self.edition}"
 
