@@ -426,3 +426,30 @@ def test_a_local_effect_provision_is_not_compared_with_a_global_effect_under_aut
     (x,) = run_checks(high, provision_ids=["aashto-lrfd-joints"], effect="moment", **BRIDGE)
     assert x.verdict == "exceeded" and overall_verdict([x]) == "fail"
     assert "force effects on deck joints; load model HL-93" in x.note  # not the model alone
+
+
+def test_a_local_provision_looks_up_its_global_alternatives_once(monkeypatch):
+    # global_use walks every provision file (about 1 ms): called per check, 4200 checks of
+    # as5100.2 took 5.3 s against 0.06 s for as5100.2-m1600 (a reviewer's finding)
+    import vbicheck.compare as compare
+
+    calls = []
+    real = compare.global_use
+    monkeypatch.setattr(compare, "global_use", lambda *a: calls.append(a) or real(*a))
+    rows = [Row(v, s, 1.1, 1.08) for v in (15.0, 25.0, 35.0) for s in ("good", "poor")]
+    for effect in ("auto", "both"):
+        calls.clear()
+        checks = run_checks(rows, provision_ids=["as5100.2"], effect=effect, **BRIDGE)
+        assert len(checks) >= 6 and len(calls) == 1
+
+
+def test_an_undecided_or_under_counted_local_check_gives_the_local_reason_first():
+    # "refine the analysis" (a margin within the error estimate) or an under-counted DAF
+    # alone hid that a local allowance can never pass the span's effect (a reviewer's)
+    rows = [Row(15.0, "good", 1.39, 1.39, error={"daf": 0.02, "daf_moment": 0.02})]
+    (c,) = run_checks(rows, provision_ids=["as5100.2"], effect="deflection", **BRIDGE)
+    assert c.verdict == "incomplete" and c.reason.startswith("for local effects")
+    assert "the margin" in c.reason  # the undecided reason follows
+    (u,) = run_checks([Row(15.0, "good", 1.1, 1.1)], provision_ids=["as5100.2"],
+                      effect="deflection", under_counted="the band leaves out f1", **BRIDGE)
+    assert u.reason.startswith("for local effects") and u.reason.endswith("leaves out f1")

@@ -99,6 +99,12 @@ def test_a_provision_with_only_invalid_rows_says_how_many():
     assert g.code == "csa-s6" and g.check is None and g.excluded == tuple(checks)
     assert g.reason == f"no valid comparison, 2 of 2 checks invalid: {checks[0].reason}"
     assert g.verdict == "incomplete"
+    # verdicts mixed: counted each (a lift-off row was counted as the first one's verdict)
+    mixed = [Row(15.0, "good", 1.10, 1.10, error={"daf": 0.5, "daf_moment": 0.5}), rows[0]]
+    checks = run_checks(mixed, provision_ids=["csa-s6"], effect="deflection", **EXACT)
+    assert governing(checks)["csa-s6"].reason.startswith(
+        "no valid comparison, 2 of 2 checks excluded (1 incomplete, 1 invalid); the first "
+        "incomplete: the margin")
 
 
 def test_incomplete_reasons_name_the_blind_and_the_bad_checks():
@@ -126,10 +132,12 @@ def test_row_effects_reads_the_effects_of_a_row_first():
 
 
 def test_provision_warnings_name_supersession_and_status():
-    (sup, status) = provision_warnings(["as5100.2"])
+    (sup, status) = provision_warnings(["as5100.2"], effect="deflection")
     assert sup.startswith("as5100.2 (") and "is superseded by as5100.2-2017: " in sup
     assert status == ("as5100.2: the value is secondary source, not confirmed in the code "
                       "text: verify against the code text before signing")
+    # a local-effect provision compares nothing under 'auto': nothing to verify
+    assert provision_warnings(["as5100.2"]) == [sup]
     assert provision_warnings(["aashto-lrfd"]) == []     # confirmed, current
     assert provision_warnings([]) == []
 
@@ -153,7 +161,7 @@ def test_provision_warnings_read_the_extra_codes_folders(tmp_path):
     folder.mkdir(parents=True)
     (folder / "mine-1.toml").write_text(src.read_text().replace('id = "as5100.2-2017"',
                                                                   'id = "mine-1"'))
-    (w,) = provision_warnings(["mine-1"], [tmp_path / "mine"])
+    (w,) = provision_warnings(["mine-1"], [tmp_path / "mine"], "moment")
     assert w.startswith("mine-1: the value is unconfirmed")
 
 

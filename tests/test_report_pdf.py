@@ -278,12 +278,15 @@ def test_a_sign_off_that_cannot_stay_on_page_1_takes_the_last_provision_with_it(
     from vbicheck.report.render import pdf_html, render_pdf
 
     context, _ = crowded
-    lines = (context["governing"] * 2)[:5]
+    # five distinct lines (copies would let the last one be found on page 1 as another)
+    lines = [{**g, "citation": f"Code {k} of five, {g['citation']}"}
+             for k, g in enumerate((context["governing"] * 2)[:5], start=1)]
     html, fetcher = pdf_html({**context, "governing": lines, "excluded": []})
     pages = _page_texts(render_pdf(html, fetcher=fetcher, date="2024-05-31").data)
     (where,) = [k for k, p in enumerate(pages) if "Sign-off" in p]
     assert where == 1  # the setting: page 1 cannot hold it
     before = pages[1][:pages[1].index("Sign-off")]
     assert "provision (code, edition, clause, table)" in before  # the table goes on
-    assert lines[-1]["citation"].split(",")[0] in before and "Governing:" in before
-    assert lines[-1]["citation"].split(",")[0] in pages[0]  # the others stay on page 1
+    assert "Code 5 of five" in before and "Governing:" in before
+    assert "Code 5 of five" not in pages[0]
+    assert all(f"Code {k} of five" in pages[0] for k in (1, 2, 3, 4))  # the others stay

@@ -241,7 +241,8 @@ def provision_warnings(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
         if p.superseded_by:
             out.append(f"{p.id} ({p.edition}) is superseded by {p.superseded_by}: check that "
                        "the superseded edition is the one the design is to be checked against")
-        if needs_verification(p.status):
+        # (a local-effect provision under 'auto' compares nothing: nothing to verify)
+        if needs_verification(p.status) and not (effect == "auto" and p.scope == "local"):
             out.append(f"{p.id}: the value is {p.status}, not confirmed in the code text: "
                        "verify against the code text before signing")
     return out
@@ -341,44 +342,52 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
     checks: list[Check] = []
     for p in resolve_provisions(provision_ids, codes_dirs):
         allowances: dict[str, Allowance] = {}
+        # a local-effect provision on the span's global effects (once per provision)
+        local = _local_reasons(p, effect, codes_dirs) if p.scope == "local" else None
         for row in rows:
             computed = row_effects(row)
             invalid = _invalid_reason(row)
             for name in _selected(p, effect, list(computed)):
                 if name not in allowances:
                     allowances[name] = evaluate(p, quantities, name)
-                    if effect == "auto" and p.scope == "local":
-                        allowances[name] = _local_on_global(p, allowances[name], codes_dirs)
+                    if local is not None and effect == "auto":
+                        allowances[name] = replace(allowances[name], value=None, x=None,
+                                                   verdict="not applicable", reason=local)
                 daf, error = computed[name]
                 c = _check(p, allowances[name], row, name, daf, error, invalid,
                            _error_parts(row, name))
-                if c.verdict == CheckVerdict.COVERED and (under_counted or p.scope == "local"):
-                    c = replace(c, verdict=CheckVerdict.INCOMPLETE,
-                                reason=under_counted or _local_not_passed(p, effect, codes_dirs))
+                c = _not_passed(c, under_counted, local)
                 checks.append(c)
     return checks
 
 
-def _local_on_global(p: Provision, allowance: Allowance,
-                     codes_dirs: Iterable[str | Path]) -> Allowance:
-    """The allowance of local-effect provision ``p`` (deck, wheel, joint) for a global
-    effect of the span under ``effect = "auto"``: not applicable, for that reason before any
-    other, naming the global-effect provisions of the same code and edition (one reason for
-    every effect, so that a report lists it once)."""
-    return replace(allowance, value=None, verdict="not applicable", x=None,
-                   reason=f"for local effects ({p.local_effects}), not for the global "
-                          "effects of a span that vbicheck computes: effect = 'auto' compares "
-                          "a provision only with the effects it applies to; "
-                          f"{global_use(p, codes_dirs)}")
+def _not_passed(c: Check, under_counted: str, local: str | None) -> Check:
+    """``c`` incomplete where it cannot pass: a covered check whose DAF is a lower bound
+    (``under_counted``); a covered or undecided check of a local-effect provision
+    (``local``: why, when compared by an explicit effect; a refinement cannot make it
+    pass, so its reason comes first). An exceeded one is decided."""
+    if local is not None and c.verdict in (CheckVerdict.COVERED, CheckVerdict.INCOMPLETE):
+        why = "; ".join(t for t in (local, under_counted if c.verdict == CheckVerdict.COVERED
+                                    else c.reason) if t)
+        return replace(c, verdict=CheckVerdict.INCOMPLETE, reason=why)
+    if under_counted and c.verdict == CheckVerdict.COVERED:
+        return replace(c, verdict=CheckVerdict.INCOMPLETE, reason=under_counted)
+    return c
 
 
-def _local_not_passed(p: Provision, effect: str, codes_dirs: Iterable[str | Path]) -> str:
-    """Why a local-effect provision's allowance that covers a global effect's DAF, compared
-    because ``check.effect`` asked, does not pass it (the check is incomplete; one it
-    exceeds is decided)."""
+def _local_reasons(p: Provision, effect: str, codes_dirs: Iterable[str | Path]) -> str:
+    """Why local-effect provision ``p`` (deck, wheel, joint) decides nothing of a span's
+    global effect: under ``effect = "auto"`` (not applicable) and under an explicit effect
+    (compared as asked, never passed); it names the global-effect provisions of the same
+    code and edition, and names no effect, so that a report lists it once."""
+    use = global_use(p, codes_dirs)
+    if effect == "auto":
+        return (f"for local effects ({p.local_effects}), not for the global effects of a "
+                "span that vbicheck computes: effect = 'auto' compares a provision only with "
+                f"the effects it applies to; {use}")
     return (f"for local effects ({p.local_effects}): compared with a global effect of the "
             f"span as check.effect = {effect!r} asks, its margin is shown, but an allowance for "
-            f"another element cannot pass this one; {global_use(p, codes_dirs)}")
+            f"another element cannot pass this one; {use}")
 
 
 def _error_parts(row: Any, name: str) -> tuple[float | None, float | None]:
@@ -502,9 +511,16 @@ def governing(checks: Iterable[Check]) -> dict[str, Governing]:
             excluded = tuple(c for c in group if c.verdict in (CheckVerdict.INVALID,
                                                                 CheckVerdict.INCOMPLETE))
             first = group[0]
+            # counted per verdict ("2 of 2 checks incomplete" counted a lift-off row too)
+            counts = {v: sum(c.verdict == v for c in excluded)
+                      for v in dict.fromkeys(c.verdict for c in excluded)}
+            said = ("" if not excluded else f"{excluded[0].verdict}" if len(counts) == 1
+                    else "excluded ("
+                    + ", ".join(f"{n} {v}" for v, n in counts.items())
+                    + f"); the first {excluded[0].verdict}")
             reason = first.reason if not excluded else (
-                f"no valid comparison, {len(excluded)} of {len(group)} checks "
-                f"{excluded[0].verdict}: {excluded[0].reason}")
+                f"no valid comparison, {len(excluded)} of {len(group)} checks {said}: "
+                f"{excluded[0].reason}")
             out[code] = Governing(code, None, excluded or (first,), reason)
     return out
 

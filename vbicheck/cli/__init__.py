@@ -10,6 +10,7 @@ ends the output quietly and the command keeps its own exit status; SIGINT exits
 from __future__ import annotations
 
 import importlib
+import importlib.machinery
 import io
 import os
 import signal
@@ -47,7 +48,10 @@ class _NoPydanticPlugins(types.ModuleType):
 
 if (os.environ.get("PYDANTIC_DISABLE_PLUGINS") in ("__all__", "1", "true")
         and "pydantic.plugin._loader" not in sys.modules):
-    sys.modules["pydantic.plugin._loader"] = _NoPydanticPlugins("pydantic.plugin._loader")
+    _stand_in = _NoPydanticPlugins("pydantic.plugin._loader")
+    # a spec, so that importlib.util.find_spec() of it answers (it raises without one)
+    _stand_in.__spec__ = importlib.machinery.ModuleSpec(_stand_in.__name__, None)
+    sys.modules[_stand_in.__name__] = _stand_in
 
 import typer  # noqa: E402
 from typer.core import TyperGroup  # noqa: E402
@@ -131,12 +135,18 @@ CASE_SETTINGS = {
 }
 
 
+#: the commands that take a case file (`codes daf --code` has no case file to point to)
+CASE_COMMANDS = ("run", "info", "verify", "sweep")
+
+
 def _case_setting(exc: Exception) -> str:
     """For an unknown option that the case file sets: the message naming its key, in place
     of click's close-match guess; "" otherwise, or when click's guess is the same word
     (``sweep --speed``: ``--speeds``)."""
     name = getattr(exc, "option_name", None)
-    if not isinstance(name, str) or not name.startswith("--"):
+    ctx = getattr(exc, "ctx", None)
+    if (not isinstance(name, str) or not name.startswith("--") or ctx is None
+            or ctx.command.name not in CASE_COMMANDS):
         return ""
     tail = CASE_SETTINGS.get(name[2:].lower())
     stem = name[2:].lower().rstrip("s")

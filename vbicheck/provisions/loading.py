@@ -391,11 +391,15 @@ def get_provision(pid: str, codes_dirs: Iterable[str | Path] = ()) -> Provision:
 
 def global_use(p: Provision, codes_dirs: Iterable[str | Path] = ()) -> str:
     """For a local-effect provision (``scope = "local"``: deck, joints, a wheel), which
-    provisions of the same code and edition to use for a span's global effects, as a
-    clause: "use as5100.2-m1600 for the global effects" (one whose load model includes the
-    amplification is named as such)."""
+    provisions of the same code, edition and kind of limit state (fatigue or not) to use for
+    a span's global effects, as a clause: "use as5100.2-m1600 for the global effects" (one
+    whose load model includes the amplification is named as such)."""
+    def fatigue(q: Provision) -> bool:
+        return "fatigue" in q.applies_to.limit_state.lower()
+
     others = [f"{q.id} (its load model includes the amplification)" if q.included else q.id
               for q in load_provisions(codes_dirs).values()
-              if q.code == p.code and q.edition == p.edition and q.scope == "global"]
+              if q.code == p.code and q.edition == p.edition and q.scope == "global"
+              and fatigue(q) == fatigue(p)]
     return (f"use {', '.join(others)} for the global effects" if others
-            else "no global-effect provision of its edition is bundled")
+            else "no global-effect provision of its edition and limit state is known")

@@ -186,10 +186,10 @@ def fig_daf_speed(result: CaseResult, names: dict[str, str] | None = None) -> Fi
         allowances = _allowances_by_code(result, effect)
         speeds = sorted({float(r.speed) for r in result.rows})
         lo_v, hi_v = (speeds[0], speeds[-1]) if speeds else (0.0, 1.0)
-        # one speed: a span of +-15 % around it (0.04 m/s each side zoomed the axis to
-        # 22.19-22.26 m/s, a tester's finding)
-        pad = 0.04 * (hi_v - lo_v) if hi_v > lo_v else max(0.15 * hi_v, 1.0)
-        x = np.linspace(lo_v - pad, hi_v + pad, 200)
+        # at least +-15 % of the speed around one speed or speeds close together (0.04 m/s
+        # each side zoomed the axis to 22.19-22.26 m/s, a tester's finding); never below 0
+        pad = max(0.04 * (hi_v - lo_v), 0.15 * hi_v - 0.5 * (hi_v - lo_v), 0.5)
+        x = np.linspace(max(lo_v - pad, 0.0), hi_v + pad, 200)
         lines = []
         for code, pairs in allowances.items():
             sv = np.array([p[0] for p in pairs])
