@@ -219,28 +219,38 @@ def test_frequency_ratio_uses_the_body_bounce_mode(examples_dir):
     assert v["dominant_dofs"][k - 1].startswith("body")
 
 
-def test_the_dominant_dof_of_a_mode_is_by_energy_not_by_amplitude():
+def test_the_dominant_part_of_a_mode_is_a_body_or_an_axle_by_kinetic_energy():
     # a mode's amplitudes mix metres (heave) and radians (pitch), and a light axle moves
-    # far for little energy: by amplitude the five-axle truck's body mode was "tractor
-    # pitch"; by kinetic energy phi_i (M phi)_i, whose shares sum to 1, it is the trailer's
+    # far for little energy; per DOF the energy is not defined where a body's DOFs are
+    # mass-coupled (the paper's half car split its bounce 0.4994 / 0.4994 between "body
+    # front" and "body rear", a reviewer's finding). Per body or axle, phi_b' M_bb phi_b
+    # is: no mass term couples two of them, so the parts add up to the mode's energy
     import numpy as np
 
     from vbicheck.case import parse_case
     from vbicheck.core import vehicle as vm
-    from vbicheck.properties import vehicle_modes
+    from vbicheck.properties import mass_blocks, vehicle_modes
 
     text = ('[bridge]\nspan = 30.0\nmass_per_length = 12000.0\nflexural_rigidity = 1e11\n'
             '[vehicle]\npreset = "cantero-2a3"\n[surface]\nclasses = ["good"]\n')
     truck = parse_case(text, "truck").vehicle
+    blocks = mass_blocks(truck)
+    assert blocks == [[0, 1, 2], [3], [4], [5], [6], [7]]  # the articulated bodies, 5 axles
     w, shapes = vm.mode_shapes(truck)
     m = np.asarray(truck.mass)
-    share = shapes * (m @ shapes) / np.einsum("ik,ij,jk->k", shapes, m, shapes)
-    np.testing.assert_allclose(share.sum(axis=0), 1.0, rtol=1e-12)
-    names = vehicle_modes(truck)["dominant_dofs"]
-    assert names == [truck.dof_names[i] for i in share.argmax(axis=0)]
-    k = vehicle_modes(truck)["body_mode"]
-    assert "trailer" in names[k - 1] and names[k - 1] != truck.dof_names[
-        int(np.abs(shapes[:, k - 1]).argmax())]
+    parts = np.array([np.einsum("ik,ij,jk->k", shapes[b], m[np.ix_(b, b)], shapes[b])
+                      for b in blocks])
+    np.testing.assert_allclose(parts.sum(axis=0), np.einsum("ik,ij,jk->k", shapes, m, shapes),
+                               rtol=1e-12)
+    assert np.all(parts >= -1e-12)  # each part an energy
+    d = vehicle_modes(truck)
+    assert d["dominant_dofs"][d["body_mode"] - 1] == "tractor and trailer"
+    assert d["dominant_dofs"][3:] == [["tractor axle 1", "tractor axle 2", "trailer axle 1",
+                                       "trailer axle 2", "trailer axle 3"][int(i) - 1]
+                                      for i in parts[1:, 3:].argmax(axis=0) + 1]
+    half = parse_case(text.replace('preset = "cantero-2a3"', 'preset = "paper-half-car"'),
+                      "half").vehicle
+    assert vehicle_modes(half)["dominant_dofs"][:2] == ["body", "body"]
 
 
 def test_console_shows_an_undecided_checks_reason_whole(examples_dir):

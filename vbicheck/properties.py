@@ -31,17 +31,60 @@ def frequency_ratio(bridge: bm.Bridge, vehicle: vm.Vehicle) -> float:
     return bounce_frequency_hz(vehicle) / (float(bm.natural_frequencies(bridge, 1)[0]) / TWO_PI)
 
 
+def mass_blocks(vehicle: vm.Vehicle) -> list[list[int]]:
+    """The vehicle's DOFs grouped by mass coupling: each group is one rigid body (or
+    articulated bodies) or one axle, with no mass term to another group; in DOF order."""
+    m = np.asarray(vehicle.mass, dtype=float)
+    group = list(range(m.shape[0]))
+
+    def root(i: int) -> int:
+        while group[i] != i:
+            i = group[i]
+        return i
+
+    for i, j in zip(*np.nonzero(m), strict=True):
+        group[root(int(i))] = root(int(j))
+    blocks: dict[int, list[int]] = {}
+    for i in range(m.shape[0]):
+        blocks.setdefault(root(i), []).append(i)
+    return sorted(blocks.values())
+
+
+def _block_name(names: list[str]) -> str:
+    """A group of DOFs by name: the DOF's own for one, else the words they share
+    ("body front", "body rear": "body"), else their distinct first words ("tractor bounce",
+    "tractor pitch", "trailer pitch": "tractor and trailer"), after a shared vehicle
+    number ("3: ")."""
+    if len(names) == 1:
+        return names[0]
+    words = [n.split() for n in names]
+    common: list[str] = []
+    for column in zip(*words, strict=False):
+        if len(set(column)) > 1:
+            break
+        common.append(column[0])
+    if common and not common[-1].endswith(":"):
+        return " ".join(common)
+    firsts = list(dict.fromkeys(w[len(common)] for w in words if len(w) > len(common)))
+    return " ".join(common + [" and ".join(firsts)])
+
+
 def vehicle_modes(vehicle: vm.Vehicle) -> dict:
     """Model, degrees of freedom, natural frequencies [Hz] and mode shapes (one row per
     mode, in the frequencies' order), axle offsets [m] and labels of the vehicle;
     ``body_mode``: the 1-based mode the frequency ratio takes
     (:func:`vbicheck.core.vehicle.body_mode`), or None; ``dominant_dofs``: per mode, the
-    DOF holding the largest share of its kinetic energy."""
+    body or axle (:func:`mass_blocks`) holding the largest part of its kinetic energy."""
     wv, shapes = vm.mode_shapes(vehicle)
     k = vm.body_mode(vehicle)
-    # each mode's DOF with the largest share of its kinetic energy (by amplitude, a light
-    # axle outweighed the body of a body mode)
-    energy = shapes * (np.asarray(vehicle.mass, dtype=float) @ shapes) if wv.size else shapes
+    m = np.asarray(vehicle.mass, dtype=float)
+    blocks = mass_blocks(vehicle)
+    # kinetic energy per body or axle, phi_b' M_bb phi_b: well defined, as no mass term
+    # couples two of them (per DOF it is not, where a body's DOFs are mass-coupled; by
+    # amplitude, metres and radians were compared and a light axle outweighed a body)
+    energy = np.array([np.einsum("ik,ij,jk->k", shapes[b], m[np.ix_(b, b)], shapes[b])
+                       for b in blocks]) if wv.size else np.zeros((0, 0))
+    names = [_block_name([vehicle.dof_names[i] for i in b]) for b in blocks]
     return {
         "model": vehicle.model,
         "dof_names": list(vehicle.dof_names),
@@ -50,8 +93,7 @@ def vehicle_modes(vehicle: vm.Vehicle) -> dict:
         "axle_offsets": list(vehicle.axle_offsets),
         "axle_labels": list(vehicle.labels),
         "body_mode": None if k is None else k + 1,
-        "dominant_dofs": [vehicle.dof_names[int(i)] for i in np.argmax(energy, axis=0)]
-        if wv.size else [],
+        "dominant_dofs": [names[int(i)] for i in np.argmax(energy, axis=0)] if wv.size else [],
     }
 
 
