@@ -244,3 +244,21 @@ def test_a_provision_with_an_allowance_per_effect_gives_their_range_and_flags_we
     assert g["allowance"] == "1.208–1.242" and g["by_effect"] and g["verify"]
     (one,) = check_groups(rows[:1], info)
     assert one["allowance"] == "1.242" and not one["by_effect"] and not one["verify"]
+
+
+def test_the_headline_tells_two_provisions_of_one_edition_apart():
+    # as5100.2-2017 (W80/A160) and as5100.2-2017-m1600 both read "AS 5100.2 (2017)": a
+    # headline "no valid comparison for AS 5100.2 (2017)" did not say which (a reviewer's)
+    from vbicheck.report.verdict_context import _headline
+
+    lines = [{"name": "AS 5100.2 (2017)", "code": "as5100.2-2017", "allowance": "–",
+              "verdict": "not applicable"},
+             {"name": "AS 5100.2 (2017)", "code": "as5100.2-2017-m1600", "allowance": "1.300",
+              "verdict": "exceeded"},
+             {"name": "AASHTO LRFD 9th ed. (2020)", "code": "aashto-lrfd", "allowance": "1.330",
+              "verdict": "exceeded"}]
+    assert _headline("fail", lines, []) == (
+        "FAIL: the computed DAF of a valid result exceeds the allowance of AS 5100.2 (2017) "
+        "(as5100.2-2017-m1600), AASHTO LRFD 9th ed. (2020)")
+    assert _headline("incomplete", lines, []).startswith(
+        "INCOMPLETE: no valid comparison for AS 5100.2 (2017) (as5100.2-2017);")
