@@ -52,8 +52,14 @@ def test_a_case_in_km_h_gets_its_warnings_in_km_h_too():
 
     assert speed_text(120 / 3.6, True) == "33.33 m/s (120 km/h)"
     assert speed_text(25.0, False) == "25 m/s"
-    text = sprung_mass_case(surface='classes = ["poor"]').replace("speeds = [25.0]",
+    text = sprung_mass_case(surface='classes = ["good", "poor"]').replace("speeds = [25.0]",
                                                                    "speeds_kmh = [120.0]")
-    lifted = [w for w in run_case(parse_case(text, "kmh")).warnings if w.startswith("lift-off")]
+    result = run_case(parse_case(text, "kmh"))
+    lifted = [w for w in result.warnings if w.startswith("lift-off")]
     assert lifted and lifted[0].startswith("lift-off: at 33.33 m/s (120 km/h) on 'poor'")
+    # and the verdict's reasons (they read 'at 33.3333 m/s')
+    from vbicheck.compare import incomplete_reasons
+
+    said = incomplete_reasons(result.checks, ["aashto-lrfd"], kmh=True)
+    assert said and "at 33.33 m/s (120 km/h) on 'poor'" in said[0]
 

@@ -50,6 +50,7 @@ from .provisions import (
     weakest,
 )
 from .quantities import BridgeQuantities
+from .units import speed_text
 from .verdicts import CheckVerdict, Verdict
 
 EFFECTS = ("auto", "deflection", "moment", "both")
@@ -525,8 +526,10 @@ def governing(checks: Iterable[Check]) -> dict[str, Governing]:
     return out
 
 
-def incomplete_reasons(checks: Sequence[Check], requested: Sequence[str]) -> list[str]:
-    """Why the overall verdict cannot be "pass" although nothing failed (empty when it can)."""
+def incomplete_reasons(checks: Sequence[Check], requested: Sequence[str],
+                       kmh: bool = False) -> list[str]:
+    """Why the overall verdict cannot be "pass" although nothing failed (empty when it can);
+    speeds [m/s] with km/h beside them when ``kmh`` (a case that gave ``speeds_kmh``)."""
     reasons: list[str] = []
     if not requested:
         reasons.append("no code provision was requested ([check] codes is empty): "
@@ -554,7 +557,8 @@ def incomplete_reasons(checks: Sequence[Check], requested: Sequence[str]) -> lis
             which = (": " if len(bad) == 1 else
                      f" ({len(codes)} provision(s): {', '.join(codes)}), for example ")
             reasons.append(f"{len(bad)} check(s) {verdict}{which}{bad[0].code} for "
-                           f"{bad[0].effect} at {bad[0].speed:g} m/s on '{bad[0].surface}' "
+                           f"{bad[0].effect} at {speed_text(bad[0].speed, kmh)} on "
+                           f"'{bad[0].surface}' "
                            f"({bad[0].reason})")
     return reasons
 

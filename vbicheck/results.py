@@ -212,7 +212,8 @@ class CaseResult:
         """Why the verdict is not "pass" although nothing failed (empty otherwise)."""
         from .compare import incomplete_reasons
 
-        return incomplete_reasons(self.checks, self.case.check.codes)
+        return incomplete_reasons(self.checks, self.case.check.codes,
+                                  self.case.speeds_in_kmh)
 
     def governing_dicts(self) -> list[dict[str, Any]]:
         """The governing check of each provision (valid rows only) and the rows excluded."""

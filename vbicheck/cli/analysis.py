@@ -183,7 +183,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                 typer.echo(_governing_table(result))
             typer.echo(f"\nverdict: {result.verdict}")
             label = "why" if result.verdict == "incomplete" else "also not decided"
-            for reason in incomplete_reasons(result.checks, result.case.check.codes):
+            for reason in incomplete_reasons(result.checks, result.case.check.codes,
+                                             result.case.speeds_in_kmh):
                 typer.echo(f"  {label}: {output.one_line(reason, _REASON_TEXT)}")
         for w in result.warnings:
             output.info(f"warning: {w}", quiet)

@@ -299,7 +299,8 @@ def verdict_context(result: Any, provisions: Sequence[ProvisionInfo], *,
              for code, g in chosen.items()]
     requested = list(result.case.check.codes)
     verdict = _stricter(str(result.verdict), str(overall_verdict(checks, requested)))
-    why = incomplete_reasons(checks, requested) if verdict == Verdict.INCOMPLETE else []
+    why = (incomplete_reasons(checks, requested, kmh) if verdict == Verdict.INCOMPLETE
+           else [])
     return {
         "verdict": verdict,
         "verdict_line": _headline(verdict, lines, why),
