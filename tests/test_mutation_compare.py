@@ -136,8 +136,9 @@ def test_provision_warnings_name_supersession_and_status():
     assert sup.startswith("as5100.2 (") and "is superseded by as5100.2-2017: " in sup
     assert status == ("as5100.2: the value is secondary source, not confirmed in the code "
                       "text: verify against the code text before signing")
-    # a local-effect provision compares nothing under 'auto': nothing to verify
-    assert provision_warnings(["as5100.2"]) == [sup]
+    # the same under 'auto', where a local-effect provision compares nothing: the report
+    # flags the value as to verify all the same, and the console agrees with it
+    assert provision_warnings(["as5100.2"]) == [sup, status]
     assert provision_warnings(["aashto-lrfd"]) == []     # confirmed, current
     assert provision_warnings([]) == []
 

@@ -242,8 +242,9 @@ def provision_warnings(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
         if p.superseded_by:
             out.append(f"{p.id} ({p.edition}) is superseded by {p.superseded_by}: check that "
                        "the superseded edition is the one the design is to be checked against")
-        # (a local-effect provision under 'auto' compares nothing: nothing to verify)
-        if needs_verification(p.status) and not (effect == "auto" and p.scope == "local"):
+        # (said of a local-effect provision under 'auto' too, which compares nothing: the
+        # report flags every provision whose value is not confirmed, and the console agrees)
+        if needs_verification(p.status):
             out.append(f"{p.id}: the value is {p.status}, not confirmed in the code text: "
                        "verify against the code text before signing")
     return out
