@@ -358,3 +358,11 @@ def test_json_keeps_the_warnings_on_stderr():
     assert "verify against the code text" in text.stderr
     assert js.stderr == text.stderr and json.loads(js.stdout)["status"] == "unconfirmed"
 
+
+def test_codes_show_says_how_a_run_treats_a_local_provision():
+    text = run("show", "aashto-lrfd-joints").stdout
+    assert ("`vbicheck run` compares it with no global effect of a span under check.effect = "
+            "'auto', and passes none under another effect; use aashto-lrfd for the global "
+            "effects") in text
+    assert "`vbicheck run` compares it" not in run("show", "aashto-lrfd").stdout
+

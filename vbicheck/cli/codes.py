@@ -65,8 +65,8 @@ def value_table(p) -> list[dict[str, Any]]:
     return rows
 
 
-def _show_text(p) -> str:
-    from ..provisions import needs_verification
+def _show_text(p, dirs=()) -> str:
+    from ..provisions import global_use, needs_verification
 
     a = p.applies_to
     lines = [f"{p.id}: {p.code} ({p.edition})",
@@ -82,6 +82,10 @@ def _show_text(p) -> str:
               f"{a.scope} effects; {a.effects_status}"
               + (f" ({a.effects_source})" if a.effects_source else ""),
               f"quantity:     {p.quantity.describe()}"]
+    if p.scope == "local":  # as `vbicheck run` treats it
+        lines.insert(-1, "              `vbicheck run` compares it with no global effect of a "
+                         "span under check.effect = 'auto', and passes none under another "
+                         f"effect; {global_use(p, dirs)}")
     if p.variable.name == "none":
         lines.append("variable:     none")
     else:
@@ -185,7 +189,7 @@ def show(provision_id: Annotated[str, typer.Argument(metavar="ID", help="Provisi
         d["values"] = [] if p.included else value_table(p)
         output.write_json(d, "-")
     else:
-        typer.echo(_show_text(p))
+        typer.echo(_show_text(p, _dirs(codes_dir)))
     if p.superseded_by:
         output.info(superseded_warning(p))
 
