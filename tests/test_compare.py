@@ -450,6 +450,12 @@ def test_an_undecided_or_under_counted_local_check_gives_the_local_reason_first(
     (c,) = run_checks(rows, provision_ids=["as5100.2"], effect="deflection", **BRIDGE)
     assert c.verdict == "incomplete" and c.reason.startswith("for local effects")
     assert "the margin" in c.reason  # the undecided reason follows
+    # and it is not "undecided": no refinement can make it pass (it refined for nothing,
+    # and the report listed it as undecided under "refine the analysis")
+    from vbicheck.workflow import refinement_decides
+
+    assert not c.undecided and not refinement_decides([c])
+    assert "refinable" not in c.to_dict()
     (u,) = run_checks([Row(15.0, "good", 1.1, 1.1)], provision_ids=["as5100.2"],
                       effect="deflection", under_counted="the band leaves out f1", **BRIDGE)
     assert u.reason.startswith("for local effects") and u.reason.endswith("leaves out f1")

@@ -109,6 +109,9 @@ class Check:
         Estimated numerical error of ``daf`` (absolute); None when not estimated. [-]
     note : str
         How the comparison is to be read (e.g. the provision does not cover this effect).
+    refinable : bool
+        False when no finer analysis can make the check pass (a local-effect provision
+        compared with a global effect): it is then never :attr:`undecided`. Not in the JSON.
     """
 
     code: str
@@ -126,6 +129,7 @@ class Check:
     basis: str = ""
     error: float | None = None
     note: str = ""
+    refinable: bool = True
 
     @property
     def compared(self) -> bool:
@@ -136,9 +140,9 @@ class Check:
     def undecided(self) -> bool:
         """True when the margin lies within the DAF's numerical error estimate (a finer
         analysis could decide it); an under-counted cover is incomplete, not undecided."""
-        return (self.verdict == CheckVerdict.INCOMPLETE and self.error is not None
-                and self.error > TOLERANCE and self.margin is not None
-                and abs(self.margin) <= self.error)
+        return (self.verdict == CheckVerdict.INCOMPLETE and self.refinable
+                and self.error is not None and self.error > TOLERANCE
+                and self.margin is not None and abs(self.margin) <= self.error)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: code, citation, allowance, speed, surface, daf, verdict and the rest."""
@@ -371,7 +375,7 @@ def _not_passed(c: Check, under_counted: str, local: str | None) -> Check:
     if local is not None and c.verdict in (CheckVerdict.COVERED, CheckVerdict.INCOMPLETE):
         why = "; ".join(t for t in (local, under_counted if c.verdict == CheckVerdict.COVERED
                                     else c.reason) if t)
-        return replace(c, verdict=CheckVerdict.INCOMPLETE, reason=why)
+        return replace(c, verdict=CheckVerdict.INCOMPLETE, reason=why, refinable=False)
     if under_counted and c.verdict == CheckVerdict.COVERED:
         return replace(c, verdict=CheckVerdict.INCOMPLETE, reason=under_counted)
     return c
