@@ -33,6 +33,7 @@ no numerical-error estimate (``analysis.error_estimate = false``); otherwise ``p
 from __future__ import annotations
 
 import math
+from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
@@ -237,9 +238,9 @@ def provision_warnings(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
     out = []
     for p in resolve_provisions(provision_ids, codes_dirs):
         # (nothing of an included or local-effect provision is decided under any effect)
-        left = [k for k in covered_kinds(p) if k not in _compared_kinds(p, effect)
-                and p.scope == "global" and not p.included]
-        if left:
+        decides = p.scope == "global" and not p.included
+        left = [k for k in covered_kinds(p) if k not in _compared_kinds(p, effect)]
+        if decides and left:
             out.append(f"{p.id} covers {', '.join(covered_kinds(p))}; check.effect = "
                        f"{effect!r} leaves its {', '.join(left)} unchecked (effect = 'auto' "
                        "checks every effect a provision covers)")
@@ -518,10 +519,8 @@ def governing(checks: Iterable[Check]) -> dict[str, Governing]:
                                                                 CheckVerdict.INCOMPLETE))
             first = group[0]
             # counted per verdict ("2 of 2 checks incomplete" counted a lift-off row too)
-            counts = {v: sum(c.verdict == v for c in excluded)
-                      for v in dict.fromkeys(c.verdict for c in excluded)}
-            said = ("" if not excluded else f"{excluded[0].verdict}" if len(counts) == 1
-                    else "excluded ("
+            counts = Counter(c.verdict for c in excluded)  # in the order of their first
+            said = (f"{excluded[0].verdict}" if len(counts) == 1 else "excluded ("
                     + ", ".join(f"{n} {v}" for v, n in counts.items())
                     + f"); the first {excluded[0].verdict}")
             reason = first.reason if not excluded else (

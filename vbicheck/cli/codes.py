@@ -309,10 +309,6 @@ def _check_given(given: dict[str, Any]) -> None:
     from ..limits import MAX_SPAN, MIN_SPAN
     from ..quantities import VARIABLES
 
-    f = given["frequency"]
-    if any(b < a for a, b in zip(f, f[1:], strict=False)):
-        raise InputError(f"--frequency {' '.join(f'{x:g}' for x in f)}: must be given in "
-                         "increasing order, the fundamental first [Hz]")
     for name, val in given.items():
         spec = VARIABLES[name]
         for v in val if isinstance(val, list) else [val]:
@@ -330,6 +326,10 @@ def _check_given(given: dict[str, Any]) -> None:
             if name == "span" and not MIN_SPAN <= v <= MAX_SPAN:
                 raise InputError(f"{spec.option} {v:g}: must be {MIN_SPAN:g} to {MAX_SPAN:g} "
                                  f"[m], as in a case file (is it in {'mm' if v > 1 else 'km'}?)")
+    f = given["frequency"]  # each a positive number now
+    if any(b < a for a, b in zip(f, f[1:], strict=False)):
+        raise InputError(f"--frequency {' '.join(f'{x:g}' for x in f)}: must be given in "
+                         "increasing order, the fundamental first [Hz]")
 
 
 def _with_global_use(p, note: str, dirs) -> str:

@@ -14,6 +14,7 @@ choice (lift-off, or a margin within the numerical error).
 from __future__ import annotations
 
 import re
+from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -247,21 +248,18 @@ def _headline_names(lines: Sequence[Mapping[str, Any]]) -> list[str]:
     """Each line's provision as the headline names it: code and edition, with the id where
     two provisions share them (as5100.2-2017 and as5100.2-2017-m1600 both read "AS 5100.2
     (2017)"; a reviewer's finding)."""
-    counts: dict[str, int] = {}
-    for ln in lines:
-        counts[ln["name"]] = counts.get(ln["name"], 0) + 1
+    counts = Counter(ln["name"] for ln in lines)
     return [f"{ln['name']} ({ln['code']})" if counts[ln["name"]] > 1 else ln["name"]
             for ln in lines]
 
 
 def _headline(verdict: str, lines: Sequence[Mapping[str, Any]], why: Sequence[str]) -> str:
-    named = dict(zip((id(ln) for ln in lines), _headline_names(lines), strict=True))
+    named = list(zip(_headline_names(lines), lines, strict=True))
     if verdict == Verdict.FAIL:
-        names = ", ".join(named[id(ln)] for ln in lines
-                          if ln["verdict"] == CheckVerdict.EXCEEDED)
+        names = ", ".join(n for n, ln in named if ln["verdict"] == CheckVerdict.EXCEEDED)
         return f"FAIL: the computed DAF of a valid result exceeds the allowance of {names}"
     if verdict == Verdict.INCOMPLETE:
-        missing = [named[id(ln)] for ln in lines if ln["allowance"] == NA]
+        missing = [n for n, ln in named if ln["allowance"] == NA]
         if not lines:
             return "INCOMPLETE: no provision was checked; nothing was compared"
         if missing:
