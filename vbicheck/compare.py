@@ -519,13 +519,14 @@ def governing(checks: Iterable[Check]) -> dict[str, Governing]:
                                                                 CheckVerdict.INCOMPLETE))
             first = group[0]
             # counted per verdict ("2 of 2 checks incomplete" counted a lift-off row too)
-            counts = Counter(c.verdict for c in excluded)  # in the order of their first
-            said = (f"{excluded[0].verdict}" if len(counts) == 1 else "excluded ("
-                    + ", ".join(f"{n} {v}" for v, n in counts.items())
-                    + f"); the first {excluded[0].verdict}")
-            reason = first.reason if not excluded else (
-                f"no valid comparison, {len(excluded)} of {len(group)} checks {said}: "
-                f"{excluded[0].reason}")
+            reason = first.reason
+            if excluded:
+                counts = Counter(c.verdict for c in excluded)  # in the order of their first
+                said = (f"{excluded[0].verdict}" if len(counts) == 1 else "excluded ("
+                        + ", ".join(f"{n} {v}" for v, n in counts.items())
+                        + f"); the first {excluded[0].verdict}")
+                reason = (f"no valid comparison, {len(excluded)} of {len(group)} checks "
+                          f"{said}: {excluded[0].reason}")
             out[code] = Governing(code, None, excluded or (first,), reason)
     return out
 
