@@ -244,10 +244,18 @@ def test_the_dominant_part_of_a_mode_is_a_body_or_an_axle_by_kinetic_energy():
                                rtol=1e-12)
     assert np.all(parts >= -1e-12)  # each part an energy
     d = vehicle_modes(truck)
-    assert d["dominant_dofs"][d["body_mode"] - 1] == "tractor and trailer"
-    assert d["dominant_dofs"][3:] == [["tractor axle 1", "tractor axle 2", "trailer axle 1",
-                                       "trailer axle 2", "trailer axle 3"][int(i) - 1]
-                                      for i in parts[1:, 3:].argmax(axis=0) + 1]
+    names = d["dominant_dofs"]
+    assert names[:3] == ["tractor and trailer"] * 3 and d["body_mode"] == 3
+    # the axle-hop modes of distinct frequency, each with most (> 0.5) of its energy in
+    # its axle; modes 6 and 7 lie within 1e-4 of each other (identical trailer axles,
+    # coupled only through the trailer body), so which of those axles each names is not
+    # checked
+    f = np.asarray(d["frequencies_hz"])
+    assert f[6] - f[5] < 1e-3 * f[5] and min(np.diff(f)[[2, 3, 4, 6]]) > 0.1
+    share = parts / parts.sum(axis=0)
+    for k, axle in ((3, "tractor axle 1"), (4, "tractor axle 2"), (7, "trailer axle 3")):
+        assert names[k] == axle and share[blocks.index([truck.dof_names.index(axle)]), k] > 0.5
+    assert set(names[5:7]) <= {"trailer axle 1", "trailer axle 2"}
     half = parse_case(text.replace('preset = "cantero-2a3"', 'preset = "paper-half-car"'),
                       "half").vehicle
     assert vehicle_modes(half)["dominant_dofs"][:2] == ["body", "body"]

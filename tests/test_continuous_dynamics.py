@@ -255,7 +255,8 @@ def test_a_short_end_span_crawl_gives_dafs_of_one_in_each_effects_sense():
     res = run_case(parse_case(SHORT_END_SPAN, "short-end-span"))
     effects = res.rows[0].effects
     # the crawl's dynamic increment and the sampling of a kinked influence line's peak:
-    # observed within 7.2e-4 of 1 (1e-3 leaves that a third more; the defect gave 2.623)
+    # a regression pin, not a bound: observed within 7.2e-4 of 1, 1e-3 leaves that a third
+    # more and is far below the defect's 2.623
     for name, e in effects.items():
         assert e.daf == pytest.approx(1.0, abs=1e-3), name
     sag, hog = effects["moment:span-1"], effects["moment:x=5"]

@@ -119,11 +119,18 @@ def test_excluded_rows_are_listed_with_their_reason(example2_result, props):
     box = next(dom.iter("div", "excluded"))
     items = [i.text().replace(" :", ":") for i in box.iter("li", "excluded-reason")]
     assert "15 m/s poor, 25 m/s poor, 35 m/s poor: a wheel lifts off" in " ".join(items)
-    undecided = [c for c in example2_result.checks if c.verdict == "incomplete"
-                 and c.reason.startswith("the margin")]
-    for c in undecided:  # a margin within the error estimate: listed, never governing
-        assert any(i.startswith(f"{c.speed:g} m/s {c.surface}") and "undecided" in i
-                   for i in items)
+    # the paper's AS 5100.2 1.4 (a local-effect allowance) covering the deflection: each
+    # such check listed once under its reason, never governing (the undecided ones are
+    # in the test below, on Example 2 with the defaults)
+    local = [c for c in example2_result.checks if c.verdict == "incomplete"]
+    assert local and all(c.code == "as5100.2" and c.reason.startswith("for local effects")
+                         for c in local)
+    (item,) = [i for i in items if "for local effects" in i]
+    import re
+
+    shown = sum(f"{c.speed:g} m/s {c.surface} (" in item for c in local)
+    more = re.search(r"and (\d+) more", item)  # the box names a few, counts the rest
+    assert shown >= 1 and shown + (int(more[1]) if more else 0) == len(local)
     excluded = list(dom.iter("tr", "excluded"))
     assert len(excluded) == sum(r.lift_off for r in example2_result.rows)
     assert all("excluded: lift-off" in tr.text() for tr in excluded)

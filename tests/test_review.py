@@ -486,7 +486,7 @@ def test_the_governing_check_has_the_keys_of_runs_checks():
     check = next(c.to_dict() for c in run_case(load_case(path)).checks
                  if (c.code, c.effect, c.speed, c.surface) ==
                  (gov["code"], gov["effect"], gov["speed"], gov["surface"]))
-    assert list(gov) == list(check) and gov == pytest.approx(check)
+    assert list(gov) == list(check) and gov == check  # the same computation, exactly
     assert gov["status"] == "unconfirmed"  # as5100.2-2017-m1600 governs
 
 

@@ -93,7 +93,8 @@ def test_as5100_2_on_the_good_surface_is_exceeded_at_35_m_s_unlike_the_paper(run
         assert c["allowance"] == pytest.approx(1.4, abs=1e-12)
         verdicts[v] = c["verdict"]
     assert verdicts == {15.0: "incomplete", 25.0: "incomplete", 35.0: "exceeded"}
-    assert check(data, "as5100.2", 15.0, "good")["margin"] > 0  # it covers, as the paper says
+    # it covers at 15 and 25 m/s, as the paper says
+    assert all(check(data, "as5100.2", v, "good")["margin"] > 0 for v in (15.0, 25.0))
     c = check(data, "as5100.2", 35.0, "good")
     # pinned within 2e-3 (twice the 0.1 % accuracy target of a DAF)
     assert c["daf"] == pytest.approx(1.4143, rel=2e-3)

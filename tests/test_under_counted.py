@@ -9,6 +9,8 @@ decided (incomplete, with the reason). Exploratory testers' cases: ``peak_factor
 
 from __future__ import annotations
 
+import math
+
 import pytest
 from casetext import sprung_mass_case
 
@@ -60,8 +62,14 @@ def test_without_a_random_part_the_peak_factor_counts_nothing():
 def test_a_band_that_leaves_out_a_higher_bridge_mode_covers_nothing():
     """A band that keeps f1's excitation but leaves out mode 2's: the support shear's DAF
     fell from 1.294 to 1.282 (ten times its error estimate) and stayed covered (a
-    reviewer's finding). Mode 2 of the 40 m span, 4 x 3.20 = 12.8 Hz, is excited at
-    2 pi 12.8 / 25 m/s = 3.22 rad/m, outside [0.06, 0.9]."""
+    reviewer's finding). Mode 2 of the 40 m simply supported span, f_n = n^2 f1 (Euler-
+    Bernoulli beam) = 4 x 3.20 = 12.8 Hz, is excited at 2 pi 12.8 / 25 m/s = 3.22 rad/m,
+    outside [0.06, 0.9]."""
+    from vbicheck.properties import case_properties
+
+    fb = case_properties(parse_case(sprung_mass_case(), "f"))["bridge"]["frequencies_hz"]
+    assert fb[0] == pytest.approx(3.20, abs=0.01) and fb[1] == pytest.approx(4 * fb[0])
+    assert 0.9 < 2 * math.pi * fb[1] / 25.0 < 18.0  # inside the default band, not this one
     res = _run(surface='classes = ["very-good"]\nband = [0.06, 0.9]')
     reason = next(c.reason for c in res.checks if c.reason)
     assert reason.startswith("surface.band [0.06, 0.9] rad/m leaves out")
