@@ -2,8 +2,7 @@
 
 The workflow prepares each crossing once for every class (``Histories``) and takes only
 the DAFs of the companion runs of the error estimate, and the coarse companion's DLC
-(``workflow._with_errors``); the panel subset is the analysis itself when its variance is
-the analysis's (no random part). Reference: :func:`amplification` of each crossing on its
+(``workflow._with_errors``). Reference: :func:`amplification` of each crossing on its
 own, as the error estimate is defined (``workflow.daf_error``). Tolerance: none (equal
 floats): the same operations on the same arrays.
 """
@@ -52,7 +51,7 @@ def _cases(examples_dir):
     ex2 = dataclasses.replace(ex2, speeds=(35.0,))
     forces = vm.moving_forces(vm.static_axle_loads(ex2.vehicle), ex2.vehicle.axle_offsets)
     # every effect of a continuous bridge (shears and reactions jump at the supports), a
-    # half car on a simple span, and moving forces (no random part: the subset shortcut)
+    # half car on a simple span, and moving forces (no random part)
     return {"three-span": three, "example-2": ex2,
             "moving-force": dataclasses.replace(ex2, vehicle=forces)}
 
@@ -64,8 +63,6 @@ def test_the_companions_daf_only_path_gives_the_full_paths_errors(examples_dir, 
     run = analyse(case)
     (speed,) = case.speeds
     h = _speed_histories(run, speed, ref)
-    # the subset shortcut is taken exactly when there is no random part
-    assert (h.subset is h.base) == (name == "moving-force")
     compared = 0
     # two peak factors on the same histories: what is kept per class is kept per kappa too
     for kappa in (1.0, 2.0):

@@ -401,11 +401,7 @@ def _speed_histories(run: Runs, speed: float, ref) -> _SpeedHistories:
     base = Histories(cr, ref)
     if run.coarse is None:
         return _SpeedHistories(base)
-    # without a random part (no vehicle DOFs, no rough surface) the subset's variance is
-    # the analysis's (zeros): the same histories, whose DAFs are then computed once
-    same = cr.variance_subset is None or np.array_equal(cr.variance_subset, cr.variance)
-    subset = base if same else Histories(dataclasses.replace(cr, variance=cr.variance_subset),
-                                         ref)
+    subset = Histories(dataclasses.replace(cr, variance=cr.variance_subset), ref)
 
     def of(companion: dict | None) -> Histories | None:
         return None if companion is None else Histories(companion[speed], ref)

@@ -270,27 +270,28 @@ class Histories:
         jumpy = np.array([name.startswith(("shear:", "reaction:")) for name in self.names],
                          dtype=bool)
         self.jumps = {"jumps": crossing.events if np.any(jumpy) else None, "jump_rows": jumpy}
-        axles = [crossing.row(axle_force_name(j)) for j in range(crossing.n_axles)]
-        self.p_det = crossing.deterministic[axles]
-        self.p_var = _clipped(crossing.variance[axles])  # [N^2 / m^3]
-        self._dafs: dict[tuple[float, float], np.ndarray] = {}
+
+    @cached_property
+    def _axles(self) -> tuple[np.ndarray, np.ndarray]:
+        """The axles' deterministic force histories [N] and variance per unit Sd clipped at
+        0 [N^2 / m^3] (only the analysis and the coarse companion take the DLC)."""
+        c = self.crossing
+        axles = [c.row(axle_force_name(j)) for j in range(c.n_axles)]
+        return c.deterministic[axles], _clipped(c.variance[axles])
 
     def _daf_values(self, coefficient: float, kappa: float,
                     sig: np.ndarray | None = None) -> np.ndarray:
-        """DAF of every effect (``names`` order), kept per (coefficient, kappa); ``sig``:
-        the effects' RMS histories when computed already. [-]"""
-        key = (float(coefficient), float(kappa))
-        if key not in self._dafs:
-            # det + kappa sig, in one buffer (large histories: a new array per operation
-            # costs more than the arithmetic)
-            if sig is None:
-                top = _sigma(self.var, coefficient)
-                top *= kappa
-            else:
-                top = kappa * sig
-            top += self.det
-            self._dafs[key] = peaks(top, **self.jumps)[0] / self.static
-        return self._dafs[key]
+        """DAF of every effect (``names`` order); ``sig``: the effects' RMS histories when
+        computed already. [-]"""
+        # det + kappa sig, in one buffer (large histories: a new array per operation costs
+        # more than the arithmetic)
+        if sig is None:
+            top = _sigma(self.var, coefficient)
+            top *= kappa
+        else:
+            top = kappa * sig
+        top += self.det
+        return peaks(top, **self.jumps)[0] / self.static
 
     def dafs(self, coefficient: float, peak_factor: float) -> dict[str, float]:
         """Effect name -> DAF for roughness coefficient ``Sd(Omega0)`` [m^3] and peak
@@ -303,9 +304,10 @@ class Histories:
         """DLC of every axle, front first (:attr:`Amplification.dlc`), for roughness
         coefficient ``Sd(Omega0)`` [m^3] and peak factor kappa [-]; ``p_sig``: the axles'
         RMS histories when computed already. [-]"""
+        p_det, p_var = self._axles
         if p_sig is None:
-            p_sig = _sigma(self.p_var, coefficient)
-        top = peaks(self.p_det + peak_factor * p_sig, self.crossing.on_span)[0]
+            p_sig = _sigma(p_var, coefficient)
+        top = peaks(p_det + peak_factor * p_sig, self.crossing.on_span)[0]
         return tuple(float(x) for x in top / np.asarray(self.ref.axle_loads))
 
     @cached_property
@@ -327,10 +329,11 @@ class Histories:
             for i, name in enumerate(self.names)
         }
         k_d = int(k_rms[self.names.index(DEFLECTION)])
-        p_sig = _sigma(self.p_var, coefficient)
+        p_det, p_var = self._axles
+        p_sig = _sigma(p_var, coefficient)
         on = crossing.on_span
         rms_p = [float(x) for x in peaks(p_sig, on)[0]]
-        min_p = [float(-x) for x in peaks(-(self.p_det - kappa * p_sig), on)[0]]
+        min_p = [float(-x) for x in peaks(-(p_det - kappa * p_sig), on)[0]]
         d, m = effects[DEFLECTION], effects[MOMENT]
         return Amplification(
             daf=d.daf,

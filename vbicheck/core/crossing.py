@@ -361,9 +361,10 @@ def _crossing(model: Model, speed: float, resolution: Resolution, random: bool,
         st_fine = np.concatenate([dense, states[1:, None, :]], axis=1).reshape(-1, system.n_state)
         st_fine = np.concatenate([states[:1], st_fine])
         det = coupled.deterministic_outputs(system, f_fine, st_fine, geo_fine)
-        variance = np.stack([np.interp(t_fine, t, row) for row in variance])
-        if variance_subset is not None:
-            variance_subset = np.stack([np.interp(t_fine, t, row) for row in variance_subset])
+        on_nodes, variance = variance, np.stack([np.interp(t_fine, t, row) for row in variance])
+        if variance_subset is not None:  # the same array without a random part
+            variance_subset = variance if variance_subset is on_nodes else np.stack(
+                [np.interp(t_fine, t, row) for row in variance_subset])
         t, front = t_fine, f_fine
     else:
         det = coupled.deterministic_outputs(system, front, states, geo)

@@ -85,15 +85,16 @@ class Model:
             grids[resolution] = (nodes, weights)
         return grids[resolution]
 
+    @cached_property
+    def _statics(self):
+        from .amplification import statics
+
+        return statics(self)
+
     def statics(self):
         """Static axle loads and the static reference of every effect (computed once per
         model: each refinement level and the checks use the same; do not mutate it)."""
-        cached = self.__dict__.get("_statics")
-        if cached is None:
-            from .amplification import statics
-
-            cached = self.__dict__["_statics"] = statics(self)
-        return cached
+        return self._statics
 
     def crossing(self, speed: float, resolution, random: bool = True, subset: int = 0):
         """One :class:`~vbicheck.core.crossing.Crossing` at ``speed`` [m/s] (``subset``:
