@@ -357,17 +357,10 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
                      "zeta": fixed(z, 3)}
                     for i, (f, z) in enumerate(zip(freqs, damping, strict=False))]
     vf = pv.get("frequencies_hz") or list(result.vehicle_frequencies)
-    shapes = pv.get("mode_shapes") or []
-    names = pv.get("dof_names") or []
     vehicle_modes = []
-    by_energy = pv.get("dominant_dofs") or []
+    by_energy = pv.get("dominant_dofs") or []  # properties.vehicle_modes
     for i, f in enumerate(vf):
-        dominant = NA
-        if i < len(by_energy):
-            dominant = str(by_energy[i])
-        elif i < len(shapes) and names:
-            shape = [abs(float(a)) for a in shapes[i]]
-            dominant = str(names[max(range(len(shape)), key=shape.__getitem__)])
+        dominant = str(by_energy[i]) if i < len(by_energy) else NA
         vehicle_modes.append({"mode": str(i + 1), "f": fixed(f, 3),
                               "omega": fixed(2 * math.pi * f, 2), "dominant": dominant})
     offsets = list(pv.get("axle_offsets") or result.case.vehicle.axle_offsets)
@@ -502,15 +495,12 @@ def figure_keys(result: Any, *, has_curves: bool) -> list[str]:
 
 def _figures(result: Any, figures: Sequence[FigureInput]) -> list[dict[str, Any]]:
     c = result.case
-    rough = [s for s in c.surfaces if s.coefficient > 0]
-    roughest = max(rough, key=lambda s: s.coefficient).label if rough else "none"
     values = {
         "dst": fixed(result.statics.deflection, 3, scale=1e3),
         "span": general(c.bridge.span, 4),
         "band": f"{general(c.roughness.band[0], 4)}–{general(c.roughness.band[1], 4)}",
         "speed": general(max(c.speeds), 4),
         "kappa": general(c.settings.peak_factor, 3),
-        "surface": roughest,
         "f1": fixed(result.bridge_frequencies[0], 2),
         "effect": effect_label(compared_effect(result), len(spans_of(result))),
         "spans": " + ".join(general(x, 4) for x in spans_of(result)) + " m",
@@ -608,7 +598,6 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
         "excluded": verdict["excluded"],
         "incomplete_reasons": verdict["incomplete_reasons"],
         "verify": verdict["verify"],
-        "n_verify": verdict["n_verify"],
         "control": document_control(c, report_date=environment.date),
         "summary": {
             "bridge": bridge_line,

@@ -155,7 +155,6 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
                       and getattr(c, "reason", "")})
     if gov is None and g.reason and g.reason not in reasons:
         reasons.insert(0, g.reason)
-    effects = list(dict.fromkeys(str(c.effect) for c in checks))
     judged = [c for c in checks if c.compared]
     valued = [c for c in checks if getattr(c, "allowance", None) is not None]
     n_exceeded = sum(c.verdict == CheckVerdict.EXCEEDED for c in judged)
@@ -165,9 +164,7 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
         "code": g.code,
         "name": info.name if info else g.code,
         "citation": info.code_citation if info else (checks[0].citation or g.code),
-        "title": checks[0].citation or (info.citation if info else g.code),
         "effect": effect_label(str(gov.effect), spans) if gov is not None else NA,
-        "effects": [effect_label(e, spans) for e in effects],
         "covers": covers_text(info),
         "verdict": verdict,
         "verdict_class": verdict.replace(" ", "-"),
@@ -306,7 +303,6 @@ def verdict_context(result: Any, provisions: Sequence[ProvisionInfo], *,
         "governing": lines,
         "excluded": _excluded_rows(chosen, kmh, spans),
         "verify": VERIFY,
-        "n_verify": sum(ln["verify"] for ln in lines),
     }
 
 
