@@ -212,3 +212,44 @@ def test_the_allowance_figure_marks_the_allowance_the_checks_use(continuous_resu
         assert shown == drawn and len(set(drawn)) == len(drawn)
         if effect == "moment:support-2":
             assert len(bars) == 2  # JTG D60 (f2) and AASHTO Standard (mean of the spans)
+
+
+def test_a_provision_has_one_colour_in_every_figure():
+    """Figure 4 draws the allowances of the provisions that give one for the compared
+    effect, Figure 6 every provision's curve over f1: coloured each by its own order, a
+    local-effect provision (a curve, no allowance for the span's effect) shifted every
+    colour after it in one figure only (a reviewer's finding). One colour per provision,
+    by its place among the case's codes, in both (read off the curves' labels at the right
+    edge, which take the curve's colour)."""
+    import dataclasses
+    from pathlib import Path
+
+    from matplotlib.colors import to_hex
+
+    from vbicheck.case import load_case
+    from vbicheck.report import _provisions
+    from vbicheck.report import figures_checks as fc
+    from vbicheck.workflow import run_case
+
+    case = load_case(Path(__file__).resolve().parents[1] / "examples"
+                     / "example-2-defaults.toml")
+    case = dataclasses.replace(case, speeds=(15.0, 25.0), check=dataclasses.replace(
+        case.check, codes=("aashto-lrfd", "as5100.2", "sia160")))
+    r = run_case(case)
+    _, curves = _provisions(r)
+    assert [c.code for c in curves] == ["aashto-lrfd", "as5100.2", "sia160"]
+    names = {c.code: c.label for c in curves}
+
+    def colours(fig) -> dict[str, str]:
+        by_name = {}  # Figure 4's labels end in the allowance, Figure 6's do not
+        for t in fig.axes[0].texts:
+            text = t.get_text()
+            by_name[text if text in names.values() else text.rsplit(" ", 1)[0]] = to_hex(
+                t.get_color())
+        return {code: by_name[n] for code, n in names.items() if n in by_name}
+
+    six = colours(fc.fig_code_allowances(r, curves))
+    four = colours(fc.fig_daf_speed(r, names))
+    assert set(six) == set(names) and set(four) == {"aashto-lrfd", "sia160"}
+    assert four == {code: six[code] for code in four}
+    assert len(set(six.values())) == 3

@@ -148,6 +148,15 @@ def _right_margin(labels: Sequence[str]) -> list[str]:
     return [str(t) for t in labels] or [""]
 
 
+def allowance_colour(result: CaseResult, code: str) -> str:
+    """The colour of provision ``code`` in every figure: by its place among the case's
+    codes, so that Figures 4-6 agree where one of them leaves a provision out (a
+    local-effect provision has a curve over f1 but no allowance for the span's effect)."""
+    codes = list(dict.fromkeys(result.case.check.codes))
+    k = codes.index(code) if code in codes else len(codes)
+    return ALLOWANCE_COLOURS[k % len(ALLOWANCE_COLOURS)]
+
+
 def _allowances_by_code(result: CaseResult, effect: str) -> dict[str, list[tuple[float, float]]]:
     """(speed [m/s], allowance [-]) per provision with an allowance for ``effect``."""
     out: dict[str, dict[float, float]] = {}
@@ -195,7 +204,7 @@ def fig_daf_speed(result: CaseResult, names: dict[str, str] | None = None) -> Fi
             sv = np.array([p[0] for p in pairs])
             av = np.array([p[1] for p in pairs])
             lines.append((names.get(code, code), np.interp(x, sv, av)))
-        colours = ALLOWANCE_COLOURS
+        colours = [allowance_colour(result, code) for code in allowances]
         draw_curves(ax, x, lines, colours, linewidth=1.1)
         ax.set_xlim(x[0], x[-1])
         ax.set_xlabel("speed [m/s]")
@@ -206,8 +215,8 @@ def fig_daf_speed(result: CaseResult, names: dict[str, str] | None = None) -> Fi
         labels = [f"allowance, {n}" for n, _ in lines]
         _frame(fig, legend=_right_margin(labels + surfaces), top_axis=kmh,
                xlabel_rows=1 + (1 if (handles or any_lift) else 0))
-        label_right(ax, [(f"{n} {a[-1]:.2f}", float(a[-1]), colours[k % len(colours)])
-                         for k, (n, a) in enumerate(lines)])
+        label_right(ax, [(f"{n} {a[-1]:.2f}", float(a[-1]), colour)
+                         for (n, a), colour in zip(lines, colours, strict=True)])
         if any_lift:
             handles.append(lift_off_handle())
         fig.legend(handles=handles, loc="lower center", ncols=min(len(handles), 6),
@@ -232,7 +241,8 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
         ax = fig.add_subplot()
         f = np.asarray(curves[0].frequencies, dtype=float) if curves else np.array([f1])
         lines = [(c.label, np.asarray(c.values, dtype=float)) for c in curves]
-        handles = draw_curves(ax, f, lines, ALLOWANCE_COLOURS)
+        colours = [allowance_colour(result, c.code) for c in curves]
+        handles = draw_curves(ax, f, lines, colours)
         surfaces = list(dict.fromkeys(r.surface for r in result.rows))
         marks = []
         for k, name in enumerate(surfaces):
@@ -258,7 +268,7 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
                 bars.append(ax.plot([f1], [a], linestyle="none", marker="_",
                                     markersize=BAR_SIZE,
                                     markeredgewidth=2.2,
-                                    color=ALLOWANCE_COLOURS[k % len(ALLOWANCE_COLOURS)],
+                                    color=colours[k],
                                     zorder=4)[0])
         labels = [h.get_label() for h in handles]
         if bars:  # one legend entry: the bars drawn, each in its provision's colour
@@ -282,8 +292,7 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
         for k, (label, a) in enumerate(lines):
             finite = np.flatnonzero(np.isfinite(a))
             if finite.size:
-                ends.append((label, float(a[finite[-1]]),
-                             ALLOWANCE_COLOURS[k % len(ALLOWANCE_COLOURS)]))
+                ends.append((label, float(a[finite[-1]]), colours[k]))
         label_right(ax, ends)
         ax.annotate(f"this bridge, f1 = {f1:.2f} Hz", xy=(f1, 1.0),
                     xycoords=("data", "axes fraction"), xytext=(3, -3),
