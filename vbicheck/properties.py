@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from .case import Case
@@ -58,11 +60,7 @@ def _block_name(names: list[str]) -> str:
     if len(names) == 1:
         return names[0]
     words = [n.split() for n in names]
-    common: list[str] = []
-    for column in zip(*words, strict=False):
-        if len(set(column)) > 1:
-            break
-        common.append(column[0])
+    common = os.path.commonprefix(words)  # the leading words all share
     if common and not common[-1].endswith(":"):
         return " ".join(common)
     firsts = list(dict.fromkeys(w[len(common)] for w in words if len(w) > len(common)))
