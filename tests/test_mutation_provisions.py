@@ -19,6 +19,7 @@ from vbicheck.provisions.rules import (
     Piecewise,
     Reciprocal,
     Table,
+    parse,
 )
 
 INF = math.inf
@@ -30,7 +31,7 @@ def iv(lo: float, hi: float, lo_closed: bool = True, hi_closed: bool = True) -> 
 
 
 # a table falling to a minimum at x = 10 and rising to a constant tail from x = 20
-TABLE = Table(form="table", points=[[0.0, 1.4], [10.0, 1.2], [20.0, 1.3], [INF, 1.3]])
+TABLE = Table(points=[[0.0, 1.4], [10.0, 1.2], [20.0, 1.3], [INF, 1.3]])
 
 
 @pytest.mark.parametrize("interval, expected", [
@@ -49,48 +50,48 @@ def test_table_value_range_is_the_range_of_its_values(interval, expected):
 @pytest.mark.parametrize("x, expected", [(15.0, 1.25), (20.0, 1.3), (25.0, 1.3), (1e300, 1.3)])
 def test_table_with_an_infinite_last_point_continues_the_last_value(x, expected):
     assert TABLE.evaluate(x) == pytest.approx(expected, abs=EPS)
-    short = Table(form="table", points=[[0.0, 1.4], [INF, 1.4]])
+    short = Table(points=[[0.0, 1.4], [INF, 1.4]])
     assert short.evaluate(x) == 1.4
 
 
 def test_reciprocal_value_range():
     # I = 50 / (L + 125) (AASHTO Standard, L in ft): monotone falling to 0 at infinity
-    r = Reciprocal(form="reciprocal", a=50.0, b=125.0)
+    r = Reciprocal(a=50.0, b=125.0)
     assert r.value_range(iv(0, INF)) == pytest.approx((0.0, 0.4), abs=EPS)
     assert r.value_range(iv(10, 100)) == pytest.approx((50 / 225, 50 / 135), abs=EPS)
-    capped = Reciprocal(form="reciprocal", a=50.0, b=125.0, cap=0.3)
+    capped = Reciprocal(a=50.0, b=125.0, cap=0.3)
     assert capped.value_range(iv(0, INF)) == pytest.approx((0.0, 0.3), abs=EPS)
     # a pole at an end is an infinite supremum with the sign of a
-    assert Reciprocal(form="reciprocal", a=2.0, b=-1.0).value_range(
+    assert Reciprocal(a=2.0, b=-1.0).value_range(
         iv(1, 3, lo_closed=False)) == (1.0, INF)
 
 
 def test_logarithmic_value_range():
-    unit = Logarithmic(form="logarithmic", c0=0.0, c1=1.0)   # ln(x)
+    unit = Logarithmic(c0=0.0, c1=1.0)   # ln(x)
     assert unit.value_range(iv(1, math.e)) == pytest.approx((0.0, 1.0), abs=EPS)
     # at x -> 0 ln(x) -> -inf (c1 > 0): no math domain error at the open end
-    assert Logarithmic(form="logarithmic", c0=1.5, c1=0.1).value_range(
+    assert Logarithmic(c0=1.5, c1=0.1).value_range(
         iv(0, 1, lo_closed=False)) == (-INF, 1.5)
-    assert Logarithmic(form="logarithmic", c0=1.5, c1=0.0).value_range(
+    assert Logarithmic(c0=1.5, c1=0.0).value_range(
         iv(0, INF, lo_closed=False)) == (1.5, 1.5)
 
 
 def test_linear_decay_value_range():
     # a (1 - x / b): falls without bound for a, b > 0
-    d = LinearDecay(form="linear-decay", a=1.0, b=10.0)
+    d = LinearDecay(a=1.0, b=10.0)
     assert d.value_range(iv(0, INF)) == (-INF, 1.0)
     assert d.value_range(iv(0, 5)) == pytest.approx((0.5, 1.0), abs=EPS)
-    rising = LinearDecay(form="linear-decay", a=-0.5, b=10.0)
+    rising = LinearDecay(a=-0.5, b=10.0)
     assert rising.value_range(iv(0, INF)) == (-0.5, INF)
-    zero = LinearDecay(form="linear-decay", a=0.0, b=10.0)
+    zero = LinearDecay(a=0.0, b=10.0)
     assert zero.value_range(iv(0, INF)) == (0.0, 0.0)   # identically zero, not nan
 
 
 # 0.3 up to 5 inclusive, 3/(5 + x) from 5 (exclusive) to 20 (exclusive), 0.1 from 20 on
-PIECEWISE = Piecewise(form="piecewise", segments=[
+PIECEWISE = parse(dict(form="piecewise", segments=[
     dict(form="constant", value=0.3, to=5.0),
     dict(form="reciprocal", a=3.0, b=5.0, to=20.0, include_to=False),
-    dict(form="constant", value=0.1, to=INF)])
+    dict(form="constant", value=0.1, to=INF)]), Piecewise)
 
 
 @pytest.mark.parametrize("interval, parts", [
@@ -445,10 +446,13 @@ def test_daf_without_a_finite_variable_is_not_applicable():
     (-INF, INF, True, True, "any f"),
 ])
 def test_valid_range_text(vmin, vmax, lo_inc, hi_inc, text):
+    import msgspec
+
     from vbicheck.provisions.model import ValidRange
 
-    r = ValidRange.model_construct(min=vmin, max=vmax, min_inclusive=lo_inc,
-                                   max_inclusive=hi_inc, reason="")
+    # the text of any range, an infinite min too (a file's min must be finite)
+    r = ValidRange(min=0.0, max=vmax, min_inclusive=lo_inc, max_inclusive=hi_inc)
+    msgspec.structs.force_setattr(r, "min", vmin)
     assert r.describe("f", "Hz") == text
     assert r.describe("n", "-") == text.replace("f", "n").replace(" Hz", "")
 
@@ -456,8 +460,7 @@ def test_valid_range_text(vmin, vmax, lo_inc, hi_inc, text):
 def test_valid_range_text_without_a_unit():
     from vbicheck.provisions.model import ValidRange
 
-    r = ValidRange.model_construct(min=1.0, max=INF, min_inclusive=True, max_inclusive=True,
-                                   reason="")
+    r = ValidRange(min=1.0, max=INF, min_inclusive=True, max_inclusive=True)
     assert r.describe("n", "") == "n >= 1"
 
 
@@ -474,9 +477,9 @@ def test_out_of_range_reason_without_a_stated_reason(tmp_path):
 def test_the_last_segment_keeps_a_closed_end_it_excludes():
     # the last segment applies beyond its end (Piecewise._segment), so a closed end of the
     # range at its excluded `to` is still its own
-    p = Piecewise(form="piecewise", segments=[
+    p = parse(dict(form="piecewise", segments=[
         dict(form="constant", value=0.3, to=5.0),
-        dict(form="constant", value=0.1, to=20.0, include_to=False)])
+        dict(form="constant", value=0.1, to=20.0, include_to=False)]), Piecewise)
     got = [(i, q.lo, q.hi, q.lo_closed, q.hi_closed) for i, q in p.segment_intervals(iv(0, 20))]
     assert got == [(0, 0, 5, True, True), (1, 5, 20, False, True)]
     assert p.evaluate(20.0) == 0.1

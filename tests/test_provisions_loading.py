@@ -1,5 +1,5 @@
 """Reading provision files safely (issue 14 items 6 and 10) and the one-line messages of
-the pydantic schema (issue 9 item 3).
+the schema (issue 9 item 3; msgspec's errors read through the shared formatter).
 
 The DAF sanity band is checked analytically over every segment and breakpoint: a segment
 narrower than any sampling (3.20005-3.2002 Hz with factor 1000) is refused at load time.
@@ -205,7 +205,7 @@ def test_dangling_symlink_is_refused(tmp_path: Path) -> None:
     ('to = 3.20005\nform = "constant"', 'to = 3.20005\nform = "piecewise"',
      "rule.segments[0].form", "cannot nest"),
     ('value = 1000.0', 'value = 1000.0\nc1 = 3', "rule.segments[1].c1",
-     "unknown key; allowed here: cap, floor, form, value, to, include_to"),
+     "unknown key; allowed here: form, cap, floor, value, to, include_to"),
     ('to = 3.20005\n', "", "rule.segments[0].to", "required key is missing"),
     ('to = 3.2002', 'to = 3.1', "rule.segments[1].to", "above the previous"),
 ])
@@ -233,3 +233,53 @@ def test_per_effect_messages(tmp_path: Path) -> None:
         path.write_text(path.read_text() + f'\n[[per_effect]]\n{extra}\nstatus = '
                                            '"unconfirmed"\nsource = "a test"\n')
         refused(path, f": {field}: ", hint)
+
+
+SIA160 = "sia160"
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("format", 2.0, "format: 2: must be a whole number, written without a decimal point"),
+    ("format", True, "format: true: must be a whole number, not a boolean"),
+    ("idd", "x", "idd: unknown key (did you mean 'id'?)"),
+    ("quantity", {"kind": "multiplier"},
+     "quantity.kind: 'multiplier': must be one of 'increment', 'factor', 'included'"),
+    ("rule", [1, 2], "rule: [1, 2]: must be a table of keys, not a list"),
+    ("rule", {"form": "cubic"}, "rule.form: 'cubic': not a rule form; use one of constant, "
+     "table, reciprocal, logarithmic, linear-decay, piecewise"),
+    ("rule", {"value": 1.3}, "rule.form: required key is missing: use one of constant, "
+     "table, reciprocal, logarithmic, linear-decay, piecewise"),
+    # a segment's union has no piecewise form: the tags named are the segments'
+    ("rule", {"form": "piecewise", "segments": [{"value": 1.0, "to": 1.0}]},
+     "rule.segments[0].form: required key is missing: use one of constant, table, "
+     "reciprocal, logarithmic, linear-decay"),
+    ("rule", {"form": "piecewise", "segments": [{"form": "constant", "value": 1.0,
+                                                 "to": 1.0, "too": 3}]},
+     "rule.segments[0].too: unknown key (did you mean 'to'?)"),
+    ("rule", {"form": "constant", "value": "1.3"},
+     "rule.value: '1.3': must be a number, not text (write numbers without quotes)"),
+    ("rule", {"form": "table", "points": [[1.0, 2.0], [3.0]]},
+     "rule.points[1]: [3]: must have at least 2 values, not 1"),
+    ("rule", {"form": "linear-decay", "a": 1.0, "b": 0.0},
+     "rule.b: 0: must not be 0 (value = a*(1 - x/b))"),
+    ("applies_to", {"effects": ["moment", "torsion"]}, "applies_to.effects[1]: 'torsion': "
+     "must be one of 'deflection', 'moment', 'shear', 'reaction'"),
+    ("per_effect", {"effects": ["moment"]}, "per_effect: must be a list [...], not a table"),
+])
+def test_schema_messages_name_field_value_and_what_is_allowed(key, value, message):
+    """msgspec's first error, put in the shared formatter's form, reads as a case file's:
+    the dotted key (rule-form tags left out), the value as typed, what is allowed."""
+    import tomllib
+
+    from vbicheck.provisions.loading import parse_document
+
+    path = Path(get_provision(SIA160).path)
+    doc = tomllib.loads(path.read_text(encoding="utf-8"))
+    if isinstance(value, dict) and isinstance(doc.get(key), dict) and "form" not in value \
+            and key != "rule":
+        doc[key] = {**doc[key], **value}
+    else:
+        doc[key] = value
+    with pytest.raises(ProvisionError) as exc:
+        parse_document(doc, path)
+    assert str(exc.value).endswith(f"sia160.toml: {message}"), str(exc.value)

@@ -4,9 +4,9 @@ Each command runs in a fresh interpreter (as the console script does) and report
 the modules it imported; scipy, pandas, matplotlib and WeasyPrint are the ones that
 cost a quarter of a second and more to import and that these commands do not use
 (issue 13). The light commands (``--help``, ``codes list|show|daf``, ``schema``,
-``init``) do not import numpy either (0.16 s on the 2-core machine of the README), and
-``--help``, ``schema`` and ``init`` no pydantic at all (``schema`` prints the generated
-file shipped in the package, which a test here keeps equal to the models'; ``init`` reads
+``init``) do not import numpy either (0.16 s on the 2-core machine of the README), nor
+pydantic (the provisions are msgspec Structs; ``schema`` prints the generated file
+shipped in the package, which a test here keeps equal to the models'; ``init`` reads
 its text from :mod:`vbicheck.vehicles.templates`; typer is held below 0.29, which would
 import pydantic for every command's parameters). Times are measured in
 benchmarks/bench_startup.py, never asserted here.
@@ -112,8 +112,7 @@ def test_light_command_imports_no_numpy(args, tmp_path):
     modules, status = _imported(args, tmp_path)
     assert status == 0, f"vbicheck {' '.join(args)} exited {status}"
     assert "vbicheck" in modules
-    # the provisions are pydantic models: only the commands without them go without it
-    free = LIGHT_FREE + (() if args[0] == "codes" else ("pydantic", "pydantic_core"))
+    free = LIGHT_FREE + ("pydantic", "pydantic_core")
     found = sorted(m for m in free if m in modules)
     assert not found, f"vbicheck {' '.join(args)} imported {', '.join(found)}"
 

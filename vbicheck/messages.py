@@ -1,4 +1,4 @@
-"""One-line messages from pydantic validation errors and TOML syntax errors.
+"""One-line messages from validation errors and TOML syntax errors.
 
 A user's mistake becomes one line naming the field, the value as typed and
 what is allowed::
@@ -8,8 +8,10 @@ what is allowed::
 The translation knows nothing of case files beyond a :class:`Vocabulary`
 (root model for spelling hints, units, hints, discriminator tags): the case files
 (:data:`vbicheck.case.schema.CASE_VOCABULARY`) and the provision files
-(:func:`vbicheck.provisions.messages.vocabulary`) are read with this one formatter.
-It imports pydantic only (no numpy, no case schema), so ``vbicheck codes ...`` stays light.
+(:func:`vbicheck.provisions.messages.vocabulary`) are read with this one formatter, which
+takes pydantic's error dicts (the case files' models) and msgspec's errors in that form
+(:func:`vbicheck.provisions.messages.as_error_dict`, the provision files' parts). It
+imports neither library, no numpy and no case schema, so ``vbicheck codes ...`` stays light.
 """
 
 from __future__ import annotations
@@ -24,8 +26,6 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from pydantic import BaseModel
-
 from .units import UNITS, key_of
 
 
@@ -35,12 +35,12 @@ class Vocabulary:
 
     Attributes
     ----------
-    root : type of BaseModel or None
-        The pydantic model of the whole document (for "did you mean ...?" hints on
-        unknown keys), or None.
-    tags : mapping of str to type of BaseModel
+    root : type or None
+        The model of the whole document, a pydantic model or a msgspec Struct (for "did
+        you mean ...?" hints on unknown keys), or None.
+    tags : mapping of str to type
         Discriminator value -> model of that branch (``"half-car"`` -> its model). The
-        tags pydantic puts in error locations are left out of the shown location.
+        tags put in error locations are left out of the shown location.
     tag_noun : str
         What a discriminator value names, e.g. ``"vehicle model"``.
     units : mapping of str to str
@@ -60,8 +60,8 @@ class Vocabulary:
         Key -> why the key may not be given where it was (a field that must stay unset).
     """
 
-    root: type[BaseModel] | None = None
-    tags: Mapping[str, type[BaseModel]] = field(default_factory=dict)
+    root: type | None = None
+    tags: Mapping[str, type] = field(default_factory=dict)
     tag_noun: str = "model"
     units: Mapping[str, str] = field(default_factory=lambda: dict(UNITS))
     hints: Mapping[str, str] = field(default_factory=dict)
@@ -141,7 +141,7 @@ _RANGE = ("greater_than", "greater_than_equal", "less_than", "less_than_equal")
 
 
 def _allowed(err: dict, where: str, vocab: Vocabulary) -> str:
-    """What is allowed, from a pydantic error."""
+    """What is allowed, from an error dict."""
     text = _allowed_bare(err, where, vocab)
     hint = vocab.hints.get(key_of(where))
     if hint and err.get("type", "") in _RANGE:
@@ -207,8 +207,8 @@ _TAG = re.compile(r"^(constrained-|list\[|function-|nullable|int$|float$|str$|bo
 
 
 def location(loc: Sequence[Any], vocab: Vocabulary = Vocabulary()) -> str:
-    """A pydantic error location as the dotted key a user reads (``vehicle.tyre_stiffness[1]``),
-    without the union and discriminator tags pydantic inserts."""
+    """An error location as the dotted key a user reads (``vehicle.tyre_stiffness[1]``),
+    without the union and discriminator tags put in it."""
     parts: list[str] = []
     for p in loc:
         if isinstance(p, int):
@@ -222,46 +222,82 @@ def location(loc: Sequence[Any], vocab: Vocabulary = Vocabulary()) -> str:
     return ".".join(parts)
 
 
-def _models_in(ann: Any) -> list[type[BaseModel]]:
-    """The pydantic models inside an annotation (through Optional, unions, list, Annotated)."""
-    if isinstance(ann, type) and issubclass(ann, BaseModel):
+def fields_of(model: Any) -> dict[str, Any]:
+    """Key -> annotation of a model: a pydantic model's fields, or a msgspec Struct's with
+    its tag first (``form``: the ``Literal`` of its tag value), in the order a file writes
+    them; ``{}`` for anything else."""
+    if hasattr(model, "model_fields"):
+        return {k: f.annotation for k, f in model.model_fields.items()}
+    if not hasattr(model, "__struct_fields__"):
+        return {}
+    out: dict[str, Any] = {}
+    config = model.__struct_config__
+    if config.tag_field is not None:
+        out[config.tag_field] = typing.Literal[config.tag]
+    hints = typing.get_type_hints(model, include_extras=True)
+    out.update((k, hints[k]) for k in model.__struct_fields__)
+    return out
+
+
+def _is_model(ann: Any) -> bool:
+    return isinstance(ann, type) and (hasattr(ann, "model_fields")
+                                      or hasattr(ann, "__struct_fields__"))
+
+
+def _models_in(ann: Any) -> list[type]:
+    """The models inside an annotation (through Optional, unions, list, Annotated)."""
+    if _is_model(ann):
         return [ann]
-    out: list[type[BaseModel]] = []
+    out: list[type] = []
     for a in typing.get_args(ann):
         out.extend(_models_in(a))
     return out
 
 
-def _takes_tag(model: type[BaseModel], tag: str) -> bool:
+def _takes_tag(model: type, tag: str) -> bool:
     """True when a ``Literal`` field of ``model`` (its discriminator) takes ``tag``."""
-    return any(tag in typing.get_args(f.annotation) for f in model.model_fields.values()
-               if typing.get_origin(f.annotation) is typing.Literal)
+    return any(tag in typing.get_args(a) for a in fields_of(model).values()
+               if typing.get_origin(a) is typing.Literal)
 
 
-def _keys_at(loc: Sequence[Any], vocab: Vocabulary) -> list[str]:
-    """The keys the schema allows in the table at ``loc`` (for spelling hints): the
-    fields of the model there, a union's branch chosen by the tag that follows it."""
+def model_at(loc: Sequence[Any], vocab: Vocabulary) -> Any:
+    """The model of the table at ``loc`` (a union's branch chosen by the tag that follows
+    it in ``loc``), or None when the schema has no one model there."""
     model: Any = vocab.root
-    branches: list[type[BaseModel]] = []
+    branches: list[type] = []
     for p in loc:
         if isinstance(p, int):
             continue
         p = str(p)
-        if branches:  # the tag pydantic puts after a union's field names the branch
+        if branches:  # the tag put after a union's field names the branch
             model = next((m for m in branches if _takes_tag(m, p)), None)
             branches = []
             if model is not None:
                 continue
-        if p in vocab.tags and (model is None or p not in model.model_fields):
+        fields = fields_of(model)
+        if p in vocab.tags and (model is None or p not in fields):
             model = vocab.tags[p]
             continue
-        fields = getattr(model, "model_fields", {})
         if p not in fields:
-            return []
-        models = _models_in(fields[p].annotation)
+            return None
+        models = _models_in(fields[p])
         model = models[0] if len(models) == 1 else None
         branches = models if len(models) > 1 else []
-    return list(getattr(model, "model_fields", {}))
+    return model
+
+
+def annotation_at(loc: Sequence[Any], vocab: Vocabulary) -> Any:
+    """The annotation of the key at ``loc`` (list indices after it ignored), or None."""
+    keys = [i for i, p in enumerate(loc) if not isinstance(p, int)]
+    if not keys:
+        return None
+    last = keys[-1]
+    return fields_of(model_at(loc[:last], vocab)).get(str(loc[last]))
+
+
+def _keys_at(loc: Sequence[Any], vocab: Vocabulary) -> list[str]:
+    """The keys the schema allows in the table at ``loc`` (for spelling hints)."""
+    return list(fields_of(model_at(loc, vocab)))
 
 
 def _is_type_error(err: dict) -> bool:
@@ -335,12 +371,14 @@ def _format_error(errors: list[dict], vocab: Vocabulary) -> str:
 
 def one_line_error(errors: list[dict], source: str = "",
                    vocabulary: Vocabulary = Vocabulary()) -> str:
-    """One line for the errors of one pydantic validation.
+    """One line for the errors of one validation (pydantic's error dicts, or msgspec's
+    error as :func:`vbicheck.provisions.messages.as_error_dict` gives it).
 
     Parameters
     ----------
     errors : list of dict
-        ``ValidationError.errors()`` of one ``model_validate`` call.
+        ``ValidationError.errors()`` of one pydantic ``model_validate`` call (or the one
+        dict of a msgspec error).
     source : str
         The file (or other origin) validated; when not empty the line starts with
         ``"{source}: "``, as :class:`~vbicheck.errors.CaseFileError` prints it.
@@ -356,13 +394,12 @@ def one_line_error(errors: list[dict], source: str = "",
 
     Examples
     --------
-    The provision loader validates with its own model and vocabulary::
+    The case loader validates with its own model and vocabulary::
 
         try:
-            ProvisionFile.model_validate(doc)
+            CaseModel.model_validate(doc)
         except ValidationError as exc:
-            raise ProvisionError(one_line_error(exc.errors(), str(path),
-                                                Vocabulary(root=ProvisionFile)))
+            raise CaseFileError(one_line_error(exc.errors(), str(path), CASE_VOCABULARY))
     """
     if not errors:
         text = "(document): invalid"

@@ -16,7 +16,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from pydantic import ValidationError
+import msgspec
 
 from ..errors import ProvisionError
 from ..resources import codes_dir
@@ -33,7 +33,7 @@ from .model import (
     ProvisionFile,
     ValidRange,
 )
-from .rules import FORMS, Interval, Logarithmic, Piecewise, Reciprocal, Table
+from .rules import FORMS, Interval, Logarithmic, Piecewise, Reciprocal, Table, parse
 
 MAX_FILE_BYTES = 256 * 1024
 """Largest provision file read [bytes] (the shipped ones are under 5 kB)."""
@@ -159,7 +159,7 @@ def _check_sanity(fail: _Fail, prov: Provision) -> None:
 
 
 def _check(fail: _Fail, f: ProvisionFile, path: Path) -> None:
-    """The checks that need several fields (pydantic has checked each field)."""
+    """The checks that need several fields (the schema has checked each field)."""
     _check_identity(fail, f, path)
     _check_quantity(fail, f)
     _check_rule_and_ranges(fail, f)
@@ -289,10 +289,9 @@ def parse_document(doc: Mapping[str, Any], path: Path) -> Provision:
     """Validate a parsed provision file and build the :class:`Provision`."""
     fail = _Fail(display(path))
     try:
-        f = ProvisionFile.model_validate(dict(doc))
-    except ValidationError as exc:
-        raise ProvisionError(f"{fail.where}: {format_error(exc.errors())}"
-                             ) from None
+        f = parse(dict(doc), ProvisionFile)
+    except msgspec.ValidationError as exc:
+        raise ProvisionError(f"{fail.where}: {format_error(exc, doc)}") from None
     _check(fail, f, path)
     prov = Provision(
         id=f.id, path=str(path), code=f.code.name.strip(), title=f.code.title.strip(),

@@ -1,8 +1,9 @@
-"""A provision and its parts: the schema of a provision file (pydantic) and :class:`Provision`.
+"""A provision and its parts: the schema of a provision file and :class:`Provision`.
 
-The parts are frozen pydantic models, validated strictly (a number in quotes, ``1`` for
-``true`` or an unknown key are errors); the loader (:mod:`.loading`) adds the checks
-that need several fields and turns every error into one line naming file and field.
+The parts are frozen :class:`msgspec.Struct` types (:class:`.rules.Part`), validated
+strictly by :func:`.rules.parse` (a number in quotes, ``1`` for ``true`` or an unknown key
+are errors); the loader (:mod:`.loading`) adds the checks that need several fields and
+turns every error into one line naming file and field.
 """
 
 from __future__ import annotations
@@ -11,11 +12,12 @@ import math
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+import msgspec
+from msgspec import Meta
 
 from ..errors import NotApplicableError
 from ..quantities import EFFECT_KINDS, VARIABLES
-from .rules import Constant, Finite, Flag, Interval, Num, Rule, Text
+from .rules import Constant, Finite, Flag, Interval, Num, Part, Rule, Text
 
 FORMAT_VERSION = 2
 FORMATS = (1, 2)  # format 1: no effects / scope / per-effect rules (read with defaults)
@@ -53,11 +55,7 @@ def weakest(*statuses: str) -> str:
     return max(statuses, key=STATUSES.index)
 
 
-class _Part(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class CodeTable(_Part):
+class CodeTable(Part, kw_only=True):
     name: Text
     title: Text
     edition: Text
@@ -67,7 +65,7 @@ class CodeTable(_Part):
     superseded_note: Text = ""
 
 
-class AppliesTo(_Part):
+class AppliesTo(Part, kw_only=True):
     """What the value is meant for: load model, effect (text), limit state, and in machine
     form the effect kinds it covers, global or local scope, and how sure that is."""
 
@@ -80,7 +78,7 @@ class AppliesTo(_Part):
     effects_source: Text = ""
 
 
-class Quantity(_Part):
+class Quantity(Part, kw_only=True):
     """What the code gives: ``kind`` increment | factor | included, its symbol and unit."""
 
     kind: Literal["increment", "factor", "included"]
@@ -103,7 +101,7 @@ class Quantity(_Part):
         return f"increment {self.symbol} (DAF = 1 + {self.symbol})"
 
 
-class Variable(_Part):
+class Variable(Part, kw_only=True):
     name: Literal["none", "frequency", "span", "axles", "joint_distance"]
     symbol: Text = ""
     unit: Text = "-"
@@ -125,7 +123,7 @@ class Variable(_Part):
         return f"{self.symbol} [{self.unit}]"
 
 
-class ValidRange(_Part):
+class ValidRange(Part, kw_only=True):
     """Valid range of the variable, in the provision's unit."""
 
     min: Finite
@@ -156,7 +154,7 @@ class ValidRange(_Part):
         return f"any {x}"
 
 
-class StatusRange(_Part):
+class StatusRange(Part, kw_only=True):
     """A part of the valid range whose confirmation status differs (open: min < x < max)."""
 
     min: Finite
@@ -180,7 +178,7 @@ TAKES = {
 PLACE_SELECTORS = ("span", "support", "end-support", "interior-support", "x")
 
 
-class PerEffect(_Part):
+class PerEffect(Part, kw_only=True):
     """How the code takes the variable for some effects (``[[per_effect]]``).
 
     ``effects`` are selectors ``kind`` or ``kind:place`` with place one of
@@ -189,7 +187,7 @@ class PerEffect(_Part):
     provision's own status); ``source`` cites the clause and where it was read.
     """
 
-    effects: tuple[Text, ...] = Field(min_length=1)
+    effects: Annotated[tuple[Text, ...], Meta(min_length=1)]
     take: Text
     status: Status
     source: Text
@@ -207,7 +205,7 @@ class PerEffect(_Part):
         return False
 
 
-class Source(_Part):
+class Source(Part, kw_only=True):
     transcribed_from: Text
     status: Status
     reference: Text = ""
@@ -221,10 +219,10 @@ MARKS = {"confirmed": ("C2", "code text"), "secondary source": ("C1",),
 """Confidence mark allowed with each status: nothing is confirmed that is not."""
 
 
-class ProvisionFile(_Part):
+class ProvisionFile(Part, kw_only=True):
     """The whole file, as written (see codes/README.md)."""
 
-    format: Annotated[int, Field(strict=True)]
+    format: int
     id: Text
     code: CodeTable
     applies_to: AppliesTo
@@ -437,14 +435,20 @@ class Provision:
                      "clause": self.clause, "table": self.table,
                      "superseded_by": self.superseded_by,
                      "superseded_note": self.superseded_note},
-            "applies_to": self.applies_to.model_dump(mode="json"),
-            "quantity": self.quantity.model_dump(),
-            "variable": self.variable.model_dump(),
+            "applies_to": _dump(self.applies_to),
+            "quantity": _dump(self.quantity),
+            "variable": _dump(self.variable),
             "rule": self.describe_rule(),
-            "valid": None if self.valid is None else self.valid.model_dump(),
-            "source": self.source.model_dump(),
+            "valid": None if self.valid is None else _dump(self.valid),
+            "source": _dump(self.source),
             "status": self.status,
-            "status_ranges": [r.model_dump() for r in self.status_ranges],
-            "per_effect": [r.model_dump(mode="json") for r in self.per_effect],
+            "status_ranges": [_dump(r) for r in self.status_ranges],
+            "per_effect": [_dump(r) for r in self.per_effect],
             "superseded_by": self.superseded_by or None,
         }
+
+
+def _dump(part: Part) -> dict[str, Any]:
+    """A part as plain data, its fields in order (tuples as lists, as JSON has them)."""
+    return {k: list(v) if isinstance(v, tuple) else v
+            for k, v in msgspec.structs.asdict(part).items()}

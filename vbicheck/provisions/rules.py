@@ -1,33 +1,65 @@
-"""Rule forms of a provision: x -> value, as a pydantic discriminated union on ``form``.
+"""Rule forms of a provision: x -> value, as a msgspec tagged union on ``form``.
 
 Each form knows its value at x, its text, its breakpoints and, analytically, the
 range of values it takes over an interval of x (:meth:`value_range`), which the loader
 uses for the DAF sanity band: no sampling, so a segment of any width is checked.
+
+The parts of a provision file are frozen :class:`msgspec.Struct` types (msgspec imports
+in a few milliseconds where pydantic takes a tenth of a second, and the ``vbicheck
+codes ...`` commands read nothing else); :func:`parse` validates strictly (a number in
+quotes, ``1`` for ``true`` or an unknown key are errors).
 """
 
 from __future__ import annotations
 
 import math
 from bisect import bisect_right
-from typing import Annotated, Literal
+from typing import Annotated, Any, ClassVar
 
-from pydantic import BaseModel, ConfigDict, Field, Strict, create_model, field_validator
+import msgspec
+from msgspec import Meta
 
 FORMS = ("constant", "table", "reciprocal", "logarithmic", "linear-decay", "piecewise")
 
-# scalars are strict (no "1.5" for a number, no 1 for true); lists are read from TOML arrays
-Num = Annotated[float, Strict()]
+# scalars are strict (no "1.5" for a number, no 1 for true: :func:`parse` converts with
+# strict=True); lists are read from TOML arrays
+Num = float
 """A number that may be inf (nan is refused by the loader's checks)."""
-Finite = Annotated[float, Strict(), Field(allow_inf_nan=False)]
-"""A finite number (TOML nan and inf are refused)."""
-Flag = Annotated[bool, Strict()]
-Text = Annotated[str, Strict()]
+Finite = Annotated[float, Meta(extra={"finite": True})]
+"""A finite number (TOML nan and inf are refused, by :class:`Part`)."""
+Flag = bool
+Text = str
 
 
-class Interval(BaseModel):
+class Part(msgspec.Struct, frozen=True, forbid_unknown_fields=True, kw_only=True):
+    """A part of a provision file: frozen, unknown keys refused, and its
+    :data:`Finite` fields checked (inf and nan refused) however it is made."""
+
+    _finite: ClassVar[tuple[str, ...]] = ()
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        hints = getattr(cls, "__annotations__", {})
+        own = tuple(k for k, v in hints.items() if "Finite" in str(v))
+        cls._finite = tuple(dict.fromkeys(cls._finite + own))
+
+    def __post_init__(self) -> None:
+        for name in self._finite:
+            v = getattr(self, name)
+            if isinstance(v, float) and not math.isfinite(v):
+                from .messages import show
+                raise ValueError(f"{name}: {show(v)}: must be a finite number, not inf or nan")
+
+
+def parse(data: Any, kind: Any) -> Any:
+    """``data`` (as read from TOML) validated strictly as ``kind`` (a part, a rule union);
+    raises :class:`msgspec.ValidationError`."""
+    return msgspec.convert(data, kind, strict=True)
+
+
+class Interval(msgspec.Struct, frozen=True, kw_only=True):
     """An interval of x with open or closed ends (the ends may be infinite)."""
 
-    model_config = ConfigDict(frozen=True)
     lo: float
     hi: float
     lo_closed: bool = True
@@ -39,12 +71,16 @@ class Interval(BaseModel):
                 and (x < self.hi or (self.hi_closed and x == self.hi)))
 
 
-class _Rule(BaseModel):
+class _Rule(Part, tag_field="form", kw_only=True):
     """Common part: an optional ``cap`` (upper bound) and ``floor`` (lower bound)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
     cap: Finite | None = None
     floor: Finite | None = None
+
+    @property
+    def form(self) -> str:
+        """The rule form (the tag of the union: ``constant``, ``table``, ...)."""
+        return self.__struct_config__.tag
 
     def _raw(self, x: float) -> float:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -108,8 +144,7 @@ def _monotone(f, iv: Interval) -> tuple[float, float]:
     return (min(a, b), max(a, b))
 
 
-class Constant(_Rule):
-    form: Literal["constant"]
+class Constant(_Rule, tag="constant", kw_only=True):
     value: Finite
 
     def _raw(self, x: float) -> float:
@@ -122,12 +157,11 @@ class Constant(_Rule):
         return f"{y} = {self.value:g}{self._bounds_text()}"
 
 
-class Table(_Rule):
+class Table(_Rule, tag="table", kw_only=True):
     """Piecewise linear through ``points``; a last point at x = inf continues the last value."""
 
-    form: Literal["table"]
-    points: list[Annotated[list[Num], Field(min_length=2, max_length=2)]] = Field(
-        min_length=2)
+    points: Annotated[list[Annotated[list[Num], Meta(min_length=2, max_length=2)]],
+                      Meta(min_length=2)]
 
     def _raw(self, x: float) -> float:
         xs = [p[0] for p in self.points]
@@ -153,10 +187,9 @@ class Table(_Rule):
         return tuple(p[0] for p in self.points if math.isfinite(p[0]))
 
 
-class Reciprocal(_Rule):
+class Reciprocal(_Rule, tag="reciprocal", kw_only=True):
     """``a / (b + x)``."""
 
-    form: Literal["reciprocal"]
     a: Finite
     b: Finite
 
@@ -176,10 +209,9 @@ class Reciprocal(_Rule):
         return f"{y} = {self.a:g}/({x} + {self.b:g}){self._bounds_text()}"
 
 
-class Logarithmic(_Rule):
+class Logarithmic(_Rule, tag="logarithmic", kw_only=True):
     """``c0 + c1 * ln(x)``."""
 
-    form: Literal["logarithmic"]
     c0: Finite
     c1: Finite
 
@@ -200,19 +232,16 @@ class Logarithmic(_Rule):
         return f"{y} = {self.c1:g} ln({x}) {sign} {abs(self.c0):g}{self._bounds_text()}"
 
 
-class LinearDecay(_Rule):
+class LinearDecay(_Rule, tag="linear-decay", kw_only=True):
     """``a * (1 - x / b)``."""
 
-    form: Literal["linear-decay"]
     a: Finite
     b: Finite
 
-    @field_validator("b")
-    @classmethod
-    def _nonzero(cls, v: float) -> float:
-        if v == 0:
-            raise ValueError("must not be 0 (value = a*(1 - x/b))")
-        return v
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.b == 0:
+            raise ValueError("b: 0: must not be 0 (value = a*(1 - x/b))")
 
     def _raw(self, x: float) -> float:
         return self.a * (1.0 - x / self.b)
@@ -228,27 +257,40 @@ class LinearDecay(_Rule):
         return f"{y} = {self.a:g}(1 - {x}/{self.b:g}){self._bounds_text()}"
 
 
-def _segment(cls: type[_Rule]) -> type[_Rule]:
-    """The form ``cls`` as one segment of a piecewise rule: plus ``to`` and ``include_to``."""
-    return create_model(f"{cls.__name__}Segment", __base__=cls,
-                        to=(Num, ...), include_to=(Flag, True))
+# each form as one segment of a piecewise rule: plus ``to`` and ``include_to``
+class ConstantSegment(Constant, kw_only=True):
+    to: Num
+    include_to: Flag = True
 
 
-ConstantSegment = _segment(Constant)
-TableSegment = _segment(Table)
-ReciprocalSegment = _segment(Reciprocal)
-LogarithmicSegment = _segment(Logarithmic)
-LinearDecaySegment = _segment(LinearDecay)
-
-Segment = Annotated[ConstantSegment | TableSegment | ReciprocalSegment | LogarithmicSegment
-                    | LinearDecaySegment, Field(discriminator="form")]
+class TableSegment(Table, kw_only=True):
+    to: Num
+    include_to: Flag = True
 
 
-class Piecewise(_Rule):
+class ReciprocalSegment(Reciprocal, kw_only=True):
+    to: Num
+    include_to: Flag = True
+
+
+class LogarithmicSegment(Logarithmic, kw_only=True):
+    to: Num
+    include_to: Flag = True
+
+
+class LinearDecaySegment(LinearDecay, kw_only=True):
+    to: Num
+    include_to: Flag = True
+
+
+Segment = (ConstantSegment | TableSegment | ReciprocalSegment | LogarithmicSegment
+           | LinearDecaySegment)
+
+
+class Piecewise(_Rule, tag="piecewise", kw_only=True):
     """Segments in increasing ``to``; the first whose upper end covers x applies."""
 
-    form: Literal["piecewise"]
-    segments: list[Segment] = Field(min_length=1)
+    segments: Annotated[list[Segment], Meta(min_length=1)]
     cap: None = None
     floor: None = None
 
@@ -304,11 +346,11 @@ class Piecewise(_Rule):
         return tuple(out)
 
 
-Rule = Annotated[Constant | Table | Reciprocal | Logarithmic | LinearDecay | Piecewise,
-                 Field(discriminator="form")]
-"""A rule of any form (the discriminated union on ``form``)."""
+Rule = Constant | Table | Reciprocal | Logarithmic | LinearDecay | Piecewise
+"""A rule of any form (the tagged union on ``form``)."""
 
 RuleBase = _Rule
 
 __all__ = ["FORMS", "Constant", "Finite", "Flag", "Interval", "LinearDecay", "Logarithmic",
-           "Num", "Piecewise", "Reciprocal", "Rule", "RuleBase", "Table", "Text"]
+           "Num", "Part", "Piecewise", "Reciprocal", "Rule", "RuleBase", "Table", "Text",
+           "parse"]
