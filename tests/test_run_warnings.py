@@ -52,6 +52,8 @@ def test_a_case_in_km_h_gets_its_warnings_in_km_h_too():
 
     assert speed_text(120 / 3.6, True) == "33.33 m/s (120 km/h)"
     assert speed_text(25.0, False) == "25 m/s"
+    assert speed_text(120 / 3.6, True, unit=False) == "33.33 (120 km/h)"
+    assert speed_text(25.0, False, unit=False) == "25"
     text = sprung_mass_case(surface='classes = ["good", "poor"]').replace("speeds = [25.0]",
                                                                    "speeds_kmh = [120.0]")
     result = run_case(parse_case(text, "kmh"))

@@ -11,10 +11,10 @@ from . import output, params
 
 
 def _speed_text(result, v: float) -> str:
-    """A speed in m/s, with km/h beside it when the case gave ``speeds_kmh``."""
-    if getattr(result.case, "speeds_in_kmh", False):
-        return f"{v:.4g} ({v * 3.6:.4g} km/h)"
-    return f"{v:g}"
+    """A speed in m/s (a table cell), with km/h beside it when the case gave ``speeds_kmh``."""
+    from ..units import speed_text
+
+    return speed_text(v, getattr(result.case, "speeds_in_kmh", False), unit=False)
 
 
 def _summary_table(result) -> str:

@@ -39,7 +39,7 @@ from .labels import (
     START_TEXT,
 )
 from .method import error_estimate_text, method_context
-from .numbers import NA, error_text, fixed, general, sci, speed_label, speed_text
+from .numbers import NA, error_text, fixed, general, sci, speed_label
 from .project import document_control
 from .records import (
     FigureInput,
@@ -603,7 +603,7 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
             "bridge": bridge_line,
             "vehicle": vehicle_line,
             "surfaces": surfaces_line,
-            "speeds": ", ".join(speed_text(v) for v in c.speeds),
+            "speeds": ", ".join(speed_label(v, kmh=True) for v in c.speeds),
             "effect": EFFECT_TEXT.get(c.check.effect, c.check.effect),
             "peak_factor": general(c.settings.peak_factor, 3),
             "max_daf": results["max_daf"],

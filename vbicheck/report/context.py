@@ -23,7 +23,7 @@ from .labels import (
     VALIDATION_GROUPS,
     VERDICT_TEXT,
 )
-from .numbers import NA, error_text, fixed, general, join_list, plain, sci, speed_text
+from .numbers import NA, error_text, fixed, general, join_list, plain, sci
 from .records import FigureInput, ProvisionInfo, ReportEnvironment
 from .validation_context import build_validation_context, item_status, validation_row
 
@@ -31,4 +31,4 @@ __all__ = ["AXLE_ROUGHNESS_TEXT", "CASE_KEYS", "CLASS_VALUE_TEXT", "CONFIRMED", 
            "FIGURE_KEYS", "FIGURE_TEXT", "NA", "START_TEXT", "STATUS_TEXT", "VALIDATION_GROUPS",
            "VERDICT_TEXT", "FigureInput", "ProvisionInfo", "ReportEnvironment", "build_context",
            "build_validation_context", "error_text", "figure_keys", "fixed", "general",
-           "item_status", "join_list", "plain", "sci", "speed_text", "validation_row"]
+           "item_status", "join_list", "plain", "sci", "validation_row"]

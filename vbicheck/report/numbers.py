@@ -89,11 +89,6 @@ def error_text(e: Any) -> str:
     return "±" + fixed(v, 4)
 
 
-def speed_text(v: float) -> str:
-    """A speed [m/s] with its km/h value: ``35 m/s (126 km/h)``."""
-    return f"{general(v, 4)}\u00a0m/s ({fixed(v * 3.6, 0)}\u00a0km/h)"
-
-
 def speed_label(v: float, kmh: bool = False) -> str:
     """A speed [m/s] as a legend or table label: ``15 m/s``, with ``kmh`` ``15 m/s (54 km/h)``."""
     text = f"{general(v, 4)}\u00a0m/s"  # no break between a number and its unit
@@ -133,4 +128,4 @@ def plain(text: str) -> str:
 
 
 __all__ = ["NA", "error_text", "fixed", "general", "is_finite", "join_list", "plain", "sci",
-           "signed", "speed_label", "speed_text"]
+           "signed", "speed_label"]
