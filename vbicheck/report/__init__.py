@@ -33,8 +33,8 @@ __all__ = ["ReportFiles", "build_report_context", "library_versions", "write_rep
            "write_validation_report"]
 
 #: Libraries whose versions the audit trail lists (in this order).
-LIBRARIES = ("numpy", "scipy", "pandas", "pydantic", "typer", "jinja2", "matplotlib",
-             "weasyprint", "pydyf")
+LIBRARIES = ("numpy", "scipy", "pandas", "pydantic", "msgspec", "typer", "jinja2",
+             "matplotlib", "weasyprint", "pydyf")
 
 #: Frequency axis of the code-allowance figure. [Hz]
 ALLOWANCE_MIN_HZ = 0.5
