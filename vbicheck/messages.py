@@ -319,6 +319,11 @@ def _pick(errors: list[dict], vocab: Vocabulary) -> dict:
     return errors[0]
 
 
+# a validator's "FIELD: ..." head (a key may hold digits: a rule's ``c0``)
+_HEAD = re.compile(r"^(\[\d+\]|[a-z_][a-z0-9_]*(?:\[\d+\])?"
+                   r"(?:\.[a-z_][a-z0-9_]*(?:\[\d+\])?)*): (.*)$")
+
+
 def _format_error(errors: list[dict], vocab: Vocabulary) -> str:
     err = _pick(errors, vocab)
     loc = err.get("loc", ())
@@ -355,7 +360,7 @@ def _format_error(errors: list[dict], vocab: Vocabulary) -> str:
         if msg.startswith("Value error, "):
             msg = msg[len("Value error, "):]
         # (a dotted key, "analysis.sections[0]", from a validator of the whole document)
-        m = re.match(r"^(\[\d+\]|[a-z_]+(?:\[\d+\])?(?:\.[a-z_]+(?:\[\d+\])?)*): (.*)$", msg)
+        m = _HEAD.match(msg)
         if m:
             head, rest = m.groups()
             where = f"{where}{head}" if head.startswith("[") else (

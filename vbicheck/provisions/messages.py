@@ -48,7 +48,6 @@ def vocabulary() -> Vocabulary:
                   "floor": "a piecewise rule takes cap and floor on its segments"})
 
 
-_AT = re.compile(r"^(.*?)(?: - at `\$(.*)`)?$", re.S)
 _STEP = re.compile(r"\.([^.\[]+)|\[(\d+)\]")
 _TYPES = {"str": "string_type", "float": "float_type", "int": "int_type",
           "bool": "bool_type", "array": "list_type", "object": "model_type",
@@ -71,15 +70,19 @@ def _value(doc: Any, path: Sequence[str | int]) -> Any:
     return v
 
 
-def _tagged(doc: Any, path: Sequence[str | int], tag_field: str = "form") -> list[Any]:
+def _tagged(doc: Any, path: Sequence[str | int], tag_field: str = "form",
+            vocab: Vocabulary | None = None) -> list[Any]:
     """``path`` with each table's rule form put after it (as pydantic's locations have
-    the tag of a union's branch), so the shared formatter finds the branch's keys."""
+    the tag of a union's branch), so the shared formatter finds the branch's keys; only
+    where the schema has a tagged union (a ``form`` key elsewhere is an unknown key)."""
+    vocab = vocab or vocabulary()
     out: list[Any] = []
     v = doc
     for p in path:
         out.append(p)
         v = _value(v, [p])
-        if isinstance(v, Mapping) and isinstance(v.get(tag_field), str):
+        if (isinstance(v, Mapping) and isinstance(v.get(tag_field), str)
+                and v[tag_field] in _union_tags(annotation_at(out, vocab))):
             out.append(v[tag_field])
     return out
 
@@ -109,6 +112,8 @@ def _union_tags(ann: Any) -> list[str]:
 def _quoted(values: Sequence[Any]) -> str:
     """``'a', 'b' or 'c'`` (pydantic's form of a literal's expected values)."""
     parts = [repr(v) for v in values]
+    if not parts:
+        return "an allowed value"
     return parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " or " + parts[-1]
 
 
@@ -116,17 +121,21 @@ def as_error_dict(exc: Exception, doc: Any, vocab: Vocabulary | None = None) -> 
     """A :class:`msgspec.ValidationError` of ``doc`` as the shared formatter's error dict
     (``type``, ``loc``, ``input``, ``ctx``, ``msg``)."""
     vocab = vocab or vocabulary()
-    m = _AT.match(str(exc))
-    msg, at = (m.group(1), m.group(2)) if m else (str(exc), "")
+    text = str(exc)
+    msg, sep, at = text.rpartition(" - at `$")  # the last: a key may hold the words
+    if sep and at.endswith("`"):
+        at = at[:-1]
+    else:
+        msg, at = text, ""
     path = _path(at)
-    loc = _tagged(doc, path)
+    loc = _tagged(doc, path, vocab=vocab)
     value = _value(doc, path)
     err: dict[str, Any] = {"type": "value_error", "loc": tuple(loc), "msg": msg,
                            "input": None if value is _MISSING else value, "ctx": {}}
-    if k := re.match(r"^Object contains unknown field `(.*)`$", msg):
+    if k := re.match(r"^Object contains unknown field `(.*)`$", msg, re.S):
         err.update(type="extra_forbidden", loc=(*loc, k.group(1)),
                    input=_value(doc, [*path, k.group(1)]))
-    elif k := re.match(r"^Object missing required field `(.*)`$", msg):
+    elif k := re.match(r"^Object missing required field `(.*)`$", msg, re.S):
         key = k.group(1)
         if key == "form" and not fields_of(model_at(loc, vocab)):  # a union's tag
             err.update(type="union_tag_not_found", ctx=_tag_ctx(loc, vocab))
@@ -134,7 +143,7 @@ def as_error_dict(exc: Exception, doc: Any, vocab: Vocabulary | None = None) -> 
             err.update(type="missing", loc=(*loc, key))
     elif path and path[-1] == "form" and msg.startswith("Invalid value "):
         union = path[:-1]  # the key holding the union, its bad tag not put in
-        at = (*_tagged(doc, union[:-1]), *union[-1:])
+        at = (*_tagged(doc, union[:-1], vocab=vocab), *union[-1:])
         err.update(type="union_tag_invalid", loc=at, input=_value(doc, union),
                    ctx=_tag_ctx(at, vocab))
     elif re.match(r"^Invalid enum value ", msg):
