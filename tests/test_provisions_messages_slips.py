@@ -6,10 +6,11 @@ import math
 import tomllib
 from pathlib import Path
 
+import msgspec
 import pytest
 
 from vbicheck.errors import ProvisionError
-from vbicheck.provisions import get_provision
+from vbicheck.provisions import get_provision, rules
 from vbicheck.provisions.loading import parse_document
 
 
@@ -34,3 +35,22 @@ def _refused(pid, mutate) -> str:
 ])
 def test_slip_names_its_field(mutate, expected):
     assert expected in _refused("sia160", mutate)
+
+
+class _Probe(rules.Part, kw_only=True):
+    v: rules.Finite
+    w: tuple[rules.Finite, ...] = ()
+    u: rules.Finite | None = None
+
+
+@pytest.mark.parametrize("data, field", [
+    ({"v": math.inf}, "v"), ({"v": 1.0, "w": [2.0, math.nan]}, "w"),
+    ({"v": 1.0, "u": -math.inf}, "u")])
+def test_every_finite_field_refuses_inf_and_nan(data, field):
+    """Finite is found by its marker in the resolved hints (a single value, in a tuple, or
+    optional), in any module, however the part is made."""
+    with pytest.raises(msgspec.ValidationError, match=f"^{field}: .*must be a finite number"):
+        rules.parse(data, _Probe)
+    with pytest.raises(ValueError, match=f"^{field}: "):
+        _Probe(**{k: tuple(x) if isinstance(x, list) else x for k, x in data.items()})
+    assert rules.parse({"v": 1.0, "w": [2.0], "u": None}, _Probe).w == (2.0,)

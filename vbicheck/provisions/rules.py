@@ -13,8 +13,9 @@ quotes, ``1`` for ``true`` or an unknown key are errors).
 from __future__ import annotations
 
 import math
+import typing
 from bisect import bisect_right
-from typing import Annotated, Any, ClassVar
+from typing import Annotated, Any
 
 import msgspec
 from msgspec import Meta
@@ -26,7 +27,7 @@ FORMS = ("constant", "table", "reciprocal", "logarithmic", "linear-decay", "piec
 Num = float
 """A number that may be inf (nan is refused by the loader's checks)."""
 Finite = Annotated[float, Meta(extra={"finite": True})]
-"""A finite number (TOML nan and inf are refused, by :class:`Part`)."""
+"""A finite number (TOML nan and inf are refused, by :class:`Part`: the marker in ``extra``)."""
 Flag = bool
 Text = str
 
@@ -35,20 +36,36 @@ class Part(msgspec.Struct, frozen=True, forbid_unknown_fields=True, kw_only=True
     """A part of a provision file: frozen, unknown keys refused, and its
     :data:`Finite` fields checked (inf and nan refused) however it is made."""
 
-    _finite: ClassVar[tuple[str, ...]] = ()
-
-    def __init_subclass__(cls, **kwargs: Any) -> None:
-        super().__init_subclass__(**kwargs)
-        hints = getattr(cls, "__annotations__", {})
-        own = tuple(k for k, v in hints.items() if "Finite" in str(v))
-        cls._finite = tuple(dict.fromkeys(cls._finite + own))
-
     def __post_init__(self) -> None:
-        for name in self._finite:
-            v = getattr(self, name)
-            if isinstance(v, float) and not math.isfinite(v):
-                from .messages import show
-                raise ValueError(f"{name}: {show(v)}: must be a finite number, not inf or nan")
+        for name in _finite_fields(type(self)):
+            values = getattr(self, name)
+            for v in values if isinstance(values, tuple | list) else (values,):
+                if isinstance(v, float) and not math.isfinite(v):
+                    from .messages import show
+                    raise ValueError(f"{name}: {show(v)}: must be a finite number, not inf "
+                                     "or nan")
+
+
+_FINITE: dict[type, tuple[str, ...]] = {}
+
+
+def _finite_fields(cls: type) -> tuple[str, ...]:
+    """The fields of a part annotated :data:`Finite` (also inside ``| None`` or a tuple),
+    found from its resolved type hints on its first use (cached)."""
+    found = _FINITE.get(cls)
+    if found is None:
+        hints = typing.get_type_hints(cls, include_extras=True)
+        found = _FINITE[cls] = tuple(n for n in cls.__struct_fields__
+                                     if _is_finite(hints.get(n)))
+    return found
+
+
+def _is_finite(ann: Any) -> bool:
+    """True when the annotation holds :data:`Finite` (its ``Meta`` marker)."""
+    if any(isinstance(m, Meta) and (m.extra or {}).get("finite")
+           for m in getattr(ann, "__metadata__", ())):
+        return True
+    return any(_is_finite(a) for a in typing.get_args(ann))
 
 
 def parse(data: Any, kind: Any) -> Any:
