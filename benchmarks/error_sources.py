@@ -17,7 +17,8 @@ is safe, above 1 it understates):
 
 It also prints a candidate truncation estimate, the difference from a run with
 ``companion_drop`` modes *more* on the same panel subset (floored at ``ERROR_FLOOR``
-like the reported one). About 4 minutes on the 2-core machine::
+like the reported one), and how well the difference from half the frequency points
+measures the quadrature error. About 4 minutes on the 2-core machine::
 
     python benchmarks/error_sources.py
 """
@@ -56,6 +57,7 @@ def _variants(case, res) -> dict:
     return {
         "modes": more_modes(6),
         "freq": dataclasses.replace(res, frequency_points=2 * res.frequency_points),
+        "half": dataclasses.replace(res, frequency_points=max(8, res.frequency_points // 2)),
         "step": dataclasses.replace(res, time_step=res.time_step / 2,
                                     knot_spacing=res.knot_spacing / 2),
         "all": dataclasses.replace(
@@ -75,7 +77,7 @@ def study(case) -> dict[str, np.ndarray]:
     variants = _variants(case, r.resolution)
     cols: dict[str, list[float]] = {k: [] for k in (
         "daf", "estimate", "est_modes", "est_step", "est_coarse", "modes", "freq", "step",
-        "all", "plus")}
+        "all", "plus", "half")}
     for speed in case.speeds:
         crs = {k: model.crossing(speed, v) for k, v in variants.items()}
         for s in case.surfaces:
@@ -89,7 +91,7 @@ def study(case) -> dict[str, np.ndarray]:
                 cols["est_modes"].append(e.error_modes or 0.0)
                 cols["est_step"].append(e.error_step or 0.0)
                 cols["est_coarse"].append(max(e.error - parts, 0.0))
-                for k in ("modes", "freq", "step", "all"):
+                for k in ("modes", "freq", "step", "all", "half"):
                     cols[k].append(abs(e.daf - daf[k][name].daf))
                 cols["plus"].append(max(abs(daf["subset"][name].daf - daf["plus"][name].daf),
                                         ERROR_FLOOR * e.daf))
@@ -122,6 +124,7 @@ def main() -> None:
         print(f"  modes companion vs modes: {_ratio_text(c['modes'], c['est_modes'])}")
         print(f"  step companion vs step  : {_ratio_text(c['step'], c['est_step'])}")
         print(f"  candidate (modes more)  : {_ratio_text(c['modes'], c['plus'])}")
+        print(f"  half the points vs freq : {_ratio_text(c['freq'], c['half'])}")
 
 
 if __name__ == "__main__":
