@@ -93,8 +93,9 @@ cont="$cont tests/test_continuous_case.py::test_the_hogging_moment_governs_a_pro
 cont="$cont tests/test_linalg_statics.py tests/test_loaded_parts.py tests/test_mutation_bridge.py"
 check_tests="tests/test_verdict_edges.py tests/test_compare.py tests/test_provisions.py
              tests/test_provisions_bounds.py tests/test_provisions_effects.py
-             tests/test_provisions_loading.py tests/test_verdict_cli.py
-             tests/test_mutation_provisions.py tests/test_mutation_compare.py"
+             tests/test_provisions_loading.py tests/test_provisions_messages_slips.py
+             tests/test_verdict_cli.py tests/test_mutation_provisions.py
+             tests/test_mutation_compare.py"
 case $profile in
   quick) mutate="vbicheck/core/amplification.py vbicheck/compare.py"
          tests="$check_tests $pin $inv tests/validation/test_closed_forms.py tests/test_mutation_amplification.py" ;;
