@@ -34,7 +34,7 @@ import numpy as np
 from vbicheck.case import load_case
 from vbicheck.core.crossing import time_grid
 from vbicheck.core.montecarlo import ensemble
-from vbicheck.core.settings import analysis_grid, companion_drop, resolve
+from vbicheck.core.settings import analysis_grid, companions, resolve
 from vbicheck.workflow import analyse, case_model, run_case
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -101,11 +101,9 @@ def lower_bound(case) -> tuple[float, float, str]:
     measured rate, description)."""
     model = case_model(case)
     res = model.resolve(case.speeds)
-    runs = [res, res.coarsened()] if case.settings.error_estimate else [res]
-    if case.settings.error_estimate and case.bridge.modes is None:
-        runs.append(res.modes_companion(companion_drop(case.bridge.n_spans)))  # a quarter
-    if case.settings.error_estimate:
-        runs.append(res.step_companion())  # of the panels each
+    # the companions as the workflow runs them (the subset ones on a quarter of the panels)
+    runs = ([res, *(r for _, r in companions(res, case.bridge))]
+            if case.settings.error_estimate else [res])
     flops, steps_total, counts = 0.0, 0, []
     rate_n = None
     n_out = len(model.effects) + case.vehicle.n_axles + 1

@@ -7,17 +7,17 @@ estimate's parts say, and the ratio actual / estimate (1 = exact; below 1 the es
 is safe, above 1 it understates):
 
 * modes: six modes more (the step cut where the highest mode needs it,
-  ``FAST_MODE_PHASE``); the estimate's part is the mode-truncation companion (the run on
-  every ``SUBSET_STRIDE``-th panel with ``companion_drop`` modes fewer);
+  ``FAST_MODE_PHASE``); the estimate's part is the larger difference of the two
+  mode-truncation companions (the runs on every ``SUBSET_STRIDE``-th panel with
+  ``companion_drop`` modes fewer and as many more);
 * frequency: twice the frequency points (no estimate of its own: it is inside the coarse
   companion's difference);
 * step: half the step and knot spacing; the estimate's part is the time-step companion;
 * all: all three at once (the refined run of ``tests/test_estimates_cases.py``), against
   the reported estimate.
 
-It also prints a candidate truncation estimate, the difference from a run with
-``companion_drop`` modes *more* on the same panel subset (floored at ``ERROR_FLOOR``
-like the reported one), and how well the difference from half the frequency points
+It also prints the companion with modes *more* alone (floored at ``ERROR_FLOOR`` like
+the reported estimate), and how well the difference from half the frequency points
 measures the quadrature error. About 4 minutes on the 2-core machine::
 
     python benchmarks/error_sources.py
@@ -120,11 +120,11 @@ def main() -> None:
               f"({c['step'].max():.1e}), all {np.median(c['all']):.1e} ({c['all'].max():.1e})")
         print(f"  estimate's parts, median: coarse companion {np.median(c['est_coarse']):.1e}, "
               f"modes {np.median(c['est_modes']):.1e}, step {np.median(c['est_step']):.1e}")
-        print(f"  reported estimate vs all: {_ratio_text(c['all'], c['estimate'])}")
-        print(f"  modes companion vs modes: {_ratio_text(c['modes'], c['est_modes'])}")
-        print(f"  step companion vs step  : {_ratio_text(c['step'], c['est_step'])}")
-        print(f"  candidate (modes more)  : {_ratio_text(c['modes'], c['plus'])}")
-        print(f"  half the points vs freq : {_ratio_text(c['freq'], c['half'])}")
+        print(f"  reported estimate vs all : {_ratio_text(c['all'], c['estimate'])}")
+        print(f"  modes companions vs modes: {_ratio_text(c['modes'], c['est_modes'])}")
+        print(f"  step companion vs step   : {_ratio_text(c['step'], c['est_step'])}")
+        print(f"  modes more alone vs modes: {_ratio_text(c['modes'], c['plus'])}")
+        print(f"  half the points vs freq  : {_ratio_text(c['freq'], c['half'])}")
 
 
 if __name__ == "__main__":

@@ -33,11 +33,13 @@ def _full_path(run, speed, ref, sd, kappa):
     coarse = amplification(run.coarse[speed], ref, sd, kappa)
     sub = amplification(dataclasses.replace(cr, variance=cr.variance_subset), ref, sd, kappa)
     parts = []
-    for companion in (run.modes, run.step):
+    for companion in (run.modes, run.more, run.step):
         other = None if companion is None else amplification(companion[speed], ref, sd, kappa)
         parts.append({} if other is None else {
             name: abs(e.daf - other.effects[name].daf) for name, e in sub.effects.items()})
-    modes, step = parts
+    fewer, more, step = parts
+    # the truncation part: the larger of the companions with modes fewer and modes more
+    modes = {name: max(fewer.get(name, 0.0), more.get(name, 0.0)) for name in {*fewer, *more}}
     errors = {name: (daf_error(e.daf, coarse.effects[name].daf, modes.get(name, 0.0),
                                step.get(name, 0.0)), modes.get(name), step.get(name))
               for name, e in a.effects.items()}

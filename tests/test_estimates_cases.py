@@ -61,19 +61,21 @@ def _ratios(case):
     return np.array(out)
 
 
-@pytest.mark.parametrize("make, most, median", [
-    # three spans: at most 1.87 observed (the hogging moment over support 2 on the smooth
-    # surface, 4.5e-4 against an estimate of 2.4e-4: the mode truncation, which the
-    # companion dropping one mode per span measures only in part), median 0.15; before the
-    # time-step companion and the per-span drop, 4.5 (span 1's moment)
-    (_three_span_case, 2.0, 0.15),
-    # the truck: at most 0.18 observed, median 0.07 (the estimate is safe and about 14x)
-    (_truck_case, 0.5, 0.07),
+@pytest.mark.parametrize("make, median", [
+    # three spans: at most 0.93 observed, median 0.10; with the truncation measured by
+    # modes fewer only, five values were above 1, up to 1.87 (the hogging moment over
+    # support 2 on the smooth surface, 4.5e-4 against 2.4e-4: dropping the last group of
+    # modes measured only part of what the next group gives); before the time-step
+    # companion and the per-span drop, 4.5 (span 1's moment)
+    (_three_span_case, 0.10),
+    # the truck: at most 0.25 observed, median 0.08 (the estimate is safe and about 13x)
+    (_truck_case, 0.08),
 ])
-def test_the_estimate_bounds_the_actual_error_on_other_cases(make, most, median):
+def test_the_estimate_bounds_the_actual_error_on_other_cases(make, median):
     ratios = _ratios(make())
     assert ratios.size >= 30
-    assert ratios.max() <= most, ratios.max()
+    # every DAF within its own estimate of the refined run
+    assert ratios.max() <= 1.0, ratios.max()
     # not wildly overstated: the median at least a third of the observed one (three spans:
     # half the values within 20x of their actual error; the truck: within 43x)
     assert np.median(ratios) >= median / 3, np.median(ratios)

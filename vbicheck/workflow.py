@@ -52,37 +52,33 @@ def _needs_random(case: Case, spectrum) -> bool:
 @dataclasses.dataclass(frozen=True)
 class Runs:
     """The crossings of one spectrum shape per speed: the analysis, and (with the error
-    estimate) its coarse companion, its mode-truncation companion
-    (:meth:`~vbicheck.core.settings.Resolution.modes_companion`) and its time-step
+    estimate) its coarse companion, its mode-truncation companions with modes fewer
+    (:meth:`~vbicheck.core.settings.Resolution.modes_companion`) and more
+    (:meth:`~vbicheck.core.settings.Resolution.more_modes_companion`), and its time-step
     companion (:meth:`~vbicheck.core.settings.Resolution.step_companion`)."""
 
     base: dict[float, Crossing]
     coarse: dict[float, Crossing] | None = None
     modes: dict[float, Crossing] | None = None
     step: dict[float, Crossing] | None = None
+    more: dict[float, Crossing] | None = None
 
 
 def _crossings(model: Model, case: Case, res, need_random: bool, *, companions: bool,
                coarse: dict | None = None, progress: Progress | None = None) -> Runs:
-    """Every speed at ``res``; with ``companions`` the coarse companion at
-    ``res.coarsened()`` unless given (a refinement's coarse companion is the run before)
-    and, unless the case fixes the number of modes (then the truncation is part of the
-    model, not of the numerical error) or the run has one mode, the mode-truncation
-    companion, and the time-step companion. The crossings are shared with a forked child
-    process where that is allowed (:func:`vbicheck.forking.share`; the same results)."""
-    from .core.settings import SUBSET_STRIDE, companion_drop
+    """Every speed at ``res``; with ``companions`` the companion runs of
+    :func:`~vbicheck.core.settings.companions`, the coarse one unless given (a
+    refinement's coarse companion is the run before). The crossings are shared with a
+    forked child process where that is allowed (:func:`vbicheck.forking.share`; the same
+    results)."""
+    from .core.settings import SUBSET_STRIDE
+    from .core.settings import companions as companion_runs
     from .forking import share
 
-    fewer = res.modes_companion(companion_drop(case.bridge.n_spans))
-    # (a one-mode run's companion would be the run itself: nothing to measure)
-    truncation = companions and case.bridge.modes is None and fewer.modes < res.modes
     kinds = [("base", res, SUBSET_STRIDE if companions else 0)]
-    if companions and coarse is None:
-        kinds.append(("coarse", res.coarsened(), 0))
-    if truncation:
-        kinds.append(("modes", fewer, 0))
     if companions:
-        kinds.append(("step", res.step_companion(), 0))
+        kinds += [(kind, r, 0) for kind, r in
+                  companion_runs(res, case.bridge, coarse=coarse is None)]
     # longest first (the child and this process take the next as they finish one): the
     # runs over the whole grid, then the slowest speeds (the most steps)
     plan = sorted(((kind, r, sub, float(v)) for kind, r, sub in kinds for v in case.speeds),
@@ -99,7 +95,7 @@ def _crossings(model: Model, case: Case, res, need_random: bool, *, companions: 
     for (kind, _, _, v), cr in zip(plan, crossings, strict=True):
         out[kind][v] = cr
     return Runs(out["base"], coarse if coarse is not None else out.get("coarse"),
-                out.get("modes"), out.get("step"))
+                out.get("modes"), out.get("step"), out.get("more"))
 
 
 def analyse(
@@ -371,8 +367,9 @@ ERROR_FLOOR = 1e-4
 def daf_error(value: float, coarse: float, modes: float = 0.0, step: float = 0.0) -> float:
     """Estimated error of a DAF ``value`` [-]: its coarse companion's difference
     ``|value - coarse|`` plus the mode truncation and the time step each measured alone (``modes``,
-    ``step``: what :func:`~vbicheck.core.settings.companion_drop` modes fewer, or 1.5 times
-    the step, change on a subset of the quadrature), never below ``ERROR_FLOOR * value``.
+    ``step``: the larger of what :func:`~vbicheck.core.settings.companion_drop` modes fewer
+    and as many more change, and what 1.5 times the step changes, on a subset of the
+    quadrature), never below ``ERROR_FLOOR * value``.
     The coarse companion changes the frequency points, the step and the modes at once, and
     their effects can cancel (Example 2 at 15 m/s: the moment DAF moves -1.6e-4 with twice
     the points and +4.6e-4 with six modes more; the three-span example at 25 m/s: span 1's
@@ -385,14 +382,15 @@ def daf_error(value: float, coarse: float, modes: float = 0.0, step: float = 0.0
 class _SpeedHistories:
     """The :class:`~vbicheck.core.amplification.Histories` of one speed's crossings of one
     spectrum shape, each prepared once for every class: the analysis and, with the error
-    estimate, its coarse companion, its panel subset and the mode-truncation and time-step
-    companions (None when not run)."""
+    estimate, its coarse companion, its panel subset, the mode-truncation companions (modes
+    fewer, modes more) and the time-step companion (None when not run)."""
 
     base: Histories
     coarse: Histories | None = None
     subset: Histories | None = None
     modes: Histories | None = None
     step: Histories | None = None
+    more: Histories | None = None
 
 
 def _speed_histories(run: Runs, speed: float, ref) -> _SpeedHistories:
@@ -406,7 +404,8 @@ def _speed_histories(run: Runs, speed: float, ref) -> _SpeedHistories:
     def of(companion: dict | None) -> Histories | None:
         return None if companion is None else Histories(companion[speed], ref)
 
-    return _SpeedHistories(base, of(run.coarse), subset, of(run.modes), of(run.step))
+    return _SpeedHistories(base, of(run.coarse), subset, of(run.modes), of(run.step),
+                           of(run.more))
 
 
 def _subset_part(sub: dict, companion: Histories | None, coefficient: float,
@@ -426,7 +425,11 @@ def _with_errors(a: Amplification, h: _SpeedHistories, coefficient: float,
     error record."""
     coarse = h.coarse.dafs(coefficient, kappa)
     sub = h.subset.dafs(coefficient, kappa)
-    modes = _subset_part(sub, h.modes, coefficient, kappa)
+    # the truncation measured from both sides: modes fewer and modes more, the larger
+    fewer = _subset_part(sub, h.modes, coefficient, kappa)
+    more = _subset_part(sub, h.more, coefficient, kappa)
+    modes = {name: max(fewer.get(name, 0.0), more.get(name, 0.0))
+             for name in {*fewer, *more}}
     step = _subset_part(sub, h.step, coefficient, kappa)
     effects = {
         name: dataclasses.replace(

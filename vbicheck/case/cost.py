@@ -6,8 +6,7 @@ The sizes are the core's own: the steps of
 :func:`~vbicheck.core.crossing.time_grid` (:func:`step_count`), the nodes of
 the spatial-frequency grid (:func:`~vbicheck.core.settings.quadrature_size`),
 the state size and modes of :func:`~vbicheck.core.settings.resolve`, for the
-run and for its companions (:meth:`~vbicheck.core.settings.Resolution.coarsened`,
-:meth:`~vbicheck.core.settings.Resolution.modes_companion`).
+run and for its companions (:func:`~vbicheck.core.settings.companions`).
 Nothing is built: an absurd case is counted as cheaply as a small one.
 
 Calibration (``benchmarks/bench_cost_guard.py`` prints estimate against measurement;
@@ -40,7 +39,7 @@ from ..core.model import Model
 from ..core.settings import (
     AnalysisSettings,
     Resolution,
-    companion_drop,
+    companions,
     quadrature_size,
     resolve,
 )
@@ -179,8 +178,8 @@ def estimate_cost(bridge: Bridge, vehicle: Vehicle, roughness: Roughness,
     """Estimate the time steps, quadrature nodes, run time and memory of an analysis.
 
     Uses :func:`~vbicheck.core.settings.resolve` (the resolution the analysis
-    will use) and, when ``settings.error_estimate``, its companions (the coarser run and,
-    unless the case fixes the modes, the mode-truncation run on a panel subset); counts the
+    will use) and, when ``settings.error_estimate``, its companions
+    (:func:`~vbicheck.core.settings.companions`); counts the
     steps of :func:`~vbicheck.core.crossing.time_grid` at every speed
     (:func:`step_count`) and the nodes of the spatial-frequency grid
     (:func:`~vbicheck.core.settings.quadrature_size`). ``random=False``: no random part
@@ -192,12 +191,8 @@ def estimate_cost(bridge: Bridge, vehicle: Vehicle, roughness: Roughness,
     same_track = settings.axle_roughness == "same-track"
     inputs = 1 if same_track else max(1, vehicle.n_axles)
     offset = vehicle.length if same_track else 0.0
-    runs = [res, res.coarsened()] if settings.error_estimate else [res]
-    fewer = res.modes_companion(companion_drop(bridge.n_spans))
-    if settings.error_estimate and bridge.modes is None and fewer.modes < res.modes:
-        runs.append(fewer)  # workflow: the mode-truncation companion
-    if settings.error_estimate:
-        runs.append(res.step_companion())  # workflow: the time-step companion
+    # the workflow's companion runs (vbicheck.core.settings.companions)
+    runs = [res, *(r for _, r in companions(res, bridge))] if settings.error_estimate else [res]
     random = random and vehicle.n_dof > 0
     nodes = [_subset_size(quadrature_size(r.band, r.frequency_points, offset,
                                           dense=r.dense_bands), r.panel_stride)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -151,6 +152,21 @@ class Resolution:
         number of modes."""
         return replace(self, modes=max(1, self.modes - drop), panel_stride=SUBSET_STRIDE)
 
+    def more_modes_companion(self, add: int, fastest: float) -> Resolution:
+        """The companion that measures the truncation from the other side: ``add`` modes
+        more (the same number :meth:`modes_companion` drops), the same knots and grid, on
+        every :data:`SUBSET_STRIDE`-th panel only, the step cut where the highest of them,
+        of circular frequency ``fastest`` [rad/s], would advance more than
+        :data:`FAST_MODE_PHASE` per step. Dropping modes measures what the last modes
+        give, which for an effect can be little where the next ones give much (a support
+        moment of the three-span example: 2.4e-4 against an actual 4.5e-4); the larger
+        of the two differences is the truncation part of the estimate
+        (``benchmarks/error_sources.py``)."""
+        step = min(self.time_step, FAST_MODE_PHASE / fastest) if fastest > 0 else self.time_step
+        return replace(self, modes=self.modes + add, time_step=step,
+                       max_time_step=max(step, 0.95 * math.pi / fastest) if fastest > 0
+                       else self.max_time_step, panel_stride=SUBSET_STRIDE)
+
     def step_companion(self) -> Resolution:
         """The companion that isolates the time step: 1.5 times the step (below the
         highest mode's limit, :data:`FAST_MODE_PHASE`) and the knot spacing, the same modes
@@ -220,6 +236,32 @@ KNOT_PHASE = 0.3
 #: SUBSET_STRIDE-th quadrature panel: the truncation changes sigma smoothly with the
 #: spatial frequency, so a quarter of the panels shows it at a quarter of the cost.
 SUBSET_STRIDE = 4
+
+
+def companions(res: Resolution, bridge: ModalBridge, *, coarse: bool = True
+               ) -> list[tuple[str, Resolution]]:
+    """The companion runs of the error estimate of an analysis at ``res`` on ``bridge``, by
+    kind: ``coarse`` (:meth:`Resolution.coarsened`; left out with ``coarse=False``, when a
+    refinement's companion is the run before), ``modes`` and ``more``
+    (:meth:`Resolution.modes_companion` and :meth:`Resolution.more_modes_companion`,
+    :func:`companion_drop` modes fewer and more; not run when the bridge fixes its number
+    of modes, the truncation then being part of the model, nor ``modes`` for a one-mode
+    run, nor ``more`` beyond :data:`~vbicheck.limits.MAX_MODES`) and ``step``
+    (:meth:`Resolution.step_companion`). The workflow runs them, the cost guard counts them."""
+    from ..limits import MAX_MODES
+
+    out = [("coarse", res.coarsened())] if coarse else []
+    if bridge.modes is None:
+        drop = companion_drop(bridge.n_spans)
+        fewer = res.modes_companion(drop)
+        if fewer.modes < res.modes:
+            out.append(("modes", fewer))
+        add = min(drop, MAX_MODES - res.modes)
+        if add > 0:
+            fastest = float(bridge.frequencies(res.modes + add)[-1])
+            out.append(("more", res.more_modes_companion(add, fastest)))
+    out.append(("step", res.step_companion()))
+    return out
 
 
 def companion_drop(n_spans: int) -> int:
