@@ -62,12 +62,13 @@ def _ratios(case):
 
 
 @pytest.mark.parametrize("make, median", [
-    # three spans: at most 0.93 observed, median 0.10; with the truncation measured by
-    # modes fewer only, five values were above 1, up to 1.87 (the hogging moment over
-    # support 2 on the smooth surface, 4.5e-4 against 2.4e-4: dropping the last group of
-    # modes measured only part of what the next group gives); before the time-step
-    # companion and the per-span drop, 4.5 (span 1's moment)
-    (_three_span_case, 0.10),
+    # three spans: at most 0.93 observed, median 0.28 (the truncation measured with three
+    # modes more, settings.companions); with three modes fewer instead, five values were
+    # above 1, up to 1.87 (the hogging moment over support 2 on the smooth surface, 4.5e-4
+    # against 2.4e-4: dropping the last group of modes measured only part of what the next
+    # group gives), median 0.10; before the time-step companion and the per-span drop, 4.5
+    # (span 1's moment)
+    (_three_span_case, 0.28),
     # the truck: at most 0.25 observed, median 0.08 (the estimate is safe and about 13x)
     (_truck_case, 0.08),
 ])

@@ -98,9 +98,8 @@ def test_results_converge_as_the_step_shrinks(example2):
 
 def test_error_estimate_is_bounded_by_the_actual_error_from_both_sides(example2):
     # The reported estimate of X = DAF and moment DAF is max(|X(run) - X(coarse run)| + m
-    # + t, 1e-4 X) with m = the larger of |X(run on a quarter of the panels) - X(two modes
-    # fewer on the same panels)| and the same with two modes more (the step cut for the
-    # seventh mode), and t the same with 1.5 times the step instead (workflow.daf_error;
+    # + t, 1e-4 X) with m = |X(run on a quarter of the panels) - X(two modes fewer on the
+    # same panels)| and t the same with 1.5 times the step instead (workflow.daf_error;
     # recomputed here from the resolutions the result reports: a scaled or shifted
     # estimate fails at 1e-12). Against a run at twice the
     # resolution (half the step, twice the frequency points, six modes more), with
@@ -114,7 +113,7 @@ def test_error_estimate_is_bounded_by_the_actual_error_from_both_sides(example2)
     # * upper bound: estimate <= actual + |X(coarse) - X(fine)| + m + t (the triangle
     #   inequality with the refined run); a doubled estimate breaks it in most rows.
     # (The three-span bridge and the five-axle truck: tests/test_estimates_cases.py.)
-    from vbicheck.core.settings import FAST_MODE_PHASE, SUBSET_STRIDE, companions
+    from vbicheck.core.settings import SUBSET_STRIDE, companions
     from vbicheck.workflow import run_case
 
     case, res, ref = example2
@@ -136,11 +135,9 @@ def test_error_estimate_is_bounded_by_the_actual_error_from_both_sides(example2)
         sub = dataclasses.replace(sub, variance=sub.variance_subset)
         fewer = model.crossing(speed, r.resolution.modes_companion())
         assert fewer.resolution.modes == res.modes - 2
-        more_res = dict(companions(r.resolution, case.bridge))["more"]
-        w7 = float(case.bridge.frequencies(res.modes + 2)[-1])
-        assert (more_res.modes, more_res.panel_stride) == (res.modes + 2, SUBSET_STRIDE)
-        assert more_res.time_step == pytest.approx(min(res.time_step, FAST_MODE_PHASE / w7))
-        more = model.crossing(speed, more_res)
+        # a simple span's truncation is measured with modes fewer only (settings.companions)
+        assert [k for k, _ in companions(r.resolution, case.bridge)] == [
+            "coarse", "modes", "step"]
         longer = model.crossing(speed, r.resolution.step_companion())
         assert longer.resolution.time_step == pytest.approx(
             min(1.5 * res.time_step, res.max_time_step))
@@ -150,13 +147,11 @@ def test_error_estimate_is_bounded_by_the_actual_error_from_both_sides(example2)
             coarse_a = amplification(coarse_cr, ref, s.coefficient, 1.0)
             sub_a = amplification(sub, ref, s.coefficient, 1.0)
             fewer_a = amplification(fewer, ref, s.coefficient, 1.0)
-            more_a = amplification(more, ref, s.coefficient, 1.0)
             longer_a = amplification(longer, ref, s.coefficient, 1.0)
             for key in ("daf", "daf_moment"):
                 value, reference = getattr(row, key), getattr(fine_a, key)
                 coarse = getattr(coarse_a, key)
-                m = max(abs(getattr(sub_a, key) - getattr(fewer_a, key)),
-                        abs(getattr(sub_a, key) - getattr(more_a, key)))
+                m = abs(getattr(sub_a, key) - getattr(fewer_a, key))
                 t = abs(getattr(sub_a, key) - getattr(longer_a, key))
                 estimate = row.error[key]
                 assert row.error["modes"][key] == pytest.approx(m, rel=1e-12, abs=1e-15)

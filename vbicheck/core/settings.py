@@ -158,10 +158,9 @@ class Resolution:
         every :data:`SUBSET_STRIDE`-th panel only, the step cut where the highest of them,
         of circular frequency ``fastest`` [rad/s], would advance more than
         :data:`FAST_MODE_PHASE` per step. Dropping modes measures what the last modes
-        give, which for an effect can be little where the next ones give much (a support
-        moment of the three-span example: 2.4e-4 against an actual 4.5e-4); the larger
-        of the two differences is the truncation part of the estimate
-        (``benchmarks/error_sources.py``)."""
+        give, which for an effect of a continuous bridge can be little where the next ones
+        give much (a support moment of the three-span example: 2.4e-4 against an actual
+        4.5e-4): :func:`companions` runs this one there instead."""
         step = min(self.time_step, FAST_MODE_PHASE / fastest) if fastest > 0 else self.time_step
         return replace(self, modes=self.modes + add, time_step=step,
                        max_time_step=max(step, 0.95 * math.pi / fastest) if fastest > 0
@@ -242,24 +241,30 @@ def companions(res: Resolution, bridge: ModalBridge, *, coarse: bool = True
                ) -> list[tuple[str, Resolution]]:
     """The companion runs of the error estimate of an analysis at ``res`` on ``bridge``, by
     kind: ``coarse`` (:meth:`Resolution.coarsened`; left out with ``coarse=False``, when a
-    refinement's companion is the run before), ``modes`` and ``more``
-    (:meth:`Resolution.modes_companion` and :meth:`Resolution.more_modes_companion`,
-    :func:`companion_drop` modes fewer and more; not run when the bridge fixes its number
-    of modes, the truncation then being part of the model, nor ``modes`` for a one-mode
-    run, nor ``more`` beyond :data:`~vbicheck.limits.MAX_MODES`) and ``step``
-    (:meth:`Resolution.step_companion`). The workflow runs them, the cost guard counts them."""
+    refinement's companion is the run before), the mode truncation's and ``step``
+    (:meth:`Resolution.step_companion`). The workflow runs them, the cost guard counts them.
+
+    The mode truncation is measured with :func:`companion_drop` modes fewer (``modes``,
+    :meth:`Resolution.modes_companion`) on a simple span, whose sine modes give any effect
+    contributions that fall with the mode number within each symmetry class, so that what
+    the last modes give bounds what the next would; and with as many modes more
+    (``more``, :meth:`Resolution.more_modes_companion`) on a continuous bridge, whose modes
+    come in groups of one per span that do not fall so: dropping the last group measured
+    2.4e-4 of a support moment's truncation of 4.5e-4 on the three-span example, adding
+    the next measures it (``benchmarks/error_sources.py``). ``modes`` stands in where
+    ``more`` would exceed :data:`~vbicheck.limits.MAX_MODES`; neither is run when the
+    bridge fixes its number of modes (the truncation is then part of the model) or where
+    it would be the run itself."""
     from ..limits import MAX_MODES
 
     out = [("coarse", res.coarsened())] if coarse else []
     if bridge.modes is None:
         drop = companion_drop(bridge.n_spans)
-        fewer = res.modes_companion(drop)
-        if fewer.modes < res.modes:
-            out.append(("modes", fewer))
-        add = min(drop, MAX_MODES - res.modes)
-        if add > 0:
-            fastest = float(bridge.frequencies(res.modes + add)[-1])
-            out.append(("more", res.more_modes_companion(add, fastest)))
+        if bridge.n_spans > 1 and res.modes + drop <= MAX_MODES:
+            fastest = float(bridge.frequencies(res.modes + drop)[-1])
+            out.append(("more", res.more_modes_companion(drop, fastest)))
+        elif res.modes_companion(drop).modes < res.modes:
+            out.append(("modes", res.modes_companion(drop)))
     out.append(("step", res.step_companion()))
     return out
 

@@ -85,10 +85,11 @@ def error_estimate_text(result: Any) -> str:
 
     drop = companion_drop(result.case.bridge.n_spans)
     modes = ("" if result.case.bridge.modes is not None else
-             f" For every DAF the mode truncation ({drop} modes fewer and {drop} more, the "
-             "larger difference) and the time step (1.5 times it) are also each measured "
-             "alone, on every fourth frequency panel against the same panels of the main "
-             "run, and added, so that the sources of error cannot cancel.")
+             f" For every DAF the mode truncation ({drop} modes "
+             f"{'more' if result.case.bridge.n_spans > 1 else 'fewer'}) and the time step "
+             "(1.5 times it) are also each measured alone, on every fourth frequency panel "
+             "against the same panels of the main run, and added, so that the sources of "
+             "error cannot cancel.")
     if result.case.bridge.modes is not None:
         modes = (" For every DAF the time step is also measured alone (1.5 times it, on every "
                  "fourth frequency panel against the same panels of the main run) and added, "
