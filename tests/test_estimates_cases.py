@@ -1,5 +1,6 @@
 """The error estimate against a refined run beyond Example 2 (tests/test_invariants.py): the
-three-span bridge and the five-axle truck, every effect and surface class at 25 m/s.
+three-span bridge at 15, 25 and 35 m/s and the five-axle truck at 25 m/s, every effect and
+surface class.
 
 The refined run: half the step (and at most 2.5 rad per step of its highest mode), half the
 knot spacing, twice the frequency points and six modes more; actual = |DAF - DAF(refined)|.
@@ -32,10 +33,10 @@ def _truck_case():
         "speeds = [15.0, 25.0, 35.0]", "speeds = [25.0]"), "five-axle truck")
 
 
-def _three_span_case():
+def _three_span_case(speed: float = 25.0):
     text = (ROOT / "examples" / "continuous" / "three-span-half-car.toml").read_text()
-    text = text.replace("speeds = [15.0, 25.0, 35.0]", "speeds = [25.0]")
-    assert "speeds = [25.0]" in text
+    text = text.replace("speeds = [15.0, 25.0, 35.0]", f"speeds = [{speed}]")
+    assert f"speeds = [{speed}]" in text
     return parse_case(text, "three-span")
 
 
@@ -62,16 +63,19 @@ def _ratios(case):
 
 
 @pytest.mark.parametrize("make, median", [
-    # three spans: at most 0.93 observed, median 0.28 (the truncation measured with three
-    # modes more, settings.companions); with three modes fewer instead, five values were
-    # above 1, up to 1.87 (the hogging moment over support 2 on the smooth surface, 4.5e-4
-    # against 2.4e-4: dropping the last group of modes measured only part of what the next
-    # group gives), median 0.10; before the time-step companion and the per-span drop, 4.5
-    # (span 1's moment)
-    (_three_span_case, 0.28),
-    # the truck: at most 0.25 observed, median 0.08 (the estimate is safe and about 13x)
+    # three spans (the truncation measured with one mode per span fewer and as many more,
+    # the larger difference: settings.companions): at most 0.43, 0.93 and 0.99 observed at
+    # 15, 25 and 35 m/s, medians 0.07, 0.10, 0.20. With modes fewer alone 0, 5 and 2 values
+    # were above 1 (up to 1.87: the hogging moment over support 2 on the smooth surface at
+    # 25 m/s, 4.5e-4 against 2.4e-4, the last group of modes dropped giving less than the
+    # next group adds); with modes more alone 13, 0 and 11 (up to 1.7)
+    (lambda: _three_span_case(15.0), 0.07),
+    (_three_span_case, 0.10),
+    (lambda: _three_span_case(35.0), 0.20),
+    # the truck: at most 0.25 observed, median 0.08 (the estimate is safe and about 13x;
+    # at 15 and 35 m/s at most 0.33 and 0.26)
     (_truck_case, 0.08),
-])
+], ids=["three-span-15", "three-span-25", "three-span-35", "truck-25"])
 def test_the_estimate_bounds_the_actual_error_on_other_cases(make, median):
     ratios = _ratios(make())
     assert ratios.size >= 30

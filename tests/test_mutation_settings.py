@@ -54,6 +54,40 @@ def test_the_step_companion_takes_a_longer_step_on_a_panel_subset_only():
     assert RES.modes_companion(3).modes == 2 and RES.modes_companion(9).modes == 1
 
 
+def test_the_companions_with_modes_more_run_on_continuous_bridges_only():
+    import math
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from vbicheck.core.settings import FAST_MODE_PHASE, companions
+    from vbicheck.limits import MAX_MODES
+
+    def bridge(n_spans, modes=None):  # frequencies [rad/s] rising with the mode number
+        return SimpleNamespace(n_spans=n_spans, modes=modes,
+                               frequencies=lambda n: 100.0 * np.arange(1, n + 1) ** 2)
+
+    assert [k for k, _ in companions(RES, bridge(1))] == ["coarse", "modes", "step"]
+    assert [k for k, _ in companions(RES, bridge(1), coarse=False)] == ["modes", "step"]
+    kinds = dict(companions(RES, bridge(3)))
+    assert list(kinds) == ["coarse", "modes", "more", "step"]
+    more, fewer = kinds["more"], kinds["modes"]
+    assert (fewer.modes, more.modes, more.panel_stride) == (2, 8, SUBSET_STRIDE)
+    # the step cut for the highest added mode (6400 rad/s x 4 ms = 25.6 rad > 2.5), nothing
+    # else changed
+    assert more.time_step == pytest.approx(FAST_MODE_PHASE / 6400.0)
+    assert more.max_time_step == pytest.approx(0.95 * math.pi / 6400.0)
+    assert (more.knot_spacing, more.frequency_points, more.band, more.dense_bands) == (
+        RES.knot_spacing, RES.frequency_points, RES.band, RES.dense_bands)
+    slow = dict(companions(RES, SimpleNamespace(
+        n_spans=2, modes=None, frequencies=lambda n: np.full(n, 1.0))))["more"]
+    assert slow.time_step == RES.time_step  # no cut where the added modes are slow
+    # a bridge that fixes its modes: the truncation is part of the model
+    assert [k for k, _ in companions(RES, bridge(3, modes=5))] == ["coarse", "step"]
+    top = Resolution(**{**RES.__dict__, "modes": MAX_MODES - 1})
+    assert "more" not in dict(companions(top, bridge(3)))
+
+
 def test_a_refinement_is_the_inverse_of_the_coarse_companion():
     f = RES.refined()
     assert f.time_step == pytest.approx(0.004 / 1.5)

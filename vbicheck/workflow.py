@@ -367,9 +367,9 @@ ERROR_FLOOR = 1e-4
 def daf_error(value: float, coarse: float, modes: float = 0.0, step: float = 0.0) -> float:
     """Estimated error of a DAF ``value`` [-]: its coarse companion's difference
     ``|value - coarse|`` plus the mode truncation and the time step each measured alone (``modes``,
-    ``step``: what :func:`~vbicheck.core.settings.companion_drop` modes fewer, on a
-    continuous bridge as many more, and 1.5 times the step change, on a subset of the
-    quadrature), never below ``ERROR_FLOOR * value``.
+    ``step``: what :func:`~vbicheck.core.settings.companion_drop` modes fewer (on a
+    continuous bridge the larger of that and what as many more change) and 1.5 times the
+    step change, on a subset of the quadrature), never below ``ERROR_FLOOR * value``.
     The coarse companion changes the frequency points, the step and the modes at once, and
     their effects can cancel (Example 2 at 15 m/s: the moment DAF moves -1.6e-4 with twice
     the points and +4.6e-4 with six modes more; the three-span example at 25 m/s: span 1's
@@ -425,8 +425,8 @@ def _with_errors(a: Amplification, h: _SpeedHistories, coefficient: float,
     error record."""
     coarse = h.coarse.dafs(coefficient, kappa)
     sub = h.subset.dafs(coefficient, kappa)
-    # the truncation: from the companion with modes fewer or the one with modes more
-    # (settings.companions runs one of them; the larger were both there)
+    # the truncation: the companion with modes fewer and, on a continuous bridge, the one
+    # with modes more (settings.companions), the larger difference
     fewer = _subset_part(sub, h.modes, coefficient, kappa)
     more = _subset_part(sub, h.more, coefficient, kappa)
     modes = {name: max(fewer.get(name, 0.0), more.get(name, 0.0))

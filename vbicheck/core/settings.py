@@ -160,7 +160,7 @@ class Resolution:
         :data:`FAST_MODE_PHASE` per step. Dropping modes measures what the last modes
         give, which for an effect of a continuous bridge can be little where the next ones
         give much (a support moment of the three-span example: 2.4e-4 against an actual
-        4.5e-4): :func:`companions` runs this one there instead."""
+        4.5e-4): :func:`companions` runs this one there too."""
         step = min(self.time_step, FAST_MODE_PHASE / fastest) if fastest > 0 else self.time_step
         return replace(self, modes=self.modes + add, time_step=step,
                        max_time_step=max(step, 0.95 * math.pi / fastest) if fastest > 0
@@ -245,26 +245,28 @@ def companions(res: Resolution, bridge: ModalBridge, *, coarse: bool = True
     (:meth:`Resolution.step_companion`). The workflow runs them, the cost guard counts them.
 
     The mode truncation is measured with :func:`companion_drop` modes fewer (``modes``,
-    :meth:`Resolution.modes_companion`) on a simple span, whose sine modes give any effect
-    contributions that fall with the mode number within each symmetry class, so that what
-    the last modes give bounds what the next would; and with as many modes more
-    (``more``, :meth:`Resolution.more_modes_companion`) on a continuous bridge, whose modes
-    come in groups of one per span that do not fall so: dropping the last group measured
-    2.4e-4 of a support moment's truncation of 4.5e-4 on the three-span example, adding
-    the next measures it (``benchmarks/error_sources.py``). ``modes`` stands in where
-    ``more`` would exceed :data:`~vbicheck.limits.MAX_MODES`; neither is run when the
-    bridge fixes its number of modes (the truncation is then part of the model) or where
-    it would be the run itself."""
+    :meth:`Resolution.modes_companion`); on a simple span that is all: its sine modes give
+    any effect contributions that fall with the mode number within each symmetry class, so
+    what the last modes give bounds what the next would (Example 2 and the five-axle truck
+    at 15, 25 and 35 m/s: no DAF above its estimate of a refined run). A continuous
+    bridge's modes come in groups of one per span that do not fall so, and there the
+    companion with as many modes more (``more``, :meth:`Resolution.more_modes_companion`)
+    runs too and the larger difference counts: with modes fewer alone, 7 of the 300 DAFs of
+    the three-span example were above their estimate, up to 1.87 times (a support moment,
+    2.4e-4 against 4.5e-4); with modes more alone, 24 (up to 1.7 times, at 15 and 35 m/s);
+    with both, none (``tests/test_estimates_cases.py``). Neither runs when the bridge fixes
+    its number of modes (the truncation is then part of the model), ``modes`` not where it
+    would be the run itself, ``more`` not beyond :data:`~vbicheck.limits.MAX_MODES`."""
     from ..limits import MAX_MODES
 
     out = [("coarse", res.coarsened())] if coarse else []
     if bridge.modes is None:
         drop = companion_drop(bridge.n_spans)
+        if res.modes_companion(drop).modes < res.modes:
+            out.append(("modes", res.modes_companion(drop)))
         if bridge.n_spans > 1 and res.modes + drop <= MAX_MODES:
             fastest = float(bridge.frequencies(res.modes + drop)[-1])
             out.append(("more", res.more_modes_companion(drop, fastest)))
-        elif res.modes_companion(drop).modes < res.modes:
-            out.append(("modes", res.modes_companion(drop)))
     out.append(("step", res.step_companion()))
     return out
 

@@ -85,8 +85,9 @@ def error_estimate_text(result: Any) -> str:
 
     drop = companion_drop(result.case.bridge.n_spans)
     modes = ("" if result.case.bridge.modes is not None else
-             f" For every DAF the mode truncation ({drop} modes "
-             f"{'more' if result.case.bridge.n_spans > 1 else 'fewer'}) and the time step "
+             f" For every DAF the mode truncation ({drop} modes fewer"
+             + (f" and {drop} more, the larger difference" if result.case.bridge.n_spans > 1
+                else "") + ") and the time step "
              "(1.5 times it) are also each measured alone, on every fourth frequency panel "
              "against the same panels of the main run, and added, so that the sources of "
              "error cannot cancel.")
