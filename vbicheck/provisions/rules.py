@@ -274,31 +274,18 @@ class LinearDecay(_Rule, tag="linear-decay", kw_only=True):
         return f"{y} = {self.a:g}(1 - {x}/{self.b:g}){self._bounds_text()}"
 
 
-# each form as one segment of a piecewise rule: plus ``to`` and ``include_to``
-class ConstantSegment(Constant, kw_only=True):
-    to: Num
-    include_to: Flag = True
+def _segment(cls: type[_Rule]) -> type[_Rule]:
+    """The form ``cls`` as one segment of a piecewise rule: plus ``to`` and ``include_to``
+    (its tag, the form, inherited)."""
+    return msgspec.defstruct(f"{cls.__name__}Segment", [("to", Num), ("include_to", Flag, True)],
+                             bases=(cls,), kw_only=True, module=__name__)
 
 
-class TableSegment(Table, kw_only=True):
-    to: Num
-    include_to: Flag = True
-
-
-class ReciprocalSegment(Reciprocal, kw_only=True):
-    to: Num
-    include_to: Flag = True
-
-
-class LogarithmicSegment(Logarithmic, kw_only=True):
-    to: Num
-    include_to: Flag = True
-
-
-class LinearDecaySegment(LinearDecay, kw_only=True):
-    to: Num
-    include_to: Flag = True
-
+ConstantSegment = _segment(Constant)
+TableSegment = _segment(Table)
+ReciprocalSegment = _segment(Reciprocal)
+LogarithmicSegment = _segment(Logarithmic)
+LinearDecaySegment = _segment(LinearDecay)
 
 Segment = (ConstantSegment | TableSegment | ReciprocalSegment | LogarithmicSegment
            | LinearDecaySegment)
