@@ -88,6 +88,20 @@ def test_the_companions_with_modes_more_run_on_continuous_bridges_only():
     assert "more" not in dict(companions(top, bridge(3)))
 
 
+def test_step_for_cuts_the_step_and_its_cap_for_a_faster_highest_mode():
+    import math
+
+    from vbicheck.core.settings import FAST_MODE_PHASE
+
+    f = RES.refined().step_for(6400.0)
+    assert f.time_step == pytest.approx(FAST_MODE_PHASE / 6400.0)
+    assert f.max_time_step == pytest.approx(0.95 * math.pi / 6400.0)
+    assert (f.modes, f.frequency_points, f.knot_spacing) == (7, 366, pytest.approx(0.7 / 1.5))
+    slow = RES.refined().step_for(1.0)  # a slow mode: nothing cut
+    assert slow == RES.refined()
+    assert RES.step_for(0.0) == RES
+
+
 def test_a_refinement_is_the_inverse_of_the_coarse_companion():
     f = RES.refined()
     assert f.time_step == pytest.approx(0.004 / 1.5)

@@ -7,6 +7,7 @@ range, a provision that includes the amplification in its load model, lift-off r
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 from pathlib import Path
@@ -119,6 +120,27 @@ def test_a_margin_within_the_error_estimate_is_refined_until_decided(tmp_path: P
     assert f.verdict in ("covered", "exceeded") and abs(f.margin) > f.error
     assert abs(f.daf - c.daf) <= c.error
     assert fine.coarse_resolution.frequency_points == coarse.resolution.frequency_points
+
+
+def test_a_refinement_with_modes_more_cuts_the_step_for_its_highest_mode(monkeypatch) -> None:
+    # a refinement adds two modes (the case leaves them free) and divides the step by 1.5;
+    # Example 2's seventh mode needs a step below 2.54 ms (FAST_MODE_PHASE), which 4.97 ms
+    # / 1.5 = 3.3 ms is not: the refined run takes the shorter one, as resolve() would
+    import vbicheck.workflow as wf
+    from vbicheck.case import load_case
+    from vbicheck.core.settings import FAST_MODE_PHASE
+
+    case = load_case(Path(__file__).parents[1] / "examples" / "example-2-defaults.toml")
+    case = dataclasses.replace(case, speeds=(35.0,), surfaces=case.surfaces[:1])
+    assert case.bridge.modes is None
+    first = wf.run_case(case, max_refinements=0).resolution
+    monkeypatch.setattr(wf, "refinement_decides", lambda checks: True)
+    r = wf.run_case(case, max_refinements=1)
+    assert r.refinements == 1 and r.resolution.modes == first.modes + 2
+    fastest = float(case.bridge.frequencies(r.resolution.modes)[-1])
+    assert first.time_step / 1.5 > FAST_MODE_PHASE / fastest
+    assert r.resolution.time_step == pytest.approx(FAST_MODE_PHASE / fastest)
+    assert r.coarse_resolution == first
 
 
 def test_document_control_options_override_the_case(tmp_path: Path) -> None:

@@ -161,10 +161,19 @@ class Resolution:
         give, which for an effect of a continuous bridge can be little where the next ones
         give much (a support moment of the three-span example: 2.4e-4 against an actual
         4.5e-4): :func:`companions` runs this one there too."""
-        step = min(self.time_step, FAST_MODE_PHASE / fastest) if fastest > 0 else self.time_step
-        return replace(self, modes=self.modes + add, time_step=step,
-                       max_time_step=max(step, 0.95 * math.pi / fastest) if fastest > 0
-                       else self.max_time_step, panel_stride=SUBSET_STRIDE)
+        return replace(self, modes=self.modes + add,
+                       panel_stride=SUBSET_STRIDE).step_for(fastest)
+
+    def step_for(self, fastest: float) -> Resolution:
+        """This resolution with its step cut where its highest mode, of circular frequency
+        ``fastest`` [rad/s], would advance more than :data:`FAST_MODE_PHASE` per step, and
+        the cap of a longer step (:attr:`max_time_step`) that mode's, as :func:`resolve`
+        sets them (for a resolution given modes more: a refinement, a companion)."""
+        if not fastest > 0:
+            return self
+        step = min(self.time_step, FAST_MODE_PHASE / fastest)
+        return replace(self, time_step=step,
+                       max_time_step=max(step, min(self.max_time_step, 0.95 * math.pi / fastest)))
 
     def step_companion(self) -> Resolution:
         """The companion that isolates the time step: 1.5 times the step (below the
@@ -178,7 +187,8 @@ class Resolution:
 
     def refined(self, *, add_modes: bool = True) -> Resolution:
         """The next finer analysis: twice the frequency points, the step and the knot
-        interval divided by 1.5 and (``add_modes``) two modes more, so that its
+        interval divided by 1.5 and (``add_modes``) two modes more (the workflow then cuts
+        the step for the highest of them, :meth:`step_for`), so that its
         :meth:`coarsened` companion is this one. Used when a check's margin lies within
         the error estimate (the verdict is not decided); ``add_modes=False`` when the
         case fixes the number of modes (then the truncation is part of the model, not of

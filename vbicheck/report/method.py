@@ -78,9 +78,10 @@ def error_estimate_text(result: Any) -> str:
     why = ""
     if refined:
         why = (f" A check's margin lay within the first run's error estimate, so the analysis "
-               f"was refined {refined} time{'s' if refined > 1 else ''} (twice the frequency "
-               "points and the step divided by 1.5 each time, two more modes unless the case "
-               "fixes them); the run before the last refinement is the companion.")
+               f"was refined {refined} time{'s' if refined > 1 else ''} (each time twice the "
+               "frequency points, the step divided by 1.5 or shorter where the highest mode "
+               "needs it, and two more modes unless the case fixes them); the run before the "
+               "last refinement is the companion.")
     from ..core.settings import companion_drop
 
     drop = companion_drop(result.case.bridge.n_spans)
