@@ -227,7 +227,8 @@ def test_per_effect_messages(tmp_path: Path) -> None:
             ('effects = ["moment:middle"]\ntake = "mode-1"', "per_effect[0].effects[0]",
              "'interior-support'"),
             ('effects = ["moment"]\ntake = "mean-adjacent-spans"', "per_effect[0].take",
-             "'mode-2'"),
+             "is not allowed for variable 'frequency'; use one of 'mode-1', 'mode-2', "
+             "'mode-3', 'mode-4', 'mode-5', 'none'"),
             ('effects = ["moment"]\ntake = "none"', "per_effect[0].reason", "required")):
         path = write(tmp_path, rule)
         path.write_text(path.read_text() + f'\n[[per_effect]]\n{extra}\nstatus = '
