@@ -53,7 +53,7 @@ def _variants(case, res) -> dict:
                                    time_step=min(res.time_step, FAST_MODE_PHASE / top(n)))
 
     n = res.modes + 6
-    plus = more_modes(companion_drop(case.bridge.n_spans))
+    drop = companion_drop(case.bridge.n_spans)
     return {
         "modes": more_modes(6),
         "freq": dataclasses.replace(res, frequency_points=2 * res.frequency_points),
@@ -65,7 +65,8 @@ def _variants(case, res) -> dict:
             knot_spacing=res.knot_spacing / 2,
             time_step=min(res.time_step / 2, FAST_MODE_PHASE / top(n))),
         "subset": dataclasses.replace(res, panel_stride=SUBSET_STRIDE),
-        "plus": dataclasses.replace(plus, panel_stride=SUBSET_STRIDE),
+        # the workflow's companion with modes more (settings.companions), on any bridge
+        "plus": res.more_modes_companion(drop, top(res.modes + drop)),
     }
 
 

@@ -175,10 +175,10 @@ def run_case(
         if not with_error or not refinement_decides(result.checks):
             break
         finer = res.refined(add_modes=case.bridge.modes is None)
-        if finer.modes > res.modes:  # the step its highest mode needs (settings.resolve)
-            finer = finer.step_for(float(case.bridge.frequencies(finer.modes)[-1]))
         if finer.frequency_points > MAX_FREQUENCY_POINTS or finer.modes > MAX_MODES:
             break
+        if finer.modes > res.modes:  # the step its highest mode needs (settings.resolve)
+            finer = finer.step_for(float(case.bridge.frequencies(finer.modes)[-1]))
         runs = {sp: _crossings(case_model(case, sp), case, finer, _needs_random(case, sp),
                                companions=True, coarse=prev.base)
                 for sp, prev in runs.items()}

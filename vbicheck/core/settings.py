@@ -8,7 +8,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import InputError
-from ..limits import FEWEST_FREQUENCY_POINTS, MAX_FREQUENCY_POINTS
+from ..limits import FEWEST_FREQUENCY_POINTS, MAX_FREQUENCY_POINTS, MAX_MODES
 from . import vehicle as vm
 from .bridge import ModalBridge
 from .linalg import sorted_unique
@@ -267,13 +267,12 @@ def companions(res: Resolution, bridge: ModalBridge, *, coarse: bool = True
     with both, none (``tests/test_estimates_cases.py``). Neither runs when the bridge fixes
     its number of modes (the truncation is then part of the model), ``modes`` not where it
     would be the run itself, ``more`` not beyond :data:`~vbicheck.limits.MAX_MODES`."""
-    from ..limits import MAX_MODES
-
     out = [("coarse", res.coarsened())] if coarse else []
     if bridge.modes is None:
         drop = companion_drop(bridge.n_spans)
-        if res.modes_companion(drop).modes < res.modes:
-            out.append(("modes", res.modes_companion(drop)))
+        fewer = res.modes_companion(drop)
+        if fewer.modes < res.modes:
+            out.append(("modes", fewer))
         if bridge.n_spans > 1 and res.modes + drop <= MAX_MODES:
             fastest = float(bridge.frequencies(res.modes + drop)[-1])
             out.append(("more", res.more_modes_companion(drop, fastest)))
