@@ -249,6 +249,27 @@ def test_no_codes_requested_is_incomplete() -> None:
     assert "nothing was compared" in incomplete_reasons([], [])[0]
 
 
+def test_a_requested_provision_that_made_no_check_is_not_passed(tmp_path: Path) -> None:
+    # an included provision whose file names no effects (format 2 allows it) gives no check
+    # under check.effect = "auto": the others passing, the case had passed (a reviewer's
+    # finding; `vbicheck review` had its own patch for it)
+    from vbicheck.compare import incomplete_reasons
+
+    src = next((Path(__file__).parents[1] / "codes").rglob("sia261.toml"))
+    text = src.read_text().replace('id = "sia261"', 'id = "mine-incl"')
+    text = re.sub(r"^effects = \[.*\]\n", "", text, count=1, flags=re.M)
+    (tmp_path / "mine" / "1").mkdir(parents=True)
+    (tmp_path / "mine" / "1" / "mine-incl.toml").write_text(text)
+    codes = ["aashto-lrfd", "mine-incl"]
+    checks = run_checks([FullRow(25.0, "good", 1.2, 1.2)], provision_ids=codes,
+                        codes_dirs=[tmp_path], effect="auto", **BRIDGE)
+    assert {c.code for c in checks} == {"aashto-lrfd"}
+    assert overall_verdict(checks, ["aashto-lrfd"]) == "pass"
+    assert overall_verdict(checks, codes) == "incomplete"
+    assert "mine-incl: no check was made (it covers none of the effects computed)" in (
+        incomplete_reasons(checks, codes))
+
+
 def test_a_covered_check_without_an_error_estimate_never_passes() -> None:
     # analysis.error_estimate = false: the comparison's accuracy is unknown (issue 8/14)
     rows = [FullRow(25.0, "good", 1.20, 1.20, error={})]

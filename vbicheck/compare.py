@@ -540,11 +540,16 @@ def incomplete_reasons(checks: Sequence[Check], requested: Sequence[str],
         reasons.append("no code provision was requested ([check] codes is empty): "
                        "nothing was compared")
     decided: set[str] = set()
-    for code, g in governing(checks).items():
+    checked = governing(checks)
+    for code, g in checked.items():
         if g.check is None:
             reasons.append(f"{code}: {g.reason}")
         else:
             decided.add(code)
+    # a requested provision with no check at all (an included one whose file names none of
+    # the computed effects): nothing of it was compared
+    reasons.extend(f"{code}: no check was made (it covers none of the effects computed)"
+                   for code in dict.fromkeys(requested) if code not in checked)
     blind = [c for c in checks if c.verdict == CheckVerdict.COVERED and c.error is None]
     if blind:
         reasons.append(f"{len(blind)} covered check(s) without a numerical-error estimate "

@@ -57,14 +57,11 @@ def _governing(checks: Sequence[Check]) -> Check | None:
 
 def incomplete_reasons(result: CaseResult) -> list[str]:
     """Why a result has no valid comparison for some requested provision, one phrase per
-    provision (see :func:`vbicheck.compare.incomplete_reasons`)."""
+    provision (:func:`vbicheck.compare.incomplete_reasons`, the rule of the verdict)."""
     from ..compare import incomplete_reasons as reasons
 
-    codes = tuple(result.case.check.codes)
-    out = reasons(result.checks, codes)
-    checked = {c.code for c in result.checks}
-    return out + [f"{code}: no check was made" for code in dict.fromkeys(codes)
-                  if code not in checked and not any(r.startswith(f"{code}:") for r in out)]
+    return reasons(result.checks, tuple(result.case.check.codes),
+                   kmh=result.case.speeds_in_kmh)
 
 
 def outcome_of(sub: Submission, result: CaseResult) -> Outcome:
