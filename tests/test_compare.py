@@ -270,6 +270,15 @@ def test_a_requested_provision_that_made_no_check_is_not_passed(tmp_path: Path) 
         incomplete_reasons(checks, codes))
 
 
+@pytest.mark.parametrize("bad", [float("nan"), float("inf")])
+def test_a_check_whose_error_estimate_is_not_a_number_never_passes(bad) -> None:
+    # abs(margin) <= nan is False: without its own rule such a check fell through to covered
+    rows = [FullRow(25.0, "good", 1.20, 1.20, error={"daf": bad, "daf_moment": bad})]
+    (c,) = run_checks(rows, provision_ids=["aashto-lrfd"], effect="deflection", **BRIDGE)
+    assert c.verdict == "incomplete" and "not a number" in c.reason
+    assert overall_verdict([c], ["aashto-lrfd"]) == "incomplete"
+
+
 def test_a_covered_check_without_an_error_estimate_never_passes() -> None:
     # analysis.error_estimate = false: the comparison's accuracy is unknown (issue 8/14)
     rows = [FullRow(25.0, "good", 1.20, 1.20, error={})]

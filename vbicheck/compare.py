@@ -434,6 +434,11 @@ def _check(p: Provision, a: Allowance, row: Any, name: str, daf: float,
         verdict = CheckVerdict(a.verdict or CheckVerdict.NOT_APPLICABLE)
     elif invalid:
         verdict, reason = CheckVerdict.INVALID, invalid
+    elif error is not None and not math.isfinite(error):
+        # (a companion run that gave no number: the comparison's accuracy is unknown)
+        verdict = CheckVerdict.INCOMPLETE
+        reason = (f"the DAF's numerical error estimate is {error!r}, not a number: how close "
+                  "the DAF is to the allowance within the analysis' accuracy is unknown")
     elif error is not None and margin is not None and abs(margin) <= error and error > TOLERANCE:
         verdict = CheckVerdict.INCOMPLETE
         reason = _undecided(margin, error, parts)
