@@ -485,7 +485,7 @@ def test_an_undecided_or_under_counted_local_check_gives_the_local_reason_first(
     from vbicheck.workflow import refinement_decides
 
     assert not c.undecided and not refinement_decides([c])
-    assert "refinable" not in c.to_dict()
+    assert "undecided" not in c.to_dict()
     (u,) = run_checks([Row(15.0, "good", 1.1, 1.1)], provision_ids=["as5100.2"],
                       effect="deflection", under_counted="the band leaves out f1", **BRIDGE)
     assert u.reason.startswith("for local effects") and u.reason.endswith("leaves out f1")

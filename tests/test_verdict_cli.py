@@ -175,7 +175,8 @@ def _check(code: str, verdict: str, margin: float | None = 0.0, error: float | N
 
     return Check(code=code, citation="", status="confirmed", effect="moment:span-1",
                  allowance=1.3, speed=20.0, surface="good", daf=1.3 - (margin or 0.0),
-                 margin=margin, verdict=verdict, error=error)
+                 margin=margin, verdict=verdict, error=error,
+                 undecided=verdict == "incomplete" and abs(margin or 0.0) <= (error or 0.0))
 
 
 def test_refinement_runs_only_where_a_provision_verdict_depends_on_it() -> None:

@@ -110,9 +110,11 @@ class Check:
         Estimated numerical error of ``daf`` (absolute); None when not estimated. [-]
     note : str
         How the comparison is to be read (e.g. the provision does not cover this effect).
-    refinable : bool
-        False when no finer analysis can make the check pass (a local-effect provision
-        compared with a global effect): it is then never :attr:`undecided`. Not in the JSON.
+    undecided : bool
+        True when the margin lies within the DAF's numerical error estimate, so that a finer
+        analysis could decide it; set where the verdict is decided, never for a check no
+        refinement can make pass (a local-effect provision compared with a global effect,
+        an under-counted cover). Not in the JSON.
     """
 
     code: str
@@ -130,20 +132,12 @@ class Check:
     basis: str = ""
     error: float | None = None
     note: str = ""
-    refinable: bool = True
+    undecided: bool = False
 
     @property
     def compared(self) -> bool:
         """True for a valid, decided comparison (covered or exceeded)."""
         return self.verdict in COMPARED
-
-    @property
-    def undecided(self) -> bool:
-        """True when the margin lies within the DAF's numerical error estimate (a finer
-        analysis could decide it); an under-counted cover is incomplete, not undecided."""
-        return (self.verdict == CheckVerdict.INCOMPLETE and self.refinable
-                and self.error is not None and self.error > TOLERANCE
-                and self.margin is not None and abs(self.margin) <= self.error)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: code, citation, allowance, speed, surface, daf, verdict and the rest."""
@@ -376,7 +370,7 @@ def _not_passed(c: Check, under_counted: str, local: str | None) -> Check:
     if local is not None and c.verdict in (CheckVerdict.COVERED, CheckVerdict.INCOMPLETE):
         why = "; ".join(t for t in (local, under_counted if c.verdict == CheckVerdict.COVERED
                                     else c.reason) if t)
-        return replace(c, verdict=CheckVerdict.INCOMPLETE, reason=why, refinable=False)
+        return replace(c, verdict=CheckVerdict.INCOMPLETE, reason=why, undecided=False)
     if under_counted and c.verdict == CheckVerdict.COVERED:
         return replace(c, verdict=CheckVerdict.INCOMPLETE, reason=under_counted)
     return c
@@ -430,6 +424,7 @@ def _check(p: Provision, a: Allowance, row: Any, name: str, daf: float,
            parts: tuple[float | None, float | None] = (None, None)) -> Check:
     reason = a.reason
     margin = None if a.value is None else a.value - daf
+    undecided = False
     if a.value is None:
         verdict = CheckVerdict(a.verdict or CheckVerdict.NOT_APPLICABLE)
     elif invalid:
@@ -440,14 +435,15 @@ def _check(p: Provision, a: Allowance, row: Any, name: str, daf: float,
         reason = (f"the DAF's numerical error estimate is {error!r}, not a number: how close "
                   "the DAF is to the allowance within the analysis' accuracy is unknown")
     elif error is not None and margin is not None and abs(margin) <= error and error > TOLERANCE:
-        verdict = CheckVerdict.INCOMPLETE
+        verdict, undecided = CheckVerdict.INCOMPLETE, True
         reason = _undecided(margin, error, parts)
     else:
         verdict = CheckVerdict.COVERED if daf <= a.value + TOLERANCE else CheckVerdict.EXCEEDED
     return Check(
         code=p.id, citation=p.citation, status=a.status, effect=name, allowance=a.value,
         speed=float(row.speed), surface=row.surface, daf=daf, margin=margin, verdict=verdict,
-        reason=reason, edition=p.edition, basis=a.basis, error=error, note=a.note)
+        reason=reason, edition=p.edition, basis=a.basis, error=error, note=a.note,
+        undecided=undecided)
 
 
 @dataclass(frozen=True)
