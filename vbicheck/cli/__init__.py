@@ -149,8 +149,8 @@ def _case_setting(exc: Exception) -> str:
             or ctx.command.name not in CASE_COMMANDS):
         return ""
     tail = CASE_SETTINGS.get(name[2:].lower())
-    stem = name[2:].lower().rstrip("s")
-    if tail is None or any(o.lstrip("-").lower().rstrip("s") == stem
+    stem = name[2:].lower().removesuffix("s")
+    if tail is None or any(o.lstrip("-").lower().removesuffix("s") == stem
                            for o in getattr(exc, "possibilities", None) or ()):
         return ""
     return f"No such option: {name}: {tail}"

@@ -324,8 +324,9 @@ def _check_given(given: dict[str, Any]) -> None:
                                  + (" > 0" if name in ("frequency", "span") else " >= 0")
                                  + f" [{spec.si_unit}]")
             if name == "span" and not MIN_SPAN <= v <= MAX_SPAN:
+                unit = "mm" if v > MAX_SPAN else "km"
                 raise InputError(f"{spec.option} {v:g}: must be {MIN_SPAN:g} to {MAX_SPAN:g} "
-                                 f"[m], as in a case file (is it in {'mm' if v > 1 else 'km'}?)")
+                                 f"[m], as in a case file (is it in {unit}?)")
     f = given["frequency"]  # each a positive number now
     if any(b < a for a, b in zip(f, f[1:], strict=False)):
         raise InputError(f"--frequency {' '.join(f'{x:g}' for x in f)}: must be given in "
@@ -388,8 +389,8 @@ def _daf_record(p, effect: str | None, *, status: str, daf: float | None = None,
 
 
 def _warn_unconfirmed(p, status: str) -> None:
-    """One stderr line when the value printed is not confirmed in the code text (the
-    bare number on stdout does not say so; --json gives it as ``status``)."""
+    """One stderr line when the value printed is not confirmed in the code text, with or
+    without --json (whose ``status`` says it too): the bare number on stdout does not."""
     from ..provisions import needs_verification
 
     if needs_verification(status):

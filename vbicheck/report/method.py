@@ -82,17 +82,20 @@ def error_estimate_text(result: Any) -> str:
                "frequency points, the step divided by 1.5 or shorter where the highest mode "
                "needs it, and two more modes unless the case fixes them); the run before the "
                "last refinement is the companion.")
-    from ..core.settings import companion_drop
+    from ..core.settings import companion_drop, companions
 
+    # the companions the workflow ran (settings.companions), not a restatement of its rule
+    ran = dict(companions(res, result.case.bridge, coarse=False))
     drop = companion_drop(result.case.bridge.n_spans)
-    modes = ("" if result.case.bridge.modes is not None else
-             f" For every DAF the mode truncation ({drop} modes fewer"
-             + (f" and {drop} more, the larger difference" if result.case.bridge.n_spans > 1
-                else "") + ") and the time step "
-             "(1.5 times it) are also each measured alone, on every fourth frequency panel "
-             "against the same panels of the main run, and added, so that the sources of "
-             "error cannot cancel.")
-    if result.case.bridge.modes is not None:
+    sides = [side for kind, side in (("modes", "fewer"), ("more", "more")) if kind in ran]
+    if sides:
+        truncation = (f"{drop} modes " + f" and {drop} ".join(sides)
+                      + (", the larger difference" if len(sides) > 1 else ""))
+        modes = (f" For every DAF the mode truncation ({truncation}) and the time step (1.5 "
+                 "times it) are also each measured alone, on every fourth frequency panel "
+                 "against the same panels of the main run, and added, so that the sources of "
+                 "error cannot cancel.")
+    else:
         modes = (" For every DAF the time step is also measured alone (1.5 times it, on every "
                  "fourth frequency panel against the same panels of the main run) and added, "
                  "so that the sources of error cannot cancel.")
