@@ -231,12 +231,19 @@ def test_a_provision_with_an_allowance_per_effect_gives_their_range_and_flags_we
     """Three allowances (one per effect, by per-effect rules) were printed '1.242 / 1.208 /
     1.224' with no effect to each, overflowing into the provenance column; a per-effect
     rule of weaker status than its provision carried no verify flag there."""
-    from vbicheck.report.verdict_context import check_groups
+    from types import SimpleNamespace
+
+    from vbicheck.report.verdict_context import check_groups, weaker_checks
 
     def row(effect, allowance, status):
         return {"code": "jtg-d60", "citation": "JTG D60", "status": status,
                 "basis": "", "allowance": allowance, "reason": "", "excluded": False,
                 "effect": effect}
+
+    def weaker(rows):  # the result's checks behind the rows, as the report reads them
+        return weaker_checks(SimpleNamespace(checks=[SimpleNamespace(
+            code=r["code"], status=r["status"], allowance=float(r["allowance"]))
+            for r in rows]), info)
 
     from vbicheck.provisions import get_provision
     from vbicheck.report import _provision_info
@@ -247,9 +254,9 @@ def test_a_provision_with_an_allowance_per_effect_gives_their_range_and_flags_we
     rows = [row("moment:span-1", "1.242", "confirmed"),
             row("moment:support-2", "1.224", "secondary source"),
             row("moment:span-2", "1.208", "confirmed")]
-    (g,) = check_groups(rows, info)
+    (g,) = check_groups(rows, info, weaker(rows))
     assert g["allowance"] == "1.208–1.242" and g["by_effect"] and g["verify"]
-    (one,) = check_groups(rows[:1], info)
+    (one,) = check_groups(rows[:1], info, weaker(rows[:1]))
     assert one["allowance"] == "1.242" and not one["by_effect"] and not one["verify"]
 
 

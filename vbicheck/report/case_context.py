@@ -57,6 +57,7 @@ from .verdict_context import (
     effect_label,
     provision_rows,
     verdict_context,
+    weaker_checks,
 )
 
 
@@ -575,7 +576,8 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
     loads = list(result.statics.axle_loads)
     n_axles = len(loads)
     kmh = speeds_in_kmh(c)
-    verdict = verdict_context(result, provisions, kmh=kmh)
+    weaker = weaker_checks(result, provisions)
+    verdict = verdict_context(result, provisions, kmh=kmh, weaker=weaker)
     checks = check_rows(result, provisions, kmh=kmh)
     bridge_line = _bridge_line(result)
     pids = _preset_ids(c.document if isinstance(c.document, Mapping) else {})
@@ -616,7 +618,7 @@ def build_context(result: Any, properties: Mapping[str, Any], *,
         "results": results,
         "figures": _figures(result, figures),
         "checks": checks,
-        "check_groups": check_groups(checks, provisions),
+        "check_groups": check_groups(checks, provisions, weaker),
         "check_matrix": check_matrix(checks),
         "effects": effect_context(result),
         "surface": surface_context(result),

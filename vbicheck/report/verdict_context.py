@@ -16,7 +16,6 @@ from __future__ import annotations
 import re
 from collections import Counter
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 from ..compare import governing, incomplete_reasons, overall_verdict, weaker_status_checks
@@ -277,10 +276,18 @@ def _stricter(given: str, own: str) -> str:
     return own if _SEVERITY.get(own, 1) > _SEVERITY.get(given, 1) else given
 
 
+def weaker_checks(result: Any, provisions: Sequence[ProvisionInfo]) -> dict[str, list[Any]]:
+    """Per provision id, its checks whose allowance rests on a weaker status than its own
+    (:func:`vbicheck.compare.weaker_status_checks`), for page 1 and the checks section."""
+    return weaker_status_checks(result.checks, _own_statuses(provisions))
+
+
 def verdict_context(result: Any, provisions: Sequence[ProvisionInfo], *,
-                    kmh: bool = False) -> dict[str, Any]:
+                    kmh: bool = False, weaker: Mapping[str, Sequence[Any]] | None = None
+                    ) -> dict[str, Any]:
     """Overall verdict (``result.verdict``), its headline and the reasons it is incomplete,
-    one governing line per provision (:func:`vbicheck.compare.governing`), excluded rows."""
+    one governing line per provision (:func:`vbicheck.compare.governing`), excluded rows;
+    ``weaker``: :func:`weaker_checks` (computed when not given)."""
     lookup = {p.id: p for p in provisions}
     checks = list(result.checks)
     chosen = governing(checks)
@@ -288,7 +295,8 @@ def verdict_context(result: Any, provisions: Sequence[ProvisionInfo], *,
     for c in checks:
         by_code.setdefault(c.code, []).append(c)
     spans = len(spans_of(result))
-    weaker = weaker_status_checks(checks, _own_statuses(provisions))
+    if weaker is None:
+        weaker = weaker_checks(result, provisions)
     lines = [_governing_line(g, by_code[code], lookup.get(code), kmh, spans,
                              weaker.get(code, ()))
              for code, g in chosen.items()]
@@ -342,20 +350,13 @@ def check_rows(result: Any, provisions: Sequence[ProvisionInfo], *,
     return out
 
 
-@dataclass(frozen=True)
-class _Rated:
-    """A check row of the report as :func:`vbicheck.compare.weaker_status_checks` reads it."""
-
-    code: str
-    status: str
-    allowance: str | None
-
-
-def check_groups(checks: Sequence[Mapping[str, Any]],
-                 provisions: Sequence[ProvisionInfo]) -> list[dict[str, Any]]:
+def check_groups(checks: Sequence[Mapping[str, Any]], provisions: Sequence[ProvisionInfo],
+                 weaker: Mapping[str, Sequence[Any]]) -> list[dict[str, Any]]:
     """One entry per provision for the checks section: citation first (code, edition, clause,
     table), then the title, the provenance apart, the verify flag, the allowance and the
-    reasons of checks without one."""
+    reasons of checks without one. ``checks``: the report's check rows; ``weaker``: per
+    provision, its checks on a weaker status than its own (:func:`weaker_checks`), flagged
+    as page 1 flags them."""
     lookup = {p.id: p for p in provisions}
     groups: dict[str, dict[str, Any]] = {}
     for c in checks:
@@ -375,11 +376,6 @@ def check_groups(checks: Sequence[Mapping[str, Any]],
             g["allowances"].append(c["allowance"])
         if c["reason"] and c["reason"] not in g["reasons"] and not c["excluded"]:
             g["reasons"].append(c["reason"])
-    # an allowance that rests on a weaker status than its provision's (a per-effect rule)
-    # is flagged as page 1 flags it (one rule: vbicheck.compare.weaker_status_checks)
-    weaker = weaker_status_checks(
-        (_Rated(c["code"], c["status"], c["allowance"] if c["allowance"] != NA else None)
-         for c in checks if c["status"]), _own_statuses(provisions))
     for code, g in groups.items():
         # several allowances (one per effect, by its per-effect rule): their range here, the
         # one of each check in its cell ("1.242 / 1.208 / 1.224" said not which was which)
