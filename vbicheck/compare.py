@@ -21,13 +21,16 @@ Check verdicts (:class:`~vbicheck.verdicts.CheckVerdict`): ``covered`` (DAF <= a
 variable it needs is not part of the case; nothing is extrapolated), ``included`` (the code
 includes the amplification in its load model), ``invalid`` (the result row is outside the
 model's validity, e.g. a wheel lifts off: never compared) and ``incomplete`` (the margin is
-smaller than the numerical error estimate of the DAF: the comparison does not decide).
+smaller than the numerical error estimate of the DAF, or that estimate is not a number: the
+comparison does not decide; or a cover that cannot pass: a local-effect provision's, or a
+DAF that leaves out part of the response, ``under_counted``).
 
 Overall verdict (:func:`overall_verdict`): ``fail`` when a valid row exceeds an allowance;
 otherwise ``incomplete`` when nothing was requested, when a requested provision has no valid
-comparison at all, when any check is invalid, incomplete or not applicable (an effect the
-provision covers, for which it gives no allowance on this bridge), or when a covered check has
-no numerical-error estimate (``analysis.error_estimate = false``); otherwise ``pass``.
+comparison at all (no check, or none valid and decided), when any check is invalid,
+incomplete or not applicable (an effect the provision covers, for which it gives no allowance
+on this bridge), or when a covered check has no numerical-error estimate
+(``analysis.error_estimate = false``); otherwise ``pass``.
 """
 
 from __future__ import annotations
@@ -231,7 +234,8 @@ def provision_warnings(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
     effects a provision covers that ``effect`` (``check.effect``) leaves unchecked."""
     out = []
     for p in resolve_provisions(provision_ids, codes_dirs):
-        # (nothing of an included or local-effect provision is decided under any effect)
+        # (an included provision decides nothing, a local-effect one no cover of a global
+        # effect: neither has effects left unchecked to warn of)
         decides = p.scope == "global" and not p.included
         left = [k for k in covered_kinds(p) if k not in _compared_kinds(p, effect)]
         if decides and left:
@@ -344,7 +348,7 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
     for p in resolve_provisions(provision_ids, codes_dirs):
         allowances: dict[str, Allowance] = {}
         # a local-effect provision on the span's global effects (once per provision)
-        local = _local_reasons(p, effect, codes_dirs) if p.scope == "local" else None
+        local = _local_reason(p, effect, codes_dirs) if p.scope == "local" else None
         for row in rows:
             computed = row_effects(row)
             invalid = _invalid_reason(row)
@@ -376,7 +380,7 @@ def _not_passed(c: Check, under_counted: str, local: str | None) -> Check:
     return c
 
 
-def _local_reasons(p: Provision, effect: str, codes_dirs: Iterable[str | Path]) -> str:
+def _local_reason(p: Provision, effect: str, codes_dirs: Iterable[str | Path]) -> str:
     """Why local-effect provision ``p`` (deck, wheel, joint) decides nothing of a span's
     global effect: under ``effect = "auto"`` (not applicable) and under an explicit effect
     (compared as asked, never passed); it names the global-effect provisions of the same
