@@ -69,7 +69,10 @@ def test_a_band_that_leaves_out_a_higher_bridge_mode_covers_nothing():
 
     fb = case_properties(parse_case(sprung_mass_case(), "f"))["bridge"]["frequencies_hz"]
     assert fb[0] == pytest.approx(3.20, abs=0.01) and fb[1] == pytest.approx(4 * fb[0])
-    assert 0.9 < 2 * math.pi * fb[1] / 25.0 < 18.0  # inside the default band, not this one
+    from vbicheck.workflow import DEFAULT_BAND
+
+    # inside the default band, not this one
+    assert 0.9 < 2 * math.pi * fb[1] / 25.0 < DEFAULT_BAND[1]
     res = _run(surface='classes = ["very-good"]\nband = [0.06, 0.9]')
     reason = next(c.reason for c in res.checks if c.reason)
     assert reason.startswith("surface.band [0.06, 0.9] rad/m leaves out")
