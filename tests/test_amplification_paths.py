@@ -5,6 +5,12 @@ the DAFs of the companion runs of the error estimate, and the coarse companion's
 (``workflow._with_errors``). Reference: :func:`amplification` of each crossing on its
 own, as the error estimate is defined (``workflow.daf_error``). Tolerance: none (equal
 floats): the same operations on the same arrays.
+
+What this covers: one ``Histories`` serving every class and peak factor as a fresh one per
+class does, and its ``dafs``/``dlc`` giving the DAFs and DLC of its full ``amplification``
+(which :func:`amplification` itself is). The numbers of that full path are validated
+elsewhere (closed forms, the paper's values, the JSON baselines); ``_full_path`` restates the
+estimate's rule (the larger truncation part, ``daf_error``) to pin the workflow to it.
 """
 
 from __future__ import annotations
