@@ -34,8 +34,12 @@ def frequency_ratio(bridge: bm.Bridge, vehicle: vm.Vehicle) -> float:
 
 
 def mass_blocks(vehicle: vm.Vehicle) -> list[list[int]]:
-    """The vehicle's DOFs grouped by mass coupling: each group is one rigid body (or
-    articulated bodies) or one axle, with no mass term to another group; in DOF order."""
+    """The vehicle's DOFs grouped by mass coupling (DOFs linked by off-diagonal mass terms),
+    with no mass term to another group; in DOF order. A body whose mass matrix couples its
+    bounce and pitch (the paper's half car, articulated bodies) is one group; one with a
+    diagonal mass matrix (some library models) gives a group per DOF, named "body bounce",
+    "body pitch" by :func:`vehicle_modes`, unlike :func:`vbicheck.core.vehicle.body_mode`,
+    which takes every DOF without tyre contact as the body."""
     m = np.asarray(vehicle.mass, dtype=float)
     group = list(range(m.shape[0]))
 
