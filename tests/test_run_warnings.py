@@ -65,3 +65,18 @@ def test_a_case_in_km_h_gets_its_warnings_in_km_h_too():
     said = incomplete_reasons(result.checks, ["aashto-lrfd"], kmh=True)
     assert said and "at 33.33 m/s (120 km/h) on 'poor'" in said[0]
 
+
+
+def test_a_case_in_km_h_heads_both_console_tables_in_km_h():
+    """The governing table's speed column read 'speed m/s' over '33.33 (120 km/h)' cells
+    while the summary table's read 'speed m/s (km/h)' (found on a km/h run)."""
+    from vbicheck.cli.analysis import _governing_table, _summary_table
+
+    text = sprung_mass_case(surface='classes = ["good"]')
+    for line, head in (("speeds_kmh = [120.0]", "speed m/s (km/h)"),
+                       ("speeds = [25.0]", "speed m/s")):
+        result = run_case(parse_case(text.replace("speeds = [25.0]", line), "kmh"))
+        for table in (_summary_table(result), _governing_table(result)):
+            heads = [h.strip() for h in table.splitlines()[0].split("  ") if h.strip()]
+            assert head in heads, table.splitlines()[0]
+            assert ("km/h)" in table.splitlines()[2]) == ("kmh" in line)

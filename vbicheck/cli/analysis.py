@@ -17,6 +17,11 @@ def _speed_text(result, v: float) -> str:
     return speed_text(v, getattr(result.case, "speeds_in_kmh", False), unit=False)
 
 
+def _speed_head(result) -> str:
+    """The head of a column of :func:`_speed_text` cells."""
+    return "speed m/s (km/h)" if getattr(result.case, "speeds_in_kmh", False) else "speed m/s"
+
+
 def _summary_table(result) -> str:
     rows = []
     for r in result.rows:
@@ -32,13 +37,12 @@ def _summary_table(result) -> str:
                 output.validity(r.lift_off),
             ]
         )
-    speed_head = "speed m/s (km/h)" if getattr(result.case, "speeds_in_kmh", False) else "speed m/s"
     # a continuous bridge: these columns are span 1's mid-span (every effect's DAF is in the
     # governing table below, the JSON and the report)
     where = " span 1" if result.case.bridge.n_spans > 1 else ""
     return output.table(
         [
-            speed_head,
+            _speed_head(result),
             "surface",
             f"DAF defl.{where}",
             f"DAF moment{where}",
@@ -70,7 +74,7 @@ def _governing_table(result) -> str:
                      f"{c.allowance:.3f}", f"{c.daf:.3f}", f"{c.margin:+.3f}", g.verdict,
                      output.one_line(note, 90)])
     return output.table(
-        ["provision", "effect", "speed m/s", "surface", "allowance", "DAF", "margin",
+        ["provision", "effect", _speed_head(result), "surface", "allowance", "DAF", "margin",
          "verdict", "note"], rows)
 
 
