@@ -352,12 +352,13 @@ def test_warnings_about_provisions_stay_on_page_one(example2_result, props):
     """Section 3's box is about the analysis: a provision's superseded edition, a value or
     a per-effect allowance to verify are said beside its verdict on page 1 (the box was
     titled "validity warnings" and held provenance warnings; a tester's finding). They are
-    told apart by what made them (the provisions and the checks), not by how they read:
-    the warnings are those vbicheck makes, a per-effect allowance from a secondary source
-    among them (jtg-d60's f2 for a hogging moment on two spans, as in test_compare)."""
+    told apart by what made them (the workflow records them as provision_notes), not by
+    how they read: the warnings are those vbicheck makes, a per-effect allowance from a
+    secondary source among them (jtg-d60's f2 for a hogging moment on two spans, as in
+    test_compare)."""
     from types import SimpleNamespace
 
-    from vbicheck.compare import check_status_warnings, provision_warnings, run_checks
+    from vbicheck.compare import check_status_warnings, provision_warning_items, run_checks
     from vbicheck.quantities import BridgeQuantities
 
     row = SimpleNamespace(speed=25.0, surface="good", lift_off=False, effects={
@@ -369,14 +370,17 @@ def test_warnings_about_provisions_stay_on_page_one(example2_result, props):
     checks = (*example2_result.checks, *jtg)
     (weaker,) = check_status_warnings(checks, codes)
     assert weaker.startswith("jtg-d60: the allowance of moment:support-2 is secondary source")
-    about = provision_warnings(codes, effect="deflection")  # superseded, to verify, unchecked
+    items = provision_warning_items(codes, effect="deflection")  # superseded, verify, unchecked
+    about = [w for _, w in items]
+    own = [w for is_own, w in items if is_own]
     unchecked = [w for w in about if "unchecked" in w]
-    assert len(unchecked) == 3 and len(about) > 3
+    assert len(unchecked) == 3 and len(about) > 3 and sorted(own + unchecked) == sorted(about)
     lift = "lift-off: at 35 m/s on 'poor' the contact force drops below zero"
     case = dataclasses.replace(example2_result.case, check=dataclasses.replace(
         example2_result.case.check, codes=codes))
     result = dataclasses.replace(example2_result, case=case, checks=checks,
-                                 warnings=(lift, *about, weaker))
+                                 warnings=(lift, *about, weaker),
+                                 provision_notes=(*own, weaker))
     ctx = build_context(result, props, environment=ENV)
     # the effects the chosen check.effect leaves unchecked are about the analysis: they stay
     assert ctx["results"]["warnings"] == [lift, *unchecked]
@@ -384,6 +388,10 @@ def test_warnings_about_provisions_stay_on_page_one(example2_result, props):
     odd = "sia160: the value read from a note"
     result = dataclasses.replace(result, warnings=(odd, *result.warnings))
     assert build_context(result, props, environment=ENV)["results"]["warnings"][0] == odd
+    # a result without the record hides nothing
+    result = dataclasses.replace(result, provision_notes=())
+    assert build_context(result, props, environment=ENV)["results"]["warnings"] == list(
+        result.warnings)
 
 
 def test_page_one_section_five_and_the_console_flag_weaker_checks_by_one_rule(example2_result,
@@ -449,3 +457,15 @@ def test_a_provision_is_named_with_its_edition_as_a_reader_names_it():
     assert name("2004") == "CODE (2004)"
     assert name("edition not stated in the sources") == "CODE (edition not stated in the sources)"
     assert name("") == "CODE" and ProvisionInfo(id="x").name == "x"
+
+
+def test_the_workflow_records_the_provision_warnings_it_makes(example2_result):
+    """run_case records which of its warnings are about the provisions themselves (the
+    report took them out by regenerating them and comparing the text): every one of them
+    is among the warnings, superseded sia160 and the values to verify among them, and no
+    lift-off warning."""
+    notes, warnings = example2_result.provision_notes, example2_result.warnings
+    assert notes and set(notes) <= set(warnings)
+    assert any("superseded" in w for w in notes) and any("verify" in w for w in notes)
+    assert not any(w.startswith("lift-off") for w in notes)
+    assert any(w.startswith("lift-off") for w in warnings)

@@ -232,6 +232,15 @@ def provision_warnings(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
     """Warnings a reader must see about the requested provisions themselves: superseded
     editions, values not confirmed in the code text ("verify before signing"), and
     effects a provision covers that ``effect`` (``check.effect``) leaves unchecked."""
+    return [text for _, text in provision_warning_items(provision_ids, codes_dirs, effect)]
+
+
+def provision_warning_items(provision_ids: Iterable[str], codes_dirs: Iterable[str | Path] = (),
+                            effect: str = "auto") -> list[tuple[bool, str]]:
+    """:func:`provision_warnings`, each with whether it is about the provision itself
+    (True: a superseded edition, a value to verify, which the report says beside the
+    provision's verdict) or about the analysis's choice (False: effects ``effect`` leaves
+    unchecked)."""
     out = []
     for p in resolve_provisions(provision_ids, codes_dirs):
         # (an included provision decides nothing, a local-effect one no cover of a global
@@ -239,17 +248,18 @@ def provision_warnings(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
         decides = p.scope == "global" and not p.included
         left = [k for k in covered_kinds(p) if k not in _compared_kinds(p, effect)]
         if decides and left:
-            out.append(f"{p.id} covers {', '.join(covered_kinds(p))}; check.effect = "
-                       f"{effect!r} leaves its {', '.join(left)} unchecked (effect = 'auto' "
-                       "checks every effect a provision covers)")
+            out.append((False, f"{p.id} covers {', '.join(covered_kinds(p))}; check.effect = "
+                        f"{effect!r} leaves its {', '.join(left)} unchecked (effect = 'auto' "
+                        "checks every effect a provision covers)"))
         if p.superseded_by:
-            out.append(f"{p.id} ({p.edition}) is superseded by {p.superseded_by}: check that "
-                       "the superseded edition is the one the design is to be checked against")
+            out.append((True, f"{p.id} ({p.edition}) is superseded by {p.superseded_by}: check "
+                        "that the superseded edition is the one the design is to be checked "
+                        "against"))
         # (said of a local-effect provision under 'auto' too, which compares nothing: the
         # report flags every provision whose value is not confirmed, and the console agrees)
         if needs_verification(p.status):
-            out.append(f"{p.id}: the value is {p.status}, not confirmed in the code text: "
-                       "verify against the code text before signing")
+            out.append((True, f"{p.id}: the value is {p.status}, not confirmed in the code "
+                        "text: verify against the code text before signing"))
     return out
 
 

@@ -129,7 +129,11 @@ class CaseResult:
     verdict : str
         "pass" | "fail" | "incomplete" (:func:`vbicheck.compare.overall_verdict`).
     warnings : tuple of str
-        Lift-off and similar validity notes.
+        Lift-off and similar validity notes, and those of ``provision_notes``.
+    provision_notes : tuple of str
+        The warnings (each also in ``warnings``) about the requested provisions
+        themselves: superseded editions, values and per-effect allowances to verify
+        before signing, which the report says beside each provision's verdict.
     timings : dict of str to float
         Wall-clock seconds of the analysis steps. [s]
     codes_dirs : tuple of Path
@@ -157,6 +161,7 @@ class CaseResult:
     checks: tuple[Check, ...]
     verdict: str
     warnings: tuple[str, ...] = ()
+    provision_notes: tuple[str, ...] = ()
     timings: dict[str, float] = field(default_factory=dict)
     codes_dirs: tuple[Path, ...] = ()
     refinements: int = 0

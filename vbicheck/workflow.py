@@ -241,9 +241,15 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
                         "two modes fewer; leave bridge.modes out to have it measured)")
     f_bridge = tuple(float(w / TWO_PI) for w in case.bridge.frequencies(res.modes))
     f_vehicle = tuple(float(w / TWO_PI) for w in vm.natural_frequencies(case.vehicle))
-    from .compare import overall_verdict, provision_warnings, run_checks
+    from .compare import overall_verdict, provision_warning_items, run_checks
 
-    warnings.extend(provision_warnings(case.check.codes, codes_dirs, case.check.effect))
+    # the warnings about the provisions themselves, recorded as made: the report says them
+    # beside each provision's verdict rather than among the analysis's
+    notes: list[str] = []
+    for own, text in provision_warning_items(case.check.codes, codes_dirs, case.check.effect):
+        warnings.append(text)
+        if own:
+            notes.append(text)
     warnings.extend(speed_warnings(case))
     if refinements:
         warnings.append(
@@ -272,7 +278,9 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
     )
     from .compare import check_status_warnings
 
-    warnings.extend(check_status_warnings(checks, case.check.codes, codes_dirs))
+    status = check_status_warnings(checks, case.check.codes, codes_dirs)
+    warnings.extend(status)
+    notes.extend(status)
     t2 = time.perf_counter()
     return CaseResult(
         case=case,
@@ -288,6 +296,7 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
         checks=tuple(checks),
         verdict=overall_verdict(checks, case.check.codes),
         warnings=tuple(warnings),
+        provision_notes=tuple(notes),
         timings={"analysis": t1 - t0, "checks": t2 - t1},
         refinements=refinements,
         codes_dirs=tuple(Path(d) for d in codes_dirs),

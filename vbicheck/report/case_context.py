@@ -392,22 +392,10 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
 
 def _analysis_warnings(result: Any) -> list[str]:
     """The result's warnings without those about the provisions themselves, which page 1
-    shows beside each provision's verdict: told apart by what made them, not by how they
-    read. They are :func:`vbicheck.compare.provision_warnings` with ``effect = "auto"``
-    (superseded editions, values to verify; the effects a chosen ``check.effect`` leaves
-    unchecked, which "auto" never does, stay here) and
-    :func:`vbicheck.compare.check_status_warnings` of the result's checks (per-effect
-    allowances on a weaker status, :func:`vbicheck.compare.weaker_status_checks`). Should
-    the case's provisions not load here, every warning stays (none is hidden)."""
-    from ..compare import check_status_warnings, provision_warnings
-    from ..errors import VbiCheckError
-
-    codes, dirs = tuple(result.case.check.codes), result.codes_dirs
-    try:
-        beside = {*provision_warnings(codes, dirs),
-                  *check_status_warnings(result.checks, codes, dirs)}
-    except (VbiCheckError, LookupError):
-        beside = set()
+    shows beside each provision's verdict: told apart by what made them (the workflow
+    records them as ``provision_notes`` where it makes them), not by how they read. A
+    result without that record keeps every warning here (none is hidden)."""
+    beside = set(getattr(result, "provision_notes", ()))
     return [w for w in result.warnings if w not in beside]
 
 
