@@ -17,8 +17,11 @@ is safe, above 1 it understates):
   the reported estimate.
 
 It also prints the companion with modes *more* alone (floored at ``ERROR_FLOOR`` like
-the reported estimate), and how well the difference from half the frequency points
-measures the quadrature error. About 4 minutes on the 2-core machine::
+the reported estimate), how well the difference from half the frequency points
+measures the quadrature error, and two candidate estimates without the double count of
+the coarse companion (which drops modes as the truncation companions do): the modes-more
+and time-step companions alone, and those plus a coarse companion that keeps the modes.
+About 4 minutes on the 2-core machine::
 
     python benchmarks/error_sources.py
 """
@@ -65,6 +68,8 @@ def _variants(case, res) -> dict:
             knot_spacing=res.knot_spacing / 2,
             time_step=min(res.time_step / 2, FAST_MODE_PHASE / top(n))),
         "subset": dataclasses.replace(res, panel_stride=SUBSET_STRIDE),
+        # the coarse companion without its mode drop (a candidate, not the workflow's)
+        "nodrop": dataclasses.replace(res.coarsened(), modes=res.modes),
         # the workflow's companion with modes more (settings.companions), on any bridge
         "plus": res.more_modes_companion(drop, top(res.modes + drop)),
     }
@@ -78,7 +83,7 @@ def study(case) -> dict[str, np.ndarray]:
     variants = _variants(case, r.resolution)
     cols: dict[str, list[float]] = {k: [] for k in (
         "daf", "estimate", "est_modes", "est_step", "est_coarse", "modes", "freq", "step",
-        "all", "plus", "half")}
+        "all", "plus", "half", "nodrop")}
     for speed in case.speeds:
         crs = {k: model.crossing(speed, v) for k, v in variants.items()}
         for s in case.surfaces:
@@ -92,7 +97,7 @@ def study(case) -> dict[str, np.ndarray]:
                 cols["est_modes"].append(e.error_modes or 0.0)
                 cols["est_step"].append(e.error_step or 0.0)
                 cols["est_coarse"].append(max(e.error - parts, 0.0))
-                for k in ("modes", "freq", "step", "all", "half"):
+                for k in ("modes", "freq", "step", "all", "half", "nodrop"):
                     cols[k].append(abs(e.daf - daf[k][name].daf))
                 cols["plus"].append(max(abs(daf["subset"][name].daf - daf["plus"][name].daf),
                                         ERROR_FLOOR * e.daf))
@@ -126,6 +131,12 @@ def main() -> None:
         print(f"  step companion vs step   : {_ratio_text(c['step'], c['est_step'])}")
         print(f"  modes more alone vs modes: {_ratio_text(c['modes'], c['plus'])}")
         print(f"  half the points vs freq  : {_ratio_text(c['freq'], c['half'])}")
+        # candidates without the coarse companion's double count (floored as reported)
+        floor = ERROR_FLOOR * c["daf"]
+        plus_step = np.maximum(c["plus"] + c["est_step"], floor)
+        print(f"  modes more + step vs all : {_ratio_text(c['all'], plus_step)}")
+        kept = np.maximum(c["nodrop"] + c["est_modes"] + c["est_step"], floor)
+        print(f"  coarse keeping the modes + modes + step vs all: {_ratio_text(c['all'], kept)}")
 
 
 if __name__ == "__main__":
