@@ -216,7 +216,7 @@ def test_frequency_ratio_uses_the_body_bounce_mode(examples_dir):
     v = case_properties(case)["vehicle"]
     k = v["body_mode"]
     assert v["frequencies_hz"][k - 1] == pytest.approx(3.18, abs=0.01)
-    assert v["dominant_dofs"][k - 1].startswith("body")
+    assert v["dominant_parts"][k - 1].startswith("body")
 
 
 def test_the_dominant_part_of_a_mode_is_a_body_or_an_axle_by_kinetic_energy():
@@ -244,7 +244,7 @@ def test_the_dominant_part_of_a_mode_is_a_body_or_an_axle_by_kinetic_energy():
                                rtol=1e-12)
     assert np.all(parts >= -1e-12)  # each part an energy
     d = vehicle_modes(truck)
-    names = d["dominant_dofs"]
+    names = d["dominant_parts"]
     assert names[:3] == ["tractor and trailer"] * 3 and d["body_mode"] == 3
     # the axle-hop modes of distinct frequency, each with most (> 0.5) of its energy in
     # its axle; modes 6 and 7 lie within 1e-4 of each other (identical trailer axles,
@@ -258,7 +258,7 @@ def test_the_dominant_part_of_a_mode_is_a_body_or_an_axle_by_kinetic_energy():
     assert set(names[5:7]) <= {"trailer axle 1", "trailer axle 2"}
     half = parse_case(text.replace('preset = "cantero-2a3"', 'preset = "paper-half-car"'),
                       "half").vehicle
-    assert vehicle_modes(half)["dominant_dofs"][:2] == ["body", "body"]
+    assert vehicle_modes(half)["dominant_parts"][:2] == ["body", "body"]
 
 
 def test_console_shows_an_undecided_checks_reason_whole(examples_dir):

@@ -75,7 +75,7 @@ def vehicle_modes(vehicle: vm.Vehicle) -> dict:
     """Model, degrees of freedom, natural frequencies [Hz] and mode shapes (one row per
     mode, in the frequencies' order), axle offsets [m] and labels of the vehicle;
     ``body_mode``: the 1-based mode the frequency ratio takes
-    (:func:`vbicheck.core.vehicle.body_mode`), or None; ``dominant_dofs``: per mode, the
+    (:func:`vbicheck.core.vehicle.body_mode`), or None; ``dominant_parts``: per mode, the
     body or axle (:func:`mass_blocks`) holding the largest part of its kinetic energy."""
     wv, shapes = vm.mode_shapes(vehicle)
     k = vm.body_mode(vehicle)
@@ -95,7 +95,7 @@ def vehicle_modes(vehicle: vm.Vehicle) -> dict:
         "axle_offsets": list(vehicle.axle_offsets),
         "axle_labels": list(vehicle.labels),
         "body_mode": None if k is None else k + 1,
-        "dominant_dofs": [names[int(i)] for i in np.argmax(energy, axis=0)] if wv.size else [],
+        "dominant_parts": [names[int(i)] for i in np.argmax(energy, axis=0)] if wv.size else [],
     }
 
 

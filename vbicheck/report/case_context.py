@@ -359,7 +359,7 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
                     for i, (f, z) in enumerate(zip(freqs, damping, strict=False))]
     vf = pv.get("frequencies_hz") or list(result.vehicle_frequencies)
     vehicle_modes = []
-    by_energy = pv.get("dominant_dofs") or []  # properties.vehicle_modes
+    by_energy = pv.get("dominant_parts") or []  # properties.vehicle_modes
     for i, f in enumerate(vf):
         dominant = str(by_energy[i]) if i < len(by_energy) else NA
         vehicle_modes.append({"mode": str(i + 1), "f": fixed(f, 3),
