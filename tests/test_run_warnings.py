@@ -80,3 +80,15 @@ def test_a_case_in_km_h_heads_both_console_tables_in_km_h():
             heads = [h.strip() for h in table.splitlines()[0].split("  ") if h.strip()]
             assert head in heads, table.splitlines()[0]
             assert ("km/h)" in table.splitlines()[2]) == ("kmh" in line)
+
+
+def test_a_chosen_check_effect_keeps_its_unchecked_warning_among_the_analysis_warnings():
+    """CaseResult.provision_notes holds the provisions' own warnings only: the effects a
+    chosen check.effect leaves unchecked are about the analysis, so the report's section 3
+    keeps them (a reviewer's finding: no workflow-level test said so)."""
+    text = sprung_mass_case(codes='["sia160"]\neffect = "deflection"')
+    result = run_case(parse_case(text, "effect"))
+    unchecked = [w for w in result.warnings if "unchecked" in w]
+    assert unchecked and not set(unchecked) & set(result.provision_notes)
+    assert any("superseded" in w for w in result.provision_notes)
+    assert set(result.provision_notes) <= set(result.warnings)
