@@ -18,9 +18,11 @@ is safe, above 1 it understates):
 
 It also prints the companion with modes *more* alone (floored at ``ERROR_FLOOR`` like
 the reported estimate), how well the difference from half the frequency points
-measures the quadrature error, and two candidate estimates without the double count of
-the coarse companion (which drops modes as the truncation companions do): the modes-more
-and time-step companions alone, and those plus a coarse companion that keeps the modes.
+measures the quadrature error, and two candidate estimates without the coarse companion's
+double count of the mode truncation (it drops modes as the truncation companions do): the
+modes-more and time-step companions alone, and the truncation and time-step companions
+plus a coarse companion that keeps the modes (whose 1.5 times the step still counts the
+step twice). docs/method.md section 5 has the same candidates at three speeds.
 About 4 minutes on the 2-core machine::
 
     python benchmarks/error_sources.py
@@ -83,7 +85,7 @@ def study(case) -> dict[str, np.ndarray]:
     variants = _variants(case, r.resolution)
     cols: dict[str, list[float]] = {k: [] for k in (
         "daf", "estimate", "est_modes", "est_step", "est_coarse", "modes", "freq", "step",
-        "all", "plus", "half", "nodrop")}
+        "all", "plus", "plus_diff", "half", "nodrop")}
     for speed in case.speeds:
         crs = {k: model.crossing(speed, v) for k, v in variants.items()}
         for s in case.surfaces:
@@ -99,8 +101,9 @@ def study(case) -> dict[str, np.ndarray]:
                 cols["est_coarse"].append(max(e.error - parts, 0.0))
                 for k in ("modes", "freq", "step", "all", "half", "nodrop"):
                     cols[k].append(abs(e.daf - daf[k][name].daf))
-                cols["plus"].append(max(abs(daf["subset"][name].daf - daf["plus"][name].daf),
-                                        ERROR_FLOOR * e.daf))
+                plus = abs(daf["subset"][name].daf - daf["plus"][name].daf)
+                cols["plus_diff"].append(plus)
+                cols["plus"].append(max(plus, ERROR_FLOOR * e.daf))
     return {k: np.array(v) for k, v in cols.items()}
 
 
@@ -131,9 +134,9 @@ def main() -> None:
         print(f"  step companion vs step   : {_ratio_text(c['step'], c['est_step'])}")
         print(f"  modes more alone vs modes: {_ratio_text(c['modes'], c['plus'])}")
         print(f"  half the points vs freq  : {_ratio_text(c['freq'], c['half'])}")
-        # candidates without the coarse companion's double count (floored as reported)
+        # candidates without the coarse companion's double count (floored once, as reported)
         floor = ERROR_FLOOR * c["daf"]
-        plus_step = np.maximum(c["plus"] + c["est_step"], floor)
+        plus_step = np.maximum(c["plus_diff"] + c["est_step"], floor)
         print(f"  modes more + step vs all : {_ratio_text(c['all'], plus_step)}")
         kept = np.maximum(c["nodrop"] + c["est_modes"] + c["est_step"], floor)
         print(f"  coarse keeping the modes + modes + step vs all: {_ratio_text(c['all'], kept)}")
