@@ -149,9 +149,32 @@ def test_derived_properties_with_units(ctx, example2_result):
     assert d["static_deflection"] == f"{example2_result.statics.deflection * 1e3:.3f}"
     assert d["f1"] == f"{example2_result.bridge_frequencies[0]:.3f}"
     assert [a["load"] for a in d["axles"]] == ["196.20", "196.20"]
+    assert [a["label"] for a in d["axles"]] == ["front", "rear"]  # as Figure 4 titles them
     assert d["total_weight"] == "392.40"
     assert len(d["bridge_modes"]) == 5 and d["bridge_modes"][0]["zeta"] == "0.020"
     assert len(d["vehicle_modes"]) == 4
+    # an axle's wheel-hop mode names the axle by its number in the Axles table
+    assert sorted(m["dominant"] for m in d["vehicle_modes"])[-2:] == [
+        "front axle (axle\u00a01)", "rear axle (axle\u00a02)"]
+
+
+def test_axle_modes_are_numbered_as_the_axles_table_numbers_them():
+    """A five-axle truck's modes said "trailer axle 2" while the Axles table numbers the
+    axles 1-5 (steer, drive, trailer 1-3): the mode of the trailer's second axle is axle 4
+    (a reviewer's finding, carried over several landings). A sprung mass's one DOF is the
+    whole vehicle, not an axle."""
+    from casetext import sprung_mass_case
+
+    from vbicheck.case import parse_case
+    from vbicheck.report.case_context import _axle_dofs
+
+    truck = parse_case(sprung_mass_case().replace(
+        'model = "sprung-mass"\nmass = 40000.0\nstiffness = 1.42e7\ndamping = 4.8e4',
+        'preset = "cantero-2a3"'), "truck").vehicle
+    assert truck.labels == ("steer", "drive", "trailer 1", "trailer 2", "trailer 3")
+    assert _axle_dofs(truck) == {"tractor axle 1": 1, "tractor axle 2": 2, "trailer axle 1": 3,
+                                 "trailer axle 2": 4, "trailer axle 3": 5}
+    assert _axle_dofs(parse_case(sprung_mass_case(), "sprung").vehicle) == {}
 
 
 def test_every_check_carries_its_citation(ctx, example2_result):

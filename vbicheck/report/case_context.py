@@ -349,6 +349,17 @@ def _settings(result: Any, props: Mapping[str, Any]) -> list[dict[str, str]]:
     return out
 
 
+def _axle_dofs(vehicle: Any) -> dict[str, int]:
+    """The name of each axle's own degree of freedom (its unsprung mass, where its tyre
+    acts) -> the axle's number (1-based, front first, as the Axles table and Figure 4 number
+    it). Empty for a vehicle whose degrees of freedom are no more than its axles (a sprung
+    mass: its one DOF is the whole vehicle, not an axle)."""
+    names, dofs = tuple(vehicle.dof_names), tuple(vehicle.contact_dofs)
+    if len(names) <= len(dofs):
+        return {}
+    return {names[d]: j + 1 for j, d in enumerate(dofs) if 0 <= d < len(names)}
+
+
 def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     pb = props.get("bridge", {})
     pv = props.get("vehicle", {})
@@ -360,13 +371,18 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     vf = pv.get("frequencies_hz") or list(result.vehicle_frequencies)
     vehicle_modes = []
     by_energy = pv.get("dominant_parts") or []  # properties.vehicle_modes
+    axle_of = _axle_dofs(result.case.vehicle)
     for i, f in enumerate(vf):
         dominant = str(by_energy[i]) if i < len(by_energy) else NA
+        if dominant in axle_of:  # "trailer axle 2 (axle 4)", as the Axles table numbers it
+            dominant = f"{dominant} (axle\u00a0{axle_of[dominant]})"
         vehicle_modes.append({"mode": str(i + 1), "f": fixed(f, 3),
                               "omega": fixed(2 * math.pi * f, 2), "dominant": dominant})
     offsets = list(pv.get("axle_offsets") or result.case.vehicle.axle_offsets)
+    labels = list(pv.get("axle_labels") or result.case.vehicle.labels)
     loads = list(result.statics.axle_loads)
-    axles = [{"axle": str(j + 1), "offset": fixed(d, 2), "load": fixed(p, 2, scale=1e-3)}
+    axles = [{"axle": str(j + 1), "label": labels[j] if j < len(labels) else "",
+              "offset": fixed(d, 2), "load": fixed(p, 2, scale=1e-3)}
              for j, (d, p) in enumerate(zip(offsets, loads, strict=False))]
     ratio = props.get("frequency_ratio", None)
     # which vehicle mode the ratio takes (the highest whose energy is mostly in the bodies:
