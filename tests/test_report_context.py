@@ -161,20 +161,36 @@ def test_derived_properties_with_units(ctx, example2_result):
 def test_axle_modes_are_numbered_as_the_axles_table_numbers_them():
     """A five-axle truck's modes said "trailer axle 2" while the Axles table numbers the
     axles 1-5 (steer, drive, trailer 1-3): the mode of the trailer's second axle is axle 4
-    (a reviewer's finding, carried over several landings). A sprung mass's one DOF is the
-    whole vehicle, not an axle."""
+    (a reviewer's finding, carried over several landings). A walking-beam group's bounce
+    and pitch carry several axles (the pitch not the one at the pivot); a convoy numbers
+    through its vehicles; a sprung mass's one DOF is the whole vehicle, not an axle, also
+    in a convoy (a second reviewer's findings)."""
     from casetext import sprung_mass_case
 
     from vbicheck.case import parse_case
     from vbicheck.report.case_context import _axle_dofs
 
-    truck = parse_case(sprung_mass_case().replace(
-        'model = "sprung-mass"\nmass = 40000.0\nstiffness = 1.42e7\ndamping = 4.8e4',
-        'preset = "cantero-2a3"'), "truck").vehicle
+    own = 'model = "sprung-mass"\nmass = 40000.0\nstiffness = 1.42e7\ndamping = 4.8e4'
+    base = sprung_mass_case(analysis='start = "rest"')
+    assert own in base
+
+    def axles(table: str) -> dict[str, str]:
+        vehicle = parse_case(base.replace("[vehicle]\n" + own, table), "v").vehicle
+        return {k: v.replace("\u00a0", " ") for k, v in _axle_dofs(vehicle).items()}
+
+    truck = parse_case(base.replace(own, 'preset = "cantero-2a3"'), "truck").vehicle
     assert truck.labels == ("steer", "drive", "trailer 1", "trailer 2", "trailer 3")
-    assert _axle_dofs(truck) == {"tractor axle 1": 1, "tractor axle 2": 2, "trailer axle 1": 3,
-                                 "trailer axle 2": 4, "trailer axle 3": 5}
-    assert _axle_dofs(parse_case(sprung_mass_case(), "sprung").vehicle) == {}
+    assert axles('[vehicle]\npreset = "cantero-2a3"') == {
+        "tractor axle 1": "axle 1", "tractor axle 2": "axle 2", "trailer axle 1": "axle 3",
+        "trailer axle 2": "axle 4", "trailer axle 3": "axle 5"}
+    assert axles('[vehicle]\npreset = "veqmon2d-3a3"') == {
+        "tractor axle 1": "axle 1", "tractor group 2-3 bounce": "axles 2–3",
+        "tractor group 2-3 pitch": "axles 2–3", "trailer group 1-3 bounce": "axles 4–6",
+        "trailer group 1-3 pitch": "axles 4, 6"}
+    assert axles("[vehicle]\n" + own) == {}  # a sprung mass
+    mixed = ('[[vehicles]]\npreset = "vbi2d-sprung-mass-5750"\n[[vehicles]]\n'
+             'preset = "paper-half-car"\ngap = 5.0')
+    assert axles(mixed) == {"2: front axle": "axle 2", "2: rear axle": "axle 3"}
 
 
 def test_every_check_carries_its_citation(ctx, example2_result):

@@ -349,15 +349,35 @@ def _settings(result: Any, props: Mapping[str, Any]) -> list[dict[str, str]]:
     return out
 
 
-def _axle_dofs(vehicle: Any) -> dict[str, int]:
-    """The name of each axle's own degree of freedom (its unsprung mass, where its tyre
-    acts) -> the axle's number (1-based, front first, as the Axles table and Figure 4 number
-    it). Empty for a vehicle whose degrees of freedom are no more than its axles (a sprung
-    mass: its one DOF is the whole vehicle, not an axle)."""
-    names, dofs = tuple(vehicle.dof_names), tuple(vehicle.contact_dofs)
-    if len(names) <= len(dofs):
-        return {}
-    return {names[d]: j + 1 for j, d in enumerate(dofs) if 0 <= d < len(names)}
+def _axle_dofs(vehicle: Any) -> dict[str, str]:
+    """The name of each degree of freedom a tyre acts on directly (an axle's unsprung mass,
+    a walking-beam group's bounce or pitch) -> the axles it carries, numbered as the Axles
+    table and Figure 4 number them (1-based, front first, through a convoy): "axle 4",
+    "axles 3–5". A vehicle (or convoy member) with no more degrees of freedom than axles,
+    such as a sprung mass, has none: its DOFs are its body, not axles."""
+    from ..core.vehicle import contact_matrix
+
+    out: dict[str, str] = {}
+    dof0 = axle0 = 0
+    for member in getattr(vehicle, "members", ()) or (vehicle,):
+        n_dof, n_axles = len(member.dof_names), member.n_axles
+        if n_dof > n_axles:
+            t = contact_matrix(member)
+            for d in range(n_dof):
+                axles = [axle0 + j + 1 for j in range(n_axles) if t[j, d] != 0]
+                if axles:
+                    out[vehicle.dof_names[dof0 + d]] = _axles_text(axles)
+        dof0, axle0 = dof0 + n_dof, axle0 + n_axles
+    return out
+
+
+def _axles_text(axles: list[int]) -> str:
+    """``[4]`` -> "axle 4", ``[3, 4, 5]`` -> "axles 3–5", ``[2, 4]`` -> "axles 2, 4"."""
+    if len(axles) == 1:
+        return f"axle\u00a0{axles[0]}"
+    if axles == list(range(axles[0], axles[-1] + 1)):
+        return f"axles\u00a0{axles[0]}–{axles[-1]}"
+    return "axles\u00a0" + ", ".join(map(str, axles))
 
 
 def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
@@ -374,8 +394,10 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     axle_of = _axle_dofs(result.case.vehicle)
     for i, f in enumerate(vf):
         dominant = str(by_energy[i]) if i < len(by_energy) else NA
-        if dominant in axle_of:  # "trailer axle 2 (axle 4)", as the Axles table numbers it
-            dominant = f"{dominant} (axle\u00a0{axle_of[dominant]})"
+        # "trailer axle 2 (axle 4)", as the Axles table numbers it ("axle 1" says it already)
+        where = axle_of.get(dominant, "")
+        if where and dominant.split(": ")[-1] != where.replace("\u00a0", " "):
+            dominant = f"{dominant} ({where})"
         vehicle_modes.append({"mode": str(i + 1), "f": fixed(f, 3),
                               "omega": fixed(2 * math.pi * f, 2), "dominant": dominant})
     offsets = list(pv.get("axle_offsets") or result.case.vehicle.axle_offsets)
