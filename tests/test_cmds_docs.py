@@ -43,4 +43,4 @@ def test_validate_exit_status_2_is_documented():
 def test_the_refinement_sentence_matches_the_examples():
     readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
     assert "Example 2 and the three-span example are no longer refined" not in readme
-    assert "(`examples/paper-example-2.toml`, the first command above) still is, once" in readme
+    assert "(`examples/paper-example-2.toml`, the README's first command) still is, once" in readme
