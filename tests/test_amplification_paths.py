@@ -10,7 +10,8 @@ What this covers: one ``Histories`` serving every class and peak factor as a fre
 class does, and its ``dafs``/``dlc`` giving the DAFs and DLC of its full ``amplification``
 (which :func:`amplification` itself is). The numbers of that full path are validated
 elsewhere (closed forms, the paper's values, the JSON baselines); ``_full_path`` restates the
-estimate's rule (the larger truncation part, ``daf_error``) to pin the workflow to it.
+estimate's rule (the larger truncation part, ``_larger``, tested on its own below, and
+``daf_error``) to pin the workflow to it.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from vbicheck.case import load_case
 from vbicheck.core import vehicle as vm
 from vbicheck.core.amplification import Histories, amplification
 from vbicheck.workflow import (
+    _larger,
     _speed_histories,
     _with_errors,
     analyse,
@@ -45,7 +47,7 @@ def _full_path(run, speed, ref, sd, kappa):
             name: abs(e.daf - other.effects[name].daf) for name, e in sub.effects.items()})
     fewer, more, step = parts
     # the truncation part: the larger of the companions with modes fewer and modes more
-    modes = {name: max(fewer.get(name, 0.0), more.get(name, 0.0)) for name in {*fewer, *more}}
+    modes = _larger(fewer, more)
     errors = {name: (daf_error(e.daf, coarse.effects[name].daf, modes.get(name, 0.0),
                                step.get(name, 0.0)), modes.get(name), step.get(name))
               for name, e in a.effects.items()}
@@ -102,3 +104,16 @@ def test_one_histories_serves_every_class_as_amplification_does(examples_dir):
             assert h.amplification(s.coefficient, kappa) == fresh
             assert h.dafs(s.coefficient, kappa) == {n: e.daf for n, e in fresh.effects.items()}
             assert h.dlc(s.coefficient, kappa) == fresh.dlc
+
+
+def test_the_larger_truncation_part_keeps_a_part_that_is_not_a_number():
+    """The truncation part is the larger of the companions with modes fewer and more; a
+    companion DAF that is not a number must make the estimate nan (a check is then
+    incomplete, compare._check), never fall back on the other companion: ``max(0.1, nan)``
+    is 0.1 (found in the review of the change)."""
+    import math
+
+    assert _larger({"a": 0.1, "b": 0.3}, {"a": 0.2}) == {"a": 0.2, "b": 0.3}
+    assert _larger({}, {}) == {}
+    for pair in (({"a": 0.1}, {"a": math.nan}), ({"a": math.nan}, {"a": 0.1})):
+        assert math.isnan(_larger(*pair)["a"])

@@ -429,6 +429,14 @@ def _subset_part(sub: dict, companion: Histories | None, coefficient: float,
     return {name: abs(daf - other[name]) for name, daf in sub.items()}
 
 
+def _larger(fewer: dict, more: dict) -> dict:
+    """Per effect, the larger of two parts of the error estimate (a missing one counts 0),
+    not a number when either is (``np.maximum``: the built-in ``max`` keeps the other part
+    when the nan comes second, and a check would be decided on one companion alone)."""
+    return {name: float(np.maximum(fewer.get(name, 0.0), more.get(name, 0.0)))
+            for name in {*fewer, *more}}
+
+
 def _with_errors(a: Amplification, h: _SpeedHistories, coefficient: float,
                  kappa: float) -> tuple[Amplification, dict]:
     """``a`` with each effect's DAF error estimated from the companion runs of ``h`` (their
@@ -438,10 +446,8 @@ def _with_errors(a: Amplification, h: _SpeedHistories, coefficient: float,
     sub = h.subset.dafs(coefficient, kappa)
     # the truncation: the companion with modes fewer and, on a continuous bridge, the one
     # with modes more (settings.companions), the larger difference
-    fewer = _subset_part(sub, h.modes, coefficient, kappa)
-    more = _subset_part(sub, h.more, coefficient, kappa)
-    modes = {name: max(fewer.get(name, 0.0), more.get(name, 0.0))
-             for name in {*fewer, *more}}
+    modes = _larger(_subset_part(sub, h.modes, coefficient, kappa),
+                    _subset_part(sub, h.more, coefficient, kappa))
     step = _subset_part(sub, h.step, coefficient, kappa)
     effects = {
         name: dataclasses.replace(
