@@ -12,6 +12,7 @@ quotes, ``1`` for ``true`` or an unknown key are errors).
 
 from __future__ import annotations
 
+import functools
 import math
 import typing
 from bisect import bisect_right
@@ -46,18 +47,12 @@ class Part(msgspec.Struct, frozen=True, forbid_unknown_fields=True, kw_only=True
                                      "or nan")
 
 
-_FINITE: dict[type, tuple[str, ...]] = {}
-
-
+@functools.cache
 def _finite_fields(cls: type) -> tuple[str, ...]:
     """The fields of a part annotated :data:`Finite` (also inside ``| None`` or a tuple),
     found from its resolved type hints on its first use (cached)."""
-    found = _FINITE.get(cls)
-    if found is None:
-        hints = typing.get_type_hints(cls, include_extras=True)
-        found = _FINITE[cls] = tuple(n for n in cls.__struct_fields__
-                                     if _is_finite(hints.get(n)))
-    return found
+    hints = typing.get_type_hints(cls, include_extras=True)
+    return tuple(n for n in cls.__struct_fields__ if _is_finite(hints.get(n)))
 
 
 def _is_finite(ann: Any) -> bool:
