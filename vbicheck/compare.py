@@ -604,5 +604,5 @@ def overall_verdict(checks: Iterable[Check], requested: Sequence[str] | None = N
 
 __all__ = ["COMPARED", "EFFECTS", "TOLERANCE", "VERDICTS", "Check", "Governing",
            "covered_kinds", "effect_kind", "governing", "incomplete_reasons",
-           "overall_verdict", "provision_warnings", "resolve_provisions", "row_effects",
-           "run_checks"]
+           "overall_verdict", "provision_warning_items", "provision_warnings",
+           "resolve_provisions", "row_effects", "run_checks"]
