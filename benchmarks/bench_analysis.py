@@ -93,35 +93,41 @@ def matmul_rate(n: int, cols: int, repeat: int = 3) -> float:
     return 8 * 64 * 2.0 * n * n * cols / best
 
 
-def lower_bound(case) -> tuple[float, float, str]:
+def lower_bound(case) -> tuple[float, float, float, str]:
     """The arithmetic an analysis of ``case`` (every speed, and the companion runs of the
     error estimate) cannot avoid: propagating the complex state of every roughness
     frequency through every step (one real (n x n)(n x 2k) product) and forming the
-    outputs (one (n_out x n)(n x 2k) product per node). Returns (flop, seconds at the
-    measured rate, description)."""
+    outputs (one (n_out x n)(n x 2k) product per node). Each run's products are timed at
+    the rate numpy reaches for that run's own shape (a companion on a quarter of the
+    panels multiplies narrower matrices, which numpy does at a lower rate). Returns
+    (flop, seconds at each run's rate, seconds at the main run's rate for all,
+    description)."""
     model = case_model(case)
     res = model.resolve(case.speeds)
     # the companions as the workflow runs them (the subset ones on a quarter of the panels)
     runs = ([res, *(r for _, r in companions(res, case.bridge))]
             if case.settings.error_estimate else [res])
-    flops, steps_total, counts = 0.0, 0, []
-    rate_n = None
+    flops, seconds, steps_total, counts, rates = 0.0, 0.0, 0, [], {}
     n_out = len(model.effects) + case.vehicle.n_axles + 1
     for r in runs:
         n = 2 * (r.modes + case.vehicle.n_dof)
         k = analysis_grid(r, case.vehicle, case.settings.axle_roughness)[0].size
         if case.settings.axle_roughness == "independent":
             k *= case.vehicle.n_axles
+        if (n, 2 * k) not in rates:
+            rates[n, 2 * k] = matmul_rate(n, 2 * k)
+        run_flops = 0.0
         for v in case.speeds:
             steps = time_grid(case.bridge, case.vehicle, v, r.time_step).size - 1
-            flops += steps * 2.0 * (n * n + n_out * n) * 2 * k
+            run_flops += steps * 2.0 * (n * n + n_out * n) * 2 * k
             steps_total += steps
-        counts.append(f"{n} states x {k} frequencies")
-        rate_n = rate_n or (n, 2 * k)
-    rate = matmul_rate(*rate_n)
+        flops += run_flops
+        seconds += run_flops / rates[n, 2 * k]
+        counts.append(f"{n} states x {k} frequencies at {rates[n, 2 * k] / 1e9:.1f} GFLOP/s")
+    main_rate = next(iter(rates.values()))
     text = (f"{steps_total} steps over {len(case.speeds)} speeds and {len(runs)} runs "
-            f"({'; '.join(counts)}), {flops / 1e9:.2f} GFLOP at {rate / 1e9:.1f} GFLOP/s")
-    return flops, flops / rate, text
+            f"({'; '.join(counts)}), {flops / 1e9:.2f} GFLOP")
+    return flops, seconds, flops / main_rate, text
 
 
 def postprocess_cpu(case, repeat: int) -> float:
@@ -207,13 +213,16 @@ def main() -> None:
     print(f"three speeds (15, 25, 35 m/s), with error estimate : {t3:.3f} s   (target <= 0.6 s)")
     print(f"three speeds without the error-estimate run       : {t3n:.3f} s")
     wall, cpu, child = best_cpu_of(lambda: analyse(case), args.repeat)
-    flops, bound, text = lower_bound(case)
+    flops, bound, bound_main, text = lower_bound(case)
     print(f"analysis alone (three speeds + error-estimate runs): {wall:.3f} s wall; "
           f"{cpu_text(cpu, child)}")
     print(f"post-processing (every class's amplification, the companions' DAFs, checks): "
           f"{postprocess_cpu(case, args.repeat) * 1e3:.1f} ms CPU")
     print(f"arithmetic lower bound: {text} = {bound * 1e3:.1f} ms; analysis CPU (both "
           f"processes) / bound = {(cpu + child) / bound:.1f}   (target <= 5)")
+    print(f"  (every run at the main run's rate instead: {bound_main * 1e3:.1f} ms, ratio "
+          f"{(cpu + child) / bound_main:.1f}, as this benchmark counted before December 21 "
+          f"evening)")
     print(f"(machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
 
     tracemalloc.start()
