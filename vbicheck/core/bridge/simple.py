@@ -117,7 +117,8 @@ class Bridge(ModalBridge):
         else:
             k = np.arange(1, modes + 1, dtype=float) * np.pi / self.span
             kx = x[..., None] * k
-            value = (np.cos(kx), -np.sin(kx), -np.cos(kx))[(order - 1) % 3] * k**order
+            turn = (order - 1) % 3  # cos, -sin, -cos: only the one asked for is evaluated
+            value = (np.sin(kx) if turn == 1 else np.cos(kx)) * ((-1.0 if turn else 1.0) * k**order)
         return np.where(on[..., None], value, 0.0)
 
     def coefficients(self, effect: Effect, modes: int) -> np.ndarray:
