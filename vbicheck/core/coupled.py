@@ -312,13 +312,14 @@ def output_matrices(
     o0[:, axles] = P0
     body = s.row(BODY_ACCELERATION)
     if nv:
-        # the vehicle rows of A, B_u and b_d (state_matrices) along the body point
-        bp = s.vehicle.body_point
-        Kr, Cr = _vehicle_rows(s, phi, dphi)
-        C[:, body, :nc] = -np.matmul(bp, Kr)
-        C[:, body, nc:] = -np.matmul(bp, Cr)
-        F[:, body, :] = bp @ (s.minv_v @ s.contact.T)
-        o0[:, body] = (s.minv_v @ s.vehicle.gravity_loads) @ bp
+        # the vehicle rows of A, B_u and b_d (state_matrices) along the body point: the
+        # vehicle's accelerations are Mv^-1 (f_g - Kv y - Cv y' - T^T (CP s + FP u))
+        w = s.vehicle.body_point @ s.minv_v
+        C[:, body, :] = -np.matmul(w @ s.contact.T, CP)
+        C[:, body, N:nc] -= w @ s.vehicle.stiffness
+        C[:, body, nc + N:] -= w @ s.vehicle.damping
+        F[:, body, :] = w @ s.contact.T
+        o0[:, body] = w @ s.vehicle.gravity_loads
     return C, F, o0
 
 
@@ -339,11 +340,12 @@ def deterministic_outputs(system: System, front: np.ndarray, states: np.ndarray,
                              + np.einsum("kae,ka->ke", geo.residual, P))
     out[:, s.axle_rows] = P
     if nv:
-        Kr, Cr = _vehicle_rows(s, phi, dphi)
-        acc = (s.minv_v @ s.vehicle.gravity_loads
-               - np.einsum("kvc,kc->kv", Kr, states[:, :nc])
-               - np.einsum("kvc,kc->kv", Cr, states[:, nc:]))
-        out[:, s.row(BODY_ACCELERATION)] = acc @ s.vehicle.body_point
+        # Mv^-1 (f_g - Kv y - Cv y' - T^T (P - P0)): the tyre forces are the contact
+        # forces' dynamic part (the vehicle rows of state_matrices, without forming them)
+        v = s.vehicle
+        force = (v.gravity_loads - states[:, N:nc] @ v.stiffness.T
+                 - states[:, nc + N:] @ v.damping.T - (P - s.p0) @ s.contact)
+        out[:, s.row(BODY_ACCELERATION)] = force @ (v.body_point @ s.minv_v)
     return out.T
 
 
