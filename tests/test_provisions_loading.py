@@ -284,3 +284,24 @@ def test_schema_messages_name_field_value_and_what_is_allowed(key, value, messag
     with pytest.raises(ProvisionError) as exc:
         parse_document(doc, path)
     assert str(exc.value).endswith(f"sia160.toml: {message}"), str(exc.value)
+
+
+def test_shipped_provisions_by_id_read_only_their_files(monkeypatch) -> None:
+    """A run names a few provisions: of the shipped folder only their files are read, and
+    they are the same provisions, the same errors, as the loader of every file gives."""
+    import vbicheck.provisions.loading as loading
+    from vbicheck.compare import resolve_provisions
+    from vbicheck.provisions import load_provisions, provisions_by_id
+
+    everything = load_provisions()
+    assert provisions_by_id(list(everything)) == everything  # the same objects, every id
+    read: list[str] = []
+    real = loading.load_file
+    monkeypatch.setattr(loading, "load_file", lambda p: read.append(Path(p).stem) or real(p))
+    got = resolve_provisions(["sia160", "aashto-lrfd", "sia160"])
+    assert [p.id for p in got] == ["sia160", "aashto-lrfd", "sia160"]
+    assert sorted(read) == ["aashto-lrfd", "sia160"]  # nothing else was read
+    with pytest.raises(ProvisionError) as exc:
+        resolve_provisions(["aashto-lrfd", "sia-160"])
+    assert str(exc.value) == ("check.codes: unknown code provision 'sia-160'; valid ids: "
+                              + ", ".join(everything))

@@ -42,15 +42,14 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from .errors import InputError, ProvisionError
+from .errors import InputError
 from .provisions import (
     Allowance,
     Provision,
     evaluate,
     global_use,
-    load_provisions,
     needs_verification,
-    unknown_id_message,
+    provisions_by_id,
     weakest,
 )
 from .quantities import BridgeQuantities
@@ -155,13 +154,8 @@ def resolve_provisions(provision_ids: Iterable[str], codes_dirs: Iterable[str | 
     ids = list(provision_ids)
     if not ids:
         return []
-    known = load_provisions(codes_dirs)
-    out = []
-    for pid in ids:
-        if pid not in known:
-            raise ProvisionError("check.codes: " + unknown_id_message(pid, known))
-        out.append(known[pid])
-    return out
+    found = provisions_by_id(ids, codes_dirs, prefix="check.codes: ")
+    return [found[pid] for pid in ids]
 
 
 def weaker_status_checks(checks: Iterable[Any], statuses: dict[str, str]

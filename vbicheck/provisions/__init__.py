@@ -32,6 +32,7 @@ from .loading import (
     global_use,
     load_file,
     load_provisions,
+    provisions_by_id,
     read_capped,
     unknown_id_message,
 )
@@ -59,6 +60,7 @@ __all__ = [
     "STATUSES", "VARIABLES", "VERIFY_TEXT", "Allowance", "AppliesTo", "BridgeQuantities",
     "EffectName", "PerEffect", "Provision", "Quantity", "Rule", "Source", "StatusRange",
     "ValidRange", "Variable", "allowance_curve", "evaluate", "get_provision", "load_file",
-    "load_provisions", "global_use", "needs_verification", "parse_effect", "read_capped",
+    "load_provisions", "global_use", "needs_verification", "parse_effect", "provisions_by_id",
+    "read_capped",
     "unknown_id_message", "weakest",
 ]
