@@ -38,7 +38,7 @@ from __future__ import annotations
 import math
 from collections import Counter
 from collections.abc import Iterable, Sequence
-from dataclasses import asdict, dataclass, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -143,9 +143,9 @@ class Check:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: code, citation, allowance, speed, surface, daf, verdict and the rest."""
-        d = asdict(self)
+        d = {k: getattr(self, k) for k in CHECK_KEYS}  # scalars only: no asdict deep copy
         d["verdict"] = str(self.verdict)
-        return {k: d[k] for k in CHECK_KEYS}
+        return d
 
 
 def resolve_provisions(provision_ids: Iterable[str], codes_dirs: Iterable[str | Path] = ()
