@@ -62,8 +62,9 @@ def test_sine_mode_derivatives_and_their_support():
     k = np.arange(1, 4) * math.pi / L
     x = np.array([0.0, 7.3, 20.0, 33.1, L])
     kx = x[:, None] * k
-    exact = (np.sin(kx), k * np.cos(kx), -(k**2) * np.sin(kx), -(k**3) * np.cos(kx))
-    for order in range(4):
+    exact = (np.sin(kx), k * np.cos(kx), -(k**2) * np.sin(kx), -(k**3) * np.cos(kx),
+             k**4 * np.sin(kx), k**5 * np.cos(kx))  # the cycle of four (order 4 was cos)
+    for order in range(6):
         np.testing.assert_allclose(b.derivatives(x, 3, order), exact[order], rtol=1e-12,
                                    atol=1e-12 * k[-1] ** order)
     # the slope at the supports is the limit from the span (the wheel on the span)

@@ -117,8 +117,11 @@ class Bridge(ModalBridge):
         else:
             k = np.arange(1, modes + 1, dtype=float) * np.pi / self.span
             kx = x[..., None] * k
-            turn = (order - 1) % 3  # cos, -sin, -cos: only the one asked for is evaluated
-            value = (np.sin(kx) if turn == 1 else np.cos(kx)) * ((-1.0 if turn else 1.0) * k**order)
+            # the derivatives of sin repeat every four orders: cos, -sin, -cos, sin (only the
+            # one asked for is evaluated)
+            turn = (order - 1) % 4
+            sign = 1.0 if turn in (0, 3) else -1.0
+            value = (np.sin(kx) if turn % 2 else np.cos(kx)) * (sign * k**order)
         return np.where(on[..., None], value, 0.0)
 
     def coefficients(self, effect: Effect, modes: int) -> np.ndarray:
