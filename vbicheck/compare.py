@@ -349,6 +349,7 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
             raise InputError(f"bridge.span {span!r} m must be a positive number")
         quantities = BridgeQuantities.simple_span(f1_hz, span, n_axles)
     checks: list[Check] = []
+    codes_dirs = tuple(codes_dirs)  # read twice below (a generator would be spent at once)
     for p in resolve_provisions(provision_ids, codes_dirs):
         allowances: dict[str, Allowance] = {}
         # a local-effect provision on the span's global effects (once per provision)
