@@ -220,9 +220,8 @@ def main() -> None:
           f"{postprocess_cpu(case, args.repeat) * 1e3:.1f} ms CPU")
     print(f"arithmetic lower bound: {text} = {bound * 1e3:.1f} ms; analysis CPU (both "
           f"processes) / bound = {(cpu + child) / bound:.1f}   (target <= 5)")
-    print(f"  (every run at the main run's rate instead: {bound_main * 1e3:.1f} ms, ratio "
-          f"{(cpu + child) / bound_main:.1f}, as this benchmark counted before December 21 "
-          f"evening)")
+    print(f"  (with every run's products at the main run's rate: {bound_main * 1e3:.1f} ms, "
+          f"ratio {(cpu + child) / bound_main:.1f})")
     print(f"(machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
 
     tracemalloc.start()

@@ -294,7 +294,7 @@ def test_shipped_provisions_by_id_read_only_their_files(monkeypatch) -> None:
     from vbicheck.provisions import load_provisions, provisions_by_id
 
     everything = load_provisions()
-    assert provisions_by_id(list(everything)) == everything  # the same objects, every id
+    assert provisions_by_id(list(everything)) == everything  # equal provisions, every id
     read: list[str] = []
     real = loading.load_file
     monkeypatch.setattr(loading, "load_file", lambda p: read.append(Path(p).stem) or real(p))

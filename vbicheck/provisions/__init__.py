@@ -61,6 +61,5 @@ __all__ = [
     "EffectName", "PerEffect", "Provision", "Quantity", "Rule", "Source", "StatusRange",
     "ValidRange", "Variable", "allowance_curve", "evaluate", "get_provision", "load_file",
     "load_provisions", "global_use", "needs_verification", "parse_effect", "provisions_by_id",
-    "read_capped",
-    "unknown_id_message", "weakest",
+    "read_capped", "unknown_id_message", "weakest",
 ]

@@ -388,8 +388,8 @@ def provisions_by_id(ids: Iterable[str], codes_dirs: Iterable[str | Path] = (),
     :func:`load_provisions` does: a broken file in it refuses the folder. Of the shipped
     folder only the files asked for are read: a provision's id is its file name (the
     loader enforces it, and ``tests/test_provisions_loading.py`` reads every shipped file),
-    so the folder is listed, not parsed (a run names a few of its 26 files: about 35 ms
-    less per process).
+    so the folder is listed, not parsed (a run names a few of its files). A local-effect
+    provision still reads them all, for :func:`global_use`.
     """
     ids, dirs = list(ids), tuple(codes_dirs)
     if dirs:
