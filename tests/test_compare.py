@@ -279,6 +279,23 @@ def test_a_check_whose_error_estimate_is_not_a_number_never_passes(bad) -> None:
     assert overall_verdict([c], ["aashto-lrfd"]) == "incomplete"
 
 
+@pytest.mark.parametrize("bad", [float("nan"), float("inf")])
+def test_a_daf_that_is_not_a_number_is_never_compared(bad) -> None:
+    # nan <= allowance is False: it read as exceeded, and whether it governed depended on
+    # the order of the rows (a covered row first governed, beside an 'exceeded' nan)
+    from vbicheck.compare import governing
+
+    for rows in ([Row(25.0, "good", 1.10, 1.10), Row(35.0, "good", bad, bad)],
+                 [Row(35.0, "good", bad, bad), Row(25.0, "good", 1.10, 1.10)]):
+        checks = run_checks(rows, provision_ids=["aashto-lrfd"], effect="deflection",
+                            **BRIDGE)
+        (odd,) = [c for c in checks if c.speed == 35.0]
+        assert odd.verdict == "incomplete" and "not a number" in odd.reason
+        assert not odd.undecided  # no refinement makes a number of it
+        assert governing(checks)["aashto-lrfd"].check.speed == 25.0
+        assert overall_verdict(checks, ["aashto-lrfd"]) == "incomplete"
+
+
 def test_a_covered_check_without_an_error_estimate_never_passes() -> None:
     # analysis.error_estimate = false: the comparison's accuracy is unknown (issue 8/14)
     rows = [FullRow(25.0, "good", 1.20, 1.20, error={})]

@@ -438,6 +438,11 @@ def _check(p: Provision, a: Allowance, row: Any, name: str, daf: float,
         verdict = CheckVerdict(a.verdict or CheckVerdict.NOT_APPLICABLE)
     elif invalid:
         verdict, reason = CheckVerdict.INVALID, invalid
+    elif not math.isfinite(daf):
+        # (nan compares false with everything: it read as exceeded, and governed or not by
+        # its place among the rows)
+        verdict = CheckVerdict.INCOMPLETE
+        reason = f"the DAF is {daf!r}, not a number: nothing was compared"
     elif error is not None and not math.isfinite(error):
         # (a companion run that gave no number: the comparison's accuracy is unknown)
         verdict = CheckVerdict.INCOMPLETE
