@@ -66,7 +66,6 @@ def test_a_case_in_km_h_gets_its_warnings_in_km_h_too():
     assert said and "at 33.33 m/s (120 km/h) on 'poor'" in said[0]
 
 
-
 def test_a_case_in_km_h_heads_both_console_tables_in_km_h():
     """The governing table's speed column read 'speed m/s' over '33.33 (120 km/h)' cells
     while the summary table's read 'speed m/s (km/h)' (found on a km/h run)."""
