@@ -134,5 +134,15 @@ def test_the_model_builds_each_quadrature_once_and_it_is_the_settings_grid():
         assert model.analysis_grid(res)[0] is nodes  # the same arrays for every speed
         # another resolution (the companions') has its own grid
         sub = dataclasses.replace(res, panel_stride=4)
-        assert model.analysis_grid(sub)[0].size == analysis_grid(sub, model.vehicle, axles)[0].size
-        assert model.analysis_grid(sub)[0].size < nodes.size
+        got, want = model.analysis_grid(sub), analysis_grid(sub, model.vehicle, axles)
+        assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
+        assert got[0].size < nodes.size and not got[0].flags.writeable
+        # a run that differs in the step or modes only (the time-step and mode-truncation
+        # companions) shares the grid; another number of points has its own
+        step = res.step_companion()
+        assert model.analysis_grid(dataclasses.replace(step, panel_stride=1))[0] is nodes
+        assert model.analysis_grid(step)[0] is model.analysis_grid(res.modes_companion())[0]
+        coarse = res.coarsened()
+        assert np.array_equal(model.analysis_grid(coarse)[0],
+                              analysis_grid(coarse, model.vehicle, axles)[0])
+        assert model.analysis_grid(coarse)[0].size < nodes.size

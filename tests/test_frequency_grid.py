@@ -115,3 +115,17 @@ def test_the_json_states_the_nodes_the_quadrature_evaluates(example2_result):
     assert settings["frequency_nodes"] == nodes[0].size > settings["frequency_points"]
     assert settings["dense_bands"] == [list(b) for b in example2_result.resolution.dense_bands]
     assert settings["error_estimate_from"]["frequency_nodes"] < settings["frequency_nodes"]
+
+
+def test_the_four_point_rule_is_numpys_bit_for_bit():
+    # every analysis grid uses four nodes per panel: a literal saves importing
+    # numpy.polynomial in each process, and must not move any node by an ulp
+    from vbicheck.core.settings import _gauss_legendre
+
+    for order in (3, 4, 5):
+        x, w = _gauss_legendre(order)
+        want_x, want_w = np.polynomial.legendre.leggauss(order)
+        assert np.array_equal(x, want_x) and np.array_equal(w, want_w)
+    x, _ = _gauss_legendre(4)
+    x[0] = 0.0  # a caller's copy: the next grid is unchanged
+    assert np.array_equal(_gauss_legendre(4)[0], np.polynomial.legendre.leggauss(4)[0])

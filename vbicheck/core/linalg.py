@@ -53,7 +53,6 @@ def one_blas_thread() -> Iterator[None]:
     save there (benchmarks/bench_analysis.py: about 1.5x the CPU time with two
     threads on two cores), and batch work runs one analysis per core anyway.
     """
-    global _BLAS
     # threadpoolctl's limit is process-wide, and OpenBLAS did not take it back when the
     # limits of analyses in several threads were restored (it stayed at one thread for the
     # whole process): only the main thread limits; an analysis in another thread (a
@@ -61,12 +60,20 @@ def one_blas_thread() -> Iterator[None]:
     if threading.current_thread() is not threading.main_thread():
         yield
         return
+    with blas_controller().limit(limits=1, user_api="blas"):
+        yield
+
+
+def blas_controller():
+    """The process's threadpoolctl ``ThreadpoolController``, made on first use (importing
+    threadpoolctl and finding the BLAS libraries costs about 10 ms: made before a fork, the
+    child inherits it)."""
+    global _BLAS
     if _BLAS is None:
         from threadpoolctl import ThreadpoolController
 
         _BLAS = ThreadpoolController()
-    with _BLAS.limit(limits=1, user_api="blas"):
-        yield
+    return _BLAS
 
 
 def _lower_inverse(L: np.ndarray) -> np.ndarray:

@@ -73,17 +73,27 @@ class Model:
     def analysis_grid(self, resolution) -> tuple[np.ndarray, np.ndarray]:
         """The spatial-frequency quadrature of ``resolution`` for this vehicle and axle
         roughness, ``(nodes [rad/m], weights [rad/m])``
-        (:func:`~vbicheck.core.settings.analysis_grid`), built once per resolution (every
-        speed's crossing uses the same; read-only arrays)."""
-        grids = self.__dict__.setdefault("_grids", {})  # per instance, like cached_property
-        if resolution not in grids:
-            from .settings import analysis_grid
+        (:func:`~vbicheck.core.settings.analysis_grid`), built once per grid (every
+        speed's crossing, and every companion run on the same grid or a panel subset of it,
+        uses the same; read-only arrays)."""
+        from dataclasses import replace
 
-            nodes, weights = (np.array(a) for a in analysis_grid(
-                resolution, self.vehicle, self.settings.axle_roughness))
+        grids = self.__dict__.setdefault("_grids", {})  # per instance, like cached_property
+        # the grid depends on these alone (settings.analysis_grid), not on the step or modes
+        key = (resolution.band, resolution.frequency_points, resolution.dense_bands,
+               resolution.panel_stride)
+        if key not in grids:
+            from .settings import analysis_grid, panel_subset
+
+            if resolution.panel_stride > 1:
+                full = self.analysis_grid(replace(resolution, panel_stride=1))
+                nodes, weights = panel_subset(*full, resolution.panel_stride)
+            else:
+                nodes, weights = (np.array(a) for a in analysis_grid(
+                    resolution, self.vehicle, self.settings.axle_roughness))
             nodes.flags.writeable = weights.flags.writeable = False
-            grids[resolution] = (nodes, weights)
-        return grids[resolution]
+            grids[key] = (nodes, weights)
+        return grids[key]
 
     @cached_property
     def _statics(self):

@@ -463,6 +463,25 @@ def quadrature_size(
     return int(np.sum(np.ceil(widths / (np.pi / longest_offset)))) * order
 
 
+#: ``numpy.polynomial.legendre.leggauss(4)``, its values bit for bit
+#: (tests/test_frequency_grid.py): every analysis grid has four nodes per panel, and
+#: ``numpy.polynomial`` costs each process (this one and the analysis's forked child) about
+#: 6 ms to import
+_GAUSS_4 = (
+    np.array([-0.8611363115940526, -0.33998104358485626, 0.33998104358485626,
+              0.8611363115940526]),
+    np.array([0.34785484513745357, 0.6521451548625464, 0.6521451548625464,
+              0.34785484513745357]),
+)
+
+
+def _gauss_legendre(order: int) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes and weights of the ``order``-point Gauss-Legendre rule on [-1, 1] [-]."""
+    if order == 4:
+        return _GAUSS_4[0].copy(), _GAUSS_4[1].copy()
+    return np.polynomial.legendre.leggauss(order)
+
+
 def frequency_grid(
     band: tuple[float, float], points: int, longest_offset: float = 0.0, order: int = 4,
     dense=(),
@@ -470,7 +489,7 @@ def frequency_grid(
     """Quadrature nodes and weights over the band: Gauss-Legendre on the panels of
     :func:`panel_edges`. Returns ``(Omega [rad/m], weights [rad/m])``."""
     edges = panel_edges(band, points, longest_offset, order, dense)
-    x, w = np.polynomial.legendre.leggauss(order)
+    x, w = _gauss_legendre(order)
     a, b = edges[:-1, None], edges[1:, None]
     nodes = (0.5 * (b - a) * x + 0.5 * (a + b)).ravel()
     weights = (0.5 * (b - a) * w).ravel()
