@@ -2,7 +2,9 @@
 
     python benchmarks/bench_report.py [--repeat N] [--cold N] [--check]
 
-The analysis runs once first and is not part of the timing. The first report
+vbicheck's modules are compiled first, as an installation has them (a checkout run under
+``PYTHONDONTWRITEBYTECODE=1`` would otherwise time the compiling of the report package in
+every cold report). The analysis runs once first and is not part of the timing. The first report
 is timed "cold" (it includes loading matplotlib, WeasyPrint and the fonts, as
 ``vbicheck run --report`` pays once per process); the next ones "warm". Each
 is given as wall-clock time and as CPU time of this process and of the child
@@ -41,6 +43,7 @@ def main() -> int:
     args = parser.parse_args()
     if args.one_cold:
         return _one_cold()
+    _bytecode()
 
     from vbicheck.case import load_case
     from vbicheck.workflow import run_case
@@ -116,13 +119,25 @@ def _one_cold() -> int:
     return 0
 
 
+def _bytecode() -> None:
+    """Compile vbicheck's modules as an installation has them (``.pyc`` files), so that a
+    cold report does not time the compiling of the report package: a checkout run under
+    ``PYTHONDONTWRITEBYTECODE=1`` never writes them, and then every process compiles every
+    module it imports (about 0.4 s of CPU for a report)."""
+    import compileall
+
+    compileall.compile_dir(ROOT / "vbicheck", quiet=1)
+
+
 def _cold_processes(n: int) -> list[tuple[float, float, float]]:
     import subprocess
 
+    env = dict(os.environ)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)  # as installed: bytecode cached
     out = []
     for _ in range(n):
         done = subprocess.run([sys.executable, __file__, "--one-cold"], capture_output=True,
-                              text=True, check=True)
+                              text=True, check=True, env=env)
         wall, own, child = (float(v) for v in done.stdout.split()[-3:])
         out.append((wall, own, child))
     return out
