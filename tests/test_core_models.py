@@ -146,3 +146,31 @@ def test_the_model_builds_each_quadrature_once_and_it_is_the_settings_grid():
         assert np.array_equal(model.analysis_grid(coarse)[0],
                               analysis_grid(coarse, model.vehicle, axles)[0])
         assert model.analysis_grid(coarse)[0].size < nodes.size
+
+
+def test_the_grid_cache_key_holds_every_field_the_grid_depends_on():
+    # the model shares a grid between resolutions with equal grid_fields: each other field
+    # of a Resolution must leave settings.analysis_grid unchanged, and each of those fields
+    # must change it (else the key would be wider than it need be, or a shared grid wrong)
+    import dataclasses
+
+    from vbicheck.core.bridge import Bridge
+    from vbicheck.core.model import Model
+    from vbicheck.core.settings import Resolution, analysis_grid, grid_fields
+
+    veh = vm.half_car(**PAPER_HALF_CAR)
+    res = Model(Bridge(40.0, 12000.0, 1.275e11, 0.02), veh).resolve([15.0, 35.0])
+    assert res.dense_bands  # the default resolves lightly damped modes: a band to change
+    base = analysis_grid(res, veh, "same-track")
+    other = {"modes": res.modes + 3, "time_step": res.time_step / 3,
+             "max_time_step": res.time_step / 2, "knot_spacing": 2 * res.knot_spacing + 1.0,
+             "frequency_points": res.frequency_points + 40, "band": (0.05, 20.0),
+             "dense_bands": (), "panel_stride": 1}
+    assert set(other) == {f.name for f in dataclasses.fields(Resolution)}
+    for name, value in other.items():
+        if name == "panel_stride":  # part of the model's key beside grid_fields
+            continue
+        changed = dataclasses.replace(res, **{name: value})
+        grid = analysis_grid(changed, veh, "same-track")
+        same = grid[0].size == base[0].size and np.array_equal(grid[0], base[0])
+        assert same == (grid_fields(changed) == grid_fields(res)), name

@@ -78,10 +78,10 @@ class Model:
         uses the same; read-only arrays)."""
         from dataclasses import replace
 
+        from .settings import grid_fields
+
         grids = self.__dict__.setdefault("_grids", {})  # per instance, like cached_property
-        # the grid depends on these alone (settings.analysis_grid), not on the step or modes
-        key = (resolution.band, resolution.frequency_points, resolution.dense_bands,
-               resolution.panel_stride)
+        key = (grid_fields(resolution), resolution.panel_stride)
         if key not in grids:
             from .settings import analysis_grid, panel_subset
 

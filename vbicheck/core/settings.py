@@ -507,6 +507,12 @@ def analysis_grid(
     return panel_subset(nodes, weights, resolution.panel_stride)
 
 
+def grid_fields(resolution: Resolution) -> tuple:
+    """What of ``resolution`` :func:`analysis_grid` reads besides the panel stride (runs
+    that differ in the step or the modes only share their grid; a cache key)."""
+    return (resolution.band, resolution.frequency_points, resolution.dense_bands)
+
+
 def panel_subset(
     nodes: np.ndarray, weights: np.ndarray, stride: int, order: int = 4
 ) -> tuple[np.ndarray, np.ndarray]:
