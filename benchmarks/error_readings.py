@@ -93,7 +93,8 @@ def study(case) -> dict[str, np.ndarray]:
         res, modes=n, frequency_points=2 * res.frequency_points, max_time_step=1.0,
         knot_spacing=res.knot_spacing / 2,
         time_step=min(res.time_step / 2, FAST_MODE_PHASE / float(case.bridge.frequencies(n)[-1])))
-    window = 0.5 / float(case.bridge.frequencies(1)[0])  # one period about the peak
+    # one period of the first mode about the peak: +- pi / omega_1 (frequencies in rad/s)
+    window = np.pi / float(case.bridge.frequencies(1)[0])
     kappa = case.settings.peak_factor
     cols: dict[str, list] = {k: [] for k in (
         "daf", "actual", "reported", "point_modes", "point_step", "env_modes", "env_step",

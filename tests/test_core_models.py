@@ -132,7 +132,7 @@ def test_the_model_builds_each_quadrature_once_and_it_is_the_settings_grid():
         assert np.array_equal(nodes, ref[0]) and np.array_equal(weights, ref[1])
         assert not nodes.flags.writeable and not weights.flags.writeable
         assert model.analysis_grid(res)[0] is nodes  # the same arrays for every speed
-        # another resolution (the companions') has its own grid
+        # a panel subset has its own grid
         sub = dataclasses.replace(res, panel_stride=4)
         got, want = model.analysis_grid(sub), analysis_grid(sub, model.vehicle, axles)
         assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])

@@ -117,15 +117,18 @@ def test_the_json_states_the_nodes_the_quadrature_evaluates(example2_result):
     assert settings["error_estimate_from"]["frequency_nodes"] < settings["frequency_nodes"]
 
 
-def test_the_four_point_rule_is_numpys_bit_for_bit():
-    # every analysis grid uses four nodes per panel: a literal saves importing
-    # numpy.polynomial in each process, and must not move any node by an ulp
+def test_the_four_point_rule_is_numpys():
+    # every analysis grid uses four nodes per panel: literals save importing
+    # numpy.polynomial in each process; they are numpy 2.4's values bit for bit, and any
+    # numpy's within two units in the last place (its weights carry 3e-16 of rounding)
     from vbicheck.core.settings import _gauss_legendre
 
     for order in (3, 4, 5):
         x, w = _gauss_legendre(order)
         want_x, want_w = np.polynomial.legendre.leggauss(order)
-        assert np.array_equal(x, want_x) and np.array_equal(w, want_w)
-    x, _ = _gauss_legendre(4)
-    x[0] = 0.0  # a caller's copy: the next grid is unchanged
-    assert np.array_equal(_gauss_legendre(4)[0], np.polynomial.legendre.leggauss(4)[0])
+        np.testing.assert_array_max_ulp(x, want_x, maxulp=2)
+        np.testing.assert_array_max_ulp(w, want_w, maxulp=2)
+    x, w = _gauss_legendre(4)
+    assert abs(x.sum()) < 1e-15 and abs(w.sum() - 2.0) < 1e-15
+    with pytest.raises(ValueError):  # a caller cannot change them for the next grid
+        x[0] = 0.0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import replace
@@ -89,11 +90,13 @@ def _crossings(model: Model, case: Case, res, need_random: bool, *, companions: 
         return lambda: model.crossing(v, r, random=need_random, subset=sub)
 
     # what the crossings share, made here before the fork so that the child inherits it
-    # instead of making it again: the frequency grids and the BLAS thread limiter
+    # instead of making it again: the frequency grids and the BLAS thread limiter (which
+    # only the main thread uses: linalg.one_blas_thread)
     if need_random:
         for _, r, _ in kinds:
             model.analysis_grid(r)
-    blas_controller()
+    if threading.current_thread() is threading.main_thread():
+        blas_controller()
 
     done = (lambda n: progress("analysis", n, len(plan))) if progress else None
     crossings = share([job(r, sub, v) for _, r, sub, v in plan], done=done)

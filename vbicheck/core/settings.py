@@ -463,22 +463,26 @@ def quadrature_size(
     return int(np.sum(np.ceil(widths / (np.pi / longest_offset)))) * order
 
 
-#: ``numpy.polynomial.legendre.leggauss(4)``, its values bit for bit
-#: (tests/test_frequency_grid.py): every analysis grid has four nodes per panel, and
-#: ``numpy.polynomial`` costs each process (this one and the analysis's forked child) about
-#: 6 ms to import
+#: ``numpy.polynomial.legendre.leggauss(4)`` as numpy 2.4 gives it, bit for bit (the
+#: weights are 3e-16 from the exact ones; tests/test_frequency_grid.py holds them within two
+#: units in the last place of the installed numpy's): every analysis grid has four nodes per
+#: panel, and ``numpy.polynomial`` costs each process (this one and the analysis's forked
+#: child) about 6 ms to import. Read-only.
 _GAUSS_4 = (
     np.array([-0.8611363115940526, -0.33998104358485626, 0.33998104358485626,
               0.8611363115940526]),
     np.array([0.34785484513745357, 0.6521451548625464, 0.6521451548625464,
               0.34785484513745357]),
 )
+for _a in _GAUSS_4:
+    _a.flags.writeable = False
 
 
 def _gauss_legendre(order: int) -> tuple[np.ndarray, np.ndarray]:
-    """Nodes and weights of the ``order``-point Gauss-Legendre rule on [-1, 1] [-]."""
+    """Nodes and weights of the ``order``-point Gauss-Legendre rule on [-1, 1] [-]
+    (read-only for four points)."""
     if order == 4:
-        return _GAUSS_4[0].copy(), _GAUSS_4[1].copy()
+        return _GAUSS_4
     return np.polynomial.legendre.leggauss(order)
 
 
