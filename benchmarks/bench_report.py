@@ -132,8 +132,9 @@ def _bytecode() -> None:
 def _cold_processes(n: int) -> list[tuple[float, float, float]]:
     import subprocess
 
-    env = dict(os.environ)
-    env.pop("PYTHONDONTWRITEBYTECODE", None)  # as installed: bytecode cached
+    from bench_startup import installed_env  # this script's folder, as bench_analysis does
+
+    env = installed_env()
     out = []
     for _ in range(n):
         done = subprocess.run([sys.executable, __file__, "--one-cold"], capture_output=True,

@@ -54,10 +54,17 @@ def _child_cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
+def installed_env(**extra: str) -> dict[str, str]:
+    """This process's environment for a timed child process, with bytecode writing allowed
+    (as an installation has its ``.pyc`` files), plus ``extra``."""
+    env = dict(os.environ, **extra)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
+
+
 def time_command(args: list[str], repeat: int) -> tuple[float, float]:
     """Median wall-clock and median CPU time [s] of ``vbicheck args`` as a new process."""
-    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    env.pop("PYTHONDONTWRITEBYTECODE", None)  # as installed: bytecode cached
+    env = installed_env(PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     walls, cpus = [], []
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(repeat + 1):  # the first run (untimed) writes the bytecode

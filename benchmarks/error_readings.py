@@ -5,10 +5,11 @@
 For Example 2 (three speeds), the three-span bridge at 15, 25 and 35 m/s and the five-axle
 truck at 25 m/s (``tests/test_estimates_cases.py``), every DAF of every class is compared with
 a run at twice the resolution (half the step and knot spacing, twice the frequency points,
-six modes more: the actual error) and each reading of the companions is floored as the
-estimate is (``workflow.ERROR_FLOOR``). It prints, per reading: how many DAFs lie above their
-estimate (and the largest actual / estimate), and over the DAFs whose actual error exceeds
-the floor the median and 90th percentile of estimate / actual and the share within 3x.
+six modes more: the actual error; ``error_sources.py``'s ``all``) and each reading of the
+companions is floored as the estimate is (``workflow.ERROR_FLOOR``). It prints, per
+reading: how many DAFs lie above their estimate (and the largest actual / estimate), and
+over the DAFs whose actual error exceeds the floor the median and 90th percentile of
+estimate / actual and the share within 3x.
 
 Readings (docs/method.md section 5, "Two ways of reading the companions already run"):
 
@@ -37,11 +38,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
 
+from error_sources import _variants  # noqa: E402
 from test_estimates_cases import _three_span_case, _truck_case  # noqa: E402
 
 from vbicheck.case import read_case  # noqa: E402
-from vbicheck.core.amplification import Histories, amplification  # noqa: E402
-from vbicheck.core.settings import FAST_MODE_PHASE  # noqa: E402
+from vbicheck.core.amplification import Histories, _sigma, amplification  # noqa: E402
 from vbicheck.workflow import ERROR_FLOOR, _crossings, case_model, run_case  # noqa: E402
 
 CASES = {
@@ -55,7 +56,7 @@ CASES = {
 
 def _tops(h: Histories, coefficient: float, kappa: float) -> np.ndarray:
     """(det + kappa sigma) / static of every effect row, sample by sample [-]."""
-    return (h.det + kappa * np.sqrt(coefficient * h.var)) / h.static[:, None]
+    return (h.det + kappa * _sigma(h.var, coefficient)) / h.static[:, None]
 
 
 def _envelope(run: Histories, other: Histories, coefficient: float, kappa: float,
@@ -88,11 +89,7 @@ def study(case) -> dict[str, np.ndarray]:
     result = run_case(case, max_refinements=0)
     res = result.resolution
     runs = _crossings(model, case, res, True, companions=True)
-    n = res.modes + 6
-    fine = dataclasses.replace(
-        res, modes=n, frequency_points=2 * res.frequency_points, max_time_step=1.0,
-        knot_spacing=res.knot_spacing / 2,
-        time_step=min(res.time_step / 2, FAST_MODE_PHASE / float(case.bridge.frequencies(n)[-1])))
+    fine = _variants(case, res)["all"]  # the refined run error_sources compares with
     # one period of the first mode about the peak: +- pi / omega_1 (frequencies in rad/s)
     window = np.pi / float(case.bridge.frequencies(1)[0])
     kappa = case.settings.peak_factor

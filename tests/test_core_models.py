@@ -172,5 +172,4 @@ def test_the_grid_cache_key_holds_every_field_the_grid_depends_on():
             continue
         changed = dataclasses.replace(res, **{name: value})
         grid = analysis_grid(changed, veh, "same-track")
-        same = grid[0].size == base[0].size and np.array_equal(grid[0], base[0])
-        assert same == (grid_fields(changed) == grid_fields(res)), name
+        assert np.array_equal(grid[0], base[0]) == (grid_fields(changed) == grid_fields(res)), name

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import replace
@@ -72,7 +71,7 @@ def _crossings(model: Model, case: Case, res, need_random: bool, *, companions: 
     refinement's coarse companion is the run before). The crossings are shared with a
     forked child process where that is allowed (:func:`vbicheck.forking.share`; the same
     results)."""
-    from .core.linalg import blas_controller
+    from .core.linalg import prepare_blas_limit
     from .core.settings import SUBSET_STRIDE
     from .core.settings import companions as companion_runs
     from .forking import share
@@ -90,13 +89,11 @@ def _crossings(model: Model, case: Case, res, need_random: bool, *, companions: 
         return lambda: model.crossing(v, r, random=need_random, subset=sub)
 
     # what the crossings share, made here before the fork so that the child inherits it
-    # instead of making it again: the frequency grids and the BLAS thread limiter (which
-    # only the main thread uses: linalg.one_blas_thread)
+    # instead of making it again: the frequency grids and the BLAS thread limiter
     if need_random:
         for _, r, _ in kinds:
             model.analysis_grid(r)
-    if threading.current_thread() is threading.main_thread():
-        blas_controller()
+    prepare_blas_limit()
 
     done = (lambda n: progress("analysis", n, len(plan))) if progress else None
     crossings = share([job(r, sub, v) for _, r, sub, v in plan], done=done)

@@ -57,17 +57,28 @@ def one_blas_thread() -> Iterator[None]:
     # limits of analyses in several threads were restored (it stayed at one thread for the
     # whole process): only the main thread limits; an analysis in another thread (a
     # program embedding vbicheck) runs with the BLAS as it finds it
-    if threading.current_thread() is not threading.main_thread():
+    if not _limits_blas():
         yield
         return
-    with blas_controller().limit(limits=1, user_api="blas"):
+    with _blas_controller().limit(limits=1, user_api="blas"):
         yield
 
 
-def blas_controller():
-    """The process's threadpoolctl ``ThreadpoolController``, made on first use (importing
-    threadpoolctl and finding the BLAS libraries costs about 10 ms: made before a fork, the
-    child inherits it)."""
+def _limits_blas() -> bool:
+    """Whether :func:`one_blas_thread` limits the BLAS in this thread (the main one only)."""
+    return threading.current_thread() is threading.main_thread()
+
+
+def prepare_blas_limit() -> None:
+    """Make what :func:`one_blas_thread` will use in this thread now (importing
+    threadpoolctl and finding the BLAS libraries costs about 10 ms): before a fork, so that
+    the child inherits it instead of making it again."""
+    if _limits_blas():
+        _blas_controller()
+
+
+def _blas_controller():
+    """The process's threadpoolctl ``ThreadpoolController``, made on first use."""
     global _BLAS
     if _BLAS is None:
         from threadpoolctl import ThreadpoolController

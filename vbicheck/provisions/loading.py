@@ -368,11 +368,17 @@ def load_provisions(codes_dirs: Iterable[str | Path] = ()) -> dict[str, Provisio
                     f"{display(Path(found[prov.id].path))}; give the provision a new id "
                     "(and file name)")
             found[prov.id] = prov
-    for prov in found.values():
-        if prov.superseded_by and prov.superseded_by not in found:
+    _check_superseded(found.values(), found)
+    return dict(sorted(found.items()))
+
+
+def _check_superseded(provisions: Iterable[Provision], known: Iterable[str]) -> None:
+    """Refuse a ``superseded_by`` that names none of the ``known`` provision ids."""
+    known = set(known)
+    for prov in provisions:
+        if prov.superseded_by and prov.superseded_by not in known:
             raise ProvisionError(f"{display(Path(prov.path))}: code.superseded_by: "
                                  f"{prov.superseded_by!r} is not a known provision id")
-    return dict(sorted(found.items()))
 
 
 def unknown_id_message(pid: str, valid: Iterable[str], what: str = "code provision") -> str:
@@ -398,10 +404,7 @@ def provisions_by_id(ids: Iterable[str], codes_dirs: Iterable[str | Path] = (),
     else:
         where = {f.stem: f for f in sorted(codes_dir().rglob("*.toml"))}
         known = {pid: load_file(where[pid]) for pid in dict.fromkeys(ids) if pid in where}
-        for prov in known.values():
-            if prov.superseded_by and prov.superseded_by not in where:
-                raise ProvisionError(f"{display(Path(prov.path))}: code.superseded_by: "
-                                     f"{prov.superseded_by!r} is not a known provision id")
+        _check_superseded(known.values(), where)
         valid = sorted(where)
     out: dict[str, Provision] = {}
     for pid in ids:
