@@ -124,7 +124,8 @@ def lower_bound(case) -> tuple[float, float, float, str]:
         flops += run_flops
         seconds += run_flops / rates[n, 2 * k]
         counts.append(f"{n} states x {k} frequencies at {rates[n, 2 * k] / 1e9:.1f} GFLOP/s")
-    main_rate = next(iter(rates.values()))
+        if r is res:
+            main_rate = rates[n, 2 * k]
     text = (f"{steps_total} steps over {len(case.speeds)} speeds and {len(runs)} runs "
             f"({'; '.join(counts)}), {flops / 1e9:.2f} GFLOP")
     return flops, seconds, flops / main_rate, text
