@@ -371,6 +371,17 @@ def _axle_dofs(vehicle: Any) -> dict[str, str]:
     return out
 
 
+def _mode_part(dominant: str, axle_of: Mapping[str, str]) -> str:
+    """The part a vehicle mode's energy is mostly in, with the axles it carries as the Axles
+    table numbers them (:func:`_axle_dofs`): "trailer axle 2 (axle 4)"; not where the name
+    ends with that number already ("tractor axle 1", a convoy's "1: axle 1")."""
+    where = axle_of.get(dominant, "")
+    text = where.replace("\u00a0", " ")
+    if not where or dominant == text or dominant.endswith(" " + text):
+        return dominant
+    return f"{dominant} ({where})"
+
+
 def _axles_text(axles: list[int]) -> str:
     """``[4]`` -> "axle 4", ``[3, 4, 5]`` -> "axles 3–5", ``[2, 4]`` -> "axles 2, 4"."""
     if len(axles) == 1:
@@ -393,11 +404,7 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     by_energy = pv.get("dominant_parts") or []  # properties.vehicle_modes
     axle_of = _axle_dofs(result.case.vehicle)
     for i, f in enumerate(vf):
-        dominant = str(by_energy[i]) if i < len(by_energy) else NA
-        # "trailer axle 2 (axle 4)", as the Axles table numbers it ("axle 1" says it already)
-        where = axle_of.get(dominant, "")
-        if where and dominant.split(": ")[-1] != where.replace("\u00a0", " "):
-            dominant = f"{dominant} ({where})"
+        dominant = _mode_part(str(by_energy[i]) if i < len(by_energy) else NA, axle_of)
         vehicle_modes.append({"mode": str(i + 1), "f": fixed(f, 3),
                               "omega": fixed(2 * math.pi * f, 2), "dominant": dominant})
     offsets = list(pv.get("axle_offsets") or result.case.vehicle.axle_offsets)
