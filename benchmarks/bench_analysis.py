@@ -29,12 +29,19 @@ import time
 import tracemalloc
 from pathlib import Path
 
+# the analysis as `vbicheck run` runs it: importing vbicheck.cli sets the command's
+# environment before numpy loads (one BLAS thread: OpenBLAS's idle worker thread made the
+# forked analysis cost about a fifth more CPU, measured here before this import)
+import vbicheck.cli  # noqa: F401
+
+# isort: split
 import numpy as np
 
 from vbicheck.case import load_case
 from vbicheck.core.crossing import time_grid
 from vbicheck.core.montecarlo import ensemble
 from vbicheck.core.settings import analysis_grid, companions, resolve
+from vbicheck.forking import ANALYSIS_SWITCH as FORK_SWITCH
 from vbicheck.workflow import analyse, case_model, run_case
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -150,6 +157,21 @@ def postprocess_cpu(case, repeat: int) -> float:
     return best
 
 
+def one_process_cpu(case, repeat: int) -> float:
+    """Best CPU time [s] of the analysis of ``case`` in this process alone (the fork to
+    a child turned off, :data:`FORK_SWITCH`): the work the arithmetic bound is compared
+    with, at the rate one process reaches; the forked analysis trades CPU for wall time."""
+    before = os.environ.get(FORK_SWITCH)
+    os.environ[FORK_SWITCH] = "0"
+    try:
+        return best_cpu_of(lambda: analyse(case), repeat)[1]
+    finally:
+        if before is None:
+            del os.environ[FORK_SWITCH]
+        else:
+            os.environ[FORK_SWITCH] = before
+
+
 def process_time_of_run(repeat: int) -> tuple[float, float]:
     """Median wall-clock and CPU time [s] of the whole ``vbicheck run CASE --json -`` process."""
     from bench_startup import time_command
@@ -215,14 +237,16 @@ def main() -> None:
     print(f"three speeds without the error-estimate run       : {t3n:.3f} s")
     wall, cpu, child = best_cpu_of(lambda: analyse(case), args.repeat)
     flops, bound, bound_main, text = lower_bound(case)
+    alone = one_process_cpu(case, args.repeat)
     print(f"analysis alone (three speeds + error-estimate runs): {wall:.3f} s wall; "
-          f"{cpu_text(cpu, child)}")
+          f"{cpu_text(cpu, child)}; in one process ({FORK_SWITCH}=0) {alone:.3f} s CPU")
     print(f"post-processing (every class's amplification, the companions' DAFs, checks): "
           f"{postprocess_cpu(case, args.repeat) * 1e3:.1f} ms CPU")
-    print(f"arithmetic lower bound: {text} = {bound * 1e3:.1f} ms; analysis CPU (both "
-          f"processes) / bound = {(cpu + child) / bound:.1f}   (target <= 5)")
+    print(f"arithmetic lower bound: {text} = {bound * 1e3:.1f} ms; analysis CPU in one "
+          f"process / bound = {alone / bound:.1f}   (target <= 5); both processes of the "
+          f"forked analysis / bound = {(cpu + child) / bound:.1f}")
     print(f"  (with every run's products at the main run's rate: {bound_main * 1e3:.1f} ms, "
-          f"ratio {(cpu + child) / bound_main:.1f})")
+          f"ratios {alone / bound_main:.1f} and {(cpu + child) / bound_main:.1f})")
     print(f"(machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
 
     tracemalloc.start()
