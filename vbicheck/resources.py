@@ -6,6 +6,7 @@ editable install) they are the top-level folders beside the package.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from pathlib import Path
 
 _PACKAGE = Path(__file__).resolve().parent
@@ -29,6 +30,19 @@ def case_schema_file() -> Path:
 def codes_dir() -> Path:
     """Folder of the shipped code-provision files."""
     return data_dir("codes")
+
+
+def shipped_provision_files() -> dict[str, Path]:
+    """The shipped provision files by id, sorted by id. A provision's id is its file name
+    (the loader enforces it, and ``tests/test_provisions_loading.py`` reads every shipped
+    file), so a command that names a few of them lists the folder instead of parsing it;
+    listed once per process (the folder is part of the installation)."""
+    return dict(_provision_files(codes_dir()))
+
+
+@lru_cache(maxsize=2)
+def _provision_files(folder: Path) -> tuple[tuple[str, Path], ...]:
+    return tuple(sorted((f.stem, f) for f in folder.rglob("*.toml")))
 
 
 def templates_dir() -> Path:

@@ -237,12 +237,11 @@ def check_codes(case: Case, codes_dirs: Iterable[str | Path] = ()) -> None:
 
         known = load_provisions(dirs)  # a broken provision file: ProvisionError
     else:
-        # the shipped files only: their ids are their file names (the loader enforces it,
-        # tests/test_provisions_loading.py reads them all), so a command that checks no
-        # provision (info) does not pay for validating every provision file
-        from ..resources import codes_dir
+        # the shipped files only, by name: a command that checks no provision (info) does
+        # not pay for validating every provision file
+        from ..resources import shipped_provision_files
 
-        known = sorted(p.stem for p in codes_dir().rglob("*.toml"))
+        known = list(shipped_provision_files())
     for i, pid in enumerate(case.check.codes):
         if pid not in known:
             hint = ""

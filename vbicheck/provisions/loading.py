@@ -19,7 +19,7 @@ from typing import Any
 import msgspec
 
 from ..errors import ProvisionError
-from ..resources import codes_dir
+from ..resources import codes_dir, shipped_provision_files
 from ..safeio import UnreadableFileError
 from ..safeio import read_capped as _read_capped
 from .messages import format_error, options, show
@@ -392,17 +392,16 @@ def provisions_by_id(ids: Iterable[str], codes_dirs: Iterable[str | Path] = (),
 
     A folder of ``codes_dirs`` (the user's) is validated whole, as
     :func:`load_provisions` does: a broken file in it refuses the folder. Of the shipped
-    folder only the files asked for are read: a provision's id is its file name (the
-    loader enforces it, and ``tests/test_provisions_loading.py`` reads every shipped file),
-    so the folder is listed, not parsed (a run names a few of its files). A local-effect
-    provision still reads them all, for :func:`global_use`.
+    folder only the files asked for are read
+    (:func:`~vbicheck.resources.shipped_provision_files`: a run names a few of them). A
+    local-effect provision still reads them all, for :func:`global_use`.
     """
     ids, dirs = list(ids), tuple(codes_dirs)
     if dirs:
         known = load_provisions(dirs)
         valid = list(known)
     else:
-        where = {f.stem: f for f in sorted(codes_dir().rglob("*.toml"))}
+        where = shipped_provision_files()
         known = {pid: load_file(where[pid]) for pid in dict.fromkeys(ids) if pid in where}
         _check_superseded(known.values(), where)
         valid = sorted(where)
