@@ -164,6 +164,41 @@ def test_the_analysis_gives_the_same_bytes_with_and_without_the_child(may_fork, 
     assert shared == alone
 
 
+def test_what_the_crossings_share_is_made_before_the_jobs_are_handed_out(monkeypatch):
+    """The frequency grids of every run and the BLAS thread limiter are made before the
+    fork (workflow._crossings), so that the child inherits them instead of making them
+    again: when the jobs are handed out the limiter exists, and a job that built a grid
+    or made a limiter fails here."""
+    import dataclasses
+    from pathlib import Path
+
+    import threadpoolctl
+
+    from vbicheck.case import load_case
+    from vbicheck.core import linalg, settings
+    from vbicheck.workflow import analyse
+
+    case = load_case(Path(__file__).resolve().parents[1] / "examples" / "example-2-defaults.toml")
+    case = dataclasses.replace(case, speeds=(35.0,))
+    monkeypatch.setattr(linalg, "_BLAS", None)  # as in a fresh process
+    handed_out = []
+
+    def made_after(*args, **kwargs):
+        raise AssertionError("made by a job, after the fork")
+
+    def share(jobs, **kwargs):
+        assert linalg._BLAS is not None
+        monkeypatch.setattr(settings, "analysis_grid", made_after)
+        monkeypatch.setattr(threadpoolctl, "ThreadpoolController", made_after)
+        handed_out.append(len(jobs))
+        return [job() for job in jobs]
+
+    monkeypatch.setattr(forking, "share", share)
+    runs = analyse(case)
+    assert handed_out == [4]  # the analysis and its three companions at one speed
+    assert runs.base[35.0].variance.any() and runs.step[35.0].variance.any()
+
+
 def test_in_a_fresh_interpreter():
     """The tests above in a new process, where nothing but the main thread runs."""
     import subprocess
@@ -178,4 +213,4 @@ def test_in_a_fresh_interpreter():
     done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
                            __file__], env=env, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
-    assert "7 passed, 1 skipped" in done.stdout, done.stdout[-500:]
+    assert "8 passed, 1 skipped" in done.stdout, done.stdout[-500:]
