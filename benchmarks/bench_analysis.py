@@ -6,7 +6,8 @@ Prints: analysis time for one speed with all five surface classes and for
 three speeds (including the coarse companion run of the error estimate), the
 arithmetic lower bound of that analysis (the matrix products it cannot avoid,
 counted from its step, state and frequency counts, at the rate this machine's
-numpy reaches for those shapes) and the ratio, the CPU time of the post-processing (every
+numpy reaches for those shapes) and the ratios to it of the analysis's CPU in one process
+and of both processes of the forked analysis, the CPU time of the post-processing (every
 class's amplification, the companions' DAFs, the checks), the whole-process time of
 ``vbicheck run examples/example-2-defaults.toml --json -`` and the start-up time
 of the light commands (benchmarks/bench_startup.py),
@@ -16,7 +17,8 @@ the paper's half car on a bridge continuous over 25 + 35 + 25 m (three speeds,
 five classes, every default load effect: 16). Times are wall clock (best of
 ``--repeat``) and, beside them, the CPU time of this process and of the forked child
 that shares the crossings on a machine with two cores (``VBICHECK_ANALYSIS_FORK=0``
-keeps them in one process), which a loaded machine inflates less.
+keeps them in one process), which a loaded machine inflates less. The analysis runs in
+the command's environment (``vbicheck.cli`` is imported before numpy: one BLAS thread).
 """
 
 from __future__ import annotations
