@@ -160,9 +160,10 @@ def postprocess_cpu(case, repeat: int) -> float:
 
 
 def one_process_cpu(case, repeat: int) -> float:
-    """Best CPU time [s] of the analysis of ``case`` in this process alone (the fork to
-    a child turned off, :data:`FORK_SWITCH`): the work the arithmetic bound is compared
-    with, at the rate one process reaches; the forked analysis trades CPU for wall time."""
+    """CPU time [s] of the analysis of ``case`` in this process alone (the fork to a child
+    turned off, :data:`FORK_SWITCH`), in the fastest of ``repeat`` runs (wall clock, as
+    :func:`best_cpu_of`): the work the arithmetic bound is compared with, at the rate one
+    process reaches; the forked analysis trades CPU for wall time."""
     before = os.environ.get(FORK_SWITCH)
     os.environ[FORK_SWITCH] = "0"
     try:

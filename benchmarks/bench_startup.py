@@ -15,7 +15,10 @@ interpreter, ``import typer``, typer plus pydantic's ``BaseModel`` (what ``codes
 provisions are pydantic models, and ``info`` and ``run``, whose case and vehicle models are,
 stand on; ``--help``, ``schema`` and ``init`` import no pydantic since typer is held below
 0.29, which coerces every parameter through a pydantic ``TypeAdapter``), and
-``import numpy`` (what ``info`` and ``run`` cannot do without).
+``import numpy`` (what ``info`` and ``run`` cannot do without). The floors are taken in the
+command's environment, which ``vbicheck.cli`` sets for itself before numpy loads and this
+script imports it for (one BLAS thread: ``import numpy`` costs about 0.13 s more CPU with
+OpenBLAS's default threads, which the command never starts).
 """
 
 from __future__ import annotations
@@ -29,6 +32,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+import vbicheck.cli  # noqa: F401  (the command's environment, for the floors)
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = "examples/example-2-defaults.toml"

@@ -193,24 +193,26 @@ def test_axle_modes_are_numbered_as_the_axles_table_numbers_them():
     assert axles(mixed) == {"2: front axle": "axle 2", "2: rear axle": "axle 3"}
 
 
-def test_a_mode_names_its_axle_number_once():
-    """The five-axle truck's page 4 read "tractor axle 1 (axle 1)": the number is added
-    only where the part's own name does not end with it."""
+def test_a_mode_names_its_axle_numbers_once():
+    """The five-axle truck's page 4 read "tractor axle 1 (axle 1)": the numbers are added
+    only where the part's own name does not give them (a convoy's vehicle number, "2: ",
+    is not an axle's; a reviewer's finding: "tractor group 2-3 bounce (axles 2–3)")."""
     from vbicheck.report.case_context import _mode_part
 
     axle_of = {"tractor axle 1": "axle\u00a01", "trailer axle 2": "axle\u00a04",
                "front axle": "axle\u00a01", "2: axle 1": "axle\u00a03",
                "1: axle 1": "axle\u00a01", "tractor axle 11": "axle\u00a01",
-               "trailer group 1-3 bounce": "axles\u00a04–6"}
-    assert _mode_part("tractor axle 1", axle_of) == "tractor axle 1"
-    assert _mode_part("1: axle 1", axle_of) == "1: axle 1"
-    assert _mode_part("trailer axle 2", axle_of) == "trailer axle 2 (axle\u00a04)"
-    assert _mode_part("front axle", axle_of) == "front axle (axle\u00a01)"
-    assert _mode_part("2: axle 1", axle_of) == "2: axle 1 (axle\u00a03)"
-    assert _mode_part("tractor axle 11", axle_of) == "tractor axle 11 (axle\u00a01)"
-    assert _mode_part("trailer group 1-3 bounce", axle_of) == (
-        "trailer group 1-3 bounce (axles\u00a04–6)")
-    assert _mode_part("body bounce", axle_of) == "body bounce"
+               "2: front axle": "axle\u00a02", "2: tractor axle 1": "axle\u00a06",
+               "tractor group 2-3 bounce": "axles\u00a02–3",
+               "trailer group 1-3 bounce": "axles\u00a04–6",
+               "trailer group 1-3 pitch": "axles\u00a04, 6"}
+    same = ["tractor axle 1", "1: axle 1", "tractor group 2-3 bounce", "body bounce"]
+    for name in same:
+        assert _mode_part(name, axle_of) == name
+    for name in ("trailer axle 2", "front axle", "2: axle 1", "tractor axle 11",
+                 "2: front axle", "2: tractor axle 1", "trailer group 1-3 bounce",
+                 "trailer group 1-3 pitch"):
+        assert _mode_part(name, axle_of) == f"{name} ({axle_of[name]})"
 
 
 def test_every_check_carries_its_citation(ctx, example2_result):

@@ -35,12 +35,14 @@ def codes_dir() -> Path:
 def shipped_provision_files() -> dict[str, Path]:
     """The shipped provision files by id, sorted by id. A provision's id is its file name
     (the loader enforces it, and ``tests/test_provisions_loading.py`` reads every shipped
-    file), so a command that names a few of them lists the folder instead of parsing it;
-    listed once per process (the folder is part of the installation)."""
+    file), so a command that names a few of them lists the folder instead of parsing it.
+    Listed once per process: the folder is part of the installation (a file added to it
+    while a process runs is seen by ``load_provisions``, which reads it whole, and by the
+    next process)."""
     return dict(_provision_files(codes_dir()))
 
 
-@lru_cache(maxsize=2)
+@lru_cache(maxsize=1)
 def _provision_files(folder: Path) -> tuple[tuple[str, Path], ...]:
     return tuple(sorted((f.stem, f) for f in folder.rglob("*.toml")))
 

@@ -16,6 +16,7 @@ drew itself is marked safe (:class:`markupsafe.Markup`).
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping, Sequence
 from pathlib import PurePath
 from typing import Any
@@ -374,12 +375,20 @@ def _axle_dofs(vehicle: Any) -> dict[str, str]:
 def _mode_part(dominant: str, axle_of: Mapping[str, str]) -> str:
     """The part a vehicle mode's energy is mostly in, with the axles it carries as the Axles
     table numbers them (:func:`_axle_dofs`): "trailer axle 2 (axle 4)"; not where the name
-    ends with that number already ("tractor axle 1", a convoy's "1: axle 1")."""
+    gives those numbers already ("tractor axle 1", "tractor group 2-3 bounce" on axles
+    2–3; a convoy's vehicle number, "2: ", is not an axle's)."""
     where = axle_of.get(dominant, "")
-    text = where.replace("\u00a0", " ")
-    if not where or dominant == text or dominant.endswith(" " + text):
+    if not where or _axle_numbers(dominant.split(": ")[-1]) == _axle_numbers(where):
         return dominant
     return f"{dominant} ({where})"
+
+
+def _axle_numbers(text: str) -> set[int]:
+    """The whole numbers in ``text``, a range "2-3" or "2–3" as each number in it."""
+    out: set[int] = set()
+    for lo, hi in re.findall(r"(\d+)(?:\s*[-–]\s*(\d+))?", text):
+        out.update(range(int(lo), int(hi or lo) + 1))
+    return out
 
 
 def _axles_text(axles: list[int]) -> str:
