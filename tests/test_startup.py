@@ -94,6 +94,22 @@ def test_an_analysis_does_not_import_numpy_ma(args, tmp_path):
     assert "numpy.ma" not in modules
 
 
+#: what reads, classifies and fits a measured profile or a PSD table
+PROFILE_MODULES = ("vbicheck.core.profile", "vbicheck.core.iri", "vbicheck.profiles.classify",
+                   "vbicheck.profiles.io")
+
+
+@pytest.mark.parametrize("args", [["info", EXAMPLE], ["run", EXAMPLE, "--json", "-"]],
+                         ids=["info", "run --json"])
+def test_a_case_without_measured_surfaces_loads_no_profile_reader(args, tmp_path):
+    # Example 2 names no profile or PSD file: the readers, the PSD estimator and the fits
+    # (about 8 ms of imports) are loaded only by a case that does
+    modules, status = _imported(args, tmp_path)
+    assert status in (0, 1, 3) and "vbicheck.profiles.surfaces" in modules
+    found = sorted(m for m in PROFILE_MODULES if m in modules)
+    assert not found, f"vbicheck {' '.join(args)} imported {', '.join(found)}"
+
+
 LIGHT = [
     ["--help"],
     ["codes", "list"],

@@ -15,11 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core.profile import ISO_BAND, fit_power_law, tabulated_spectrum
 from ..core.surface import Tabulated
 from ..errors import InputError
-from .classify import classify
-from .io import not_quoting, read_profile, read_psd_table
 
 
 @dataclass(frozen=True)
@@ -81,6 +78,8 @@ def _read(key: str, reader, path: Path):
     """``reader(path)`` for the case key ``key`` ("surface.profiles[0]", "surface.psd"):
     its messages name the key and repeat nothing of the file's text
     (:func:`~vbicheck.profiles.io.not_quoting`)."""
+    from .io import not_quoting
+
     try:
         with not_quoting():
             return reader(path)
@@ -119,6 +118,12 @@ def file_surfaces(
     profile_band : tuple of float, optional
         The fit band of the profiles (ISO 8608's 0.011 ... 2.83 by default). [cycles/m]
     """
+    if not profiles and psd is None:  # most cases: no reader, estimator or fit is loaded
+        return FileSurfaces()
+    from ..core.profile import ISO_BAND, fit_power_law, tabulated_spectrum
+    from .classify import classify
+    from .io import read_profile, read_psd_table
+
     fit_band = tuple(profile_band) if profile_band is not None else ISO_BAND
     surfaces: list[tuple[str, float, Tabulated | None]] = []
     files: list[SurfaceFile] = []
