@@ -59,9 +59,12 @@ MAX_EIGENBASIS_CONDITION = 1e8
 BLOCK = 8
 #: knots whose forcing is computed at a time (:class:`_KnotForcing`)
 KNOT_CHUNK = 32
-#: (states x cases) complex arrays the random part holds at once: a block of states and
-#: the knots' forcing (``vbicheck.case.cost`` bounds the memory with it)
-RANDOM_WORKSPACE = BLOCK + 1 + KNOT_CHUNK + knots.ORDER
+#: distinct step lengths whose rotation of the states is held as a whole (states x cases)
+#: array (:func:`_rotation_arrays`): the most frequent ones, which take nearly every step
+ROTATION_ARRAYS = 2
+#: (states x cases) complex arrays the random part holds at once: a block of states, the
+#: knots' forcing and the rotations (``vbicheck.case.cost`` bounds the memory with it)
+RANDOM_WORKSPACE = BLOCK + 1 + KNOT_CHUNK + knots.ORDER + ROTATION_ARRAYS
 
 
 @dataclass(frozen=True, eq=False)
@@ -469,10 +472,16 @@ def _random_part(system, roughness, settings, grid, t, front, kp, eigen, E, Cn, 
     block_buf[:, n_state:] = D
     out_buf = np.empty((BLOCK, rows.size, 2 * n_cases))
     rotation, which = _step_rotations(front, omega)
-    back = np.conj(rotation)
+    back = _rotation_arrays(np.conj(rotation), which, n_state)
+    which = which.tolist()
     knot_forcing = _KnotForcing(kp, A, Bu, lam, V, Vinv, bad, D, iw)
     g_buf = np.empty((BLOCK, n_state, n_cases), dtype=complex)
     g_buf_r = g_buf.reshape(BLOCK, -1).view(np.float64)
+    # the states of the block's slots (complex, and as real rows for the products) and the
+    # forcing's, as views made once: the step loop below runs once per step and case run
+    slot = [block_buf[i, :n_state] for i in range(BLOCK + 1)]
+    slot_r = [x.view(np.float64) for x in slot]
+    forcing = list(g_buf)
     # the steps where the four knots change (a run of steps between two shares them)
     changes = (np.flatnonzero(np.diff(kp.base)) + 1).tolist()
     for b0 in range(0, t.size, BLOCK):
@@ -494,9 +503,9 @@ def _random_part(system, roughness, settings, grid, t, front, kp, eigen, E, Cn, 
                           out=g_buf_r[a:b])
         for i in range(s1 - b0):
             n = b0 + i
-            np.matmul(E[n], block_r[i, :n_state], out=block_r[i + 1, :n_state])
-            state = block[i + 1, :n_state]
-            state += g_buf[i]
+            np.matmul(E[n], slot_r[i], out=slot_r[i + 1])
+            state = slot[i + 1]
+            state += forcing[i]
             state *= back[which[n]]
         outr = np.matmul(CF[b0:b1], block_r[:nb], out=out_buf[:nb])  # real [C F], [s~; D]
         outr *= outr
@@ -556,6 +565,19 @@ def _step_rotations(front: np.ndarray, omega: np.ndarray) -> tuple[np.ndarray, n
     scale = max(float(np.abs(dx).max()), 1e-300) if dx.size else 1.0
     first, which = unique_groups(np.round(dx / scale, 12))
     return np.exp(1j * np.outer(dx[first], omega)), which
+
+
+def _rotation_arrays(rows: np.ndarray, which: np.ndarray, n_state: int) -> list[np.ndarray]:
+    """Each distinct step length's rotation of the states (``rows``: one row of cases per
+    length, :func:`_step_rotations`), the :data:`ROTATION_ARRAYS` most frequent ones (by
+    ``which``, the length each step takes) repeated to whole contiguous (``n_state``,
+    cases) arrays, the others as their row. The same products either way: numpy
+    multiplies a state by a whole array in one pass, by a row in one pass per state."""
+    out = list(rows)
+    counts = np.bincount(which, minlength=len(out))
+    for d in np.argsort(-counts, kind="stable")[:ROTATION_ARRAYS]:
+        out[d] = np.ascontiguousarray(np.broadcast_to(rows[d], (n_state, rows.shape[1])))
+    return out
 
 
 def _distinct_rows(C: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
