@@ -27,6 +27,7 @@ import argparse
 import dataclasses
 import os
 import resource
+import statistics
 import time
 import tracemalloc
 from pathlib import Path
@@ -175,6 +176,22 @@ def one_process_cpu(case, repeat: int) -> float:
             os.environ[FORK_SWITCH] = before
 
 
+def paired_ratios(case, repeat: int) -> tuple[list[float], list[float], tuple]:
+    """The analysis's CPU over its arithmetic bound, ``repeat`` times, each bound measured
+    just before its two analyses (one in this process alone, one forked: both processes'
+    CPU), since the machine's speed moves by up to 2x within a minute and a ratio of
+    figures taken minutes apart measures that. Returns (one-process ratios, forked ratios,
+    the lower_bound of the fastest rate measured)."""
+    one, forked, bounds = [], [], []
+    for _ in range(repeat):
+        b = lower_bound(case)
+        bounds.append(b)
+        one.append(one_process_cpu(case, 1) / b[1])
+        _, cpu, child = best_cpu_of(lambda: analyse(case), 1)
+        forked.append((cpu + child) / b[1])
+    return one, forked, min(bounds, key=lambda b: b[1])
+
+
 def process_time_of_run(repeat: int) -> tuple[float, float]:
     """Median wall-clock and CPU time [s] of the whole ``vbicheck run CASE --json -`` process."""
     from bench_startup import time_command
@@ -239,17 +256,22 @@ def main() -> None:
     print(f"three speeds (15, 25, 35 m/s), with error estimate : {t3:.3f} s   (target <= 0.6 s)")
     print(f"three speeds without the error-estimate run       : {t3n:.3f} s")
     wall, cpu, child = best_cpu_of(lambda: analyse(case), args.repeat)
-    flops, bound, bound_main, text = lower_bound(case)
     alone = one_process_cpu(case, args.repeat)
     print(f"analysis alone (three speeds + error-estimate runs): {wall:.3f} s wall; "
           f"{cpu_text(cpu, child)}; in one process ({FORK_SWITCH}=0) {alone:.3f} s CPU")
     print(f"post-processing (every class's amplification, the companions' DAFs, checks): "
           f"{postprocess_cpu(case, args.repeat) * 1e3:.1f} ms CPU")
-    print(f"arithmetic lower bound: {text} = {bound * 1e3:.1f} ms; analysis CPU in one "
-          f"process / bound = {alone / bound:.1f}   (target <= 5); both processes of the "
-          f"forked analysis / bound = {(cpu + child) / bound:.1f}")
-    print(f"  (with every run's products at the main run's rate: {bound_main * 1e3:.1f} ms, "
-          f"ratios {alone / bound_main:.1f} and {(cpu + child) / bound_main:.1f})")
+    one, forked, (flops, bound, bound_main, text) = paired_ratios(case, args.repeat)
+    print(f"arithmetic lower bound: {text} = {bound * 1e3:.1f} ms at the fastest rate "
+          f"measured; each analysis against the bound measured just before it "
+          f"({args.repeat} pairs): CPU in one process / bound = {statistics.median(one):.1f} "
+          f"(median; {min(one):.1f}-{max(one):.1f})   (target <= 5); both processes of the "
+          f"forked analysis / bound = {statistics.median(forked):.1f} "
+          f"({min(forked):.1f}-{max(forked):.1f})")
+    print(f"  (the fastest runs against the fastest rate: {alone / bound:.1f} and "
+          f"{(cpu + child) / bound:.1f}; with every run's products at the main run's rate, "
+          f"{bound_main * 1e3:.1f} ms: {alone / bound_main:.1f} and "
+          f"{(cpu + child) / bound_main:.1f})")
     print(f"(machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
 
     tracemalloc.start()
