@@ -183,12 +183,21 @@ def paired_ratios(case, repeat: int) -> tuple[list[float], list[float], tuple]:
     figures taken minutes apart measures that. Returns (one-process ratios, forked ratios,
     the lower_bound of the fastest rate measured)."""
     one, forked, bounds = [], [], []
-    for _ in range(repeat):
+
+    def forked_cpu() -> float:
+        _, cpu, child = best_cpu_of(lambda: analyse(case), 1)
+        return cpu + child
+
+    for k in range(repeat):
         b = lower_bound(case)
         bounds.append(b)
-        one.append(one_process_cpu(case, 1) / b[1])
-        _, cpu, child = best_cpu_of(lambda: analyse(case), 1)
-        forked.append((cpu + child) / b[1])
+        # the order alternates, so that a drift within a pair favours neither
+        if k % 2:
+            forked.append(forked_cpu() / b[1])
+            one.append(one_process_cpu(case, 1) / b[1])
+        else:
+            one.append(one_process_cpu(case, 1) / b[1])
+            forked.append(forked_cpu() / b[1])
     return one, forked, min(bounds, key=lambda b: b[1])
 
 
@@ -261,13 +270,15 @@ def main() -> None:
           f"{cpu_text(cpu, child)}; in one process ({FORK_SWITCH}=0) {alone:.3f} s CPU")
     print(f"post-processing (every class's amplification, the companions' DAFs, checks): "
           f"{postprocess_cpu(case, args.repeat) * 1e3:.1f} ms CPU")
-    one, forked, (flops, bound, bound_main, text) = paired_ratios(case, args.repeat)
+    alone_ratios, forked_ratios, (flops, bound, bound_main, text) = paired_ratios(
+        case, args.repeat)
     print(f"arithmetic lower bound: {text} = {bound * 1e3:.1f} ms at the fastest rate "
           f"measured; each analysis against the bound measured just before it "
-          f"({args.repeat} pairs): CPU in one process / bound = {statistics.median(one):.1f} "
-          f"(median; {min(one):.1f}-{max(one):.1f})   (target <= 5); both processes of the "
-          f"forked analysis / bound = {statistics.median(forked):.1f} "
-          f"({min(forked):.1f}-{max(forked):.1f})")
+          f"({args.repeat} pairs): CPU in one process / bound = "
+          f"{statistics.median(alone_ratios):.1f} (median; {min(alone_ratios):.1f}-"
+          f"{max(alone_ratios):.1f})   (target <= 5); both processes of the forked analysis / "
+          f"bound = {statistics.median(forked_ratios):.1f} ({min(forked_ratios):.1f}-"
+          f"{max(forked_ratios):.1f})")
     print(f"  (the fastest runs against the fastest rate: {alone / bound:.1f} and "
           f"{(cpu + child) / bound:.1f}; with every run's products at the main run's rate, "
           f"{bound_main * 1e3:.1f} ms: {alone / bound_main:.1f} and "
