@@ -10,7 +10,9 @@ against the best of ``--repeat`` wall times and the tracemalloc peak, with
 their ratios. ``--fit`` refits the per-crossing constants of
 :mod:`vbicheck.case.cost` (non-negative least squares on relative errors)
 from single crossings. Measured times depend on the machine and its load:
-run it on an idle machine before changing the constants.
+run it on an idle machine before changing the constants. The analysis runs in the
+command's environment (``vbicheck.cli`` is imported before numpy: one BLAS thread), as the
+guard's estimates are of `vbicheck run`'s analysis.
 """
 
 from __future__ import annotations
@@ -21,6 +23,9 @@ import time
 import tracemalloc
 from pathlib import Path
 
+import vbicheck.cli  # noqa: F401  (the command's environment, before numpy)
+
+# isort: split
 import numpy as np
 
 from vbicheck.case import cost, load_case
