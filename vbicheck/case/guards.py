@@ -241,7 +241,7 @@ def check_codes(case: Case, codes_dirs: Iterable[str | Path] = ()) -> None:
         # not pay for validating every provision file
         from ..resources import shipped_provision_files
 
-        known = list(shipped_provision_files())
+        known = shipped_provision_files()
     for i, pid in enumerate(case.check.codes):
         if pid not in known:
             hint = ""

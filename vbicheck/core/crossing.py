@@ -473,7 +473,7 @@ def _random_part(system, roughness, settings, grid, t, front, kp, eigen, E, Cn, 
     out_buf = np.empty((BLOCK, rows.size, 2 * n_cases))
     rotation, which = _step_rotations(front, omega)
     back = _rotation_arrays(np.conj(rotation), which, n_state)
-    which = which.tolist()
+    length_of = which.tolist()  # each step's distinct length, as a list for the loop
     knot_forcing = _KnotForcing(kp, A, Bu, lam, V, Vinv, bad, D, iw)
     g_buf = np.empty((BLOCK, n_state, n_cases), dtype=complex)
     g_buf_r = g_buf.reshape(BLOCK, -1).view(np.float64)
@@ -506,7 +506,7 @@ def _random_part(system, roughness, settings, grid, t, front, kp, eigen, E, Cn, 
             np.matmul(E[n], slot_r[i], out=slot_r[i + 1])
             state = slot[i + 1]
             state += forcing[i]
-            state *= back[which[n]]
+            state *= back[length_of[n]]
         outr = np.matmul(CF[b0:b1], block_r[:nb], out=out_buf[:nb])  # real [C F], [s~; D]
         outr *= outr
         var_u[:, :, b0:b1] = (outr @ qw2).transpose(2, 1, 0)  # (weights, rows, nodes)
