@@ -66,3 +66,23 @@ def test_time_grid_has_nodes_at_axle_events():
     for event in (0.0, 0.3, 4.0, 4.3):
         assert np.min(np.abs(t - event)) < 1e-12
     assert np.diff(t).max() <= 0.01 + 1e-12 and t[-1] == pytest.approx(4.3)
+
+
+def test_the_most_frequent_step_rotations_are_whole_arrays_with_the_same_products():
+    # the step loop multiplies each state by its step's rotation: for the ROTATION_ARRAYS
+    # most frequent step lengths a whole (states x cases) array (one pass), for the rest
+    # the row (one pass per state); the product must be the row's, bit for bit
+    from vbicheck.core.crossing import ROTATION_ARRAYS, _rotation_arrays
+
+    rng = np.random.default_rng(3)
+    rows = np.exp(1j * rng.uniform(-3.0, 3.0, (4, 37)))
+    which = np.array([2] * 9 + [0] * 5 + [3] * 2 + [1])  # length 2 most often, then 0
+    out = _rotation_arrays(rows, which, 6)
+    assert ROTATION_ARRAYS == 2 and len(out) == 4
+    assert [o.shape for o in out] == [(6, 37), (37,), (6, 37), (37,)]
+    for o in (out[0], out[2]):
+        assert o.flags.c_contiguous
+    state = rng.standard_normal((6, 37)) + 1j * rng.standard_normal((6, 37))
+    for d in range(4):
+        assert np.array_equal(state * out[d], state * rows[d])
+        assert np.array_equal(out[d] if out[d].ndim == 1 else out[d][5], rows[d])

@@ -103,7 +103,8 @@ PROFILE_MODULES = ("vbicheck.core.profile", "vbicheck.core.iri", "vbicheck.profi
                          ids=["info", "run --json"])
 def test_a_case_without_measured_surfaces_loads_no_profile_reader(args, tmp_path):
     # Example 2 names no profile or PSD file: the readers, the PSD estimator and the fits
-    # (about 8 ms of imports) are loaded only by a case that does
+    # (5.9 ms of imports, median of 10 processes: docs/performance.md) are loaded only by
+    # a case that does
     modules, status = _imported(args, tmp_path)
     assert status in (0, 1, 3) and "vbicheck.profiles.surfaces" in modules
     found = sorted(m for m in PROFILE_MODULES if m in modules)
