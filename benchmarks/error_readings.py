@@ -20,7 +20,10 @@ Readings (docs/method.md section 5, "Two ways of reading the companions already 
   run's peak;
 * ``class fit modes+step`` (and times 1.5): per speed and effect, a part's signed DAF
   differences over the classes fitted as ``a + b sqrt(Sd)``; ``|a| + |b| sqrt(Sd)`` plus
-  the fit's largest residual.
+  the fit's largest residual;
+* the reported parts combined otherwise than by their sum (the coarse companion's part is
+  the reported estimate less the truncation and step parts): ``largest part``,
+  ``max(coarse, modes) + step`` and their ``root sum of squares``.
 
 A study, not a test: under a minute on two cores. Units: every DAF and error is
 dimensionless; time [s]; Sd [m^3].
@@ -169,6 +172,11 @@ def main(names: list[str]) -> None:
         print(line("envelope modes+step", d, d["env_modes"] + d["env_step"]))
         print(line("class fit modes+step", d, fit))
         print(line("1.5 x class fit", d, 1.5 * fit))
+        modes, step = d["point_modes"], d["point_step"]
+        coarse = np.maximum(d["reported"] - modes - step, 0.0)
+        print(line("largest part", d, np.maximum.reduce([coarse, modes, step])))
+        print(line("max(coarse, modes) + step", d, np.maximum(coarse, modes) + step))
+        print(line("root sum of squares", d, np.sqrt(coarse**2 + modes**2 + step**2)))
 
 
 if __name__ == "__main__":
