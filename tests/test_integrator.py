@@ -78,10 +78,10 @@ def test_the_most_frequent_step_rotations_are_whole_arrays_with_the_same_product
     rows = np.exp(1j * rng.uniform(-3.0, 3.0, (4, 37)))
     which = np.array([2] * 9 + [0] * 5 + [3] * 2 + [1])  # length 2 most often, then 0
     out = _rotation_arrays(rows, which, 6)
-    assert ROTATION_ARRAYS == 2 and len(out) == 4
-    assert [o.shape for o in out] == [(6, 37), (37,), (6, 37), (37,)]
-    for o in (out[0], out[2]):
-        assert o.flags.c_contiguous
+    whole = set([2, 0, 3, 1][:ROTATION_ARRAYS])  # the lengths by how often steps take them
+    assert len(out) == 4 and 0 < ROTATION_ARRAYS < 4
+    assert [o.shape for o in out] == [(6, 37) if d in whole else (37,) for d in range(4)]
+    assert all(out[d].flags.c_contiguous for d in whole)
     state = rng.standard_normal((6, 37)) + 1j * rng.standard_normal((6, 37))
     for d in range(4):
         assert np.array_equal(state * out[d], state * rows[d])
