@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import dataclasses
 import html
-import re
 
 import pytest
 
@@ -151,7 +150,7 @@ def convoy_html(example2_result, tmp_path_factory):
     result = dataclasses.replace(example2_result, case=case)
     ctx = build_context(result, case_properties(case),
                         environment=ReportEnvironment(date="2024-05-31"))
-    text = re.sub(r'<span class="kp">|</span>', "", render_html(ctx))  # key parts joined
+    text = render_html(ctx).replace("<wbr>", "")  # key parts joined
     return ctx, html.unescape(text)
 
 

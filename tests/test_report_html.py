@@ -438,3 +438,14 @@ def test_a_unit_with_a_slash_stays_on_one_line_in_a_caption():
     out = str(units_nowrap("at <b>22.22 m/s</b>, band 0.06-18 rad/m, force / static"))
     assert out == ('at &lt;b&gt;<span class="nowrap">22.22 m/s</span>&lt;/b&gt;, band '
                    '0.06-<span class="nowrap">18 rad/m</span>, force / static')
+
+
+def test_key_breaks_escapes_and_marks_every_break():
+    # the input tables' case-file keys: a break after each dot and within a long part
+    from vbicheck.report.render import KEY_CHUNK, key_breaks
+
+    assert str(key_breaks("bridge.span")) == "bridge.<wbr>span"
+    assert str(key_breaks("a<b.c")) == "a&lt;b.<wbr>c"
+    assert str(key_breaks("y" * (2 * KEY_CHUNK + 1))).split("<wbr>") == [
+        "y" * KEY_CHUNK, "y" * KEY_CHUNK, "y"]
+    assert str(key_breaks("")) == ""

@@ -290,3 +290,32 @@ def test_a_sign_off_that_cannot_stay_on_page_1_takes_the_last_provision_with_it(
     assert "Code 5 of five" in before and "Governing:" in before
     assert "Code 5 of five" not in pages[0]
     assert all(f"Code {k} of five" in pages[0] for k in (1, 2, 3, 4))  # the others stay
+
+
+def test_a_long_case_file_key_breaks_after_a_dot_and_copies_whole():
+    # the key column of the input tables marks a break opportunity after each dot (<wbr>;
+    # inline-block parts cost about a tenth of the report's layout) and every KEY_CHUNK
+    # characters of a longer part; a key too long for the column breaks there and nowhere
+    # else, and the PDF's text gains no invisible character (a zero-width space copied into
+    # a case file would make a key that does not exist)
+    from vbicheck.report.render import KEY_CHUNK, environment, render_pdf, stylesheet
+
+    long_part = "x" * (KEY_CHUNK + 10)
+    for key, want in [
+        ("vehicle.suspension_stiffness.front_to_rear.of_every_axle.in_the_convoy",
+         ["vehicle.suspension_stiffness.", "front_to_rear.of_every_axle.", "in_the_convoy"]),
+        (f"vehicle.{long_part}.x",
+         ["vehicle.", long_part[:KEY_CHUNK], long_part[KEY_CHUNK:] + ".x"]),
+    ]:
+        row = {"label": "q", "key": key, "value": "1", "unit": "m", "source": "case file",
+               "note": ""}
+        page = environment().from_string(
+            '{% from "macros.html.j2" import input_table %}<html><head><style>{{ css }}'
+            "</style></head><body>{{ input_table(section) }}</body></html>"
+        ).render(section={"title": "t", "rows": [row]}, css=stylesheet())
+        raw = pypdf.PdfReader(io.BytesIO(render_pdf(page).data)).pages[0].extract_text()
+        assert "\u200b" not in raw
+        lines = [ln.strip().removeprefix("q ") for ln in raw.splitlines()]
+        i = lines.index(want[0])
+        assert lines[i:i + len(want)] == want
+

@@ -129,8 +129,28 @@ def units_nowrap(text: Any) -> Markup:
                                     escaped))
 
 
+#: characters of a case-file key between two break opportunities at most (a part longer
+#: than the input tables' key column, 30 characters of its type, would overflow it)
+KEY_CHUNK = 24
+
+
+def key_breaks(key: Any) -> Markup:
+    """A case-file key escaped, with a break opportunity (``<wbr>``) after each dot and
+    every :data:`KEY_CHUNK` characters of a longer part. ``<wbr>`` adds no character to the
+    text copied from the PDF, and lays out at the cost of text (each part as an
+    inline-block cost about a tenth of the report's layout)."""
+    from ..safeio import console_text
+
+    def chunks(part: str) -> str:
+        return "<wbr>".join(str(Markup.escape(part[i:i + KEY_CHUNK]))
+                            for i in range(0, max(len(part), 1), KEY_CHUNK))
+
+    return Markup(".<wbr>".join(chunks(p) for p in console_text(str(key)).split(".")))
+
+
 #: the templates' own filters
-FILTERS: dict[str, Callable[[Any], Any]] = {"units_nowrap": units_nowrap}
+FILTERS: dict[str, Callable[[Any], Any]] = {"units_nowrap": units_nowrap,
+                                            "key_breaks": key_breaks}
 
 
 def environment() -> jinja2.Environment:
