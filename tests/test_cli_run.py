@@ -347,3 +347,36 @@ def test_analyses_in_two_threads_leave_the_blas_as_they_found_it():
     if not before or max(before) < 2:
         pytest.skip(f"one BLAS thread here to begin with ({out.strip()})")
     assert after == [before] * 4, out  # (before the fix: stuck at 1 from the second on)
+
+
+@pytest.mark.parametrize("effect, left", [("auto", None), ("moment", "shear, reaction"),
+                                          ("deflection", "moment, shear, reaction")])
+def test_an_effect_that_leaves_a_provisions_effects_uncompared_never_passes(
+        examples_dir, tmp_path, effect, left):
+    # a tester's finding: on the three-span bridge jtg-d60 failed on a reaction under
+    # 'auto' but passed, exit 0, under 'deflection' or 'moment', which leave the reactions
+    # it covers uncompared. Example 2 at 15 m/s on 'good' passes aashto-lrfd under 'auto'
+    # (every moment, shear and reaction below 1.33); compared on fewer of them it cannot
+    text = (examples_dir / "example-2-defaults.toml").read_text()
+    for old, new in [('speeds = [15.0, 25.0, 35.0]', 'speeds = [15.0]'),
+                     ('classes = ["smooth", "very-good", "good", "average", "poor"]',
+                      'classes = ["good"]'),
+                     ('codes = ["aashto-lrfd", "as5100.2-2017-m1600", "sia160"]',
+                      'codes = ["aashto-lrfd"]'),
+                     ('effect = "auto"', f'effect = "{effect}"')]:
+        assert old in text
+        text = text.replace(old, new)
+    case = tmp_path / "case.toml"
+    case.write_text(text)
+    res = runner.invoke(app, ["run", str(case), "--json", "-"])
+    data = json.loads(res.stdout)
+    assert all(c["verdict"] == "covered" for c in data["checks"])
+    if left is None:
+        assert (res.exit_code, data["verdict"], data["verdict_reasons"]) == (0, "pass", [])
+        return
+    assert (res.exit_code, data["verdict"]) == (3, "incomplete")
+    assert data["verdict_reasons"] == [
+        f"aashto-lrfd: its {left} were not compared: check.effect = '{effect}' compares "
+        f"{effect} only, and the provision covers moment, shear, reaction (effect = 'auto' "
+        "compares every effect a provision covers)"]
+    assert [g["verdict"] for g in data["governing"]] == ["incomplete"]

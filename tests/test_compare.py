@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from vbicheck.compare import Check, overall_verdict, run_checks
+from vbicheck.compare import Check, governing, incomplete_reasons, overall_verdict, run_checks
 from vbicheck.errors import InputError, ProvisionError
 
 DEFAULTS = ("aashto-lrfd", "as5100.2", "sia160")  # interface.md section 1
@@ -70,8 +70,8 @@ def test_daf_equal_to_the_allowance_is_covered() -> None:
     # allowances that do fall below their printed value (irc6-rc at 6.5 m, sia160 at
     # 4.9 Hz) and a DAF 1e-6 above are in test_verdict_edges.py
     checks = run_checks([Row(20.0, "good", 1.33, 1.33)], provision_ids=["aashto-lrfd"],
-                        **BRIDGE)
-    assert checks[0].verdict == "covered"
+                        effect="auto", **BRIDGE)
+    assert checks[0].effect == "moment:span-1" and checks[0].verdict == "covered"
     assert overall_verdict(checks) == "pass"
 
 
@@ -150,8 +150,20 @@ def test_overall_verdict() -> None:
     # as5100.2's 1.4 (W80/A160, local effects) covers the deflection but cannot pass it
     assert overall_verdict(checks) == "incomplete"
     globals_only = ["aashto-lrfd", "as5100.2-m1600", "sia160"]
-    checks = run_checks([Row(25.0, "good", 1.2, 1.2)], provision_ids=globals_only, **BRIDGE)
+    checks = run_checks([Row(25.0, "good", 1.2, 1.2)], provision_ids=globals_only,
+                        effect="auto", **BRIDGE)
     assert overall_verdict(checks) == "pass"
+    # compared on the deflection only (the paper's comparison, run_checks' default), each
+    # covers it, but the moments, shears and reactions each is for were not compared
+    checks = run_checks([Row(25.0, "good", 1.2, 1.2)], provision_ids=globals_only, **BRIDGE)
+    assert [c.verdict for c in checks] == ["covered"] * 3
+    assert overall_verdict(checks) == "incomplete"
+    assert incomplete_reasons(checks, globals_only) == [
+        f"{code}: its moment, shear, reaction were not compared: check.effect = "
+        "'deflection' compares deflection only, and the provision covers moment, shear, "
+        "reaction (effect = 'auto' compares every effect a provision covers)"
+        for code in globals_only]
+    assert all(g.verdict == "incomplete" for g in governing(checks).values())
 
 
 def test_no_codes_no_checks() -> None:
@@ -223,6 +235,11 @@ def test_margin_within_the_error_estimate_is_not_decided() -> None:
     # the same margin with a small error is decided
     rows = [FullRow(25.0, "good", 1.325, 1.2, error={"daf": 1e-3, "daf_moment": 1e-4})]
     (c,) = run_checks(rows, provision_ids=["aashto-lrfd"], effect="deflection", **BRIDGE)
+    assert c.verdict == "covered"
+    # (decided, but aashto-lrfd's moments, shears and reactions were not compared)
+    assert overall_verdict([c], ["aashto-lrfd"]) == "incomplete"
+    rows = [FullRow(25.0, "good", 1.2, 1.325, error={"daf": 1e-4, "daf_moment": 1e-3})]
+    (c,) = run_checks(rows, provision_ids=["aashto-lrfd"], effect="auto", **BRIDGE)
     assert c.verdict == "covered"
     assert overall_verdict([c], ["aashto-lrfd"]) == "pass"
 

@@ -72,9 +72,14 @@ def test_bad_frequencies_are_refused_by_the_check_itself(f1):
 def test_on_a_tie_the_higher_speed_governs():
     rows = [Row(15.0, "good", 1.10, 1.10), Row(35.0, "good", 1.10, 1.10),
             Row(25.0, "good", 1.10, 1.10)]
-    checks = run_checks(rows, provision_ids=["csa-s6"], effect="deflection", **EXACT)
-    g = governing(checks)["csa-s6"]
-    assert g.code == "csa-s6" and g.check.speed == 35.0 and g.verdict == "covered"
+    checks = run_checks(rows, provision_ids=["aashto-lrfd"], effect="auto", **EXACT)
+    g = governing(checks)["aashto-lrfd"]
+    assert g.code == "aashto-lrfd" and g.check.speed == 35.0 and g.verdict == "covered"
+    # on the deflection only, csa-s6's moments, shears and reactions were not compared
+    g = governing(run_checks(rows, provision_ids=["csa-s6"], effect="deflection",
+                             **EXACT))["csa-s6"]
+    assert g.check.speed == 35.0 and g.check.verdict == "covered"
+    assert g.verdict == "incomplete" and g.unchecked.startswith("its moment, shear, reaction")
 
 
 def test_a_provision_never_applicable_reports_why_and_its_verdict():
@@ -88,7 +93,8 @@ def test_a_provision_never_applicable_reports_why_and_its_verdict():
     assert g.excluded == (checks[0],) and g.verdict == "not applicable"
     assert g.reason == checks[0].reason and g.reason
     assert overall_verdict(checks, ["sia160"]) == "incomplete"
-    assert incomplete_reasons(checks, ["sia160"]) == [f"sia160: {checks[0].reason}"]
+    assert incomplete_reasons(checks, ["sia160"]) == [f"sia160: {checks[0].reason}",
+                                                      f"sia160: {g.unchecked}"]
 
 
 def test_a_provision_with_only_invalid_rows_says_how_many():
@@ -110,10 +116,10 @@ def test_a_provision_with_only_invalid_rows_says_how_many():
 def test_incomplete_reasons_name_the_blind_and_the_bad_checks():
     rows = [Row(15.0, "good", 1.10, 1.10, error=None),
             Row(35.0, "poor", 1.20, 1.20, lift_off=True)]
-    checks = run_checks(rows, provision_ids=["csa-s6"], effect="deflection", **EXACT)
-    reasons = incomplete_reasons(checks, ["csa-s6"])
+    checks = run_checks(rows, provision_ids=["aashto-lrfd"], effect="auto", **EXACT)
+    reasons = incomplete_reasons(checks, ["aashto-lrfd"])
     assert reasons[0].startswith("1 covered check(s) without a numerical-error estimate")
-    assert reasons[1].startswith("1 check(s) invalid: csa-s6 for deflection:span-1 at 35 m/s "
+    assert reasons[1].startswith("1 check(s) invalid: aashto-lrfd for moment:span-1 at 35 m/s "
                                  "on 'poor' (a wheel lifts off")
     assert incomplete_reasons([], [])[0].startswith("no code provision was requested")
 

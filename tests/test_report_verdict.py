@@ -84,8 +84,10 @@ def test_banner_pass_and_incomplete(example2_result, props):
     valid = [r for r in example2_result.rows if not r.lift_off]
     keep = {(r.speed, r.surface) for r in valid}
     base = [c for c in example2_result.checks if (c.speed, c.surface) in keep]
+    # (as if every effect each provision covers had been compared: Example 2 compares the
+    # deflection only, which leaves them unchecked and the verdict incomplete)
     covered = tuple(dataclasses.replace(c, allowance=3.0, margin=3.0 - c.daf,
-                                        verdict="covered") for c in base)
+                                        verdict="covered", unchecked="") for c in base)
     passing = dataclasses.replace(example2_result, rows=tuple(valid), checks=covered,
                                   verdict="pass", warnings=())
     _, dom = _html(passing, props)
@@ -96,7 +98,8 @@ def test_banner_pass_and_incomplete(example2_result, props):
     lifted = tuple(dataclasses.replace(c, allowance=3.0, margin=3.0 - c.daf,
                                        verdict="covered" if (c.speed, c.surface) in keep
                                        else "invalid",
-                                       reason="" if (c.speed, c.surface) in keep else "lift-off")
+                                       reason="" if (c.speed, c.surface) in keep else "lift-off",
+                                       unchecked="")
                    for c in example2_result.checks)
     result = dataclasses.replace(example2_result, checks=lifted, verdict="incomplete")
     ctx, dom = _html(result, props)

@@ -27,7 +27,7 @@ def _check(code: str, daf: float, *, f1_hz: float = 3.2, span: float = 40.0, n_a
     # an exact stand-in DAF: its error estimate is zero (a row without one never passes)
     row = SimpleNamespace(speed=35.0, surface="good", daf=daf, daf_moment=daf,
                           error={"daf": 0.0, "daf_moment": 0.0})
-    (c,) = run_checks([row], provision_ids=[code], f1_hz=f1_hz,
+    (c,) = run_checks([row], provision_ids=[code], f1_hz=f1_hz, effect="auto",
                       span=span, n_axles=n_axles, codes_dirs=codes_dirs)
     return c
 

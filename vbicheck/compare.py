@@ -27,7 +27,9 @@ DAF that leaves out part of the response, ``under_counted``).
 
 Overall verdict (:func:`overall_verdict`): ``fail`` when a valid row exceeds an allowance;
 otherwise ``incomplete`` when nothing was requested, when a requested provision has no valid
-comparison at all (no check, or none valid and decided), when any check is invalid,
+comparison at all (no check, or none valid and decided), when ``check.effect`` leaves
+effects a requested provision covers uncompared (``"moment"`` with a provision for moment,
+shear and reaction: its reactions could exceed it), when any check is invalid,
 incomplete or not applicable (an effect the provision covers, for which it gives no allowance
 on this bridge), or when a covered check has no numerical-error estimate
 (``analysis.error_estimate = false``); otherwise ``pass``.
@@ -117,6 +119,12 @@ class Check:
         analysis could decide it; set where the verdict is decided, never for a check no
         refinement can make pass (a local-effect provision compared with a global effect,
         an under-counted cover). Not in the JSON.
+    unchecked : str
+        Why the provision cannot pass on its checks: the effects it covers that
+        ``check.effect`` leaves uncompared (the same text on every check of the
+        provision; empty under ``"auto"``). Its verdict and the case's are then at best
+        ``incomplete``, never covered or pass. Not in the JSON (the case's
+        ``verdict_reasons`` say it).
     """
 
     code: str
@@ -135,6 +143,7 @@ class Check:
     error: float | None = None
     note: str = ""
     undecided: bool = False
+    unchecked: str = ""
 
     @property
     def compared(self) -> bool:
@@ -237,11 +246,8 @@ def provision_warning_items(provision_ids: Iterable[str], codes_dirs: Iterable[s
     unchecked)."""
     out = []
     for p in resolve_provisions(provision_ids, codes_dirs):
-        # (an included provision decides nothing, a local-effect one no cover of a global
-        # effect: neither has effects left unchecked to warn of)
-        decides = p.scope == "global" and not p.included
-        left = [k for k in covered_kinds(p) if k not in _compared_kinds(p, effect)]
-        if decides and left:
+        left = _left_unchecked(p, effect)
+        if left:
             out.append((False, f"{p.id} covers {', '.join(covered_kinds(p))}; check.effect = "
                         f"{effect!r} leaves its {', '.join(left)} unchecked (effect = 'auto' "
                         "checks every effect a provision covers)"))
@@ -255,6 +261,28 @@ def provision_warning_items(provision_ids: Iterable[str], codes_dirs: Iterable[s
             out.append((True, f"{p.id}: the value is {p.status}, not confirmed in the code "
                         "text: verify against the code text before signing"))
     return out
+
+
+def _left_unchecked(p: Provision, effect: str) -> list[str]:
+    """The load-effect kinds provision ``p`` covers that ``check.effect`` = ``effect`` does
+    not compare it with (none under ``"auto"``). An included provision decides nothing and
+    a local-effect one covers no global effect of the span: neither has any."""
+    if p.scope != "global" or p.included:
+        return []
+    return [k for k in covered_kinds(p) if k not in _compared_kinds(p, effect)]
+
+
+def _unchecked_reason(p: Provision, effect: str) -> str:
+    """Why provision ``p`` cannot pass on the checks ``effect`` gives it (empty when every
+    kind it covers is compared): :attr:`Check.unchecked`."""
+    left = _left_unchecked(p, effect)
+    if not left:
+        return ""
+    return (f"its {', '.join(left)} {'was' if len(left) == 1 else 'were'} not compared: "
+            f"check.effect = {effect!r} compares "
+            f"{' and '.join(_compared_kinds(p, effect))} only, and the provision covers "
+            f"{', '.join(covered_kinds(p))} (effect = 'auto' compares every effect a "
+            "provision covers)")
 
 
 def effect_kind(name: str) -> str:
@@ -354,6 +382,7 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
         allowances: dict[str, Allowance] = {}
         # a local-effect provision on the span's global effects (once per provision)
         local = _local_reason(p, effect, codes_dirs) if p.scope == "local" else None
+        unchecked = _unchecked_reason(p, effect)
         for row in rows:
             computed = row_effects(row)
             invalid = _invalid_reason(row)
@@ -367,7 +396,7 @@ def run_checks(rows: Sequence[Any], *, f1_hz: float | None = None, span: float |
                 c = _check(p, allowances[name], row, name, daf, error, invalid,
                            _error_parts(row, name))
                 c = _not_passed(c, under_counted, local)
-                checks.append(c)
+                checks.append(replace(c, unchecked=unchecked) if unchecked else c)
     return checks
 
 
@@ -475,23 +504,29 @@ class Governing:
         also those not applicable), in order.
     reason : str
         Why nothing governs (not applicable, included, only invalid rows ...).
+    unchecked : str
+        Why the provision cannot be covered: effects it covers that ``check.effect`` left
+        uncompared (:attr:`Check.unchecked`), or "".
     """
 
     code: str
     check: Check | None
     excluded: tuple[Check, ...]
     reason: str = ""
+    unchecked: str = ""
 
     @property
     def verdict(self) -> str:
         """The provision's verdict: "exceeded" when a valid check exceeds it; otherwise
         "incomplete" when some of its checks were excluded (invalid or undecided rows, or
-        effects it gives no allowance for beside ones it does); otherwise the governing
-        check's verdict, or the reason's state when nothing governs."""
+        effects it gives no allowance for beside ones it does) or effects it covers were
+        not compared (:attr:`unchecked`); otherwise the governing check's verdict, or the
+        reason's state when nothing governs."""
         if self.check is not None:
             if self.check.verdict == CheckVerdict.EXCEEDED:
                 return str(CheckVerdict.EXCEEDED)
-            return str(CheckVerdict.INCOMPLETE if self.excluded else self.check.verdict)
+            return str(CheckVerdict.INCOMPLETE if self.excluded or self.unchecked
+                       else self.check.verdict)
         if any(c.verdict in (CheckVerdict.INVALID, CheckVerdict.INCOMPLETE)
                for c in self.excluded):
             return str(CheckVerdict.INCOMPLETE)
@@ -528,7 +563,8 @@ def governing(checks: Iterable[Check]) -> dict[str, Governing]:
             # effects it covers but gives no allowance for on this bridge (an interior
             # support's shear without a rule for its length) were not compared either
             out[code] = Governing(code, best, tuple(c for c in group if c.verdict in (
-                CheckVerdict.INVALID, CheckVerdict.INCOMPLETE, CheckVerdict.NOT_APPLICABLE)))
+                CheckVerdict.INVALID, CheckVerdict.INCOMPLETE, CheckVerdict.NOT_APPLICABLE)),
+                unchecked=group[0].unchecked)
         else:
             excluded = tuple(c for c in group if c.verdict in (CheckVerdict.INVALID,
                                                                 CheckVerdict.INCOMPLETE))
@@ -542,7 +578,8 @@ def governing(checks: Iterable[Check]) -> dict[str, Governing]:
                         + f"); the first {excluded[0].verdict}")
                 reason = (f"no valid comparison, {len(excluded)} of {len(group)} checks "
                           f"{said}: {excluded[0].reason}")
-            out[code] = Governing(code, None, excluded or (first,), reason)
+            out[code] = Governing(code, None, excluded or (first,), reason,
+                                  unchecked=group[0].unchecked)
     return out
 
 
@@ -561,6 +598,10 @@ def incomplete_reasons(checks: Sequence[Check], requested: Sequence[str],
             reasons.append(f"{code}: {g.reason}")
         else:
             decided.add(code)
+        # effects it covers that check.effect left uncompared: never covered (a provision
+        # an exceeded check fails is decided however they would come out)
+        if g.unchecked and g.verdict != CheckVerdict.EXCEEDED:
+            reasons.append(f"{code}: {g.unchecked}")
     # a requested provision with no check at all (an included one whose file names none of
     # the computed effects): nothing of it was compared
     reasons.extend(f"{code}: no check was made (it covers none of the effects computed)"
