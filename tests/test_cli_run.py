@@ -72,6 +72,10 @@ def test_run_prints_a_summary_table(examples_dir, tmp_path):
     # LRFD's 1.33 at 15 m/s (DAF 1.345), so the verdict is fail and the exit status exactly 1
     assert res.exit_code == 1, res.output
     assert "DAF" in res.stdout and "verdict: fail" in res.stdout
+    # the error column is the deflection DAF's (a tester read it as every effect's, where a
+    # support shear's was ten times larger): its head says so
+    head = res.stdout.splitlines()[1].split("  ")
+    assert "DAF defl. error" in [h.strip() for h in head if h.strip()]
     import pandas as pd
 
     frame = pd.read_csv(csv)

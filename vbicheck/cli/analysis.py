@@ -48,7 +48,7 @@ def _summary_table(result) -> str:
             f"DAF moment{where}",
             "DLC per axle",
             f"max RMS defl.{where} mm",
-            f"DAF error{where}",
+            f"DAF defl. error{where}",  # (each effect's: the JSON, the report)
             "validity",
         ],
         rows,
