@@ -43,6 +43,30 @@ def test_speeds_that_look_given_in_the_other_unit_are_warned():
     (w,) = warned("speeds = [20.0, 90.0]")
     assert w.startswith("analysis.speeds: 90 m/s (324 km/h) is above")
     assert warned("speeds_kmh = [60.0, 90.0]") == warned("speeds = [16.7, 25.0]") == []
+    # many: the first eight named, the rest counted (a sweep named 49 on one line)
+    (w,) = warned("speeds = [" + ", ".join(str(41.0 + k) for k in range(12)) + "]")
+    assert w.startswith("analysis.speeds: 41, 42, 43, 44, 45, 46, 47, 48 m/s (148, 151, 155, "
+                        "158, 162, 166, 169, 173 km/h) and 4 more up to 52 m/s are above 40")
+
+
+def test_an_approach_length_a_stationary_start_does_not_use_is_warned():
+    # a tester's finding: approach_length = 40 with start = "stationary" ran without a word
+    from pathlib import Path
+
+    from vbicheck.workflow import setting_warnings
+
+    text = (Path(__file__).resolve().parent / "cases" / "good"
+            / "bridge-a-very-good-surface.toml").read_text(encoding="utf-8")
+    assert "[analysis]\n" in text and "start" not in text.split("[analysis]")[1].split("[")[0]
+
+    def warned(lines: str) -> list[str]:
+        return setting_warnings(parse_case(text.replace("[analysis]\n", f"[analysis]\n{lines}\n"),
+                                           "c"))
+
+    (w,) = warned('start = "stationary"\napproach_length = 25.0')
+    assert w.startswith("analysis.approach_length = 25.0 is not used")
+    assert warned('start = "rest"\napproach_length = 25.0') == []
+    assert warned('start = "stationary"') == [] and warned("") == []
 
 
 def test_a_case_in_km_h_gets_its_warnings_in_km_h_too():

@@ -139,12 +139,31 @@ def speed_warnings(case: Case) -> list[str]:
     fast = [v for v in case.speeds if v > PLAUSIBLE_SPEED]
     if not fast:
         return []
-    values = ", ".join(f"{v:g}" for v in fast)
-    kmh = ", ".join(f"{v * 3.6:.0f}" for v in fast)
+    named = fast[:NAMED_SPEEDS]  # (a sweep of 200 speeds named 49 on one line)
+    more = (f" and {len(fast) - len(named)} more up to {max(fast):g} m/s"
+            if len(fast) > len(named) else "")
+    values = ", ".join(f"{v:g}" for v in named)
+    kmh = ", ".join(f"{v * 3.6:.0f}" for v in named)
     verb = "is" if len(fast) == 1 else "are"
-    return [f"analysis.speeds: {values} m/s ({kmh} km/h) {verb} above "
+    return [f"analysis.speeds: {values} m/s ({kmh} km/h){more} {verb} above "
             f"{PLAUSIBLE_SPEED:g} m/s ({PLAUSIBLE_SPEED * 3.6:.0f} km/h) for highway traffic: "
             "did you mean km/h? then give speeds_kmh"]
+
+
+#: implausible speeds a warning names one by one (the rest are counted)
+NAMED_SPEEDS = 8
+
+
+def setting_warnings(case: Case) -> list[str]:
+    """A warning for a setting the case file gives that the analysis does not use:
+    ``analysis.approach_length`` with ``start = "stationary"`` (the run-up is only for a
+    start from rest)."""
+    given = case.document.get("analysis", {})
+    if "approach_length" in given and case.settings.start == "stationary":
+        return [f"analysis.approach_length = {given['approach_length']!r} is not used: it is "
+                "the run-up of start = 'rest', and the case starts stationary (the vehicle in "
+                "stationary random motion when it reaches the bridge)"]
+    return []
 
 
 #: how often a case is re-run finer when a check's margin lies within its error estimate;
@@ -259,6 +278,7 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
         if own:
             notes.append(text)
     warnings.extend(speed_warnings(case))
+    warnings.extend(setting_warnings(case))
     if refinements:
         warnings.append(
             f"refined {refinements} time(s) (frequency points {res.frequency_points}, step "
