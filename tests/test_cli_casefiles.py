@@ -142,3 +142,52 @@ def _valid(jsonschema, doc) -> bool:
     except jsonschema.ValidationError:
         return False
     return True
+
+
+@pytest.mark.parametrize("key, value", [
+    ("speeds", [2.0]), ("speeds", [150.0]), ("speeds", [0.009]), ("speeds", [150.1]),
+    ("speeds", [1e6]), ("speeds_kmh", [540.0]), ("speeds_kmh", [541.0]),
+    ("speeds_kmh", [0.03]), ("roughness_coefficients", [1e-2]),
+    ("roughness_coefficients", [0.011]),
+])
+def test_schema_bounds_a_speed_and_a_coefficient_as_vbicheck_does(key, value):
+    # a tester's finding: the schema let speeds = [1e6] through, which vbicheck refuses
+    # (at most 150 m/s), so a pipeline validating with the schema accepted what run refused.
+    # (A speed the schema allows can still be refused by a guard across fields: 0.01 m/s,
+    # the least speed, by the cost guard; a schema cannot say that.)
+    jsonschema = pytest.importorskip("jsonschema")
+    from vbicheck.case import parse_case
+    from vbicheck.errors import InputError
+
+    doc = tomllib.loads((ROOT / "examples" / "paper-example-2.toml").read_text(encoding="utf-8"))
+    section = "surface" if key == "roughness_coefficients" else "analysis"
+    if key == "speeds_kmh":
+        del doc["analysis"]["speeds"]
+    if key == "roughness_coefficients":
+        del doc["surface"]["classes"]
+    doc[section][key] = value
+    try:
+        parse_case(_toml(doc), "c")
+        loads = True
+    except InputError:
+        loads = False
+    assert _valid(jsonschema, doc) is loads
+
+
+def _toml(doc: dict) -> str:
+    """A case document as TOML (tables of scalars and lists, as the examples have)."""
+    def value(v):
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, str):
+            return json.dumps(v)
+        if isinstance(v, list):
+            return "[" + ", ".join(value(x) for x in v) + "]"
+        return repr(v)
+
+    lines = [f"{k} = {value(v)}" for k, v in doc.items() if not isinstance(v, dict)]
+    for name, table in doc.items():
+        if isinstance(table, dict):
+            lines.append(f"[{name}]")
+            lines.extend(f"{k} = {value(v)}" for k, v in table.items())
+    return "\n".join(lines) + "\n"

@@ -31,7 +31,7 @@ from ..limits import (
     MIN_SPAN,
     MIN_SPEED,
 )
-from .fields import NonNegativeFloat, PositiveFloat, Ratio, Strict, no_duplicates
+from .fields import PositiveFloat, Ratio, Strict, no_duplicates
 from .messages import Vocabulary, show
 from .objects import CheckSpec
 from .vehicle_schema import PAIR_FIELDS, VEHICLE_SCHEMAS, ConvoyMember, VehicleModel
@@ -109,8 +109,11 @@ class BridgeModel(Strict):
 class SurfaceModel(Strict):
     classes: Annotated[list[str], Field(max_length=MAX_SURFACES)] | None = Field(
         None, description="Named classes (paper Table 1, ISO 8608)")
-    roughness_coefficients: Annotated[list[NonNegativeFloat], Field(max_length=MAX_SURFACES)] \
-        | None = Field(None, description="Explicit Sd(Omega0) values [m^3]")
+    roughness_coefficients: Annotated[
+        list[Annotated[float, Field(ge=0, allow_inf_nan=False, json_schema_extra={
+            "maximum": MAX_ROUGHNESS_COEFFICIENT})]],
+        Field(max_length=MAX_SURFACES)] | None = Field(
+            None, description="Explicit Sd(Omega0) values [m^3]")
     class_value: Literal["upper", "mean", "lower"] = "upper"
     band: Annotated[list[Annotated[float, Field(ge=BAND_RANGE[0], le=BAND_RANGE[1],
                                                  allow_inf_nan=False)]],
@@ -150,7 +153,7 @@ class SurfaceModel(Strict):
         if v is None:
             return v
         for i, sd in enumerate(v):
-            if sd > 1e-2:
+            if sd > MAX_ROUGHNESS_COEFFICIENT:
                 raise ValueError(f"[{i}]: {show(sd)}: far beyond any road (ISO class H is "
                                  "below 1e-3 m^3); give Sd(Omega0) in m^3, e.g. 2e-6 for 'good'")
         no_duplicates(v, "coefficient")
@@ -178,13 +181,27 @@ class SurfaceModel(Strict):
         return self
 
 
-SpeedList = Annotated[list[Annotated[float, Field(gt=0, allow_inf_nan=False)]],
-                      Field(min_length=1, max_length=MAX_SPEEDS)]
+def _speed_list(scale: float) -> object:
+    """A list of speeds in a unit of ``scale`` m/s. The bounds a speed may take
+    (:data:`MIN_SPEED`, :data:`MAX_SPEED`) are checked with their own messages by
+    :meth:`AnalysisModel._one_speed_list`, and stated in the JSON Schema here, so that a
+    pipeline validating case files with the schema refuses what vbicheck refuses."""
+    bounds = {"minimum": round(MIN_SPEED / scale, 12), "maximum": round(MAX_SPEED / scale, 12)}
+    return Annotated[list[Annotated[float, Field(gt=0, allow_inf_nan=False,
+                                                 json_schema_extra=bounds)]],
+                     Field(min_length=1, max_length=MAX_SPEEDS)]
+
+
+#: the largest Sd(Omega0) a case may give [m^3] (ISO 8608's class H is below 1e-3)
+MAX_ROUGHNESS_COEFFICIENT = 1e-2
+
+SpeedList = _speed_list(1.0)
+SpeedKmhList = _speed_list(1 / 3.6)
 
 
 class AnalysisModel(Strict):
     speeds: SpeedList | None = Field(None, description="Vehicle speeds [m/s]")
-    speeds_kmh: SpeedList | None = Field(
+    speeds_kmh: SpeedKmhList | None = Field(
         None, description="Vehicle speeds [km/h] (instead of speeds)")
     peak_factor: Annotated[float, Field(ge=0, le=10, allow_inf_nan=False)] = 1.0
     axle_roughness: Literal["same-track", "independent"] = "same-track"
