@@ -106,6 +106,13 @@ def test_info(examples_dir):
     assert [round(f * 6.2832) for f in data["vehicle"]["frequencies_hz"]] == [10, 20, 150, 150]
     text = runner.invoke(app, ["info", str(examples_dir / "paper-example-2.toml")])
     assert "static deflection 4.088 mm" in text.stdout and "(mid-span)" in text.stdout
+    # the effects' table gives the line's values as the line does (it printed 3728 below
+    # "moment 3727.8 kN m": a tester's finding), forces and moments to 0.1 kN (m)
+    rows = {ln.split()[0]: ln.split()[1] for ln in text.stdout.splitlines()
+            if ln.startswith(("deflection:", "moment:", "shear:", "reaction:"))}
+    assert "moment 3727.8 kN m" in text.stdout
+    assert (rows["deflection:span-1"], rows["moment:span-1"]) == ("4.088", "3727.8")
+    assert rows["shear:support-1"] == f"{data['bridge']['effects']['shear:support-1'] / 1e3:.1f}"
     _starts_with_the_provenance(data, examples_dir / "paper-example-2.toml")
 
 

@@ -244,14 +244,16 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
             f"static deflection {b['static_midspan_deflection'] * 1e3:.3f} mm, "
             f"moment {b['static_midspan_moment'] / 1e3:.1f} kN m ({where})"
         )
-        scale = {"m": (1e3, "mm"), "N m": (1e-3, "kN m"), "N": (1e-3, "kN")}
+        # (the decimals of the line above, so that the same value reads the same: four
+        # significant digits gave 1854 below 1853.7 and 385 beside 373.2)
+        scale = {"m": (1e3, "mm", 3), "N m": (1e-3, "kN m", 1), "N": (1e-3, "kN", 1)}
         typer.echo(
             output.table(
                 ["effect", "static value", "unit"],
                 [
-                    [name, f"{value * scale[b['effect_units'][name]][0]:.4g}",
-                     scale[b["effect_units"][name]][1]]
+                    [name, f"{value * factor:.{decimals}f}", unit]
                     for name, value in b["effects"].items()
+                    for factor, unit, decimals in [scale[b["effect_units"][name]]]
                 ],
             )
         )
