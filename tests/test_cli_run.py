@@ -132,25 +132,21 @@ def _starts_with_the_provenance(data, case_path):
 
 
 def test_verify_exit_0_and_reports_the_seed(examples_dir):
-    # N = 400 (band 3.5/sqrt(800) = 12 % for 32 points): at N = 100 the band is 25 % and
-    # single points stray to 1.22-1.29 with some seeds (observed for seeds 5 and 6, the
-    # same seeds within 1.07 at N = 400): too weak to assert agreement with
+    # without --monte-carlo the ensemble is the smallest that resolves 10 % over the points
+    # it may compare (28 here: N = 638, band 3.57 / sqrt(1276) = 10.0 %); at N = 100 the
+    # band is 25 % and single points stray to 1.22-1.29 with some seeds (observed for seeds
+    # 5 and 6, the same seeds within 1.07 at N = 400)
+    from vbicheck.verification import WEAK_BAND, samples_to_resolve
+
     res = runner.invoke(
         app,
-        [
-            "verify",
-            str(examples_dir / "example-1-defaults.toml"),
-            "--monte-carlo",
-            "400",
-            "--seed",
-            "5",
-            "--json",
-            "-",
-        ],
+        ["verify", str(examples_dir / "example-1-defaults.toml"), "--seed", "5", "--json", "-"],
     )
     assert res.exit_code == 0, res.stdout
     data = json.loads(res.stdout)
-    assert data["seed"] == 5 and data["n_samples"] == 400 and data["agree"]
+    assert data["seed"] == 5 and data["agree"] and data["decided"]
+    assert data["n_samples"] == samples_to_resolve(len(data["points"])) == 638
+    assert data["resolving_power"] <= WEAK_BAND and data["note"] == ""
     # agreement over a non-empty comparison: 4 positions x every output, each with a
     # positive spectral sigma (all([]) would be True too)
     outputs = {p["output"] for p in data["points"]}
@@ -161,6 +157,30 @@ def test_verify_exit_0_and_reports_the_seed(examples_dir):
     assert len(data["points"]) == 4 * len(outputs) - len(jumpy)
     assert all(p["spectral"] > 0 and p["agree"] for p in data["points"])
     _starts_with_the_provenance(data, examples_dir / "example-1-defaults.toml")
+
+
+def test_verify_with_too_few_samples_to_decide_is_exit_3(examples_dir):
+    # two testers' finding: N = 50 or 60 said "agree: yes", exit 0, beside a note that its
+    # band (33-36 %) "says little"; an agreement within a band wider than 10 % now decides
+    # nothing (exit 3, decided false), as the note says
+    res = runner.invoke(app, ["verify", str(examples_dir / "example-1-defaults.toml"),
+                              "--monte-carlo", "60", "--seed", "1", "--json", "-"])
+    assert res.exit_code == 3, res.output
+    data = json.loads(res.stdout)
+    assert data["agree"] and not data["decided"] and data["resolving_power"] > 0.3
+    assert "too few samples to decide agreement" in data["note"] and "638" in data["note"]
+    text = runner.invoke(app, ["verify", str(examples_dir / "example-1-defaults.toml"),
+                               "--monte-carlo", "60", "--seed", "1", "-q"])
+    assert text.exit_code == 3 and "agree: not decided" in text.stdout
+
+
+def test_samples_to_resolve_gives_the_band_it_promises():
+    from vbicheck.verification import WEAK_BAND, band_standard_errors, samples_to_resolve
+
+    for n in (1, 8, 28, 57, 400):
+        big = samples_to_resolve(n)
+        assert band_standard_errors(n) / (2 * big) ** 0.5 <= WEAK_BAND
+        assert band_standard_errors(n) / (2 * (big - 1)) ** 0.5 > WEAK_BAND or big == 10
 
 
 def test_python_api_dataframes(example2_result):

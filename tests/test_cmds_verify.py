@@ -45,8 +45,11 @@ def test_a_seed_out_of_range_is_one_line_naming_the_range(small, seed):
 def test_both_ends_of_the_seed_range_run_and_are_reported(small, seed):
     res = runner.invoke(app, ["verify", str(small), "--monte-carlo", "10", "--seed",
                               str(seed), "--json", "-"])
-    assert res.exit_code in (0, 1), res.output  # a comparison was made
-    assert json.loads(res.stdout)["seed"] == seed
+    # a comparison was made (10 samples: too few to decide an agreement, exit 3; 1 a
+    # disagreement)
+    assert res.exit_code in (1, 3), res.output
+    data = json.loads(res.stdout)
+    assert data["seed"] == seed and data["points"]
 
 
 @pytest.mark.parametrize(("option", "value"), [("--speed", "nan"), ("--speed", "inf"),

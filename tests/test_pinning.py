@@ -187,9 +187,14 @@ def test_verify_exit_1_when_the_ensemble_disagrees(monkeypatch):
 def test_verify_exit_0_when_it_agrees_and_every_output_is_compared():
     from vbicheck.workflow import case_model
 
-    res = _verify([])
+    # (the default ensemble, the smallest that resolves 10 %: at N = 60 an agreement
+    # decides nothing, exit 3)
+    res = runner.invoke(app, ["verify", str(ROOT / "examples" / "example-1-defaults.toml"),
+                              "--seed", "3", "--json", "-"])
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
+    assert data["decided"] and data["n_samples"] > 600
+    assert _verify([]).exit_code == 3
     # 4 positions x every output of the crossing, each with a positive spectral sigma:
     # agreement is never claimed over an empty or partial comparison
     model = case_model(load_case(ROOT / "examples" / "example-1-defaults.toml"))

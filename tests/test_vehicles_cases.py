@@ -171,6 +171,7 @@ def test_info_and_verify_take_a_truck(tmp_path):
     out = tmp_path / "verify.json"
     res = runner.invoke(app, ["verify", str(path), "--monte-carlo", "12", "--seed", "3",
                               "--json", str(out), "-q"])
-    assert res.exit_code in (0, 1), res.output
+    # (12 samples: compared, but too few to decide an agreement, exit 3; 1 a disagreement)
+    assert res.exit_code in (1, 3), res.output
     rep = json.loads(out.read_text(encoding="utf-8"))
     assert {p["quantity"] for p in rep["points"]} >= {"axle 5 force", "mid-span deflection"}

@@ -53,6 +53,8 @@ _UNITS = {"deflection": "m", "moment": "N m", "shear": "N", "reaction": "N", "fo
 #: a band wider than this (relative) cannot tell a sign or factor slip of the size the
 #: suite guards against (0.1 % target, slips of a few per cent) from sampling noise
 WEAK_BAND = 0.10
+#: the front-axle positions compared, as fractions of the bridge's length
+FRACTIONS = (0.25, 0.5, 0.75, 1.0)
 
 
 def output_unit(name: str) -> str:
@@ -60,16 +62,27 @@ def output_unit(name: str) -> str:
     return _UNITS.get(name.partition(":")[0], "")
 
 
-def _power_note(band: float, n_samples: int, n_points: int) -> str:
+def samples_to_resolve(n_points: int) -> int:
+    """The smallest ensemble whose band over ``n_points`` compared points is at most
+    :data:`WEAK_BAND` (``band_standard_errors(n) / sqrt(2 N)``): the default of
+    ``vbicheck verify``."""
+    z = band_standard_errors(n_points)
+    return max(10, int(np.ceil((z / WEAK_BAND) ** 2 / 2.0)))
+
+
+def _power_note(band: float, n_samples: int, n_points: int, agree: bool) -> str:
     """What the comparison can and cannot detect with this ensemble size."""
     if n_points == 0:
         return "nothing was compared: no output has a random response at the positions"
     if band <= WEAK_BAND:
         return ""
     needed = int(np.ceil(n_samples * (band / WEAK_BAND) ** 2))
-    return (f"N = {n_samples} resolves only differences above {band:.0%} (the band of "
-            f"{n_points} points): agreement says little; N >= {needed} resolves "
-            f"{WEAK_BAND:.0%}")
+    head = (f"N = {n_samples} resolves only differences above {band:.0%} (the band of "
+            f"{n_points} points)")
+    if not agree:  # a point outside even this wide band is a disagreement all the same
+        return f"{head}; a point lies outside it all the same"
+    return (f"{head}: too few samples to decide agreement (a slip of a few per cent would "
+            f"pass); N >= {needed}, or leave --monte-carlo out, resolves {WEAK_BAND:.0%}")
 
 
 class _Record(Mapping):
@@ -167,7 +180,9 @@ class Verification(_Record):
     agree : bool
         Every point agrees, and at least one was compared.
     decided : bool
-        Something was compared.
+        Something was compared, and the band is at most :data:`WEAK_BAND` wide or a point
+        lies outside it: an agreement within a wider band decides nothing (``vbicheck
+        verify`` exits 3).
     resolving_power : float
         The relative band. [-]
     note : str
@@ -198,14 +213,15 @@ class Verification(_Record):
 def compare_with_ensemble(
     case: Case,
     *,
-    n_samples: int,
+    n_samples: int | None,
     seed: int,
     speed: float | None = None,
-    fractions=(0.25, 0.5, 0.75, 1.0),
+    fractions=FRACTIONS,
     progress: Callable[[int, int], None] | None = None,
 ) -> Verification:
     """Spectral and ensemble sigma of every output at front-axle positions
-    ``fractions * length`` (the bridge's total length).
+    ``fractions * length`` (the bridge's total length), with an ensemble of ``n_samples``
+    (None: the smallest that resolves :data:`WEAK_BAND` over the points it may compare).
 
     Returns a frozen :class:`Verification` (readable as a mapping; ``to_dict()`` for JSON)
     with one point per output and position (``output`` its name, ``quantity`` a readable
@@ -220,28 +236,19 @@ def compare_with_ensemble(
     cr = model.crossing(v, res)
     t1 = time.perf_counter()
     positions = np.asarray(fractions, dtype=float) * case.bridge.length
+    sd = max((s.coefficient for s in case.surfaces), default=0.0) or 2e-6
+    candidates = _candidates(model, cr, positions, sd, case.bridge.length)
+    if n_samples is None:
+        n_samples = samples_to_resolve(len(candidates))
     mc = model_ensemble(model, v, res, positions, n_samples, seed, progress=progress)
     t2 = time.perf_counter()
-    sd = max((s.coefficient for s in case.surfaces), default=0.0) or 2e-6
     n_spans = case.bridge.n_spans
-    # a support's shear and reaction jump as an axle passes a support: where an axle stands
-    # on one the two methods may take either side of the jump (the sprung mass at the far
-    # support: 0.64 of the spectral sigma), so those outputs are not compared there
-    from .core.crossing import event_positions
-
-    events = event_positions(model.bridge, model.vehicle)
-    tol = 1e-9 * max(case.bridge.length, 1.0)
     pairs = []
-    for k, x in enumerate(mc.positions):
-        on_support = bool(np.any(np.abs(events - x) <= tol))
-        for name in cr.outputs:
-            if on_support and name.startswith(("shear:", "reaction:")):
-                continue
-            spectral = float(np.sqrt(max(np.interp(x, cr.front, cr.variance_of(name)), 0.0) * sd))
-            ens = float(mc.sigma_of(name)[k] * np.sqrt(sd))
-            if spectral == 0.0 and ens == 0.0:
-                continue  # no random response at this point (e.g. the section is at rest)
-            pairs.append((name, float(x), spectral, ens))
+    for name, k, x, spectral in candidates:
+        ens = float(mc.sigma_of(name)[k] * np.sqrt(sd))
+        if spectral == 0.0 and ens == 0.0:
+            continue  # no random response at this point (e.g. the section is at rest)
+        pairs.append((name, x, spectral, ens))
     z = band_standard_errors(len(pairs))
     band = z * mc.relative_standard_error
     points = []
@@ -252,22 +259,59 @@ def compare_with_ensemble(
             output=name, quantity=describe(name, n_spans), unit=output_unit(name),
             position=x, spectral=spectral, ensemble=ens, ratio=ratio,
             band=band, agree=bool(abs(ratio - 1.0) <= band)))
+    # nothing compared is never agreement (all([]) would be True)
+    agree = bool(points) and all(p.agree for p in points)
     return Verification(
         speed=v, n_samples=mc.n_samples, seed=mc.seed, roughness_coefficient=sd,
         standard_errors=z, relative_standard_error=mc.relative_standard_error,
         rk4_time_step=mc.time_step, resolution=res.to_dict(),
         axle_roughness=case.settings.axle_roughness, start=case.settings.start,
-        points=tuple(points),
-        # nothing compared is never agreement (all([]) would be True)
-        agree=bool(points) and all(p.agree for p in points), decided=bool(points),
-        resolving_power=band, note=_power_note(band, mc.n_samples, len(points)),
+        points=tuple(points), agree=agree,
+        decided=bool(points) and (band <= WEAK_BAND or not agree),
+        resolving_power=band, note=_power_note(band, mc.n_samples, len(points), agree),
         spectral_seconds=t1 - t0, ensemble_seconds=t2 - t1)
+
+
+def _candidates(model, cr, positions: np.ndarray, sd: float, length: float
+                ) -> list[tuple[str, int, float, float]]:
+    """The points that may be compared: (output, index of the position, position [m], its
+    spectral sigma scaled to ``sd`` [m^3], in the output's unit), every output at every
+    position but a support's shear and reaction where an axle stands on a support: they
+    jump as the axle passes it, and the two methods may take either side of the jump (the
+    sprung mass at the far support: 0.64 of the spectral sigma)."""
+    from .core.crossing import event_positions
+
+    events = event_positions(model.bridge, model.vehicle)
+    tol = 1e-9 * max(length, 1.0)
+    out = []
+    for k, x in enumerate(positions):
+        on_support = bool(np.any(np.abs(events - x) <= tol))
+        for name in cr.outputs:
+            if on_support and name.startswith(("shear:", "reaction:")):
+                continue
+            variance = max(float(np.interp(x, cr.front, cr.variance_of(name))), 0.0)
+            out.append((name, k, float(x), float(np.sqrt(variance * sd))))
+    return out
+
+
+def default_samples(case: Case, speed: float | None = None) -> int:
+    """The ensemble size ``vbicheck verify`` takes without ``--monte-carlo``: the smallest
+    that resolves :data:`WEAK_BAND` over every point it may compare at ``speed`` [m/s]
+    (default: the case's highest), :func:`samples_to_resolve`. Runs the spectral crossing
+    (a fraction of a second) to count them."""
+    from .workflow import case_model
+
+    model = case_model(case)
+    v = float(speed if speed is not None else max(case.speeds))
+    cr = model.crossing(v, model.resolve([v]))
+    positions = np.asarray(FRACTIONS) * case.bridge.length
+    return samples_to_resolve(len(_candidates(model, cr, positions, 1.0, case.bridge.length)))
 
 
 def verify_case(
     case: Case,
     *,
-    n_samples: int,
+    n_samples: int | None,
     seed: int,
     speed: float | None = None,
     progress: Callable[[int, int], None] | None = None,

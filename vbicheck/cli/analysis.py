@@ -288,9 +288,11 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
     def verify(
         case: Annotated[Path, typer.Argument(help="Case file (TOML).")],
         monte_carlo: Annotated[
-            int, typer.Option("--monte-carlo", parser=params.Count(10, 100000),
-                              metavar="INTEGER", help="Ensemble size N, 10 to 100000.")
-        ] = 400,
+            int | None, typer.Option(
+                "--monte-carlo", parser=params.Count(10, 100000), metavar="INTEGER",
+                help="Ensemble size N, 10 to 100000 (default: the smallest that resolves "
+                     "10 % over the points compared, e.g. 638 for Example 1).")
+        ] = None,
         seed: Annotated[int, params.seed_option("Seed of the random phases (reported).")
                         ] = 12345,
         speed: Annotated[
@@ -317,11 +319,12 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
 
         Exit status 0 when every compared sigma agrees with the ensemble's within z
         standard errors (z = 3, or more when many points are compared: a 1 % chance of a
-        false alarm over all of them), 1 when one does not, 2 on bad input (an ensemble
-        estimated to run longer than 30 min included, refused before it runs), 3 when
-        nothing could be compared.
+        false alarm over all of them) and that band is at most 10 % wide, 1 when one does
+        not agree, 2 on bad input (an ensemble estimated to run longer than 30 min
+        included, refused before it runs), 3 when nothing could be compared or the band
+        is wider than 10 % (too few samples to decide agreement).
         """
-        from ..verification import verify_case
+        from ..verification import default_samples, verify_case
 
         if speed is not None and speed_kmh is not None:
             raise typer.BadParameter("give --speed [m/s] or --speed-kmh [km/h], not both",
@@ -332,7 +335,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         c = output.load_case_file(case)
         from ..case.cost import check_ensemble_cost
 
-        check_ensemble_cost(c, monte_carlo, speed)  # before anything is integrated
+        if monte_carlo is None:
+            monte_carlo = default_samples(c, speed)
+        check_ensemble_cost(c, monte_carlo, speed)  # before the ensemble is integrated
         with output.progress_bar(quiet, "Monte Carlo") as update:
             report = verify_case(
                 c,
@@ -380,8 +385,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                     ],
                 )
             )
+            said = ("yes" if report["decided"] else "not decided") if report["agree"] else "no"
             typer.echo(
-                f"\nagree: {'yes' if report['agree'] else 'no'} "
+                f"\nagree: {said} "
                 f"(spectral {report['spectral_seconds']:.3f} s, "
                 f"ensemble {report['ensemble_seconds']:.2f} s)"
             )
