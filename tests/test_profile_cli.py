@@ -19,6 +19,9 @@ runner = CliRunner()
 #: what each malformed file's one line must name
 EXPECTED = {
     "binary.csv": "binary data",
+    # a header and no data: numpy's "input contained no data" warning came first (a tester's
+    # finding), and "0 sample"
+    "header-only.csv": "header-only.csv: 0 samples; a profile needs at least 8",
     "decreasing-distance.csv": "does not increase at row 32",
     "repeated-distance.csv": "does not increase at row 22",
     "non-uniform-distance.csv": "not uniformly sampled",

@@ -26,6 +26,7 @@ import contextvars
 import csv
 import io
 import re
+import warnings
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -107,8 +108,13 @@ def _fast_numbers(text: str, row0: int, cols: list[int]) -> np.ndarray | None:
     lines = text.splitlines()
     head = lines[row0 - 2]
     try:
-        data = np.loadtxt(io.StringIO("\n".join(lines[row0 - 1:])), delimiter=_delimiter(head),
-                          usecols=cols, ndmin=2, quotechar='"', dtype=float)
+        # (a file with a header only: numpy warns "input contained no data" on stderr
+        # before our own one line; the empty result is refused below)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            data = np.loadtxt(io.StringIO("\n".join(lines[row0 - 1:])),
+                              delimiter=_delimiter(head), usecols=cols, ndmin=2,
+                              quotechar='"', dtype=float)
     except (ValueError, IndexError):
         return None
     if data.shape[0] == 0 or not np.all(np.isfinite(data)):
@@ -180,7 +186,8 @@ def uniform_grid(x: np.ndarray, source: str, row0: int = 2) -> tuple[float, floa
         First distance and sample interval. [m]
     """
     if x.size < 2:
-        raise InputError(f"{source}: {x.size} sample; a profile needs at least 8")
+        raise InputError(f"{source}: {x.size} sample{'' if x.size == 1 else 's'}; a profile "
+                         "needs at least 8")
     d = np.diff(x)
     bad = np.flatnonzero(d <= 0)
     if bad.size:
