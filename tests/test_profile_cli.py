@@ -170,3 +170,13 @@ def test_psd_table_in_cycles_or_rad_per_m_is_the_same_spectrum(tmp_path):
     np.testing.assert_allclose(ob, oa, rtol=1e-12)
     np.testing.assert_allclose(gb, ga, rtol=1e-12)
     np.testing.assert_allclose(ga, gd / (2 * np.pi), rtol=1e-12)
+
+
+@pytest.mark.parametrize("args, named", [(["--class", "iso-Z"], "--class: 'iso-Z'"),
+                                         (["--class", "iso-B", "--class-value", "middle"],
+                                          "--class-value: 'middle'")])
+def test_generate_names_its_own_option_for_an_unknown_class(tmp_path, args, named):
+    # a tester's finding: the message named the case file's key surface.classes
+    r = runner.invoke(app, ["surface", "generate", *args, "-o", str(tmp_path / "p.csv")])
+    assert r.exit_code == 2 and r.stderr.count("\n") == 1, r.output
+    assert r.stderr.startswith(f"error: {named}") and "surface." not in r.stderr

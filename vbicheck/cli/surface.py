@@ -198,7 +198,8 @@ def generate_cmd(
         sd = sf.iso_to_angular(gd_n0, waviness)
         what = f"Gd(n0) = {gd_n0:g} m^3"
     else:
-        sd = sf.class_coefficient(surface_class, value, waviness)
+        sd = sf.class_coefficient(surface_class, value, waviness,
+                                  keys=("--class", "--class-value"))
         what = f"class {surface_class} ({value})"
     nyq = 0.5 / spacing if spacing > 0 else float("inf")
     lo, hi = _band(band, (0.0025, min(10.0, nyq)))

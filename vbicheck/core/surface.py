@@ -51,14 +51,18 @@ def known_classes() -> tuple[str, ...]:
     return ("smooth", *BRIDGE_CLASSES, *ISO_CLASSES_GD)
 
 
-def class_coefficient(name: str, value: str = "upper", waviness: float = 2.0) -> float:
+def class_coefficient(name: str, value: str = "upper", waviness: float = 2.0, *,
+                      keys: tuple[str, str] = ("surface.classes", "surface.class_value")
+                      ) -> float:
     """Roughness coefficient ``Sd(Omega0)`` of a named class. [m^3]
 
     ``value`` picks the class's "upper" limit (the paper), its geometric
-    "mean" (the ISO convention) or its "lower" limit. ``smooth`` is 0.
+    "mean" (the ISO convention) or its "lower" limit. ``smooth`` is 0. An unknown name or
+    value is an InputError naming ``keys`` (where they were given: the case file's keys,
+    or a command's options).
     """
     if value not in CLASS_VALUES:
-        raise InputError(f"surface.class_value: {value!r} is not one of {', '.join(CLASS_VALUES)}")
+        raise InputError(f"{keys[1]}: {value!r} is not one of {', '.join(CLASS_VALUES)}")
     if name == "smooth":
         return 0.0
     if name in BRIDGE_CLASSES:
@@ -67,7 +71,7 @@ def class_coefficient(name: str, value: str = "upper", waviness: float = 2.0) ->
         lo, hi = (iso_to_angular(v, waviness) for v in ISO_CLASSES_GD[name])
     else:
         raise InputError(
-            f"surface.classes: {name!r} is not a known class; "
+            f"{keys[0]}: {name!r} is not a known class; "
             f"use one of {', '.join(known_classes())}"
         )
     return {"upper": hi, "lower": lo, "mean": float(np.sqrt(lo * hi))}[value]
