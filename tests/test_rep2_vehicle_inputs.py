@@ -81,6 +81,15 @@ def test_tractor_semitrailer_one_row_per_nested_key_with_unit(tmp_path):
     assert "vehicle.tractor" not in rows and "vehicle.trailer" not in rows
     assert not any("{" in r["value"] for r in rows.values())  # no dict printed raw
     assert {r["source"] for r in rows.values()} == {"case file"}
+    # each body's positions from its own datum: the tractor's from its (the vehicle's)
+    # front axle, the trailer's from the trailer's front end (they read "behind the front
+    # axle", beside an axles table measured from it: a tester's finding)
+    assert (rows["vehicle.tractor.fifth_wheel"]["label"]
+            == "tractor: fifth wheel behind the front axle")
+    for key in ("axle_positions", "fifth_wheel", "cg_distance"):
+        label = rows[f"vehicle.trailer.{key}"]["label"]
+        assert label.startswith("trailer: ") and "behind the trailer's front end" in label
+    assert rows["vehicle.trailer.fifth_wheel"]["label"].startswith("trailer: kingpin")
 
 
 def _tables(table) -> str:

@@ -102,6 +102,13 @@ def _vehicle_label(key: str, value: Any) -> tuple[str, str]:
     a number without a unit is dimensionless (``–``)."""
     name = key_of(key)
     label, unit = CASE_KEYS.get(f"vehicle.{name}", (name.replace("_", " "), ""))
+    if ".trailer." in f".{key}":
+        # a semitrailer's positions are measured behind its own front end (the kingpin at
+        # trailer.fifth_wheel behind it), not behind the vehicle's front axle: the axles
+        # table, measured from the front axle, gave other numbers (a tester's finding)
+        label = label.replace("behind the front axle", "behind the trailer's front end")
+        if name == "fifth_wheel":  # the trailer's half of it: its kingpin
+            label = "kingpin (fifth wheel) behind the trailer's front end"
     unit = unit or typeset(unit_of(name))
     numbers = value if isinstance(value, list | tuple) else [value]
     if not unit and numbers and all(isinstance(v, int | float) and not isinstance(v, bool)
