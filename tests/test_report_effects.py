@@ -253,3 +253,33 @@ def test_a_provision_has_one_colour_in_every_figure():
     assert set(six) == set(names) and set(four) == {"aashto-lrfd", "sia160"}
     assert four == {code: six[code] for code in four}
     assert len(set(six.values())) == 3
+
+
+def test_the_allowance_figure_marks_each_classs_largest_valid_daf_beside_a_lift_off(
+        example2_result):
+    """Figure 5 marked per class only its largest DAF over the speeds; where that came from
+    a lift-off row, the valid row of the class (which may govern a provision) was not drawn
+    (a tester's finding on the three-span bridge: 'poor 2.26 (lift-off)' and not 1.617)."""
+    import dataclasses
+
+    from vbicheck.report import _provisions
+    from vbicheck.report import figures_checks as fc
+
+    r = example2_result  # 'poor' lifts off at every speed, 'average' at none
+    effect = fc.compared_effect(r)
+    # 'average' lifting off at 35 m/s only: its 15 and 25 m/s rows stay valid
+    rows = tuple(dataclasses.replace(x, lift_off=True) if (x.surface, x.speed) == (
+        "average", 35.0) else x for x in r.rows)
+    lifted = dataclasses.replace(r, rows=rows)
+    dafs = {(x.surface, x.speed): fc.effect_daf(x, effect) for x in rows}
+    assert fc.class_tops(lifted, "average", effect) == [
+        (max(dafs["average", 15.0], dafs["average", 25.0]), False), (dafs["average", 35.0], True)]
+    assert fc.class_tops(lifted, "poor", effect) == [(max(
+        dafs["poor", v] for v in (15.0, 25.0, 35.0)), True)]
+    assert fc.class_tops(lifted, "good", effect) == [(max(
+        dafs["good", v] for v in (15.0, 25.0, 35.0)), False)]
+    texts = [t.get_text() for t in
+             fc.fig_code_allowances(lifted, _provisions(lifted)[1]).legends[0].get_texts()]
+    assert [t for t in texts if t.startswith("average")] == [
+        f"average {max(dafs['average', 15.0], dafs['average', 25.0]):.2f}",
+        f"average {dafs['average', 35.0]:.2f} (lift-off)"]

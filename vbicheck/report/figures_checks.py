@@ -226,13 +226,28 @@ def fig_daf_speed(result: CaseResult, names: dict[str, str] | None = None) -> Fi
     return fig
 
 
+def class_tops(result: CaseResult, surface: str, effect: str) -> list[tuple[float, bool]]:
+    """The DAFs of ``effect`` Figure 5 marks for ``surface``: its largest over the valid
+    rows, then (True) the largest over the rows with lift-off where that is larger (or the
+    class has no valid row). [-]"""
+    rows = [r for r in result.rows if r.surface == surface]
+    valid = [effect_daf(r, effect) for r in rows if not r.lift_off]
+    lifted = [effect_daf(r, effect) for r in rows if r.lift_off]
+    out = [(max(valid), False)] if valid else []
+    if lifted and (not valid or max(lifted) > max(valid)):
+        out.append((max(lifted), True))
+    return out
+
+
 def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
     """Code allowances against bridge fundamental frequency with this bridge's DAFs (Fig. 17).
 
     ``curves``: :class:`~.records.ProvisionCurve` (code, label, frequencies [Hz],
     allowance [-]) per provision; NaN outside a provision's valid range leaves a gap. This
-    bridge's largest DAF per surface class (over the speeds) is placed at its fundamental
-    frequency f1; a class whose largest DAF comes from a lift-off row is drawn hollow.
+    bridge's largest valid DAF per surface class (over the speeds) is placed at its
+    fundamental frequency f1, and hollow the larger DAF of a lift-off row where the class
+    has one (only the lift-off value was drawn, and the valid row that governs a provision
+    was missing: a tester's finding).
     """
     f1 = result.bridge_frequencies[0]
     effect = compared_effect(result)
@@ -246,15 +261,12 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
         surfaces = list(dict.fromkeys(r.surface for r in result.rows))
         marks = []
         for k, name in enumerate(surfaces):
-            best = max((r for r in result.rows if r.surface == name),
-                       key=lambda r: effect_daf(r, effect))
-            lift = bool(best.lift_off)
-            daf = effect_daf(best, effect)
-            h = ax.plot([f1], [daf], linestyle="none", marker=MARKERS[k % len(MARKERS)],
-                        color="#888888" if lift else "#222222",
-                        markerfacecolor="white" if lift else "#222222", markersize=5.0,
-                        zorder=5)[0]
-            marks.append((h, f"{name} {daf:.2f}" + (" (lift-off)" if lift else "")))
+            for daf, lift in class_tops(result, name, effect):
+                h = ax.plot([f1], [daf], linestyle="none", marker=MARKERS[k % len(MARKERS)],
+                            color="#888888" if lift else "#222222",
+                            markerfacecolor="white" if lift else "#222222", markersize=5.0,
+                            zorder=5)[0]
+                marks.append((h, f"{name} {daf:.2f}" + (" (lift-off)" if lift else "")))
         # the allowance each provision's checks of this effect use, where it is not the
         # curve's value at f1 (a per-effect rule: JTG D60's f2 for a hogging moment, a
         # length-based rule on a continuous bridge): a bar of the provision's colour

@@ -154,9 +154,10 @@ FIGURE_TEXT: dict[str, tuple[str, str]] = {
         "increment) against the bridge fundamental frequency, drawn only over each provision's "
         "valid range and named at its right end; where two allowances coincide they are drawn "
         "with alternating dashes of both colours. The markers at this bridge's fundamental "
-        "frequency f1 = {f1} Hz are its largest computed DAF ({effect}) per surface class "
-        "(over the speeds), named with the class in the legend; a hollow grey marker comes "
-        "from a result with lift-off (compare the paper's Fig. 17). A bar of a provision's "
+        "frequency f1 = {f1} Hz are its largest valid DAF ({effect}) per surface class "
+        "(over the speeds), named with the class in the legend, and in hollow grey the "
+        "larger DAF of a result with lift-off, outside the model's validity, where a class "
+        "has one (compare the paper's Fig. 17). A bar of a provision's "
         "colour at f1 is the allowance its checks of that effect use where it is not the "
         "curve's value there (a rule for the effect: a higher mode's frequency, or a length "
         "on a continuous bridge)."),
