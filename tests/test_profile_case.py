@@ -157,3 +157,41 @@ def test_a_profile_too_short_for_the_fit_band_names_that_band(tmp_path):
     text = str(err.value)
     assert "surface.profiles[0]: " in text and "of the fit band (ISO 8608's" in text, text
     assert "surface.band" not in text.replace("surface.profile_band", "")
+
+
+@pytest.mark.parametrize("length, warned", [(200.0, True), (3000.0, False)])
+def test_a_psd_row_resting_on_few_profile_segments_is_warned(tmp_path, length, warned):
+    # a tester's finding: the 200 m example profile (one Welch segment of 182 m: about 2
+    # degrees of freedom per 1/12 octave at the 40 m bridge's wavelengths) gave its psd row
+    # a DAF below the 'good' class at 35 m/s though its Sd lies above good's, with a ± of
+    # the numerical error only. Here (25 m, f1 about 8 Hz, 20 m/s: 0.4 cycles/m) 200 m give
+    # 6 degrees of freedom, 58 % scatter; 3000 m about 177, 11 %, under the 30 % warned of
+    from vbicheck.workflow import MEASURED_SCATTER, measured_spectrum_warnings
+
+    x, z = sf.synthetic_profile(length, 0.05, sf.iso_to_angular(64e-6), sf.PowerLaw(2.0),
+                                (2 * np.pi * 0.0025, 2 * np.pi * 10.0), seed=1)
+    write_csv(tmp_path / "deck.csv", x, z)
+    case = _case(tmp_path, 'classes = ["good"]\nprofiles = ["deck.csv"]')
+    psd = next(s for s in case.surfaces if s.label == "deck.csv psd").spectrum
+    f1 = float(case.bridge.frequencies(1)[0] / (2 * np.pi))
+    dof = min(psd.dof_at(2 * np.pi * f1 / v) for v in case.speeds)
+    assert bool(np.sqrt(2 / dof) > MEASURED_SCATTER) is warned
+    w = measured_spectrum_warnings(case, f1)
+    assert len(w) == int(warned)
+    if warned:
+        assert w[0].startswith("surface 'deck.csv psd': the measured spectrum rests on about")
+        assert "'deck.csv fit' row" in w[0]
+        assert w[0] in run_case(case).warnings
+
+
+def test_a_psd_table_given_as_it_is_has_no_sampling_warning(tmp_path):
+    sd = 3.0e-6
+    om = np.geomspace(0.03, 30.0, 9)
+    (tmp_path / "pl.csv").write_text("frequency [rad/m],psd [m^3]\n" + "".join(
+        f"{float(a)!r},{float(sd * a**-2.0)!r}\n" for a in om))
+    from vbicheck.workflow import measured_spectrum_warnings
+
+    case = _case(tmp_path, f'roughness_coefficients = [{sd!r}]\npsd = "pl.csv"')
+    assert case.surfaces[1].spectrum.dof == ()
+    assert case.surfaces[1].spectrum.dof_at(1.0) == float("inf")
+    assert measured_spectrum_warnings(case, 5.0) == []

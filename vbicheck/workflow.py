@@ -154,6 +154,45 @@ def speed_warnings(case: Case) -> list[str]:
 NAMED_SPEEDS = 8
 
 
+#: a measured spectrum's sampling scatter (relative standard error of the PSD,
+#: ``sqrt(2 / dof)``) above which its row is warned of
+MEASURED_SCATTER = 0.3
+
+
+def measured_spectrum_warnings(case: Case, f1_hz: float) -> list[str]:
+    """A warning per surface whose spectrum is estimated from a measured profile (a
+    ``psd`` row) where its estimate is least certain among the spatial frequencies at which
+    the bridge's fundamental ``f1_hz`` [Hz] is excited at the case's speeds
+    (``Omega = 2 pi f1 / v``), when the PSD's sampling scatter there, ``sqrt(2 / dof)``,
+    exceeds :data:`MEASURED_SCATTER`: the row's DAF then rests on a PSD few profile
+    segments estimate, which its numerical error estimate does not include (a tester's
+    finding: the 200 m example profile gave its psd row a DAF of 1.34 at 35 m/s, below
+    the 'good' class, though its Sd lies above good's)."""
+    out = []
+    for s in case.surfaces:
+        if s.spectrum is None or not s.spectrum.dof:
+            continue
+        # (the fewest degrees of freedom; of equal ones the fastest speed, the most dynamic)
+        worst = min(case.speeds, key=lambda v: (s.spectrum.dof_at(2 * np.pi * f1_hz / v), -v))
+        dof = s.spectrum.dof_at(2 * np.pi * f1_hz / worst)
+        scatter = float(np.sqrt(2.0 / dof))
+        if scatter <= MEASURED_SCATTER:
+            continue
+        n = f1_hz / worst
+        fit = s.label.removesuffix(" psd") + " fit"
+        fit_note = (f"; the '{fit}' row's Sd(Omega0) has a stated interval"
+                    if any(x.label == fit for x in case.surfaces) else "")
+        out.append(
+            f"surface '{s.label}': the measured spectrum rests on about {dof:.0f} degrees of "
+            f"freedom at {n:.3g} cycles/m ({1 / n:.3g} m wavelengths), where the bridge's "
+            f"fundamental ({f1_hz:.3g} Hz) is excited at "
+            f"{speed_text(worst, case.speeds_in_kmh)}: sampling alone scatters the PSD "
+            f"there by about {scatter:.0%} (sigma by about half that), which the numerical "
+            f"error estimate does not include; a longer profile (more segments) narrows it"
+            f"{fit_note}")
+    return out
+
+
 def setting_warnings(case: Case) -> list[str]:
     """A warning for a setting the case file gives that the analysis does not use:
     ``analysis.approach_length`` with ``start = "stationary"`` (the run-up is only for a
@@ -279,6 +318,7 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
             notes.append(text)
     warnings.extend(speed_warnings(case))
     warnings.extend(setting_warnings(case))
+    warnings.extend(measured_spectrum_warnings(case, f_bridge[0]))
     if refinements:
         warnings.append(
             f"refined {refinements} time(s) (frequency points {res.frequency_points}, step "

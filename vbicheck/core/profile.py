@@ -27,6 +27,7 @@ power law).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -451,12 +452,22 @@ def smoothed_psd(spec: Spectrum, band: tuple[float, float]) -> tuple[np.ndarray,
     gd : numpy.ndarray
         ``Gd``. [m^3 per cycles/m]
     """
+    n, g, _ = _smoothed(spec, band)
+    return n, g
+
+
+def _smoothed(spec: Spectrum, band: tuple[float, float]
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`smoothed_psd` and the degrees of freedom of each band's mean: those of the
+    every-second lines it holds (adjacent Hann lines are correlated, two apart hardly, as
+    the fit takes them), at least one line's. [-]"""
     lo, hi = band
     sel = (spec.frequency >= lo * (1 - 1e-9)) & (spec.frequency <= hi * (1 + 1e-9))
     n, g = spec.frequency[sel], spec.gd[sel]
     which, cnt, used = _twelfth_octaves(n, lo, hi)
+    dof = np.ceil(cnt[used] / 2.0) * spec.dof
     return (np.bincount(which, weights=n)[used] / cnt[used],
-            np.bincount(which, weights=g)[used] / cnt[used])
+            np.bincount(which, weights=g)[used] / cnt[used], dof)
 
 
 def tabulated_spectrum(
@@ -480,12 +491,15 @@ def tabulated_spectrum(
         Where the table came from (a file name).
     """
     lo, hi = band[0] / (2 * np.pi), band[1] / (2 * np.pi)
-    n_s, g_s = smoothed_psd(spec, fit.band)
+    n_s, g_s, dof_s = _smoothed(spec, fit.band)
     keep = g_s > 0
-    n_s, g_s = n_s[keep], g_s[keep]
+    n_s, g_s, dof_s = n_s[keep], g_s[keep], dof_s[keep]
     below = np.geomspace(lo, fit.band[0], 4)[:-1] if lo < n_s[0] else np.empty(0)
     above = np.geomspace(fit.band[1], hi, 4)[1:] if hi > n_s[-1] else np.empty(0)
     n = np.concatenate([below, n_s, above])
     g = np.concatenate([fit.gd(below), g_s, fit.gd(above)])
+    # (the fitted line's nodes: its own interval, not one line's scatter)
+    dof = np.concatenate([np.full(below.size, np.inf), dof_s, np.full(above.size, np.inf)])
     n, idx = np.unique(n, return_index=True)
-    return Tabulated.from_psd(2 * np.pi * n, g[idx] / (2 * np.pi), fit.sd_omega0, label)
+    tab = Tabulated.from_psd(2 * np.pi * n, g[idx] / (2 * np.pi), fit.sd_omega0, label)
+    return dataclasses.replace(tab, dof=tuple(map(float, dof[idx])))

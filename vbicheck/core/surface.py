@@ -116,11 +116,16 @@ class Tabulated:
         PSD per unit coefficient at the nodes, > 0. [-]
     label : str
         Where the table came from (a file name). [-]
+    dof : tuple of float
+        Chi-square degrees of freedom of each node's value where the table is an estimate
+        from a measured profile (``inf`` for a node of the fitted line); empty for a table
+        given as it is. [-]
     """
 
     omega: tuple[float, ...]
     values: tuple[float, ...]
     label: str = "table"
+    dof: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         om = np.asarray(self.omega, dtype=float)
@@ -152,6 +157,14 @@ class Tabulated:
         out[lo] = ly[0] + (q[lo] - lx[0]) * (ly[1] - ly[0]) / (lx[1] - lx[0])
         out[hi] = ly[-1] + (q[hi] - lx[-1]) * (ly[-1] - ly[-2]) / (lx[-1] - lx[-2])
         return np.exp(out)
+
+    def dof_at(self, omega: float) -> float:
+        """The degrees of freedom of the table's estimate at ``omega`` [rad/m]: those of
+        the nearest node (log distance); ``inf`` for a table given as it is. [-]"""
+        if not self.dof:
+            return float("inf")
+        k = int(np.argmin(np.abs(np.log(np.asarray(self.omega)) - np.log(omega))))
+        return float(self.dof[k])
 
     def check_band(self, band: tuple[float, float]) -> None:
         """Raise unless the table covers ``band`` [rad/m] (0.1 % slack for rounding)."""
