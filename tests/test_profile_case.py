@@ -31,12 +31,17 @@ def _case(tmp_path, surface: str, name: str = "case.toml"):
     return load_case(p)
 
 
-def test_power_law_table_equals_the_coefficient_path(tmp_path):
-    sd = 3.0e-6
+def _power_law_case(tmp_path, sd: float = 3.0e-6):
+    """A case with the coefficient ``sd`` [m^3] and the same power law as a PSD table."""
     om = np.geomspace(0.03, 30.0, 9)
     (tmp_path / "pl.csv").write_text("frequency [rad/m],psd [m^3]\n" + "".join(
         f"{float(a)!r},{float(sd * a**-2.0)!r}\n" for a in om))
-    case = _case(tmp_path, f'roughness_coefficients = [{sd!r}]\npsd = "pl.csv"')
+    return _case(tmp_path, f'roughness_coefficients = [{sd!r}]\npsd = "pl.csv"')
+
+
+def test_power_law_table_equals_the_coefficient_path(tmp_path):
+    sd = 3.0e-6
+    case = _power_law_case(tmp_path, sd)
     assert [s.label for s in case.surfaces] == ["Sd=3e-06", "pl.csv psd"]
     assert len(spectra(case)) == 2  # the table is its own shape, run on its own
     res = run_case(case)
@@ -185,13 +190,9 @@ def test_a_psd_row_resting_on_few_profile_segments_is_warned(tmp_path, length, w
 
 
 def test_a_psd_table_given_as_it_is_has_no_sampling_warning(tmp_path):
-    sd = 3.0e-6
-    om = np.geomspace(0.03, 30.0, 9)
-    (tmp_path / "pl.csv").write_text("frequency [rad/m],psd [m^3]\n" + "".join(
-        f"{float(a)!r},{float(sd * a**-2.0)!r}\n" for a in om))
     from vbicheck.workflow import measured_spectrum_warnings
 
-    case = _case(tmp_path, f'roughness_coefficients = [{sd!r}]\npsd = "pl.csv"')
+    case = _power_law_case(tmp_path)
     assert case.surfaces[1].spectrum.dof == ()
     assert case.surfaces[1].spectrum.dof_at(1.0) == float("inf")
     assert measured_spectrum_warnings(case, 5.0) == []
