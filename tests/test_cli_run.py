@@ -180,7 +180,7 @@ def test_samples_to_resolve_gives_the_band_it_promises():
     for n in (1, 8, 28, 57, 400):
         big = samples_to_resolve(n)
         assert band_standard_errors(n) / (2 * big) ** 0.5 <= WEAK_BAND
-        assert band_standard_errors(n) / (2 * (big - 1)) ** 0.5 > WEAK_BAND or big == 10
+        assert band_standard_errors(n) / (2 * (big - 1)) ** 0.5 > WEAK_BAND  # the smallest
 
 
 def test_python_api_dataframes(example2_result):
@@ -411,3 +411,15 @@ def test_an_effect_that_leaves_a_provisions_effects_uncompared_never_passes(
         f"{effect} only, and the provision covers moment, shear, reaction (effect = 'auto' "
         "compares every effect a provision covers)"]
     assert [g["verdict"] for g in data["governing"]] == ["incomplete"]
+    # and the provision's own line says why (its margin is positive, nothing excluded): the
+    # JSON's governing entry, the console's note, the report's page 1 (a reviewer's finding)
+    why = data["verdict_reasons"][0].removeprefix("aashto-lrfd: ")
+    assert data["governing"][0]["unchecked"] == why
+    text = runner.invoke(app, ["run", str(case), "--html", str(tmp_path / "r.html")])
+    row = next(ln for ln in text.stdout.splitlines() if ln.startswith("aashto-lrfd "))
+    assert f"its {left} were not compared" in row
+    import html
+
+    page = html.unescape((tmp_path / "r.html").read_text(encoding="utf-8"))
+    verdicts = page.split('<h2')[1]  # section 1, the verdict per provision
+    assert why in verdicts

@@ -231,6 +231,8 @@ class CaseResult:
                 "verdict": g.verdict,
                 "check": g.check.to_dict() if g.check is not None else None,
                 "reason": g.reason,
+                # effects it covers that check.effect left uncompared ("" when none)
+                "unchecked": g.unchecked,
                 "excluded": [{"speed": c.speed, "surface": c.surface, "effect": c.effect,
                               "verdict": str(c.verdict), "reason": c.reason}
                              for c in g.not_compared],

@@ -67,6 +67,9 @@ def _governing_table(result) -> str:
                          output.one_line(g.reason, 90)])
             continue
         note = c.note or c.reason
+        if g.unchecked and g.verdict != "exceeded":  # (the whole reason is under "why:")
+            head = g.unchecked.split(":")[0]
+            note = f"{head}; {note}" if note else head
         if g.excluded:
             excluded = f"{len(g.excluded)} invalid, undecided or not applicable check(s) excluded"
             note = f"{note}; {excluded}" if note else excluded
@@ -146,7 +149,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         Exit status 0 pass (every requested provision compared and covering the DAF of
         the effects it covers), 1 fail (an allowance is exceeded by a valid result),
         2 bad input, 3 incomplete (a provision could not be compared: not applicable,
-        included, only invalid results, or a margin within the numerical error).
+        included, only invalid results, a margin within the numerical error, or effects it
+        covers that check.effect leaves uncompared).
         """
         from ..compare import incomplete_reasons
         from ..verdicts import EXIT_STATUS
@@ -335,9 +339,13 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         c = output.load_case_file(case)
         from ..case.cost import check_ensemble_cost
 
+        option = "--monte-carlo"
         if monte_carlo is None:
             monte_carlo = default_samples(c, speed)
-        check_ensemble_cost(c, monte_carlo, speed)  # before the ensemble is integrated
+            # (the option was not given: a refusal names the default and why it is so big)
+            option = "the default ensemble (the smallest that resolves 10 %), --monte-carlo"
+        # before the ensemble is integrated
+        check_ensemble_cost(c, monte_carlo, speed, option=option)
         with output.progress_bar(quiet, "Monte Carlo") as update:
             report = verify_case(
                 c,

@@ -154,6 +154,9 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
                       and getattr(c, "reason", "")})
     if gov is None and g.reason and g.reason not in reasons:
         reasons.insert(0, g.reason)
+    # effects it covers that check.effect left uncompared: why it is not covered
+    if getattr(g, "unchecked", "") and g.verdict != CheckVerdict.EXCEEDED:
+        reasons.append(g.unchecked)
     judged = [c for c in checks if c.compared]
     valued = [c for c in checks if getattr(c, "allowance", None) is not None]
     n_exceeded = sum(c.verdict == CheckVerdict.EXCEEDED for c in judged)
