@@ -45,8 +45,8 @@ def test_a_seed_out_of_range_is_one_line_naming_the_range(small, seed):
 def test_both_ends_of_the_seed_range_run_and_are_reported(small, seed):
     res = runner.invoke(app, ["verify", str(small), "--monte-carlo", "10", "--seed",
                               str(seed), "--json", "-"])
-    # a comparison was made (10 samples: too few to decide an agreement, exit 3; 1 a
-    # disagreement)
+    # a comparison was made (10 samples: too few to decide an agreement, exit 3, unless a
+    # point lies outside even that band, exit 1)
     assert res.exit_code in (1, 3), res.output
     data = json.loads(res.stdout)
     assert data["seed"] == seed and data["points"]
@@ -75,6 +75,18 @@ def test_an_ensemble_that_would_run_too_long_is_refused_before_it_runs(examples_
     assert "min of computing" in line and "at most 30 min" in line
     largest = int(line.split("at most ")[-1].split(" samples")[0])
     assert 10 <= largest < 100000
+
+
+def test_a_default_ensemble_too_long_is_refused_naming_the_default(examples_dir, monkeypatch):
+    # without --monte-carlo the ensemble is the smallest that resolves 10 %; refused, the
+    # line names it as the default (it named --monte-carlo, which the user had not given)
+    import vbicheck.verification as verification
+
+    monkeypatch.setattr(verification, "default_samples", lambda case, speed=None: 100000)
+    case = examples_dir / "continuous" / "three-span-half-car.toml"
+    line = _one_error_line(runner.invoke(app, ["verify", str(case)]), "--monte-carlo 100000")
+    assert line.startswith("error: the default ensemble (the smallest that resolves 10 %), "
+                           "--monte-carlo 100000: about")
 
 
 def test_the_largest_ensemble_named_is_the_last_one_allowed(examples_dir):

@@ -28,10 +28,12 @@ from .statistics import crawl_amplification, invariant_items, monte_carlo_items 
 
 
 def run_validation(quick: bool = False) -> list[ValidationItem]:
-    """All validation items; ``quick`` uses a smaller Monte Carlo ensemble."""
+    """All validation items; ``quick`` uses a smaller Monte Carlo ensemble (150 samples,
+    a band of about 25 %); otherwise each example's ensemble is the smallest that resolves
+    10 % over its points, as ``vbicheck verify`` takes by default."""
     return (
         closed_form_items()
         + paper_items()
         + invariant_items()
-        + monte_carlo_items(n_samples=150 if quick else 400)
+        + monte_carlo_items(n_samples=150 if quick else None)
     )

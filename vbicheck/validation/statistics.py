@@ -18,25 +18,33 @@ from .paper import HC, _paper_run, example_path
 # ----------------------------------------------------------------- Monte Carlo, invariants
 
 
-def monte_carlo_items(n_samples: int = 400, seed: int = 20261214) -> list[ValidationItem]:
-    from ..verification import compare_with_ensemble
+def monte_carlo_items(n_samples: int | None = None, seed: int = 20261214
+                      ) -> list[ValidationItem]:
+    """The Monte Carlo items of both examples, each point within its band; ``n_samples``
+    None: the ensemble that resolves 10 % (:func:`vbicheck.verification.samples_to_resolve`).
+    A smaller one's band is wider, and its note says that it decides no agreement."""
+    from ..verification import WEAK_BAND, compare_with_ensemble
 
     items = []
     for name in ("example-1-defaults.toml", HC):
         case = load_case(example_path(name))
         rep = compare_with_ensemble(case, n_samples=n_samples, seed=seed)
+        weak = ("" if rep["resolving_power"] <= WEAK_BAND else
+                f"; a band above {WEAK_BAND:.0%}: too few samples to decide an agreement "
+                "(vbicheck verify would say 'not decided')")
         for p in rep["points"]:
             items.append(
                 _item(
                     "Monte Carlo",
                     f"{name}: sigma of {p['quantity']} at x = {p['position']:.1f} m",
-                    f"ensemble of {n_samples} profiles (seed {seed}), RK4 time integration",
+                    f"ensemble of {rep['n_samples']} profiles (seed {seed}), RK4 time "
+                    "integration",
                     p["spectral"],
                     p["ensemble"],
                     p["band"],
                     note=(f"{rep['standard_errors']:.2f} standard errors of a standard "
                           "deviation, z/sqrt(2N) (z = 3 or the 1 % family-wise quantile "
-                          "over the points compared)"),
+                          f"over the points compared){weak}"),
                 )
             )
     return items
