@@ -426,3 +426,24 @@ def test_included_provision_rejects_a_rule(tmp_path: Path) -> None:
     text = VALID.replace('kind = "increment"', 'kind = "included"')
     with pytest.raises(ProvisionError, match=r"my-code\.toml: rule: .*included in the load model"):
         load_file(write(tmp_path, text))
+
+
+def test_a_provision_stating_no_effects_never_passes_by_an_explicit_effect(tmp_path: Path):
+    # a format-1 file names no effects: compared with the deflection as check.effect asks,
+    # its cover cannot show that the effects it is for were compared (a reviewer's finding)
+    from types import SimpleNamespace
+
+    from vbicheck.compare import governing, incomplete_reasons, overall_verdict, run_checks
+
+    write(tmp_path, VALID)
+    assert get_provision("my-code", [tmp_path]).effects == ()
+    row = SimpleNamespace(speed=20.0, surface="good", daf=1.1, daf_moment=1.1,
+                          error={"daf": 0.0, "daf_moment": 0.0})
+    checks = run_checks([row], f1_hz=5.0, span=40.0, n_axles=2, provision_ids=["my-code"],
+                        effect="deflection", codes_dirs=[tmp_path])
+    assert [c.verdict for c in checks] == ["covered"]
+    assert governing(checks)["my-code"].verdict == "incomplete"
+    assert overall_verdict(checks, ["my-code"]) == "incomplete"
+    assert incomplete_reasons(checks, ["my-code"]) == [
+        "my-code: its file states no load effects it covers, so check.effect = 'deflection' "
+        "cannot show that they were compared"]

@@ -46,7 +46,8 @@ def test_speeds_that_look_given_in_the_other_unit_are_warned():
     # many: the first eight named, the rest counted (a sweep named 49 on one line)
     (w,) = warned("speeds = [" + ", ".join(str(41.0 + k) for k in range(12)) + "]")
     assert w.startswith("analysis.speeds: 41, 42, 43, 44, 45, 46, 47, 48 m/s (148, 151, 155, "
-                        "158, 162, 166, 169, 173 km/h) and 4 more up to 52 m/s are above 40")
+                        "158, 162, 166, 169, 173 km/h) and 4 more up to 52 m/s (187 km/h) "
+                        "are above 40")
 
 
 def test_an_approach_length_a_stationary_start_does_not_use_is_warned():

@@ -275,6 +275,11 @@ def _left_unchecked(p: Provision, effect: str) -> list[str]:
 def _unchecked_reason(p: Provision, effect: str) -> str:
     """Why provision ``p`` cannot pass on the checks ``effect`` gives it (empty when every
     kind it covers is compared): :attr:`Check.unchecked`."""
+    if p.scope == "global" and not p.included and not p.effects and effect != "auto":
+        # (a provision file that states no effects: what it covers is unknown, so a
+        # comparison by an explicit effect cannot show that its own were compared)
+        return (f"its file states no load effects it covers, so check.effect = {effect!r} "
+                "cannot show that they were compared")
     left = _left_unchecked(p, effect)
     if not left:
         return ""

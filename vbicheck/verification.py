@@ -76,7 +76,7 @@ def _power_note(band: float, n_samples: int, n_points: int, agree: bool) -> str:
         return "nothing was compared: no output has a random response at the positions"
     if band <= WEAK_BAND:
         return ""
-    needed = int(np.ceil(n_samples * (band / WEAK_BAND) ** 2))
+    needed = samples_to_resolve(n_points)
     head = (f"N = {n_samples} resolves only differences above {band:.0%} (the band of "
             f"{n_points} points)")
     if not agree:  # a point outside even this wide band is a disagreement all the same

@@ -140,8 +140,8 @@ def speed_warnings(case: Case) -> list[str]:
     if not fast:
         return []
     named = fast[:NAMED_SPEEDS]  # (a sweep of 200 speeds named 49 on one line)
-    more = (f" and {len(fast) - len(named)} more up to {max(fast):g} m/s"
-            if len(fast) > len(named) else "")
+    more = (f" and {len(fast) - len(named)} more up to {max(fast):g} m/s "
+            f"({max(fast) * 3.6:.0f} km/h)" if len(fast) > len(named) else "")
     values = ", ".join(f"{v:g}" for v in named)
     kmh = ", ".join(f"{v * 3.6:.0f}" for v in named)
     verb = "is" if len(fast) == 1 else "are"

@@ -138,6 +138,9 @@ class Tabulated:
             raise InputError(f"{self.label}: PSD frequencies must be > 0 and increasing")
         if not np.all(va > 0):
             raise InputError(f"{self.label}: PSD values must be > 0 (log-log interpolation)")
+        if self.dof and len(self.dof) != om.size:
+            raise ValueError(f"{self.label}: {len(self.dof)} degrees of freedom for "
+                             f"{om.size} nodes")  # (vbicheck's own tables: a bug, not input)
 
     @classmethod
     def from_psd(cls, omega: np.ndarray, g: np.ndarray, scale: float, label: str) -> Tabulated:
@@ -159,12 +162,13 @@ class Tabulated:
         return np.exp(out)
 
     def dof_at(self, omega: float) -> float:
-        """The degrees of freedom of the table's estimate at ``omega`` [rad/m]: those of
-        the nearest node (log distance); ``inf`` for a table given as it is. [-]"""
+        """The degrees of freedom of the table's estimate at ``omega`` [rad/m]: the fewer
+        of the two nodes the interpolation takes there (the end node beyond the table);
+        ``inf`` for a table given as it is. [-]"""
         if not self.dof:
             return float("inf")
-        k = int(np.argmin(np.abs(np.log(np.asarray(self.omega)) - np.log(omega))))
-        return float(self.dof[k])
+        k = int(np.searchsorted(np.asarray(self.omega), omega))
+        return float(min(self.dof[max(k - 1, 0)], self.dof[min(k, len(self.dof) - 1)]))
 
     def check_band(self, band: tuple[float, float]) -> None:
         """Raise unless the table covers ``band`` [rad/m] (0.1 % slack for rounding)."""
