@@ -196,3 +196,11 @@ def test_a_psd_table_given_as_it_is_has_no_sampling_warning(tmp_path):
     assert case.surfaces[1].spectrum.dof == ()
     assert case.surfaces[1].spectrum.dof_at(1.0) == float("inf")
     assert measured_spectrum_warnings(case, 5.0) == []
+
+
+def test_dof_at_takes_the_fewer_of_the_two_nodes_it_interpolates():
+    tab = sf.Tabulated((1.0, 2.0, 4.0), (1.0, 0.5, 0.25), "t", dof=(4.0, 10.0, float("inf")))
+    assert tab.dof_at(1.5) == 4.0 and tab.dof_at(3.9) == 10.0 and tab.dof_at(2.0) == 4.0
+    assert tab.dof_at(0.5) == 4.0 and tab.dof_at(9.0) == float("inf")  # beyond: the end's
+    with pytest.raises(ValueError, match="2 degrees of freedom for 3 nodes"):
+        sf.Tabulated((1.0, 2.0, 4.0), (1.0, 0.5, 0.25), "t", dof=(4.0, 10.0))
