@@ -154,8 +154,9 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
                       and getattr(c, "reason", "")})
     if gov is None and g.reason and g.reason not in reasons:
         reasons.insert(0, g.reason)
-    # effects it covers that check.effect left uncompared: why it is not covered
-    if getattr(g, "unchecked", "") and g.verdict != CheckVerdict.EXCEEDED:
+    # effects it covers that check.effect left uncompared: why a covering governing check
+    # leaves it incomplete (beside no governing check, its own reason says why)
+    if getattr(g, "unchecked", "") and gov is not None and g.verdict != CheckVerdict.EXCEEDED:
         reasons.append(g.unchecked)
     judged = [c for c in checks if c.compared]
     valued = [c for c in checks if getattr(c, "allowance", None) is not None]
