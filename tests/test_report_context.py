@@ -530,3 +530,17 @@ def test_the_workflow_records_the_provision_warnings_it_makes(example2_result):
     assert any("superseded" in w for w in notes) and any("verify" in w for w in notes)
     assert not any(w.startswith("lift-off") for w in notes)
     assert any(w.startswith("lift-off") for w in warnings)
+
+
+def test_section_2_and_the_method_say_alike_how_a_default_setting_was_chosen(
+        example2_result, props):
+    # Section 2 said the frequency points were "chosen from the band", the Method section
+    # "chosen from the physics" (a tester's finding): one text for both, CHOSEN
+    from vbicheck.report.method import CHOSEN
+
+    ctx = build_context(example2_result, props, environment=ENV)
+    rows = {r["key"]: r for sec in ctx["inputs"] for r in sec["rows"]}
+    for key, what in (("analysis.time_step", "time step"),
+                      ("analysis.frequency_points", "frequency points")):
+        assert rows[key]["source"] == "default" and rows[key]["note"] == CHOSEN[what]
+        assert f"{what} {CHOSEN[what]}" in ctx["method"]["resolution"]["origin"]

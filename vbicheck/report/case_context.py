@@ -39,7 +39,7 @@ from .labels import (
     MAX_SHAPES,
     START_TEXT,
 )
-from .method import error_estimate_text, method_context
+from .method import CHOSEN, error_estimate_text, method_context
 from .numbers import NA, error_text, fixed, general, sci, speed_label
 from .project import document_control
 from .records import (
@@ -297,9 +297,9 @@ def _inputs(result: Any, props: Mapping[str, Any]) -> list[dict[str, Any]]:
         _input_row(doc, "analysis.approach_length", st.approach_length,
                    note="" if st.start == "rest" else "not used with start = stationary"),
         _input_row(doc, "analysis.time_step", res.time_step,
-                   note="" if st.time_step is not None else "chosen from the physics"),
+                   note="" if st.time_step is not None else CHOSEN["time step"]),
         _input_row(doc, "analysis.frequency_points", res.frequency_points,
-                   note="" if st.frequency_points is not None else "chosen from the band"),
+                   note="" if st.frequency_points is not None else CHOSEN["frequency points"]),
         _input_row(doc, "analysis.error_estimate", st.error_estimate),
     ]
     analysis_rows[5]["value"] = general(res.time_step, 4)

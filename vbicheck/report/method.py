@@ -14,6 +14,11 @@ from typing import Any
 
 from .numbers import fixed, general
 
+#: how a setting the case file leaves out is chosen (docs/method.md section 5), as Section 2
+#: and the Method section both say it
+CHOSEN = {"modes": "chosen from the physics", "time step": "chosen from the physics",
+          "frequency points": "chosen from the band and the modes' damping"}
+
 
 def _given(doc: Mapping[str, Any], key: str) -> bool:
     section = doc.get("analysis") if isinstance(doc, Mapping) else None
@@ -36,7 +41,7 @@ def resolution_text(result: Any) -> dict[str, str]:
     origin = []
     for what, given in (("modes", modes_given), ("time step", _given(doc, "time_step")),
                         ("frequency points", _given(doc, "frequency_points"))):
-        origin.append(f"{what} {'from the case file' if given else 'chosen from the physics'}")
+        origin.append(f"{what} {'from the case file' if given else CHOSEN[what]}")
     return {
         "modes": str(res.modes),
         "time_step": f"{fixed(res.time_step, 2, scale=1e3)} ms",
@@ -152,4 +157,4 @@ def method_context(result: Any) -> dict[str, Any]:
     }
 
 
-__all__ = ["error_estimate_text", "method_context", "resolution_text"]
+__all__ = ["CHOSEN", "error_estimate_text", "method_context", "resolution_text"]
