@@ -180,3 +180,12 @@ def test_generate_names_its_own_option_for_an_unknown_class(tmp_path, args, name
     r = runner.invoke(app, ["surface", "generate", *args, "-o", str(tmp_path / "p.csv")])
     assert r.exit_code == 2 and r.stderr.count("\n") == 1, r.output
     assert r.stderr.startswith(f"error: {named}") and "surface." not in r.stderr
+
+
+def test_classify_prints_the_fit_and_its_interval_to_the_same_decimals():
+    # a tester's finding: "43.5" beside "28.1 - 67.36" (four significant digits each)
+    r = classify(str(ROOT / "examples" / "measured-profile" / "deck.csv"))
+    assert r.exit_code == 0, r.output
+    row = next(ln for ln in r.stdout.splitlines() if ln.startswith("elevation"))
+    value, lo, _, hi = row.split()[1:5]
+    assert {len(x.split(".")[1]) for x in (value, lo, hi)} == {2}, row

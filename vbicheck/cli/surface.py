@@ -45,7 +45,9 @@ def _report(result) -> str:
         f = ch.fit
         a, b = f.interval(LEVEL)
         wa, wb = f.waviness_interval(LEVEL)
-        rows.append([ch.name, f"{f.gd_n0 * 1e6:.4g}", f"{a * 1e6:.4g} - {b * 1e6:.4g}",
+        # the value and its interval to the same decimals (".4g" printed 28.1 - 67.36)
+        d = _decimals(f.gd_n0 * 1e6)
+        rows.append([ch.name, f"{f.gd_n0 * 1e6:.{d}f}", f"{a * 1e6:.{d}f} - {b * 1e6:.{d}f}",
                      f"{f.waviness:.3f}", f"{wa:.2f} - {wb:.2f}", f"{f.sd_omega0 * 1e6:.4g}",
                      ch.iso_class, ch.bridge_class, f"{ch.iri.overall:.3f}"])
     lines.append(output.table(
@@ -210,6 +212,13 @@ def generate_cmd(
     output.info(f"{out}: {x.size} samples, {length:g} m at {spacing:g} m; {what}, "
                 f"Sd(1 rad/m) = {sd:.4g} m^3, w = {waviness:g}, band {lo:g}-{hi:g} cycles/m, "
                 f"seed {seed}")
+
+
+def _decimals(x: float, digits: int = 4) -> int:
+    """Decimals that give ``x`` ``digits`` significant digits (none for a large one)."""
+    if not (math.isfinite(x) and x > 0):
+        return digits - 1
+    return max(0, digits - 1 - math.floor(math.log10(x)))
 
 
 def register(app: typer.Typer) -> None:
