@@ -121,7 +121,9 @@ def test_excluded_rows_are_listed_with_their_reason(example2_result, props):
     _, dom = _html(example2_result, props)
     box = next(dom.iter("div", "excluded"))
     items = [i.text().replace(" :", ":") for i in box.iter("li", "excluded-reason")]
-    assert "15 m/s poor, 25 m/s poor, 35 m/s poor: a wheel lifts off" in " ".join(items)
+    # (each reason with the provisions whose checks it excludes: the list named none)
+    assert ("aashto-lrfd, as5100.2, sia160 — 15 m/s poor, 25 m/s poor, 35 m/s poor: a wheel "
+            "lifts off") in " ".join(items)
     # the paper's AS 5100.2 1.4 (a local-effect allowance) covering the deflection: each
     # such check listed once under its reason, never governing (the undecided ones are
     # in the test below, on Example 2 with the defaults)
@@ -129,6 +131,7 @@ def test_excluded_rows_are_listed_with_their_reason(example2_result, props):
     assert local and all(c.code == "as5100.2" and c.reason.startswith("for local effects")
                          for c in local)
     (item,) = [i for i in items if "for local effects" in i]
+    assert item.startswith("as5100.2 — ")
     import re
 
     shown = sum(f"{c.speed:g} m/s {c.surface} (" in item for c in local)
@@ -160,6 +163,7 @@ def test_an_undecided_check_is_listed_with_its_effect():
     for c in undecided:
         assert f"{c.speed:g} m/s {c.surface} ({effect_label(c.effect)})" in item
     assert item.count("(") == len({(c.speed, c.surface, c.effect) for c in undecided}) + 1
+    assert item.startswith(f"{', '.join(dict.fromkeys(c.code for c in undecided))} — ")
 
 
 def _with_project(result, **fields):

@@ -212,8 +212,11 @@ def _excluded_rows(chosen: Mapping[str, Any], kmh: bool, spans: int = 1
     """The checks left out of the governing choice, grouped by reason: ``rows`` (speed and
     class, text; an undecided or under-counted check also names its effect, which may be
     one of several of the same row; a check not applicable is one of its effect, whatever
-    the row: it depends on the effect alone), ``reason``, ``n`` (entries)."""
+    the row: it depends on the effect alone), ``reason``, ``n`` (entries) and ``codes`` (the
+    provisions whose checks they are: a lift-off row is excluded for every provision, a
+    local-effect cover for that provision only; the list named none)."""
     by_reason: dict[str, dict[str, None]] = {}
+    codes: dict[str, dict[str, None]] = {}
     for g in chosen.values():
         for c in g.not_compared:  # invalid, incomplete or not applicable
             effect = effect_label(c.effect, spans) if c.effect else ""
@@ -227,7 +230,9 @@ def _excluded_rows(chosen: Mapping[str, Any], kmh: bool, spans: int = 1
                 named = effect and c.verdict != CheckVerdict.INVALID
                 entry = f"{where} ({effect})" if named else where
             by_reason.setdefault(key, {})[entry] = None
-    return [{"reason": reason, "rows": _listing(list(entries)), "n": len(entries)}
+            codes.setdefault(key, {})[c.code] = None
+    return [{"reason": reason, "rows": _listing(list(entries)), "n": len(entries),
+             "codes": ", ".join(codes[reason])}
             for reason, entries in by_reason.items()]
 
 
