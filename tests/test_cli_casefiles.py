@@ -27,6 +27,11 @@ def test_init_writes_a_commented_template_that_loads(model, tmp_path):
     assert f'model = "{model}"' in text
     case = load_case(target)
     assert case.vehicle.model == model
+    # as written it warns of none of its own settings (every template set approach_length
+    # beside its stationary start, and the run warned of it: a tester's finding)
+    from vbicheck.workflow import setting_warnings
+
+    assert setting_warnings(case) == []
     assert [s.label for s in case.surfaces] == ["smooth", "very-good", "good", "average", "poor"]
     info = runner.invoke(app, ["info", str(target)])
     assert info.exit_code == 0, info.output

@@ -37,7 +37,7 @@ speeds = [15.0, 25.0, 35.0]    # m/s (or speeds_kmh = [54.0, 90.0, 126.0])
 peak_factor = 1.0              # DAF = max(deterministic + peak_factor * sigma) / static
 axle_roughness = "same-track"  # "same-track" (rear axle follows the front) | "independent" (paper)
 start = "stationary"           # "stationary" | "rest" (paper: from rest approach_length before)
-approach_length = 40.0         # m, used with start = "rest"
+# approach_length = 40.0       # m, with start = "rest" only (a stationary start warns of it)
 
 [check]
 codes = ["aashto-lrfd", "as5100.2-2017-m1600", "sia160"]   # provision ids: vbicheck codes list
