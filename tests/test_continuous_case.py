@@ -83,7 +83,7 @@ def test_continuous_case_with_values_per_span_and_sections():
     ("spans = [20.0, 30.0]\nmass_per_length = 1.2e4\nflexural_rigidity = 1e11\n",
      "sections = [5.0, 5.0]\n", "sections"),
     ("spans = [20.0, 30.0]\nmass_per_length = 1.2e4\nflexural_rigidity = 1e11\n",
-     "sections = [20.0]\n", "a support"),
+     "sections = [20.0]\n", "20: support 2, where the deflection is zero"),
 ])
 def test_bad_continuous_input_names_the_field(bridge, analysis, where):
     with pytest.raises(CaseFileError) as exc:

@@ -132,3 +132,35 @@ def test_a_file_over_the_size_cap_is_refused_before_it_is_hashed(tmp_path, monke
     value = '["big.csv"]' if key == "profiles" else '"big.csv"'
     msg = _error(_write_case(tmp_path, f"{key} = {value}"))
     assert "big.csv" in msg and "16" in msg, msg
+
+
+@pytest.mark.parametrize("spans, sections, index, says", [
+    ([40.0], [40.0], 0, "40.0: the right end support 2, where the deflection and the moment are "
+                        "zero; its shear and reaction are shear:support-2 and "
+                        "reaction:support-2 already"),
+    ([40.0], [1e-9], 0, "1e-09: the left end support 1"),
+    ([25.0, 35.0, 25.0], [10.0, 60.0], 1, "60.0: support 3, where the deflection is zero; its "
+                                          "moment is moment:support-3"),
+    ([40.0], [12.5, 12.50004], 1, "12.50004: its name x=12.5 is that of sections[0] (12.5)"),
+    ([200.0], [100.123456, 100.1234], 1, "100.1234: its name x=100.123 is that of sections[0]"),
+    ([40.0], [50.0], 0, "50.0: beyond the bridge; give a position between 0 and 40 m"),
+])
+def test_a_section_at_a_support_or_named_as_another_is_refused_saying_which(
+        spans, sections, index, says):
+    # a tester's findings: x = 40 on a 40 m span was "beyond the bridge", a support's message
+    # printed "moment:support-K" literally, and two sections named alike kept one (the
+    # other's effects silently dropped)
+    from vbicheck.case import parse_case
+    from vbicheck.core.bridge.effects import section_faults
+    from vbicheck.errors import InputError
+
+    (i, why), *_ = section_faults(sections, spans)
+    assert i == index and f"{sections[i]}: {why}".startswith(says)
+    bridge = (f"span = {spans[0]!r}" if len(spans) == 1 else f"spans = {spans!r}")
+    text = (f'title = "t"\n[bridge]\n{bridge}\nmass_per_length = 12000.0\n'
+            "flexural_rigidity = 1.275e11\n[vehicle]\npreset = \"paper-half-car\"\n"
+            '[surface]\nclasses = ["good"]\n[analysis]\nspeeds = [25.0]\n'
+            f"sections = {sections!r}\n")
+    with pytest.raises(InputError, match=rf"analysis\.sections\[{index}\]: "):
+        parse_case(text, "c")
+    assert section_faults([10.0, 30.0], [40.0]) == []

@@ -331,17 +331,13 @@ class CaseModel(Strict):
 
     @model_validator(mode="after")
     def _sections_on_the_bridge(self) -> CaseModel:
+        from ..core.bridge.effects import section_faults
+
         b = self.bridge
         spans = [b.span] if b.spans is None else b.spans
-        supports = [sum(spans[:k]) for k in range(1, len(spans))]
-        length = sum(spans)
-        for i, x in enumerate(self.analysis.sections):
-            if not x < length:
-                raise ValueError(f"analysis.sections[{i}]: {show(x)}: beyond the bridge; give "
-                                 f"a position between 0 and {length:g} m from the left end")
-            if any(abs(x - p) <= 1e-9 * length for p in supports):
-                raise ValueError(f"analysis.sections[{i}]: {show(x)}: a support, where the "
-                                 "deflection is zero; its moment is moment:support-K already")
+        sections = self.analysis.sections
+        for i, why in section_faults(sections, spans):
+            raise ValueError(f"analysis.sections[{i}]: {show(sections[i])}: {why}")
         return self
 
 

@@ -145,17 +145,10 @@ class ModalBridge(ABC):
     # ------------------------------------------------------------ effects
     def effects(self, sections: Sequence[float] = ()) -> tuple[Effect, ...]:
         """The default effects plus those at user ``sections`` [m from the left end]."""
-        for x in sections:
-            if not (np.isfinite(x) and 0.0 < x < self.length):
-                raise InputError(
-                    f"analysis.sections: {x!r} must lie on the bridge, between 0 and "
-                    f"{self.length:g} m"
-                )
-            if np.any(np.abs(self.supports - x) <= 1e-9 * self.length):
-                raise InputError(
-                    f"analysis.sections: {x!r} is a support, where the deflection is zero; "
-                    "its moment is moment:support-K already"
-                )
+        from .effects import section_faults
+
+        for i, why in section_faults(sections, self.spans):
+            raise InputError(f"analysis.sections[{i}]: {float(sections[i]):g}: {why}")
         return default_effects(self.spans, sections)
 
     @cached_property

@@ -83,6 +83,47 @@ def section_label(x: float) -> str:
     return f"x={float(x):g}"
 
 
+def section_faults(sections: Sequence[float], spans: Sequence[float]) -> list[tuple[int, str]]:
+    """Why user sections [m from the left end] of a bridge of ``spans`` [m] cannot be
+    computed: (index, reason) for a section off the bridge, at a support (named, with the
+    effects that already hold it), or named as an earlier one (:func:`section_label` keeps
+    six significant digits: the later one's effects were silently dropped). Empty when all
+    can be. The case file's check and the bridge's own say the same."""
+    length = float(sum(spans))
+    tol = 1e-9 * max(length, 1.0)
+    supports = [0.0] + [float(sum(spans[:k + 1])) for k in range(len(spans))]
+    out: list[tuple[int, str]] = []
+    named: dict[str, int] = {}
+    for i, x in enumerate(sections):
+        x = float(x)
+        if not (np.isfinite(x) and -tol <= x <= length + tol):
+            out.append((i, f"beyond the bridge; give a position between 0 and {length:g} m "
+                           "from the left end"))
+            continue
+        k = min(range(len(supports)), key=lambda j: abs(supports[j] - x))
+        if abs(supports[k] - x) <= tol:
+            n = k + 1  # supports are numbered from 1 at the left end
+            if 0 < k < len(spans):
+                out.append((i, f"support {n}, where the deflection is zero; its moment is "
+                               f"moment:support-{n}, its shear and reaction shear:support-{n} "
+                               f"and reaction:support-{n} already"))
+            else:
+                end = "left" if k == 0 else "right"
+                out.append((i, f"the {end} end support {n}, where the deflection and the "
+                               f"moment are zero; its shear and reaction are shear:support-{n} "
+                               f"and reaction:support-{n} already"))
+            continue
+        label = section_label(x)
+        if label in named:
+            j = named[label]
+            out.append((i, f"its name {label} is that of sections[{j}] "
+                           f"({float(sections[j]):g}): a section's name keeps six significant "
+                           "digits; give positions that differ in them"))
+            continue
+        named[label] = i
+    return out
+
+
 def default_effects(spans: Sequence[float], sections: Sequence[float] = ()) -> tuple[Effect, ...]:
     """The effects computed by default, in a fixed order.
 
