@@ -295,3 +295,18 @@ def test_vehicle_damping_ratios_match_the_closed_form():
     m, k, c = 20000.0, 4e6, 2.0e4
     zeta = vehicle_damping_ratios(sprung_mass(m, k, c))
     assert zeta == pytest.approx([c / (2 * np.sqrt(k * m))] * 2, rel=1e-12)
+
+
+@pytest.mark.parametrize("members, key", [
+    ('[[vehicles]]\npreset = "paper-half-car"\n[[vehicles]]\n'
+     'preset = "vbi2d-sprung-mass-5750"\ngap = 5.0\n', "vehicles[1].damping: 0: "),
+    ('[[vehicles]]\npreset = "vbi2d-sprung-mass-5750"\n', "vehicles[0].damping: 0: "),
+])
+def test_an_undamped_convoy_member_is_named_by_its_index_and_key(members, key):
+    # a tester's finding: "vehicles[].tyre_damping: a vehicle mode is damped 3.3e-16 % of
+    # critical" (no index, a key the sprung mass has not, no value, round-off as a ratio)
+    text = ('title = "c"\n[bridge]\nspan = 40.0\nmass_per_length = 12000.0\n'
+            "flexural_rigidity = 1.275e11\n" + members
+            + '[surface]\nclasses = ["good"]\n[analysis]\nspeeds = [25.0]\n')
+    msg = _error(text)
+    assert key + "a vehicle mode is damped 0 % of critical" in msg, msg

@@ -153,14 +153,30 @@ def check_damping(case: Case) -> None:
     zeta = vehicle_damping_ratios(v)
     if zeta.size and zeta.min() >= MIN_STATIONARY_DAMPING_RATIO:
         return
-    where, value = blame(v, undamped_dampers(v))
+    if v.model == "convoy":
+        # the member whose mode is the least damped, keyed as the case file has it (the
+        # convoy's own key was "vehicles[].tyre_damping", a sprung mass's its "damping")
+        k = min(range(len(v.members)), key=lambda i: _least_damping(v.members[i]))
+        where, value = blame(v.members[k], undamped_dampers(v.members[k]))
+        where = where.replace("vehicle.", f"vehicles[{k}].", 1)
+    else:
+        where, value = blame(v, undamped_dampers(v))
+        if isinstance(case.document, dict) and "vehicles" in case.document:
+            where = where.replace("vehicle.", "vehicles[0].", 1)  # a convoy of one
     shown = f"{show(value)}: " if value is not None else ""
-    least = f"{100 * zeta.min():.2g} %" if zeta.size else "0 %"
+    # (round-off of an undamped mode, 3.3e-16 %, is none at all)
+    least = (f"{100 * zeta.min():.2g} %" if zeta.size and zeta.min() > 1e-9 else "0 %")
     raise CaseFileError(case.source, one_line(
         f"{where}: {shown}a vehicle mode is damped {least} of critical (at least "
         f"{100 * MIN_STATIONARY_DAMPING_RATIO:g} % needed): an undamped vehicle has no "
         "stationary random response for start = \"stationary\"; give the dampers' values "
         "or set [analysis] start = \"rest\""))
+
+
+def _least_damping(v: Vehicle) -> float:
+    """The damping ratio of a vehicle's least-damped rigid-road mode (inf without one)."""
+    zeta = vehicle_damping_ratios(v)
+    return float(zeta.min()) if zeta.size else float("inf")
 
 
 def undamped_dampers(v: Vehicle) -> str:
