@@ -204,3 +204,19 @@ def test_a_stopped_review_leaves_no_half_written_report(tmp_path, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         rv.review([tmp_path / "s"], reports_dir=out)
     assert sorted(p.name for p in out.iterdir()) == sorted(p.name for p in keep)
+
+
+def test_a_warning_many_submissions_share_is_said_once_with_their_count():
+    # a tester's finding: 40 alike submissions printed sia160's "superseded" and "verify"
+    # warnings 40 times each on stderr (about 90 lines)
+    from types import SimpleNamespace
+
+    from vbicheck.cli.batch import submission_warnings
+
+    outs = [SimpleNamespace(name=f"c{k}.toml", warnings=("sia160 is superseded",))
+            for k in range(5)]
+    outs.append(SimpleNamespace(name="d.toml", warnings=("lift-off at 35 m/s",
+                                                         "sia160 is superseded")))
+    assert submission_warnings(outs) == [
+        "warning: 6 submissions (c0.toml, c1.toml, c2.toml and 3 more): sia160 is superseded",
+        "warning: d.toml: lift-off at 35 m/s"]

@@ -167,6 +167,29 @@ FigureSurface = Annotated[str | None, typer.Option(
     "--figure-surface", help="Surface of the span and axle-spacing figures (default: good).")]
 
 
+#: submissions a repeated warning names before it counts the rest
+_NAMED = 3
+
+
+def submission_warnings(outcomes) -> list[str]:
+    """The review's warning lines: each warning once, with the submissions it is of."""
+    said: dict[str, list[str]] = {}
+    for o in outcomes:
+        for w in o.warnings:
+            said.setdefault(w, []).append(shown_name(o.name))
+    return [f"warning: {_of_submissions(names)}: {w}" for w, names in said.items()]
+
+
+def _of_submissions(names: list[str]) -> str:
+    """Whose a warning is: one submission's name, or how many and the first few (40 alike
+    submissions printed a provision's "superseded" warning 40 times: a tester's finding)."""
+    if len(names) == 1:
+        return names[0]
+    first = ", ".join(names[:_NAMED])
+    rest = f" and {len(names) - _NAMED} more" if len(names) > _NAMED else ""
+    return f"{len(names)} submissions ({first}{rest})"
+
+
 def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, each measured alone
     @app.command()
     def review(
@@ -251,8 +274,8 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
             if o.traceback:  # a bug in vbicheck: keep the evidence, on stderr
                 output.echo(f"internal error reviewing {shown_name(o.name)}:\n{o.traceback}",
                             err=True)
-            for w in o.warnings:
-                output.info(f"warning: {shown_name(o.name)}: {w}", quiet)
+        for line in submission_warnings(result.outcomes):
+            output.info(line, quiet)
         where = f"on {scheduler}" if scheduler else f"with {workers} worker(s)"
         output.info(f"reviewed {len(result.outcomes)} submission(s) in {result.seconds:.1f} s "
                     f"{where} ({result.throughput:.0f} per minute)", quiet)
