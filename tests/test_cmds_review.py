@@ -47,6 +47,10 @@ def test_an_empty_folder_is_one_invalid_entry_and_the_rest_complete(tmp_path):
     assert "no *.toml case files" in empty["message"]
     assert [c.find("error") is not None for c in cases] == [False, True]
     assert [r["verdict"] for r in rows] == ["pass", "invalid"]
+    # how many checks: the JSON and the CSV alike, none for what was not reviewed (the JSON
+    # said 0 where the CSV's cell was empty: a tester's finding)
+    assert [s["checks"] for s in data["submissions"]] == [int(rows[0]["checks"]), None]
+    assert rows[1]["checks"] == ""
     assert "emptydir" in res.stdout and "INVALID" in res.stdout
     assert "1 passed, 0 failed, 0 incomplete, 1 invalid" in res.stdout
 

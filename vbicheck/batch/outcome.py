@@ -156,7 +156,9 @@ class Outcome:
             "case_sha256": self.case_sha256 or None,
             "governing_daf": self.governing_daf,
             "governing": self.governing.to_dict() if self.governing else None,
-            "max_daf": self.max_daf, "checks": self.n_checks,
+            # (null for a submission not reviewed, as the CSV's empty cell: a tester's finding)
+            "max_daf": self.max_daf,
+            "checks": self.n_checks if self.status != ERROR else None,
             "exceeded": [c.to_dict() for c in self.exceeded],
             "incomplete_reasons": list(self.reasons),
             "warnings": list(self.warnings), "reports": list(self.reports),
