@@ -283,3 +283,21 @@ def test_the_allowance_figure_marks_each_classs_largest_valid_daf_beside_a_lift_
     assert [t for t in texts if t.startswith("average")] == [
         f"average {max(dafs['average', 15.0], dafs['average', 25.0]):.2f}",
         f"average {dafs['average', 35.0]:.2f} (lift-off)"]
+
+
+def test_the_allowance_figure_draws_the_classes_side_by_side_about_f1(example2_result):
+    """Two classes with close DAFs hid one marker under the other at f1 (poor 1.62 under
+    average 1.64 on the three-span bridge): each class a little apart, centred on f1."""
+    import numpy as np
+
+    from vbicheck.report import _provisions
+    from vbicheck.report import figures_checks as fc
+
+    r = example2_result
+    fig = fc.fig_code_allowances(r, _provisions(r)[1])
+    marks = [ln for ln in fig.axes[0].get_lines() if ln.get_marker() in fc.MARKERS]
+    xs = sorted({float(ln.get_xdata()[0]) for ln in marks})
+    classes = list(dict.fromkeys(x.surface for x in r.rows))
+    assert len(xs) == len(classes)  # one position per class (a lift-off mark beside its own)
+    assert np.mean(xs) == pytest.approx(r.bridge_frequencies[0], abs=1e-9)
+    assert min(np.diff(xs)) > 0

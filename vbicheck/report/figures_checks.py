@@ -226,6 +226,11 @@ def fig_daf_speed(result: CaseResult, names: dict[str, str] | None = None) -> Fi
     return fig
 
 
+#: how far apart Figure 5 draws the classes' markers about f1, as a fraction of its
+#: frequency axis
+MARK_DODGE = 0.012
+
+
 def class_tops(result: CaseResult, surface: str, effect: str) -> list[tuple[float, bool]]:
     """The DAFs of ``effect`` Figure 5 marks for ``surface``: its largest over the valid
     rows, then (True) the largest over the rows with lift-off where that is larger (or the
@@ -260,9 +265,13 @@ def fig_code_allowances(result: CaseResult, curves: Sequence[Any]) -> Figure:
         handles = draw_curves(ax, f, lines, colours)
         surfaces = list(dict.fromkeys(r.surface for r in result.rows))
         marks = []
+        # the classes side by side about f1, a little apart, so that close DAFs stay visible
+        # (poor 1.62 hid under average 1.64 on the three-span bridge)
+        step = MARK_DODGE * float(np.ptp(f)) if f.size > 1 else 0.0
         for k, name in enumerate(surfaces):
+            x = f1 + step * (k - (len(surfaces) - 1) / 2)
             for daf, lift in class_tops(result, name, effect):
-                h = ax.plot([f1], [daf], linestyle="none", marker=MARKERS[k % len(MARKERS)],
+                h = ax.plot([x], [daf], linestyle="none", marker=MARKERS[k % len(MARKERS)],
                             color="#888888" if lift else "#222222",
                             markerfacecolor="white" if lift else "#222222", markersize=5.0,
                             zorder=5)[0]
