@@ -423,3 +423,21 @@ def test_an_effect_that_leaves_a_provisions_effects_uncompared_never_passes(
     page = html.unescape((tmp_path / "r.html").read_text(encoding="utf-8"))
     verdicts = page.split('<h2')[1]  # section 1, the verdict per provision
     assert why in verdicts
+
+
+def test_a_convoys_dlcs_are_printed_vehicle_by_vehicle(tmp_path):
+    # a tester's finding: a convoy of a two-axle truck and two five-axle trucks printed 12
+    # DLCs in a row, without saying whose they were
+    case = tmp_path / "convoy.toml"
+    case.write_text('title = "convoy"\n[bridge]\nspan = 40.0\nmass_per_length = 12000.0\n'
+                    "flexural_rigidity = 1.275e11\n"
+                    '[[vehicles]]\npreset = "vbi2d-e01-2axle"\n'
+                    '[[vehicles]]\npreset = "cantero-2a3"\ngap = 12.0\nrepeat = 2\n'
+                    '[surface]\nclasses = ["good"]\n[analysis]\nspeeds = [25.0]\n'
+                    '[check]\ncodes = ["aashto-lrfd"]\n', encoding="utf-8")
+    res = runner.invoke(app, ["run", str(case), "--json", str(tmp_path / "r.json")])
+    head, row = res.stdout.splitlines()[1], res.stdout.splitlines()[3]
+    assert "DLC per axle (| between vehicles)" in head
+    dlc = [f"{d:.3f}" for d in json.loads((tmp_path / "r.json").read_text())["results"][0]["dlc"]]
+    assert len(dlc) == 12
+    assert " | ".join([" ".join(dlc[:2]), " ".join(dlc[2:7]), " ".join(dlc[7:])]) in row

@@ -22,6 +22,17 @@ def _speed_head(result) -> str:
     return "speed m/s (km/h)" if getattr(result.case, "speeds_in_kmh", False) else "speed m/s"
 
 
+def _dlc_text(vehicle, dlc) -> str:
+    """The axles' DLCs, front first; a convoy's vehicle by vehicle, ``|`` between them (its
+    12 unlabelled numbers did not say whose they were: a tester's finding)."""
+    groups = [m.n_axles for m in vehicle.members] or [len(dlc)]
+    out, k = [], 0
+    for n in groups:
+        out.append(" ".join(f"{d:.3f}" for d in dlc[k:k + n]))
+        k += n
+    return " | ".join(out)
+
+
 def _summary_table(result) -> str:
     rows = []
     for r in result.rows:
@@ -31,7 +42,7 @@ def _summary_table(result) -> str:
                 r.surface,
                 f"{r.daf:.3f}",
                 f"{r.daf_moment:.3f}",
-                " ".join(f"{d:.3f}" for d in r.dlc),
+                _dlc_text(result.case.vehicle, r.dlc),
                 f"{r.max_rms_deflection * 1e3:.2f}",
                 f"{r.error.get('daf', float('nan')):.1e}" if r.error else "-",
                 output.validity(r.lift_off),
@@ -46,7 +57,7 @@ def _summary_table(result) -> str:
             "surface",
             f"DAF defl.{where}",
             f"DAF moment{where}",
-            "DLC per axle",
+            "DLC per axle" + (" (| between vehicles)" if result.case.vehicle.members else ""),
             f"max RMS defl.{where} mm",
             f"DAF defl. error{where}",  # (each effect's: the JSON, the report)
             "validity",
