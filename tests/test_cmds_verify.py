@@ -82,7 +82,7 @@ def test_a_default_ensemble_too_long_is_refused_naming_the_default(examples_dir,
     # line names it as the default (it named --monte-carlo, which the user had not given)
     import vbicheck.verification as verification
 
-    monkeypatch.setattr(verification, "default_samples", lambda case, speed=None: 100000)
+    monkeypatch.setattr(verification, "samples_to_resolve", lambda n_points: 100000)
     case = examples_dir / "continuous" / "three-span-half-car.toml"
     line = _one_error_line(runner.invoke(app, ["verify", str(case)]), "--monte-carlo 100000")
     assert line.startswith("error: the default ensemble (the smallest that resolves 10 %), "

@@ -218,10 +218,13 @@ def compare_with_ensemble(
     speed: float | None = None,
     fractions=FRACTIONS,
     progress: Callable[[int, int], None] | None = None,
+    before_ensemble: Callable[[int], None] | None = None,
 ) -> Verification:
     """Spectral and ensemble sigma of every output at front-axle positions
     ``fractions * length`` (the bridge's total length), with an ensemble of ``n_samples``
     (None: the smallest that resolves :data:`WEAK_BAND` over the points it may compare).
+    ``before_ensemble(n)``, when given, is called with the ensemble's size before it is
+    integrated (``vbicheck verify``'s cost guard: it may raise).
 
     Returns a frozen :class:`Verification` (readable as a mapping; ``to_dict()`` for JSON)
     with one point per output and position (``output`` its name, ``quantity`` a readable
@@ -240,6 +243,8 @@ def compare_with_ensemble(
     candidates = _candidates(model, cr, positions, sd, case.bridge.length)
     if n_samples is None:
         n_samples = samples_to_resolve(len(candidates))
+    if before_ensemble is not None:
+        before_ensemble(n_samples)
     mc = model_ensemble(model, v, res, positions, n_samples, seed, progress=progress)
     t2 = time.perf_counter()
     n_spans = case.bridge.n_spans
@@ -294,20 +299,6 @@ def _candidates(model, cr, positions: np.ndarray, sd: float, length: float
     return out
 
 
-def default_samples(case: Case, speed: float | None = None) -> int:
-    """The ensemble size ``vbicheck verify`` takes without ``--monte-carlo``: the smallest
-    that resolves :data:`WEAK_BAND` over every point it may compare at ``speed`` [m/s]
-    (default: the case's highest), :func:`samples_to_resolve`. Runs the spectral crossing
-    (a fraction of a second) to count them."""
-    from .workflow import case_model
-
-    model = case_model(case)
-    v = float(speed if speed is not None else max(case.speeds))
-    cr = model.crossing(v, model.resolve([v]))
-    positions = np.asarray(FRACTIONS) * case.bridge.length
-    return samples_to_resolve(len(_candidates(model, cr, positions, 1.0, case.bridge.length)))
-
-
 def verify_case(
     case: Case,
     *,
@@ -315,8 +306,10 @@ def verify_case(
     seed: int,
     speed: float | None = None,
     progress: Callable[[int, int], None] | None = None,
+    before_ensemble: Callable[[int], None] | None = None,
 ) -> Verification:
     """The result of ``vbicheck verify`` (see :func:`compare_with_ensemble`)."""
     return compare_with_ensemble(
-        case, n_samples=n_samples, seed=seed, speed=speed, progress=progress
+        case, n_samples=n_samples, seed=seed, speed=speed, progress=progress,
+        before_ensemble=before_ensemble,
     )

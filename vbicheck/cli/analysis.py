@@ -339,7 +339,7 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         included, refused before it runs), 3 when nothing could be compared or the band
         is wider than 10 % (too few samples to decide agreement).
         """
-        from ..verification import default_samples, verify_case
+        from ..verification import verify_case
 
         if speed is not None and speed_kmh is not None:
             raise typer.BadParameter("give --speed [m/s] or --speed-kmh [km/h], not both",
@@ -350,13 +350,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
         c = output.load_case_file(case)
         from ..case.cost import check_ensemble_cost
 
-        option = "--monte-carlo"
-        if monte_carlo is None:
-            monte_carlo = default_samples(c, speed)
-            # (the option was not given: a refusal names the default and why it is so big)
-            option = "the default ensemble (the smallest that resolves 10 %), --monte-carlo"
-        # before the ensemble is integrated
-        check_ensemble_cost(c, monte_carlo, speed, option=option)
+        # without --monte-carlo, a refusal names the default and why it is so big
+        option = ("--monte-carlo" if monte_carlo is not None else
+                  "the default ensemble (the smallest that resolves 10 %), --monte-carlo")
         with output.progress_bar(quiet, "Monte Carlo") as update:
             report = verify_case(
                 c,
@@ -364,6 +360,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                 seed=seed,
                 speed=speed,
                 progress=(lambda done, total: update("ensemble", done, total)) if update else None,
+                # the cost guard, before the ensemble is integrated (the spectral crossing
+                # that counts the default's points comes first, once)
+                before_ensemble=lambda n: check_ensemble_cost(c, n, speed, option=option),
             )
         if json_out is not None:
             from ..case.objects import provenance
