@@ -157,12 +157,10 @@ def check_damping(case: Case) -> None:
         # the member whose mode is the least damped, keyed as the case file has it (the
         # convoy's own key was "vehicles[].tyre_damping", a sprung mass's its "damping")
         k = min(range(len(v.members)), key=lambda i: _least_damping(v.members[i]))
-        where, value = blame(v.members[k], undamped_dampers(v.members[k]))
-        where = where.replace("vehicle.", f"vehicles[{k}].", 1)
+        where, value = blame(v.members[k], undamped_dampers(v.members[k]), f"vehicles[{k}]")
     else:
-        where, value = blame(v, undamped_dampers(v))
-        if isinstance(case.document, dict) and "vehicles" in case.document:
-            where = where.replace("vehicle.", "vehicles[0].", 1)  # a convoy of one
+        one = "vehicles" in case.document  # a convoy of one is its only vehicle
+        where, value = blame(v, undamped_dampers(v), "vehicles[0]" if one else "vehicle")
     shown = f"{show(value)}: " if value is not None else ""
     # (round-off of an undamped mode, 3.3e-16 %, is none at all)
     least = (f"{100 * zeta.min():.2g} %" if zeta.size and zeta.min() > 1e-9 else "0 %")

@@ -138,19 +138,20 @@ _BLAME_SPRUNG = {"soft": "stiffness", "stiff": "stiffness", "damper": "damping",
                  "tyre-damper": "damping"}
 
 
-def blame(vehicle: Vehicle, what: str) -> tuple[str, object]:
+def blame(vehicle: Vehicle, what: str, table: str = "vehicle") -> tuple[str, object]:
     """The key (as a user reads it) and its value most likely at fault when the vehicle's
     frequencies or damping are implausible: ``what`` is "soft", "stiff", "damper" or
-    "tyre-damper"."""
+    "tyre-damper"; ``table`` the case file's table of the vehicle ("vehicles[1]" for a
+    convoy's member)."""
     if vehicle.model == "sprung-mass":
         key = _BLAME_SPRUNG[what]
-        return f"vehicle.{key}", vehicle.parameters.get(key)
+        return f"{table}.{key}", vehicle.parameters.get(key)
     key = _BLAME[what]
     if vehicle.model == "convoy":
         return f"vehicles[].{key}", None
     if vehicle.model == "tractor-semitrailer":
-        return f"vehicle.tractor.{key} or vehicle.trailer.{key}", None
-    return f"vehicle.{key}", vehicle.parameters.get(key)
+        return f"{table}.tractor.{key} or {table}.trailer.{key}", None
+    return f"{table}.{key}", vehicle.parameters.get(key)
 
 
 def axle_labels(vehicle: Vehicle) -> tuple[str, ...]:
