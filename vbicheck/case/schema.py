@@ -336,7 +336,9 @@ class CaseModel(Strict):
         b = self.bridge
         spans = [b.span] if b.spans is None else b.spans
         sections = self.analysis.sections
-        for i, why in section_faults(sections, spans):
+        faults = section_faults(sections, spans)
+        if faults:  # the first, in one line
+            i, why = faults[0]
             raise ValueError(f"analysis.sections[{i}]: {show(sections[i])}: {why}")
         return self
 

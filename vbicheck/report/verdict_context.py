@@ -156,7 +156,7 @@ def _governing_line(g: Any, checks: Sequence[Any], info: ProvisionInfo | None,
         reasons.insert(0, g.reason)
     # effects it covers that check.effect left uncompared: why a covering governing check
     # leaves it incomplete (beside no governing check, its own reason says why)
-    if getattr(g, "unchecked", "") and gov is not None and g.verdict != CheckVerdict.EXCEEDED:
+    if g.unchecked and gov is not None and g.verdict != CheckVerdict.EXCEEDED:
         reasons.append(g.unchecked)
     judged = [c for c in checks if c.compared]
     valued = [c for c in checks if getattr(c, "allowance", None) is not None]

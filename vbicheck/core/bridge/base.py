@@ -147,7 +147,9 @@ class ModalBridge(ABC):
         """The default effects plus those at user ``sections`` [m from the left end]."""
         from .effects import section_faults
 
-        for i, why in section_faults(sections, self.spans):
+        faults = section_faults(sections, self.spans)
+        if faults:  # the first, in one line
+            i, why = faults[0]
             raise InputError(f"analysis.sections[{i}]: {float(sections[i]):g}: {why}")
         return default_effects(self.spans, sections)
 

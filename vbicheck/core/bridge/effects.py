@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from itertools import accumulate
 
 import numpy as np
 
@@ -91,7 +92,7 @@ def section_faults(sections: Sequence[float], spans: Sequence[float]) -> list[tu
     can be. The case file's check and the bridge's own say the same."""
     length = float(sum(spans))
     tol = 1e-9 * max(length, 1.0)
-    supports = [0.0] + [float(sum(spans[:k + 1])) for k in range(len(spans))]
+    supports = [0.0, *accumulate(map(float, spans))]
     out: list[tuple[int, str]] = []
     named: dict[str, int] = {}
     for i, x in enumerate(sections):
