@@ -294,10 +294,13 @@ def test_the_allowance_figure_draws_the_classes_side_by_side_about_f1(example2_r
     from vbicheck.report import figures_checks as fc
 
     r = example2_result
-    fig = fc.fig_code_allowances(r, _provisions(r)[1])
+    curves = _provisions(r)[1]
+    fig = fc.fig_code_allowances(r, curves)
     marks = [ln for ln in fig.axes[0].get_lines() if ln.get_marker() in fc.MARKERS]
     xs = sorted({float(ln.get_xdata()[0]) for ln in marks})
     classes = list(dict.fromkeys(x.surface for x in r.rows))
     assert len(xs) == len(classes)  # one position per class (a lift-off mark beside its own)
     assert np.mean(xs) == pytest.approx(r.bridge_frequencies[0], abs=1e-9)
-    assert min(np.diff(xs)) > 0
+    # evenly MARK_DODGE of the frequency axis apart
+    step = fc.MARK_DODGE * float(np.ptp(curves[0].frequencies))
+    np.testing.assert_allclose(np.diff(xs), step, rtol=1e-9)
