@@ -39,11 +39,12 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
+from refined import refined_resolution  # noqa: E402
 from test_estimates_cases import _three_span_case, _truck_case  # noqa: E402
 
 from vbicheck.case import read_case  # noqa: E402
 from vbicheck.core.amplification import amplification  # noqa: E402
-from vbicheck.core.settings import FAST_MODE_PHASE, SUBSET_STRIDE, companion_drop  # noqa: E402
+from vbicheck.core.settings import SUBSET_STRIDE, companion_drop  # noqa: E402
 from vbicheck.workflow import ERROR_FLOOR, case_model, run_case  # noqa: E402
 
 
@@ -52,23 +53,14 @@ def _variants(case, res) -> dict:
     def top(m: int) -> float:
         return float(case.bridge.frequencies(m)[-1])
 
-    def more_modes(k: int):
-        n = res.modes + k
-        return dataclasses.replace(res, modes=n, max_time_step=1.0,
-                                   time_step=min(res.time_step, FAST_MODE_PHASE / top(n)))
-
-    n = res.modes + 6
     drop = companion_drop(case.bridge.n_spans)
     return {
-        "modes": more_modes(6),
+        "modes": refined_resolution(case, res, modes=6, step=1.0, points=1, knots=1.0),
         "freq": dataclasses.replace(res, frequency_points=2 * res.frequency_points),
         "half": dataclasses.replace(res, frequency_points=max(8, res.frequency_points // 2)),
         "step": dataclasses.replace(res, time_step=res.time_step / 2,
                                     knot_spacing=res.knot_spacing / 2),
-        "all": dataclasses.replace(
-            res, modes=n, frequency_points=2 * res.frequency_points, max_time_step=1.0,
-            knot_spacing=res.knot_spacing / 2,
-            time_step=min(res.time_step / 2, FAST_MODE_PHASE / top(n))),
+        "all": refined_resolution(case, res),
         "subset": dataclasses.replace(res, panel_stride=SUBSET_STRIDE),
         # the coarse companion without its mode drop (a candidate, not the workflow's)
         "nodrop": dataclasses.replace(res.coarsened(), modes=res.modes),

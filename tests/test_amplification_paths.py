@@ -10,7 +10,7 @@ What this covers: one ``Histories`` serving every class and peak factor as a fre
 class does, and its ``dafs``/``dlc`` giving the DAFs and DLC of its full ``amplification``
 (which :func:`amplification` itself is). The numbers of that full path are validated
 elsewhere (closed forms, the paper's values, the JSON baselines); ``_full_path`` restates the
-estimate's rule (the larger truncation part, ``_larger``, tested on its own below, and
+estimate's rule (the two truncation parts added, ``_both`` tested on its own below, and
 ``daf_error``) to pin the workflow to it.
 """
 
@@ -24,7 +24,7 @@ from vbicheck.case import load_case
 from vbicheck.core import vehicle as vm
 from vbicheck.core.amplification import Histories, amplification
 from vbicheck.workflow import (
-    _larger,
+    _both,
     _speed_histories,
     _with_errors,
     analyse,
@@ -46,8 +46,8 @@ def _full_path(run, speed, ref, sd, kappa):
         parts.append({} if other is None else {
             name: abs(e.daf - other.effects[name].daf) for name, e in sub.effects.items()})
     fewer, more, step = parts
-    # the truncation part: the larger of the companions with modes fewer and modes more
-    modes = _larger(fewer, more)
+    # the truncation part: the companions with modes fewer and modes more added
+    modes = {name: fewer.get(name, 0.0) + more.get(name, 0.0) for name in {*fewer, *more}}
     errors = {name: (daf_error(e.daf, coarse.effects[name].daf, modes.get(name, 0.0),
                                step.get(name, 0.0)), modes.get(name), step.get(name))
               for name, e in a.effects.items()}
@@ -106,14 +106,13 @@ def test_one_histories_serves_every_class_as_amplification_does(examples_dir):
             assert h.dlc(s.coefficient, kappa) == fresh.dlc
 
 
-def test_the_larger_truncation_part_keeps_a_part_that_is_not_a_number():
-    """The truncation part is the larger of the companions with modes fewer and more; a
-    companion DAF that is not a number must make the estimate nan (a check is then
-    incomplete, compare._check), never fall back on the other companion: ``max(0.1, nan)``
-    is 0.1 (found in the review of the change)."""
+def test_the_truncation_parts_add_and_keep_a_part_that_is_not_a_number():
+    """The truncation part is the sum of the companions' with modes fewer and more (a
+    missing one counts 0); a companion DAF that is not a number must make the estimate nan
+    (a check is then incomplete, compare._check), never fall back on the other companion."""
     import math
 
-    assert _larger({"a": 0.1, "b": 0.3}, {"a": 0.2}) == {"a": 0.2, "b": 0.3}
-    assert _larger({}, {}) == {}
+    assert _both({"a": 0.1, "b": 0.3}, {"a": 0.2}) == {"a": pytest.approx(0.3), "b": 0.3}
+    assert _both({}, {}) == {}
     for pair in (({"a": 0.1}, {"a": math.nan}), ({"a": math.nan}, {"a": 0.1})):
-        assert math.isnan(_larger(*pair)["a"])
+        assert math.isnan(_both(*pair)["a"])

@@ -12,11 +12,14 @@ from vbicheck.workflow import ERROR_FLOOR, daf_error
 
 
 def test_the_daf_error_is_the_companion_difference_never_below_the_floor():
-    assert ERROR_FLOOR == 1e-4
+    assert ERROR_FLOOR == 2e-4
     assert daf_error(1.40, 1.39) == pytest.approx(0.01)
-    assert daf_error(1.40, 1.40) == pytest.approx(1.4e-4)  # the companion agreed exactly
-    assert daf_error(1.40, 1.40 + 1e-4) == pytest.approx(1.4e-4)
-    assert daf_error(1.40, 1.40 + 2e-4) == pytest.approx(2e-4)
+    assert daf_error(1.40, 1.40) == pytest.approx(2.8e-4)  # the companion agreed exactly
+    assert daf_error(1.40, 1.40 + 2e-4) == pytest.approx(2.8e-4)
+    assert daf_error(1.40, 1.40 + 3e-4) == pytest.approx(3e-4)
+    # the parts measured alone are added, and the floor is relative to the DAF's size
+    assert daf_error(1.40, 1.40 + 1e-4, 1e-4, 2e-4) == pytest.approx(4e-4)
+    assert daf_error(-0.5, -0.5) == pytest.approx(1e-4)
 
 
 def test_the_verify_band_keeps_a_family_wise_false_alarm_of_one_percent():

@@ -11,6 +11,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from refined import refined_resolution
 
 from vbicheck.case import load_case
 from vbicheck.core.amplification import amplification, statics
@@ -98,11 +99,12 @@ def test_results_converge_as_the_step_shrinks(example2):
 
 def test_error_estimate_is_bounded_by_the_actual_error_from_both_sides(example2):
     # The reported estimate of X = DAF and moment DAF is max(|X(run) - X(coarse run)| + m
-    # + t, 1e-4 X) with m = |X(run on a quarter of the panels) - X(two modes fewer on the
+    # + t, 2e-4 X) with m = |X(run on a quarter of the panels) - X(two modes fewer on the
     # same panels)| and t the same with 1.5 times the step instead (workflow.daf_error;
     # recomputed here from the resolutions the result reports: a scaled or shifted
     # estimate fails at 1e-12). Against a run at twice the
-    # resolution (half the step, twice the frequency points, six modes more), with
+    # resolution (tests/refined.py: half the step, twice the frequency points, twelve modes
+    # more, knots for them), with
     # actual = |X(run) - X(fine)|:
     # * lower bound: estimate >= actual / 2 in every row (observed actual/estimate
     #   0.002 ... 0.6 over the 20 values of Example 2 at 15 and 35 m/s). The coarse
@@ -114,17 +116,12 @@ def test_error_estimate_is_bounded_by_the_actual_error_from_both_sides(example2)
     #   inequality with the refined run); a doubled estimate breaks it in most rows.
     # (The three-span bridge and the five-axle truck: tests/test_estimates_cases.py.)
     from vbicheck.core.settings import SUBSET_STRIDE, companions
-    from vbicheck.workflow import run_case
+    from vbicheck.workflow import ERROR_FLOOR, run_case
 
     case, res, ref = example2
     r = run_case(case, max_refinements=0)  # the first analysis and its companions
     assert r.coarse_resolution is not None and r.refinements == 0
-    fine = dataclasses.replace(
-        res,
-        time_step=res.time_step / 2,
-        frequency_points=2 * res.frequency_points,
-        modes=res.modes + 6,
-    )
+    fine = refined_resolution(case, res)
     model = case_model(case)
     doubled_breaks = 0
     ratios = []
@@ -160,12 +157,12 @@ def test_error_estimate_is_bounded_by_the_actual_error_from_both_sides(example2)
                 assert row.effects[effect].error_modes == pytest.approx(m, rel=1e-12, abs=1e-15)
                 assert row.effects[effect].error_step == pytest.approx(t, rel=1e-12, abs=1e-15)
                 assert row.effects[effect].error == pytest.approx(row.error[key], rel=1e-12)
-                assert estimate == pytest.approx(max(abs(value - coarse) + m + t, 1e-4 * value),
-                                                 rel=1e-12, abs=1e-15)
+                assert estimate == pytest.approx(
+                    max(abs(value - coarse) + m + t, ERROR_FLOOR * value), rel=1e-12, abs=1e-15)
                 actual = abs(value - reference)
                 ratios.append(actual / estimate)
                 assert estimate >= actual / 2, (speed, s.label, key, estimate, actual)
-                bound = max(actual + abs(coarse - reference) + m + t, 1e-4 * value)
+                bound = max(actual + abs(coarse - reference) + m + t, ERROR_FLOOR * value)
                 assert estimate <= bound + 1e-15, (speed, s.label, key)
                 doubled_breaks += 2 * estimate > bound
                 # DAF converged to 0.1 % (the target); the moment DAF, whose

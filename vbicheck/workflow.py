@@ -436,18 +436,21 @@ def opposite_sense_warnings(model: Model, ref) -> list[str]:
     return out
 
 
-#: smallest reported DAF error, relative to the DAF: the companion run can agree with
+#: smallest reported DAF error, relative to the DAF: the companion runs can agree with
 #: the analysis by chance closer than the analysis agrees with a refined one (observed
-#: on Example 2: 1.6e-5 against an actual 9.7e-5, tests/test_invariants.py), so no
-#: estimate is below the accuracy the defaults aim for; a margin inside it is undecided
-ERROR_FLOOR = 1e-4
+#: on Example 2: 1.6e-5 against an actual 9.7e-5, tests/test_invariants.py; the end
+#: support's reaction on the smooth surface, whose truncation converges slowly and not
+#: group by group of modes: the three-span example at 15 m/s 3.4e-5 against 1.8e-4, the
+#: five-axle truck at 30 m/s 3.0e-5 against 1.5e-4, both against a run with 18 modes more),
+#: so no estimate is below the accuracy the defaults aim for; a margin inside it is undecided
+ERROR_FLOOR = 2e-4
 
 
 def daf_error(value: float, coarse: float, modes: float = 0.0, step: float = 0.0) -> float:
     """Estimated error of a DAF ``value`` [-]: its coarse companion's difference
     ``|value - coarse|`` plus the mode truncation and the time step each measured alone (``modes``,
     ``step``: what :func:`~vbicheck.core.settings.companion_drop` modes fewer (on a
-    continuous bridge the larger of that and what as many more change) and 1.5 times the
+    continuous bridge that plus what as many more change) and 1.5 times the
     step change, on a subset of the quadrature), never below ``ERROR_FLOOR * value``.
     The coarse companion changes the frequency points, the step and the modes at once, and
     their effects can cancel (Example 2 at 15 m/s: the moment DAF moves -1.6e-4 with twice
@@ -497,11 +500,14 @@ def _subset_part(sub: dict, companion: Histories | None, coefficient: float,
     return {name: abs(daf - other[name]) for name, daf in sub.items()}
 
 
-def _larger(fewer: dict, more: dict) -> dict:
-    """Per effect, the larger of two parts of the error estimate (a missing one counts 0),
-    not a number when either is (``np.maximum``: the built-in ``max`` keeps the other part
-    when the nan comes second, and a check would be decided on one companion alone)."""
-    return {name: float(np.maximum(fewer.get(name, 0.0), more.get(name, 0.0)))
+def _both(fewer: dict, more: dict) -> dict:
+    """Per effect, the sum of the two mode-truncation parts of the error estimate (a missing
+    one counts 0; not a number when either is). Against a run with 18 modes more, the larger
+    of the two left two three-span DAFs at 25 and 35 m/s above their estimates (an end
+    support's reaction on the smooth surface at 35 m/s: 3.9e-4 against an actual 5.6e-4):
+    on a continuous bridge the groups of modes do not contribute in decreasing order, so
+    neither the last group kept nor the next one bounds what all the dropped modes give."""
+    return {name: float(fewer.get(name, 0.0) + more.get(name, 0.0))
             for name in {*fewer, *more}}
 
 
@@ -513,8 +519,8 @@ def _with_errors(a: Amplification, h: _SpeedHistories, coefficient: float,
     coarse = h.coarse.dafs(coefficient, kappa)
     sub = h.subset.dafs(coefficient, kappa)
     # the truncation: the companion with modes fewer and, on a continuous bridge, the one
-    # with modes more (settings.companions), the larger difference
-    modes = _larger(_subset_part(sub, h.modes, coefficient, kappa),
+    # with modes more (settings.companions), their differences added
+    modes = _both(_subset_part(sub, h.modes, coefficient, kappa),
                     _subset_part(sub, h.more, coefficient, kappa))
     step = _subset_part(sub, h.step, coefficient, kappa)
     effects = {

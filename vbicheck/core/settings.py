@@ -257,16 +257,20 @@ def companions(res: Resolution, bridge: ModalBridge, *, coarse: bool = True
     The mode truncation is measured with :func:`companion_drop` modes fewer (``modes``,
     :meth:`Resolution.modes_companion`); on a simple span that is all: its sine modes give
     any effect contributions that fall with the mode number within each symmetry class, so
-    what the last modes give bounds what the next would (Example 2 and the five-axle truck
-    at 15, 25 and 35 m/s: no DAF above its estimate of a refined run). A continuous
+    what the last modes give bounds what the next would (Example 2 at 15, 25 and 35 m/s, the
+    five-axle truck at 15 to 35 m/s: no DAF above its estimate of a refined run, with the
+    floor :data:`~vbicheck.workflow.ERROR_FLOOR`). A continuous
     bridge's modes come in groups of one per span that do not fall so, and there the
     companion with as many modes more (``more``, :meth:`Resolution.more_modes_companion`)
-    runs too and the larger difference counts: with modes fewer alone, 7 of the 300 DAFs of
-    the three-span example were above their estimate, up to 1.87 times (a support moment,
-    2.4e-4 against 4.5e-4); with modes more alone, 24 (up to 1.7 times, at 15 and 35 m/s);
-    with both, none (``tests/test_estimates_cases.py``). Neither runs when the bridge fixes
-    its number of modes (the truncation is then part of the model), ``modes`` not where it
-    would be the run itself, ``more`` not beyond :data:`~vbicheck.limits.MAX_MODES`."""
+    runs too and the two differences are added (:func:`vbicheck.workflow._both`): with modes
+    fewer alone, 7 of the 300 DAFs of the three-span example were above their estimate, up
+    to 1.87 times (a support moment, 2.4e-4 against 4.5e-4); with modes more alone, 24 (up
+    to 1.7 times, at 15 and 35 m/s); with the larger of the two, 4 at 25 and 35 m/s against
+    a run with 18 modes more (an end support's reaction, 3.9e-4 against 5.6e-4); with their
+    sum and the floor :data:`~vbicheck.workflow.ERROR_FLOOR`, none at 15, 25 and 35 m/s
+    (``tests/test_estimates_cases.py``, docs/method.md section 5). Neither runs when the
+    bridge fixes its number of modes (the truncation is then part of the model), ``modes``
+    not where it would be the run itself, ``more`` not beyond :data:`~vbicheck.limits.MAX_MODES`."""
     out = [("coarse", res.coarsened())] if coarse else []
     if bridge.modes is None:
         drop = companion_drop(bridge.n_spans)

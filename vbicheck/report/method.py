@@ -95,7 +95,7 @@ def error_estimate_text(result: Any) -> str:
     sides = [side for kind, side in (("modes", "fewer"), ("more", "more")) if kind in ran]
     if sides:
         truncation = (f"{drop} modes " + f" and {drop} ".join(sides)
-                      + (", the larger difference" if len(sides) > 1 else ""))
+                      + (", the two differences added" if len(sides) > 1 else ""))
         modes = (f" For every DAF the mode truncation ({truncation}) and the time step (1.5 "
                  "times it) are also each measured alone, on every fourth frequency panel "
                  "against the same panels of the main run, and added, so that the sources of "
