@@ -7,14 +7,14 @@ estimate's parts say, and the ratio actual / estimate (1 = exact; below 1 the es
 is safe, above 1 it understates):
 
 * modes: six modes more (the step cut where the highest mode needs it,
-  ``FAST_MODE_PHASE``); the estimate's part is the larger difference of the two
-  mode-truncation companions (the runs on every ``SUBSET_STRIDE``-th panel with
-  ``companion_drop`` modes fewer and as many more);
+  ``FAST_MODE_PHASE``, and the knots for it, ``tests/refined.py``); the estimate's part is
+  the sum of the differences of the two mode-truncation companions (the runs on every
+  ``SUBSET_STRIDE``-th panel with ``companion_drop`` modes fewer and as many more);
 * frequency: twice the frequency points (no estimate of its own: it is inside the coarse
   companion's difference);
 * step: half the step and knot spacing; the estimate's part is the time-step companion;
-* all: all three at once (the refined run of ``tests/test_estimates_cases.py``), against
-  the reported estimate.
+* all: the refined run of the tests (``tests/refined.py``: twelve modes more, twice the
+  points, half the step and knots for its modes), against the reported estimate.
 
 It also prints the companion with modes *more* alone (floored at ``ERROR_FLOOR`` like
 the reported estimate), how well the difference from half the frequency points
