@@ -116,3 +116,17 @@ def test_a_chosen_check_effect_keeps_its_unchecked_warning_among_the_analysis_wa
     assert unchecked and not set(unchecked) & set(result.provision_notes)
     assert any("superseded" in w for w in result.provision_notes)
     assert set(result.provision_notes) <= set(result.warnings)
+
+
+def test_the_lift_off_warning_names_the_axle_whose_contact_force_drops_lowest():
+    from vbicheck.workflow import lift_off_warning
+
+    text = lift_off_warning((-5e3, 2e4, -3.03e4), ("front", "drive", "rear"), "25 m/s",
+                            "poor", 1.0)
+    assert text == ("lift-off: at 25 m/s on 'poor' the contact force of axle 'rear' minus 1 "
+                    "sigma drops to -30.3 kN (axle 'front' below zero too); a wheel would "
+                    "leave the surface and the linear model no longer holds")
+    one = lift_off_warning((-1e3,), ("axle",), "90 km/h", "C", 2.0)
+    assert "on 'C' the contact force minus 2 sigma drops to -1.0 kN;" in one
+    two = lift_off_warning((-1e3, -2e3, -3e3), ("a", "b", "c"), "1 m/s", "x", 1.0)
+    assert "of axle 'c'" in two and "(axles 'b', 'a' below zero too)" in two

@@ -293,12 +293,9 @@ def _assemble(case: Case, model: Model, res, coarse_res, runs: dict,
                 )
             )
             if a.lift_off:
-                warnings.append(
-                    f"lift-off: at {speed_text(v, case.speeds_in_kmh)} on '{s.label}' the "
-                    f"contact force minus {kappa:g} sigma drops to "
-                    f"{min(a.min_contact_force) / 1e3:.1f} kN; a wheel would leave the surface "
-                    "and the linear model no longer holds"
-                )
+                warnings.append(lift_off_warning(a.min_contact_force, case.vehicle.labels,
+                                                 speed_text(v, case.speeds_in_kmh), s.label,
+                                                 kappa))
     warnings.extend(opposite_sense_warnings(model, ref))
     if case.settings.error_estimate and case.bridge.modes is not None and res.modes > 1:
         warnings.append(f"bridge.modes = {case.bridge.modes} fixes the number of modes: their "
@@ -444,6 +441,23 @@ def opposite_sense_warnings(model: Model, ref) -> list[str]:
 #: five-axle truck at 30 m/s 3.0e-5 against 1.5e-4, both against a run with 18 modes more),
 #: so no estimate is below the accuracy the defaults aim for; a margin inside it is undecided
 ERROR_FLOOR = 2e-4
+
+
+def lift_off_warning(min_forces, labels, speed: str, surface: str, kappa: float) -> str:
+    """The warning of a row with lift-off: which axle's contact force minus ``kappa`` sigma
+    drops lowest below zero ([N] per axle in ``min_forces``, in the order of the vehicle's
+    axle ``labels``; a vehicle of one axle is not named), and which others go below zero
+    too. ``speed`` as the case gives
+    speeds, e.g. "25 m/s"."""
+    below = sorted((p, label) for p, label in zip(min_forces, labels, strict=True) if p < 0)
+    p, lowest = below[0]
+    others = [label for _, label in below[1:]]
+    also = (f" (axle{'s' if len(others) > 1 else ''} {', '.join(repr(x) for x in others)} "
+            "below zero too)" if others else "")
+    which = f" of axle '{lowest}'" if len(labels) > 1 else ""
+    return (f"lift-off: at {speed} on '{surface}' the contact force{which} minus "
+            f"{kappa:g} sigma drops to {p / 1e3:.1f} kN{also}; a wheel would leave the surface "
+            "and the linear model no longer holds")
 
 
 def daf_error(value: float, coarse: float, modes: float = 0.0, step: float = 0.0) -> float:
