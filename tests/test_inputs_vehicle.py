@@ -120,6 +120,17 @@ def test_convoy_member_and_preset_go_through_the_check():
     assert refusal(vehicle_case(preset)).startswith("vehicle.tyre_stiffness: 72000: ")
 
 
+def test_convoy_gap_in_the_wrong_unit_is_refused_and_a_close_one_kept():
+    def convoy(gap):
+        return vehicle_case('[[vehicles]]\npreset = "paper-half-car"\n[[vehicles]]\n'
+                            f'preset = "cantero-2a3"\ngap = {gap}\n')
+
+    # 1 cm: a gap typed in the wrong unit (two vehicles' axles are further apart than one's)
+    assert refusal(convoy(0.01)).startswith("vehicles[1].gap: 0.01: 10 mm from the rear axle")
+    assert refusal(convoy(0.099)).startswith("vehicles[1].gap: 0.099: ")
+    parse_case(convoy(0.1), "gap")  # MIN_AXLE_GAP itself is accepted
+
+
 # ---------------------------------------------------------------------------
 # Item 2: the key blamed is the one most likely wrong
 # ---------------------------------------------------------------------------

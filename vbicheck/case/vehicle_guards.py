@@ -160,6 +160,7 @@ def check_vehicle(case: Case) -> None:
     if v.n_dof == 0:
         return
     ps = parts(case)
+    _check_convoy_gaps(case)
     for part in ps:
         _check_gross_mass(case, part)
     for part in ps:
@@ -230,6 +231,24 @@ def _check_axle_gaps(case: Case, part: Part) -> None:
                 f"vehicle's axles (at least {MIN_AXLE_GAP:g} m apart; the library's closest "
                 "1.1 m); give the positions in m behind the front axle, not the "
                 "spacings"))
+
+
+def _check_convoy_gaps(case: Case) -> None:
+    """A convoy member's ``gap`` (rear axle of the vehicle ahead to its front axle) at least
+    :data:`MIN_AXLE_GAP`, as neighbouring axles of one body: two vehicles' axles are further
+    apart than that by their tyres and overhangs."""
+    doc = case.document.get("vehicles") if isinstance(case.document, dict) else None
+    if not isinstance(doc, list):
+        return
+    for k, table in enumerate(doc):
+        gap = table.get("gap") if isinstance(table, dict) else None
+        if isinstance(gap, int | float) and not isinstance(gap, bool) and 0 < gap < MIN_AXLE_GAP:
+            raise CaseFileError(case.source, one_line(
+                f"vehicles[{k}].gap: {show(gap)}: {_length(float(gap))} from the rear axle of "
+                "the vehicle ahead to this one's front axle, closer than any two axles of road "
+                f"vehicles (at least {MIN_AXLE_GAP:g} m apart; the library's closest axles "
+                "1.1 m, and between two vehicles their overhangs add to that); give the gap "
+                "in m"))
 
 
 def _check_sprung_deflection(case: Case, part: Part) -> None:
