@@ -105,3 +105,17 @@ def test_memory_cap_refuses_what_an_8_gb_runner_cannot_hold():
     assert est.memory > MAX_ESTIMATED_BYTES
     with pytest.raises(CaseFileError, match=r"GB of memory \(at most .* and 2\.5 GB\)"):
         check_cost(case, max_seconds=np.inf)
+
+
+def test_a_long_convoy_refused_for_its_cost_is_told_to_be_shorter():
+    from casetext import vehicle_case
+
+    from vbicheck.case import parse_case
+
+    convoy = ('[[vehicles]]\npreset = "vbi2d-e01-2axle"\n[[vehicles]]\npreset = "cantero-2a3"\n'
+              "gap = 5.0\nrepeat = 19\n")
+    with pytest.raises(CaseFileError) as info:
+        parse_case(vehicle_case(convoy), "convoy")
+    text = str(info.value)
+    assert "vehicles: 20 vehicles: " in text, text
+    assert text.endswith("use fewer vehicles (a smaller repeat), speeds or surfaces"), text

@@ -272,6 +272,11 @@ def check_cost(case: Case, *, max_seconds: float = MAX_ESTIMATED_SECONDS,
     elif len(case.speeds) > 20:
         where, value = "analysis.speeds", f"{len(case.speeds)} speeds"
         fix = "use fewer speeds (or `vbicheck sweep` over a coarser grid)"
+    elif case.vehicle.model == "convoy" and len(case.vehicle.members) > 2:
+        where, value = "vehicles", f"{len(case.vehicle.members)} vehicles"
+        fix = ("a convoy's length multiplies its states, its steps and, with same-track "
+               "axles, its frequency points: use fewer vehicles (a smaller repeat), speeds "
+               "or surfaces")
     else:
         where, value = "analysis", "this case"
         fix = "use fewer speeds, surfaces, modes or frequency points"
