@@ -276,7 +276,10 @@ def test_the_dominant_part_of_a_mode_is_a_body_or_an_axle_by_kinetic_energy():
     assert np.all(parts >= -1e-12)  # each part an energy
     d = vehicle_modes(truck)
     names = d["dominant_parts"]
-    assert names[:3] == ["tractor and trailer"] * 3 and d["body_mode"] == 3
+    assert names[:3] == ["tractor and trailer"] * 3
+    # the bounce: tractor and trailer heaving together at 1.4 Hz (79 % of the mass in a
+    # heave of the vehicle), not the tractor pitch at 5.2 Hz (mode 3) that was taken before
+    assert d["body_mode"] == 1 and d["frequencies_hz"][0] == pytest.approx(1.41, abs=0.01)
     # the axle-hop modes of distinct frequency, each with most (> 0.5) of its energy in
     # its axle; modes 6 and 7 lie within 1e-4 of each other (identical trailer axles,
     # coupled only through the trailer body), so which of those axles each names is not

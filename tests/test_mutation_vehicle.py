@@ -250,8 +250,12 @@ def test_half_car_with_inertia_m_a1_a2_s2_is_two_quarter_cars():
     np.testing.assert_allclose(k @ shapes, v.mass @ shapes * w**2, rtol=1e-8,
                                atol=1e-8 * np.abs(k).max())
     np.testing.assert_allclose(np.abs(shapes).max(axis=0), np.ones(4), rtol=RTOL)
-    # the bounce frequency: the highest mode mostly in the body, the stiffer quarter car's
-    assert vm.bounce_frequency(v) == pytest.approx(max(front[0], rear[0]), rel=RTOL_EIG)
+    # the bounce frequency: the mode of the largest effective mass in a heave of the
+    # vehicle, the heavier quarter car's body mode (front: 10.8 + 0.7 t against 7.2 + 1.1 t;
+    # the rule before took the highest mode mostly in the body, the stiffer rear's)
+    assert vm.bounce_frequency(v) == pytest.approx(front[0], rel=RTOL_EIG)
+    # the heave shape: every DOF of a half car lifts by 1 m with the road, the pitch by 0
+    np.testing.assert_allclose(vm.heave_shape(v), [1.0, 1.0, 1.0, 1.0], rtol=1e-12)
     # proportional damping C = alpha K on both: ratios alpha w / 2 per mode
     alpha = 1.0e-3
     v = _half(pitch_inertia=m * a1 * a2 * s**2,

@@ -368,3 +368,33 @@ def test_convoy_block_diagonal_offsets_and_labels():
         [vm.static_axle_loads(a), vm.static_axle_loads(b)]), rtol=1e-13)
     with pytest.raises(PhysicsError, match="1 gaps for 3 vehicles"):
         vm.convoy([a, b, a], [5.0])
+
+
+def test_the_bounce_mode_takes_the_largest_share_of_the_heave_and_the_shares_add_up():
+    # effective masses (phi' M h)^2 / (phi' M phi) of M-orthogonal modes add up to h' M h,
+    # the mass in a heave of the whole vehicle (h: the static lift of every DOF when the
+    # road rises by 1 m under every tyre); the bounce mode has the largest
+    from vbicheck.case import parse_case
+
+    bounce = {}
+    for preset in ("paper-half-car", "cantero-2a3", "veqmon2d-3a3", "tsukuba-n10t-halfcar"):
+        text = ('[bridge]\nspan = 30.0\nmass_per_length = 12000.0\nflexural_rigidity = 1e11\n'
+                f'[vehicle]\npreset = "{preset}"\n[surface]\nclasses = ["good"]\n'
+                '[analysis]\nstart = "rest"\n')
+        v = parse_case(text, preset).vehicle
+        w, shapes = vm.mode_shapes(v)
+        m = np.asarray(v.mass)
+        h = vm.heave_shape(v)
+        eff = (shapes.T @ m @ h) ** 2 / np.einsum("ik,ij,jk->k", shapes, m, shapes)
+        assert eff.sum() == pytest.approx(h @ m @ h, rel=1e-9), preset
+        k = vm.body_mode(v)
+        assert eff[k] == eff.max() and vm.bounce_frequency(v) == w[k]
+        # every static lift of a vehicle standing on its tyres is a rigid heave: the axles
+        # and the bodies' points rise by 1 m (the contact points exactly)
+        np.testing.assert_allclose(vm.contact_matrix(v) @ h, np.ones(v.n_axles), rtol=1e-9)
+        bounce[preset] = vm.bounce_frequency(v) / (2 * np.pi)
+    # the paper's half car keeps its 20 rad/s bounce; the trucks' is tractor and trailer
+    # heaving together (1.41 and 1.59 Hz), not a tractor pitch (5.24 and 7.32 Hz)
+    assert bounce["paper-half-car"] * 2 * np.pi == pytest.approx(20.0, rel=0.01)
+    assert bounce["cantero-2a3"] == pytest.approx(1.41, abs=0.01)
+    assert bounce["veqmon2d-3a3"] == pytest.approx(1.59, abs=0.01)

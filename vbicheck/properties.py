@@ -38,8 +38,8 @@ def mass_blocks(vehicle: vm.Vehicle) -> list[list[int]]:
     with no mass term to another group; in DOF order. A body whose mass matrix couples its
     bounce and pitch (the paper's half car, articulated bodies) is one group; one with a
     diagonal mass matrix (some library models) gives a group per DOF, named "body bounce",
-    "body pitch" by :func:`vehicle_modes`, unlike :func:`vbicheck.core.vehicle.body_mode`,
-    which takes every DOF without tyre contact as the body."""
+    "body pitch" by :func:`vehicle_modes` (the bounce the frequency ratio takes is
+    :func:`vbicheck.core.vehicle.body_mode`'s, by its effective mass in a heave)."""
     m = np.asarray(vehicle.mass, dtype=float)
     group = list(range(m.shape[0]))
 

@@ -427,27 +427,33 @@ def modal_damping(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     return w[order], np.clip(-lam.real[order] / w[order], 0.0, 1.0)
 
 
+def heave_shape(vehicle: Vehicle) -> np.ndarray:
+    """The vehicle's static displacement when the road under every tyre rises by 1 m (a
+    rigid heave of every body that stands on tyres; per DOF, m or rad): the solution of
+    ``K y = T' k_t 1`` with the rigid-road stiffness ``K`` (:func:`rigid_road_matrices`);
+    least squares where ``K`` is singular (a part on no tyre has no static position)."""
+    _, k = rigid_road_matrices(vehicle)
+    t = contact_matrix(vehicle)
+    lift = t.T @ np.asarray(vehicle.tyre_stiffness, dtype=float)
+    y, *_ = np.linalg.lstsq(k, lift, rcond=None)
+    return y
+
+
 def body_mode(vehicle: Vehicle) -> int | None:
-    """Index (in :func:`mode_shapes` order) of the body-bounce mode on a rigid road: the
-    highest mode whose kinetic energy lies mostly (> 50 %) in the body DOFs rather than
-    the axles (a sprung mass: its one mode); None without modes (a moving force) or when
-    no mode is mostly in the bodies."""
+    """Index (in :func:`mode_shapes` order) of the body-bounce mode on a rigid road: the mode
+    of the largest effective mass in a heave of the whole vehicle (``(phi' M h)^2 /
+    (phi' M phi)`` with ``h`` the :func:`heave_shape`), the mode a uniform vertical road
+    motion excites most. The paper's half car: its 20 rad/s bounce (94 % of the mass);
+    a tractor-semitrailer: the first mode, tractor and trailer heaving together (1.4 Hz,
+    79 % for ``cantero-2a3``), not its highest body mode, a tractor pitch at 5.2 Hz that
+    the rule before December 22 took. None without modes (a moving force)."""
     w, shapes = mode_shapes(vehicle)
     if w.size == 0:
         return None
-    touched = np.any(contact_matrix(vehicle) != 0.0, axis=0)
-    body = [i for i in range(vehicle.n_dof) if not touched[i]]
-    if not body:  # a sprung mass: its one DOF is the body
-        return int(np.argmax(w))
-    m = np.asarray(vehicle.mass)
-    best: int | None = None
-    for k in range(w.size):
-        phi = shapes[:, k]
-        total = float(phi @ m @ phi)
-        share = float(phi[body] @ m[np.ix_(body, body)] @ phi[body]) / total if total else 0.0
-        if share > 0.5 and (best is None or w[k] > w[best]):
-            best = k
-    return best
+    m = np.asarray(vehicle.mass, dtype=float)
+    mh = m @ heave_shape(vehicle)
+    effective = (shapes.T @ mh) ** 2 / np.einsum("ik,ij,jk->k", shapes, m, shapes)
+    return int(np.argmax(effective))
 
 
 def bounce_frequency(vehicle: Vehicle) -> float:

@@ -430,8 +430,8 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
               "offset": fixed(d, 2), "load": fixed(p, 2, scale=1e-3)}
              for j, (d, p) in enumerate(zip(offsets, loads, strict=False))]
     ratio = props.get("frequency_ratio", None)
-    # which vehicle mode the ratio takes (the highest whose energy is mostly in the bodies:
-    # the body bounce of the paper's half car, a pitch or a trailer mode of a truck)
+    # which vehicle mode the ratio takes (the body bounce: the mode of the largest effective
+    # mass in a heave of the vehicle, core.vehicle.body_mode)
     body = ""
     k = pv.get("body_mode")
     if ratio is not None and isinstance(k, int) and 1 <= k <= len(vehicle_modes):
