@@ -16,7 +16,7 @@ from .core.amplification import Amplification, Histories
 from .core.crossing import Crossing
 from .core.model import Model
 from .core.surface import Roughness
-from .limits import MAX_FREQUENCY_POINTS, MAX_MODES
+from .limits import ERROR_FLOOR, MAX_FREQUENCY_POINTS, MAX_MODES
 from .results import CaseResult, ResultRow
 from .units import speed_text
 
@@ -433,14 +433,6 @@ def opposite_sense_warnings(model: Model, ref) -> list[str]:
     return out
 
 
-#: smallest reported DAF error, relative to the DAF: the companion runs can agree with
-#: the analysis by chance closer than the analysis agrees with a refined one (observed
-#: on Example 2: 1.6e-5 against an actual 9.7e-5, tests/test_invariants.py; the end
-#: support's reaction on the smooth surface, whose truncation converges slowly and not
-#: group by group of modes: the three-span example at 15 m/s 3.4e-5 against 1.8e-4, the
-#: five-axle truck at 30 m/s 3.0e-5 against 1.5e-4, both against a run with 18 modes more),
-#: so no estimate is below the accuracy the defaults aim for; a margin inside it is undecided
-ERROR_FLOOR = 2e-4
 
 
 def lift_off_warning(min_forces, labels, speed: str, surface: str, kappa: float) -> str:

@@ -24,6 +24,7 @@ from typing import Any
 from markupsafe import Markup
 
 from .. import __version__
+from ..limits import ERROR_FLOOR
 from ..units import key_of, typeset, unit_of
 from ..verdicts import CheckVerdict
 from .bridge_context import effect_context, has_effect_section, spans_of
@@ -523,6 +524,7 @@ def _results(result: Any, *, kmh: bool = False) -> dict[str, Any]:
         "position_note": ("the front-axle position x from the left end" if continuous
                           else "the front-axle position divided by the span L"),
         "error_estimated": result.coarse_resolution is not None,
+        "error_floor": sci(ERROR_FLOOR, 1),
         "warnings": _analysis_warnings(result),
     }
 

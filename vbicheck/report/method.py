@@ -12,7 +12,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from .numbers import fixed, general
+from ..limits import ERROR_FLOOR
+from .numbers import fixed, general, sci
 
 #: how a setting the case file leaves out is chosen (docs/method.md section 5), as Section 2
 #: and the Method section both say it
@@ -106,7 +107,8 @@ def error_estimate_text(result: Any) -> str:
                  "so that the sources of error cannot cancel.")
     return (f"The analysis was repeated with {listing}; the difference of every DAF and DLC "
             "from the main run is reported as its numerical-error estimate (absolute, in "
-            "units of the factor; never below 1e-4 of the DAF)." + modes + why)
+            f"units of the factor; never below {sci(ERROR_FLOOR, 1)} of the DAF)." + modes
+            + why)
 
 
 def _nodes_text(result: Any) -> str:
