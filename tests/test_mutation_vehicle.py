@@ -270,7 +270,7 @@ def test_half_car_with_inertia_m_a1_a2_s2_is_two_quarter_cars():
 
 def test_paper_half_car_bounce_frequency_is_20_rad_s():
     # the paper, Section 5.2: 20 rad/s (3.18 Hz) for Example 2's half car (pitch 10,
-    # wheel hop 150: the bounce is the highest body mode, not the highest mode)
+    # wheel hop 150: the bounce is the mode carrying most of a heave, not the highest mode)
     v = vm.half_car(body_mass=36000.0, pitch_inertia=144000.0, axle_spacing=2.0,
                     cg_position=0.5, axle_masses=[2000.0, 2000.0],
                     suspension_stiffness=[9e6, 9e6], suspension_damping=[7.2e4, 7.2e4],
