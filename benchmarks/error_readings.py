@@ -4,9 +4,10 @@
 
 For Example 2 (three speeds), the three-span bridge at 15, 25 and 35 m/s and the five-axle
 truck at 25 m/s (``tests/test_estimates_cases.py``), every DAF of every class is compared with
-a run at twice the resolution (half the step and knot spacing, twice the frequency points,
-six modes more: the actual error; ``error_sources.py``'s ``all``) and each reading of the
-companions is floored as the estimate is (``workflow.ERROR_FLOOR``). It prints, per
+the refined run of the tests (``tests/refined.py``: half the step, twice the frequency
+points, twelve modes more and knots for them: the actual error; ``error_sources.py``'s
+``all``) and each reading of the companions is floored as the estimate is
+(``vbicheck.limits.ERROR_FLOOR``). It prints, per
 reading: how many DAFs lie above their estimate (and the largest actual / estimate), and
 over the DAFs whose actual error exceeds the floor the median and 90th percentile of
 estimate / actual and the share within 3x.

@@ -118,4 +118,11 @@ def test_a_long_convoy_refused_for_its_cost_is_told_to_be_shorter():
         parse_case(vehicle_case(convoy), "convoy")
     text = str(info.value)
     assert "vehicles: 20 vehicles: " in text, text
-    assert text.endswith("use fewer vehicles (a smaller repeat), speeds or surfaces"), text
+    assert text.endswith("use fewer vehicles (a smaller repeat) or fewer speeds"), text
+    # without a repeat, no repeat to make smaller
+    three = ('[[vehicles]]\npreset = "cantero-2a3"\n'
+             + '[[vehicles]]\npreset = "cantero-2a3"\ngap = 400.0\n' * 2)
+    with pytest.raises(CaseFileError) as info:
+        parse_case(vehicle_case(three).replace("speeds = [", "speeds = [5.0, 6.0, 7.0, 8.0, "),
+                   "convoy")
+    assert str(info.value).endswith("use fewer vehicles or fewer speeds"), str(info.value)

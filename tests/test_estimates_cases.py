@@ -1,10 +1,11 @@
 """The error estimate against a refined run beyond Example 2 (tests/test_invariants.py): the
-three-span bridge at 15, 25 and 35 m/s and the five-axle truck at 25 m/s, every effect and
-surface class.
+three-span bridge at 15, 25 and 35 m/s and the five-axle truck at 15, 25 and 30 m/s, every
+effect and surface class.
 
-The refined run (:func:`refined_resolution`): half the step (and at most 2.5 rad per step
-of its highest mode), twice the frequency points, six modes more and knots at half the
-spacing the default rule gives its own highest mode; actual = |DAF - DAF(refined)|.
+The refined run (tests/refined.py, ``refined_resolution``): half the step (and at most 2.5
+rad per step of its highest mode), twice the frequency points, twelve modes more and knots
+at half the spacing the default rule gives its own highest mode; actual = |DAF -
+DAF(refined)|.
 """
 
 from __future__ import annotations

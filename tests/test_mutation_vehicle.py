@@ -254,7 +254,7 @@ def test_half_car_with_inertia_m_a1_a2_s2_is_two_quarter_cars():
     # vehicle, the heavier quarter car's body mode (front: 10.8 + 0.7 t against 7.2 + 1.1 t;
     # the rule before took the highest mode mostly in the body, the stiffer rear's)
     assert vm.bounce_frequency(v) == pytest.approx(front[0], rel=RTOL_EIG)
-    # the heave shape: every DOF of a half car lifts by 1 m with the road, the pitch by 0
+    # the heave shape: all four DOFs (body front, body rear, two axles) lift by 1 m
     np.testing.assert_allclose(vm.heave_shape(v), [1.0, 1.0, 1.0, 1.0], rtol=1e-12)
     # proportional damping C = alpha K on both: ratios alpha w / 2 per mode
     alpha = 1.0e-3

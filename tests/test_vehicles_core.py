@@ -398,3 +398,16 @@ def test_the_bounce_mode_takes_the_largest_share_of_the_heave_and_the_shares_add
     assert bounce["paper-half-car"] * 2 * np.pi == pytest.approx(20.0, rel=0.01)
     assert bounce["cantero-2a3"] == pytest.approx(1.41, abs=0.01)
     assert bounce["veqmon2d-3a3"] == pytest.approx(1.59, abs=0.01)
+    assert bounce["tsukuba-n10t-halfcar"] == pytest.approx(1.32, abs=0.01)  # not its 2.03
+
+
+def test_an_axle_heavier_than_its_body_does_not_make_its_hop_the_bounce():
+    # a 1 t body on a 1.5 t axle: the axle-hop mode (4.2 Hz, its energy almost all in the
+    # axle) carries more of a heave than the body mode (0.99 Hz); the bounce is the body's
+    q = vm.quarter_car(1000.0, 1500.0, 4.0e4, 1.0e3, 1.0e6, 0.0)
+    w, shapes = vm.mode_shapes(q)
+    h = vm.heave_shape(q)
+    eff = (shapes.T @ q.mass @ h) ** 2 / np.einsum("ik,ij,jk->k", shapes, q.mass, shapes)
+    assert eff[1] > eff[0]  # the hop would win on the heave alone
+    assert vm.body_mode(q) == 0 and vm.bounce_frequency(q) == w[0]
+    assert w[0] / (2 * np.pi) == pytest.approx(0.986, abs=1e-3)

@@ -433,19 +433,16 @@ def opposite_sense_warnings(model: Model, ref) -> list[str]:
     return out
 
 
-
-
 def lift_off_warning(min_forces, labels, speed: str, surface: str, kappa: float) -> str:
     """The warning of a row with lift-off: which axle's contact force minus ``kappa`` sigma
     drops lowest below zero ([N] per axle in ``min_forces``, in the order of the vehicle's
     axle ``labels``; a vehicle of one axle is not named), and which others go below zero
-    too. ``speed`` as the case gives
-    speeds, e.g. "25 m/s"."""
+    too. ``speed`` as the case gives speeds, e.g. "25 m/s"."""
     below = sorted((p, label) for p, label in zip(min_forces, labels, strict=True) if p < 0)
     p, lowest = below[0]
-    others = [label for _, label in below[1:]]
-    also = (f" (axle{'s' if len(others) > 1 else ''} {', '.join(repr(x) for x in others)} "
-            "below zero too)" if others else "")
+    others = ", ".join(f"'{label}'" for _, label in below[1:])
+    plural = "s" if len(below) > 2 else ""
+    also = f" (axle{plural} {others} below zero too)" if others else ""
     which = f" of axle '{lowest}'" if len(labels) > 1 else ""
     return (f"lift-off: at {speed} on '{surface}' the contact force{which} minus "
             f"{kappa:g} sigma drops to {p / 1e3:.1f} kN{also}; a wheel would leave the surface "
@@ -457,7 +454,7 @@ def daf_error(value: float, coarse: float, modes: float = 0.0, step: float = 0.0
     ``|value - coarse|`` plus the mode truncation and the time step each measured alone (``modes``,
     ``step``: what :func:`~vbicheck.core.settings.companion_drop` modes fewer (on a
     continuous bridge that plus what as many more change) and 1.5 times the
-    step change, on a subset of the quadrature), never below ``ERROR_FLOOR * value``.
+    step change, on a subset of the quadrature), never below ``ERROR_FLOOR * |value|``.
     The coarse companion changes the frequency points, the step and the modes at once, and
     their effects can cancel (Example 2 at 15 m/s: the moment DAF moves -1.6e-4 with twice
     the points and +4.6e-4 with six modes more; the three-span example at 25 m/s: span 1's
@@ -509,8 +506,9 @@ def _subset_part(sub: dict, companion: Histories | None, coefficient: float,
 def _both(fewer: dict, more: dict) -> dict:
     """Per effect, the sum of the two mode-truncation parts of the error estimate (a missing
     one counts 0; not a number when either is). Against a run with 18 modes more, the larger
-    of the two left two three-span DAFs at 25 and 35 m/s above their estimates (an end
-    support's reaction on the smooth surface at 35 m/s: 3.9e-4 against an actual 5.6e-4):
+    of the two left 2 of the three-span example's 100 DAFs above their estimates at each of
+    25 and 35 m/s (an end support's reaction and shear on the smooth surface; at 35 m/s
+    3.9e-4 against an actual 5.6e-4; the 2 at 15 m/s lie at the floor, ``ERROR_FLOOR``):
     on a continuous bridge the groups of modes do not contribute in decreasing order, so
     neither the last group kept nor the next one bounds what all the dropped modes give."""
     return {name: float(fewer.get(name, 0.0) + more.get(name, 0.0))
@@ -527,7 +525,7 @@ def _with_errors(a: Amplification, h: _SpeedHistories, coefficient: float,
     # the truncation: the companion with modes fewer and, on a continuous bridge, the one
     # with modes more (settings.companions), their differences added
     modes = _both(_subset_part(sub, h.modes, coefficient, kappa),
-                    _subset_part(sub, h.more, coefficient, kappa))
+                  _subset_part(sub, h.more, coefficient, kappa))
     step = _subset_part(sub, h.step, coefficient, kappa)
     effects = {
         name: dataclasses.replace(

@@ -274,9 +274,12 @@ def check_cost(case: Case, *, max_seconds: float = MAX_ESTIMATED_SECONDS,
         fix = "use fewer speeds (or `vbicheck sweep` over a coarser grid)"
     elif case.vehicle.model == "convoy" and len(case.vehicle.members) > 2:
         where, value = "vehicles", f"{len(case.vehicle.members)} vehicles"
+        tables = case.document.get("vehicles") if isinstance(case.document, dict) else None
+        repeated = isinstance(tables, list) and any(
+            isinstance(t, dict) and t.get("repeat", 1) != 1 for t in tables)
         fix = ("a convoy's length multiplies its states, its steps and, with same-track "
-               "axles, its frequency points: use fewer vehicles (a smaller repeat), speeds "
-               "or surfaces")
+               "axles, its frequency points: use fewer vehicles"
+               + (" (a smaller repeat)" if repeated else "") + " or fewer speeds")
     else:
         where, value = "analysis", "this case"
         fix = "use fewer speeds, surfaces, modes or frequency points"

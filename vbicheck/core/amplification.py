@@ -347,7 +347,7 @@ class Histories:
             max_rms_body_acceleration=peak(crossing.sigma(BODY_ACCELERATION, coefficient))[0],
             position_of_max_rms_deflection=float(crossing.front[k_d]),
             min_contact_force=tuple(min_p),
-            lift_off=bool(min(min_p) < 0.0),
+            lift_off=any(p < 0.0 for p in min_p),  # a nan axle does not hide another
             effects=effects,
         )
 

@@ -259,15 +259,16 @@ def companions(res: Resolution, bridge: ModalBridge, *, coarse: bool = True
     any effect contributions that fall with the mode number within each symmetry class, so
     what the last modes give bounds what the next would (Example 2 at 15, 25 and 35 m/s, the
     five-axle truck at 15 to 35 m/s: no DAF above its estimate of a refined run, with the
-    floor :data:`~vbicheck.workflow.ERROR_FLOOR`). A continuous
+    floor :data:`~vbicheck.limits.ERROR_FLOOR`). A continuous
     bridge's modes come in groups of one per span that do not fall so, and there the
     companion with as many modes more (``more``, :meth:`Resolution.more_modes_companion`)
     runs too and the two differences are added (:func:`vbicheck.workflow._both`): with modes
     fewer alone, 7 of the 300 DAFs of the three-span example were above their estimate, up
     to 1.87 times (a support moment, 2.4e-4 against 4.5e-4); with modes more alone, 24 (up
-    to 1.7 times, at 15 and 35 m/s); with the larger of the two, 4 at 25 and 35 m/s against
-    a run with 18 modes more (an end support's reaction, 3.9e-4 against 5.6e-4); with their
-    sum and the floor :data:`~vbicheck.workflow.ERROR_FLOOR`, none at 15, 25 and 35 m/s
+    to 1.7 times, at 15 and 35 m/s); with the larger of the two, 2 at each of 15, 25 and
+    35 m/s against a run with 18 modes more (an end support's reaction and shear on the
+    smooth surface, at 35 m/s 3.9e-4 against 5.6e-4, at 15 m/s at the floor); with their
+    sum and the floor :data:`~vbicheck.limits.ERROR_FLOOR`, none at 15, 25 and 35 m/s
     (``tests/test_estimates_cases.py``, docs/method.md section 5). Neither runs when the
     bridge fixes its number of modes (the truncation is then part of the model), ``modes``
     not where it would be the run itself, ``more`` not beyond :data:`~vbicheck.limits.MAX_MODES`."""

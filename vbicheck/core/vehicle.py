@@ -440,20 +440,33 @@ def heave_shape(vehicle: Vehicle) -> np.ndarray:
 
 
 def body_mode(vehicle: Vehicle) -> int | None:
-    """Index (in :func:`mode_shapes` order) of the body-bounce mode on a rigid road: the mode
-    of the largest effective mass in a heave of the whole vehicle (``(phi' M h)^2 /
-    (phi' M phi)`` with ``h`` the :func:`heave_shape`), the mode a uniform vertical road
-    motion excites most. The paper's half car: its 20 rad/s bounce (94 % of the mass);
-    a tractor-semitrailer: the first mode, tractor and trailer heaving together (1.4 Hz,
-    79 % for ``cantero-2a3``), not its highest body mode, a tractor pitch at 5.2 Hz that
-    the rule before December 22 took. None without modes (a moving force)."""
+    """Index (in :func:`mode_shapes` order) of the body-bounce mode on a rigid road: of the
+    modes whose kinetic energy lies mostly (> 50 %) in the body DOFs (those without tyre
+    contact; a sprung mass: its one mode), the one of the largest effective mass in a heave
+    of the whole vehicle (``(phi' M h)^2 / (phi' M phi)`` with ``h`` the
+    :func:`heave_shape`), the mode a uniform vertical road motion excites most. The paper's
+    half car: its 20 rad/s bounce (94 % of the mass); a tractor-semitrailer: the first
+    mode, tractor and trailer heaving together (1.4 Hz, 79 % for ``cantero-2a3``), not the
+    highest of its body modes, a tractor pitch at 5.2 Hz, which the rule before December
+    2026 took. The energy filter keeps an axle-hop mode out, which can carry more of the
+    heave when an axle is heavier than its body (a quarter car with a 1 t body on a 1.5 t
+    axle). None without modes (a moving force) or when no mode is mostly in the bodies."""
     w, shapes = mode_shapes(vehicle)
     if w.size == 0:
         return None
     m = np.asarray(vehicle.mass, dtype=float)
-    mh = m @ heave_shape(vehicle)
-    effective = (shapes.T @ mh) ** 2 / np.einsum("ik,ij,jk->k", shapes, m, shapes)
-    return int(np.argmax(effective))
+    energy = np.einsum("ik,ij,jk->k", shapes, m, shapes)
+    touched = np.any(contact_matrix(vehicle) != 0.0, axis=0)
+    body = np.flatnonzero(~touched)
+    if body.size == 0 or body.size == vehicle.n_dof:  # a sprung mass: its DOF is the body
+        in_body = np.ones(w.size, dtype=bool)
+    else:
+        sb = shapes[body]
+        in_body = np.einsum("ik,ij,jk->k", sb, m[np.ix_(body, body)], sb) > 0.5 * energy
+    if not np.any(in_body):
+        return None
+    effective = (shapes.T @ (m @ heave_shape(vehicle))) ** 2 / energy
+    return int(np.argmax(np.where(in_body, effective, -np.inf)))
 
 
 def bounce_frequency(vehicle: Vehicle) -> float:
