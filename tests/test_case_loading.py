@@ -258,3 +258,22 @@ def test_json_schema_describes_the_case_file():
     # one vehicle or a convoy
     assert schema["oneOf"] == [{"required": ["vehicle"]}, {"required": ["vehicles"]}]
     assert schema["additionalProperties"] is False
+
+
+def test_the_roughest_iso_class_typed_by_hand_is_accepted_and_beyond_it_refused():
+    from casetext import sprung_mass_case
+
+    from vbicheck.case import parse_case
+    from vbicheck.case.schema import ISO_H_UPPER
+    from vbicheck.errors import CaseFileError
+
+    assert 0.03 < ISO_H_UPPER < 0.04  # iso-H's upper Sd(Omega0) at waviness 2
+    by_class = parse_case(sprung_mass_case(surface='classes = ["iso-H"]'), "H")
+    by_hand = parse_case(sprung_mass_case(
+        surface=f"roughness_coefficients = [{by_class.surfaces[0].coefficient!r}]"), "H")
+    assert by_hand.surfaces[0].coefficient == by_class.surfaces[0].coefficient
+    with pytest.raises(CaseFileError) as info:
+        parse_case(sprung_mass_case(surface="roughness_coefficients = [0.2]"), "too rough")
+    text = str(info.value)
+    assert "surface.roughness_coefficients[0]: 0.2: above 0.1 m^3" in text, text
+    assert "iso-H, reaches 0.0329 m^3" in text, text

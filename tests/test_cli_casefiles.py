@@ -152,8 +152,8 @@ def _valid(jsonschema, doc) -> bool:
 @pytest.mark.parametrize("key, value", [
     ("speeds", [2.0]), ("speeds", [150.0]), ("speeds", [0.009]), ("speeds", [150.1]),
     ("speeds", [1e6]), ("speeds_kmh", [540.0]), ("speeds_kmh", [541.0]),
-    ("speeds_kmh", [0.03]), ("roughness_coefficients", [1e-2]),
-    ("roughness_coefficients", [0.011]),
+    ("speeds_kmh", [0.03]), ("roughness_coefficients", [0.1]),
+    ("roughness_coefficients", [0.11]), ("roughness_coefficients", [0.033]),
 ])
 def test_schema_bounds_a_speed_and_a_coefficient_as_vbicheck_does(key, value):
     # a tester's finding: the schema let speeds = [1e6] through, which vbicheck refuses

@@ -15,7 +15,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from ..core.surface import Roughness, known_classes
+from ..core.surface import Roughness, class_coefficient, known_classes
 from ..limits import (
     BAND_RANGE,
     FEWEST_FREQUENCY_POINTS,
@@ -154,8 +154,10 @@ class SurfaceModel(Strict):
             return v
         for i, sd in enumerate(v):
             if sd > MAX_ROUGHNESS_COEFFICIENT:
-                raise ValueError(f"[{i}]: {show(sd)}: far beyond any road (ISO class H is "
-                                 "below 1e-3 m^3); give Sd(Omega0) in m^3, e.g. 2e-6 for 'good'")
+                raise ValueError(
+                    f"[{i}]: {show(sd)}: above {MAX_ROUGHNESS_COEFFICIENT:g} m^3, far beyond any "
+                    f"road (ISO 8608's roughest class, iso-H, reaches {ISO_H_UPPER:.3g} m^3); "
+                    "give Sd(Omega0) in m^3, e.g. 2e-6 for 'good'")
         no_duplicates(v, "coefficient")
         return v
 
@@ -192,8 +194,13 @@ def _speed_list(scale: float) -> object:
                      Field(min_length=1, max_length=MAX_SPEEDS)]
 
 
-#: the largest Sd(Omega0) a case may give [m^3] (ISO 8608's class H is below 1e-3)
-MAX_ROUGHNESS_COEFFICIENT = 1e-2
+#: the upper value of ISO 8608's roughest class, iso-H, as vbicheck's Sd(Omega0) at
+#: waviness 2 [m^3] (0.033; class G's is 0.0082)
+ISO_H_UPPER = class_coefficient("iso-H")
+#: the largest Sd(Omega0) a case may give [m^3]: three times ISO 8608's roughest class.
+#: It was 1e-2, below iso-H's own upper and mean values, which refused the class's Sd
+#: typed by hand while classes = ["iso-H"] ran (a tester's finding).
+MAX_ROUGHNESS_COEFFICIENT = 0.1
 
 SpeedList = _speed_list(1.0)
 SpeedKmhList = _speed_list(1 / 3.6)
