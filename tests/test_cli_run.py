@@ -444,3 +444,37 @@ def test_a_convoys_dlcs_are_printed_vehicle_by_vehicle(tmp_path):
     dlc = [f"{d:.3f}" for d in json.loads((tmp_path / "r.json").read_text())["results"][0]["dlc"]]
     assert len(dlc) == 12
     assert " | ".join([" ".join(dlc[:2]), " ".join(dlc[2:7]), " ".join(dlc[7:])]) in row
+
+
+def test_info_names_the_bounce_mode_and_a_mode_as_close(tmp_path):
+    # a rigid truck with heavy axles: bounce and pitch share the heave about equally
+    # (36 % each, a tester's case), so both are named; the paper's half car names one
+    from vbicheck.case import parse_case
+    from vbicheck.properties import BOUNCE_TIE, bounce_text, vehicle_modes
+
+    text = ('[bridge]\nspan = 40.0\nmass_per_length = 12000.0\nflexural_rigidity = 1.275e11\n'
+            '[vehicle]\nmodel = "rigid-truck"\nbody_mass = 8000.0\npitch_inertia = 30000.0\n'
+            'cg_distance = 3.6\naxle_positions = [0.0, 4.2, 5.5]\n'
+            'axle_masses = [3000.0, 5000.0, 5000.0]\n'
+            'suspension_stiffness = [4.0e5, 1.0e6, 1.0e6]\n'
+            'suspension_damping = [1.0e4, 2.0e4, 2.0e4]\n'
+            'tyre_stiffness = [1.75e6, 3.5e6, 3.5e6]\ntyre_damping = [0.0, 0.0, 0.0]\n'
+            '[surface]\nclasses = ["good"]\n[analysis]\nspeeds = [25.0]\n')
+    d = vehicle_modes(parse_case(text, "truck").vehicle)
+    assert sum(d["heave_shares"]) == pytest.approx(1.0, rel=1e-9)
+    k = d["body_mode"]
+    shares = d["heave_shares"]
+    assert d["also_bounce"] and all(shares[j - 1] >= BOUNCE_TIE * shares[k - 1]
+                                    for j in d["also_bounce"])
+    said = bounce_text(d)
+    assert said.startswith(f"mode {k}, ") and said.endswith(": bounce and pitch mixed"), said
+    case = tmp_path / "truck.toml"
+    case.write_text(text)
+    res = runner.invoke(app, ["info", str(case)])
+    assert res.exit_code == 0, res.output
+    assert f"(body bounce: {said})" in res.output
+    half = vehicle_modes(parse_case(text.replace(
+        text[text.index("[vehicle]"):text.index("[surface]")],
+        '[vehicle]\npreset = "paper-half-car"\n'), "half").vehicle)
+    assert half["also_bounce"] == []
+    assert bounce_text(half) == "mode 2, 3.176 Hz (body), 94 % of a heave"

@@ -71,14 +71,48 @@ def _block_name(names: list[str]) -> str:
     return " ".join(common + [" and ".join(firsts)])
 
 
+#: Another body mode with at least this fraction of the body-bounce mode's share of a heave
+#: is named beside it (``vehicle_modes``, the report, ``info``): the bounce is then mixed
+#: with a pitch and the frequency ratio's mode a close call. [-]
+BOUNCE_TIE = 0.8
+
+
+def bounce_text(modes: dict) -> str:
+    """Which vehicle mode the frequency ratio takes, from :func:`vehicle_modes`'s dict:
+    "mode 1, 1.411 Hz (tractor and trailer), 79 % of a heave", and any mode close to it
+    ("; mode 1, 2.108 Hz (body bounce), 36 % as well: bounce and pitch mixed"); "" without
+    a body mode."""
+    k = modes.get("body_mode")
+    if not isinstance(k, int):
+        return ""
+    f, share, part = (modes["frequencies_hz"], modes["heave_shares"], modes["dominant_parts"])
+
+    def one(j: int) -> str:
+        name = f" ({part[j - 1]})" if part and part[j - 1] else ""
+        return f"mode {j}, {f[j - 1]:.3f} Hz{name}, {100 * share[j - 1]:.0f} %"
+
+    close = modes.get("also_bounce") or []
+    return (one(k) + " of a heave"
+            + "".join(f"; {one(j)} as well" for j in close)
+            + (": bounce and pitch mixed" if close else ""))
+
+
 def vehicle_modes(vehicle: vm.Vehicle) -> dict:
     """Model, degrees of freedom, natural frequencies [Hz] and mode shapes (one row per
     mode, in the frequencies' order), axle offsets [m] and labels of the vehicle;
     ``body_mode``: the 1-based mode the frequency ratio takes
-    (:func:`vbicheck.core.vehicle.body_mode`), or None; ``dominant_parts``: per mode, the
-    body or axle (:func:`mass_blocks`) holding the largest part of its kinetic energy."""
+    (:func:`vbicheck.core.vehicle.body_mode`), or None; ``heave_shares``: per mode, its
+    share of a heave of the whole vehicle [-] (:func:`vbicheck.core.vehicle.heave_shares`);
+    ``also_bounce``: the 1-based other modes mostly in the bodies with at least
+    :data:`BOUNCE_TIE` of the body mode's share (bounce and pitch mixed: the choice is
+    close); ``dominant_parts``: per mode, the body or axle (:func:`mass_blocks`) holding
+    the largest part of its kinetic energy."""
     wv, shapes = vm.mode_shapes(vehicle)
     k = vm.body_mode(vehicle)
+    shares, in_body = vm.heave_shares(vehicle)
+    close = ([] if k is None else
+             [j + 1 for j in range(wv.size)
+              if j != k and in_body[j] and shares[j] >= BOUNCE_TIE * shares[k]])
     m = np.asarray(vehicle.mass, dtype=float)
     blocks = mass_blocks(vehicle)
     # kinetic energy per body or axle, phi_b' M_bb phi_b: well defined, as no mass term
@@ -95,6 +129,8 @@ def vehicle_modes(vehicle: vm.Vehicle) -> dict:
         "axle_offsets": list(vehicle.axle_offsets),
         "axle_labels": list(vehicle.labels),
         "body_mode": None if k is None else k + 1,
+        "heave_shares": shares.tolist(),
+        "also_bounce": close,
         "dominant_parts": [names[int(i)] for i in np.argmax(energy, axis=0)] if wv.size else [],
     }
 

@@ -228,7 +228,7 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
     ) -> None:
         """Bridge frequencies, the static value of every load effect, vehicle modes and
         static axle loads (no analysis)."""
-        from ..properties import case_properties
+        from ..properties import bounce_text, case_properties
 
         output.check_outputs(inputs=output.input_files(case), json=json_out)
         c = output.load_case_file(case)
@@ -297,7 +297,9 @@ def register(app: typer.Typer) -> None:  # noqa: C901 - a table of commands, eac
                 ],
             )
         )
-        typer.echo(f"vehicle-to-bridge frequency ratio {props['frequency_ratio']:.3f}")
+        which = bounce_text(v)
+        typer.echo(f"vehicle-to-bridge frequency ratio {props['frequency_ratio']:.3f}"
+                   + (f" (body bounce: {which})" if which else ""))
 
     @app.command()
     def verify(

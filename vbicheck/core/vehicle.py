@@ -439,21 +439,15 @@ def heave_shape(vehicle: Vehicle) -> np.ndarray:
     return y
 
 
-def body_mode(vehicle: Vehicle) -> int | None:
-    """Index (in :func:`mode_shapes` order) of the body-bounce mode on a rigid road: of the
-    modes whose kinetic energy lies mostly (> 50 %) in the body DOFs (those without tyre
-    contact; a sprung mass: its one mode), the one of the largest effective mass in a heave
-    of the whole vehicle (``(phi' M h)^2 / (phi' M phi)`` with ``h`` the
-    :func:`heave_shape`), the mode a uniform vertical road motion excites most. The paper's
-    half car: its 20 rad/s bounce (94 % of the mass); a tractor-semitrailer: the first
-    mode, tractor and trailer heaving together (1.4 Hz, 79 % for ``cantero-2a3``), not the
-    highest of its body modes, a tractor pitch at 5.2 Hz, which the rule before December
-    2026 took. The energy filter keeps an axle-hop mode out, which can carry more of the
-    heave when an axle is heavier than its body (a quarter car with a 1 t body on a 1.5 t
-    axle). None without modes (a moving force) or when no mode is mostly in the bodies."""
+def heave_shares(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
+    """Per mode (:func:`mode_shapes` order): its share of a heave of the whole vehicle, the
+    effective mass ``(phi' M h)^2 / (phi' M phi)`` over ``h' M h`` with ``h`` the
+    :func:`heave_shape` (the shares add up to 1), and whether its kinetic energy lies mostly
+    (> 50 %) in the body DOFs (those without tyre contact; a sprung mass: its one mode).
+    Returns ``(shares [-], in_body [bool])``; empty without modes (a moving force)."""
     w, shapes = mode_shapes(vehicle)
     if w.size == 0:
-        return None
+        return np.zeros(0), np.zeros(0, dtype=bool)
     m = np.asarray(vehicle.mass, dtype=float)
     energy = np.einsum("ik,ij,jk->k", shapes, m, shapes)
     touched = np.any(contact_matrix(vehicle) != 0.0, axis=0)
@@ -463,10 +457,28 @@ def body_mode(vehicle: Vehicle) -> int | None:
     else:
         sb = shapes[body]
         in_body = np.einsum("ik,ij,jk->k", sb, m[np.ix_(body, body)], sb) > 0.5 * energy
+    h = heave_shape(vehicle)
+    mh = m @ h
+    return (shapes.T @ mh) ** 2 / energy / float(h @ mh), in_body
+
+
+def body_mode(vehicle: Vehicle) -> int | None:
+    """Index (in :func:`mode_shapes` order) of the body-bounce mode on a rigid road: of the
+    modes whose kinetic energy lies mostly in the bodies, the one of the largest share of a
+    heave of the whole vehicle (:func:`heave_shares`), the mode a uniform vertical road
+    motion excites most. The paper's half car: its 20 rad/s bounce (94 % of the heave); a
+    tractor-semitrailer: the first mode, tractor and trailer heaving together (1.4 Hz, 79 %
+    for ``cantero-2a3``), not the highest of its body modes, a tractor pitch at 5.2 Hz,
+    which the rule before December 2026 took. The energy filter keeps an axle-hop mode
+    out, which can carry more of the heave when an axle is heavier than its body (a
+    quarter car with a 1 t body on a 1.5 t axle). Where bounce and pitch are strongly
+    coupled, two modes can share the heave about equally (the report and ``info`` then
+    name both). None without modes (a moving force) or when no mode is mostly in the
+    bodies."""
+    shares, in_body = heave_shares(vehicle)
     if not np.any(in_body):
         return None
-    effective = (shapes.T @ (m @ heave_shape(vehicle))) ** 2 / energy
-    return int(np.argmax(np.where(in_body, effective, -np.inf)))
+    return int(np.argmax(np.where(in_body, shares, -np.inf)))
 
 
 def bounce_frequency(vehicle: Vehicle) -> float:

@@ -25,6 +25,7 @@ from markupsafe import Markup
 
 from .. import __version__
 from ..limits import ERROR_FLOOR
+from ..properties import bounce_text
 from ..units import key_of, typeset, unit_of
 from ..verdicts import CheckVerdict
 from .bridge_context import effect_context, has_effect_section, spans_of
@@ -431,14 +432,19 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
               "offset": fixed(d, 2), "load": fixed(p, 2, scale=1e-3)}
              for j, (d, p) in enumerate(zip(offsets, loads, strict=False))]
     ratio = props.get("frequency_ratio", None)
-    # which vehicle mode the ratio takes (the body bounce: the mode of the largest effective
-    # mass in a heave of the vehicle, core.vehicle.body_mode)
+    # which vehicle mode the ratio takes (the body bounce: of the modes mostly in the bodies,
+    # the one carrying most of a heave of the vehicle, core.vehicle.body_mode), named as
+    # the vehicle-modes table names it, with any mode as close (properties.bounce_text)
     body = ""
     k = pv.get("body_mode")
     if ratio is not None and isinstance(k, int) and 1 <= k <= len(vehicle_modes):
-        m = vehicle_modes[k - 1]
-        body = f"mode {m['mode']}, {m['f']} Hz" + (f": {m['dominant']}"
-                                                    if m["dominant"] not in ("", NA) else "")
+        named = [m["dominant"] if m["dominant"] != NA else "" for m in vehicle_modes]
+        if "heave_shares" in pv:
+            body = bounce_text({**pv, "dominant_parts": named})
+        else:  # the properties of a vbicheck before the heave shares
+            m = vehicle_modes[k - 1]
+            body = f"mode {m['mode']}, {m['f']} Hz" + (f" ({named[k - 1]})"
+                                                        if named[k - 1] else "")
     return {
         "body_mode": body,
         "bridge_modes": bridge_modes,
