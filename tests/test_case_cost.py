@@ -126,3 +126,17 @@ def test_a_long_convoy_refused_for_its_cost_is_told_to_be_shorter():
         parse_case(vehicle_case(three).replace("speeds = [", "speeds = [5.0, 6.0, 7.0, 8.0, "),
                    "convoy")
     assert str(info.value).endswith("use fewer vehicles or fewer speeds"), str(info.value)
+
+
+def test_a_crawl_given_in_km_h_is_named_in_km_h():
+    from casetext import sprung_mass_case
+
+    from vbicheck.case import parse_case
+
+    text = sprung_mass_case().replace("speeds = [25.0]", "speeds_kmh = [0.04]")
+    with pytest.raises(CaseFileError) as info:
+        parse_case(text, "crawl")
+    assert "analysis.speeds_kmh: 0.04 km/h: " in str(info.value), str(info.value)
+    with pytest.raises(CaseFileError) as info:
+        parse_case(sprung_mass_case().replace("speeds = [25.0]", "speeds = [0.011]"), "crawl")
+    assert "analysis.speeds: 0.011 m/s: " in str(info.value), str(info.value)

@@ -267,10 +267,15 @@ def check_cost(case: Case, *, max_seconds: float = MAX_ESTIMATED_SECONDS,
         where, value = "bridge.modes", str(est.modes)
         fix = "use fewer modes (mid-span results converge with 5 to 10)"
     elif slowest < 2.0:
-        where, value = "analysis.speeds", f"{slowest:g} m/s"
-        fix = "a crawling vehicle needs very many steps; use speeds of 2 m/s or more"
+        # named as the case file gives the speeds (a tester's finding: speeds_kmh = [0.3]
+        # was blamed on analysis.speeds, 0.0833333 m/s)
+        where, value = (("analysis.speeds_kmh", f"{slowest * 3.6:g} km/h")
+                        if case.speeds_in_kmh else ("analysis.speeds", f"{slowest:g} m/s"))
+        fix = ("a crawling vehicle needs very many steps; use speeds of 2 m/s (7.2 km/h) "
+               "or more")
     elif len(case.speeds) > 20:
-        where, value = "analysis.speeds", f"{len(case.speeds)} speeds"
+        where = "analysis.speeds_kmh" if case.speeds_in_kmh else "analysis.speeds"
+        value = f"{len(case.speeds)} speeds"
         fix = "use fewer speeds (or `vbicheck sweep` over a coarser grid)"
     elif case.vehicle.model == "convoy" and len(case.vehicle.members) > 2:
         where, value = "vehicles", f"{len(case.vehicle.members)} vehicles"
