@@ -130,3 +130,17 @@ def test_the_lift_off_warning_names_the_axle_whose_contact_force_drops_lowest():
     assert "on 'C' the contact force minus 2 sigma drops to -1.0 kN;" in one
     two = lift_off_warning((-1e3, -2e3, -3e3), ("a", "b", "c"), "1 m/s", "x", 1.0)
     assert "of axle 'c'" in two and "(axles 'b', 'a' below zero too)" in two
+
+
+def test_the_governing_table_shows_the_error_estimate_the_margin_is_decided_against():
+    """A tester's finding: the console's only error column was the mid-span deflection's,
+    while a governing check was incomplete on its own effect's estimate."""
+    from vbicheck.cli.analysis import _governing_table
+    from vbicheck.compare import governing
+
+    result = run_case(parse_case(sprung_mass_case(surface='classes = ["good"]'), "err"))
+    table = _governing_table(result).splitlines()
+    heads = [h.strip() for h in table[0].split("  ") if h.strip()]
+    assert heads[5:8] == ["DAF", "DAF error", "margin"], heads
+    (g,) = governing(result.checks).values()
+    assert f"{g.check.error:.1e}" in table[2]

@@ -74,7 +74,7 @@ def _governing_table(result) -> str:
     for code, g in governing(result.checks).items():
         c = g.check
         if c is None:  # nothing compared: no effect governs
-            rows.append([code, "-", "-", "-", "-", "-", "-", g.verdict,
+            rows.append([code, "-", "-", "-", "-", "-", "-", "-", g.verdict,
                          output.one_line(g.reason, 90)])
             continue
         note = c.note or c.reason
@@ -84,12 +84,15 @@ def _governing_table(result) -> str:
         if g.excluded:
             excluded = f"{len(g.excluded)} invalid, undecided or not applicable check(s) excluded"
             note = f"{note}; {excluded}" if note else excluded
+        # the DAF's error estimate, which the margin is decided against (a margin within it
+        # is undecided): without it the table did not show what "incomplete" rests on
+        error = f"{c.error:.1e}" if c.error is not None else "-"
         rows.append([code, c.effect, _speed_text(result, c.speed), c.surface,
-                     f"{c.allowance:.3f}", f"{c.daf:.3f}", f"{c.margin:+.3f}", g.verdict,
+                     f"{c.allowance:.3f}", f"{c.daf:.3f}", error, f"{c.margin:+.3f}", g.verdict,
                      output.one_line(note, 90)])
     return output.table(
-        ["provision", "effect", _speed_head(result), "surface", "allowance", "DAF", "margin",
-         "verdict", "note"], rows)
+        ["provision", "effect", _speed_head(result), "surface", "allowance", "DAF",
+         "DAF error", "margin", "verdict", "note"], rows)
 
 
 #: longest text of a document-control field (as the case file's [project] table)
