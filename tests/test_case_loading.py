@@ -277,3 +277,22 @@ def test_the_roughest_iso_class_typed_by_hand_is_accepted_and_beyond_it_refused(
     text = str(info.value)
     assert "surface.roughness_coefficients[0]: 0.2: above 0.1 m^3" in text, text
     assert "iso-H, reaches 0.0329 m^3" in text, text
+
+
+@pytest.mark.parametrize("typed, meant", [
+    ("iso-c", "iso-C"), ("ISO C", "iso-C"), ("Good", "good"), ("goood", "good"),
+    ("verygood", "very-good"), ("iso-Z", None), ("xyz", None),
+])
+def test_a_mistyped_surface_class_is_named_with_the_class_meant(typed, meant):
+    from casetext import sprung_mass_case
+
+    from vbicheck.case import parse_case
+    from vbicheck.errors import CaseFileError
+
+    with pytest.raises(CaseFileError) as info:
+        parse_case(sprung_mass_case(surface=f'classes = ["{typed}"]'), "class")
+    text = str(info.value)
+    assert f"surface.classes[0]: {typed!r}: not a surface class" in text
+    assert ("did you mean" in text) == (meant is not None), text
+    if meant:
+        assert f"(did you mean {meant!r}?)" in text

@@ -196,3 +196,12 @@ def _toml(doc: dict) -> str:
             lines.append(f"[{name}]")
             lines.extend(f"{k} = {value(v)}" for k, v in table.items())
     return "\n".join(lines) + "\n"
+
+
+def test_init_with_a_library_vehicle_says_how_to_use_it():
+    res = runner.invoke(app, ["init", "--vehicle", "cantero-2a3"])
+    assert res.exit_code == 2
+    assert "'cantero-2a3': not a vehicle model" in res.stderr
+    assert 'set [vehicle] preset = "cantero-2a3"' in res.stderr
+    other = runner.invoke(app, ["init", "--vehicle", "no-such-thing"])
+    assert other.exit_code == 2 and "library vehicle" not in other.stderr

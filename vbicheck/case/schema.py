@@ -138,11 +138,7 @@ class SurfaceModel(Strict):
         known = known_classes()
         for i, name in enumerate(v):
             if name not in known:
-                hint = ""
-                alias = name.strip().lower().replace(" ", "-").replace("_", "-")
-                if alias in known:
-                    hint = f" (did you mean {alias!r}?)"
-                raise ValueError(f"[{i}]: {name!r}: not a surface class{hint}; "
+                raise ValueError(f"[{i}]: {name!r}: not a surface class{_class_hint(name, known)}; "
                                  f"use one of {', '.join(known)}")
         no_duplicates(v, "class")
         return v
@@ -192,6 +188,19 @@ def _speed_list(scale: float) -> object:
     return Annotated[list[Annotated[float, Field(gt=0, allow_inf_nan=False,
                                                  json_schema_extra=bounds)]],
                      Field(min_length=1, max_length=MAX_SPEEDS)]
+
+
+def _class_hint(name: str, known: tuple[str, ...]) -> str:
+    """" (did you mean 'iso-C'?)" for a class name that differs from a known one in case,
+    spaces or underscores, or by a typo ('goood'); "" otherwise."""
+    import difflib
+
+    alias = name.strip().lower().replace(" ", "-").replace("_", "-")
+    by_lower = {k.lower(): k for k in known}
+    close = ([by_lower[alias]] if alias in by_lower else
+             [by_lower[c] for c in difflib.get_close_matches(alias, list(by_lower), n=1,
+                                                             cutoff=0.85)])
+    return f" (did you mean {close[0]!r}?)" if close else ""
 
 
 #: the upper value of ISO 8608's roughest class, iso-H, as vbicheck's Sd(Omega0) at

@@ -111,8 +111,13 @@ tyre_damping = [1.0e4, 1.0e4, 1.0e4]
 def check_model(name: str) -> str:
     """``name`` if it is a vehicle model; an :class:`InputError` naming the models otherwise."""
     if name not in TEMPLATES:
+        from .library import presets
+
+        hint = (f"; {name} is a library vehicle: write the template of its model, then set "
+                f'[vehicle] preset = "{name}" in place of the model\'s keys (vbicheck '
+                f"vehicles show {name})" if name in presets() else "")
         raise InputError(f"--vehicle: {name!r}: not a vehicle model; use one of "
-                         f"{', '.join(MODELS)}")
+                         f"{', '.join(MODELS)}{hint}")
     return name
 
 
