@@ -48,7 +48,9 @@ def typeset(unit: str) -> str:
 def speed_text(v: float, kmh: bool, *, unit: bool = True) -> str:
     """A speed [m/s] as messages print it: ``"25 m/s"``, or with km/h beside it for a case
     that gave ``speeds_kmh`` (``kmh``): ``"33.33 m/s (120 km/h)"``; without ``unit`` the
-    m/s left out (a table cell under a "speed [m/s]" head): ``"33.33 (120 km/h)"``."""
+    m/s left out (a table cell under a "speed [m/s]" head): ``"33.33 (120 km/h)"``. Four
+    significant digits either way (a speed of 60 km/h given in m/s: "16.67 m/s", not
+    "16.6667 m/s")."""
     ms = " m/s" if unit else ""
-    return f"{v:.4g}{ms} ({v * 3.6:.4g} km/h)" if kmh else f"{v:g}{ms}"
+    return f"{v:.4g}{ms} ({v * 3.6:.4g} km/h)" if kmh else f"{v:.4g}{ms}"
 

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 from .. import __version__
 from ..safeio import csv_text, display_path
+from ..units import speed_text
 from ..verdicts import Verdict
 from .submissions import Submission
 
@@ -67,7 +68,7 @@ class GoverningCheck:
         """One line, e.g. ``aashto-lrfd exceeded at 35 m/s (126 km/h) on 'good': DAF 1.414 >
         allowance 1.330 by 0.084 (6.3 %)``."""
         rel = -self.margin / self.allowance * 100
-        where = (f"at {self.speed:g} m/s ({self.speed * 3.6:.0f} km/h) on {self.surface!r}"
+        where = (f"at {speed_text(self.speed, True)} on {self.surface!r}"
                  + ("" if self.effect == "deflection" else f" ({self.effect} DAF)"))
         if self.verdict == "exceeded":
             return (f"{self.code} exceeded {where}: DAF {self.daf:.3f} > allowance "

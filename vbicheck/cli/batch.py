@@ -24,6 +24,7 @@ from ..batch.limits import (
     MIN_AXLE_SPACING,
 )
 from ..safeio import shown_name
+from ..units import speed_text
 from . import output
 from .params import Count, Grid
 
@@ -41,7 +42,7 @@ def _review_table(result) -> str:
             else f"{daf:.3f}"
         rows.append([shown_name(o.name), o.verdict.upper() if o.verdict != "pass" else "pass",
                      shown,
-                     f"{g.code} @ {g.speed:g} m/s, {g.surface}" if g else "-",
+                     f"{g.code} @ {speed_text(g.speed, False)}, {g.surface}" if g else "-",
                      "-" if g is None else f"{g.margin:+.3f}"])
     return output.table(["submission", "verdict", "governing DAF", "governing check",
                          "margin"], rows)
