@@ -175,12 +175,10 @@ def test_dask_sweep_matches_in_process():
     with distributed.LocalCluster(processes=False, n_workers=1, threads_per_worker=2,
                                   dashboard_address=None) as cluster:
         remote = sweep(case, [30.0], spans=[30.0, 40.0], scheduler=cluster.scheduler_address)
-    # the same to round-off: bit for bit in the suite, but run alone numpy loads before
-    # vbicheck.cli sets one BLAS thread, and the in-process worker's two threads then sum
-    # some products in another order (the last bit of 2 of 10 DAFs; OPENBLAS_NUM_THREADS=1
-    # gives bit for bit alone too)
-    pd.testing.assert_frame_equal(local.frame, remote.frame, check_exact=False, rtol=1e-12,
-                                  atol=0.0)
+    # bit for bit: the suite runs with one BLAS thread, as the command does (conftest.py;
+    # with two, the in-process worker's threads summed some products in another order, the
+    # last bit of 2 of 10 DAFs)
+    pd.testing.assert_frame_equal(local.frame, remote.frame, check_exact=True)
 
 
 # ---------------------------------------------------------------- continuous bridges
