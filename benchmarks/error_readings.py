@@ -1,9 +1,10 @@
 """Ways of reading the error estimate's companion runs, against the actual error of a refined run.
 
-    python benchmarks/error_readings.py [ex2 t15 t25 t35 truck]
+    python benchmarks/error_readings.py [ex2 t15 t25 t35 truck truck15 truck30]
 
 For Example 2 (three speeds), the three-span bridge at 15, 25 and 35 m/s and the five-axle
-truck at 25 m/s (``tests/test_estimates_cases.py``), every DAF of every class is compared with
+truck at 25 m/s (and at 15 and 30 m/s when named: ``tests/test_estimates_cases.py``), every
+DAF of every class is compared with
 the refined run of the tests (``tests/refined.py``: half the step, twice the frequency
 points, twelve modes more and knots for them: the actual error; ``error_sources.py``'s
 ``all``) and each reading of the companions is floored as the estimate is
@@ -55,6 +56,10 @@ CASES = {
     "t25": lambda: _three_span_case(25.0),
     "t35": lambda: _three_span_case(35.0),
     "truck": _truck_case,
+    # the truck at the speeds tests/test_estimates_cases.py adds (15 m/s: the half grid's
+    # quadrature overstated 21x; 30 m/s: the end reaction at the floor)
+    "truck15": lambda: dataclasses.replace(_truck_case(), speeds=(15.0,)),
+    "truck30": lambda: dataclasses.replace(_truck_case(), speeds=(30.0,)),
 }
 
 
