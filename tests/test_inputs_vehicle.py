@@ -129,6 +129,10 @@ def test_convoy_gap_in_the_wrong_unit_is_refused_and_a_close_one_kept():
     assert refusal(convoy(0.01)).startswith("vehicles[1].gap: 0.01: 10 mm from the rear axle")
     assert refusal(convoy(0.099)).startswith("vehicles[1].gap: 0.099: ")
     parse_case(convoy(0.1), "gap")  # MIN_AXLE_GAP itself is accepted
+    # the lead table's gap with repeat is between its own copies
+    lead = vehicle_case('[[vehicles]]\npreset = "paper-half-car"\nrepeat = 2\ngap = 0.02\n')
+    assert refusal(lead).startswith("vehicles[0].gap: 0.02: 20 mm from the rear axle of the "
+                                    "copy ahead")
 
 
 # ---------------------------------------------------------------------------

@@ -243,9 +243,11 @@ def _check_convoy_gaps(case: Case) -> None:
     for k, table in enumerate(doc):
         gap = table.get("gap") if isinstance(table, dict) else None
         if isinstance(gap, int | float) and not isinstance(gap, bool) and 0 < gap < MIN_AXLE_GAP:
+            # the lead table's gap (with repeat) is between its own copies
+            ahead = "the copy ahead" if k == 0 else "the vehicle ahead"
             raise CaseFileError(case.source, one_line(
                 f"vehicles[{k}].gap: {show(gap)}: {_length(float(gap))} from the rear axle of "
-                "the vehicle ahead to this one's front axle, closer than any two axles of road "
+                f"{ahead} to this one's front axle, closer than any two axles of road "
                 f"vehicles (at least {MIN_AXLE_GAP:g} m apart; the library's closest axles "
                 "1.1 m, and between two vehicles their overhangs add to that); give the gap "
                 "in m"))
