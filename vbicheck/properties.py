@@ -108,8 +108,8 @@ def vehicle_modes(vehicle: vm.Vehicle) -> dict:
     close); ``dominant_parts``: per mode, the body or axle (:func:`mass_blocks`) holding
     the largest part of its kinetic energy."""
     wv, shapes = vm.mode_shapes(vehicle)
-    k = vm.body_mode(vehicle)
     shares, in_body = vm.heave_shares(vehicle)
+    k = vm.bounce_index(shares, in_body)  # vm.body_mode, without its modes again
     close = ([] if k is None else
              [j + 1 for j in range(wv.size)
               if j != k and in_body[j] and shares[j] >= BOUNCE_TIE * shares[k]])
@@ -146,7 +146,11 @@ def case_properties(case: Case) -> dict:
     res = model.resolve(case.speeds)
     ref = model.statics()
     fb = bm.natural_frequencies(case.bridge, res.modes) / TWO_PI
-    bounce = bounce_frequency_hz(case.vehicle)
+    modes = vehicle_modes(case.vehicle)
+    # bounce_frequency_hz and frequency_ratio from the modes just computed (each of those
+    # functions would compute them again)
+    k = modes["body_mode"]
+    bounce = modes["frequencies_hz"][k - 1] if k is not None else 0.0
     return {
         "bridge": {
             "span": case.bridge.span,
@@ -164,10 +168,10 @@ def case_properties(case: Case) -> dict:
             # it by its negative-moment rule (BridgeQuantities.hogging_sections)
             "hogging_sections": sorted(hogging_sections(model)),
         },
-        "vehicle": {**vehicle_modes(case.vehicle),
+        "vehicle": {**modes,
                     "static_axle_loads": list(ref.axle_loads),
                     "total_weight": float(sum(ref.axle_loads))},
         "bounce_frequency_hz": bounce,
-        "frequency_ratio": frequency_ratio(case.bridge, case.vehicle),
+        "frequency_ratio": bounce / float(fb[0]),
         "resolution": res.to_dict(),
     }

@@ -475,7 +475,12 @@ def body_mode(vehicle: Vehicle) -> int | None:
     coupled, two modes can share the heave about equally (the report and ``info`` then
     name both). None without modes (a moving force) or when no mode is mostly in the
     bodies."""
-    shares, in_body = heave_shares(vehicle)
+    return bounce_index(*heave_shares(vehicle))
+
+
+def bounce_index(shares: np.ndarray, in_body: np.ndarray) -> int | None:
+    """:func:`body_mode` from :func:`heave_shares`'s result (for a caller that has it): the
+    mode mostly in the bodies with the largest share of a heave, None without one."""
     if not np.any(in_body):
         return None
     return int(np.argmax(np.where(in_body, shares, -np.inf)))

@@ -439,12 +439,7 @@ def _derived(result: Any, props: Mapping[str, Any]) -> dict[str, Any]:
     k = pv.get("body_mode")
     if ratio is not None and isinstance(k, int) and 1 <= k <= len(vehicle_modes):
         named = [m["dominant"] if m["dominant"] != NA else "" for m in vehicle_modes]
-        if "heave_shares" in pv:
-            body = bounce_text({**pv, "dominant_parts": named})
-        else:  # the properties of a vbicheck before the heave shares
-            m = vehicle_modes[k - 1]
-            body = f"mode {m['mode']}, {m['f']} Hz" + (f" ({named[k - 1]})"
-                                                        if named[k - 1] else "")
+        body = bounce_text({**pv, "dominant_parts": named})
     return {
         "body_mode": body,
         "bridge_modes": bridge_modes,
