@@ -49,6 +49,7 @@ from ..errors import CaseFileError
 from ..limits import MAX_ESTIMATED_BYTES, MAX_ESTIMATED_SECONDS
 from .messages import one_line, show
 from .objects import Case
+from .vehicle_guards import convoy_tables
 
 
 @dataclass(frozen=True)
@@ -279,9 +280,7 @@ def check_cost(case: Case, *, max_seconds: float = MAX_ESTIMATED_SECONDS,
         fix = "use fewer speeds (or `vbicheck sweep` over a coarser grid)"
     elif case.vehicle.model == "convoy" and len(case.vehicle.members) > 2:
         where, value = "vehicles", f"{len(case.vehicle.members)} vehicles"
-        tables = case.document.get("vehicles") if isinstance(case.document, dict) else None
-        repeated = isinstance(tables, list) and any(
-            isinstance(t, dict) and t.get("repeat", 1) != 1 for t in tables)
+        repeated = any(t.get("repeat", 1) != 1 for t in convoy_tables(case))
         fix = ("a convoy's length multiplies its states, its steps and, with same-track "
                "axles, its frequency points: use fewer vehicles"
                + (" (a smaller repeat)" if repeated else "") + " or fewer speeds")

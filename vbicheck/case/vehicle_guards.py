@@ -115,15 +115,22 @@ class Part:
     model: str
 
 
+def convoy_tables(case: Case) -> list[dict]:
+    """The case file's ``[[vehicles]]`` tables as given (a table that is not one: empty),
+    in order; none for a case with one ``[vehicle]``."""
+    doc = case.document.get("vehicles") if isinstance(case.document, dict) else None
+    if not isinstance(doc, list):
+        return []
+    return [t if isinstance(t, dict) else {} for t in doc]
+
+
 def _member_tables(case: Case, n: int) -> list[int]:
     """Index of the ``[[vehicles]]`` table of each of the ``n`` convoy members (a table
     with ``repeat`` gives several); ``-1`` where the document does not tell."""
-    doc = case.document.get("vehicles") if isinstance(case.document, dict) else None
     out: list[int] = []
-    if isinstance(doc, list):
-        for k, table in enumerate(doc):
-            rep = table.get("repeat", 1) if isinstance(table, dict) else 1
-            out += [k] * (rep if isinstance(rep, int) and rep > 0 else 1)
+    for k, table in enumerate(convoy_tables(case)):
+        rep = table.get("repeat", 1)
+        out += [k] * (rep if isinstance(rep, int) and rep > 0 else 1)
     return out if len(out) == n else [-1] * n
 
 
@@ -237,11 +244,8 @@ def _check_convoy_gaps(case: Case) -> None:
     """A convoy member's ``gap`` (rear axle of the vehicle ahead to its front axle) at least
     :data:`MIN_AXLE_GAP`, as neighbouring axles of one body: two vehicles' axles are further
     apart than that by their tyres and overhangs."""
-    doc = case.document.get("vehicles") if isinstance(case.document, dict) else None
-    if not isinstance(doc, list):
-        return
-    for k, table in enumerate(doc):
-        gap = table.get("gap") if isinstance(table, dict) else None
+    for k, table in enumerate(convoy_tables(case)):
+        gap = table.get("gap")
         if isinstance(gap, int | float) and not isinstance(gap, bool) and 0 < gap < MIN_AXLE_GAP:
             # the lead table's gap (with repeat) is between its own copies
             ahead = "the copy ahead" if k == 0 else "the vehicle ahead"
