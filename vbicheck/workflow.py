@@ -173,8 +173,8 @@ def measured_spectrum_warnings(case: Case, f1_hz: float) -> list[str]:
         if s.spectrum is None or not s.spectrum.dof:
             continue
         # (the fewest degrees of freedom; of equal ones the fastest speed, the most dynamic)
-        worst = min(case.speeds, key=lambda v: (s.spectrum.dof_at(2 * np.pi * f1_hz / v), -v))
-        dof = s.spectrum.dof_at(2 * np.pi * f1_hz / worst)
+        dof, _, worst = min((s.spectrum.dof_at(2 * np.pi * f1_hz / v), -v, v)
+                            for v in case.speeds)
         scatter = float(np.sqrt(2.0 / dof))
         if scatter <= MEASURED_SCATTER:
             continue
