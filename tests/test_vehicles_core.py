@@ -386,9 +386,14 @@ def test_the_bounce_mode_takes_the_largest_share_of_the_heave_and_the_shares_add
         m = np.asarray(v.mass)
         h = vm.heave_shape(v)
         eff = (shapes.T @ m @ h) ** 2 / np.einsum("ik,ij,jk->k", shapes, m, shapes)
-        assert eff.sum() == pytest.approx(h @ m @ h, rel=1e-9), preset
+        assert eff.sum() == pytest.approx(h @ m @ h, rel=1e-9), preset  # (complete modes)
+        # the function's shares are these effective masses over h' M h, so they add up to 1
+        shares, in_body = vm.heave_shares(v)
+        np.testing.assert_allclose(shares, eff / (h @ m @ h), rtol=1e-12)
+        assert shares.sum() == pytest.approx(1.0, rel=1e-9)
         k = vm.body_mode(v)
-        assert eff[k] == eff.max() and vm.bounce_frequency(v) == w[k]
+        assert in_body[k] and shares[k] == shares[in_body].max()
+        assert vm.bounce_frequency(v) == w[k]
         # every static lift of a vehicle standing on its tyres is a rigid heave: the axles
         # and the bodies' points rise by 1 m (the contact points exactly)
         np.testing.assert_allclose(vm.contact_matrix(v) @ h, np.ones(v.n_axles), rtol=1e-9)
@@ -410,4 +415,6 @@ def test_an_axle_heavier_than_its_body_does_not_make_its_hop_the_bounce():
     eff = (shapes.T @ q.mass @ h) ** 2 / np.einsum("ik,ij,jk->k", shapes, q.mass, shapes)
     assert eff[1] > eff[0]  # the hop would win on the heave alone
     assert vm.body_mode(q) == 0 and vm.bounce_frequency(q) == w[0]
-    assert w[0] / (2 * np.pi) == pytest.approx(0.986, abs=1e-3)
+    from test_mutation_vehicle import _quarter_roots  # the two-mass closed form
+
+    assert w[0] == pytest.approx(_quarter_roots(1000.0, 1500.0, 4.0e4, 1.0e6)[0], rel=1e-9)
