@@ -389,7 +389,8 @@ def test_the_bounce_mode_takes_the_largest_share_of_the_heave_and_the_shares_add
         assert eff.sum() == pytest.approx(h @ m @ h, rel=1e-9), preset  # (complete modes)
         # the function's shares are these effective masses over h' M h, so they add up to 1
         shares, in_body = vm.heave_shares(v)
-        np.testing.assert_allclose(shares, eff / (h @ m @ h), rtol=1e-12)
+        # (atol: a share that is zero to round-off, 5e-27, differs relatively)
+        np.testing.assert_allclose(shares, eff / (h @ m @ h), rtol=1e-12, atol=1e-15)
         assert shares.sum() == pytest.approx(1.0, rel=1e-9)
         k = vm.body_mode(v)
         assert in_body[k] and shares[k] == shares[in_body].max()
