@@ -1,6 +1,7 @@
-"""The error estimate against a refined run beyond Example 2 (tests/test_invariants.py): the
-three-span bridge at 15, 25 and 35 m/s and the five-axle truck at 15, 25 and 30 m/s, every
-effect and surface class.
+"""The error estimate against a refined run beyond Example 2 at its own speeds
+(tests/test_invariants.py): the three-span bridge at 15, 25 and 35 m/s, the five-axle truck
+at 15, 25 and 30 m/s, and Example 2 at 20 and 30 m/s and on a 25 m span, every effect and
+surface class.
 
 The refined run (tests/refined.py, ``refined_resolution``): half the step (and at most 2.5
 rad per step of its highest mode), twice the frequency points, twelve modes more and knots
@@ -43,20 +44,20 @@ def _three_span_case(speed: float = 25.0):
 
 
 def _ratios(case):
-    """actual / estimate for every effect and class at the case's one speed."""
+    """actual / estimate for every effect, class and speed of the case."""
     model = case_model(case)
     ref = model.statics()
     r = run_case(case, max_refinements=0)
     res = r.resolution
     fine = refined_resolution(case, res)
-    (speed,) = case.speeds
-    cr = model.crossing(speed, fine)
     out = []
-    for s in case.surfaces:
-        row = r.row(speed, s.label)
-        fa = amplification(cr, ref, s.coefficient, case.settings.peak_factor)
-        for name, e in row.effects.items():
-            out.append(abs(e.daf - fa.effects[name].daf) / e.error)
+    for speed in case.speeds:
+        cr = model.crossing(speed, fine)
+        for s in case.surfaces:
+            row = r.row(speed, s.label)
+            fa = amplification(cr, ref, s.coefficient, case.settings.peak_factor)
+            for name, e in row.effects.items():
+                out.append(abs(e.daf - fa.effects[name].daf) / e.error)
     return np.array(out)
 
 
@@ -64,27 +65,53 @@ def _truck_at(speed: float):
     return lambda: dataclasses.replace(_truck_case(), speeds=(speed,))
 
 
+def _example_2(speeds: str, span: str = "40.0"):
+    """Example 2 with vbicheck's defaults at other speeds or on another span [m]."""
+    def make():
+        text = (ROOT / "examples" / "example-2-defaults.toml").read_text()
+        for old, new in (("speeds = [15.0, 25.0, 35.0]", f"speeds = {speeds}"),
+                         ("span = 40.0", f"span = {span}")):
+            assert old in text
+            text = text.replace(old, new)
+        return parse_case(text, "example 2")
+    return make
+
+
 @pytest.mark.parametrize("make, median", [
     # three spans (the truncation measured with one mode per span fewer and as many more,
     # their differences added: settings.companions, workflow._both): at most 0.84, 0.81 and
-    # 0.82 observed at 15, 25 and 35 m/s, medians 0.05, 0.10, 0.18 (refined run with twelve
+    # 0.82 observed at 15, 25 and 35 m/s, medians 0.10, 0.17, 0.25 (refined run with twelve
     # modes more, tests/refined.py). With modes fewer alone 0, 5 and 2 values were above 1
     # (up to 1.87, against six modes more: the hogging moment over support 2 on the smooth
     # surface at 25 m/s, 4.5e-4 against 2.4e-4, the last group of modes dropped giving less
     # than the next group adds); with modes more alone 13, 0 and 11 (up to 1.7); with the
     # larger of the two and a floor of 1e-4, 2, 2 and 2 (up to 1.83, 1.10 and 1.43 against
     # 18 modes more: the end support's reaction on the smooth surface)
-    (lambda: _three_span_case(15.0), 0.05),
-    (_three_span_case, 0.10),
-    (lambda: _three_span_case(35.0), 0.18),
-    # the truck: at 25 m/s at most 0.25 observed, median 0.08 (the estimate is safe and about
-    # 13x); at 15 m/s at most 0.33, median 0.05 (the half grid's quadrature, 21x); at 30 m/s
-    # at most 0.61, median 0.16 (with the floor at 1e-4 the end support's reaction on the
-    # smooth surface was 1.5 times above its estimate, against 18 modes more)
-    (_truck_case, 0.08),
-    (_truck_at(15.0), 0.05),
-    (_truck_at(30.0), 0.16),
-], ids=["three-span-15", "three-span-25", "three-span-35", "truck-25", "truck-15", "truck-30"])
+    (lambda: _three_span_case(15.0), 0.10),
+    (_three_span_case, 0.17),
+    (lambda: _three_span_case(35.0), 0.25),
+    # the truck: at 25 m/s at most 0.16 observed, median 0.066 (the estimate is safe and
+    # about 15x); at 15 m/s at most 0.46, median 0.115; at 30 m/s at most 0.62, median 0.125
+    # (with the floor at 1e-4 the end support's reaction on the smooth surface was 1.5 times
+    # above its estimate, against 18 modes more). Before the resonance bands took 2 / zeta
+    # per e-fold (settings.RESONANCE_POINTS) the truck at 15 m/s had median 0.05: the
+    # half grid's quadrature, 21x
+    (_truck_case, 0.066),
+    (_truck_at(15.0), 0.115),
+    (_truck_at(30.0), 0.125),
+    # Example 2 at 20 and 30 m/s, where the truncation measured with modes fewer alone
+    # understated (settings.companions): 4 DAFs up to 1.48 times above their estimate; at
+    # most 0.89 now, median 0.07
+    (_example_2("[20.0, 30.0]"), 0.07),
+    # on a 25 m span: with modes fewer alone 2 DAFs up to 2.02 times above; now the end
+    # reaction on the smooth surface at 35 m/s, 4.05e-4 against an estimate of 3.94e-4
+    # (1.03 times; 4.41e-4 against 24 modes more: the deterministic reaction's truncation
+    # converges slowly and two modes either side do not bound it). A known understatement,
+    # left open: strict, so that a fix shows here
+    pytest.param(_example_2("[15.0, 25.0, 35.0]", "25.0"), 0.02, marks=pytest.mark.xfail(
+        strict=True, reason="an end reaction's slow mode truncation (docs/method.md 5)")),
+], ids=["three-span-15", "three-span-25", "three-span-35", "truck-25", "truck-15", "truck-30",
+        "example-2-20-30", "example-2-span-25"])
 def test_the_estimate_bounds_the_actual_error_on_other_cases(make, median):
     ratios = _ratios(make())
     assert ratios.size >= 30

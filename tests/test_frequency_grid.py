@@ -35,20 +35,24 @@ def test_an_overdamped_mode_has_no_band():
     assert resonance_bands(v, np.array([20.0]), BAND, 32.0) == ()
 
 
-def test_a_band_covers_the_resonance_at_every_speed_with_one_over_zeta_per_efold():
+def test_a_band_covers_the_resonance_at_every_speed_with_two_over_zeta_per_efold():
     m, k = 20000.0, 8.0e5
     zeta = 0.01
     v = vm.sprung_mass(m, k, 2.0 * zeta * np.sqrt(k * m))
     w = np.sqrt(k / m)
     speeds = np.array([15.0, 35.0])
     (lo, hi, ratio), = resonance_bands(v, speeds, BAND, 32.0)
-    assert ratio == pytest.approx(1.0 / zeta / 32.0)
+    # four nodes across the half-power band (2 zeta wide): 2 / zeta per e-fold
+    assert ratio == pytest.approx(2.0 / zeta / 32.0)
     # the peak at w / v for each speed, with 0.1 + 5 zeta e-folds either side
     margin = np.exp(0.1 + 5 * zeta)
     assert lo == pytest.approx(w / 35.0 / margin) and hi == pytest.approx(w / 15.0 * margin)
-    # damped more than 1/32: no band
-    stiff = vm.sprung_mass(m, k, 2.0 * 0.05 * np.sqrt(k * m))
+    # damped more than 2/32: no band (6.25 % gives 32 per e-fold, the base's)
+    stiff = vm.sprung_mass(m, k, 2.0 * 0.07 * np.sqrt(k * m))
     assert resonance_bands(stiff, speeds, BAND, 32.0) == ()
+    # 5 %, which two nodes across the band (1 / zeta, before December 22) left unbanded
+    assert len(resonance_bands(vm.sprung_mass(m, k, 2.0 * 0.05 * np.sqrt(k * m)),
+                               speeds, BAND, 32.0)) == 1
 
 
 def test_the_grid_is_denser_by_the_ratio_inside_a_band_and_integrates_exactly():
@@ -77,16 +81,19 @@ def test_a_banded_grid_resolves_a_resonance_peak_the_base_grid_misses(zeta):
     def quad(nodes, weights):
         return np.sum(weights / ((nodes - x0) ** 2 + g**2))
 
+    from vbicheck.core.settings import RESONANCE_POINTS
+
     m = np.exp(0.1 + 5 * zeta)
-    dense = ((x0 / m, x0 * m, (1.0 / zeta) / (183 / np.log(BAND[1] / BAND[0]))),)
+    dense = ((x0 / m, x0 * m,
+              (RESONANCE_POINTS / zeta) / (183 / np.log(BAND[1] / BAND[0]))),)
     base_error = abs(quad(*frequency_grid(BAND, 183)) / exact(*BAND) - 1)
     banded_error = abs(quad(*frequency_grid(BAND, 183, dense=dense)) / exact(*BAND) - 1)
-    # observed for zeta = 2 % / 1 %: base 3.1e-2 / 0.23, banded (RESONANCE_POINTS = 1, two
-    # points across the half-power band) 2.9e-3 / 2.0e-2: ten times better. (A stationary
-    # peak this sharp would need 3/zeta per e-fold for 2e-5; the bridge's modes are
-    # broadened by the finite crossing, and the trucks' defaults agree with 1102 uniform
-    # points to 0.2 %, tests/test_vehicles_dynamics.py.)
-    assert banded_error < base_error / 8
+    # observed for zeta = 2 % / 1 %: base 3.1e-2 / 0.23, banded (RESONANCE_POINTS = 2,
+    # four points across the half-power band) 4.2e-4 / 3.8e-4; with two points across it
+    # (1 / zeta, before December 22) 2.9e-3 / 2.0e-2, which fails here; 3 / zeta would give
+    # 2e-5 for 50 % more nodes in the bands
+    assert banded_error < 1e-3
+    assert banded_error < base_error / 50
 
 
 def test_the_default_resolution_bands_the_bridge_modes_and_a_given_count_is_uniform():
@@ -95,7 +102,8 @@ def test_the_default_resolution_bands_the_bridge_modes_and_a_given_count_is_unif
     vehicle = vm.sprung_mass(40000.0, 2.0e6, 1.2e5)  # zeta = 0.21: no vehicle band
     res = resolve(bridge, vehicle, Roughness(), np.array([15.0, 35.0]), AnalysisSettings())
     base = res.frequency_points / np.log(res.band[1] / res.band[0])
-    bridge_bands = [b for b in res.dense_bands if b[2] == pytest.approx(50.0 / base)]
+    # 2 % damping: 2 / zeta = 100 per e-fold
+    bridge_bands = [b for b in res.dense_bands if b[2] == pytest.approx(100.0 / base)]
     assert len(bridge_bands) == len(res.dense_bands) >= 1
     f1 = float(bridge.frequencies(1)[0])
     lo, hi, _ = bridge_bands[0]

@@ -100,7 +100,8 @@ def test_results_converge_as_the_step_shrinks(example2):
 def test_error_estimate_is_bounded_by_the_actual_error_from_both_sides(example2):
     # The reported estimate of X = DAF and moment DAF is max(|X(run) - X(coarse run)| + m
     # + t, 2e-4 X) with m = |X(run on a quarter of the panels) - X(two modes fewer on the
-    # same panels)| and t the same with 1.5 times the step instead (workflow.daf_error;
+    # same panels)| + the same with two modes more, and t the same with 1.5 times the step
+    # instead (workflow.daf_error;
     # recomputed here from the resolutions the result reports: a scaled or shifted
     # estimate fails at 1e-12). Against a run at twice the
     # resolution (tests/refined.py: half the step, twice the frequency points, twelve modes
@@ -132,9 +133,13 @@ def test_error_estimate_is_bounded_by_the_actual_error_from_both_sides(example2)
         sub = dataclasses.replace(sub, variance=sub.variance_subset)
         fewer = model.crossing(speed, r.resolution.modes_companion())
         assert fewer.resolution.modes == res.modes - 2
-        # a simple span's truncation is measured with modes fewer only (settings.companions)
-        assert [k for k, _ in companions(r.resolution, case.bridge)] == [
-            "coarse", "modes", "step"]
+        # the truncation is measured from both sides on a simple span too
+        # (settings.companions): modes fewer alone understated Example 2 at 20 and 30 m/s
+        # and on a 25 m span (docs/method.md section 5)
+        kinds = dict(companions(r.resolution, case.bridge))
+        assert list(kinds) == ["coarse", "modes", "more", "step"]
+        more = model.crossing(speed, kinds["more"])
+        assert more.resolution.modes == res.modes + 2
         longer = model.crossing(speed, r.resolution.step_companion())
         assert longer.resolution.time_step == pytest.approx(
             min(1.5 * res.time_step, res.max_time_step))
@@ -144,11 +149,13 @@ def test_error_estimate_is_bounded_by_the_actual_error_from_both_sides(example2)
             coarse_a = amplification(coarse_cr, ref, s.coefficient, 1.0)
             sub_a = amplification(sub, ref, s.coefficient, 1.0)
             fewer_a = amplification(fewer, ref, s.coefficient, 1.0)
+            more_a = amplification(more, ref, s.coefficient, 1.0)
             longer_a = amplification(longer, ref, s.coefficient, 1.0)
             for key in ("daf", "daf_moment"):
                 value, reference = getattr(row, key), getattr(fine_a, key)
                 coarse = getattr(coarse_a, key)
-                m = abs(getattr(sub_a, key) - getattr(fewer_a, key))
+                m = (abs(getattr(sub_a, key) - getattr(fewer_a, key))
+                     + abs(getattr(sub_a, key) - getattr(more_a, key)))
                 t = abs(getattr(sub_a, key) - getattr(longer_a, key))
                 estimate = row.error[key]
                 assert row.error["modes"][key] == pytest.approx(m, rel=1e-12, abs=1e-15)

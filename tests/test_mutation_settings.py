@@ -54,7 +54,7 @@ def test_the_step_companion_takes_a_longer_step_on_a_panel_subset_only():
     assert RES.modes_companion(3).modes == 2 and RES.modes_companion(9).modes == 1
 
 
-def test_the_companions_with_modes_more_run_on_continuous_bridges_only():
+def test_the_companions_measure_the_truncation_from_both_sides_on_every_bridge():
     import math
     from types import SimpleNamespace
 
@@ -67,8 +67,12 @@ def test_the_companions_with_modes_more_run_on_continuous_bridges_only():
         return SimpleNamespace(n_spans=n_spans, modes=modes,
                                frequencies=lambda n: 100.0 * np.arange(1, n + 1) ** 2)
 
-    assert [k for k, _ in companions(RES, bridge(1))] == ["coarse", "modes", "step"]
-    assert [k for k, _ in companions(RES, bridge(1), coarse=False)] == ["modes", "step"]
+    # a simple span drops and adds two modes (companion_drop), the steps cut for mode 7
+    simple = dict(companions(RES, bridge(1)))
+    assert list(simple) == ["coarse", "modes", "more", "step"]
+    assert (simple["modes"].modes, simple["more"].modes) == (3, 7)
+    assert simple["more"].time_step == pytest.approx(FAST_MODE_PHASE / 4900.0)
+    assert [k for k, _ in companions(RES, bridge(1), coarse=False)] == ["modes", "more", "step"]
     kinds = dict(companions(RES, bridge(3)))
     assert list(kinds) == ["coarse", "modes", "more", "step"]
     more, fewer = kinds["more"], kinds["modes"]
@@ -86,6 +90,9 @@ def test_the_companions_with_modes_more_run_on_continuous_bridges_only():
     assert [k for k, _ in companions(RES, bridge(3, modes=5))] == ["coarse", "step"]
     top = Resolution(**{**RES.__dict__, "modes": MAX_MODES - 1})
     assert "more" not in dict(companions(top, bridge(3)))
+    assert "more" not in dict(companions(top, bridge(1)))
+    edge = Resolution(**{**RES.__dict__, "modes": MAX_MODES - 2})
+    assert dict(companions(edge, bridge(1)))["more"].modes == MAX_MODES
 
 
 def test_step_for_cuts_the_step_and_its_cap_for_a_faster_highest_mode():
@@ -214,14 +221,16 @@ def test_the_default_resolution_of_example_2_follows_its_rules():
     # 0.12 rad and mode 5 at 2.5 rad per step (the latter here; the 3.2 Hz body mode at
     # 0.24 rad would allow 12 ms),
     # the knots 0.3 rad of mode 5's half waves apart (a distance: the same at every
-    # speed), 183 points over ln(300) e-folds, one band per bridge mode (50 per e-fold),
-    # none for the vehicle
+    # speed), 183 points over ln(300) e-folds, one band per bridge mode (2 % damping: 2 /
+    # zeta = 100 per e-fold) after the vehicle's (its modes of 3.4 % and more: 2 / zeta per e-fold
+    # where that exceeds the base's 32.1, the body bounce alone)
     from pathlib import Path
 
     import numpy as np
 
     from vbicheck.case import load_case
     from vbicheck.core import vehicle as vm
+    from vbicheck.core.settings import resonance_bands
     from vbicheck.workflow import case_model
 
     case = load_case(Path(__file__).parents[1] / "examples" / "example-2-defaults.toml")
@@ -234,12 +243,16 @@ def test_the_default_resolution_of_example_2_follows_its_rules():
     assert res.knot_spacing == pytest.approx(0.3 / (5 * np.pi / 40.0), rel=1e-12)
     assert res.frequency_points == 183 and res.band == (0.06, 18.0)
     base = 183 / np.log(300.0)
-    assert len(res.dense_bands) == 5
-    for (lo, hi, ratio), wi in zip(res.dense_bands, w, strict=True):
+    own = resonance_bands(case.vehicle, np.asarray(case.speeds), (0.06, 18.0), base)
+    assert len(own) == 1 and res.dense_bands[:1] == own
+    assert own[0][2] == pytest.approx(2.0 / vm.modal_damping(case.vehicle)[1].min() / base,
+                                      rel=1e-12)
+    assert len(res.dense_bands) == 6
+    for (lo, hi, ratio), wi in zip(res.dense_bands[1:], w, strict=True):
         m = np.exp(0.1 + 5 * 0.02)
         assert lo == pytest.approx(max(0.06, wi / 35.0 / m), rel=1e-12)
         assert hi == pytest.approx(min(18.0, wi / 15.0 * m), rel=1e-12)
-        assert ratio == pytest.approx(50.0 / base, rel=1e-12)
+        assert ratio == pytest.approx(100.0 / base, rel=1e-12)
 
 
 def test_a_trucks_axle_modes_below_four_bridge_frequencies_set_its_step():
@@ -284,7 +297,7 @@ def _sprung(w: float, zeta: float = 0.1, mass: float = 2000.0):
 
 
 def test_each_resonance_band_follows_its_formula():
-    # _resonances by hand: 1/zeta points per e-fold (at most 400) where that exceeds the
+    # _resonances by hand: 2/zeta points per e-fold (at most 400) where that exceeds the
     # base density, over [w/v_max, w/v_min] widened by exp(0.1 + 5 zeta), clipped to the band
     import numpy as np
 
@@ -294,13 +307,13 @@ def test_each_resonance_band_follows_its_formula():
     v = np.array([10.0, 20.0])
     (a, b, r), = _resonances([10.0], [0.01], v, band, base)
     m = np.exp(0.1 + 5 * 0.01)
-    assert (a, b, r) == pytest.approx((10.0 / 20.0 / m, 10.0 / 10.0 * m, 100.0 / 32.0),
+    assert (a, b, r) == pytest.approx((10.0 / 20.0 / m, 10.0 / 10.0 * m, 200.0 / 32.0),
                                       rel=1e-12)
     # clipped at both ends, capped at 400 per e-fold
     (a, b, r), = _resonances([0.5, ], [1e-4], np.array([1.0, 40.0]), (0.06, 0.3), base)
     assert (a, b, r) == pytest.approx((0.06, 0.3, 400.0 / 32.0), rel=1e-12)
     # exactly the base density: no band (the grid has it already)
-    assert _resonances([10.0], [1.0 / 32.0], v, band, base) == ()
+    assert _resonances([10.0], [2.0 / 32.0], v, band, base) == ()
     # a slow mode (below 1 rad/s) still gets its band; a zero frequency none
     (a, b, _), = _resonances([0.9], [0.01], np.array([2.0, 5.0]), band, base)
     assert a == pytest.approx(0.9 / 5.0 / m, rel=1e-12) and b == pytest.approx(0.9 / 2.0 * m)
@@ -345,7 +358,7 @@ def test_a_lightly_damped_vehicle_gets_its_bands_at_the_case_speeds():
     (a, b, r), = own
     w, zeta = (x[0] for x in vm.modal_damping(truck))
     m = np.exp(0.1 + 5 * zeta)
-    assert (a, b, r) == pytest.approx((w / 25.0 / m, w / 15.0 * m, 1 / zeta / base), rel=1e-9)
+    assert (a, b, r) == pytest.approx((w / 25.0 / m, w / 15.0 * m, 2 / zeta / base), rel=1e-9)
     assert res.dense_bands[: len(own)] == own
 
 

@@ -133,10 +133,10 @@ def test_convoy_beyond_the_bridge_gives_the_single_vehicle_daf():
 @pytest.mark.slow
 def test_frequency_grid_resolves_a_lightly_damped_truck():
     # the VBI-2D 2A3 truck's body modes are damped about 1 % of critical: its resonances
-    # in the spatial frequency are 2 % wide, so the default grid takes 1/zeta points per
-    # e-fold (96) over the band each resonance sweeps at the case's speeds, and the base
-    # 32 elsewhere. A coarse time step (4 ms) keeps it affordable: only the frequency
-    # grid is compared.
+    # in the spatial frequency are 2 % wide, so the default grid takes 2/zeta points per
+    # e-fold (193; four nodes across the half-power band) over the band each resonance
+    # sweeps at the case's speeds, and the base 32 elsewhere. A coarse time step (4 ms)
+    # keeps it affordable: only the frequency grid is compared.
     from vbicheck.core.settings import analysis_grid
 
     v = library_vehicle("cantero-2a3")
@@ -148,18 +148,18 @@ def test_frequency_grid_resolves_a_lightly_damped_truck():
         nodes[name] = analysis_grid(res, v, st.axle_roughness)[0].size
         sigma[name] = np.sqrt(
             analyse_crossing(BRIDGE, v, ROUGH, 25.0, st, res).variance.max(axis=1))
-    # dense bands: the two body modes (1.41 and 1.59 Hz, 96 per e-fold) and the 5.2 Hz
-    # pitch mode of the truck (35 per e-fold), and the three bridge modes (2 %: 50 per
+    # dense bands: the two body modes (1.41 and 1.59 Hz, 193 per e-fold) and the 5.2 Hz
+    # pitch mode of the truck (70 per e-fold), and the three bridge modes (2 %: 100 per
     # e-fold; the base is 183 points over ln(300) e-folds, 32.1 per e-fold)
     bands = resolve(BRIDGE, v, ROUGH, np.array([25.0]), AnalysisSettings()).dense_bands
-    assert len(bands) == 6 and max(r for _, _, r in bands) == pytest.approx(96 / 32, rel=0.01)
+    assert len(bands) == 6 and max(r for _, _, r in bands) == pytest.approx(193 / 32, rel=0.01)
     base = 183 / np.log(18.0 / 0.06)
-    assert sum(r == pytest.approx(50 / base) for _, _, r in bands) == 3
-    # two thirds of the nodes of the old uniform 96 per e-fold (551 points, 700 nodes;
-    # 440 here)
-    assert nodes["default"] < 0.7 * 700
-    # the default against the uniform 1102 points: every output's max sigma within 0.2 %
-    # (observed 0.08 %; 0.29 % without the bridge modes' bands); the uniform 32 per
-    # e-fold was 9 % off in the deflection
-    np.testing.assert_allclose(sigma["default"], sigma["uniform-1102"], rtol=2e-3)
+    assert sum(r == pytest.approx(100 / base) for _, _, r in bands) == 3
+    # fewer nodes than the old uniform 96 per e-fold (551 points, 700 nodes; 564 here,
+    # 440 with two nodes across each half-power band before December 22)
+    assert nodes["default"] < 0.85 * 700
+    # the default against the uniform 1102 points: every output's max sigma within 0.03 %
+    # (observed 0.008 % against 2204 points, and 0.08 % with two nodes across each band);
+    # the uniform 32 per e-fold was 9 % off in the deflection
+    np.testing.assert_allclose(sigma["default"], sigma["uniform-1102"], rtol=3e-4)
     assert sigma["uniform-183"][0] / sigma["uniform-1102"][0] - 1 > 0.05

@@ -452,8 +452,8 @@ def lift_off_warning(min_forces, labels, speed: str, surface: str, kappa: float)
 def daf_error(value: float, coarse: float, modes: float = 0.0, step: float = 0.0) -> float:
     """Estimated error of a DAF ``value`` [-]: its coarse companion's difference
     ``|value - coarse|`` plus the mode truncation and the time step each measured alone (``modes``,
-    ``step``: what :func:`~vbicheck.core.settings.companion_drop` modes fewer (on a
-    continuous bridge that plus what as many more change) and 1.5 times the
+    ``step``: what :func:`~vbicheck.core.settings.companion_drop` modes fewer plus what as
+    many more change, and 1.5 times the
     step change, on a subset of the quadrature), never below ``ERROR_FLOOR * |value|``.
     The coarse companion changes the frequency points, the step and the modes at once, and
     their effects can cancel (Example 2 at 15 m/s: the moment DAF moves -1.6e-4 with twice
@@ -510,7 +510,9 @@ def _both(fewer: dict, more: dict) -> dict:
     25 and 35 m/s (an end support's reaction and shear on the smooth surface; at 35 m/s
     3.9e-4 against an actual 5.6e-4; the 2 at 15 m/s lie at the floor, ``ERROR_FLOOR``):
     on a continuous bridge the groups of modes do not contribute in decreasing order, so
-    neither the last group kept nor the next one bounds what all the dropped modes give."""
+    neither the last group kept nor the next one bounds what all the dropped modes give; on
+    a simple span neither does modes fewer alone everywhere (Example 2 at 20 and 30 m/s, on
+    a 25 m span: settings.companions)."""
     return {name: float(fewer.get(name, 0.0) + more.get(name, 0.0))
             for name in {*fewer, *more}}
 
@@ -522,8 +524,8 @@ def _with_errors(a: Amplification, h: _SpeedHistories, coefficient: float,
     error record."""
     coarse = h.coarse.dafs(coefficient, kappa)
     sub = h.subset.dafs(coefficient, kappa)
-    # the truncation: the companion with modes fewer and, on a continuous bridge, the one
-    # with modes more (settings.companions), their differences added
+    # the truncation: the companions with modes fewer and with modes more
+    # (settings.companions), their differences added
     modes = _both(_subset_part(sub, h.modes, coefficient, kappa),
                   _subset_part(sub, h.more, coefficient, kappa))
     step = _subset_part(sub, h.step, coefficient, kappa)

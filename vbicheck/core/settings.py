@@ -254,31 +254,30 @@ def companions(res: Resolution, bridge: ModalBridge, *, coarse: bool = True
     refinement's companion is the run before), the mode truncation's and ``step``
     (:meth:`Resolution.step_companion`). The workflow runs them, the cost guard counts them.
 
-    The mode truncation is measured with :func:`companion_drop` modes fewer (``modes``,
-    :meth:`Resolution.modes_companion`); on a simple span that is all: its sine modes give
-    any effect contributions that fall with the mode number within each symmetry class, so
-    what the last modes give bounds what the next would (Example 2 at 15, 25 and 35 m/s, the
-    five-axle truck at 15 to 35 m/s: no DAF above its estimate of a refined run, with the
-    floor :data:`~vbicheck.limits.ERROR_FLOOR`). A continuous
-    bridge's modes come in groups of one per span that do not fall so, and there the
-    companion with as many modes more (``more``, :meth:`Resolution.more_modes_companion`)
-    runs too and the two differences are added (:func:`vbicheck.workflow._both`): with modes
-    fewer alone, 7 of the 300 DAFs of the three-span example were above their estimate, up
-    to 1.87 times (a support moment, 2.4e-4 against 4.5e-4); with modes more alone, 24 (up
-    to 1.7 times, at 15 and 35 m/s); with the larger of the two, 2 at each of 15, 25 and
-    35 m/s against a run with 18 modes more (an end support's reaction and shear on the
-    smooth surface, at 35 m/s 3.9e-4 against 5.6e-4, at 15 m/s at the floor); with their
-    sum and the floor :data:`~vbicheck.limits.ERROR_FLOOR`, none at 15, 25 and 35 m/s
-    (``tests/test_estimates_cases.py``, docs/method.md section 5). Neither runs when the
-    bridge fixes its number of modes (the truncation is then part of the model), ``modes``
-    not where it would be the run itself, ``more`` not beyond :data:`~vbicheck.limits.MAX_MODES`."""
+    The mode truncation is measured from both sides, :func:`companion_drop` modes fewer
+    (``modes``, :meth:`Resolution.modes_companion`) and as many more (``more``,
+    :meth:`Resolution.more_modes_companion`), and the two differences are added
+    (:func:`vbicheck.workflow._both`): neither the last modes kept nor the next ones bound
+    what all the dropped modes give. A continuous bridge's modes come in groups of one per
+    span that do not fall with the mode number (with modes fewer alone, 7 of the 300 DAFs
+    of the three-span example were above their estimate, up to 1.87 times; with modes more
+    alone, 24, up to 1.7 times). On a simple span, modes fewer alone (until December 22)
+    held on Example 2 at 15, 25 and 35 m/s and the five-axle truck, but not on cases beside
+    them: Example 2 at 20 and 30 m/s (4 DAFs, up to 1.48 times above their estimate of a
+    refined run: the body-bounce deflection on the poor surface, 5.7e-4 against 3.8e-4) and
+    on a 25 m span (2, up to 2.02 times: the end reaction on the smooth surface, where two
+    modes fewer change nothing); with both sides, no DAF of 11 simple-span and 3
+    three-span cases above its estimate (docs/method.md section 5, "Cases beside the
+    tests"). Neither runs when the bridge fixes its number of modes (the truncation is then
+    part of the model), ``modes`` not where it would be the run itself, ``more`` not beyond
+    :data:`~vbicheck.limits.MAX_MODES`."""
     out = [("coarse", res.coarsened())] if coarse else []
     if bridge.modes is None:
         drop = companion_drop(bridge.n_spans)
         fewer = res.modes_companion(drop)
         if fewer.modes < res.modes:
             out.append(("modes", fewer))
-        if bridge.n_spans > 1 and res.modes + drop <= MAX_MODES:
+        if res.modes + drop <= MAX_MODES:
             fastest = float(bridge.frequencies(res.modes + drop)[-1])
             out.append(("more", res.more_modes_companion(drop, fastest)))
     out.append(("step", res.step_companion()))
@@ -291,16 +290,24 @@ def companion_drop(n_spans: int) -> int:
     groups of one per span (the three-span example: two modes fewer measured a fifth of
     span 1's moment truncation, three fewer half of it). [-]"""
     return max(2, int(n_spans))
+
+
 #: Default frequency points per e-fold of the band (log spacing), and minimum.
 POINTS_PER_EFOLD = 32
 MIN_FREQUENCY_POINTS = 96
 #: A vehicle mode of damping ratio zeta is a resonance peak of relative half-power
 #: width 2 zeta in the spatial frequency seen by the tyres (Omega = omega / v): the
-#: default grid takes at least RESONANCE_POINTS / zeta points per e-fold (two across
-#: the half-power band), at most MAX_POINTS_PER_EFOLD, over the band the peak sweeps
-#: at the case's speeds (:func:`resonance_bands`). Lightly damped trucks (1 % body
-#: modes) need it; the paper's vehicles (3.4 % and more) keep POINTS_PER_EFOLD.
-RESONANCE_POINTS = 1.0
+#: default grid takes at least RESONANCE_POINTS / zeta points per e-fold (four across
+#: the half-power band: one four-point panel), at most MAX_POINTS_PER_EFOLD, over the
+#: band the peak sweeps at the case's speeds (:func:`resonance_bands`). With two points
+#: across it (1 / zeta, before December 22) the peak's quadrature error depended on where
+#: the nodes fell and the error estimate's half grid did not see it: against 8 times the
+#: points, DAF errors up to 5.5e-3 (a six-axle truck, 50 m span, 25 m/s; the estimate
+#: said 2.6e-3), 1.5e-3 (a two-axle truck, 30 m, 15 m/s) and 6.0e-4 (Example 2); with four,
+#: 5.1e-5, 3.2e-5 and 1.3e-5, for 20-80 % more nodes (docs/method.md, "Resonance bands").
+#: The bridge's own modes take the same density (with 1.5 / zeta the three-span example's
+#: interior reactions at 15 m/s fell outside their error estimate, up to 3 times).
+RESONANCE_POINTS = 2.0
 MAX_POINTS_PER_EFOLD = 400
 
 
@@ -318,7 +325,7 @@ def resolve(
     * time step: see :data:`STEP_RESOLUTION` and :data:`VEHICLE_STEP_RESOLUTION`;
     * frequency points: :data:`POINTS_PER_EFOLD` per e-fold of the band, more where a
       lightly damped vehicle mode resonates at the case's speeds
-      (:data:`RESONANCE_POINTS`, :func:`resonance_bands`).
+      (:data:`RESONANCE_POINTS`, :func:`resonance_bands`) and where a bridge mode does.
     """
     wv = vm.natural_frequencies(vehicle)
     w_high = float(wv.max()) if wv.size else 0.0
@@ -374,8 +381,8 @@ def resonance_bands(
     ``RESONANCE_POINTS / zeta`` points per e-fold (at most
     :data:`MAX_POINTS_PER_EFOLD`) exceed ``base_per_efold``, the band it sweeps over
     the speeds gets that density. Returns ``(Omega_lo [rad/m], Omega_hi [rad/m],
-    density / base_per_efold)`` per band, clipped to ``band``; the paper's vehicles
-    (3.4 % and more) have none.
+    density / base_per_efold)`` per band, clipped to ``band`` (the paper's vehicles,
+    3.4 % and more, have bands of up to 1.9 times the base density).
 
     Parameters
     ----------
