@@ -195,8 +195,9 @@ def test_what_the_crossings_share_is_made_before_the_jobs_are_handed_out(monkeyp
 
     monkeypatch.setattr(forking, "share", share)
     runs = analyse(case)
-    assert handed_out == [4]  # the analysis and its three companions at one speed
+    assert handed_out == [5]  # the analysis and its four companions at one speed
     assert runs.base[35.0].variance.any() and runs.step[35.0].variance.any()
+    assert runs.more[35.0].variance.any()
 
 
 def test_in_a_fresh_interpreter():
