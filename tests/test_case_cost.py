@@ -40,7 +40,8 @@ def _estimate(case):
     return estimate_cost(case.bridge, case.vehicle, case.roughness, case.speeds, case.settings)
 
 
-@pytest.mark.parametrize("size", [(3, 35.0, 64), (5, 25.0, 183), (3, 30.0, 96, "independent")])
+@pytest.mark.parametrize("size", [(3, 35.0, 64), (5, 25.0, 183), (3, 30.0, 96, "independent"),
+                                  (None, 25.0, 183)])
 def test_memory_estimate_within_2x_of_measured_peak(size, monkeypatch):
     """Estimate / measured was 1.26, 1.32 and 1.19 when the guard was calibrated; the bounds
     1 and 2 are the requirement (never below what is used, at most twice it). In this
@@ -91,11 +92,19 @@ def test_companion_run_is_counted():
     with_companion = _estimate(case)
     alone = _estimate(dataclasses.replace(
         case, settings=dataclasses.replace(case.settings, error_estimate=False)))
-    # the companions add 30-80 % (estimated 60 % here): the coarse one (2 modes fewer,
-    # half the points, 1.19-1.5 x the step), the mode-truncation and the time-step ones (a
-    # quarter of the panels each, two modes fewer or 1.5 x the step)
+    # with the modes fixed the companions add 30-80 % (estimated 60 % here): the coarse one
+    # (2 modes fewer, half the points, 1.19-1.5 x the step) and the time-step one (a
+    # quarter of the panels, 1.5 x the step); no mode-truncation companion runs
     assert 1.3 * alone.seconds < with_companion.seconds < 1.8 * alone.seconds
     assert with_companion.steps == alone.steps
+    # with the modes left to vbicheck the two mode-truncation companions run too (a quarter
+    # of the panels each, two modes fewer, or two more with the step cut for the seventh):
+    # estimated 2.9 times the analysis alone (measured 3.7 times in one process on
+    # Example 2 at three speeds, bench_analysis.py)
+    free = dataclasses.replace(case, bridge=dataclasses.replace(case.bridge, modes=None))
+    free_alone = _estimate(dataclasses.replace(
+        free, settings=dataclasses.replace(free.settings, error_estimate=False)))
+    assert 2.3 * free_alone.seconds < _estimate(free).seconds < 3.5 * free_alone.seconds
 
 
 def test_memory_cap_refuses_what_an_8_gb_runner_cannot_hold():

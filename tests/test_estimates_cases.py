@@ -43,22 +43,28 @@ def _three_span_case(speed: float = 25.0):
     return parse_case(text, "three-span")
 
 
-def _ratios(case):
-    """actual / estimate for every effect, class and speed of the case."""
+def _labelled(case) -> dict:
+    """(speed [m/s], surface, effect) -> actual / estimate for every effect, class and speed
+    of the case."""
     model = case_model(case)
     ref = model.statics()
     r = run_case(case, max_refinements=0)
     res = r.resolution
     fine = refined_resolution(case, res)
-    out = []
+    out = {}
     for speed in case.speeds:
         cr = model.crossing(speed, fine)
         for s in case.surfaces:
             row = r.row(speed, s.label)
             fa = amplification(cr, ref, s.coefficient, case.settings.peak_factor)
             for name, e in row.effects.items():
-                out.append(abs(e.daf - fa.effects[name].daf) / e.error)
-    return np.array(out)
+                out[(speed, s.label, name)] = abs(e.daf - fa.effects[name].daf) / e.error
+    return out
+
+
+def _ratios(case):
+    """actual / estimate for every effect, class and speed of the case."""
+    return np.array(list(_labelled(case).values()))
 
 
 def _truck_at(speed: float):
@@ -103,13 +109,12 @@ def _example_2(speeds: str, span: str = "40.0"):
     # understated (settings.companions): 4 DAFs up to 1.48 times above their estimate; at
     # most 0.89 now, median 0.07
     (_example_2("[20.0, 30.0]"), 0.07),
-    # on a 25 m span: with modes fewer alone 2 DAFs up to 2.02 times above; now the end
-    # reaction on the smooth surface at 35 m/s, 4.05e-4 against an estimate of 3.94e-4
-    # (1.03 times; 4.41e-4 against 24 modes more: the deterministic reaction's truncation
-    # converges slowly and two modes either side do not bound it). A known understatement,
-    # left open: strict, so that a fix shows here
-    pytest.param(_example_2("[15.0, 25.0, 35.0]", "25.0"), 0.02, marks=pytest.mark.xfail(
-        strict=True, reason="an end reaction's slow mode truncation (docs/method.md 5)")),
+    # on a 25 m span: with modes fewer alone 2 DAFs up to 2.02 times above; with modes more
+    # on the run's knots too, the end reaction and its equal the end shear on the smooth
+    # surface at 35 m/s 1.03 times (the knots' error of its highest mode, 0.5 rad apart,
+    # in the truncation part); on its own knots at most 0.97 (that reaction; 1.00 and 1.05
+    # against 18 and 24 modes more: its truncation converges slowly), median 0.02
+    (_example_2("[15.0, 25.0, 35.0]", "25.0"), 0.02),
 ], ids=["three-span-15", "three-span-25", "three-span-35", "truck-25", "truck-15", "truck-30",
         "example-2-20-30", "example-2-span-25"])
 def test_the_estimate_bounds_the_actual_error_on_other_cases(make, median):
@@ -118,5 +123,6 @@ def test_the_estimate_bounds_the_actual_error_on_other_cases(make, median):
     # every DAF within its own estimate of the refined run
     assert ratios.max() <= 1.0, ratios.max()
     # not wildly overstated: the median at least a third of the observed one (three spans:
-    # half the values within 20x of their actual error; the truck: within 43x)
+    # half the values within 10x of their actual error; the truck: within 15x)
     assert np.median(ratios) >= median / 3, np.median(ratios)
+

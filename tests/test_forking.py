@@ -140,7 +140,7 @@ def test_switched_off_nothing_forks(monkeypatch):
 
 
 def test_the_analysis_gives_the_same_bytes_with_and_without_the_child(may_fork, monkeypatch):
-    """Example 2 at two speeds with its three error-estimate companions: eight crossings,
+    """Example 2 at two speeds with its four error-estimate companions: ten crossings,
     shared with a child by default; every number of the JSON result is the same bit for
     bit without it (one BLAS thread per crossing in both)."""
     import dataclasses
@@ -157,7 +157,7 @@ def test_the_analysis_gives_the_same_bytes_with_and_without_the_child(may_fork, 
 
     pids = _count_forks(monkeypatch)
     shared = numbers()
-    assert len(pids) == 1  # one child for the eight crossings
+    assert len(pids) == 1  # one child for the ten crossings
     monkeypatch.setenv(forking.ANALYSIS_SWITCH, "0")
     alone = numbers()
     assert len(pids) == 1

@@ -60,12 +60,14 @@ def test_the_companions_measure_the_truncation_from_both_sides_on_every_bridge()
 
     import numpy as np
 
-    from vbicheck.core.settings import FAST_MODE_PHASE, companions
+    from vbicheck.core.settings import FAST_MODE_PHASE, KNOT_PHASE, companions
     from vbicheck.limits import MAX_MODES
 
-    def bridge(n_spans, modes=None):  # frequencies [rad/s] rising with the mode number
+    def bridge(n_spans, modes=None):  # frequencies [rad/s] rising with the mode number,
+        # wavenumbers [rad/m] with it
         return SimpleNamespace(n_spans=n_spans, modes=modes,
-                               frequencies=lambda n: 100.0 * np.arange(1, n + 1) ** 2)
+                               frequencies=lambda n: 100.0 * np.arange(1, n + 1) ** 2,
+                               wavenumbers=lambda n: 0.1 * np.arange(1, n + 1))
 
     # a simple span drops and adds two modes (companion_drop), the steps cut for mode 7
     simple = dict(companions(RES, bridge(1)))
@@ -77,15 +79,21 @@ def test_the_companions_measure_the_truncation_from_both_sides_on_every_bridge()
     assert list(kinds) == ["coarse", "modes", "more", "step"]
     more, fewer = kinds["more"], kinds["modes"]
     assert (fewer.modes, more.modes, more.panel_stride) == (2, 8, SUBSET_STRIDE)
-    # the step cut for the highest added mode (6400 rad/s x 4 ms = 25.6 rad > 2.5), nothing
-    # else changed
+    # the step cut for the highest added mode (6400 rad/s x 4 ms = 25.6 rad > 2.5), the
+    # knots for its wavenumber (0.8 rad/m x 0.7 m = 0.56 rad > 0.3), nothing else changed
     assert more.time_step == pytest.approx(FAST_MODE_PHASE / 6400.0)
     assert more.max_time_step == pytest.approx(0.95 * math.pi / 6400.0)
-    assert (more.knot_spacing, more.frequency_points, more.band, more.dense_bands) == (
-        RES.knot_spacing, RES.frequency_points, RES.band, RES.dense_bands)
+    assert more.knot_spacing == pytest.approx(KNOT_PHASE / 0.8)
+    assert simple["more"].knot_spacing == pytest.approx(KNOT_PHASE / 0.7)
+    assert (more.frequency_points, more.band, more.dense_bands) == (
+        RES.frequency_points, RES.band, RES.dense_bands)
     slow = dict(companions(RES, SimpleNamespace(
-        n_spans=2, modes=None, frequencies=lambda n: np.full(n, 1.0))))["more"]
-    assert slow.time_step == RES.time_step  # no cut where the added modes are slow
+        n_spans=2, modes=None, frequencies=lambda n: np.full(n, 1.0),
+        wavenumbers=lambda n: np.full(n, 0.01))))["more"]
+    # no cut where the added modes are slow and long: the run's step and knots
+    assert slow.time_step == RES.time_step and slow.knot_spacing == RES.knot_spacing
+    # the method alone: no wavenumber given keeps the run's knots
+    assert RES.more_modes_companion(2, 1.0).knot_spacing == RES.knot_spacing
     # a bridge that fixes its modes: the truncation is part of the model
     assert [k for k, _ in companions(RES, bridge(3, modes=5))] == ["coarse", "step"]
     top = Resolution(**{**RES.__dict__, "modes": MAX_MODES - 1})

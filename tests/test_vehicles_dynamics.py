@@ -148,7 +148,7 @@ def test_frequency_grid_resolves_a_lightly_damped_truck():
         nodes[name] = analysis_grid(res, v, st.axle_roughness)[0].size
         sigma[name] = np.sqrt(
             analyse_crossing(BRIDGE, v, ROUGH, 25.0, st, res).variance.max(axis=1))
-    # dense bands: the two body modes (1.41 and 1.59 Hz, 193 per e-fold) and the 5.2 Hz
+    # dense bands: the two body modes (1.41 and 1.59 Hz, 193 and 171 per e-fold) and the 5.2 Hz
     # pitch mode of the truck (70 per e-fold), and the three bridge modes (2 %: 100 per
     # e-fold; the base is 183 points over ln(300) e-folds, 32.1 per e-fold)
     bands = resolve(BRIDGE, v, ROUGH, np.array([25.0]), AnalysisSettings()).dense_bands
@@ -159,7 +159,7 @@ def test_frequency_grid_resolves_a_lightly_damped_truck():
     # 440 with two nodes across each half-power band before December 22)
     assert nodes["default"] < 0.85 * 700
     # the default against the uniform 1102 points: every output's max sigma within 0.03 %
-    # (observed 0.008 % against 2204 points, and 0.08 % with two nodes across each band);
+    # (observed 0.006 %; 0.08 % with two nodes across each band, before December 22);
     # the uniform 32 per e-fold was 9 % off in the deflection
     np.testing.assert_allclose(sigma["default"], sigma["uniform-1102"], rtol=3e-4)
     assert sigma["uniform-183"][0] / sigma["uniform-1102"][0] - 1 > 0.05

@@ -110,7 +110,7 @@ def analyse(
     case: Case, *, progress: Progress | None = None, resolution=None, spectrum=None
 ) -> Runs:
     """Crossings at every speed of the case and, with the error estimate, its
-    companions (:class:`Runs`: ``.base``, ``.coarse``, ``.modes``, ``.step``),
+    companions (:class:`Runs`: ``.base``, ``.coarse``, ``.modes``, ``.more``, ``.step``),
     for the surfaces of one spectrum shape (None: the case's power law)."""
     model = case_model(case, spectrum)
     res = resolution or model.resolve(case.speeds)

@@ -157,8 +157,9 @@ class EffectResult:
     error : float or None
         Estimated numerical error (absolute) of ``daf``, when estimated. [-]
     error_modes : float or None
-        The part of ``error`` that is the mode truncation measured alone (the
-        mode-truncation companion), when it was run. [-]
+        The part of ``error`` that is the mode truncation measured alone (the two
+        mode-truncation companions, modes fewer and modes more, their differences added),
+        when they were run. [-]
     error_step : float or None
         The part of ``error`` that is the time step measured alone (the time-step
         companion), when it was run. [-]

@@ -110,8 +110,8 @@ class Resolution:
     dense_bands : tuple of (float, float, float)
         Spatial-frequency intervals ``(Omega_lo [rad/m], Omega_hi [rad/m], ratio)`` where
         the grid is ``ratio`` times denser than ``frequency_points`` spread over the
-        whole band: the resonances of lightly damped vehicle modes at the case's speeds
-        (:func:`resonance_bands`). Empty: one log spacing over the band.
+        whole band: the resonances of lightly damped vehicle and bridge modes at the
+        case's speeds (:func:`resonance_bands`). Empty: one log spacing over the band.
     panel_stride : int
         1: every quadrature panel; k > 1: every k-th panel with k times its weights (the
         cheap companion of :meth:`modes_companion`, compared with the same subset of the
@@ -152,16 +152,24 @@ class Resolution:
         number of modes."""
         return replace(self, modes=max(1, self.modes - drop), panel_stride=SUBSET_STRIDE)
 
-    def more_modes_companion(self, add: int, fastest: float) -> Resolution:
+    def more_modes_companion(self, add: int, fastest: float, wavenumber: float = 0.0
+                             ) -> Resolution:
         """The companion that measures the truncation from the other side: ``add`` modes
-        more (the same number :meth:`modes_companion` drops), the same knots and grid, on
-        every :data:`SUBSET_STRIDE`-th panel only, the step cut where the highest of them,
-        of circular frequency ``fastest`` [rad/s], would advance more than
-        :data:`FAST_MODE_PHASE` per step. Dropping modes measures what the last modes
-        give, which for an effect of a continuous bridge can be little where the next ones
-        give much (a support moment of the three-span example: 2.4e-4 against an actual
-        4.5e-4): :func:`companions` runs this one there too."""
-        return replace(self, modes=self.modes + add,
+        more (the same number :meth:`modes_companion` drops), the same grid, on every
+        :data:`SUBSET_STRIDE`-th panel only, the step cut where the highest of them, of
+        circular frequency ``fastest`` [rad/s], would advance more than
+        :data:`FAST_MODE_PHASE` per step, and the knots where its wavenumber
+        ``wavenumber`` [rad/m] would advance more than :data:`KNOT_PHASE` between them
+        (0 keeps this run's). On the run's knots its highest mode advanced up to 0.5 rad
+        between them, and their error entered the truncation part: the 25 m span's end
+        reaction came out 1.03 times above its estimate, 0.97 times on its own knots.
+        Dropping modes measures what the last modes give, which for an effect can be
+        little where the next ones give much (a support moment of the three-span example:
+        2.4e-4 against an actual 4.5e-4; Example 2 at 20 and 30 m/s, 3.8e-4 against
+        5.7e-4): :func:`companions` runs this one on every bridge."""
+        knots = (min(self.knot_spacing, KNOT_PHASE / wavenumber) if wavenumber > 0
+                 else self.knot_spacing)
+        return replace(self, modes=self.modes + add, knot_spacing=knots,
                        panel_stride=SUBSET_STRIDE).step_for(fastest)
 
     def step_for(self, fastest: float) -> Resolution:
@@ -266,11 +274,13 @@ def companions(res: Resolution, bridge: ModalBridge, *, coarse: bool = True
     them: Example 2 at 20 and 30 m/s (4 DAFs, up to 1.48 times above their estimate of a
     refined run: the body-bounce deflection on the poor surface, 5.7e-4 against 3.8e-4) and
     on a 25 m span (2, up to 2.02 times: the end reaction on the smooth surface, where two
-    modes fewer change nothing); with both sides, no DAF of 11 simple-span and 3
-    three-span cases above its estimate (docs/method.md section 5, "Cases beside the
-    tests"). Neither runs when the bridge fixes its number of modes (the truncation is then
-    part of the model), ``modes`` not where it would be the run itself, ``more`` not beyond
-    :data:`~vbicheck.limits.MAX_MODES`."""
+    modes fewer change nothing); with both sides, none of the 900 DAFs of 11 simple-span
+    and 3 three-span cases lies above its estimate (at most 0.97 of it: the 25 m span's end
+    reaction on the smooth surface at 35 m/s, 1.05 against 24 modes more instead of the
+    tests' 12; tests/test_estimates_cases.py, docs/method.md section 5, "Cases beside the
+    tests"). Neither runs when the bridge fixes
+    its number of modes (the truncation is then part of the model), ``modes`` not where it
+    would be the run itself, ``more`` not beyond :data:`~vbicheck.limits.MAX_MODES`."""
     out = [("coarse", res.coarsened())] if coarse else []
     if bridge.modes is None:
         drop = companion_drop(bridge.n_spans)
@@ -279,7 +289,8 @@ def companions(res: Resolution, bridge: ModalBridge, *, coarse: bool = True
             out.append(("modes", fewer))
         if res.modes + drop <= MAX_MODES:
             fastest = float(bridge.frequencies(res.modes + drop)[-1])
-            out.append(("more", res.more_modes_companion(drop, fastest)))
+            k_more = float(bridge.wavenumbers(res.modes + drop)[-1])
+            out.append(("more", res.more_modes_companion(drop, fastest, k_more)))
     out.append(("step", res.step_companion()))
     return out
 
