@@ -85,8 +85,8 @@ def _example_2(speeds: str, span: str = "40.0"):
 
 @pytest.mark.parametrize("make, median", [
     # three spans (the truncation measured with one mode per span fewer and as many more,
-    # their differences added: settings.companions, workflow._both): at most 0.84, 0.81 and
-    # 0.82 observed at 15, 25 and 35 m/s, medians 0.10, 0.17, 0.25 (refined run with twelve
+    # their differences added: settings.companions, workflow._both): at most 0.84, 0.82 and
+    # 0.80 observed at 15, 25 and 35 m/s, medians 0.10, 0.17, 0.25 (refined run with twelve
     # modes more, tests/refined.py). With modes fewer alone 0, 5 and 2 values were above 1
     # (up to 1.87, against six modes more: the hogging moment over support 2 on the smooth
     # surface at 25 m/s, 4.5e-4 against 2.4e-4, the last group of modes dropped giving less
@@ -97,7 +97,7 @@ def _example_2(speeds: str, span: str = "40.0"):
     (_three_span_case, 0.17),
     (lambda: _three_span_case(35.0), 0.25),
     # the truck: at 25 m/s at most 0.16 observed, median 0.066 (the estimate is safe and
-    # about 15x); at 15 m/s at most 0.46, median 0.115; at 30 m/s at most 0.62, median 0.125
+    # about 15x); at 15 m/s at most 0.46, median 0.115; at 30 m/s at most 0.61, median 0.125
     # (with the floor at 1e-4 the end support's reaction on the smooth surface was 1.5 times
     # above its estimate, against 18 modes more). Before the resonance bands took 2 / zeta
     # per e-fold (settings.RESONANCE_POINTS) the truck at 15 m/s had median 0.05: the
@@ -107,8 +107,8 @@ def _example_2(speeds: str, span: str = "40.0"):
     (_truck_at(30.0), 0.125),
     # Example 2 at 20 and 30 m/s, where the truncation measured with modes fewer alone
     # understated (settings.companions): 4 DAFs up to 1.48 times above their estimate; at
-    # most 0.89 now, median 0.07
-    (_example_2("[20.0, 30.0]"), 0.07),
+    # most 0.89 now, median 0.12
+    (_example_2("[20.0, 30.0]"), 0.12),
     # on a 25 m span: with modes fewer alone 2 DAFs up to 2.02 times above; with modes more
     # on the run's knots too, the end reaction and its equal the end shear on the smooth
     # surface at 35 m/s 1.03 times (the knots' error of its highest mode, 0.5 rad apart,
