@@ -1,6 +1,7 @@
 """Ways of reading the error estimate's companion runs, against the actual error of a refined run.
 
     python benchmarks/error_readings.py [ex2 t15 t25 t35 truck truck15 truck30]
+    python benchmarks/error_readings.py ex1 ex2-20-30 ex2-span25 truck35 tsukuba vbi2d veqmon
 
 For Example 2 (three speeds), the three-span bridge at 15, 25 and 35 m/s and the five-axle
 truck at 25 m/s (and at 15 and 30 m/s when named: ``tests/test_estimates_cases.py``), every
@@ -44,9 +45,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
 
 from error_sources import _variants  # noqa: E402
-from test_estimates_cases import _three_span_case, _truck_case  # noqa: E402
+from test_estimates_cases import _example_2, _three_span_case, _truck_case  # noqa: E402
 
-from vbicheck.case import read_case  # noqa: E402
+from vbicheck.case import parse_case, read_case  # noqa: E402
 from vbicheck.core.amplification import Histories, _sigma, amplification  # noqa: E402
 from vbicheck.workflow import ERROR_FLOOR, _crossings, case_model, run_case  # noqa: E402
 
@@ -61,6 +62,36 @@ CASES = {
     "truck15": lambda: dataclasses.replace(_truck_case(), speeds=(15.0,)),
     "truck30": lambda: dataclasses.replace(_truck_case(), speeds=(30.0,)),
 }
+#: what runs when no case is named
+DEFAULT = list(CASES)
+
+
+def _preset(preset: str, speeds: str, span: str):
+    """A library vehicle on the paper's bridge (bench_vehicles.CASE) at ``speeds`` [m/s] on
+    a ``span`` [m]."""
+    def make():
+        from bench_vehicles import CASE
+
+        text = CASE.format(preset=preset)
+        for old, new in (("speeds = [15.0, 25.0, 35.0]", f"speeds = {speeds}"),
+                         ("span = 40.0", f"span = {span}")):
+            assert old in text
+            text = text.replace(old, new)
+        return parse_case(text, preset)
+    return make
+
+
+# the cases beside the tests (docs/method.md section 5, "Cases beside the tests"), run when
+# named: python benchmarks/error_readings.py ex1 ex2-20-30 ex2-span25 truck35 tsukuba vbi2d veqmon
+CASES.update({
+    "ex1": lambda: read_case(ROOT / "examples" / "example-1-defaults.toml"),
+    "ex2-20-30": _example_2("[20.0, 30.0]"),
+    "ex2-span25": _example_2("[15.0, 25.0, 35.0]", "25.0"),
+    "truck35": lambda: dataclasses.replace(_truck_case(), speeds=(35.0,)),
+    "tsukuba": _preset("tsukuba-ob18t-halfcar", "[15.0, 30.0]", "30.0"),
+    "vbi2d": _preset("vbi2d-e01-2a3", "[20.0, 30.0]", "40.0"),
+    "veqmon": _preset("veqmon2d-3a3", "[25.0]", "50.0"),
+})
 
 
 def _tops(h: Histories, coefficient: float, kappa: float) -> np.ndarray:
@@ -167,7 +198,7 @@ def line(label: str, d: dict[str, np.ndarray], estimate: np.ndarray) -> str:
 
 
 def main(names: list[str]) -> None:
-    for name in names or list(CASES):
+    for name in names or DEFAULT:
         t0 = time.perf_counter()
         d = study(CASES[name]())
         fit = (np.maximum(class_fit(d, "d_fewer"), class_fit(d, "d_more"))
