@@ -64,8 +64,9 @@ def _variants(case, res) -> dict:
         "subset": dataclasses.replace(res, panel_stride=SUBSET_STRIDE),
         # the coarse companion without its mode drop (a candidate, not the workflow's)
         "nodrop": dataclasses.replace(res.coarsened(), modes=res.modes),
-        # the workflow's companion with modes more (settings.companions), on any bridge
-        "plus": res.more_modes_companion(drop, top(res.modes + drop)),
+        # the workflow's companion with modes more (settings.companions)
+        "plus": res.more_modes_companion(
+            drop, top(res.modes + drop), float(case.bridge.wavenumbers(res.modes + drop)[-1])),
     }
 
 
