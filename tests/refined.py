@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from vbicheck.core.settings import FAST_MODE_PHASE, KNOT_PHASE
+from vbicheck.core.settings import FAST_MODE_PHASE
 
 #: Modes the refined run adds. With six, the end supports' reactions of the three-span
 #: example at 15 m/s and of the five-axle truck at 30 m/s (smooth surface) were about 1e-4
@@ -29,7 +29,7 @@ def refined_resolution(case, res, *, modes: int = MODES_ADDED, step: float = 0.5
     n = res.modes + modes
     k_high = float(case.bridge.wavenumbers(n)[-1])  # [rad/m]
     w_high = float(case.bridge.frequencies(n)[-1])  # [rad/s]
+    own = res.knots_for(k_high).knot_spacing  # the default rule's, at most this run's
     return dataclasses.replace(
         res, modes=n, frequency_points=points * res.frequency_points, max_time_step=1.0,
-        knot_spacing=knots * min(res.knot_spacing, KNOT_PHASE / k_high),
-        time_step=min(res.time_step * step, FAST_MODE_PHASE / w_high))
+        knot_spacing=knots * own, time_step=min(res.time_step * step, FAST_MODE_PHASE / w_high))

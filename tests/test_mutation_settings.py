@@ -92,8 +92,9 @@ def test_the_companions_measure_the_truncation_from_both_sides_on_every_bridge()
         wavenumbers=lambda n: np.full(n, 0.01))))["more"]
     # no cut where the added modes are slow and long: the run's step and knots
     assert slow.time_step == RES.time_step and slow.knot_spacing == RES.knot_spacing
-    # the method alone: no wavenumber given keeps the run's knots
-    assert RES.more_modes_companion(2, 1.0).knot_spacing == RES.knot_spacing
+    # knots_for: only ever closer, and a wavenumber of 0 changes nothing
+    assert RES.knots_for(0.0) == RES and RES.knots_for(0.01) == RES
+    assert RES.knots_for(1.0).knot_spacing == pytest.approx(KNOT_PHASE / 1.0)
     # a bridge that fixes its modes: the truncation is part of the model
     assert [k for k, _ in companions(RES, bridge(3, modes=5))] == ["coarse", "step"]
     top = Resolution(**{**RES.__dict__, "modes": MAX_MODES - 1})

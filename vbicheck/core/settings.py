@@ -152,25 +152,22 @@ class Resolution:
         number of modes."""
         return replace(self, modes=max(1, self.modes - drop), panel_stride=SUBSET_STRIDE)
 
-    def more_modes_companion(self, add: int, fastest: float, wavenumber: float = 0.0
-                             ) -> Resolution:
+    def more_modes_companion(self, add: int, fastest: float, wavenumber: float) -> Resolution:
         """The companion that measures the truncation from the other side: ``add`` modes
         more (the same number :meth:`modes_companion` drops), the same grid, on every
         :data:`SUBSET_STRIDE`-th panel only, the step cut where the highest of them, of
         circular frequency ``fastest`` [rad/s], would advance more than
-        :data:`FAST_MODE_PHASE` per step, and the knots where its wavenumber
-        ``wavenumber`` [rad/m] would advance more than :data:`KNOT_PHASE` between them
-        (0 keeps this run's). On the run's knots its highest mode advanced up to 0.5 rad
+        :data:`FAST_MODE_PHASE` per step (:meth:`step_for`), and the knots where its
+        wavenumber ``wavenumber`` [rad/m] would advance more than :data:`KNOT_PHASE`
+        between them (:meth:`knots_for`). On the run's knots its highest mode advanced up to 0.5 rad
         between them, and their error entered the truncation part: the 25 m span's end
         reaction came out 1.03 times above its estimate, 0.97 times on its own knots.
         Dropping modes measures what the last modes give, which for an effect can be
         little where the next ones give much (a support moment of the three-span example:
         2.4e-4 against an actual 4.5e-4; Example 2 at 20 and 30 m/s, 3.8e-4 against
         5.7e-4): :func:`companions` runs this one on every bridge."""
-        knots = (min(self.knot_spacing, KNOT_PHASE / wavenumber) if wavenumber > 0
-                 else self.knot_spacing)
-        return replace(self, modes=self.modes + add, knot_spacing=knots,
-                       panel_stride=SUBSET_STRIDE).step_for(fastest)
+        return (replace(self, modes=self.modes + add, panel_stride=SUBSET_STRIDE)
+                .step_for(fastest).knots_for(wavenumber))
 
     def step_for(self, fastest: float) -> Resolution:
         """This resolution with its step cut where its highest mode, of circular frequency
@@ -182,6 +179,14 @@ class Resolution:
         step = min(self.time_step, FAST_MODE_PHASE / fastest)
         return replace(self, time_step=step,
                        max_time_step=max(step, min(self.max_time_step, 0.95 * math.pi / fastest)))
+
+    def knots_for(self, wavenumber: float) -> Resolution:
+        """This resolution with its knots closer where its highest mode, of wavenumber
+        ``wavenumber`` [rad/m], would advance more than :data:`KNOT_PHASE` between them,
+        as :func:`resolve` spaces them (for a resolution given modes more)."""
+        if not wavenumber > 0:
+            return self
+        return replace(self, knot_spacing=min(self.knot_spacing, KNOT_PHASE / wavenumber))
 
     def step_companion(self) -> Resolution:
         """The companion that isolates the time step: 1.5 times the step (below the
