@@ -75,6 +75,18 @@ class Vocabulary:
 _SHOWN = 60  # characters of a value shown at most
 
 
+def meant(name: str, known: Sequence[str], *, typos: bool = False) -> str:
+    """" (did you mean 'iso-C'?)" for a ``name`` that differs from one of ``known`` only in
+    case, surrounding spaces, or spaces and underscores for hyphens, and (``typos``) by a
+    typo ("goood": difflib, cutoff 0.85); "" otherwise."""
+    alias = name.strip().lower().replace(" ", "-").replace("_", "-")
+    by_lower = {k.lower(): k for k in known}
+    close = ([by_lower[alias]] if alias in by_lower else
+             [by_lower[c] for c in difflib.get_close_matches(alias, list(by_lower), n=1,
+                                                             cutoff=0.85)] if typos else [])
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
 def show(value: Any) -> str:
     """A value as the user typed it (short, one line: at most 60 characters, lists cut
     after a few levels, so a huge or deeply nested value costs nothing to show)."""

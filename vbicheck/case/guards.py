@@ -27,7 +27,7 @@ from ..limits import (
     VEHICLE_FREQUENCY_RANGE,
 )
 from ..vehicles.registry import blame
-from .messages import one_line, show
+from .messages import meant, one_line, show
 from .objects import Case
 from .vehicle_guards import check_vehicle
 
@@ -258,10 +258,6 @@ def check_codes(case: Case, codes_dirs: Iterable[str | Path] = ()) -> None:
         known = shipped_provision_files()
     for i, pid in enumerate(case.check.codes):
         if pid not in known:
-            hint = ""
-            alias = pid.strip().lower().replace(" ", "-").replace("_", "-")
-            if alias in known:
-                hint = f" (did you mean {alias!r}?)"
             raise CaseFileError(case.source, one_line(
-                f"check.codes[{i}]: {pid!r}: not a provision id{hint}; use one of "
+                f"check.codes[{i}]: {pid!r}: not a provision id{meant(pid, known)}; use one of "
                 f"{', '.join(known)} (`vbicheck codes list`)"))

@@ -4,6 +4,7 @@ have always imported."""
 
 from __future__ import annotations
 
-from ..messages import Vocabulary, location, one_line, one_line_error, show, toml_error
+from ..messages import Vocabulary, location, meant, one_line, one_line_error, show, toml_error
 
-__all__ = ["Vocabulary", "location", "one_line", "one_line_error", "show", "toml_error"]
+__all__ = ["Vocabulary", "location", "meant", "one_line", "one_line_error", "show",
+           "toml_error"]

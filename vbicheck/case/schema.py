@@ -32,7 +32,7 @@ from ..limits import (
     MIN_SPEED,
 )
 from .fields import PositiveFloat, Ratio, Strict, no_duplicates
-from .messages import Vocabulary, show
+from .messages import Vocabulary, meant, show
 from .objects import CheckSpec
 from .vehicle_schema import PAIR_FIELDS, VEHICLE_SCHEMAS, ConvoyMember, VehicleModel
 
@@ -138,7 +138,8 @@ class SurfaceModel(Strict):
         known = known_classes()
         for i, name in enumerate(v):
             if name not in known:
-                raise ValueError(f"[{i}]: {name!r}: not a surface class{_class_hint(name, known)}; "
+                raise ValueError(f"[{i}]: {name!r}: not a surface class"
+                                 f"{meant(name, known, typos=True)}; "
                                  f"use one of {', '.join(known)}")
         no_duplicates(v, "class")
         return v
@@ -188,19 +189,6 @@ def _speed_list(scale: float) -> object:
     return Annotated[list[Annotated[float, Field(gt=0, allow_inf_nan=False,
                                                  json_schema_extra=bounds)]],
                      Field(min_length=1, max_length=MAX_SPEEDS)]
-
-
-def _class_hint(name: str, known: tuple[str, ...]) -> str:
-    """" (did you mean 'iso-C'?)" for a class name that differs from a known one in case,
-    spaces or underscores, or by a typo ('goood'); "" otherwise."""
-    import difflib
-
-    alias = name.strip().lower().replace(" ", "-").replace("_", "-")
-    by_lower = {k.lower(): k for k in known}
-    close = ([by_lower[alias]] if alias in by_lower else
-             [by_lower[c] for c in difflib.get_close_matches(alias, list(by_lower), n=1,
-                                                             cutoff=0.85)])
-    return f" (did you mean {close[0]!r}?)" if close else ""
 
 
 #: the upper value of ISO 8608's roughest class, iso-H, as vbicheck's Sd(Omega0) at
