@@ -45,9 +45,14 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
 
 from error_sources import _variants  # noqa: E402
-from test_estimates_cases import _example_2, _three_span_case, _truck_case  # noqa: E402
+from test_estimates_cases import (  # noqa: E402
+    _example_2,
+    _library_case,
+    _three_span_case,
+    _truck_case,
+)
 
-from vbicheck.case import parse_case, read_case  # noqa: E402
+from vbicheck.case import read_case  # noqa: E402
 from vbicheck.core.amplification import Histories, _sigma, amplification  # noqa: E402
 from vbicheck.workflow import ERROR_FLOOR, _crossings, case_model, run_case  # noqa: E402
 
@@ -67,18 +72,8 @@ DEFAULT = list(CASES)
 
 
 def _preset(preset: str, speeds: str, span: str):
-    """A library vehicle on the paper's bridge (bench_vehicles.CASE) at ``speeds`` [m/s] on
-    a ``span`` [m]."""
-    def make():
-        from bench_vehicles import CASE
-
-        text = CASE.format(preset=preset)
-        for old, new in (("speeds = [15.0, 25.0, 35.0]", f"speeds = {speeds}"),
-                         ("span = 40.0", f"span = {span}")):
-            assert old in text
-            text = text.replace(old, new)
-        return parse_case(text, preset)
-    return make
+    """A library vehicle on the paper's bridge at ``speeds`` [m/s] on a ``span`` [m]."""
+    return lambda: _library_case(preset, speeds, span)
 
 
 # the cases beside the tests (docs/method.md section 5, "Cases beside the tests"), run when

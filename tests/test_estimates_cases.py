@@ -26,14 +26,29 @@ from vbicheck.workflow import case_model, run_case
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _truck_case():
+def _varied(text: str, title: str, speeds: str, span: str = "40.0"):
+    """The case of ``text`` (three speeds on a 40 m span: asserted) at ``speeds`` (TOML
+    list) [m/s] on a ``span`` [m]."""
+    for old, new in (("speeds = [15.0, 25.0, 35.0]", f"speeds = {speeds}"),
+                     ("span = 40.0", f"span = {span}")):
+        assert old in text, old
+        text = text.replace(old, new)
+    return parse_case(text, title)
+
+
+def _library_case(preset: str, speeds: str, span: str = "40.0"):
+    """A library vehicle on the paper's bridge (benchmarks/bench_vehicles.py's case) at
+    ``speeds`` [m/s] on a ``span`` [m]."""
     sys.path.insert(0, str(ROOT / "benchmarks"))
     try:
         from bench_vehicles import CASE
     finally:
         sys.path.pop(0)
-    return parse_case(CASE.format(preset="cantero-2a3").replace(
-        "speeds = [15.0, 25.0, 35.0]", "speeds = [25.0]"), "five-axle truck")
+    return _varied(CASE.format(preset=preset), preset, speeds, span)
+
+
+def _truck_case():
+    return _library_case("cantero-2a3", "[25.0]")
 
 
 def _three_span_case(speed: float = 25.0):
@@ -73,14 +88,8 @@ def _truck_at(speed: float):
 
 def _example_2(speeds: str, span: str = "40.0"):
     """Example 2 with vbicheck's defaults at other speeds or on another span [m]."""
-    def make():
-        text = (ROOT / "examples" / "example-2-defaults.toml").read_text()
-        for old, new in (("speeds = [15.0, 25.0, 35.0]", f"speeds = {speeds}"),
-                         ("span = 40.0", f"span = {span}")):
-            assert old in text
-            text = text.replace(old, new)
-        return parse_case(text, "example 2")
-    return make
+    text = (ROOT / "examples" / "example-2-defaults.toml").read_text()
+    return lambda: _varied(text, "example 2", speeds, span)
 
 
 @pytest.mark.parametrize("make, median", [

@@ -399,8 +399,11 @@ def test_the_bounce_mode_takes_the_largest_share_of_the_heave_and_the_shares_add
         # and the bodies' points rise by 1 m (the contact points exactly)
         np.testing.assert_allclose(vm.contact_matrix(v) @ h, np.ones(v.n_axles), rtol=1e-9)
         bounce[preset] = vm.bounce_frequency(v) / (2 * np.pi)
-    # the paper's half car keeps its 20 rad/s bounce; the trucks' is tractor and trailer
-    # heaving together (1.41 and 1.59 Hz), not a tractor pitch (5.24 and 7.32 Hz)
+    # the paper's half car keeps its 20 rad/s bounce (the paper, Section 5.2); the trucks'
+    # is tractor and trailer heaving together (1.41 and 1.59 Hz), not a tractor pitch (5.24
+    # and 7.32 Hz). The trucks' figures are vbicheck's own (no source publishes a bounce
+    # frequency for these models): pins of the rule, to 0.01 Hz, which the invariants above
+    # check
     assert bounce["paper-half-car"] * 2 * np.pi == pytest.approx(20.0, rel=0.01)
     assert bounce["cantero-2a3"] == pytest.approx(1.41, abs=0.01)
     assert bounce["veqmon2d-3a3"] == pytest.approx(1.59, abs=0.01)
